@@ -1,0 +1,49 @@
+//! Writes every generated asset into `assets/` (or `--out DIR`), or checks that the files
+//! there are up to date.
+
+use clap::Parser;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(about = "Generate shadelab's meshes and images")]
+struct Args {
+    /// Folder to write into; defaults to the checkout's assets/.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Only compare the folder with what would be generated; exit 1 if anything differs.
+    #[arg(long)]
+    check: bool,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let root = args.out.unwrap_or_else(shadelab_assets::default_assets_dir);
+    let mut stale = 0;
+    for asset in shadelab_assets::all_assets() {
+        let path = root.join(&asset.relative_path);
+        if args.check {
+            if std::fs::read(&path).ok().as_deref() != Some(&asset.contents[..]) {
+                eprintln!("out of date: {}", path.display());
+                stale += 1;
+            }
+            continue;
+        }
+        let written = path
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .and_then(|()| std::fs::write(&path, &asset.contents));
+        match written {
+            Ok(()) => println!("wrote {} ({} bytes)", path.display(), asset.contents.len()),
+            Err(err) => {
+                eprintln!("error: cannot write {}: {err}", path.display());
+                return ExitCode::from(2);
+            }
+        }
+    }
+    if stale > 0 {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
