@@ -1,0 +1,132 @@
+//! Renders a lab scene headlessly to a PNG, or reports the shader diagnostics.
+//!
+//! Exit codes: 0 rendered, 1 the shaders have errors (printed as `path:line:col: error: ...`),
+//! 2 usage or setup error (no GPU adapter, missing scene, unwritable output).
+
+use clap::{Parser, ValueEnum};
+use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene, View, workspace_root};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "shadelab-render",
+    about = "Render a shadelab scene headlessly to a PNG"
+)]
+struct Args {
+    /// Scene name under tasks/scenes/ (e.g. `shadow`) or a path to a scene JSON file.
+    #[arg(long, default_value = "shadow")]
+    scene: String,
+    /// Folder laid out like shaders/: the handout (`shaders`), the reference (`solutions`) or a
+    /// student's copy.
+    #[arg(long, default_value = "shaders")]
+    shaders: PathBuf,
+    /// Seconds since the start of the animation.
+    #[arg(long, default_value_t = 0.0)]
+    time: f64,
+    #[arg(long, default_value_t = 800)]
+    width: u32,
+    #[arg(long, default_value_t = 600)]
+    height: u32,
+    /// Samples per pixel: 1 (off) or 4. Defaults to the scene's setting.
+    #[arg(long)]
+    msaa: Option<u32>,
+    /// What to draw.
+    #[arg(long, value_enum, default_value_t = ViewArg::Final)]
+    view: ViewArg,
+    /// Switch the extra task's 3x3 PCF on or off (default: the scene's setting).
+    #[arg(long)]
+    pcf: Option<bool>,
+    /// Folder with the generated meshes.
+    #[arg(long)]
+    assets: Option<PathBuf>,
+    /// Print the passes the render will run and exit.
+    #[arg(long)]
+    plan: bool,
+    /// Output PNG.
+    #[arg(long, short, default_value = "out.png")]
+    out: PathBuf,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ViewArg {
+    /// The lit scene.
+    Final,
+    /// The light's depth map (check Task 1.1 with it).
+    DepthMap,
+    /// The shadow coefficient alone (white lit, black shadowed).
+    ShadowTerm,
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    match run(Args::parse()) {
+        Ok(code) => code,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: Args) -> Result<ExitCode, String> {
+    let root = workspace_root();
+    let scene_path = if args.scene.ends_with(".json") {
+        PathBuf::from(&args.scene)
+    } else {
+        root.join("tasks/scenes")
+            .join(format!("{}.json", args.scene))
+    };
+    let scene = Scene::load(&scene_path).map_err(|e| e.to_string())?;
+    let view = match args.view {
+        ViewArg::Final => View::Final,
+        ViewArg::DepthMap => View::DepthMap,
+        ViewArg::ShadowTerm => View::ShadowTerm,
+    };
+    if args.plan {
+        for pass in shadelab_render::plan::Plan::new(&scene, view).passes {
+            println!("{pass}");
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let msaa = match args.msaa {
+        Some(n) => Msaa::try_from(n)?,
+        None => scene.msaa,
+    };
+    let gpu = Gpu::headless().map_err(|e| e.to_string())?;
+    let mut renderer = Renderer::new(
+        &gpu,
+        scene,
+        &args.assets.unwrap_or_else(|| root.join("assets")),
+    )
+    .map_err(|e| e.to_string())?;
+    if let Err(diagnostics) = renderer.load_shaders(&args.shaders) {
+        for d in &diagnostics {
+            eprintln!("{d}");
+        }
+        eprintln!();
+        for d in &diagnostics {
+            eprintln!("{}", d.rendered);
+        }
+        return Ok(ExitCode::FAILURE);
+    }
+    let mut request = RenderRequest::new(renderer.scene(), args.width, args.height, args.time);
+    request.msaa = msaa;
+    request.view = view;
+    request.pcf = args.pcf;
+    let frame = renderer.render(&request).map_err(|e| e.to_string())?;
+    frame
+        .image
+        .save_png(&args.out)
+        .map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+    println!(
+        "wrote {} ({}x{}, t = {} s, {} ms on {})",
+        args.out.display(),
+        args.width,
+        args.height,
+        args.time,
+        frame.timings.render.as_millis(),
+        gpu.summary()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,139 @@
+//! The wgpu instance, adapter, device and queue, created headlessly.
+
+use std::fmt;
+use std::sync::{Arc, Mutex};
+
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error(
+        "no graphics adapter found ({0}).\n\
+         On a machine without a GPU, install Mesa's software Vulkan driver (lavapipe):\n    \
+         apt-get install -y mesa-vulkan-drivers\n\
+         or pick a backend with WGPU_BACKEND=vulkan|gl"
+    )]
+    NoAdapter(String),
+    #[error("the adapter refused to create a device: {0}")]
+    Device(#[from] wgpu::RequestDeviceError),
+}
+
+/// What the adapter is, for benchmarks and reports.
+#[derive(Clone, Debug)]
+pub struct AdapterSummary {
+    pub name: String,
+    pub backend: wgpu::Backend,
+    pub device_type: wgpu::DeviceType,
+    pub driver: String,
+}
+
+impl fmt::Display for AdapterSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} ({:?}, {:?}",
+            self.name, self.backend, self.device_type
+        )?;
+        if !self.driver.is_empty() {
+            write!(f, ", {}", self.driver)?;
+        }
+        write!(f, ")")
+    }
+}
+
+/// A device with its queue. Cheap to clone (wgpu handles are reference counted), so a GUI and
+/// the renderer can share one device.
+#[derive(Clone)]
+pub struct Gpu {
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    /// Errors that escaped every error scope. wgpu's default handler panics; shadelab never
+    /// wants that, so they are collected here and reported instead.
+    uncaptured: Arc<Mutex<Vec<String>>>,
+}
+
+impl Gpu {
+    /// Creates a device on any adapter, a CPU one (lavapipe, llvmpipe) included.
+    ///
+    /// `WGPU_BACKEND=vulkan|gl|...` picks the backend. Without it the primary backends
+    /// (Vulkan, Metal, DX12) are tried first and GL only when they offer no adapter, so a
+    /// machine with Vulkan never initialises EGL (which logs spurious driver errors).
+    pub fn headless() -> Result<Self, GpuError> {
+        let attempts = match wgpu::Backends::from_env() {
+            Some(chosen) => vec![chosen],
+            None => vec![wgpu::Backends::PRIMARY, wgpu::Backends::SECONDARY],
+        };
+        let mut last_error = String::from("no backend tried");
+        for backends in attempts {
+            let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+            descriptor.backends = backends;
+            let instance = wgpu::Instance::new(descriptor);
+            let request = instance.request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                ..Default::default()
+            });
+            match pollster::block_on(request) {
+                Ok(adapter) => return Self::from_adapter(adapter),
+                Err(e) => last_error = e.to_string(),
+            }
+        }
+        Err(GpuError::NoAdapter(last_error))
+    }
+
+    /// Creates the device shadelab needs on `adapter`: default WebGPU limits, no extra features,
+    /// so what renders here renders in a browser too.
+    pub fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, GpuError> {
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+                label: Some("shadelab"),
+                required_features: wgpu::Features::empty(),
+                required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+                ..Default::default()
+            }))?;
+        Ok(Self::from_parts(adapter, device, queue))
+    }
+
+    /// Wraps a device created elsewhere (e.g. by eframe).
+    pub fn from_parts(adapter: wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Self {
+        let uncaptured = Arc::new(Mutex::new(Vec::new()));
+        let sink = Arc::clone(&uncaptured);
+        device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
+            log::error!("uncaptured wgpu error: {error}");
+            if let Ok(mut errors) = sink.lock() {
+                errors.push(error.to_string());
+            }
+        }));
+        Self {
+            adapter,
+            device,
+            queue,
+            uncaptured,
+        }
+    }
+
+    pub fn summary(&self) -> AdapterSummary {
+        let info = self.adapter.get_info();
+        AdapterSummary {
+            name: info.name,
+            backend: info.backend,
+            device_type: info.device_type,
+            driver: info.driver_info,
+        }
+    }
+
+    /// Errors no scope caught since the last call.
+    pub fn take_uncaptured_errors(&self) -> Vec<String> {
+        self.uncaptured
+            .lock()
+            .map(|mut e| std::mem::take(&mut *e))
+            .unwrap_or_default()
+    }
+
+    /// Runs `f` inside a validation error scope and returns its result together with the
+    /// validation error it caused, if any.
+    pub fn scoped<T>(&self, f: impl FnOnce(&wgpu::Device) -> T) -> (T, Option<wgpu::Error>) {
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let value = f(&self.device);
+        let error = pollster::block_on(scope.pop());
+        (value, error)
+    }
+}

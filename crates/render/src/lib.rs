@@ -1,0 +1,35 @@
+//! shadelab's renderer: the lab scenes drawn headlessly with a student's (or the reference)
+//! WGSL, with every shader error returned as a located [`shader::Diagnostic`].
+//!
+//! The flow, one module per step:
+//! [`scene`] (JSON) → [`plan`] (passes it needs) → [`shader`] (load, compose, validate) →
+//! [`renderer`] (executes the plan with [`passes`]) → [`frame`] (float image + timings).
+
+pub mod frame;
+pub mod gpu;
+pub mod lab;
+pub mod math;
+pub mod mesh;
+pub mod passes;
+pub mod plan;
+pub mod renderer;
+pub mod scene;
+pub mod shader;
+pub mod target;
+
+pub use frame::{DepthImage, FloatImage, Frame};
+pub use gpu::Gpu;
+pub use lab::Lab;
+pub use plan::View;
+pub use renderer::{RenderError, RenderRequest, Renderer};
+pub use scene::{Msaa, Scene};
+
+use std::path::{Path, PathBuf};
+
+/// The checkout's root: where `tasks/`, `shaders/`, `solutions/` and `assets/` live.
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap_or_else(|_| Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
+}

@@ -1,0 +1,281 @@
+//! Scenes as data: the JSON files under `tasks/scenes/` deserialize into these types.
+//!
+//! A scene says what is in the world (camera, light, objects) and how it moves; it says
+//! nothing about passes or GPU resources — those are derived from it (see [`crate::plan`]).
+
+mod animate;
+
+pub use animate::{FrameState, ObjectState};
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    pub name: String,
+    /// The lab whose shaders draw this scene: a folder name under `shaders/` and `solutions/`.
+    pub lab: String,
+    pub camera: Camera,
+    pub clear_color: [f64; 3],
+    #[serde(default)]
+    pub light: Option<Light>,
+    pub objects: Vec<Object>,
+    /// Samples per pixel of the main pass.
+    #[serde(default)]
+    pub msaa: Msaa,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Camera {
+    pub position: [f64; 3],
+    pub target: [f64; 3],
+    #[serde(default = "up_y")]
+    pub up: [f64; 3],
+    pub fovy_deg: f64,
+    pub near: f64,
+    pub far: f64,
+}
+
+/// A point light that may orbit the y axis and may cast shadows.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Light {
+    /// Position at t = 0, world space.
+    pub position: [f64; 3],
+    pub target: [f64; 3],
+    #[serde(default = "up_y")]
+    pub up: [f64; 3],
+    /// Rotation of the position about the world y axis, degrees per second.
+    #[serde(default)]
+    pub orbit_deg_per_s: f64,
+    pub ambient: [f64; 3],
+    pub diffuse: [f64; 3],
+    pub specular: [f64; 3],
+    /// Present when the light casts shadows.
+    #[serde(default)]
+    pub shadow: Option<Shadow>,
+    /// A small emissive sphere drawn at the light's position.
+    #[serde(default)]
+    pub marker: Option<Marker>,
+}
+
+/// The light's camera and its depth map.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shadow {
+    pub map_size: u32,
+    pub fovy_deg: f64,
+    pub near: f64,
+    pub far: f64,
+    /// Subtracted from the fragment's light-space depth before the compare.
+    pub bias: f64,
+    /// 3x3 percentage-closer filtering (the lab's extra task).
+    #[serde(default)]
+    pub pcf: bool,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Marker {
+    pub mesh: String,
+    pub radius: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Object {
+    pub name: String,
+    /// File name under `assets/meshes/`.
+    pub mesh: String,
+    #[serde(default)]
+    pub transform: Transform,
+    /// Rotation about the object's own vertical axis, degrees per second.
+    #[serde(default)]
+    pub spin_deg_per_s: f64,
+    pub material: Material,
+    /// Drawn into the light's depth map.
+    #[serde(default)]
+    pub casts_shadow: bool,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Transform {
+    #[serde(default)]
+    pub translation: [f64; 3],
+    #[serde(default)]
+    pub rotation_y_deg: f64,
+    #[serde(default = "one")]
+    pub scale: [f64; 3],
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Self {
+            translation: [0.0; 3],
+            rotation_y_deg: 0.0,
+            scale: one(),
+        }
+    }
+}
+
+/// Phong material, in the terms of the lab's framework.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    #[serde(default = "default_ambient")]
+    pub ambient: [f64; 3],
+    pub diffuse: [f64; 3],
+    #[serde(default)]
+    pub specular: [f64; 3],
+    #[serde(default)]
+    pub emission: [f64; 3],
+    #[serde(default)]
+    pub shininess: f64,
+}
+
+impl Material {
+    /// Pure emission: what the light marker uses.
+    pub fn emissive(colour: [f64; 3]) -> Self {
+        Self {
+            ambient: [0.0; 3],
+            diffuse: [0.0; 3],
+            specular: [0.0; 3],
+            emission: colour,
+            shininess: 1.0,
+        }
+    }
+}
+
+/// Multisample count: only the counts WebGPU guarantees exist.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(try_from = "u32", into = "u32")]
+pub enum Msaa {
+    Off,
+    #[default]
+    X4,
+}
+
+impl Msaa {
+    pub fn samples(self) -> u32 {
+        match self {
+            Msaa::Off => 1,
+            Msaa::X4 => 4,
+        }
+    }
+}
+
+impl TryFrom<u32> for Msaa {
+    type Error = String;
+    fn try_from(samples: u32) -> Result<Self, String> {
+        match samples {
+            1 => Ok(Msaa::Off),
+            4 => Ok(Msaa::X4),
+            n => Err(format!("msaa must be 1 or 4 samples, not {n}")),
+        }
+    }
+}
+
+impl From<Msaa> for u32 {
+    fn from(m: Msaa) -> u32 {
+        m.samples()
+    }
+}
+
+fn up_y() -> [f64; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn one() -> [f64; 3] {
+    [1.0; 3]
+}
+/// The lab framework's default material ambient.
+fn default_ambient() -> [f64; 3] {
+    [0.2; 3]
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("cannot read scene {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}: {source}")]
+    Parse {
+        path: String,
+        source: serde_json::Error,
+    },
+    #[error("{path}: {message}")]
+    Invalid { path: String, message: String },
+}
+
+impl Scene {
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
+            path: shown.clone(),
+            source,
+        })?;
+        let scene: Scene = serde_json::from_str(&text).map_err(|source| SceneError::Parse {
+            path: shown.clone(),
+            source,
+        })?;
+        scene.validate().map_err(|message| SceneError::Invalid {
+            path: shown,
+            message,
+        })?;
+        Ok(scene)
+    }
+
+    /// Checks what the types cannot: ranges and sizes that would make a render meaningless.
+    pub fn validate(&self) -> Result<(), String> {
+        let c = &self.camera;
+        if !(c.near > 0.0 && c.far > c.near) {
+            return Err(format!(
+                "camera: need 0 < near < far, got near {} far {}",
+                c.near, c.far
+            ));
+        }
+        if !(c.fovy_deg > 0.0 && c.fovy_deg < 180.0) {
+            return Err(format!(
+                "camera: fovy_deg must be in (0, 180), got {}",
+                c.fovy_deg
+            ));
+        }
+        if let Some(shadow) = self.light.as_ref().and_then(|l| l.shadow.as_ref()) {
+            if !(shadow.near > 0.0 && shadow.far > shadow.near) {
+                return Err(format!(
+                    "light.shadow: need 0 < near < far, got {} {}",
+                    shadow.near, shadow.far
+                ));
+            }
+            if !(1..=8192).contains(&shadow.map_size) {
+                return Err(format!(
+                    "light.shadow.map_size must be 1..=8192, got {}",
+                    shadow.map_size
+                ));
+            }
+        }
+        for object in &self.objects {
+            if object
+                .transform
+                .scale
+                .iter()
+                .any(|s| *s == 0.0 || !s.is_finite())
+            {
+                return Err(format!(
+                    "object {}: scale must be finite and non-zero",
+                    object.name
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The shadow settings when the scene has a shadow-casting light.
+    pub fn shadow(&self) -> Option<&Shadow> {
+        self.light.as_ref()?.shadow.as_ref()
+    }
+}

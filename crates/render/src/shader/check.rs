@@ -1,0 +1,307 @@
+//! From source files to a wgpu shader module: parse, validate, check the pass's interface,
+//! create. Every failure becomes a [`Diagnostic`] in the student's file.
+//!
+//! Everything up to [`CheckedModule`] runs on the CPU without a device, so a GUI can do it off
+//! the UI thread and tests can cover it without a GPU.
+
+use super::{Composed, Diagnostic, SourceFile, Stage, diagnostic::error_chain};
+use crate::gpu::Gpu;
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+use std::borrow::Cow;
+use std::fmt;
+use std::sync::Arc;
+
+/// What a pass requires of a module: its entry points and the resources it binds.
+#[derive(Clone, Copy, Debug)]
+pub struct ModuleSpec {
+    pub label: &'static str,
+    pub entry_points: &'static [(naga::ShaderStage, &'static str)],
+    pub bindings: &'static [Binding],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Binding {
+    pub group: u32,
+    pub binding: u32,
+    pub kind: BindingKind,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BindingKind {
+    /// A uniform buffer of this many bytes.
+    Uniform { size: u64 },
+    /// `texture_depth_2d`.
+    DepthTexture,
+    /// `sampler`.
+    Sampler,
+    /// `sampler_comparison`.
+    ComparisonSampler,
+}
+
+impl fmt::Display for BindingKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BindingKind::Uniform { size } => write!(f, "var<uniform> of {size} bytes"),
+            BindingKind::DepthTexture => f.write_str("texture_depth_2d"),
+            BindingKind::Sampler => f.write_str("sampler"),
+            BindingKind::ComparisonSampler => f.write_str("sampler_comparison"),
+        }
+    }
+}
+
+/// A module that parsed, validated and fits its pass.
+#[derive(Clone, Debug)]
+pub struct CheckedModule {
+    pub composed: Composed,
+    pub module: naga::Module,
+    pub info: naga::valid::ModuleInfo,
+}
+
+/// Parses and validates `files` joined in order, then checks them against `spec`.
+pub fn check(
+    files: &[Arc<SourceFile>],
+    spec: &ModuleSpec,
+) -> Result<CheckedModule, Vec<Diagnostic>> {
+    let composed = Composed::new(files);
+    let module = naga::front::wgsl::parse_str(&composed.source).map_err(|e| {
+        let labels: Vec<_> = e
+            .labels()
+            .filter_map(|(span, text)| span.to_range().map(|r| (r, text.to_owned())))
+            .collect();
+        let notes = e.notes().map(str::to_owned).collect();
+        vec![Diagnostic::from_spans(
+            &composed,
+            Stage::Parse,
+            e.message().to_owned(),
+            &labels,
+            None,
+            notes,
+        )]
+    })?;
+
+    let info = Validator::new(ValidationFlags::all(), Capabilities::default())
+        .validate(&module)
+        .map_err(|e| {
+            let labels: Vec<_> = e
+                .spans()
+                .filter_map(|(span, text)| span.to_range().map(|r| (r, text.clone())))
+                .collect();
+            // Some validation errors carry no span (a fragment output without @location):
+            // point at the function they name instead.
+            let fallback = match e.as_inner() {
+                naga::valid::ValidationError::Function { name, .. }
+                | naga::valid::ValidationError::EntryPoint { name, .. } => {
+                    composed.find_function(name)
+                }
+                _ => None,
+            };
+            vec![Diagnostic::from_spans(
+                &composed,
+                Stage::Validate,
+                error_chain(e.as_inner()),
+                &labels,
+                fallback,
+                Vec::new(),
+            )]
+        })?;
+
+    let checked = CheckedModule {
+        composed,
+        module,
+        info,
+    };
+    let mut errors = checked.missing_entry_points(spec);
+    if errors.is_empty() {
+        errors = checked.binding_mismatches(spec);
+    }
+    if errors.is_empty() {
+        Ok(checked)
+    } else {
+        Err(errors)
+    }
+}
+
+impl CheckedModule {
+    fn missing_entry_points(&self, spec: &ModuleSpec) -> Vec<Diagnostic> {
+        spec.entry_points
+            .iter()
+            .filter(|(stage, name)| {
+                !self
+                    .module
+                    .entry_points
+                    .iter()
+                    .any(|ep| ep.stage == *stage && ep.name == *name)
+            })
+            .map(|(stage, name)| {
+                let attribute = stage_attribute(*stage);
+                let message = match self.composed.find_function(name) {
+                    Some(_) => format!(
+                        "`fn {name}` must be marked `{attribute}`: the {} pass calls it",
+                        spec.label
+                    ),
+                    None => format!(
+                        "missing entry point `{attribute} fn {name}`: the {} pass calls it",
+                        spec.label
+                    ),
+                };
+                self.diagnostic(
+                    Stage::Interface,
+                    message,
+                    None,
+                    self.composed.find_function(name),
+                )
+            })
+            .collect()
+    }
+
+    /// Resources the entry points use that the pass does not bind, or binds as another kind.
+    /// Checked here because wgpu would only say the pipeline layout is incompatible.
+    fn binding_mismatches(&self, spec: &ModuleSpec) -> Vec<Diagnostic> {
+        let mut errors = Vec::new();
+        for (index, ep) in self.module.entry_points.iter().enumerate() {
+            if !spec
+                .entry_points
+                .iter()
+                .any(|(s, n)| *s == ep.stage && *n == ep.name)
+            {
+                continue;
+            }
+            let uses = self.info.get_entry_point(index);
+            for (handle, var) in self.module.global_variables.iter() {
+                let Some(rb) = &var.binding else { continue };
+                if uses[handle].is_empty() {
+                    continue;
+                }
+                let declared = self.binding_kind(var);
+                let expected = spec
+                    .bindings
+                    .iter()
+                    .find(|b| b.group == rb.group && b.binding == rb.binding);
+                let problem = match expected {
+                    None => Some(format!(
+                        "`{}` is declared at @group({}) @binding({}), but the {} pass binds nothing there; it binds {}",
+                        var.name.as_deref().unwrap_or("?"),
+                        rb.group,
+                        rb.binding,
+                        spec.label,
+                        describe(spec.bindings),
+                    )),
+                    Some(b) if !kind_fits(b.kind, declared) => Some(format!(
+                        "`{}` at @group({}) @binding({}) must be a {}, not a {}",
+                        var.name.as_deref().unwrap_or("?"),
+                        rb.group,
+                        rb.binding,
+                        b.kind,
+                        declared.map_or_else(
+                            || "resource of another kind".to_owned(),
+                            |k| k.to_string()
+                        ),
+                    )),
+                    Some(_) => None,
+                };
+                if let Some(message) = problem {
+                    let span = self.module.global_variables.get_span(handle).to_range();
+                    let diagnostic = self.diagnostic(Stage::Interface, message, span, None);
+                    if !errors.contains(&diagnostic) {
+                        errors.push(diagnostic);
+                    }
+                }
+            }
+        }
+        errors
+    }
+
+    fn binding_kind(&self, var: &naga::GlobalVariable) -> Option<BindingKind> {
+        let inner = &self.module.types[var.ty].inner;
+        match (var.space, inner) {
+            (naga::AddressSpace::Uniform, _) => Some(BindingKind::Uniform {
+                size: inner.size(self.module.to_ctx()) as u64,
+            }),
+            (
+                naga::AddressSpace::Handle,
+                naga::TypeInner::Image {
+                    dim: naga::ImageDimension::D2,
+                    arrayed: false,
+                    class: naga::ImageClass::Depth { multi: false },
+                },
+            ) => Some(BindingKind::DepthTexture),
+            (naga::AddressSpace::Handle, naga::TypeInner::Sampler { comparison: false }) => {
+                Some(BindingKind::Sampler)
+            }
+            (naga::AddressSpace::Handle, naga::TypeInner::Sampler { comparison: true }) => {
+                Some(BindingKind::ComparisonSampler)
+            }
+            _ => None,
+        }
+    }
+
+    fn diagnostic(
+        &self,
+        stage: Stage,
+        message: String,
+        span: Option<std::ops::Range<usize>>,
+        fallback: Option<(&Arc<SourceFile>, std::ops::Range<usize>)>,
+    ) -> Diagnostic {
+        let labels: Vec<_> = span.into_iter().map(|r| (r, String::new())).collect();
+        Diagnostic::from_spans(
+            &self.composed,
+            stage,
+            message,
+            &labels,
+            fallback,
+            Vec::new(),
+        )
+    }
+
+    /// Creates the wgpu module from the validated IR (no second parse), inside an error scope.
+    pub fn create(&self, gpu: &Gpu, label: &str) -> Result<wgpu::ShaderModule, Diagnostic> {
+        let (module, error) = gpu.scoped(|device| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Naga(Cow::Owned(self.module.clone())),
+            })
+        });
+        match error {
+            None => Ok(module),
+            Some(e) => Err(self.diagnostic(Stage::Pipeline, error_chain(&e), None, None)),
+        }
+    }
+
+    /// A diagnostic for a failed pipeline creation, placed at the entry point it names.
+    pub fn pipeline_error(&self, error: &wgpu::Error, entry_point: &str) -> Diagnostic {
+        self.diagnostic(
+            Stage::Pipeline,
+            error_chain(error),
+            None,
+            self.composed.find_function(entry_point),
+        )
+    }
+}
+
+/// A uniform is compatible when the shader's struct fits in the buffer the pass binds.
+fn kind_fits(expected: BindingKind, declared: Option<BindingKind>) -> bool {
+    match (expected, declared) {
+        (BindingKind::Uniform { size: buffer }, Some(BindingKind::Uniform { size })) => {
+            size <= buffer
+        }
+        (e, Some(d)) => e == d,
+        (_, None) => false,
+    }
+}
+
+fn describe(bindings: &[Binding]) -> String {
+    bindings
+        .iter()
+        .map(|b| format!("@group({}) @binding({}) ({})", b.group, b.binding, b.kind))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn stage_attribute(stage: naga::ShaderStage) -> &'static str {
+    match stage {
+        naga::ShaderStage::Vertex => "@vertex",
+        naga::ShaderStage::Fragment => "@fragment",
+        naga::ShaderStage::Compute => "@compute",
+        _ => "@(unsupported stage)",
+    }
+}

@@ -1,0 +1,120 @@
+//! Several WGSL files joined into one module, remembering where each came from.
+//!
+//! WGSL has no `#include`, so a pass's module is its files concatenated. naga reports byte
+//! spans in the joined text; [`Composed::locate`] maps them back to the file and offset the
+//! student sees, which is how every diagnostic points into the right file.
+
+use super::SourceFile;
+use std::ops::Range;
+use std::sync::Arc;
+
+#[derive(Clone, Debug)]
+pub struct Composed {
+    pub source: String,
+    pieces: Vec<(Arc<SourceFile>, Range<usize>)>,
+}
+
+impl Composed {
+    pub fn new(files: &[Arc<SourceFile>]) -> Self {
+        let mut source = String::new();
+        let mut pieces = Vec::new();
+        for file in files {
+            let start = source.len();
+            source.push_str(&file.text);
+            pieces.push((Arc::clone(file), start..source.len()));
+            source.push('\n');
+        }
+        Self { source, pieces }
+    }
+
+    pub fn files(&self) -> impl Iterator<Item = &Arc<SourceFile>> {
+        self.pieces.iter().map(|(f, _)| f)
+    }
+
+    /// The file holding the composed byte `range` and the range within that file. A range
+    /// that runs past its file's end is clipped to it.
+    pub fn locate(&self, range: Range<usize>) -> Option<(&Arc<SourceFile>, Range<usize>)> {
+        self.pieces
+            .iter()
+            .find(|(_, r)| r.start <= range.start && range.start <= r.end)
+            .map(|(f, r)| {
+                let start = range.start - r.start;
+                let end = range.end.min(r.end).max(range.start) - r.start;
+                (f, start..end)
+            })
+    }
+
+    /// Where `fn name` is defined, for errors naga reports without a span.
+    pub fn find_function(&self, name: &str) -> Option<(&Arc<SourceFile>, Range<usize>)> {
+        self.pieces
+            .iter()
+            .find_map(|(file, _)| find_fn(&file.text, name).map(|at| (file, at..at + name.len())))
+    }
+
+    /// The last lab file (the one holding the student's entry points), or the last file
+    /// when all are the renderer's own.
+    pub fn main_file(&self) -> &Arc<SourceFile> {
+        let files = || self.pieces.iter().rev().map(|(f, _)| f);
+        files()
+            .find(|f| f.kind == super::SourceKind::Lab)
+            .or_else(|| files().next())
+            .expect("a composed module has at least one file")
+    }
+}
+
+/// Byte offset of the name in `fn name(`, skipping comments naively but safely.
+fn find_fn(text: &str, name: &str) -> Option<usize> {
+    let mut search = 0;
+    while let Some(found) = text[search..].find("fn ") {
+        let at = search + found;
+        let rest = text[at + 3..].trim_start();
+        let name_at = text.len() - rest.len();
+        let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+        let commented = text[line_start..at].contains("//");
+        if !commented
+            && rest.starts_with(name)
+            && rest[name.len()..].trim_start().starts_with(['(', '<'])
+            && (at == 0 || !text[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_'))
+        {
+            return Some(name_at);
+        }
+        search = at + 3;
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shader::SourceKind;
+    use std::path::PathBuf;
+
+    fn file(name: &str, text: &str) -> Arc<SourceFile> {
+        Arc::new(SourceFile {
+            path: PathBuf::from(name),
+            text: text.to_owned(),
+            kind: SourceKind::Lab,
+        })
+    }
+
+    #[test]
+    fn spans_map_back_to_their_file() {
+        let composed = Composed::new(&[
+            file("a.wgsl", "const A = 1;"),
+            file("b.wgsl", "fn f() {}\nfn g() {}"),
+        ]);
+        let b_start = composed.source.find("fn f").unwrap();
+        let (f, r) = composed.locate(b_start + 10..b_start + 14).unwrap();
+        assert_eq!(f.path, PathBuf::from("b.wgsl"));
+        assert_eq!(&f.text[r], "fn g");
+        let (f, r) = composed.locate(0..5).unwrap();
+        assert_eq!((f.path.to_str().unwrap(), r), ("a.wgsl", 0..5));
+    }
+
+    #[test]
+    fn finds_functions_but_not_in_comments() {
+        let text = "// fn fs_main() is below\nfn fs_mainly() {}\nfn  fs_main () {}";
+        assert_eq!(find_fn(text, "fs_main"), text.rfind("fs_main"));
+        assert_eq!(find_fn(text, "nothing"), None);
+    }
+}

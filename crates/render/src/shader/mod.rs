@@ -1,0 +1,12 @@
+//! Shader loading: WGSL files from a lab folder, composed into modules, validated with naga,
+//! and every error turned into a [`Diagnostic`] that points into the student's file.
+
+mod check;
+mod compose;
+mod diagnostic;
+mod source;
+
+pub use check::{Binding, BindingKind, CheckedModule, ModuleSpec, check};
+pub use compose::Composed;
+pub use diagnostic::{Diagnostic, Stage, line_column};
+pub use source::{MAX_SOURCE_BYTES, ShaderSet, SourceFile, SourceKind};

@@ -1,0 +1,104 @@
+//! WGSL source files and the folders students edit.
+
+use super::Diagnostic;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Largest shader file read from disk; anything bigger is refused rather than parsed.
+pub const MAX_SOURCE_BYTES: u64 = 1 << 20;
+
+/// One WGSL file with the path diagnostics should name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SourceFile {
+    pub path: PathBuf,
+    pub text: String,
+    pub kind: SourceKind,
+}
+
+/// Whether the file is the student's to edit or part of the renderer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SourceKind {
+    Lab,
+    Framework,
+}
+
+impl SourceFile {
+    /// A file compiled into the renderer; `path` is relative to the workspace root.
+    pub fn framework(path: &str, text: &str) -> Arc<Self> {
+        Arc::new(Self {
+            path: PathBuf::from(path),
+            text: text.to_owned(),
+            kind: SourceKind::Framework,
+        })
+    }
+
+    /// Reads a lab file, refusing missing, oversized and non-UTF-8 files with a diagnostic.
+    pub fn read(path: &Path) -> Result<Arc<Self>, Diagnostic> {
+        let fail = |message: String| Diagnostic::whole_file(path, super::Stage::Load, message);
+        let meta = std::fs::metadata(path).map_err(|e| fail(format!("cannot read file: {e}")))?;
+        if !meta.is_file() {
+            return Err(fail("not a regular file".to_owned()));
+        }
+        if meta.len() > MAX_SOURCE_BYTES {
+            return Err(fail(format!(
+                "file is {} bytes; the limit is {MAX_SOURCE_BYTES}",
+                meta.len()
+            )));
+        }
+        let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read file: {e}")))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            fail(format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ))
+        })?;
+        Ok(Arc::new(Self {
+            path: path.to_owned(),
+            text,
+            kind: SourceKind::Lab,
+        }))
+    }
+}
+
+/// The files of one lab as found in a folder laid out like `shaders/`: `<root>/<lab>/<file>`.
+#[derive(Clone, Debug)]
+pub struct ShaderSet {
+    pub root: PathBuf,
+    pub lab: String,
+    files: Vec<Arc<SourceFile>>,
+}
+
+impl ShaderSet {
+    /// Reads `names` from `<root>/<lab>/`. Every file that cannot be read yields its own
+    /// diagnostic, so a student sees all of them at once.
+    pub fn load(root: &Path, lab: &str, names: &[&str]) -> Result<Self, Vec<Diagnostic>> {
+        let mut files = Vec::new();
+        let mut errors = Vec::new();
+        for name in names {
+            match SourceFile::read(&root.join(lab).join(name)) {
+                Ok(file) => files.push(file),
+                Err(d) => errors.push(d),
+            }
+        }
+        if errors.is_empty() {
+            Ok(Self {
+                root: root.to_owned(),
+                lab: lab.to_owned(),
+                files,
+            })
+        } else {
+            Err(errors)
+        }
+    }
+
+    /// The file called `name` (e.g. `shadow.wgsl`).
+    pub fn get(&self, name: &str) -> Option<&Arc<SourceFile>> {
+        self.files
+            .iter()
+            .find(|f| f.path.file_name().is_some_and(|n| n == name))
+    }
+
+    pub fn files(&self) -> &[Arc<SourceFile>] {
+        &self.files
+    }
+}

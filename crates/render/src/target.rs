@@ -1,0 +1,204 @@
+//! Offscreen render targets and their readback to the CPU.
+
+use crate::gpu::Gpu;
+use crate::passes::{COLOR_FORMAT, DEPTH_FORMAT};
+
+/// The main pass's attachments for one viewport size and sample count.
+pub struct Targets {
+    pub width: u32,
+    pub height: u32,
+    pub samples: u32,
+    /// Single-sampled result: the resolve target with MSAA, the attachment without.
+    pub color: wgpu::Texture,
+    pub color_view: wgpu::TextureView,
+    multisampled_view: Option<wgpu::TextureView>,
+    pub depth_view: wgpu::TextureView,
+}
+
+impl Targets {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Self {
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label: &str, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let color = texture(
+            "color",
+            COLOR_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let multisampled_view = (samples > 1).then(|| {
+            texture(
+                "color (multisampled)",
+                COLOR_FORMAT,
+                samples,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&Default::default())
+        });
+        let depth = texture(
+            "depth",
+            DEPTH_FORMAT,
+            samples,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        Self {
+            width,
+            height,
+            samples,
+            color_view: color.create_view(&Default::default()),
+            color,
+            multisampled_view,
+            depth_view: depth.create_view(&Default::default()),
+        }
+    }
+
+    /// A render pass into these targets, cleared to `clear`.
+    pub fn begin_pass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        clear: [f64; 3],
+    ) -> wgpu::RenderPass<'e> {
+        let (view, resolve_target) = match &self.multisampled_view {
+            Some(ms) => (ms, Some(&self.color_view)),
+            None => (&self.color_view, None),
+        };
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("main"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: clear[0],
+                        g: clear[1],
+                        b: clear[2],
+                        a: 1.0,
+                    }),
+                    // The multisampled texture is only needed until it is resolved.
+                    store: if resolve_target.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReadbackError {
+    #[error("reading the image back failed: {0}")]
+    Map(String),
+}
+
+/// Copies a single-sampled 2D texture (or its depth aspect) to the CPU, rows unpadded.
+fn read_texture(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    aspect: wgpu::TextureAspect,
+    bytes_per_texel: u32,
+) -> Result<Vec<u8>, ReadbackError> {
+    let (width, height) = (texture.width(), texture.height());
+    let row = width * bytes_per_texel;
+    let padded =
+        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: u64::from(padded) * u64::from(height),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+
+    let slice = buffer.slice(..);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        let _ = sender.send(result);
+    });
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| ReadbackError::Map(e.to_string()))?
+        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    let mut out = Vec::with_capacity((row * height) as usize);
+    for r in 0..height {
+        let start = (r * padded) as usize;
+        out.extend_from_slice(&data[start..start + row as usize]);
+    }
+    drop(data);
+    buffer.unmap();
+    Ok(out)
+}
+
+/// RGBA as f32 from an `Rgba16Float` texture.
+pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<[f32; 4]>, ReadbackError> {
+    let bytes = read_texture(gpu, texture, wgpu::TextureAspect::All, 8)?;
+    Ok(bytes
+        .chunks_exact(8)
+        .map(|px| {
+            std::array::from_fn(|c| half::f16::from_le_bytes([px[2 * c], px[2 * c + 1]]).to_f32())
+        })
+        .collect())
+}
+
+/// Depth values from a `Depth32Float` texture.
+pub fn read_depth32(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<f32>, ReadbackError> {
+    let bytes = read_texture(gpu, texture, wgpu::TextureAspect::DepthOnly, 4)?;
+    Ok(bytemuck::pod_collect_to_vec(&bytes))
+}
