@@ -18,10 +18,7 @@ pub fn humanoid() -> Mesh {
     let sphere = uv_sphere(SEGMENTS, 12);
     let mut body = Mesh::default();
     let mut ellipsoid = |centre: Vec3, radii: Vec3| {
-        body.append(
-            &sphere,
-            Mat4::from_translation(centre) * Mat4::from_scale(radii),
-        );
+        body.append(&sphere, Mat4::from_translation(centre) * Mat4::from_scale(radii));
     };
 
     ellipsoid(Vec3::new(0.0, 3.61, 0.0), Vec3::new(0.24, 0.29, 0.26)); // head
@@ -40,24 +37,11 @@ pub fn humanoid() -> Mesh {
         let rotation = Quat::from_rotation_arc(Vec3::Y, axis.normalize());
         body.append(&capsule, Mat4::from_rotation_translation(rotation, from));
     };
-    limb(
-        Vec3::new(0.0, 3.20, 0.0),
-        Vec3::new(0.0, 3.40, 0.0),
-        0.11,
-        0.09,
-    ); // neck
+    limb(Vec3::new(0.0, 3.20, 0.0), Vec3::new(0.0, 3.40, 0.0), 0.11, 0.09); // neck
     for side in [-1.0, 1.0] {
         let at = |x: f32, y: f32, z: f32| Vec3::new(side * x, y, z);
-        let (hip, knee, ankle) = (
-            at(0.21, 1.98, 0.0),
-            at(0.23, 1.05, -0.02),
-            at(0.25, 0.16, 0.02),
-        );
-        let (shoulder, elbow, wrist) = (
-            at(0.54, 3.10, 0.0),
-            at(0.74, 2.48, 0.04),
-            at(0.86, 1.86, -0.06),
-        );
+        let (hip, knee, ankle) = (at(0.21, 1.98, 0.0), at(0.23, 1.05, -0.02), at(0.25, 0.16, 0.02));
+        let (shoulder, elbow, wrist) = (at(0.54, 3.10, 0.0), at(0.74, 2.48, 0.04), at(0.86, 1.86, -0.06));
         limb(hip, knee, 0.17, 0.13);
         limb(knee, ankle, 0.13, 0.09);
         limb(shoulder, elbow, 0.11, 0.09);
@@ -75,17 +59,9 @@ mod tests {
         let figure = humanoid();
         let (lo, hi) = figure.bounds();
         assert!(lo.y.abs() < 1e-3, "feet at y = 0, got {}", lo.y);
-        assert!(
-            (hi.y - HEIGHT).abs() < 1e-3,
-            "top at {HEIGHT}, got {}",
-            hi.y
-        );
+        assert!((hi.y - HEIGHT).abs() < 1e-3, "top at {HEIGHT}, got {}", hi.y);
         // Arms stand out from the torso so the shadow shows them.
         assert!(hi.x > 0.9 && lo.x < -0.9);
-        assert!(
-            (3_000..30_000).contains(&figure.triangle_count()),
-            "{}",
-            figure.triangle_count()
-        );
+        assert!((3_000..30_000).contains(&figure.triangle_count()), "{}", figure.triangle_count());
     }
 }

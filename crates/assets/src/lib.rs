@@ -19,16 +19,8 @@ pub struct Asset {
 /// Every asset the project ships, generated in memory.
 pub fn all_assets() -> Vec<Asset> {
     let meshes = [
-        (
-            "figure",
-            figure::humanoid(),
-            "humanoid figure, 3.9 units tall, feet at y = 0, facing -z",
-        ),
-        (
-            "plane",
-            shapes::plane(4),
-            "unit plane in xz at y = 0, normal +y, uv 0..1",
-        ),
+        ("figure", figure::humanoid(), "humanoid figure, 3.9 units tall, feet at y = 0, facing -z"),
+        ("plane", shapes::plane(4), "unit plane in xz at y = 0, normal +y, uv 0..1"),
         ("sphere", shapes::uv_sphere(24, 16), "unit sphere"),
     ];
     meshes

@@ -29,10 +29,8 @@ fn main() -> ExitCode {
             }
             continue;
         }
-        let written = path
-            .parent()
-            .map_or(Ok(()), std::fs::create_dir_all)
-            .and_then(|()| std::fs::write(&path, &asset.contents));
+        let written =
+            path.parent().map_or(Ok(()), std::fs::create_dir_all).and_then(|()| std::fs::write(&path, &asset.contents));
         match written {
             Ok(()) => println!("wrote {} ({} bytes)", path.display(), asset.contents.len()),
             Err(err) => {
@@ -41,9 +39,5 @@ fn main() -> ExitCode {
             }
         }
     }
-    if stale > 0 {
-        ExitCode::FAILURE
-    } else {
-        ExitCode::SUCCESS
-    }
+    if stale > 0 { ExitCode::FAILURE } else { ExitCode::SUCCESS }
 }

@@ -21,28 +21,17 @@ impl Mesh {
     pub fn append(&mut self, other: &Mesh, transform: Mat4) {
         let base = self.positions.len() as u32;
         let normal_matrix = Mat3::from_mat4(transform).inverse().transpose();
-        self.positions.extend(
-            other
-                .positions
-                .iter()
-                .map(|&p| transform.transform_point3(p)),
-        );
-        self.normals.extend(
-            other
-                .normals
-                .iter()
-                .map(|&n| (normal_matrix * n).normalize_or_zero()),
-        );
+        self.positions.extend(other.positions.iter().map(|&p| transform.transform_point3(p)));
+        self.normals.extend(other.normals.iter().map(|&n| (normal_matrix * n).normalize_or_zero()));
         self.uvs.extend_from_slice(&other.uvs);
         self.indices.extend(other.indices.iter().map(|&i| base + i));
     }
 
     /// Axis-aligned bounds `(min, max)`.
     pub fn bounds(&self) -> (Vec3, Vec3) {
-        self.positions.iter().fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(lo, hi), &p| (lo.min(p), hi.max(p)),
-        )
+        self.positions
+            .iter()
+            .fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(lo, hi), &p| (lo.min(p), hi.max(p)))
     }
 
     /// Wavefront OBJ text. Numbers are printed with a fixed precision so the output is the same
@@ -50,24 +39,11 @@ impl Mesh {
     pub fn to_obj(&self, description: &str) -> String {
         fn num(x: f32) -> String {
             let s = format!("{x:.5}");
-            if s.trim_start_matches('-')
-                .chars()
-                .all(|c| c == '0' || c == '.')
-            {
-                "0.00000".to_owned()
-            } else {
-                s
-            }
+            if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { "0.00000".to_owned() } else { s }
         }
         let mut out = String::new();
         writeln!(out, "# shadelab generated mesh: {description}").unwrap();
-        writeln!(
-            out,
-            "# {} vertices, {} triangles",
-            self.positions.len(),
-            self.triangle_count()
-        )
-        .unwrap();
+        writeln!(out, "# {} vertices, {} triangles", self.positions.len(), self.triangle_count()).unwrap();
         for p in &self.positions {
             writeln!(out, "v {} {} {}", num(p.x), num(p.y), num(p.z)).unwrap();
         }

@@ -22,10 +22,7 @@ pub fn lathe(profile: &[Vec2], segments: u32) -> Mesh {
             let (sin, cos) = theta.sin_cos();
             mesh.positions.push(Vec3::new(p.x * cos, p.y, p.x * sin));
             mesh.normals.push(Vec3::new(n2.x * cos, n2.y, n2.x * sin));
-            mesh.uvs.push(Vec2::new(
-                s as f32 / segments as f32,
-                1.0 - i as f32 / last as f32,
-            ));
+            mesh.uvs.push(Vec2::new(s as f32 / segments as f32, 1.0 - i as f32 / last as f32));
         }
     }
     let row = segments + 1;
@@ -71,22 +68,14 @@ pub fn uv_sphere(segments: u32, rings: u32) -> Mesh {
 
 /// A capsule along +y from the origin to `(0, length, 0)` whose radius tapers from
 /// `bottom_radius` to `top_radius`: the shape of a limb.
-pub fn tapered_capsule(
-    length: f32,
-    bottom_radius: f32,
-    top_radius: f32,
-    segments: u32,
-    cap_rings: u32,
-) -> Mesh {
+pub fn tapered_capsule(length: f32, bottom_radius: f32, top_radius: f32, segments: u32, cap_rings: u32) -> Mesh {
     let cap = |radius: f32, centre: f32, from: f32| {
         (0..=cap_rings).map(move |i| {
             let phi = from + FRAC_PI_2 * i as f32 / cap_rings as f32;
             Vec2::new(radius * phi.cos().max(0.0), centre + radius * phi.sin())
         })
     };
-    let profile: Vec<Vec2> = cap(bottom_radius, 0.0, -FRAC_PI_2)
-        .chain(cap(top_radius, length, 0.0))
-        .collect();
+    let profile: Vec<Vec2> = cap(bottom_radius, 0.0, -FRAC_PI_2).chain(cap(top_radius, length, 0.0)).collect();
     lathe(&profile, segments)
 }
 
@@ -125,10 +114,7 @@ mod tests {
             let face = (p(1) - p(0)).cross(p(2) - p(0));
             assert!(face.length() > 0.0, "zero-area triangle");
             let normal_sum: Vec3 = (0..3).map(|k| mesh.normals[tri[k] as usize]).sum();
-            assert!(
-                face.dot(normal_sum) > 0.0,
-                "triangle wound against its normals"
-            );
+            assert!(face.dot(normal_sum) > 0.0, "triangle wound against its normals");
         }
     }
 

@@ -18,10 +18,7 @@ impl FloatImage {
 
     /// Pixels with a NaN or infinite channel.
     pub fn non_finite_count(&self) -> usize {
-        self.pixels
-            .iter()
-            .filter(|p| p.iter().any(|c| !c.is_finite()))
-            .count()
+        self.pixels.iter().filter(|p| p.iter().any(|c| !c.is_finite())).count()
     }
 
     /// 8-bit RGBA for PNG files and display. The shaders write display values directly, as the

@@ -27,11 +27,7 @@ pub struct AdapterSummary {
 
 impl fmt::Display for AdapterSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} ({:?}, {:?}",
-            self.name, self.backend, self.device_type
-        )?;
+        write!(f, "{} ({:?}, {:?}", self.name, self.backend, self.device_type)?;
         if !self.driver.is_empty() {
             write!(f, ", {}", self.driver)?;
         }
@@ -82,13 +78,12 @@ impl Gpu {
     /// Creates the device shadelab needs on `adapter`: default WebGPU limits, no extra features,
     /// so what renders here renders in a browser too.
     pub fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, GpuError> {
-        let (device, queue) =
-            pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-                label: Some("shadelab"),
-                required_features: wgpu::Features::empty(),
-                required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
-                ..Default::default()
-            }))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("shadelab"),
+            required_features: wgpu::Features::empty(),
+            required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))?;
         Ok(Self::from_parts(adapter, device, queue))
     }
 
@@ -102,12 +97,7 @@ impl Gpu {
                 errors.push(error.to_string());
             }
         }));
-        Self {
-            adapter,
-            device,
-            queue,
-            uncaptured,
-        }
+        Self { adapter, device, queue, uncaptured }
     }
 
     pub fn summary(&self) -> AdapterSummary {
@@ -122,10 +112,7 @@ impl Gpu {
 
     /// Errors no scope caught since the last call.
     pub fn take_uncaptured_errors(&self) -> Vec<String> {
-        self.uncaptured
-            .lock()
-            .map(|mut e| std::mem::take(&mut *e))
-            .unwrap_or_default()
+        self.uncaptured.lock().map(|mut e| std::mem::take(&mut *e)).unwrap_or_default()
     }
 
     /// Runs `f` inside a validation error scope and returns its result together with the

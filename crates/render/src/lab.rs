@@ -16,14 +16,10 @@ impl Lab {
     pub const ALL: &[Lab] = &[Lab::Shadow];
 
     pub fn from_name(name: &str) -> Result<Self, String> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|lab| lab.name() == name)
-            .ok_or_else(|| {
-                let known: Vec<_> = Self::ALL.iter().map(|l| l.name()).collect();
-                format!("unknown lab `{name}` (known: {})", known.join(", "))
-            })
+        Self::ALL.iter().copied().find(|lab| lab.name() == name).ok_or_else(|| {
+            let known: Vec<_> = Self::ALL.iter().map(|l| l.name()).collect();
+            format!("unknown lab `{name}` (known: {})", known.join(", "))
+        })
     }
 
     /// The folder under `shaders/` and `solutions/`.
@@ -59,11 +55,7 @@ impl CheckedPrograms {
     pub fn check(set: &ShaderSet) -> Result<Self, Vec<Diagnostic>> {
         let (Some(light), Some(main)) = (set.get("light.wgsl"), set.get("shadow.wgsl")) else {
             let path = set.root.join(&set.lab);
-            return Err(vec![Diagnostic::whole_file(
-                &path,
-                shader::Stage::Load,
-                "not a shadow-lab folder".into(),
-            )]);
+            return Err(vec![Diagnostic::whole_file(&path, shader::Stage::Load, "not a shadow-lab folder".into())]);
         };
         let shadow_map = shader::check(&shadow_map::sources(light), &shadow_map::SPEC);
         let lit = shader::check(&lit::sources(light, main), &lit::SPEC);
@@ -82,14 +74,8 @@ impl CheckedPrograms {
     }
 
     /// Creates shader modules and pipelines on the device.
-    pub fn create(
-        self,
-        gpu: &Gpu,
-        layouts: &Layouts,
-        samples: u32,
-    ) -> Result<Programs, Vec<Diagnostic>> {
-        let shadow_map =
-            shadow_map::ShadowMapPass::new(gpu, layouts, &self.shadow_map).map_err(|d| vec![d])?;
+    pub fn create(self, gpu: &Gpu, layouts: &Layouts, samples: u32) -> Result<Programs, Vec<Diagnostic>> {
+        let shadow_map = shadow_map::ShadowMapPass::new(gpu, layouts, &self.shadow_map).map_err(|d| vec![d])?;
         let lit = lit::LitPass::new(gpu, layouts, self.lit, samples).map_err(|d| vec![d])?;
         Ok(Programs { shadow_map, lit })
     }

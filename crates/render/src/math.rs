@@ -55,18 +55,15 @@ pub fn normal_matrix(m: DMat4) -> DMat4 {
 
 /// Rounds to f32 for upload, refusing non-finite results so a NaN never reaches a shader
 /// silently.
-pub fn to_gpu(m: DMat4) -> Result<[[f32; 4]; 4], NonFiniteMatrix> {
+pub fn to_gpu(m: DMat4, what: &'static str) -> Result<[[f32; 4]; 4], NonFiniteMatrix> {
     let f: Mat4 = m.as_mat4();
-    if f.is_finite() {
-        Ok(f.to_cols_array_2d())
-    } else {
-        Err(NonFiniteMatrix(m))
-    }
+    if f.is_finite() { Ok(f.to_cols_array_2d()) } else { Err(NonFiniteMatrix(what)) }
 }
 
+/// A matrix that came out NaN or infinite (or overflows f32), named by what it is.
 #[derive(Debug, thiserror::Error)]
-#[error("a host matrix is not finite: {0:?}")]
-pub struct NonFiniteMatrix(pub DMat4);
+#[error("the {0} matrix is not finite; check the scene's positions, planes and scales")]
+pub struct NonFiniteMatrix(pub &'static str);
 
 #[cfg(test)]
 mod tests {
@@ -88,10 +85,7 @@ mod tests {
         assert!((r * r.transpose()).abs_diff_eq(DMat3::IDENTITY, 1e-12));
         // The eye maps to the origin and the target lies straight ahead (-z).
         assert!(m.transform_point3(DVec3::new(0.0, 8.0, 0.0)).length() < 1e-12);
-        assert!(
-            m.transform_point3(DVec3::ZERO)
-                .abs_diff_eq(DVec3::new(0.0, 0.0, -8.0), 1e-12)
-        );
+        assert!(m.transform_point3(DVec3::ZERO).abs_diff_eq(DVec3::new(0.0, 0.0, -8.0), 1e-12));
         assert!(look_at(DVec3::ONE, DVec3::ONE, DVec3::Y).is_none());
     }
 

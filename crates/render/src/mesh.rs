@@ -44,33 +44,19 @@ impl MeshData {
     /// Reads an OBJ file (all its models merged). Missing normals are an error rather than a
     /// silent default, since lighting would be meaningless.
     pub fn load_obj(path: &Path) -> Result<Self, MeshError> {
-        let err = |message: String| MeshError {
-            path: path.display().to_string(),
-            message,
-        };
-        let options = tobj::LoadOptions {
-            triangulate: true,
-            single_index: true,
-            ..Default::default()
-        };
+        let err = |message: String| MeshError { path: path.display().to_string(), message };
+        let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
         let (models, _) = tobj::load_obj(path, &options).map_err(|e| err(e.to_string()))?;
         let mut data = MeshData::default();
         for model in models {
             let m = model.mesh;
             let count = m.positions.len() / 3;
             if m.normals.len() != count * 3 {
-                return Err(err(format!(
-                    "model {} has no per-vertex normals",
-                    model.name
-                )));
+                return Err(err(format!("model {} has no per-vertex normals", model.name)));
             }
             let base = data.vertices.len() as u32;
             data.vertices.extend((0..count).map(|i| Vertex {
-                position: [
-                    m.positions[3 * i],
-                    m.positions[3 * i + 1],
-                    m.positions[3 * i + 2],
-                ],
+                position: [m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]],
                 normal: [m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]],
                 uv: if m.texcoords.len() == count * 2 {
                     [m.texcoords[2 * i], m.texcoords[2 * i + 1]]

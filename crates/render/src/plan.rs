@@ -43,22 +43,15 @@ pub struct Plan {
 impl Plan {
     pub fn new(scene: &Scene, view: View) -> Self {
         let casts = scene.objects.iter().any(|o| o.casts_shadow);
-        let shadow = scene
-            .shadow()
-            .filter(|_| casts)
-            .map(|s| Pass::ShadowMap { size: s.map_size });
+        let shadow = scene.shadow().filter(|_| casts).map(|s| Pass::ShadowMap { size: s.map_size });
         let last = match view {
             View::Final | View::ShadowTerm => Pass::Main,
             View::DepthMap => Pass::DepthView,
         };
-        Self {
-            passes: shadow.into_iter().chain([last]).collect(),
-        }
+        Self { passes: shadow.into_iter().chain([last]).collect() }
     }
 
     pub fn has_shadow_map(&self) -> bool {
-        self.passes
-            .iter()
-            .any(|p| matches!(p, Pass::ShadowMap { .. }))
+        self.passes.iter().any(|p| matches!(p, Pass::ShadowMap { .. }))
     }
 }

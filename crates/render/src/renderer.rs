@@ -9,9 +9,7 @@ use crate::passes::bindings::Layouts;
 use crate::passes::depth_view::DepthViewPass;
 use crate::passes::lit::{LitPass, Output};
 use crate::passes::shadow_map::ShadowMap;
-use crate::passes::uniforms::{
-    CameraUniform, LightUniform, ObjectUniform, ShadowParamsUniform, size_of,
-};
+use crate::passes::uniforms::{CameraUniform, LightUniform, ObjectUniform, ShadowParamsUniform, size_of};
 use crate::plan::{Plan, View};
 use crate::scene::{FrameState, Msaa, Scene};
 use crate::shader::{Diagnostic, ShaderSet};
@@ -37,15 +35,7 @@ pub struct RenderRequest {
 
 impl RenderRequest {
     pub fn new(scene: &Scene, width: u32, height: u32, time: f64) -> Self {
-        Self {
-            time,
-            width,
-            height,
-            msaa: scene.msaa,
-            view: View::Final,
-            pcf: None,
-            read_shadow_map: false,
-        }
+        Self { time, width, height, msaa: scene.msaa, view: View::Final, pcf: None, read_shadow_map: false }
     }
 }
 
@@ -109,10 +99,7 @@ impl Renderer {
         for object in &state.objects {
             if !meshes.contains_key(&object.mesh) {
                 let data = MeshData::load_obj(&assets.join("meshes").join(&object.mesh))?;
-                meshes.insert(
-                    object.mesh.clone(),
-                    GpuMesh::upload(device, &object.mesh, &data),
-                );
+                meshes.insert(object.mesh.clone(), GpuMesh::upload(device, &object.mesh, &data));
             }
         }
         let uniform = |label: &str, size: u64| {
@@ -131,17 +118,9 @@ impl Renderer {
                 let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(&o.mesh),
                     layout: &layouts.object,
-                    entries: &[wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: buffer.as_entire_binding(),
-                    }],
+                    entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
                 });
-                ObjectSlot {
-                    mesh: o.mesh.clone(),
-                    casts_shadow: o.casts_shadow,
-                    buffer,
-                    bind_group,
-                }
+                ObjectSlot { mesh: o.mesh.clone(), casts_shadow: o.casts_shadow, buffer, bind_group }
             })
             .collect();
 
@@ -173,39 +152,18 @@ impl Renderer {
             label: Some("frame"),
             layout: &layouts.frame,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: camera.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: light.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: shadow_params.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&shadow_map.view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::Sampler(&shadow_sampler),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 5,
-                    resource: wgpu::BindingResource::Sampler(&shadow_compare),
-                },
+                wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: shadow_params.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&shadow_map.view) },
+                wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(&shadow_sampler) },
+                wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&shadow_compare) },
             ],
         });
         let light_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow-pass light"),
             layout: &layouts.light,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 1,
-                resource: light.as_entire_binding(),
-            }],
+            entries: &[wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() }],
         });
         let depth_view = DepthViewPass::new(gpu).map_err(RenderError::Shaders)?;
 
@@ -271,42 +229,20 @@ impl Renderer {
             return Err(RenderError::Viewport { width, height, max });
         }
         let samples = request.msaa.samples();
-        let state = FrameState::at(
-            &self.scene,
-            request.time,
-            f64::from(width) / f64::from(height),
-        )?;
+        let state = FrameState::at(&self.scene, request.time, f64::from(width) / f64::from(height))?;
         let plan = self.plan(request.view);
 
         let queue = &self.gpu.queue;
-        queue.write_buffer(
-            &self.camera,
-            0,
-            bytemuck::bytes_of(&CameraUniform::new(&state)?),
-        );
-        queue.write_buffer(
-            &self.light,
-            0,
-            bytemuck::bytes_of(&LightUniform::new(&state)?),
-        );
-        let pcf = request
-            .pcf
-            .unwrap_or_else(|| self.scene.shadow().is_some_and(|s| s.pcf));
+        queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&CameraUniform::new(&state)?));
+        queue.write_buffer(&self.light, 0, bytemuck::bytes_of(&LightUniform::new(&state)?));
+        let pcf = request.pcf.unwrap_or_else(|| self.scene.shadow().is_some_and(|s| s.pcf));
         let params = ShadowParamsUniform::new(self.scene.shadow(), pcf);
         queue.write_buffer(&self.shadow_params, 0, bytemuck::bytes_of(&params));
         for (slot, object) in self.objects.iter().zip(&state.objects) {
-            queue.write_buffer(
-                &slot.buffer,
-                0,
-                bytemuck::bytes_of(&ObjectUniform::new(object)?),
-            );
+            queue.write_buffer(&slot.buffer, 0, bytemuck::bytes_of(&ObjectUniform::new(object)?));
         }
 
-        if self
-            .targets
-            .as_ref()
-            .is_none_or(|t| (t.width, t.height, t.samples) != (width, height, samples))
-        {
+        if self.targets.as_ref().is_none_or(|t| (t.width, t.height, t.samples) != (width, height, samples)) {
             self.targets = Some(Targets::new(&self.gpu.device, width, height, samples));
         }
         let started = Instant::now();
@@ -322,36 +258,19 @@ impl Renderer {
         if let Some(e) = render_error {
             return Err(RenderError::Gpu(e));
         }
-        self.gpu
-            .device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Gpu(e.to_string()))?;
+        self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
         let render = started.elapsed();
 
         let started = Instant::now();
         let targets = self.targets.as_ref().expect("targets were just created");
-        let image = FloatImage {
-            width,
-            height,
-            pixels: target::read_rgba16f(&self.gpu, &targets.color)?,
-        };
+        let image = FloatImage { width, height, pixels: target::read_rgba16f(&self.gpu, &targets.color)? };
         let shadow_map = if request.read_shadow_map && plan.has_shadow_map() {
             let values = target::read_depth32(&self.gpu, &self.shadow_map.texture)?;
-            Some(DepthImage {
-                size: self.shadow_map.size,
-                values,
-            })
+            Some(DepthImage { size: self.shadow_map.size, values })
         } else {
             None
         };
-        Ok(Frame {
-            image,
-            shadow_map,
-            timings: Timings {
-                render,
-                readback: started.elapsed(),
-            },
-        })
+        Ok(Frame { image, shadow_map, timings: Timings { render, readback: started.elapsed() } })
     }
 
     fn encode(
@@ -369,17 +288,11 @@ impl Renderer {
         };
         let lit_pipeline = match output {
             Some(output) => Some(
-                programs
-                    .lit
-                    .pipeline(&self.gpu, output, samples)
-                    .map_err(|d| RenderError::Shaders(vec![d]))?
-                    .clone(),
+                programs.lit.pipeline(&self.gpu, output, samples).map_err(|d| RenderError::Shaders(vec![d]))?.clone(),
             ),
             None => None,
         };
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("frame"),
-        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         let draws = |casters_only: bool| {
             self.objects
                 .iter()
@@ -387,36 +300,16 @@ impl Renderer {
                 .map(|o| (&self.meshes[&o.mesh], &o.bind_group))
         };
         if plan.has_shadow_map() {
-            programs.shadow_map.encode(
-                &mut encoder,
-                &self.shadow_map,
-                &self.light_bind_group,
-                draws(true),
-            );
+            programs.shadow_map.encode(&mut encoder, &self.shadow_map, &self.light_bind_group, draws(true));
         }
-        let targets = self
-            .targets
-            .as_ref()
-            .expect("targets exist before encoding");
+        let targets = self.targets.as_ref().expect("targets exist before encoding");
         {
             let mut pass = targets.begin_pass(&mut encoder, self.scene.clear_color);
             match &lit_pipeline {
-                Some(pipeline) => {
-                    LitPass::encode(pipeline, &mut pass, &self.frame_bind_group, draws(false))
-                }
+                Some(pipeline) => LitPass::encode(pipeline, &mut pass, &self.frame_bind_group, draws(false)),
                 None => {
-                    let (near, far) = self
-                        .scene
-                        .shadow()
-                        .map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
-                    self.depth_view.encode(
-                        device,
-                        &mut pass,
-                        samples,
-                        &self.shadow_map.view,
-                        near,
-                        far,
-                    );
+                    let (near, far) = self.scene.shadow().map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
+                    self.depth_view.encode(device, &mut pass, samples, &self.shadow_map.view, near, far);
                 }
             }
         }
@@ -432,10 +325,7 @@ impl Renderer {
             color_attachments: &[],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.shadow_map.view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                 stencil_ops: None,
             }),
             timestamp_writes: None,

@@ -9,10 +9,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(
-    name = "shadelab-render",
-    about = "Render a shadelab scene headlessly to a PNG"
-)]
+#[command(name = "shadelab-render", about = "Render a shadelab scene headlessly to a PNG")]
 struct Args {
     /// Scene name under tasks/scenes/ (e.g. `shadow`) or a path to a scene JSON file.
     #[arg(long, default_value = "shadow")]
@@ -74,8 +71,7 @@ fn run(args: Args) -> Result<ExitCode, String> {
     let scene_path = if args.scene.ends_with(".json") {
         PathBuf::from(&args.scene)
     } else {
-        root.join("tasks/scenes")
-            .join(format!("{}.json", args.scene))
+        root.join("tasks/scenes").join(format!("{}.json", args.scene))
     };
     let scene = Scene::load(&scene_path).map_err(|e| e.to_string())?;
     let view = match args.view {
@@ -94,12 +90,8 @@ fn run(args: Args) -> Result<ExitCode, String> {
         None => scene.msaa,
     };
     let gpu = Gpu::headless().map_err(|e| e.to_string())?;
-    let mut renderer = Renderer::new(
-        &gpu,
-        scene,
-        &args.assets.unwrap_or_else(|| root.join("assets")),
-    )
-    .map_err(|e| e.to_string())?;
+    let mut renderer =
+        Renderer::new(&gpu, scene, &args.assets.unwrap_or_else(|| root.join("assets"))).map_err(|e| e.to_string())?;
     if let Err(diagnostics) = renderer.load_shaders(&args.shaders) {
         for d in &diagnostics {
             eprintln!("{d}");
@@ -115,10 +107,7 @@ fn run(args: Args) -> Result<ExitCode, String> {
     request.view = view;
     request.pcf = args.pcf;
     let frame = renderer.render(&request).map_err(|e| e.to_string())?;
-    frame
-        .image
-        .save_png(&args.out)
-        .map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+    frame.image.save_png(&args.out).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
     println!(
         "wrote {} ({}x{}, t = {} s, {} ms on {})",
         args.out.display(),

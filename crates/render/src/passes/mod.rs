@@ -19,8 +19,5 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// The struct declarations every lab module starts with.
 pub fn types_source() -> Arc<SourceFile> {
-    SourceFile::framework(
-        "crates/render/src/passes/types.wgsl",
-        include_str!("types.wgsl"),
-    )
+    SourceFile::framework("crates/render/src/passes/types.wgsl", include_str!("types.wgsl"))
 }

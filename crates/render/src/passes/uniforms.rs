@@ -82,9 +82,9 @@ pub const fn size_of<T>() -> u64 {
 impl CameraUniform {
     pub fn new(state: &FrameState) -> Result<Self, NonFiniteMatrix> {
         Ok(Self {
-            view: to_gpu(state.view)?,
-            projection: to_gpu(state.projection)?,
-            inv_view: to_gpu(state.inv_view)?,
+            view: to_gpu(state.view, "camera view")?,
+            projection: to_gpu(state.projection, "camera projection")?,
+            inv_view: to_gpu(state.inv_view, "inverse camera view")?,
         })
     }
 }
@@ -102,18 +102,14 @@ impl LightUniform {
             ambient: vec3(l.ambient),
             diffuse: vec3(l.diffuse),
             specular: vec3(l.specular),
-            projection: to_gpu(l.projection)?,
+            projection: to_gpu(l.projection, "light projection")?,
         })
     }
 }
 
 impl ShadowParamsUniform {
     pub fn new(shadow: Option<&Shadow>, pcf: bool) -> Self {
-        Self {
-            bias: shadow.map_or(0.0, |s| s.bias as f32),
-            pcf_enabled: pcf as u32,
-            _pad: [0; 2],
-        }
+        Self { bias: shadow.map_or(0.0, |s| s.bias as f32), pcf_enabled: pcf as u32, _pad: [0; 2] }
     }
 }
 
@@ -121,18 +117,14 @@ impl ObjectUniform {
     pub fn new(object: &ObjectState) -> Result<Self, NonFiniteMatrix> {
         let m = &object.material;
         Ok(Self {
-            model: to_gpu(object.model)?,
-            model_view: to_gpu(object.model_view)?,
-            normal_matrix: to_gpu(object.normal_matrix)?,
+            model: to_gpu(object.model, "model")?,
+            model_view: to_gpu(object.model_view, "model-view")?,
+            normal_matrix: to_gpu(object.normal_matrix, "normal")?,
             material: MaterialUniform {
                 ambient: rgb(m.ambient),
                 diffuse: rgb(m.diffuse),
                 specular: rgb(m.specular),
-                emission: [
-                    m.emission[0] as f32,
-                    m.emission[1] as f32,
-                    m.emission[2] as f32,
-                ],
+                emission: [m.emission[0] as f32, m.emission[1] as f32, m.emission[2] as f32],
                 shininess: m.shininess as f32,
             },
         })
@@ -148,11 +140,7 @@ mod tests {
     fn host_structs_match_wgsl_layout() {
         let module = naga::front::wgsl::parse_str(include_str!("types.wgsl")).unwrap();
         let size = |name: &str| {
-            let (_, ty) = module
-                .types
-                .iter()
-                .find(|(_, t)| t.name.as_deref() == Some(name))
-                .unwrap();
+            let (_, ty) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).unwrap();
             ty.inner.size(module.to_ctx()) as u64
         };
         assert_eq!(size("Camera"), size_of::<CameraUniform>());

@@ -47,16 +47,14 @@ impl FrameState {
     pub fn at(scene: &Scene, time: f64, aspect: f64) -> Result<Self, NonFiniteMatrix> {
         let c = &scene.camera;
         let view = math::look_at(c.position.into(), c.target.into(), c.up.into())
-            .ok_or(NonFiniteMatrix(DMat4::NAN))?;
+            .ok_or(NonFiniteMatrix("camera view (position equals target)"))?;
         let inv_view = math::rigid_inverse(view);
-        let projection =
-            math::perspective(c.fovy_deg, aspect.max(f64::MIN_POSITIVE), c.near, c.far);
+        let projection = math::perspective(c.fovy_deg, aspect.max(f64::MIN_POSITIVE), c.near, c.far);
 
         let light = scene.light.as_ref().map(|l| {
             let orbit = DMat4::from_rotation_y((l.orbit_deg_per_s * time).to_radians());
-            let projection = l.shadow.as_ref().map_or(DMat4::IDENTITY, |s| {
-                math::perspective(s.fovy_deg, 1.0, s.near, s.far)
-            });
+            let projection =
+                l.shadow.as_ref().map_or(DMat4::IDENTITY, |s| math::perspective(s.fovy_deg, 1.0, s.near, s.far));
             LightState {
                 position: orbit.transform_point3(l.position.into()),
                 target: l.target.into(),
@@ -68,64 +66,50 @@ impl FrameState {
             }
         });
 
-        let place =
-            |mesh: &str, model: DMat4, material: &Material, casts_shadow: bool| ObjectState {
-                mesh: mesh.to_owned(),
-                model,
-                model_view: view * model,
-                normal_matrix: math::normal_matrix(view * model),
-                material: material.clone(),
-                casts_shadow,
-            };
+        let place = |mesh: &str, model: DMat4, material: &Material, casts_shadow: bool| ObjectState {
+            mesh: mesh.to_owned(),
+            model,
+            model_view: view * model,
+            normal_matrix: math::normal_matrix(view * model),
+            material: material.clone(),
+            casts_shadow,
+        };
         let mut objects: Vec<ObjectState> = scene
             .objects
             .iter()
             .map(|o| {
                 let t = &o.transform;
                 let model = DMat4::from_translation(t.translation.into())
-                    * DMat4::from_rotation_y(
-                        (t.rotation_y_deg + o.spin_deg_per_s * time).to_radians(),
-                    )
+                    * DMat4::from_rotation_y((t.rotation_y_deg + o.spin_deg_per_s * time).to_radians())
                     * DMat4::from_scale(t.scale.into());
                 place(&o.mesh, model, &o.material, o.casts_shadow)
             })
             .collect();
-        if let (Some(l), Some(marker)) =
-            (&light, scene.light.as_ref().and_then(|l| l.marker.as_ref()))
-        {
-            let model = DMat4::from_translation(l.position)
-                * DMat4::from_scale(DVec3::splat(marker.radius));
-            objects.push(place(
-                &marker.mesh,
-                model,
-                &Material::emissive([1.0; 3]),
-                false,
-            ));
+        if let (Some(l), Some(marker)) = (&light, scene.light.as_ref().and_then(|l| l.marker.as_ref())) {
+            let model = DMat4::from_translation(l.position) * DMat4::from_scale(DVec3::splat(marker.radius));
+            objects.push(place(&marker.mesh, model, &Material::emissive([1.0; 3]), false));
         }
 
-        let state = Self {
-            time,
-            view,
-            inv_view,
-            projection,
-            light,
-            objects,
-        };
+        let state = Self { time, view, inv_view, projection, light, objects };
         state.check_finite()?;
         Ok(state)
     }
 
     fn check_finite(&self) -> Result<(), NonFiniteMatrix> {
-        let mut matrices = vec![self.view, self.inv_view, self.projection];
+        let mut matrices = vec![
+            ("camera view", self.view),
+            ("inverse camera view", self.inv_view),
+            ("camera projection", self.projection),
+        ];
         if let Some(l) = &self.light {
-            matrices.push(l.projection);
-            matrices.push(DMat4::from_translation(l.position));
+            matrices.push(("light projection", l.projection));
+            matrices.push(("light position", DMat4::from_translation(l.position)));
         }
         for o in &self.objects {
-            matrices.extend([o.model, o.model_view, o.normal_matrix]);
+            matrices.extend([("model", o.model), ("model-view", o.model_view), ("normal", o.normal_matrix)]);
         }
-        match matrices.into_iter().find(|m| !m.is_finite()) {
-            Some(m) => Err(NonFiniteMatrix(m)),
+        match matrices.into_iter().find(|(_, m)| !m.is_finite()) {
+            Some((what, _)) => Err(NonFiniteMatrix(what)),
             None => Ok(()),
         }
     }

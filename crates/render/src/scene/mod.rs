@@ -113,11 +113,7 @@ pub struct Transform {
 
 impl Default for Transform {
     fn default() -> Self {
-        Self {
-            translation: [0.0; 3],
-            rotation_y_deg: 0.0,
-            scale: one(),
-        }
+        Self { translation: [0.0; 3], rotation_y_deg: 0.0, scale: one() }
     }
 }
 
@@ -139,13 +135,7 @@ pub struct Material {
 impl Material {
     /// Pure emission: what the light marker uses.
     pub fn emissive(colour: [f64; 3]) -> Self {
-        Self {
-            ambient: [0.0; 3],
-            diffuse: [0.0; 3],
-            specular: [0.0; 3],
-            emission: colour,
-            shininess: 1.0,
-        }
+        Self { ambient: [0.0; 3], diffuse: [0.0; 3], specular: [0.0; 3], emission: colour, shininess: 1.0 }
     }
 }
 
@@ -198,15 +188,9 @@ fn default_ambient() -> [f64; 3] {
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error("cannot read scene {path}: {source}")]
-    Read {
-        path: String,
-        source: std::io::Error,
-    },
+    Read { path: String, source: std::io::Error },
     #[error("{path}: {source}")]
-    Parse {
-        path: String,
-        source: serde_json::Error,
-    },
+    Parse { path: String, source: serde_json::Error },
     #[error("{path}: {message}")]
     Invalid { path: String, message: String },
 }
@@ -214,18 +198,10 @@ pub enum SceneError {
 impl Scene {
     pub fn load(path: &Path) -> Result<Self, SceneError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
-            path: shown.clone(),
-            source,
-        })?;
-        let scene: Scene = serde_json::from_str(&text).map_err(|source| SceneError::Parse {
-            path: shown.clone(),
-            source,
-        })?;
-        scene.validate().map_err(|message| SceneError::Invalid {
-            path: shown,
-            message,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read { path: shown.clone(), source })?;
+        let scene: Scene =
+            serde_json::from_str(&text).map_err(|source| SceneError::Parse { path: shown.clone(), source })?;
+        scene.validate().map_err(|message| SceneError::Invalid { path: shown, message })?;
         Ok(scene)
     }
 
@@ -233,42 +209,22 @@ impl Scene {
     pub fn validate(&self) -> Result<(), String> {
         let c = &self.camera;
         if !(c.near > 0.0 && c.far > c.near) {
-            return Err(format!(
-                "camera: need 0 < near < far, got near {} far {}",
-                c.near, c.far
-            ));
+            return Err(format!("camera: need 0 < near < far, got near {} far {}", c.near, c.far));
         }
         if !(c.fovy_deg > 0.0 && c.fovy_deg < 180.0) {
-            return Err(format!(
-                "camera: fovy_deg must be in (0, 180), got {}",
-                c.fovy_deg
-            ));
+            return Err(format!("camera: fovy_deg must be in (0, 180), got {}", c.fovy_deg));
         }
         if let Some(shadow) = self.light.as_ref().and_then(|l| l.shadow.as_ref()) {
             if !(shadow.near > 0.0 && shadow.far > shadow.near) {
-                return Err(format!(
-                    "light.shadow: need 0 < near < far, got {} {}",
-                    shadow.near, shadow.far
-                ));
+                return Err(format!("light.shadow: need 0 < near < far, got {} {}", shadow.near, shadow.far));
             }
             if !(1..=8192).contains(&shadow.map_size) {
-                return Err(format!(
-                    "light.shadow.map_size must be 1..=8192, got {}",
-                    shadow.map_size
-                ));
+                return Err(format!("light.shadow.map_size must be 1..=8192, got {}", shadow.map_size));
             }
         }
         for object in &self.objects {
-            if object
-                .transform
-                .scale
-                .iter()
-                .any(|s| *s == 0.0 || !s.is_finite())
-            {
-                return Err(format!(
-                    "object {}: scale must be finite and non-zero",
-                    object.name
-                ));
+            if object.transform.scale.iter().any(|s| *s == 0.0 || !s.is_finite()) {
+                return Err(format!("object {}: scale must be finite and non-zero", object.name));
             }
         }
         Ok(())

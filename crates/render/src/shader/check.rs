@@ -58,112 +58,69 @@ pub struct CheckedModule {
 }
 
 /// Parses and validates `files` joined in order, then checks them against `spec`.
-pub fn check(
-    files: &[Arc<SourceFile>],
-    spec: &ModuleSpec,
-) -> Result<CheckedModule, Vec<Diagnostic>> {
+pub fn check(files: &[Arc<SourceFile>], spec: &ModuleSpec) -> Result<CheckedModule, Vec<Diagnostic>> {
     let composed = Composed::new(files);
     let module = naga::front::wgsl::parse_str(&composed.source).map_err(|e| {
-        let labels: Vec<_> = e
-            .labels()
-            .filter_map(|(span, text)| span.to_range().map(|r| (r, text.to_owned())))
-            .collect();
+        let labels: Vec<_> =
+            e.labels().filter_map(|(span, text)| span.to_range().map(|r| (r, text.to_owned()))).collect();
         let notes = e.notes().map(str::to_owned).collect();
+        vec![Diagnostic::from_spans(&composed, Stage::Parse, e.message().to_owned(), &labels, None, notes)]
+    })?;
+
+    // Entry points first: a missing `@fragment` otherwise surfaces as a vaguer validation
+    // error about attributes on a plain function's return type.
+    let missing = missing_entry_points(&composed, &module, spec);
+    if !missing.is_empty() {
+        return Err(missing);
+    }
+
+    let info = Validator::new(ValidationFlags::all(), Capabilities::default()).validate(&module).map_err(|e| {
+        let labels: Vec<_> = e.spans().filter_map(|(span, text)| span.to_range().map(|r| (r, text.clone()))).collect();
+        // Some validation errors carry no span (a fragment output without @location):
+        // point at the function they name instead.
+        let fallback = match e.as_inner() {
+            naga::valid::ValidationError::Function { name, .. }
+            | naga::valid::ValidationError::EntryPoint { name, .. } => composed.find_function(name),
+            _ => None,
+        };
         vec![Diagnostic::from_spans(
             &composed,
-            Stage::Parse,
-            e.message().to_owned(),
+            Stage::Validate,
+            error_chain(e.as_inner()),
             &labels,
-            None,
-            notes,
+            fallback,
+            Vec::new(),
         )]
     })?;
 
-    let info = Validator::new(ValidationFlags::all(), Capabilities::default())
-        .validate(&module)
-        .map_err(|e| {
-            let labels: Vec<_> = e
-                .spans()
-                .filter_map(|(span, text)| span.to_range().map(|r| (r, text.clone())))
-                .collect();
-            // Some validation errors carry no span (a fragment output without @location):
-            // point at the function they name instead.
-            let fallback = match e.as_inner() {
-                naga::valid::ValidationError::Function { name, .. }
-                | naga::valid::ValidationError::EntryPoint { name, .. } => {
-                    composed.find_function(name)
-                }
-                _ => None,
-            };
-            vec![Diagnostic::from_spans(
-                &composed,
-                Stage::Validate,
-                error_chain(e.as_inner()),
-                &labels,
-                fallback,
-                Vec::new(),
-            )]
-        })?;
+    let checked = CheckedModule { composed, module, info };
+    let errors = checked.binding_mismatches(spec);
+    if errors.is_empty() { Ok(checked) } else { Err(errors) }
+}
 
-    let checked = CheckedModule {
-        composed,
-        module,
-        info,
-    };
-    let mut errors = checked.missing_entry_points(spec);
-    if errors.is_empty() {
-        errors = checked.binding_mismatches(spec);
-    }
-    if errors.is_empty() {
-        Ok(checked)
-    } else {
-        Err(errors)
-    }
+fn missing_entry_points(composed: &Composed, module: &naga::Module, spec: &ModuleSpec) -> Vec<Diagnostic> {
+    spec.entry_points
+        .iter()
+        .filter(|(stage, name)| !module.entry_points.iter().any(|ep| ep.stage == *stage && ep.name == *name))
+        .map(|(stage, name)| {
+            let attribute = stage_attribute(*stage);
+            let function = composed.find_function(name);
+            let message = match function {
+                Some(_) => format!("`fn {name}` must be marked `{attribute}`: the {} pass calls it", spec.label),
+                None => format!("missing entry point `{attribute} fn {name}`: the {} pass calls it", spec.label),
+            };
+            Diagnostic::from_spans(composed, Stage::Interface, message, &[], function, Vec::new())
+        })
+        .collect()
 }
 
 impl CheckedModule {
-    fn missing_entry_points(&self, spec: &ModuleSpec) -> Vec<Diagnostic> {
-        spec.entry_points
-            .iter()
-            .filter(|(stage, name)| {
-                !self
-                    .module
-                    .entry_points
-                    .iter()
-                    .any(|ep| ep.stage == *stage && ep.name == *name)
-            })
-            .map(|(stage, name)| {
-                let attribute = stage_attribute(*stage);
-                let message = match self.composed.find_function(name) {
-                    Some(_) => format!(
-                        "`fn {name}` must be marked `{attribute}`: the {} pass calls it",
-                        spec.label
-                    ),
-                    None => format!(
-                        "missing entry point `{attribute} fn {name}`: the {} pass calls it",
-                        spec.label
-                    ),
-                };
-                self.diagnostic(
-                    Stage::Interface,
-                    message,
-                    None,
-                    self.composed.find_function(name),
-                )
-            })
-            .collect()
-    }
-
     /// Resources the entry points use that the pass does not bind, or binds as another kind.
     /// Checked here because wgpu would only say the pipeline layout is incompatible.
     fn binding_mismatches(&self, spec: &ModuleSpec) -> Vec<Diagnostic> {
         let mut errors = Vec::new();
         for (index, ep) in self.module.entry_points.iter().enumerate() {
-            if !spec
-                .entry_points
-                .iter()
-                .any(|(s, n)| *s == ep.stage && *n == ep.name)
-            {
+            if !spec.entry_points.iter().any(|(s, n)| *s == ep.stage && *n == ep.name) {
                 continue;
             }
             let uses = self.info.get_entry_point(index);
@@ -173,10 +130,7 @@ impl CheckedModule {
                     continue;
                 }
                 let declared = self.binding_kind(var);
-                let expected = spec
-                    .bindings
-                    .iter()
-                    .find(|b| b.group == rb.group && b.binding == rb.binding);
+                let expected = spec.bindings.iter().find(|b| b.group == rb.group && b.binding == rb.binding);
                 let problem = match expected {
                     None => Some(format!(
                         "`{}` is declared at @group({}) @binding({}), but the {} pass binds nothing there; it binds {}",
@@ -192,10 +146,7 @@ impl CheckedModule {
                         rb.group,
                         rb.binding,
                         b.kind,
-                        declared.map_or_else(
-                            || "resource of another kind".to_owned(),
-                            |k| k.to_string()
-                        ),
+                        declared.map_or_else(|| "resource of another kind".to_owned(), |k| k.to_string()),
                     )),
                     Some(_) => None,
                 };
@@ -214,9 +165,9 @@ impl CheckedModule {
     fn binding_kind(&self, var: &naga::GlobalVariable) -> Option<BindingKind> {
         let inner = &self.module.types[var.ty].inner;
         match (var.space, inner) {
-            (naga::AddressSpace::Uniform, _) => Some(BindingKind::Uniform {
-                size: inner.size(self.module.to_ctx()) as u64,
-            }),
+            (naga::AddressSpace::Uniform, _) => {
+                Some(BindingKind::Uniform { size: inner.size(self.module.to_ctx()) as u64 })
+            }
             (
                 naga::AddressSpace::Handle,
                 naga::TypeInner::Image {
@@ -225,9 +176,7 @@ impl CheckedModule {
                     class: naga::ImageClass::Depth { multi: false },
                 },
             ) => Some(BindingKind::DepthTexture),
-            (naga::AddressSpace::Handle, naga::TypeInner::Sampler { comparison: false }) => {
-                Some(BindingKind::Sampler)
-            }
+            (naga::AddressSpace::Handle, naga::TypeInner::Sampler { comparison: false }) => Some(BindingKind::Sampler),
             (naga::AddressSpace::Handle, naga::TypeInner::Sampler { comparison: true }) => {
                 Some(BindingKind::ComparisonSampler)
             }
@@ -243,14 +192,7 @@ impl CheckedModule {
         fallback: Option<(&Arc<SourceFile>, std::ops::Range<usize>)>,
     ) -> Diagnostic {
         let labels: Vec<_> = span.into_iter().map(|r| (r, String::new())).collect();
-        Diagnostic::from_spans(
-            &self.composed,
-            stage,
-            message,
-            &labels,
-            fallback,
-            Vec::new(),
-        )
+        Diagnostic::from_spans(&self.composed, stage, message, &labels, fallback, Vec::new())
     }
 
     /// Creates the wgpu module from the validated IR (no second parse), inside an error scope.
@@ -269,21 +211,14 @@ impl CheckedModule {
 
     /// A diagnostic for a failed pipeline creation, placed at the entry point it names.
     pub fn pipeline_error(&self, error: &wgpu::Error, entry_point: &str) -> Diagnostic {
-        self.diagnostic(
-            Stage::Pipeline,
-            error_chain(error),
-            None,
-            self.composed.find_function(entry_point),
-        )
+        self.diagnostic(Stage::Pipeline, error_chain(error), None, self.composed.find_function(entry_point))
     }
 }
 
 /// A uniform is compatible when the shader's struct fits in the buffer the pass binds.
 fn kind_fits(expected: BindingKind, declared: Option<BindingKind>) -> bool {
     match (expected, declared) {
-        (BindingKind::Uniform { size: buffer }, Some(BindingKind::Uniform { size })) => {
-            size <= buffer
-        }
+        (BindingKind::Uniform { size: buffer }, Some(BindingKind::Uniform { size })) => size <= buffer,
         (e, Some(d)) => e == d,
         (_, None) => false,
     }

@@ -34,21 +34,16 @@ impl Composed {
     /// The file holding the composed byte `range` and the range within that file. A range
     /// that runs past its file's end is clipped to it.
     pub fn locate(&self, range: Range<usize>) -> Option<(&Arc<SourceFile>, Range<usize>)> {
-        self.pieces
-            .iter()
-            .find(|(_, r)| r.start <= range.start && range.start <= r.end)
-            .map(|(f, r)| {
-                let start = range.start - r.start;
-                let end = range.end.min(r.end).max(range.start) - r.start;
-                (f, start..end)
-            })
+        self.pieces.iter().find(|(_, r)| r.start <= range.start && range.start <= r.end).map(|(f, r)| {
+            let start = range.start - r.start;
+            let end = range.end.min(r.end).max(range.start) - r.start;
+            (f, start..end)
+        })
     }
 
     /// Where `fn name` is defined, for errors naga reports without a span.
     pub fn find_function(&self, name: &str) -> Option<(&Arc<SourceFile>, Range<usize>)> {
-        self.pieces
-            .iter()
-            .find_map(|(file, _)| find_fn(&file.text, name).map(|at| (file, at..at + name.len())))
+        self.pieces.iter().find_map(|(file, _)| find_fn(&file.text, name).map(|at| (file, at..at + name.len())))
     }
 
     /// The last lab file (the one holding the student's entry points), or the last file
@@ -90,19 +85,12 @@ mod tests {
     use std::path::PathBuf;
 
     fn file(name: &str, text: &str) -> Arc<SourceFile> {
-        Arc::new(SourceFile {
-            path: PathBuf::from(name),
-            text: text.to_owned(),
-            kind: SourceKind::Lab,
-        })
+        Arc::new(SourceFile { path: PathBuf::from(name), text: text.to_owned(), kind: SourceKind::Lab })
     }
 
     #[test]
     fn spans_map_back_to_their_file() {
-        let composed = Composed::new(&[
-            file("a.wgsl", "const A = 1;"),
-            file("b.wgsl", "fn f() {}\nfn g() {}"),
-        ]);
+        let composed = Composed::new(&[file("a.wgsl", "const A = 1;"), file("b.wgsl", "fn f() {}\nfn g() {}")]);
         let b_start = composed.source.find("fn f").unwrap();
         let (f, r) = composed.locate(b_start + 10..b_start + 14).unwrap();
         assert_eq!(f.path, PathBuf::from("b.wgsl"));

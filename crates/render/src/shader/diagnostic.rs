@@ -55,14 +55,7 @@ pub struct Diagnostic {
 
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}:{}:{}: error: {}",
-            self.path.display(),
-            self.line,
-            self.column,
-            self.message
-        )
+        write!(f, "{}:{}:{}: error: {}", self.path.display(), self.line, self.column, self.message)
     }
 }
 
@@ -72,14 +65,7 @@ impl Diagnostic {
     /// An error about a file as a whole (it cannot be read): placed at 1:1.
     pub fn whole_file(path: &Path, stage: Stage, message: String) -> Self {
         let rendered = format!("error: {message}\n  ┌─ {}\n", path.display());
-        Self {
-            path: path.to_owned(),
-            line: 1,
-            column: 1,
-            stage,
-            message,
-            rendered,
-        }
+        Self { path: path.to_owned(), line: 1, column: 1, stage, message, rendered }
     }
 
     /// Builds a diagnostic from labelled spans of a composed module. The first label that lands
@@ -95,21 +81,14 @@ impl Diagnostic {
     ) -> Self {
         let mut located: Vec<(&Arc<SourceFile>, Range<usize>, &str)> = labels
             .iter()
-            .filter_map(|(range, text)| {
-                composed
-                    .locate(range.clone())
-                    .map(|(f, r)| (f, r, text.as_str()))
-            })
+            .filter_map(|(range, text)| composed.locate(range.clone()).map(|(f, r)| (f, r, text.as_str())))
             .collect();
         if located.is_empty() {
             let (file, range) = fallback.unwrap_or_else(|| (composed.main_file(), 0..0));
             located.push((file, range, ""));
         }
         // Prefer a label in a lab file over one in the renderer's own WGSL.
-        if let Some(i) = located
-            .iter()
-            .position(|(f, ..)| f.kind == super::SourceKind::Lab)
-        {
+        if let Some(i) = located.iter().position(|(f, ..)| f.kind == super::SourceKind::Lab) {
             located.swap(0, i);
         }
 
@@ -125,40 +104,23 @@ impl Diagnostic {
                     id
                 }
             };
-            let label = if k == 0 {
-                Label::primary(id, range.clone())
-            } else {
-                Label::secondary(id, range.clone())
-            };
+            let label = if k == 0 { Label::primary(id, range.clone()) } else { Label::secondary(id, range.clone()) };
             report_labels.push(label.with_message(*text));
         }
-        let report = Report::error()
-            .with_message(&message)
-            .with_labels(report_labels)
-            .with_notes(notes);
+        let report = Report::error().with_message(&message).with_labels(report_labels).with_notes(notes);
         let rendered = term::emit_into_string(&term::Config::default(), &files, &report)
             .unwrap_or_else(|e| format!("error: {message}\n(could not render excerpt: {e})\n"));
 
         let (file, range, _) = &located[0];
         let (line, column) = line_column(&file.text, range.start);
-        Self {
-            path: file.path.clone(),
-            line,
-            column,
-            stage,
-            message,
-            rendered,
-        }
+        Self { path: file.path.clone(), line, column, stage, message, rendered }
     }
 }
 
 /// 1-based line and character column of byte `offset` in `text`.
 pub fn line_column(text: &str, offset: usize) -> (u32, u32) {
     let offset = offset.min(text.len());
-    let offset = (0..=offset)
-        .rev()
-        .find(|&i| text.is_char_boundary(i))
-        .unwrap_or(0);
+    let offset = (0..=offset).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
     let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);

@@ -25,11 +25,7 @@ pub enum SourceKind {
 impl SourceFile {
     /// A file compiled into the renderer; `path` is relative to the workspace root.
     pub fn framework(path: &str, text: &str) -> Arc<Self> {
-        Arc::new(Self {
-            path: PathBuf::from(path),
-            text: text.to_owned(),
-            kind: SourceKind::Framework,
-        })
+        Arc::new(Self { path: PathBuf::from(path), text: text.to_owned(), kind: SourceKind::Framework })
     }
 
     /// Reads a lab file, refusing missing, oversized and non-UTF-8 files with a diagnostic.
@@ -40,23 +36,12 @@ impl SourceFile {
             return Err(fail("not a regular file".to_owned()));
         }
         if meta.len() > MAX_SOURCE_BYTES {
-            return Err(fail(format!(
-                "file is {} bytes; the limit is {MAX_SOURCE_BYTES}",
-                meta.len()
-            )));
+            return Err(fail(format!("file is {} bytes; the limit is {MAX_SOURCE_BYTES}", meta.len())));
         }
         let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read file: {e}")))?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            fail(format!(
-                "not UTF-8 text (invalid byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
-        Ok(Arc::new(Self {
-            path: path.to_owned(),
-            text,
-            kind: SourceKind::Lab,
-        }))
+        let text = String::from_utf8(bytes)
+            .map_err(|e| fail(format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to())))?;
+        Ok(Arc::new(Self { path: path.to_owned(), text, kind: SourceKind::Lab }))
     }
 }
 
@@ -80,22 +65,12 @@ impl ShaderSet {
                 Err(d) => errors.push(d),
             }
         }
-        if errors.is_empty() {
-            Ok(Self {
-                root: root.to_owned(),
-                lab: lab.to_owned(),
-                files,
-            })
-        } else {
-            Err(errors)
-        }
+        if errors.is_empty() { Ok(Self { root: root.to_owned(), lab: lab.to_owned(), files }) } else { Err(errors) }
     }
 
     /// The file called `name` (e.g. `shadow.wgsl`).
     pub fn get(&self, name: &str) -> Option<&Arc<SourceFile>> {
-        self.files
-            .iter()
-            .find(|f| f.path.file_name().is_some_and(|n| n == name))
+        self.files.iter().find(|f| f.path.file_name().is_some_and(|n| n == name))
     }
 
     pub fn files(&self) -> &[Arc<SourceFile>] {

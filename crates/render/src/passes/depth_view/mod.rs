@@ -11,10 +11,7 @@ use wgpu::util::DeviceExt;
 
 pub const SPEC: ModuleSpec = ModuleSpec {
     label: "depth-map view",
-    entry_points: &[
-        (naga::ShaderStage::Vertex, "vs_fullscreen"),
-        (naga::ShaderStage::Fragment, "fs_depth_view"),
-    ],
+    entry_points: &[(naga::ShaderStage::Vertex, "vs_fullscreen"), (naga::ShaderStage::Fragment, "fs_depth_view")],
     bindings: bindings::DEPTH_VIEW,
 };
 
@@ -35,19 +32,12 @@ impl DepthViewPass {
         let checked = shader::check(&[source], &SPEC)?;
         let module = checked.create(gpu, "depth-map view").map_err(|d| vec![d])?;
         let layout = bindings::layout(&gpu.device, "depth-map view", bindings::DEPTH_VIEW, 0);
-        let pipeline_layout = gpu
-            .device
-            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("depth-map view"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
-        Ok(Self {
-            module,
-            layout,
-            pipeline_layout,
-            pipelines: HashMap::new(),
-        })
+        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("depth-map view"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        Ok(Self { module, layout, pipeline_layout, pipelines: HashMap::new() })
     }
 
     fn pipeline(&mut self, device: &wgpu::Device, samples: u32) -> &wgpu::RenderPipeline {
@@ -69,10 +59,7 @@ impl DepthViewPass {
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
-                multisample: wgpu::MultisampleState {
-                    count: samples,
-                    ..Default::default()
-                },
+                multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
                 fragment: Some(wgpu::FragmentState {
                     module: &self.module,
                     entry_point: Some("fs_depth_view"),
@@ -97,25 +84,15 @@ impl DepthViewPass {
     ) {
         let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("depth-map view"),
-            contents: bytemuck::bytes_of(&DepthViewUniform {
-                near,
-                far,
-                _pad: [0.0; 2],
-            }),
+            contents: bytemuck::bytes_of(&DepthViewUniform { near, far, _pad: [0.0; 2] }),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("depth-map view"),
             layout: &self.layout,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(map),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: params.as_entire_binding(),
-                },
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(map) },
+                wgpu::BindGroupEntry { binding: 1, resource: params.as_entire_binding() },
             ],
         });
         pass.set_pipeline(self.pipeline(device, samples));

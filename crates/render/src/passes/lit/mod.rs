@@ -26,10 +26,7 @@ pub fn sources(light_camera: &Arc<SourceFile>, shader: &Arc<SourceFile>) -> Vec<
         types_source(),
         Arc::clone(light_camera),
         Arc::clone(shader),
-        SourceFile::framework(
-            "crates/render/src/passes/lit/shadow_term.wgsl",
-            include_str!("shadow_term.wgsl"),
-        ),
+        SourceFile::framework("crates/render/src/passes/lit/shadow_term.wgsl", include_str!("shadow_term.wgsl")),
     ]
 }
 
@@ -61,36 +58,19 @@ pub struct LitPass {
 
 impl LitPass {
     /// Creates the module and the pipeline for `samples`, so errors surface now.
-    pub fn new(
-        gpu: &Gpu,
-        layouts: &Layouts,
-        checked: CheckedModule,
-        samples: u32,
-    ) -> Result<Self, Diagnostic> {
+    pub fn new(gpu: &Gpu, layouts: &Layouts, checked: CheckedModule, samples: u32) -> Result<Self, Diagnostic> {
         let module = checked.create(gpu, "main")?;
-        let layout = gpu
-            .device
-            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("main"),
-                bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.object)],
-                immediate_size: 0,
-            });
-        let mut pass = Self {
-            checked,
-            module,
-            layout,
-            pipelines: HashMap::new(),
-        };
+        let layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("main"),
+            bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.object)],
+            immediate_size: 0,
+        });
+        let mut pass = Self { checked, module, layout, pipelines: HashMap::new() };
         pass.pipeline(gpu, Output::Colour, samples)?;
         Ok(pass)
     }
 
-    pub fn pipeline(
-        &mut self,
-        gpu: &Gpu,
-        output: Output,
-        samples: u32,
-    ) -> Result<&wgpu::RenderPipeline, Diagnostic> {
+    pub fn pipeline(&mut self, gpu: &Gpu, output: Output, samples: u32) -> Result<&wgpu::RenderPipeline, Diagnostic> {
         let key = (output, samples);
         if !self.pipelines.contains_key(&key) {
             let (pipeline, error) = gpu.scoped(|device| {
@@ -103,10 +83,7 @@ impl LitPass {
                         compilation_options: Default::default(),
                         buffers: &[Some(Vertex::layout())],
                     },
-                    primitive: wgpu::PrimitiveState {
-                        cull_mode: Some(wgpu::Face::Back),
-                        ..Default::default()
-                    },
+                    primitive: wgpu::PrimitiveState { cull_mode: Some(wgpu::Face::Back), ..Default::default() },
                     depth_stencil: Some(wgpu::DepthStencilState {
                         format: DEPTH_FORMAT,
                         depth_write_enabled: Some(true),
@@ -114,10 +91,7 @@ impl LitPass {
                         stencil: Default::default(),
                         bias: Default::default(),
                     }),
-                    multisample: wgpu::MultisampleState {
-                        count: samples,
-                        ..Default::default()
-                    },
+                    multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
                     fragment: Some(wgpu::FragmentState {
                         module: &self.module,
                         entry_point: Some(output.entry_point()),

@@ -21,10 +21,7 @@ pub fn sources(light_camera: &Arc<SourceFile>) -> Vec<Arc<SourceFile>> {
     vec![
         types_source(),
         Arc::clone(light_camera),
-        SourceFile::framework(
-            "crates/render/src/passes/shadow_map/depth.wgsl",
-            include_str!("depth.wgsl"),
-        ),
+        SourceFile::framework("crates/render/src/passes/shadow_map/depth.wgsl", include_str!("depth.wgsl")),
     ]
 }
 
@@ -39,11 +36,7 @@ impl ShadowMap {
     pub fn new(device: &wgpu::Device, size: u32) -> Self {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("shadow map"),
-            size: wgpu::Extent3d {
-                width: size,
-                height: size,
-                depth_or_array_layers: 1,
-            },
+            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -54,11 +47,7 @@ impl ShadowMap {
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        Self {
-            texture,
-            view,
-            size,
-        }
+        Self { texture, view, size }
     }
 }
 
@@ -84,10 +73,7 @@ impl ShadowMapPass {
                     compilation_options: Default::default(),
                     buffers: &[Some(Vertex::layout())],
                 },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: None,
-                    ..Default::default()
-                },
+                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(true),
@@ -120,10 +106,7 @@ impl ShadowMapPass {
             color_attachments: &[],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &map.view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                 stencil_ops: None,
             }),
             timestamp_writes: None,

@@ -1,0 +1,175 @@
+//! Bad edits to the handout give a diagnostic on the right line of the student's file.
+//! These run on the CPU: checking needs no device.
+
+use shadelab_render::lab::{CheckedPrograms, Lab};
+use shadelab_render::shader::{Diagnostic, Stage};
+use shadelab_render::workspace_root;
+use std::path::{Path, PathBuf};
+
+/// A copy of the handout in a fresh folder, with `edit` applied to one file.
+struct Edited {
+    root: PathBuf,
+}
+
+impl Edited {
+    fn new(tag: &str, from: &str, file: &str, edit: impl Fn(String) -> String) -> Self {
+        let root = std::env::temp_dir().join(format!("shadelab-diag-{}-{tag}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(root.join("shadow")).unwrap();
+        for name in Lab::Shadow.files() {
+            let text = std::fs::read_to_string(workspace_root().join(from).join("shadow").join(name)).unwrap();
+            let text = if *name == file { edit(text) } else { text };
+            std::fs::write(root.join("shadow").join(name), text).unwrap();
+        }
+        Self { root }
+    }
+
+    fn diagnostics(&self) -> Vec<Diagnostic> {
+        let set = match Lab::Shadow.load(&self.root) {
+            Ok(set) => set,
+            Err(d) => return d,
+        };
+        match CheckedPrograms::check(&set) {
+            Ok(_) => Vec::new(),
+            Err(d) => d,
+        }
+    }
+
+    fn path(&self, file: &str) -> PathBuf {
+        self.root.join("shadow").join(file)
+    }
+}
+
+impl Drop for Edited {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.root);
+    }
+}
+
+/// 1-based line of the first line containing `needle`.
+fn line_of(path: &Path, needle: &str) -> u32 {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines().position(|l| l.contains(needle)).unwrap_or_else(|| panic!("{needle} not in {}", path.display())) as u32
+        + 1
+}
+
+fn only(diagnostics: Vec<Diagnostic>) -> Diagnostic {
+    assert_eq!(diagnostics.len(), 1, "expected one diagnostic, got {diagnostics:#?}");
+    diagnostics.into_iter().next().unwrap()
+}
+
+#[test]
+fn handout_and_solutions_check_clean() {
+    for folder in ["shaders", "solutions"] {
+        let set = Lab::Shadow.load(&workspace_root().join(folder)).unwrap();
+        if let Err(d) = CheckedPrograms::check(&set) {
+            panic!("{folder}: {d:#?}");
+        }
+    }
+}
+
+#[test]
+fn syntax_error_points_at_its_line() {
+    let e = Edited::new("syntax", "shaders", "shadow.wgsl", |t| t.replace("return 1.0;\n}", "return 1.0\n}"));
+    let d = only(e.diagnostics());
+    assert_eq!(d.stage, Stage::Parse);
+    assert_eq!(d.path, e.path("shadow.wgsl"));
+    // naga reports the token after the missing semicolon: the closing brace's line.
+    let line = line_of(&e.path("shadow.wgsl"), "return 1.0") + 1;
+    assert_eq!(d.line, line, "{d}");
+    assert!(d.to_string().starts_with(&format!("{}:{line}:", e.path("shadow.wgsl").display())), "{d}");
+    assert!(d.rendered.contains(&format!("{line} │ }}")), "excerpt shows the source: {}", d.rendered);
+}
+
+#[test]
+fn type_error_points_at_its_line() {
+    let e = Edited::new("type", "shaders", "shadow.wgsl", |t| {
+        t.replace(
+            "    return vec3<f32>(0.0, 0.0, 0.0);",
+            "    let wrong: f32 = light_clip.xy;\n    return vec3<f32>(0.0, 0.0, 0.0);",
+        )
+    });
+    let d = only(e.diagnostics());
+    assert_eq!(d.path, e.path("shadow.wgsl"));
+    assert_eq!(d.line, line_of(&e.path("shadow.wgsl"), "let wrong: f32"), "{d}");
+}
+
+#[test]
+fn error_in_light_camera_file_is_reported_once_in_that_file() {
+    // light.wgsl is part of two modules (shadow-map pass and main pass); one diagnostic.
+    let e = Edited::new("light", "shaders", "light.wgsl", |t| {
+        t.replacen("    return mat4x4<f32>(", "    return undefined_thing * mat4x4<f32>(", 1)
+    });
+    let d = only(e.diagnostics());
+    assert_eq!(d.path, e.path("light.wgsl"));
+    assert_eq!(d.line, line_of(&e.path("light.wgsl"), "undefined_thing"));
+    let column = std::fs::read_to_string(e.path("light.wgsl"))
+        .unwrap()
+        .lines()
+        .nth(d.line as usize - 1)
+        .unwrap()
+        .find("undefined_thing")
+        .unwrap() as u32
+        + 1;
+    assert_eq!(d.column, column, "{d}");
+}
+
+#[test]
+fn missing_entry_point_names_it() {
+    let e = Edited::new("entry", "shaders", "shadow.wgsl", |t| t.replace("fn fs_main(", "fn fs_mian("));
+    let d = only(e.diagnostics());
+    assert_eq!(d.stage, Stage::Interface);
+    assert_eq!(d.path, e.path("shadow.wgsl"));
+    assert!(d.message.contains("fs_main"), "{d}");
+
+    // Present but without its stage attribute: point at the function.
+    let e = Edited::new("attr", "shaders", "shadow.wgsl", |t| t.replace("@fragment\nfn fs_main(", "fn fs_main("));
+    let d = only(e.diagnostics());
+    assert_eq!(d.line, line_of(&e.path("shadow.wgsl"), "fn fs_main("), "{d}");
+    assert!(d.message.contains("@fragment"), "{d}");
+}
+
+#[test]
+fn wrong_binding_points_at_the_declaration() {
+    let e = Edited::new("binding", "shaders", "shadow.wgsl", |t| {
+        t.replace("@group(0) @binding(0) var<uniform> camera", "@group(0) @binding(9) var<uniform> camera")
+    });
+    let d = only(e.diagnostics());
+    assert_eq!(d.stage, Stage::Interface);
+    assert_eq!(d.line, line_of(&e.path("shadow.wgsl"), "@binding(9)"), "{d}");
+    assert!(d.message.contains("@binding(9)"), "{d}");
+
+    // The right slot, the wrong kind of resource.
+    let e = Edited::new("kind", "solutions", "shadow.wgsl", |t| {
+        t.replace("var shadow_map: texture_depth_2d;", "var shadow_map: texture_2d<f32>;").replace(
+            "textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0)",
+            "textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0.0).r",
+        )
+    });
+    let d = only(e.diagnostics());
+    assert_eq!(d.line, line_of(&e.path("shadow.wgsl"), "var shadow_map"), "{d}");
+    assert!(d.message.contains("texture_depth_2d"), "{d}");
+}
+
+#[test]
+fn fragment_output_without_location_lands_on_the_function() {
+    // naga gives this validation error no span at all.
+    let e = Edited::new("location", "shaders", "shadow.wgsl", |t| {
+        t.replace("fn fs_main(in: VertexOutput) -> @location(0) vec4<f32>", "fn fs_main(in: VertexOutput) -> vec4<f32>")
+    });
+    let d = only(e.diagnostics());
+    assert_eq!(d.stage, Stage::Validate);
+    assert_eq!(d.line, line_of(&e.path("shadow.wgsl"), "fn fs_main("), "{d}");
+}
+
+#[test]
+fn unreadable_files_are_diagnostics_too() {
+    let e = Edited::new("utf8", "shaders", "shadow.wgsl", |t| t);
+    std::fs::write(e.path("shadow.wgsl"), b"fn f() {}\n\xff\xfe").unwrap();
+    std::fs::remove_file(e.path("light.wgsl")).unwrap();
+    let d = e.diagnostics();
+    assert_eq!(d.len(), 2, "{d:#?}");
+    assert!(d.iter().all(|d| d.stage == Stage::Load && d.line == 1));
+    assert!(d.iter().any(|d| d.path == e.path("light.wgsl") && d.message.contains("cannot read")));
+    assert!(d.iter().any(|d| d.path == e.path("shadow.wgsl") && d.message.contains("UTF-8")));
+}

@@ -1,0 +1,267 @@
+//! The shadow-mapping lab rendered on a real device (lavapipe in CI): the reference must show
+//! what the lab teaches, the handout must render without shadows.
+
+mod common;
+
+use common::*;
+use glam::DVec3;
+use shadelab_render::scene::FrameState;
+use shadelab_render::{Msaa, View};
+
+const FLOOR_Y: f64 = -1.5;
+/// The figure's pelvis, world space (feet at y = -1.5).
+const PELVIS: DVec3 = DVec3::new(0.0, 0.5, 0.0);
+/// At t = 2 s the light is at 100° of its orbit and throws the shadow across the visible floor.
+const T: f64 = 2.0;
+
+/// A floor point inside the pelvis's shadow and one well to the side of the whole shadow, both
+/// on screen and inside the light's frustum (so the lit one is lit by the depth compare, not
+/// by the outside-the-frustum rule).
+fn probe_points(state: &FrameState) -> ((u32, u32), (u32, u32)) {
+    let shadow = shadow_on_floor(state, PELVIS, FLOOR_Y);
+    let along = (shadow - DVec3::new(0.0, FLOOR_Y, 0.0)).normalize();
+    let side = DVec3::Y.cross(along).normalize();
+    let lit = shadow + side * 1.6;
+    let vp = light_view_projection(state);
+    for (name, p) in [("shadow", shadow), ("lit", lit)] {
+        assert!(to_texel(vp, p, 1024).is_some(), "{name} probe {p} outside the light frustum");
+    }
+    let px = |p| to_pixel(state, p, WIDTH, HEIGHT).unwrap_or_else(|| panic!("probe {p} off screen"));
+    (px(shadow), px(lit))
+}
+
+#[test]
+fn reference_darkens_the_floor_in_the_figure_shadow_only() {
+    let scene = shadow_scene();
+    let state = FrameState::at(&scene, T, f64::from(WIDTH) / f64::from(HEIGHT)).unwrap();
+    let (in_shadow, lit) = probe_points(&state);
+    let mut r = renderer(scene.clone(), "solutions");
+
+    let frame = r.render(&request(&scene, T)).unwrap();
+    let dark = luminance(frame.image.pixel(in_shadow.0, in_shadow.1));
+    let bright = luminance(frame.image.pixel(lit.0, lit.1));
+    // Floor: ambient 0.2 * 0.2 = 0.04 in shadow; + diffuse 0.8 * 0.1 * cos when lit.
+    assert!((dark - 0.04).abs() < 0.01, "shadowed floor should be ambient only, got {dark}");
+    assert!(bright > dark + 0.04, "lit floor {bright} must be clearly brighter than shadow {dark}");
+
+    let mut term_request = request(&scene, T);
+    term_request.view = View::ShadowTerm;
+    let term = r.render(&term_request).unwrap();
+    assert_eq!(term.image.pixel(in_shadow.0, in_shadow.1)[0], 0.0);
+    assert_eq!(term.image.pixel(lit.0, lit.1)[0], 1.0);
+}
+
+#[test]
+fn handout_renders_without_shadows() {
+    let scene = shadow_scene();
+    let state = FrameState::at(&scene, T, f64::from(WIDTH) / f64::from(HEIGHT)).unwrap();
+    let (in_shadow, lit) = probe_points(&state);
+    let mut r = renderer(scene.clone(), "shaders");
+    let frame = r.render(&request(&scene, T)).unwrap();
+    assert_eq!(frame.image.non_finite_count(), 0);
+    let a = luminance(frame.image.pixel(in_shadow.0, in_shadow.1));
+    let b = luminance(frame.image.pixel(lit.0, lit.1));
+    assert!(a > 0.08 && b > 0.08, "handout floor is lit everywhere: {a} {b}");
+
+    // The figure is drawn (the handout is wrong, not broken): its pixels differ from the clear colour.
+    let centre = frame.image.pixel(WIDTH / 2, HEIGHT / 2);
+    assert!((luminance(centre) - 0.9).abs() > 0.1, "figure missing from the handout render: {centre:?}");
+}
+
+#[test]
+fn depth_map_nearest_texel_lies_on_the_figure() {
+    let scene = shadow_scene();
+    let state = FrameState::at(&scene, T, 1.0).unwrap();
+    let mut r = renderer(scene.clone(), "solutions");
+    let mut req = request(&scene, T);
+    req.read_shadow_map = true;
+    let map = r.render(&req).unwrap().shadow_map.expect("the shadow lab has a depth map");
+
+    let (index, &nearest) = map.values.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).unwrap();
+    assert!(nearest < 1.0, "depth map is empty");
+    let covered = map.values.iter().filter(|&&d| d < 1.0).count();
+    assert!(covered > 5_000, "figure covers only {covered} texels");
+
+    // Unproject the nearest texel back to the world: it must be on the figure (within its
+    // bounding cylinder), and no nearer to the light than the figure allows.
+    let (x, y) = ((index as u32 % map.size) as f64 + 0.5, (index as u32 / map.size) as f64 + 0.5);
+    let ndc = DVec3::new(x / map.size as f64 * 2.0 - 1.0, 1.0 - y / map.size as f64 * 2.0, nearest as f64);
+    let world = light_view_projection(&state).inverse().project_point3(ndc);
+    let radial = (world.x * world.x + world.z * world.z).sqrt();
+    assert!(
+        radial < 1.0 && (FLOOR_Y..FLOOR_Y + 3.95).contains(&world.y),
+        "nearest texel at {world}, not on the figure"
+    );
+
+    // The handout's identity light view sees nothing of the figure.
+    let mut handout = renderer(scene, "shaders");
+    let empty = handout.render(&req).unwrap().shadow_map.unwrap();
+    assert!(empty.values.iter().all(|&d| d == 1.0));
+}
+
+/// Pixels where the figure (or the light marker) is drawn: the scene rendered without its
+/// floor, compared with the clear colour.
+fn figure_mask(scene: &shadelab_render::Scene, time: f64) -> Vec<bool> {
+    let mut no_floor = scene.clone();
+    no_floor.objects.retain(|o| o.name != "floor");
+    let mut r = renderer(no_floor.clone(), "solutions");
+    let mut req = request(&no_floor, time);
+    req.msaa = Msaa::Off;
+    let image = r.render(&req).unwrap().image;
+    image.pixels.iter().map(|p| (0..3).any(|c| (p[c] - 0.9).abs() > 1e-3)).collect()
+}
+
+/// On the floor, a receiver facing the light, PCF's greys sit within a few pixels of the hard
+/// shadow's edge and everything else is unchanged. (On the figure's own terminator the light
+/// grazes the surface, one shadow-map texel spans many pixels and PCF legitimately spreads
+/// wider, so the figure is masked out.)
+#[test]
+fn pcf_softens_the_floor_shadow_edge_and_nothing_else() {
+    let scene = shadow_scene();
+    let figure = figure_mask(&scene, T);
+    let mut r = renderer(scene.clone(), "solutions");
+    let mut req = request(&scene, T);
+    req.view = View::ShadowTerm;
+    req.msaa = Msaa::Off; // MSAA would blend geometric edges too
+    req.pcf = Some(false);
+    let hard = r.render(&req).unwrap().image;
+    req.pcf = Some(true);
+    let soft = r.render(&req).unwrap().image;
+
+    let background = |v: f32| (v - 0.9).abs() < 1e-3; // the clear colour
+    assert!(hard.pixels.iter().all(|p| p[0] == 0.0 || p[0] == 1.0 || background(p[0])), "hard shadows are 0 or 1");
+    let within = |x: u32, y: u32, r: i64, f: &dyn Fn(u32, u32) -> bool| {
+        (-r..=r).any(|dy| {
+            (-r..=r).any(|dx| {
+                let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                (0..WIDTH as i64).contains(&nx) && (0..HEIGHT as i64).contains(&ny) && f(nx as u32, ny as u32)
+            })
+        })
+    };
+    let on_figure = |x: u32, y: u32| figure[(y * WIDTH + x) as usize];
+    let mut intermediate = 0;
+    for y in 0..HEIGHT {
+        for x in 0..WIDTH {
+            let (s, h) = (soft.pixel(x, y)[0], hard.pixel(x, y)[0]);
+            if background(h) || within(x, y, 1, &on_figure) {
+                continue;
+            }
+            let near_edge = within(x, y, 3, &|nx, ny| hard.pixel(nx, ny)[0] != h && !background(hard.pixel(nx, ny)[0]));
+            if s > 0.0 && s < 1.0 {
+                intermediate += 1;
+                assert!(near_edge, "PCF grey {s} at ({x}, {y}) far from any shadow edge");
+            } else if !near_edge {
+                assert_eq!(s, h, "PCF changed ({x}, {y}) away from every edge");
+            }
+        }
+    }
+    assert!(intermediate > 100, "PCF produced only {intermediate} intermediate floor pixels");
+}
+
+#[test]
+fn float_readback_has_no_nan_or_inf() {
+    let scene = shadow_scene();
+    for shaders in ["solutions", "shaders"] {
+        let mut r = renderer(scene.clone(), shaders);
+        for (time, msaa, view, pcf) in [
+            (0.0, Msaa::X4, View::Final, false),
+            (1.5, Msaa::Off, View::Final, true),
+            (3.6, Msaa::X4, View::ShadowTerm, true),
+            (5.0, Msaa::Off, View::DepthMap, false),
+        ] {
+            let mut req = request(&scene, time);
+            (req.msaa, req.view, req.pcf) = (msaa, view, Some(pcf));
+            let frame = r.render(&req).unwrap();
+            assert_eq!(frame.image.non_finite_count(), 0, "{shaders} t={time} {view:?}");
+        }
+    }
+}
+
+#[test]
+fn msaa_changes_only_edge_pixels() {
+    let scene = shadow_scene();
+    let mut r = renderer(scene.clone(), "solutions");
+    let mut req = request(&scene, T);
+    req.msaa = Msaa::Off;
+    let aliased = r.render(&req).unwrap().image;
+    req.msaa = Msaa::X4;
+    let smooth = r.render(&req).unwrap().image;
+    let differs = |x: u32, y: u32| {
+        let (a, b) = (aliased.pixel(x, y), smooth.pixel(x, y));
+        (0..3).any(|c| (a[c] - b[c]).abs() > 0.02)
+    };
+    let mut changed = 0;
+    for y in 1..HEIGHT - 1 {
+        for x in 1..WIDTH - 1 {
+            if differs(x, y) {
+                changed += 1;
+                // An edge of the aliased image: some neighbour differs from this pixel there.
+                let c = aliased.pixel(x, y);
+                let edge = [(0i32, 1i32), (1, 0), (0, -1), (-1, 0)].iter().any(|(dx, dy)| {
+                    let n = aliased.pixel((x as i32 + dx) as u32, (y as i32 + dy) as u32);
+                    (0..3).any(|k| (n[k] - c[k]).abs() > 0.02)
+                });
+                assert!(edge, "MSAA changed the interior pixel ({x}, {y})");
+            }
+        }
+    }
+    assert!(changed > 200, "4x MSAA changed only {changed} pixels");
+}
+
+#[test]
+fn light_straight_above_gives_finite_matrices_and_a_depth_map() {
+    let mut scene = shadow_scene();
+    let light = scene.light.as_mut().unwrap();
+    light.position = [0.0, 8.0, 0.0];
+    light.orbit_deg_per_s = 0.0;
+    let state = FrameState::at(&scene, 0.0, 1.0).expect("host matrices stay finite");
+    let mut r = renderer(scene.clone(), "solutions");
+    let mut req = request(&scene, 0.0);
+    req.read_shadow_map = true;
+    let frame = r.render(&req).unwrap();
+    assert_eq!(frame.image.non_finite_count(), 0);
+    let map = frame.shadow_map.unwrap();
+    assert!(map.values.iter().all(|d| d.is_finite()));
+    let (index, &nearest) = map.values.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).unwrap();
+    assert!(nearest < 1.0, "the reference's degenerate look-at must still see the figure");
+    // Seen from straight above, the nearest point is the top of the head.
+    let (x, y) = ((index as u32 % map.size) as f64 + 0.5, (index as u32 / map.size) as f64 + 0.5);
+    let ndc = DVec3::new(x / map.size as f64 * 2.0 - 1.0, 1.0 - y / map.size as f64 * 2.0, nearest as f64);
+    let world = light_view_projection(&state).inverse().project_point3(ndc);
+    assert!(world.y > 2.0, "nearest texel at {world}, expected the head (y up to 2.4)");
+}
+
+#[test]
+fn a_broken_shader_keeps_the_last_good_one_rendering() {
+    let scene = shadow_scene();
+    let mut r = renderer(scene.clone(), "solutions");
+    let before = r.render(&request(&scene, T)).unwrap().image;
+
+    let dir = tempdir();
+    copy_lab(&root().join("solutions"), &dir);
+    let main = dir.join("shadow/shadow.wgsl");
+    let text = std::fs::read_to_string(&main)
+        .unwrap()
+        .replace("return eye_to_light * eye_position;", "return eye_to_light * ;");
+    std::fs::write(&main, text).unwrap();
+    let errors = r.load_shaders(&dir).unwrap_err();
+    assert!(errors[0].path.ends_with("shadow/shadow.wgsl"), "{errors:?}");
+
+    let after = r.render(&request(&scene, T)).unwrap().image;
+    assert_eq!(before.pixels, after.pixels, "the last good shaders must keep rendering");
+}
+
+fn tempdir() -> std::path::PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("shadelab-test-{}-{:?}", std::process::id(), std::thread::current().id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn copy_lab(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to.join("shadow")).unwrap();
+    for name in ["light.wgsl", "shadow.wgsl"] {
+        std::fs::copy(from.join("shadow").join(name), to.join("shadow").join(name)).unwrap();
+    }
+}
