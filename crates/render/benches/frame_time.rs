@@ -1,1 +1,91 @@
-fn main() {}
+//! Frame time of the shadow lab and shader reload time, printed as a table.
+//!
+//! `cargo bench -p shadelab-render --bench frame_time`. Frame time is render + readback of
+//! one frame at t = 2 s with the reference shaders (median and 95th percentile of 20 frames
+//! after 3 warm-up frames). Reload time is what a save costs the workbench: read the files,
+//! parse + validate with naga, create shader modules and pipelines.
+
+use shadelab_render::lab::{CheckedPrograms, Lab};
+use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene, workspace_root};
+use std::time::{Duration, Instant};
+
+const FRAMES: usize = 20;
+const WARMUP: usize = 3;
+
+fn percentile(samples: &mut [Duration], p: f64) -> Duration {
+    samples.sort();
+    samples[((samples.len() - 1) as f64 * p).round() as usize]
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.1}", d.as_secs_f64() * 1e3)
+}
+
+fn main() {
+    let root = workspace_root();
+    let started = Instant::now();
+    let gpu = Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)");
+    println!("adapter: {}", gpu.summary());
+    println!("adapter + device: {} ms", ms(started.elapsed()));
+
+    let scene = Scene::load(&root.join("tasks/scenes/shadow.json")).unwrap();
+    let mut renderer = Renderer::new(&gpu, scene.clone(), &root.join("assets")).unwrap();
+    renderer.load_shaders(&root.join("solutions")).unwrap();
+
+    println!("\nshadow lab, reference shaders, shadow map {0}x{0}, t = 2 s", scene.shadow().unwrap().map_size);
+    println!("{:>10} {:>5} {:>5} {:>12} {:>10} {:>14}", "size", "msaa", "pcf", "median ms", "p95 ms", "render-only ms");
+    for size in [512, 1024] {
+        for msaa in [Msaa::Off, Msaa::X4] {
+            for pcf in [false, true] {
+                let mut request = RenderRequest::new(&scene, size, size, 2.0);
+                request.msaa = msaa;
+                request.pcf = Some(pcf);
+                let mut total = Vec::new();
+                let mut render = Vec::new();
+                for i in 0..WARMUP + FRAMES {
+                    let t = Instant::now();
+                    let frame = renderer.render(&request).unwrap();
+                    if i >= WARMUP {
+                        total.push(t.elapsed());
+                        render.push(frame.timings.render);
+                    }
+                }
+                println!(
+                    "{:>10} {:>5} {:>5} {:>12} {:>10} {:>14}",
+                    format!("{size}x{size}"),
+                    msaa.samples(),
+                    if pcf { "3x3" } else { "off" },
+                    ms(percentile(&mut total, 0.5)),
+                    ms(percentile(&mut total, 0.95)),
+                    ms(percentile(&mut render, 0.5)),
+                );
+            }
+        }
+    }
+
+    println!("\nshader reload ({FRAMES} reloads of solutions/shadow; the first pays the JIT cache)");
+    let (mut read, mut check, mut create, mut whole) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..FRAMES {
+        let t0 = Instant::now();
+        let set = Lab::Shadow.load(&root.join("solutions")).unwrap();
+        let t1 = Instant::now();
+        let checked = CheckedPrograms::check(&set).unwrap();
+        let t2 = Instant::now();
+        renderer.set_checked_shaders(checked).unwrap();
+        let t3 = Instant::now();
+        read.push(t1 - t0);
+        check.push(t2 - t1);
+        create.push(t3 - t2);
+        whole.push(t3 - t0);
+    }
+    let first = whole[0];
+    println!("  read files         median {} ms", ms(percentile(&mut read, 0.5)));
+    println!("  parse + validate   median {} ms", ms(percentile(&mut check, 0.5)));
+    println!("  modules+pipelines  median {} ms", ms(percentile(&mut create, 0.5)));
+    println!(
+        "  total              median {} ms, p95 {} ms, first {} ms",
+        ms(percentile(&mut whole, 0.5)),
+        ms(percentile(&mut whole, 0.95)),
+        ms(first)
+    );
+}

@@ -26,10 +26,16 @@ pub use scene::{Msaa, Scene};
 
 use std::path::{Path, PathBuf};
 
-/// The checkout's root: where `tasks/`, `shaders/`, `solutions/` and `assets/` live.
+/// The checkout's root: where `tasks/`, `shaders/`, `solutions/` and `assets/` live. The
+/// current directory when it holds `tasks/` and `assets/` (a checkout, or an unpacked
+/// release), otherwise the checkout this crate was built from.
 pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .canonicalize()
-        .unwrap_or_else(|_| Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
+    if let Ok(cwd) = std::env::current_dir()
+        && cwd.join("tasks").is_dir()
+        && cwd.join("assets").is_dir()
+    {
+        return cwd;
+    }
+    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    built.canonicalize().unwrap_or(built)
 }

@@ -9,7 +9,9 @@ use crate::passes::bindings::Layouts;
 use crate::passes::depth_view::DepthViewPass;
 use crate::passes::lit::{LitPass, Output};
 use crate::passes::shadow_map::ShadowMap;
-use crate::passes::uniforms::{CameraUniform, LightUniform, ObjectUniform, ShadowParamsUniform, size_of};
+use crate::passes::uniforms::{
+    CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, size_of,
+};
 use crate::plan::{Plan, View};
 use crate::scene::{FrameState, Msaa, Scene};
 use crate::shader::{Diagnostic, ShaderSet};
@@ -309,7 +311,9 @@ impl Renderer {
                 Some(pipeline) => LitPass::encode(pipeline, &mut pass, &self.frame_bind_group, draws(false)),
                 None => {
                     let (near, far) = self.scene.shadow().map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
-                    self.depth_view.encode(device, &mut pass, samples, &self.shadow_map.view, near, far);
+                    let aspect = targets.width as f32 / targets.height as f32;
+                    let params = DepthViewUniform { near, far, aspect, _pad: 0.0 };
+                    self.depth_view.encode(device, &mut pass, samples, &self.shadow_map.view, params);
                 }
             }
         }

@@ -71,7 +71,8 @@ pub struct ObjectUniform {
 pub struct DepthViewUniform {
     pub near: f32,
     pub far: f32,
-    pub _pad: [f32; 2],
+    pub aspect: f32,
+    pub _pad: f32,
 }
 
 /// Byte size of a uniform struct, for bind group layouts and interface checks.

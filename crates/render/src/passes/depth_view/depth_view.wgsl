@@ -1,10 +1,11 @@
-// Debug view of the light's depth map, for checking Task 1: the map is drawn over the whole
-// viewport, its depth turned back into distance from the light so that near is black and the
-// far plane (where nothing was drawn) is white.
+// Debug view of the light's depth map, for checking Task 1: the (square) map is drawn as large
+// as the viewport allows, centred, its depth turned back into distance from the light so that
+// near is black and the far plane (where nothing was drawn) is white.
 
 struct DepthView {
     near: f32,
     far: f32,
+    aspect: f32,  // viewport width / height
 }
 
 @group(0) @binding(0) var depth_map: texture_depth_2d;
@@ -24,8 +25,14 @@ fn vs_fullscreen(@builtin(vertex_index) index: u32) -> VertexOutput {
 
 @fragment
 fn fs_depth_view(in: VertexOutput) -> @location(0) vec4<f32> {
+    // Letterbox: stretch the centred uv so that the map stays square.
+    let scale = max(vec2<f32>(params.aspect, 1.0 / params.aspect), vec2<f32>(1.0));
+    let uv = (in.uv - 0.5) * scale + 0.5;
+    if any(uv < vec2<f32>(0.0)) || any(uv >= vec2<f32>(1.0)) {
+        discard;
+    }
     let size = vec2<f32>(textureDimensions(depth_map));
-    let texel = vec2<u32>(clamp(in.uv * size, vec2<f32>(0.0), size - 1.0));
+    let texel = vec2<u32>(clamp(uv * size, vec2<f32>(0.0), size - 1.0));
     let depth = textureLoad(depth_map, texel, 0);
     // Invert the [0, 1] perspective depth: d = far (z - near) / (z (far - near)).
     let distance = params.near * params.far / (params.far - depth * (params.far - params.near));

@@ -72,19 +72,19 @@ impl DepthViewPass {
         })
     }
 
-    /// Draws `map` (a depth texture of a light camera with these near and far planes).
+    /// Draws `map`, the depth texture of a light camera with these near and far planes, into
+    /// a viewport of the given aspect ratio.
     pub fn encode(
         &mut self,
         device: &wgpu::Device,
         pass: &mut wgpu::RenderPass<'_>,
         samples: u32,
         map: &wgpu::TextureView,
-        near: f32,
-        far: f32,
+        params: DepthViewUniform,
     ) {
         let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("depth-map view"),
-            contents: bytemuck::bytes_of(&DepthViewUniform { near, far, _pad: [0.0; 2] }),
+            contents: bytemuck::bytes_of(&params),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
