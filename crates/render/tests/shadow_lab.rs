@@ -265,3 +265,53 @@ fn copy_lab(from: &std::path::Path, to: &std::path::Path) {
         std::fs::copy(from.join("shadow").join(name), to.join("shadow").join(name)).unwrap();
     }
 }
+
+#[test]
+fn a_receiver_that_opts_out_is_never_shadowed() {
+    let mut scene = shadow_scene();
+    let state = FrameState::at(&scene, T, f64::from(WIDTH) / f64::from(HEIGHT)).unwrap();
+    let (in_shadow, _) = probe_points(&state);
+    scene.objects.iter_mut().find(|o| o.name == "floor").unwrap().receives_shadow = false;
+    let mut r = renderer(scene.clone(), "solutions");
+    let mut req = request(&scene, T);
+    req.view = View::ShadowTerm;
+    let term = r.render(&req).unwrap();
+    assert_eq!(term.image.pixel(in_shadow.0, in_shadow.1)[0], 1.0);
+}
+
+/// Every vertex of the figure, projected with the host's light camera, lands on a texel whose
+/// stored depth is no farther than the vertex (it is either the visible surface or behind
+/// it). A light view that is mirrored, rotated or looks elsewhere puts vertices on background.
+#[test]
+fn depth_map_agrees_with_the_host_light_camera() {
+    let scene = shadow_scene();
+    let state = FrameState::at(&scene, T, 1.0).unwrap();
+    let mut r = renderer(scene.clone(), "solutions");
+    let mut req = request(&scene, T);
+    req.read_shadow_map = true;
+    let map = r.render(&req).unwrap().shadow_map.unwrap();
+
+    let figure = shadelab_render::mesh::MeshData::load_obj(&root().join("assets/meshes/figure.obj")).unwrap();
+    let model = state.objects.iter().find(|o| o.mesh == "figure.obj").unwrap().model;
+    let vp = light_view_projection(&state);
+    let mut checked = 0;
+    for v in figure.vertices.iter().step_by(7) {
+        let world = model.transform_point3(DVec3::from(v.position.map(f64::from)));
+        let clip = vp * world.extend(1.0);
+        let ndc = clip.truncate() / clip.w;
+        if ndc.x.abs() >= 1.0 || ndc.y.abs() >= 1.0 {
+            continue; // the lab's 30° light frustum cuts off the top of the head
+        }
+        let (x, y) = (((ndc.x * 0.5 + 0.5) * map.size as f64) as i64, ((0.5 - ndc.y * 0.5) * map.size as f64) as i64);
+        // The nearest stored depth around the texel: a silhouette vertex may sit just off the
+        // texels rasterisation covered.
+        let stored = (-1..=1)
+            .flat_map(|dy| (-1..=1).map(move |dx| (x + dx, y + dy)))
+            .filter(|(x, y)| (0..map.size as i64).contains(x) && (0..map.size as i64).contains(y))
+            .map(|(x, y)| map.at(x as u32, y as u32))
+            .fold(f32::INFINITY, f32::min);
+        assert!(stored <= ndc.z as f32 + 1e-5, "vertex {world} at depth {} but the map holds {stored}", ndc.z);
+        checked += 1;
+    }
+    assert!(checked > 500);
+}

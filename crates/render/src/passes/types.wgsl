@@ -36,6 +36,7 @@ struct Object {
     model_view: mat4x4<f32>,     // object -> eye
     normal_matrix: mat4x4<f32>,  // inverse transpose of model_view (upper 3x3)
     material: Material,
+    receives_shadow: u32,        // 0: the renderer ignores the shadow coefficient for it
 }
 
 struct VertexInput {

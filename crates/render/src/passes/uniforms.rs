@@ -64,6 +64,8 @@ pub struct ObjectUniform {
     pub model_view: Mat,
     pub normal_matrix: Mat,
     pub material: MaterialUniform,
+    pub receives_shadow: u32,
+    pub _pad: [u32; 3],
 }
 
 #[repr(C)]
@@ -128,6 +130,8 @@ impl ObjectUniform {
                 emission: [m.emission[0] as f32, m.emission[1] as f32, m.emission[2] as f32],
                 shininess: m.shininess as f32,
             },
+            receives_shadow: object.receives_shadow as u32,
+            _pad: [0; 3],
         })
     }
 }

@@ -17,6 +17,7 @@ pub struct ObjectState {
     pub normal_matrix: DMat4,
     pub material: Material,
     pub casts_shadow: bool,
+    pub receives_shadow: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -66,14 +67,16 @@ impl FrameState {
             }
         });
 
-        let place = |mesh: &str, model: DMat4, material: &Material, casts_shadow: bool| ObjectState {
-            mesh: mesh.to_owned(),
-            model,
-            model_view: view * model,
-            normal_matrix: math::normal_matrix(view * model),
-            material: material.clone(),
-            casts_shadow,
-        };
+        let place =
+            |mesh: &str, model: DMat4, material: &Material, casts_shadow: bool, receives_shadow: bool| ObjectState {
+                mesh: mesh.to_owned(),
+                model,
+                model_view: view * model,
+                normal_matrix: math::normal_matrix(view * model),
+                material: material.clone(),
+                casts_shadow,
+                receives_shadow,
+            };
         let mut objects: Vec<ObjectState> = scene
             .objects
             .iter()
@@ -82,12 +85,12 @@ impl FrameState {
                 let model = DMat4::from_translation(t.translation.into())
                     * DMat4::from_rotation_y((t.rotation_y_deg + o.spin_deg_per_s * time).to_radians())
                     * DMat4::from_scale(t.scale.into());
-                place(&o.mesh, model, &o.material, o.casts_shadow)
+                place(&o.mesh, model, &o.material, o.casts_shadow, o.receives_shadow)
             })
             .collect();
         if let (Some(l), Some(marker)) = (&light, scene.light.as_ref().and_then(|l| l.marker.as_ref())) {
             let model = DMat4::from_translation(l.position) * DMat4::from_scale(DVec3::splat(marker.radius));
-            objects.push(place(&marker.mesh, model, &Material::emissive([1.0; 3]), false));
+            objects.push(place(&marker.mesh, model, &Material::emissive([1.0; 3]), false, false));
         }
 
         let state = Self { time, view, inv_view, projection, light, objects };

@@ -98,6 +98,9 @@ pub struct Object {
     /// Drawn into the light's depth map.
     #[serde(default)]
     pub casts_shadow: bool,
+    /// Darkened where the depth map says it is in shadow; `false` lights it everywhere.
+    #[serde(default = "yes")]
+    pub receives_shadow: bool,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -176,6 +179,9 @@ impl From<Msaa> for u32 {
 
 fn up_y() -> [f64; 3] {
     [0.0, 1.0, 0.0]
+}
+fn yes() -> bool {
+    true
 }
 fn one() -> [f64; 3] {
     [1.0; 3]
