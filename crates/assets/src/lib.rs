@@ -4,9 +4,14 @@
 //! written by the `shadelab-assets` binary, and a test checks that the committed files are
 //! exactly what the generator produces today.
 
+pub mod cube;
 pub mod figure;
 pub mod mesh;
+pub mod rng;
 pub mod shapes;
+pub mod ship;
+pub mod starfield;
+pub mod textures;
 
 use std::path::{Path, PathBuf};
 
@@ -22,14 +27,37 @@ pub fn all_assets() -> Vec<Asset> {
         ("figure", figure::humanoid(), "humanoid figure, 3.9 units tall, feet at y = 0, facing -z"),
         ("plane", shapes::plane(4), "unit plane in xz at y = 0, normal +y, uv 0..1"),
         ("sphere", shapes::uv_sphere(24, 16), "unit sphere"),
+        ("sky_sphere", shapes::uv_sphere(48, 24).flipped(), "unit sphere facing inwards, seen from inside"),
+        ("ship", ship::ship(), "space ship, 7 x 0.6 x 2.8, nose towards +x"),
     ];
-    meshes
+    let mut assets: Vec<Asset> = meshes
         .into_iter()
         .map(|(name, mesh, what)| Asset {
             relative_path: Path::new("meshes").join(format!("{name}.obj")),
             contents: mesh.to_obj(what).into_bytes(),
         })
-        .collect()
+        .collect();
+    for (face, image) in cube::FACE_NAMES.iter().zip(starfield::faces(starfield::FACE_SIZE)) {
+        assets.push(Asset {
+            relative_path: Path::new("textures/starfield").join(format!("{face}.png")),
+            contents: png(&image),
+        });
+    }
+    assets.push(Asset {
+        relative_path: "textures/checkerboard.png".into(),
+        contents: png(&textures::checkerboard(512, 8)),
+    });
+    assets
+}
+
+/// PNG bytes; the encoder is deterministic, so the bytes are too.
+fn png<P: image::PixelWithColorType>(image: &image::ImageBuffer<P, Vec<P::Subpixel>>) -> Vec<u8>
+where
+    [P::Subpixel]: image::EncodableLayout,
+{
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image.write_to(&mut bytes, image::ImageFormat::Png).expect("PNG encoding into memory cannot fail");
+    bytes.into_inner()
 }
 
 /// The `assets/` folder of this checkout.

@@ -27,6 +27,17 @@ impl Mesh {
         self.indices.extend(other.indices.iter().map(|&i| base + i));
     }
 
+    /// The same surface seen from the other side: normals negated, winding reversed.
+    pub fn flipped(mut self) -> Self {
+        for n in &mut self.normals {
+            *n = -*n;
+        }
+        for tri in self.indices.chunks_exact_mut(3) {
+            tri.swap(1, 2);
+        }
+        self
+    }
+
     /// Axis-aligned bounds `(min, max)`.
     pub fn bounds(&self) -> (Vec3, Vec3) {
         self.positions
