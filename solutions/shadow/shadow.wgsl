@@ -114,16 +114,23 @@ fn phong(eye_position: vec3<f32>, eye_normal: vec3<f32>) -> Phong {
     );
 }
 
+// The shadow coefficient of a fragment, as the lab's switches choose it (no task here; the
+// shadow-term view calls it too).
+fn fragment_shadow(light_clip: vec4<f32>) -> f32 {
+    if object.receives_shadow == 0u {
+        return 1.0;
+    }
+    let coords = shadow_map_coords(light_clip);
+    if shadow.pcf_enabled != 0u {
+        return shadow_coefficient_pcf(coords);
+    }
+    return shadow_coefficient(coords);
+}
+
 @fragment
 fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
     let terms = phong(in.eye_position, in.eye_normal);
-    let coords = shadow_map_coords(in.light_clip);
-    var shadow_coeff: f32;
-    if shadow.pcf_enabled != 0u {
-        shadow_coeff = shadow_coefficient_pcf(coords);
-    } else {
-        shadow_coeff = shadow_coefficient(coords);
-    }
+    let shadow_coeff = fragment_shadow(in.light_clip);
     let colour = shade(terms.ambient, terms.diffuse, terms.specular, object.material.emission, shadow_coeff);
     return vec4<f32>(colour, 1.0);
 }

@@ -1,19 +1,24 @@
 //! The labs shadelab teaches, the files a student edits in each, and their compiled programs.
 
 use crate::gpu::Gpu;
-use crate::passes::bindings::Layouts;
-use crate::passes::{lit, shadow_map};
-use crate::shader::{self, CheckedModule, Diagnostic, ShaderSet};
+use crate::passes::bindings::{self, Layouts};
+use crate::passes::mesh_pass::MeshPass;
+use crate::passes::{environment, lit, shadow_map, textured};
+use crate::shader::{self, Binding, CheckedModule, Diagnostic, ShaderSet};
 use std::path::Path;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Lab {
     /// Shadow mapping: Tasks 1.1, 2.1–2.5 and the PCF extra.
     Shadow,
+    /// Environment mapping: Tasks 3.1–3.3.
+    Envmap,
+    /// The texture-filtering demonstration: no student code, the renderer's own shader.
+    Filtering,
 }
 
 impl Lab {
-    pub const ALL: &[Lab] = &[Lab::Shadow];
+    pub const ALL: &[Lab] = &[Lab::Shadow, Lab::Envmap, Lab::Filtering];
 
     pub fn from_name(name: &str) -> Result<Self, String> {
         Self::ALL.iter().copied().find(|lab| lab.name() == name).ok_or_else(|| {
@@ -26,6 +31,8 @@ impl Lab {
     pub fn name(self) -> &'static str {
         match self {
             Lab::Shadow => "shadow",
+            Lab::Envmap => "envmap",
+            Lab::Filtering => "filtering",
         }
     }
 
@@ -33,6 +40,17 @@ impl Lab {
     pub fn files(self) -> &'static [&'static str] {
         match self {
             Lab::Shadow => &["light.wgsl", "shadow.wgsl"],
+            Lab::Envmap => &["envmap.wgsl"],
+            Lab::Filtering => &[],
+        }
+    }
+
+    /// What the lab's main pass binds in group 0 (and the object in group 1).
+    pub fn main_pass_bindings(self) -> &'static [Binding] {
+        match self {
+            Lab::Shadow => bindings::LIT,
+            Lab::Envmap => bindings::ENVIRONMENT,
+            Lab::Filtering => bindings::TEXTURED,
         }
     }
 
@@ -44,45 +62,84 @@ impl Lab {
 
 /// A lab's modules parsed, validated and checked against their passes: CPU work only, so it
 /// can run off the UI thread before anything touches the device.
-pub struct CheckedPrograms {
-    shadow_map: CheckedModule,
-    lit: CheckedModule,
+pub enum CheckedPrograms {
+    Shadow { shadow_map: CheckedModule, lit: CheckedModule },
+    Envmap { main: CheckedModule },
+    Filtering { main: CheckedModule },
 }
 
 impl CheckedPrograms {
-    /// Checks every module of the lab; diagnostics of all modules are returned together,
-    /// each reported once even when two modules share the faulty file.
+    /// Checks every module of the set's lab; diagnostics of all modules are returned
+    /// together, each once even when two modules share the faulty file.
     pub fn check(set: &ShaderSet) -> Result<Self, Vec<Diagnostic>> {
-        let (Some(light), Some(main)) = (set.get("light.wgsl"), set.get("shadow.wgsl")) else {
-            let path = set.root.join(&set.lab);
-            return Err(vec![Diagnostic::whole_file(&path, shader::Stage::Load, "not a shadow-lab folder".into())]);
-        };
-        let shadow_map = shader::check(&shadow_map::sources(light), &shadow_map::SPEC);
-        let lit = shader::check(&lit::sources(light, main), &lit::SPEC);
-        match (shadow_map, lit) {
-            (Ok(shadow_map), Ok(lit)) => Ok(Self { shadow_map, lit }),
-            (a, b) => {
-                let mut all: Vec<Diagnostic> = Vec::new();
-                for d in a.err().into_iter().chain(b.err()).flatten() {
-                    if !all.contains(&d) {
-                        all.push(d);
+        let folder = set.root.join(&set.lab);
+        let not_a_lab = |message: String| vec![Diagnostic::whole_file(&folder, shader::Stage::Load, message)];
+        let file = |name: &str| set.get(name).ok_or_else(|| not_a_lab(format!("no {name} in this folder")));
+        match Lab::from_name(&set.lab).map_err(not_a_lab)? {
+            Lab::Shadow => {
+                let (light, main) = (file("light.wgsl")?, file("shadow.wgsl")?);
+                let shadow_map = shader::check(&shadow_map::sources(light), &shadow_map::SPEC);
+                let lit = shader::check(&lit::sources(light, main), &lit::SPEC);
+                match (shadow_map, lit) {
+                    (Ok(shadow_map), Ok(lit)) => Ok(Self::Shadow { shadow_map, lit }),
+                    (a, b) => {
+                        let mut all: Vec<Diagnostic> = Vec::new();
+                        for d in a.err().into_iter().chain(b.err()).flatten() {
+                            if !all.contains(&d) {
+                                all.push(d);
+                            }
+                        }
+                        Err(all)
                     }
                 }
-                Err(all)
             }
+            Lab::Envmap => {
+                let main = shader::check(&environment::sources(file("envmap.wgsl")?), &environment::SPEC)?;
+                Ok(Self::Envmap { main })
+            }
+            Lab::Filtering => Ok(Self::Filtering { main: shader::check(&textured::sources(), &textured::SPEC)? }),
         }
     }
 
     /// Creates shader modules and pipelines on the device.
     pub fn create(self, gpu: &Gpu, layouts: &Layouts, samples: u32) -> Result<Programs, Vec<Diagnostic>> {
-        let shadow_map = shadow_map::ShadowMapPass::new(gpu, layouts, &self.shadow_map).map_err(|d| vec![d])?;
-        let lit = lit::LitPass::new(gpu, layouts, self.lit, samples).map_err(|d| vec![d])?;
-        Ok(Programs { shadow_map, lit })
+        let one = |d| vec![d];
+        Ok(match self {
+            Self::Shadow { shadow_map, lit } => Programs::Shadow {
+                shadow_map: shadow_map::ShadowMapPass::new(gpu, layouts, &shadow_map).map_err(one)?,
+                main: MeshPass::new(gpu, layouts, lit, "main", lit::ENTRY_POINTS, samples).map_err(one)?,
+            },
+            Self::Envmap { main } => Programs::Envmap {
+                main: MeshPass::new(gpu, layouts, main, "environment", environment::ENTRY_POINTS, samples)
+                    .map_err(one)?,
+            },
+            Self::Filtering { main } => Programs::Filtering {
+                main: MeshPass::new(gpu, layouts, main, "textured", textured::ENTRY_POINTS, samples).map_err(one)?,
+            },
+        })
     }
 }
 
 /// A lab's pipelines, ready to draw.
-pub struct Programs {
-    pub shadow_map: shadow_map::ShadowMapPass,
-    pub lit: lit::LitPass,
+pub enum Programs {
+    Shadow { shadow_map: shadow_map::ShadowMapPass, main: MeshPass },
+    Envmap { main: MeshPass },
+    Filtering { main: MeshPass },
+}
+
+impl Programs {
+    pub fn main(&mut self) -> &mut MeshPass {
+        match self {
+            Programs::Shadow { main, .. } | Programs::Envmap { main } | Programs::Filtering { main } => main,
+        }
+    }
+
+    /// The fragment entry point of the main pass for the final image.
+    pub fn final_entry(&self) -> &'static str {
+        match self {
+            Programs::Shadow { .. } => lit::ENTRY_POINTS.1,
+            Programs::Envmap { .. } => environment::ENTRY_POINTS.1,
+            Programs::Filtering { .. } => textured::ENTRY_POINTS.1,
+        }
+    }
 }

@@ -16,6 +16,7 @@ pub mod renderer;
 pub mod scene;
 pub mod shader;
 pub mod target;
+pub mod texture;
 
 pub use frame::{DepthImage, FloatImage, Frame};
 pub use gpu::Gpu;

@@ -7,15 +7,18 @@ use crate::math::NonFiniteMatrix;
 use crate::mesh::{GpuMesh, MeshData, MeshError};
 use crate::passes::bindings::Layouts;
 use crate::passes::depth_view::DepthViewPass;
-use crate::passes::lit::{LitPass, Output};
+use crate::passes::lit;
+use crate::passes::mesh_pass::MeshPass;
+use crate::passes::mipmap::MipGenerator;
 use crate::passes::shadow_map::ShadowMap;
 use crate::passes::uniforms::{
-    CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, size_of,
+    CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
 use crate::plan::{Plan, View};
-use crate::scene::{FrameState, Msaa, Scene};
+use crate::scene::{FrameState, Msaa, Sampling, Scene};
 use crate::shader::{Diagnostic, ShaderSet};
 use crate::target::{self, Targets};
+use crate::texture::{self, SampledTexture, TextureData, TextureError};
 use std::collections::HashMap;
 use std::path::Path;
 use std::time::Instant;
@@ -31,13 +34,27 @@ pub struct RenderRequest {
     pub view: View,
     /// Overrides the scene's PCF switch.
     pub pcf: Option<bool>,
+    /// Overrides the scene's texture filtering (the lab's M and I keys).
+    pub sampling: Option<Sampling>,
+    /// Shows which mip level is read, by colouring each level (texture-filtering scene).
+    pub mip_debug: bool,
     /// Also read the light's depth map back into [`Frame::shadow_map`].
     pub read_shadow_map: bool,
 }
 
 impl RenderRequest {
     pub fn new(scene: &Scene, width: u32, height: u32, time: f64) -> Self {
-        Self { time, width, height, msaa: scene.msaa, view: View::Final, pcf: None, read_shadow_map: false }
+        Self {
+            time,
+            width,
+            height,
+            msaa: scene.msaa,
+            view: View::Final,
+            pcf: None,
+            sampling: None,
+            mip_debug: false,
+            read_shadow_map: false,
+        }
     }
 }
 
@@ -45,6 +62,8 @@ impl RenderRequest {
 pub enum RenderError {
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    #[error(transparent)]
+    Texture(#[from] TextureError),
     #[error(transparent)]
     Matrix(#[from] NonFiniteMatrix),
     #[error("{}", .0.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("\n"))]
@@ -61,12 +80,38 @@ pub enum RenderError {
     Readback(#[from] target::ReadbackError),
 }
 
-/// Per-object GPU state: its uniform buffer and the bind group that shows it to both passes.
+/// Per-object GPU state: its uniform buffer and the bind group that shows it to every pass.
 struct ObjectSlot {
     mesh: String,
     casts_shadow: bool,
     buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+}
+
+/// What the shadow lab adds: the light, the depth map and the samplers that read it.
+struct ShadowResources {
+    light: wgpu::Buffer,
+    params: wgpu::Buffer,
+    map: ShadowMap,
+    light_bind_group: wgpu::BindGroup,
+    nearest: wgpu::Sampler,
+    compare: wgpu::Sampler,
+}
+
+/// What a textured lab adds: the texture (with mips once they are asked for), the mip-level
+/// debug texture (made when first shown) and the texture parameters.
+struct TextureResources {
+    data: TextureData,
+    texture: SampledTexture,
+    mip_colours: Option<SampledTexture>,
+    params: wgpu::Buffer,
+}
+
+/// Group 0 depends on the sampler settings and the debug mode; it is rebuilt when they change.
+#[derive(Clone, Copy, PartialEq, Eq)]
+struct FrameKey {
+    sampling: Sampling,
+    mip_debug: bool,
 }
 
 pub struct Renderer {
@@ -77,24 +122,32 @@ pub struct Renderer {
     meshes: HashMap<String, GpuMesh>,
     objects: Vec<ObjectSlot>,
     camera: wgpu::Buffer,
-    light: wgpu::Buffer,
-    shadow_params: wgpu::Buffer,
-    shadow_map: ShadowMap,
-    frame_bind_group: wgpu::BindGroup,
-    light_bind_group: wgpu::BindGroup,
+    shadow: Option<ShadowResources>,
+    texture: Option<TextureResources>,
+    frame: Option<(FrameKey, wgpu::BindGroup)>,
     depth_view: DepthViewPass,
+    mip_generator: MipGenerator,
     programs: Option<Programs>,
     targets: Option<Targets>,
 }
 
+fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
 impl Renderer {
-    /// Uploads the scene's meshes and creates its buffers; shaders come with
+    /// Uploads the scene's meshes and textures and creates its buffers; shaders come with
     /// [`Renderer::set_shaders`].
     pub fn new(gpu: &Gpu, scene: Scene, assets: &Path) -> Result<Self, RenderError> {
         scene.validate().map_err(RenderError::Scene)?;
         let lab = Lab::from_name(&scene.lab).map_err(RenderError::Scene)?;
         let device = &gpu.device;
-        let layouts = Layouts::new(device);
+        let layouts = Layouts::new(device, lab.main_pass_bindings());
 
         let state = FrameState::at(&scene, 0.0, 1.0)?;
         let mut meshes = HashMap::new();
@@ -104,19 +157,11 @@ impl Renderer {
                 meshes.insert(object.mesh.clone(), GpuMesh::upload(device, &object.mesh, &data));
             }
         }
-        let uniform = |label: &str, size: u64| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
-        };
         let objects = state
             .objects
             .iter()
             .map(|o| {
-                let buffer = uniform(&o.mesh, size_of::<ObjectUniform>());
+                let buffer = uniform_buffer(device, &o.mesh, size_of::<ObjectUniform>());
                 let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(&o.mesh),
                     layout: &layouts.object,
@@ -126,70 +171,41 @@ impl Renderer {
             })
             .collect();
 
-        let camera = uniform("camera", size_of::<CameraUniform>());
-        let light = uniform("light", size_of::<LightUniform>());
-        let shadow_params = uniform("shadow params", size_of::<ShadowParamsUniform>());
-        // A scene without a shadow-casting light still binds a map: 1x1 and cleared to the
-        // far plane, so everything is lit.
-        let plan = Plan::new(&scene, View::Final);
-        let map_size = plan.passes.iter().find_map(|p| match p {
-            crate::plan::Pass::ShadowMap { size } => Some(*size),
-            _ => None,
-        });
-        let shadow_map = ShadowMap::new(device, map_size.unwrap_or(1));
-        let sampler = |label: &str, compare| {
-            device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some(label),
-                address_mode_u: wgpu::AddressMode::ClampToEdge,
-                address_mode_v: wgpu::AddressMode::ClampToEdge,
-                mag_filter: wgpu::FilterMode::Nearest,
-                min_filter: wgpu::FilterMode::Nearest,
-                compare,
-                ..Default::default()
-            })
+        let mip_generator = MipGenerator::new(gpu, texture::FORMAT).map_err(RenderError::Shaders)?;
+        let shadow = (lab == Lab::Shadow).then(|| ShadowResources::new(gpu, &scene, &layouts));
+        let texture = match (lab, &scene.texture) {
+            (Lab::Shadow, _) => None,
+            (_, None) => return Err(RenderError::Scene(format!("the {} lab needs a `texture`", lab.name()))),
+            (_, Some(t)) => {
+                let data = TextureData::load(assets, &t.source)?;
+                if (lab == Lab::Envmap) != data.cube {
+                    let want = if lab == Lab::Envmap { "a cube map" } else { "an image" };
+                    return Err(RenderError::Scene(format!("the {} lab samples {want}", lab.name())));
+                }
+                let texture = SampledTexture::upload(gpu, &data, t.sampling.mipmaps.then_some(&mip_generator));
+                let params = uniform_buffer(device, "texture params", size_of::<TextureParamsUniform>());
+                let uniform = TextureParamsUniform { uv_repeat: t.uv_repeat as f32, _pad: [0.0; 3] };
+                gpu.queue.write_buffer(&params, 0, bytemuck::bytes_of(&uniform));
+                Some(TextureResources { data, texture, mip_colours: None, params })
+            }
         };
-        let shadow_sampler = sampler("shadow sampler", None);
-        let shadow_compare = sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual));
-        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &layouts.frame,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: shadow_params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&shadow_map.view) },
-                wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(&shadow_sampler) },
-                wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&shadow_compare) },
-            ],
-        });
-        let light_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow-pass light"),
-            layout: &layouts.light,
-            entries: &[wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() }],
-        });
-        let depth_view = DepthViewPass::new(gpu).map_err(RenderError::Shaders)?;
 
-        let renderer = Self {
+        Ok(Self {
             gpu: gpu.clone(),
+            camera: uniform_buffer(device, "camera", size_of::<CameraUniform>()),
+            depth_view: DepthViewPass::new(gpu).map_err(RenderError::Shaders)?,
             scene,
             lab,
             layouts,
             meshes,
             objects,
-            camera,
-            light,
-            shadow_params,
-            shadow_map,
-            frame_bind_group,
-            light_bind_group,
-            depth_view,
+            shadow,
+            texture,
+            frame: None,
+            mip_generator,
             programs: None,
             targets: None,
-        };
-        if map_size.is_none() {
-            renderer.clear_shadow_map();
-        }
-        Ok(renderer)
+        })
     }
 
     pub fn scene(&self) -> &Scene {
@@ -220,8 +236,12 @@ impl Renderer {
         self.set_shaders(&set)
     }
 
-    pub fn plan(&self, view: View) -> Plan {
-        Plan::new(&self.scene, view)
+    pub fn plan(&self, request: &RenderRequest) -> Plan {
+        Plan::new(&self.scene, request.view, self.sampling(request))
+    }
+
+    fn sampling(&self, request: &RenderRequest) -> Sampling {
+        request.sampling.or(self.scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default()
     }
 
     pub fn render(&mut self, request: &RenderRequest) -> Result<Frame, RenderError> {
@@ -230,19 +250,24 @@ impl Renderer {
         if !(1..=max).contains(&width) || !(1..=max).contains(&height) {
             return Err(RenderError::Viewport { width, height, max });
         }
+        let sampling = self.sampling(request);
+        sampling.validate().map_err(RenderError::Scene)?;
         let samples = request.msaa.samples();
         let state = FrameState::at(&self.scene, request.time, f64::from(width) / f64::from(height))?;
-        let plan = self.plan(request.view);
+        let plan = self.plan(request);
 
         let queue = &self.gpu.queue;
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&CameraUniform::new(&state)?));
-        queue.write_buffer(&self.light, 0, bytemuck::bytes_of(&LightUniform::new(&state)?));
-        let pcf = request.pcf.unwrap_or_else(|| self.scene.shadow().is_some_and(|s| s.pcf));
-        let params = ShadowParamsUniform::new(self.scene.shadow(), pcf);
-        queue.write_buffer(&self.shadow_params, 0, bytemuck::bytes_of(&params));
+        if let Some(shadow) = &self.shadow {
+            queue.write_buffer(&shadow.light, 0, bytemuck::bytes_of(&LightUniform::new(&state)?));
+            let pcf = request.pcf.unwrap_or_else(|| self.scene.shadow().is_some_and(|s| s.pcf));
+            let params = ShadowParamsUniform::new(self.scene.shadow(), pcf);
+            queue.write_buffer(&shadow.params, 0, bytemuck::bytes_of(&params));
+        }
         for (slot, object) in self.objects.iter().zip(&state.objects) {
             queue.write_buffer(&slot.buffer, 0, bytemuck::bytes_of(&ObjectUniform::new(object)?));
         }
+        self.prepare_frame_bind_group(FrameKey { sampling, mip_debug: request.mip_debug });
 
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height, t.samples) != (width, height, samples)) {
             self.targets = Some(Targets::new(&self.gpu.device, width, height, samples));
@@ -266,13 +291,68 @@ impl Renderer {
         let started = Instant::now();
         let targets = self.targets.as_ref().expect("targets were just created");
         let image = FloatImage { width, height, pixels: target::read_rgba16f(&self.gpu, &targets.color)? };
-        let shadow_map = if request.read_shadow_map && plan.has_shadow_map() {
-            let values = target::read_depth32(&self.gpu, &self.shadow_map.texture)?;
-            Some(DepthImage { size: self.shadow_map.size, values })
-        } else {
-            None
+        let shadow_map = match &self.shadow {
+            Some(shadow) if request.read_shadow_map && plan.has_shadow_map() => {
+                let values = target::read_depth32(&self.gpu, &shadow.map.texture)?;
+                Some(DepthImage { size: shadow.map.size, values })
+            }
+            _ => None,
         };
         Ok(Frame { image, shadow_map, timings: Timings { render, readback: started.elapsed() } })
+    }
+
+    /// Makes group 0 for `key`, generating mip levels the first time a render samples them.
+    fn prepare_frame_bind_group(&mut self, key: FrameKey) {
+        if self.frame.as_ref().is_some_and(|(k, _)| *k == key) {
+            return;
+        }
+        let device = &self.gpu.device;
+        if let Some(t) = &mut self.texture {
+            if key.sampling.mipmaps && !t.texture.has_mips() {
+                t.texture = SampledTexture::upload(&self.gpu, &t.data, Some(&self.mip_generator));
+            }
+            if key.mip_debug && t.mip_colours.is_none() {
+                t.mip_colours = Some(SampledTexture::mip_level_colours(&self.gpu, &t.data));
+            }
+        }
+        let camera = wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() };
+        let bind_group = match (&self.shadow, &self.texture) {
+            (Some(s), _) => device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("frame"),
+                layout: &self.layouts.frame,
+                entries: &[
+                    camera,
+                    wgpu::BindGroupEntry { binding: 1, resource: s.light.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 2, resource: s.params.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&s.map.view) },
+                    wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(&s.nearest) },
+                    wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&s.compare) },
+                ],
+            }),
+            (None, Some(t)) => {
+                let shown = match (&t.mip_colours, key.mip_debug) {
+                    (Some(colours), true) => colours,
+                    _ => &t.texture,
+                };
+                let view = shown.view(key.sampling.mipmaps);
+                let sampler = shown.sampler(device, key.sampling);
+                let mut entries = vec![
+                    camera,
+                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
+                    wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&sampler) },
+                ];
+                if self.lab == Lab::Filtering {
+                    entries.push(wgpu::BindGroupEntry { binding: 3, resource: t.params.as_entire_binding() });
+                }
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("frame"),
+                    layout: &self.layouts.frame,
+                    entries: &entries,
+                })
+            }
+            (None, None) => unreachable!("Renderer::new gives every lab its resources"),
+        };
+        self.frame = Some((key, bind_group));
     }
 
     fn encode(
@@ -283,14 +363,17 @@ impl Renderer {
         samples: u32,
     ) -> Result<(), RenderError> {
         let programs = self.programs.as_mut().ok_or(RenderError::NoShaders)?;
-        let output = match request.view {
-            View::Final => Some(Output::Colour),
-            View::ShadowTerm => Some(Output::ShadowTerm),
-            View::DepthMap => None,
+        let fragment = match request.view {
+            View::Final => Some(programs.final_entry()),
+            View::ShadowTerm if self.lab == Lab::Shadow => Some(lit::SHADOW_TERM),
+            View::ShadowTerm | View::DepthMap if self.lab != Lab::Shadow => {
+                return Err(RenderError::Scene(format!("the {} lab has no light depth map", self.lab.name())));
+            }
+            _ => None,
         };
-        let lit_pipeline = match output {
-            Some(output) => Some(
-                programs.lit.pipeline(&self.gpu, output, samples).map_err(|d| RenderError::Shaders(vec![d]))?.clone(),
+        let main_pipeline = match fragment {
+            Some(entry) => Some(
+                programs.main().pipeline(&self.gpu, entry, samples).map_err(|d| RenderError::Shaders(vec![d]))?.clone(),
             ),
             None => None,
         };
@@ -301,41 +384,71 @@ impl Renderer {
                 .filter(move |o| !casters_only || o.casts_shadow)
                 .map(|o| (&self.meshes[&o.mesh], &o.bind_group))
         };
-        if plan.has_shadow_map() {
-            programs.shadow_map.encode(&mut encoder, &self.shadow_map, &self.light_bind_group, draws(true));
+        if let (Programs::Shadow { shadow_map, .. }, Some(shadow)) = (&*programs, &self.shadow)
+            && plan.has_shadow_map()
+        {
+            shadow_map.encode(&mut encoder, &shadow.map, &shadow.light_bind_group, draws(true));
         }
         let targets = self.targets.as_ref().expect("targets exist before encoding");
+        let frame = &self.frame.as_ref().expect("the frame bind group is prepared before encoding").1;
         {
             let mut pass = targets.begin_pass(&mut encoder, self.scene.clear_color);
-            match &lit_pipeline {
-                Some(pipeline) => LitPass::encode(pipeline, &mut pass, &self.frame_bind_group, draws(false)),
-                None => {
+            match (&main_pipeline, &self.shadow) {
+                (Some(pipeline), _) => MeshPass::encode(pipeline, &mut pass, frame, draws(false)),
+                (None, Some(shadow)) => {
                     let (near, far) = self.scene.shadow().map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
                     let aspect = targets.width as f32 / targets.height as f32;
                     let params = DepthViewUniform { near, far, aspect, _pad: 0.0 };
-                    self.depth_view.encode(device, &mut pass, samples, &self.shadow_map.view, params);
+                    self.depth_view.encode(device, &mut pass, samples, &shadow.map.view, params);
                 }
+                (None, None) => unreachable!("only the shadow lab has a depth-map view"),
             }
         }
         self.gpu.queue.submit([encoder.finish()]);
         Ok(())
     }
 
-    /// Clears the shadow map to the far plane (1.0): what a scene without casters samples.
-    fn clear_shadow_map(&self) {
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("clear shadow map"),
-            color_attachments: &[],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &self.shadow_map.view,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
+    /// The lab's sampled texture, for tests and tools that inspect its mip levels.
+    pub fn sampled_texture(&self) -> Option<&wgpu::Texture> {
+        self.texture.as_ref().map(|t| &t.texture.texture)
+    }
+}
+
+impl ShadowResources {
+    fn new(gpu: &Gpu, scene: &Scene, layouts: &Layouts) -> Self {
+        let device = &gpu.device;
+        let light = uniform_buffer(device, "light", size_of::<LightUniform>());
+        let params = uniform_buffer(device, "shadow params", size_of::<ShadowParamsUniform>());
+        // A scene without a shadow-casting light still binds a map: 1x1 and cleared to the
+        // far plane, so everything is lit.
+        let size = Plan::new(scene, View::Final, Sampling::default()).shadow_map_size();
+        let map = ShadowMap::new(device, size.unwrap_or(1));
+        if size.is_none() {
+            map.clear(gpu);
+        }
+        let sampler = |label: &str, compare| {
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some(label),
+                address_mode_u: wgpu::AddressMode::ClampToEdge,
+                address_mode_v: wgpu::AddressMode::ClampToEdge,
+                mag_filter: wgpu::FilterMode::Nearest,
+                min_filter: wgpu::FilterMode::Nearest,
+                compare,
+                ..Default::default()
+            })
+        };
+        let light_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow-pass light"),
+            layout: &layouts.light,
+            entries: &[wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() }],
         });
-        self.gpu.queue.submit([encoder.finish()]);
+        Self {
+            light,
+            params,
+            map,
+            light_bind_group,
+            nearest: sampler("shadow sampler", None),
+            compare: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual)),
+        }
     }
 }

@@ -90,14 +90,23 @@ pub enum ReadbackError {
     Map(String),
 }
 
-/// Copies a single-sampled 2D texture (or its depth aspect) to the CPU, rows unpadded.
+/// Which part of a texture to read.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Subresource {
+    pub level: u32,
+    pub layer: u32,
+}
+
+/// Copies one level of one layer of a single-sampled texture (or its depth aspect) to the
+/// CPU, rows unpadded.
 fn read_texture(
     gpu: &Gpu,
     texture: &wgpu::Texture,
+    at: Subresource,
     aspect: wgpu::TextureAspect,
     bytes_per_texel: u32,
 ) -> Result<Vec<u8>, ReadbackError> {
-    let (width, height) = (texture.width(), texture.height());
+    let (width, height) = ((texture.width() >> at.level).max(1), (texture.height() >> at.level).max(1));
     let row = width * bytes_per_texel;
     let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
@@ -108,7 +117,12 @@ fn read_texture(
     });
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect },
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: at.level,
+            origin: wgpu::Origin3d { x: 0, y: 0, z: at.layer },
+            aspect,
+        },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
             layout: wgpu::TexelCopyBufferLayout {
@@ -141,7 +155,7 @@ fn read_texture(
 
 /// RGBA as f32 from an `Rgba16Float` texture.
 pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<[f32; 4]>, ReadbackError> {
-    let bytes = read_texture(gpu, texture, wgpu::TextureAspect::All, 8)?;
+    let bytes = read_texture(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8)?;
     Ok(bytes
         .chunks_exact(8)
         .map(|px| std::array::from_fn(|c| half::f16::from_le_bytes([px[2 * c], px[2 * c + 1]]).to_f32()))
@@ -150,6 +164,11 @@ pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<[f32; 4]>,
 
 /// Depth values from a `Depth32Float` texture.
 pub fn read_depth32(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<f32>, ReadbackError> {
-    let bytes = read_texture(gpu, texture, wgpu::TextureAspect::DepthOnly, 4)?;
+    let bytes = read_texture(gpu, texture, Subresource::default(), wgpu::TextureAspect::DepthOnly, 4)?;
     Ok(bytemuck::pod_collect_to_vec(&bytes))
+}
+
+/// RGBA8 texels of one level and layer of an `Rgba8Unorm` texture.
+pub fn read_rgba8(gpu: &Gpu, texture: &wgpu::Texture, at: Subresource) -> Result<Vec<u8>, ReadbackError> {
+    read_texture(gpu, texture, at, wgpu::TextureAspect::All, 4)
 }

@@ -80,7 +80,8 @@ fn run(args: Args) -> Result<ExitCode, String> {
         ViewArg::ShadowTerm => View::ShadowTerm,
     };
     if args.plan {
-        for pass in shadelab_render::plan::Plan::new(&scene, view).passes {
+        let sampling = scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
+        for pass in shadelab_render::plan::Plan::new(&scene, view, sampling).passes {
             println!("{pass}");
         }
         return Ok(ExitCode::SUCCESS);

@@ -1,13 +1,22 @@
 //! The render passes, one module each, with the WGSL the renderer itself owns next to them.
 //!
 //! - [`shadow_map`]: casters drawn from the light into a depth texture (uses Task 1.1).
-//! - [`lit`]: the main pass, the student's Phong + shadow shader (Tasks 2.x).
+//! - [`lit`]: the shadow lab's main pass, the student's Phong + shadow shader (Tasks 2.x).
+//! - [`environment`]: the environment lab's pass, the student's cube-map shader (Tasks 3.x).
+//! - [`textured`]: the texture-filtering scene's unlit textured floor.
+//! - [`mipmap`]: mip levels rendered by downsampling (WebGPU has no `generateMipmap`).
 //! - [`depth_view`]: the light's depth map shown on screen, to check Task 1.
+//!
+//! [`mesh_pass`] is what lit, environment and textured share: drawing the scene's meshes.
 
 pub mod bindings;
 pub mod depth_view;
+pub mod environment;
 pub mod lit;
+pub mod mesh_pass;
+pub mod mipmap;
 pub mod shadow_map;
+pub mod textured;
 pub mod uniforms;
 
 use crate::shader::SourceFile;

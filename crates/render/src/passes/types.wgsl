@@ -1,4 +1,4 @@
-// Types shared by every pass of the shadow-mapping lab. The renderer puts this file in front
+// Types shared by the passes of every lab. The renderer puts this file in front
 // of the lab's shaders, so they can use these structs without declaring them. The host fills
 // the uniform buffers with exactly this layout (see crates/render/src/passes/uniforms.rs).
 
@@ -37,6 +37,7 @@ struct Object {
     normal_matrix: mat4x4<f32>,  // inverse transpose of model_view (upper 3x3)
     material: Material,
     receives_shadow: u32,        // 0: the renderer ignores the shadow coefficient for it
+    reflective: u32,             // 1: mirrors the environment (environment-mapping lab)
 }
 
 struct VertexInput {

@@ -65,7 +65,16 @@ pub struct ObjectUniform {
     pub normal_matrix: Mat,
     pub material: MaterialUniform,
     pub receives_shadow: u32,
-    pub _pad: [u32; 3],
+    pub reflective: u32,
+    pub _pad: [u32; 2],
+}
+
+/// The filtering scene's texture parameters (`TextureParams` in textured.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct TextureParamsUniform {
+    pub uv_repeat: f32,
+    pub _pad: [f32; 3],
 }
 
 #[repr(C)]
@@ -131,7 +140,8 @@ impl ObjectUniform {
                 shininess: m.shininess as f32,
             },
             receives_shadow: object.receives_shadow as u32,
-            _pad: [0; 3],
+            reflective: object.reflective as u32,
+            _pad: [0; 2],
         })
     }
 }

@@ -18,6 +18,7 @@ pub struct ObjectState {
     pub material: Material,
     pub casts_shadow: bool,
     pub receives_shadow: bool,
+    pub reflective: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -67,8 +68,9 @@ impl FrameState {
             }
         });
 
-        let place =
-            |mesh: &str, model: DMat4, material: &Material, casts_shadow: bool, receives_shadow: bool| ObjectState {
+        let place = |mesh: &str, model: DMat4, material: &Material, flags: [bool; 3]| {
+            let [casts_shadow, receives_shadow, reflective] = flags;
+            ObjectState {
                 mesh: mesh.to_owned(),
                 model,
                 model_view: view * model,
@@ -76,7 +78,9 @@ impl FrameState {
                 material: material.clone(),
                 casts_shadow,
                 receives_shadow,
-            };
+                reflective,
+            }
+        };
         let mut objects: Vec<ObjectState> = scene
             .objects
             .iter()
@@ -85,12 +89,12 @@ impl FrameState {
                 let model = DMat4::from_translation(t.translation.into())
                     * DMat4::from_rotation_y((t.rotation_y_deg + o.spin_deg_per_s * time).to_radians())
                     * DMat4::from_scale(t.scale.into());
-                place(&o.mesh, model, &o.material, o.casts_shadow, o.receives_shadow)
+                place(&o.mesh, model, &o.material, [o.casts_shadow, o.receives_shadow, o.reflective])
             })
             .collect();
         if let (Some(l), Some(marker)) = (&light, scene.light.as_ref().and_then(|l| l.marker.as_ref())) {
             let model = DMat4::from_translation(l.position) * DMat4::from_scale(DVec3::splat(marker.radius));
-            objects.push(place(&marker.mesh, model, &Material::emissive([1.0; 3]), false, false));
+            objects.push(place(&marker.mesh, model, &Material::emissive([1.0; 3]), [false; 3]));
         }
 
         let state = Self { time, view, inv_view, projection, light, objects };

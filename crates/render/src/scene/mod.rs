@@ -21,9 +21,68 @@ pub struct Scene {
     #[serde(default)]
     pub light: Option<Light>,
     pub objects: Vec<Object>,
+    /// The texture the lab samples (the environment cube map, the filtering scene's floor).
+    #[serde(default)]
+    pub texture: Option<Texturing>,
     /// Samples per pixel of the main pass.
     #[serde(default)]
     pub msaa: Msaa,
+}
+
+/// A sampled texture and how it is filtered.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Texturing {
+    pub source: TextureSource,
+    #[serde(default)]
+    pub sampling: Sampling,
+    /// How often the texture repeats across an object's [0, 1] uv range.
+    #[serde(default = "one_f64")]
+    pub uv_repeat: f64,
+}
+
+/// Paths relative to the assets folder.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum TextureSource {
+    /// A folder holding `px.png nx.png py.png ny.png pz.png nz.png`.
+    Cube(String),
+    /// One image, repeated.
+    Image(String),
+}
+
+/// Texture filtering. Magnification and minification are always linear; mipmapping adds
+/// linear filtering between levels (trilinear). Without it only level 0 is read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sampling {
+    #[serde(default)]
+    pub mipmaps: bool,
+    /// Maximum anisotropy, 1 (off) to 16.
+    #[serde(default = "one_u16")]
+    pub anisotropy: u16,
+}
+
+impl Default for Sampling {
+    fn default() -> Self {
+        Self { mipmaps: false, anisotropy: 1 }
+    }
+}
+
+impl Sampling {
+    /// WebGPU allows anisotropy only when every filter is linear, the mipmap filter included.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(1..=16).contains(&self.anisotropy) {
+            return Err(format!("anisotropy must be 1..=16, got {}", self.anisotropy));
+        }
+        if self.anisotropy > 1 && !self.mipmaps {
+            return Err(format!(
+                "anisotropic filtering (x{}) needs all filters linear, the mipmap filter included: switch mipmapping on",
+                self.anisotropy
+            ));
+        }
+        Ok(())
+    }
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -101,6 +160,9 @@ pub struct Object {
     /// Darkened where the depth map says it is in shadow; `false` lights it everywhere.
     #[serde(default = "yes")]
     pub receives_shadow: bool,
+    /// Mirrors the environment (the ship) rather than showing it directly (the sky).
+    #[serde(default)]
+    pub reflective: bool,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -183,6 +245,12 @@ fn up_y() -> [f64; 3] {
 fn yes() -> bool {
     true
 }
+fn one_f64() -> f64 {
+    1.0
+}
+fn one_u16() -> u16 {
+    1
+}
 fn one() -> [f64; 3] {
     [1.0; 3]
 }
@@ -227,6 +295,9 @@ impl Scene {
             if !(1..=8192).contains(&shadow.map_size) {
                 return Err(format!("light.shadow.map_size must be 1..=8192, got {}", shadow.map_size));
             }
+        }
+        if let Some(texture) = &self.texture {
+            texture.sampling.validate().map_err(|e| format!("texture.sampling: {e}"))?;
         }
         for object in &self.objects {
             if object.transform.scale.iter().any(|s| *s == 0.0 || !s.is_finite()) {

@@ -32,8 +32,14 @@ pub enum BindingKind {
     Uniform { size: u64 },
     /// `texture_depth_2d`.
     DepthTexture,
-    /// `sampler`.
+    /// `texture_2d<f32>`, filterable.
+    Texture2d,
+    /// `texture_cube<f32>`, filterable.
+    TextureCube,
+    /// `sampler` with nearest filtering (usable with depth textures).
     Sampler,
+    /// `sampler` with linear filtering.
+    FilteringSampler,
     /// `sampler_comparison`.
     ComparisonSampler,
 }
@@ -43,7 +49,9 @@ impl fmt::Display for BindingKind {
         match self {
             BindingKind::Uniform { size } => write!(f, "var<uniform> of {size} bytes"),
             BindingKind::DepthTexture => f.write_str("texture_depth_2d"),
-            BindingKind::Sampler => f.write_str("sampler"),
+            BindingKind::Texture2d => f.write_str("texture_2d<f32>"),
+            BindingKind::TextureCube => f.write_str("texture_cube<f32>"),
+            BindingKind::Sampler | BindingKind::FilteringSampler => f.write_str("sampler"),
             BindingKind::ComparisonSampler => f.write_str("sampler_comparison"),
         }
     }
@@ -176,6 +184,18 @@ impl CheckedModule {
                     class: naga::ImageClass::Depth { multi: false },
                 },
             ) => Some(BindingKind::DepthTexture),
+            (
+                naga::AddressSpace::Handle,
+                naga::TypeInner::Image {
+                    dim,
+                    arrayed: false,
+                    class: naga::ImageClass::Sampled { kind: naga::ScalarKind::Float, multi: false },
+                },
+            ) => match dim {
+                naga::ImageDimension::D2 => Some(BindingKind::Texture2d),
+                naga::ImageDimension::Cube => Some(BindingKind::TextureCube),
+                _ => None,
+            },
             (naga::AddressSpace::Handle, naga::TypeInner::Sampler { comparison: false }) => Some(BindingKind::Sampler),
             (naga::AddressSpace::Handle, naga::TypeInner::Sampler { comparison: true }) => {
                 Some(BindingKind::ComparisonSampler)
@@ -215,10 +235,12 @@ impl CheckedModule {
     }
 }
 
-/// A uniform is compatible when the shader's struct fits in the buffer the pass binds.
+/// A uniform is compatible when the shader's struct fits in the buffer the pass binds; WGSL
+/// has one `sampler` type for filtering and non-filtering samplers.
 fn kind_fits(expected: BindingKind, declared: Option<BindingKind>) -> bool {
     match (expected, declared) {
         (BindingKind::Uniform { size: buffer }, Some(BindingKind::Uniform { size })) => size <= buffer,
+        (BindingKind::FilteringSampler, Some(BindingKind::Sampler)) => true,
         (e, Some(d)) => e == d,
         (_, None) => false,
     }

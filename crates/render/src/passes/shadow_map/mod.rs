@@ -49,6 +49,24 @@ impl ShadowMap {
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         Self { texture, view, size }
     }
+
+    /// Clears the map to the far plane (1.0): what a scene without casters samples.
+    pub fn clear(&self, gpu: &Gpu) {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("clear shadow map"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.view,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        gpu.queue.submit([encoder.finish()]);
+    }
 }
 
 pub struct ShadowMapPass {

@@ -1,0 +1,174 @@
+//! Textures a lab samples: loaded from `assets/`, uploaded, given a mip chain only when
+//! sampled with mipmaps, and the samplers the scene's filtering settings describe.
+
+use crate::gpu::Gpu;
+use crate::passes::mipmap::MipGenerator;
+use crate::scene::{Sampling, TextureSource};
+use std::path::Path;
+
+/// Textures hold display values, like everything else in shadelab (see `FloatImage`), so they
+/// are plain `Rgba8Unorm` and mip levels average those values.
+pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+pub const CUBE_FACES: [&str; 6] = ["px", "nx", "py", "ny", "pz", "nz"];
+
+#[derive(Debug, thiserror::Error)]
+#[error("texture {path}: {message}")]
+pub struct TextureError {
+    pub path: String,
+    pub message: String,
+}
+
+/// Decoded texels of a texture: one image, or six cube faces in WebGPU order.
+#[derive(Clone)]
+pub struct TextureData {
+    pub cube: bool,
+    pub size: u32,
+    pub layers: Vec<image::RgbaImage>,
+}
+
+impl TextureData {
+    pub fn load(assets: &Path, source: &TextureSource) -> Result<Self, TextureError> {
+        let read = |path: &Path| {
+            image::open(path)
+                .map(|i| i.to_rgba8())
+                .map_err(|e| TextureError { path: path.display().to_string(), message: e.to_string() })
+        };
+        let (cube, layers) = match source {
+            TextureSource::Image(file) => (false, vec![read(&assets.join(file))?]),
+            TextureSource::Cube(dir) => {
+                let dir = assets.join(dir);
+                (true, CUBE_FACES.iter().map(|f| read(&dir.join(format!("{f}.png")))).collect::<Result<_, _>>()?)
+            }
+        };
+        let size = layers[0].width();
+        let shown = || match source {
+            TextureSource::Image(p) | TextureSource::Cube(p) => p.clone(),
+        };
+        if layers.iter().any(|l| l.width() != size || l.height() != size) {
+            return Err(TextureError { path: shown(), message: "every layer must be square and of one size".into() });
+        }
+        Ok(Self { cube, size, layers })
+    }
+
+    /// Levels of a full chain down to 1 x 1.
+    pub fn full_chain(&self) -> u32 {
+        u32::BITS - self.size.leading_zeros()
+    }
+}
+
+pub struct SampledTexture {
+    pub texture: wgpu::Texture,
+    pub cube: bool,
+}
+
+impl SampledTexture {
+    /// Uploads `data`; with `mipmaps`, allocates the full chain and generates it.
+    pub fn upload(gpu: &Gpu, data: &TextureData, mipmaps: Option<&MipGenerator>) -> Self {
+        let levels = if mipmaps.is_some() { data.full_chain() } else { 1 };
+        let texture = create(gpu, data, levels);
+        for (layer, image) in data.layers.iter().enumerate() {
+            write_level(gpu, &texture, layer as u32, 0, image.as_raw());
+        }
+        if let Some(generator) = mipmaps {
+            generator.generate(gpu, &texture);
+        }
+        Self { texture, cube: data.cube }
+    }
+
+    /// A texture whose every level is one solid colour (level 0 red, 1 orange, 2 yellow, ...):
+    /// sampled in place of the real one, it shows which level the sampler reads.
+    pub fn mip_level_colours(gpu: &Gpu, data: &TextureData) -> Self {
+        let levels = data.full_chain();
+        let texture = create(gpu, data, levels);
+        for level in 0..levels {
+            let size = (data.size >> level).max(1);
+            let [r, g, b] = MIP_COLOURS[level as usize % MIP_COLOURS.len()];
+            let texels: Vec<u8> = (0..size * size).flat_map(|_| [r, g, b, 255]).collect();
+            for layer in 0..data.layers.len() as u32 {
+                write_level(gpu, &texture, layer, level, &texels);
+            }
+        }
+        Self { texture, cube: data.cube }
+    }
+
+    pub fn has_mips(&self) -> bool {
+        self.texture.mip_level_count() > 1
+    }
+
+    /// A view for sampling: the whole chain with mipmaps, level 0 alone without.
+    pub fn view(&self, mipmaps: bool) -> wgpu::TextureView {
+        self.texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("sampled texture"),
+            dimension: Some(if self.cube { wgpu::TextureViewDimension::Cube } else { wgpu::TextureViewDimension::D2 }),
+            mip_level_count: Some(if mipmaps { self.texture.mip_level_count() } else { 1 }),
+            ..Default::default()
+        })
+    }
+
+    /// The sampler for `sampling`. Cube maps clamp (their faces meet at the edges); images
+    /// repeat.
+    pub fn sampler(&self, device: &wgpu::Device, sampling: Sampling) -> wgpu::Sampler {
+        let address_mode = if self.cube { wgpu::AddressMode::ClampToEdge } else { wgpu::AddressMode::Repeat };
+        device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("sampled texture"),
+            address_mode_u: address_mode,
+            address_mode_v: address_mode,
+            address_mode_w: address_mode,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: if sampling.mipmaps {
+                wgpu::MipmapFilterMode::Linear
+            } else {
+                wgpu::MipmapFilterMode::Nearest
+            },
+            anisotropy_clamp: sampling.anisotropy,
+            ..Default::default()
+        })
+    }
+}
+
+/// Level colours of the mip debug view.
+pub const MIP_COLOURS: [[u8; 3]; 10] = [
+    [230, 25, 25],
+    [245, 130, 30],
+    [250, 230, 40],
+    [60, 180, 75],
+    [70, 240, 240],
+    [0, 90, 230],
+    [145, 30, 180],
+    [240, 50, 230],
+    [255, 255, 255],
+    [128, 128, 128],
+];
+
+fn create(gpu: &Gpu, data: &TextureData, levels: u32) -> wgpu::Texture {
+    gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(if data.cube { "cube map" } else { "texture" }),
+        size: wgpu::Extent3d { width: data.size, height: data.size, depth_or_array_layers: data.layers.len() as u32 },
+        mip_level_count: levels,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: FORMAT,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_DST
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    })
+}
+
+fn write_level(gpu: &Gpu, texture: &wgpu::Texture, layer: u32, level: u32, texels: &[u8]) {
+    let size = (texture.width() >> level).max(1);
+    gpu.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: level,
+            origin: wgpu::Origin3d { x: 0, y: 0, z: layer },
+            aspect: wgpu::TextureAspect::All,
+        },
+        texels,
+        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * size), rows_per_image: Some(size) },
+        wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+    );
+}
