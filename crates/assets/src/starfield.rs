@@ -25,7 +25,7 @@ const BRIGHT_STAR: Vec3 = Vec3::new(0.35, 0.25, 1.0);
 fn stars() -> Vec<Star> {
     let mut rng = Rng::new(0x5ad_e1ab);
     let mut stars = Vec::new();
-    let mut star = |rng: &mut Rng, dir: Vec3| {
+    let star = |rng: &mut Rng, dir: Vec3| {
         let brightness = 0.3 + 0.7 * rng.next_f32().powi(5);
         let blue = rng.next_f32();
         let tint = Vec3::ONE.lerp(Vec3::new(0.55, 0.7, 1.0), blue * blue);

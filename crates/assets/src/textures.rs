@@ -5,7 +5,7 @@
 pub fn checkerboard(size: u32, squares: u32) -> image::RgbImage {
     let cell = size / squares;
     image::RgbImage::from_fn(size, size, |x, y| {
-        let white = (x / cell + y / cell) % 2 == 0;
+        let white = (x / cell + y / cell).is_multiple_of(2);
         image::Rgb([if white { 255 } else { 0 }; 3])
     })
 }

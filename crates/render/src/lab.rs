@@ -62,6 +62,7 @@ impl Lab {
 
 /// A lab's modules parsed, validated and checked against their passes: CPU work only, so it
 /// can run off the UI thread before anything touches the device.
+#[allow(clippy::large_enum_variant, reason = "one exists per reload; boxing buys nothing")]
 pub enum CheckedPrograms {
     Shadow { shadow_map: CheckedModule, lit: CheckedModule },
     Envmap { main: CheckedModule },

@@ -60,10 +60,12 @@ fn only(diagnostics: Vec<Diagnostic>) -> Diagnostic {
 
 #[test]
 fn handout_and_solutions_check_clean() {
-    for folder in ["shaders", "solutions"] {
-        let set = Lab::Shadow.load(&workspace_root().join(folder)).unwrap();
-        if let Err(d) = CheckedPrograms::check(&set) {
-            panic!("{folder}: {d:#?}");
+    for lab in Lab::ALL {
+        for folder in ["shaders", "solutions"] {
+            let set = lab.load(&workspace_root().join(folder)).unwrap();
+            if let Err(d) = CheckedPrograms::check(&set) {
+                panic!("{folder}/{}: {d:#?}", lab.name());
+            }
         }
     }
 }

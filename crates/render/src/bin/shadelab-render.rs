@@ -34,7 +34,17 @@ struct Args {
     /// Switch the extra task's 3x3 PCF on or off (default: the scene's setting).
     #[arg(long)]
     pcf: Option<bool>,
-    /// Folder with the generated meshes.
+    /// Mipmapping of the lab's texture, on (trilinear) or off (level 0, linear); default: the
+    /// scene's.
+    #[arg(long)]
+    mipmaps: Option<bool>,
+    /// Maximum anisotropy 1..=16 (needs --mipmaps true); default: the scene's.
+    #[arg(long)]
+    anisotropy: Option<u16>,
+    /// Colour each mip level (texture-filtering scene) to show which level is read.
+    #[arg(long)]
+    mip_debug: bool,
+    /// Folder with the generated meshes and textures.
     #[arg(long)]
     assets: Option<PathBuf>,
     /// Print the passes the render will run and exit.
@@ -107,6 +117,16 @@ fn run(args: Args) -> Result<ExitCode, String> {
     request.msaa = msaa;
     request.view = view;
     request.pcf = args.pcf;
+    request.mip_debug = args.mip_debug;
+    if args.mipmaps.is_some() || args.anisotropy.is_some() {
+        let scene_sampling = renderer.scene().texture.as_ref().map(|t| t.sampling).unwrap_or_default();
+        let sampling = shadelab_render::scene::Sampling {
+            mipmaps: args.mipmaps.unwrap_or(scene_sampling.mipmaps),
+            anisotropy: args.anisotropy.unwrap_or(scene_sampling.anisotropy),
+        };
+        sampling.validate()?;
+        request.sampling = Some(sampling);
+    }
     let frame = renderer.render(&request).map_err(|e| e.to_string())?;
     frame.image.save_png(&args.out).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
     println!(
