@@ -15,7 +15,7 @@ use crate::passes::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
 use crate::plan::{Plan, View};
-use crate::scene::{FrameState, Msaa, Sampling, Scene};
+use crate::scene::{Camera, FrameState, Msaa, Sampling, Scene};
 use crate::shader::{Diagnostic, ShaderSet};
 use crate::target::{self, Targets};
 use crate::texture::{self, SampledTexture, TextureData, TextureError};
@@ -24,7 +24,7 @@ use std::path::Path;
 use std::time::Instant;
 
 /// One picture to make.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct RenderRequest {
     /// Seconds since the scene's start (drives the light's orbit and the objects' spin).
     pub time: f64,
@@ -40,6 +40,8 @@ pub struct RenderRequest {
     pub mip_debug: bool,
     /// Also read the light's depth map back into [`Frame::shadow_map`].
     pub read_shadow_map: bool,
+    /// Replaces the scene's camera (position, target, up, lens).
+    pub camera: Option<Camera>,
 }
 
 impl RenderRequest {
@@ -54,6 +56,7 @@ impl RenderRequest {
             sampling: None,
             mip_debug: false,
             read_shadow_map: false,
+            camera: None,
         }
     }
 }
@@ -253,7 +256,9 @@ impl Renderer {
         let sampling = self.sampling(request);
         sampling.validate().map_err(RenderError::Scene)?;
         let samples = request.msaa.samples();
-        let state = FrameState::at(&self.scene, request.time, f64::from(width) / f64::from(height))?;
+        let camera = request.camera.as_ref().unwrap_or(&self.scene.camera);
+        camera.validate().map_err(RenderError::Scene)?;
+        let state = FrameState::with_camera(&self.scene, camera, request.time, f64::from(width) / f64::from(height))?;
         let plan = self.plan(request);
 
         let queue = &self.gpu.queue;

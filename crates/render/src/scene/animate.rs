@@ -3,7 +3,7 @@
 //! Rendering is a pure function of (scene, time, viewport): the same inputs give the same
 //! matrices, so renders at a given `t` are reproducible.
 
-use super::{Material, Scene};
+use super::{Camera, Material, Scene};
 use crate::math::{self, NonFiniteMatrix};
 use glam::{DMat4, DVec3};
 
@@ -47,7 +47,13 @@ impl FrameState {
     /// Evaluates `scene` at `time` seconds for a viewport of the given aspect ratio. Fails when
     /// a matrix would not be finite (a camera whose eye equals its target, say).
     pub fn at(scene: &Scene, time: f64, aspect: f64) -> Result<Self, NonFiniteMatrix> {
-        let c = &scene.camera;
+        Self::with_camera(scene, &scene.camera, time, aspect)
+    }
+
+    /// [`FrameState::at`] seen through another camera (a grading view, the workbench's
+    /// free camera).
+    pub fn with_camera(scene: &Scene, camera: &Camera, time: f64, aspect: f64) -> Result<Self, NonFiniteMatrix> {
+        let c = camera;
         let view = math::look_at(c.position.into(), c.target.into(), c.up.into())
             .ok_or(NonFiniteMatrix("camera view (position equals target)"))?;
         let inv_view = math::rigid_inverse(view);

@@ -97,6 +97,18 @@ pub struct Camera {
     pub far: f64,
 }
 
+impl Camera {
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.near > 0.0 && self.far > self.near) {
+            return Err(format!("camera: need 0 < near < far, got near {} far {}", self.near, self.far));
+        }
+        if !(self.fovy_deg > 0.0 && self.fovy_deg < 180.0) {
+            return Err(format!("camera: fovy_deg must be in (0, 180), got {}", self.fovy_deg));
+        }
+        Ok(())
+    }
+}
+
 /// A point light that may orbit the y axis and may cast shadows.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -281,13 +293,7 @@ impl Scene {
 
     /// Checks what the types cannot: ranges and sizes that would make a render meaningless.
     pub fn validate(&self) -> Result<(), String> {
-        let c = &self.camera;
-        if !(c.near > 0.0 && c.far > c.near) {
-            return Err(format!("camera: need 0 < near < far, got near {} far {}", c.near, c.far));
-        }
-        if !(c.fovy_deg > 0.0 && c.fovy_deg < 180.0) {
-            return Err(format!("camera: fovy_deg must be in (0, 180), got {}", c.fovy_deg));
-        }
+        self.camera.validate()?;
         if let Some(shadow) = self.light.as_ref().and_then(|l| l.shadow.as_ref()) {
             if !(shadow.near > 0.0 && shadow.far > shadow.near) {
                 return Err(format!("light.shadow: need 0 < near < far, got {} {}", shadow.near, shadow.far));

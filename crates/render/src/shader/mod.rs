@@ -4,6 +4,7 @@
 mod check;
 mod compose;
 mod diagnostic;
+pub mod items;
 mod source;
 
 pub use check::{Binding, BindingKind, CheckedModule, ModuleSpec, check};

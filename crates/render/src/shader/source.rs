@@ -68,6 +68,11 @@ impl ShaderSet {
         if errors.is_empty() { Ok(Self { root: root.to_owned(), lab: lab.to_owned(), files }) } else { Err(errors) }
     }
 
+    /// A set made in memory (e.g. a reference with one task's functions swapped in).
+    pub fn from_files(root: &Path, lab: &str, files: Vec<Arc<SourceFile>>) -> Self {
+        Self { root: root.to_owned(), lab: lab.to_owned(), files }
+    }
+
     /// The file called `name` (e.g. `shadow.wgsl`).
     pub fn get(&self, name: &str) -> Option<&Arc<SourceFile>> {
         self.files.iter().find(|f| f.path.file_name().is_some_and(|n| n == name))
