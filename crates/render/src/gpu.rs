@@ -115,12 +115,15 @@ impl Gpu {
         self.uncaptured.lock().map(|mut e| std::mem::take(&mut *e)).unwrap_or_default()
     }
 
-    /// Runs `f` inside a validation error scope and returns its result together with the
-    /// validation error it caused, if any.
+    /// Runs `f` inside error scopes and returns its result together with the first error it
+    /// caused, if any: a validation error, or an internal one (a backend that fails to compile
+    /// a shader the validator accepted, as GL can).
     pub fn scoped<T>(&self, f: impl FnOnce(&wgpu::Device) -> T) -> (T, Option<wgpu::Error>) {
-        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = f(&self.device);
-        let error = pollster::block_on(scope.pop());
-        (value, error)
+        let validation = pollster::block_on(validation.pop());
+        let internal = pollster::block_on(internal.pop());
+        (value, validation.or(internal))
     }
 }

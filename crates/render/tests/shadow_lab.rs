@@ -128,7 +128,8 @@ fn pcf_softens_the_floor_shadow_edge_and_nothing_else() {
     req.pcf = Some(true);
     let soft = r.render(&req).unwrap().image;
 
-    let background = |v: f32| (v - 0.9).abs() < 1e-3; // the clear colour
+    // The clear colour, and the shadow-term view's colour for surfaces facing away.
+    let background = |v: f32| (v - 0.9).abs() < 1e-3 || v == 0.25;
     assert!(hard.pixels.iter().all(|p| p[0] == 0.0 || p[0] == 1.0 || background(p[0])), "hard shadows are 0 or 1");
     let within = |x: u32, y: u32, r: i64, f: &dyn Fn(u32, u32) -> bool| {
         (-r..=r).any(|dy| {

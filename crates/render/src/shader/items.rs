@@ -27,7 +27,8 @@ pub struct Item {
 pub fn splice(reference: &str, student: &str, functions: &[&str]) -> Result<String, String> {
     let theirs = items(student);
     let ours = items(reference);
-    let find = |items: &[Item], name: &str| items.iter().find(|i| i.kind == ItemKind::Function && i.name == name).cloned();
+    let find =
+        |items: &[Item], name: &str| items.iter().find(|i| i.kind == ItemKind::Function && i.name == name).cloned();
     let mut replacements: Vec<(Range<usize>, &str)> = Vec::new();
     for name in functions {
         let student_fn = find(&theirs, name).ok_or_else(|| format!("`fn {name}` is missing from the file"))?;
@@ -181,7 +182,13 @@ mod tests {
         let names: Vec<_> = found.iter().map(|i| (i.kind, i.name.as_str())).collect();
         assert_eq!(
             names,
-            [(ItemKind::Other, "camera"), (ItemKind::Struct, "S"), (ItemKind::Const, "K"), (ItemKind::Function, "main"), (ItemKind::Function, "task")]
+            [
+                (ItemKind::Other, "camera"),
+                (ItemKind::Struct, "S"),
+                (ItemKind::Const, "K"),
+                (ItemKind::Function, "main"),
+                (ItemKind::Function, "task")
+            ]
         );
         let main = &found[3];
         assert!(FILE[main.range.clone()].starts_with("@fragment\nfn main"));

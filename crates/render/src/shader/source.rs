@@ -39,8 +39,15 @@ impl SourceFile {
             return Err(fail(format!("file is {} bytes; the limit is {MAX_SOURCE_BYTES}", meta.len())));
         }
         let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read file: {e}")))?;
-        let text = String::from_utf8(bytes)
-            .map_err(|e| fail(format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to())))?;
+        Self::from_bytes(path, bytes)
+    }
+
+    /// A lab file from bytes already read, refused unless they are UTF-8 text.
+    pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<Arc<Self>, Diagnostic> {
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let message = format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to());
+            Diagnostic::whole_file(path, super::Stage::Load, message)
+        })?;
         Ok(Arc::new(Self { path: path.to_owned(), text, kind: SourceKind::Lab }))
     }
 }

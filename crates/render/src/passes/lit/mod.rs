@@ -18,6 +18,9 @@ pub const SPEC: ModuleSpec = ModuleSpec {
 pub const ENTRY_POINTS: (&str, &str) = ("vs_main", "fs_main");
 /// The fragment entry point of the shadow-term view.
 pub const SHADOW_TERM: &str = "fs_shadow_term";
+/// What the shadow-term view shows where the surface faces away from the light (keep in step
+/// with `DONT_CARE` in shadow_term.wgsl).
+pub const DONT_CARE: [f32; 3] = [0.25, 0.25, 1.0];
 
 /// The module's files: the shared types, the student's light camera, the student's shader,
 /// and the shadow-term entry point that reuses the student's functions.

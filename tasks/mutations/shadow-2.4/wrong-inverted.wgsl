@@ -1,0 +1,11 @@
+// wrong: the coefficient is inverted: 0.0 means in shadow, 1.0 lit
+fn shadow_coefficient(coords: vec3<f32>) -> f32 {
+    if any(coords.xy < vec2<f32>(0.0)) || any(coords.xy > vec2<f32>(1.0)) || coords.z > 1.0 {
+        return 1.0;
+    }
+    let stored = textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0);
+    if coords.z - shadow.bias > stored {
+        return 1.0;
+    }
+    return 0.0;
+}

@@ -1,0 +1,4 @@
+// wrong: the shadow darkens the ambient term instead of the diffuse and specular terms
+fn shade(ambient: vec3<f32>, diffuse: vec3<f32>, specular: vec3<f32>, emission: vec3<f32>, shadow_coeff: f32) -> vec3<f32> {
+    return shadow_coeff * ambient + diffuse + specular + emission;
+}
