@@ -1,0 +1,176 @@
+//! The grader as instructors run it: verdicts on the reference and the handout, isolation
+//! between tasks, hostile submissions, reports and images.
+
+use shadelab_grade::{GradeOptions, Grader, Submission};
+use shadelab_render::{Gpu, Lab, workspace_root};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-grading-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn copy_solutions(to: &Path) {
+    for lab in Lab::ALL {
+        for file in lab.files() {
+            let from = workspace_root().join("solutions").join(lab.name()).join(file);
+            std::fs::create_dir_all(to.join(lab.name())).unwrap();
+            std::fs::copy(from, to.join(lab.name()).join(file)).unwrap();
+        }
+    }
+}
+
+fn grade_cli(args: &[&str]) -> (Option<i32>, String, serde_json::Value) {
+    let json = scratch(&format!("json-{}", args.len())).join("report.json");
+    let output =
+        Command::new(env!("CARGO_BIN_EXE_shadelab-grade")).args(args).arg("--json").arg(&json).output().unwrap();
+    let report = std::fs::read_to_string(&json).map(|t| serde_json::from_str(&t).unwrap()).unwrap_or_default();
+    (output.status.code(), String::from_utf8_lossy(&output.stdout).into_owned(), report)
+}
+
+#[test]
+fn the_reference_passes_every_task() {
+    let root = workspace_root();
+    let (code, stdout, report) = grade_cli(&[root.join("solutions").to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{stdout}");
+    let tasks = report["tasks"].as_array().unwrap();
+    assert_eq!(tasks.len(), 10);
+    for t in tasks {
+        assert_eq!(t["passed"], true, "{}", t["id"]);
+        assert_eq!(t["score"], 1.0);
+        for v in t["views"].as_array().unwrap() {
+            assert!(v["student_ms"].as_f64().unwrap() > 0.0 && v["reference_ms"].as_f64().unwrap() > 0.0);
+            assert_eq!(v["flip_mean"], 0.0);
+        }
+    }
+}
+
+#[test]
+fn the_untouched_handout_compiles_and_fails_every_task_with_a_reason() {
+    let root = workspace_root();
+    let (code, stdout, report) = grade_cli(&[root.join("shaders").to_str().unwrap()]);
+    assert_eq!(code, Some(1), "{stdout}");
+    for t in report["tasks"].as_array().unwrap() {
+        let id = t["id"].as_str().unwrap();
+        assert_eq!(t["passed"], false, "{id}");
+        assert!(t["error"].is_null() && t["diagnostics"].as_array().unwrap().is_empty(), "{id}: the handout compiles");
+        let failing: Vec<_> = t["views"].as_array().unwrap().iter().filter(|v| v["passed"] == false).collect();
+        assert!(
+            !failing.is_empty() && failing.iter().all(|v| v["feedback"].is_string()),
+            "{id}: every failing view says where"
+        );
+        assert!(!t["hints"].as_array().unwrap().is_empty(), "{id}: the handout is a known mistake (the placeholder)");
+    }
+    assert!(stdout.contains("0 of 10 tasks passed"));
+}
+
+/// A wrong Task 1.1 fails Task 1.1 only; the combined render shows its effect elsewhere.
+#[test]
+fn a_wrong_task_fails_only_itself() {
+    let dir = scratch("isolation");
+    copy_solutions(&dir);
+    let light = dir.join("shadow/light.wgsl");
+    let text = std::fs::read_to_string(&light).unwrap().replacen(
+        "let true_up = cross(right, forward);",
+        "let true_up = -cross(right, forward);",
+        1,
+    );
+    std::fs::write(&light, text).unwrap();
+
+    let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
+    let only: Vec<String> = ["shadow-1.1", "shadow-2.1", "shadow-2.4"].map(String::from).to_vec();
+    let report = grader.grade(&Submission::open(&dir).unwrap(), &GradeOptions { hidden: true, only, out: None });
+    let task = |id: &str| report.tasks.iter().find(|t| t.id == id).unwrap();
+    assert!(!task("shadow-1.1").passed);
+    assert!(
+        task("shadow-2.1").passed && task("shadow-2.4").passed,
+        "isolation: other tasks use the reference's light view"
+    );
+    // A flipped light view is consistent in both passes, so the combined pictures still match:
+    // Task 1.1 is judged on the depth map alone, as it should be.
+    assert!(task("shadow-2.1").views.iter().all(|v| v.combined.as_ref().is_some_and(|c| c.passed)));
+}
+
+#[test]
+fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
+    let dir = scratch("hostile");
+    std::fs::create_dir_all(dir.join("shadow")).unwrap();
+    std::fs::create_dir_all(dir.join("elsewhere")).unwrap();
+    std::os::unix::fs::symlink("/etc/passwd", dir.join("shadow/light.wgsl")).unwrap();
+    std::fs::create_dir_all(dir.join("shadow/shadow.wgsl")).unwrap(); // a folder named like the file
+    std::os::unix::fs::symlink(dir.join("elsewhere"), dir.join("envmap")).unwrap(); // a linked lab folder
+    let submission = Submission::open(&dir).unwrap();
+
+    let light = submission.file(Lab::Shadow, "light.wgsl").unwrap_err();
+    assert!(light.message.contains("symbolic link"), "{light}");
+    let main = submission.file(Lab::Shadow, "shadow.wgsl").unwrap_err();
+    assert!(main.message.contains("not a regular file"), "{main}");
+    let env = submission.file(Lab::Envmap, "envmap.wgsl").unwrap_err();
+    assert!(env.message.contains("symbolic link"), "{env}");
+    assert!(submission.file(Lab::Shadow, "../../etc/passwd").unwrap_err().message.contains("plain relative path"));
+
+    // Oversized, binary, missing.
+    let big = scratch("big");
+    copy_solutions(&big);
+    let huge = "// padding\n".repeat(5_000_000);
+    std::fs::write(big.join("shadow/shadow.wgsl"), huge).unwrap();
+    std::fs::write(big.join("envmap/envmap.wgsl"), [0xff, 0x00, 0xfe, 0x12]).unwrap();
+    std::fs::remove_file(big.join("shadow/light.wgsl")).unwrap();
+    let s = Submission::open(&big).unwrap();
+    assert!(s.file(Lab::Shadow, "shadow.wgsl").unwrap_err().message.contains("the limit is"));
+    assert!(s.file(Lab::Envmap, "envmap.wgsl").unwrap_err().message.contains("UTF-8"));
+    assert!(s.file(Lab::Shadow, "light.wgsl").unwrap_err().message.contains("missing"));
+
+    // Grading them reports every task as an error and carries on.
+    let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
+    for submission in [&submission, &s, &Submission::open(&scratch("empty")).unwrap()] {
+        let report = grader.grade(submission, &GradeOptions::default());
+        assert_eq!(report.tasks.len(), 10);
+        assert!(report.tasks.iter().all(|t| !t.passed && t.error.is_some() && !t.diagnostics.is_empty()));
+    }
+}
+
+#[test]
+fn images_go_under_out_only() {
+    let out = scratch("out");
+    let root = workspace_root();
+    let (code, _, report) = grade_cli(&[
+        root.join("shaders").to_str().unwrap(),
+        "--tasks",
+        "shadow-2.5,envmap-3.3",
+        "--public",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(1));
+    let tasks = report["tasks"].as_array().unwrap();
+    assert_eq!(tasks.len(), 2);
+    for view in tasks.iter().flat_map(|t| t["views"].as_array().unwrap()) {
+        assert_eq!(view["hidden"], false);
+        for path in view["images"].as_array().unwrap() {
+            let path = PathBuf::from(path.as_str().unwrap());
+            assert!(path.starts_with(&out) && path.exists(), "{}", path.display());
+            let image = image::open(&path).unwrap();
+            assert_eq!((image.width(), image.height()), (256, 192));
+        }
+    }
+    assert_eq!(shadelab_grade::grader::slug("../../etc/Cron D"), "etc-cron-d");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let (code, ..) = grade_cli(&["/no/such/folder"]);
+    assert_eq!(code, Some(2));
+    let root = workspace_root();
+    let (code, ..) = grade_cli(&[root.join("solutions").to_str().unwrap(), "--tasks", "no-such-task"]);
+    assert_eq!(code, Some(2));
+}
