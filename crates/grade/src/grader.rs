@@ -70,6 +70,9 @@ pub struct Grader {
     /// Renders by (variant, scene, view, output): references are made once per run, however
     /// many submissions, and so are renders of known mistakes.
     cache: HashMap<u64, Result<Rendered, Vec<String>>>,
+    /// Where reference and known-mistake renders persist between runs (and between the
+    /// processes of a batch), keyed by their content, the renderer's version and the adapter.
+    cache_dir: Option<PathBuf>,
 }
 
 impl Grader {
@@ -98,7 +101,14 @@ impl Grader {
             references,
             renderers: HashMap::new(),
             cache: HashMap::new(),
+            cache_dir: None,
         })
+    }
+
+    /// Keeps reference and known-mistake renders in `dir` across runs.
+    pub fn with_cache_dir(mut self, dir: PathBuf) -> Self {
+        self.cache_dir = Some(dir);
+        self
     }
 
     pub fn tasks(&self) -> &[LoadedTask] {
@@ -172,7 +182,7 @@ impl Grader {
         for (view, hidden) in task.views(options.hidden) {
             for &output in &t.outputs {
                 let reference = self.references[&lab].clone();
-                let reference = match self.render(task, &reference, view, output) {
+                let reference = match self.render_persistent(task, &reference, view, output) {
                     Ok(r) => r,
                     Err(e) => {
                         report.error = Some(format!("the reference does not render: {}", e.join("; ")));
@@ -279,7 +289,7 @@ impl Grader {
                 continue;
             };
             let matches = student.iter().all(|(view, output, rendered)| {
-                self.render(task, &variant, view, *output).is_ok_and(|m| {
+                self.render_persistent(task, &variant, view, *output).is_ok_and(|m| {
                     metric::compare(&m.image, &rendered.image, &task.task.threshold(*output)).scores.passed
                 })
             });
@@ -290,6 +300,42 @@ impl Grader {
         hints
     }
 
+    /// [`Grader::render`], also kept on disk when the grader has a cache folder: for the
+    /// reference and the known mistakes, which every submission of a class needs.
+    fn render_persistent(
+        &mut self,
+        task: &LoadedTask,
+        variant: &Variant,
+        view: &ViewSpec,
+        output: Output,
+    ) -> Result<Rendered, Vec<String>> {
+        let key = render_key(task, variant, view, output);
+        let files = self.cache_dir.as_ref().map(|dir| {
+            let mut h = DefaultHasher::new();
+            (key, env!("CARGO_PKG_VERSION"), self.gpu.summary().to_string()).hash(&mut h);
+            let stem = format!("{:016x}", h.finish());
+            (dir.join(format!("{stem}.png")), dir.join(format!("{stem}.ms")))
+        });
+        if let Some((png, ms)) = &files
+            && let (Ok(image), Ok(millis)) = (image::open(png), std::fs::read_to_string(ms))
+            && let Ok(millis) = millis.trim().parse()
+        {
+            let rendered = Rendered { image: image.to_rgba8(), millis };
+            self.cache.insert(key, Ok(rendered.clone()));
+            return Ok(rendered);
+        }
+        let result = self.render(task, variant, view, output);
+        if let (Some((png, ms)), Ok(rendered)) = (&files, &result) {
+            // A cache that cannot be written only costs time.
+            let stored =
+                png.parent().map_or(Ok(()), std::fs::create_dir_all).ok().and_then(|()| rendered.image.save(png).ok());
+            if stored.is_some() {
+                let _ = std::fs::write(ms, rendered.millis.to_string());
+            }
+        }
+        result
+    }
+
     /// Renders (or recalls) `variant` for one view and output of `task`.
     fn render(
         &mut self,
@@ -298,14 +344,7 @@ impl Grader {
         view: &ViewSpec,
         output: Output,
     ) -> Result<Rendered, Vec<String>> {
-        let t = &task.task;
-        let mut h = DefaultHasher::new();
-        (variant.key, &t.scene, view.name.as_str(), view.time.to_bits(), output, t.size, t.pcf).hash(&mut h);
-        if let Some(pose) = &view.camera {
-            pose.position.map(f64::to_bits).hash(&mut h);
-            pose.target.map(f64::to_bits).hash(&mut h);
-        }
-        let key = h.finish();
+        let key = render_key(task, variant, view, output);
         if let Some(hit) = self.cache.get(&key) {
             return hit.clone();
         }
@@ -344,6 +383,18 @@ impl Grader {
         let frame = renderer.render(&request).map_err(|e| vec![e.to_string()])?;
         Ok(Rendered { image: frame.image.to_rgba8(), millis: frame.timings.render.as_secs_f64() * 1e3 })
     }
+}
+
+/// What identifies a render: the shaders' text, the scene, the view, the output.
+fn render_key(task: &LoadedTask, variant: &Variant, view: &ViewSpec, output: Output) -> u64 {
+    let t = &task.task;
+    let mut h = DefaultHasher::new();
+    (variant.key, &t.scene, view.name.as_str(), view.time.to_bits(), output, t.size, t.pcf).hash(&mut h);
+    if let Some(pose) = &view.camera {
+        pose.position.map(f64::to_bits).hash(&mut h);
+        pose.target.map(f64::to_bits).hash(&mut h);
+    }
+    h.finish()
 }
 
 fn feedback(

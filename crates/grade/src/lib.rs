@@ -4,6 +4,7 @@
 //! [`manifest`] (tasks/*.json) → [`submission`] (safe reading) → [`grader`] (isolation,
 //! rendering, caching) → [`metric`] (FLIP) → [`report`] (table, JSON, images).
 
+pub mod batch;
 pub mod grader;
 pub mod manifest;
 pub mod metric;

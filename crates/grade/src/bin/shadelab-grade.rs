@@ -3,17 +3,34 @@
 //! Exit codes: 0 every task passes, 1 some task fails, 2 usage or setup error.
 
 use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use shadelab_grade::batch::{self, BatchOptions, Outcome};
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::{Gpu, workspace_root};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 #[derive(Parser)]
 #[command(name = "shadelab-grade", about = "Grade shadelab submissions against the reference")]
 struct Args {
     /// The submission: a folder laid out like shaders/ (shadow/light.wgsl, shadow/shadow.wgsl,
     /// envmap/envmap.wgsl).
-    submission: PathBuf,
+    #[arg(required_unless_present = "batch", conflicts_with = "batch")]
+    submission: Option<PathBuf>,
+    /// Grade every folder ROOT/<student>/ (each in its own process, with a time limit) and
+    /// write summary.csv, Gradescope results.json files and an HTML report to --out.
+    #[arg(long, value_name = "ROOT", requires = "out")]
+    batch: Option<PathBuf>,
+    /// Submissions graded at once in batch mode.
+    #[arg(long, default_value_t = std::thread::available_parallelism().map_or(1, |n| n.get()))]
+    jobs: usize,
+    /// Seconds one submission may take in batch mode before it is stopped.
+    #[arg(long, default_value_t = 300)]
+    timeout: u64,
+    /// Keep reference renders here between runs.
+    #[arg(long)]
+    cache: Option<PathBuf>,
     /// Only these task ids, comma-separated (default: all).
     #[arg(long, value_delimiter = ',')]
     tasks: Vec<String>,
@@ -43,15 +60,21 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode, String> {
-    let root = args.root.unwrap_or_else(workspace_root);
-    let submission = Submission::open(&args.submission)?;
+    if let Some(batch) = &args.batch {
+        return run_batch(batch, &args);
+    }
+    let root = args.root.clone().unwrap_or_else(workspace_root);
+    let submission = Submission::open(args.submission.as_deref().expect("clap requires a submission"))?;
     let gpu = Gpu::headless().map_err(|e| e.to_string())?;
     let mut grader = Grader::new(&gpu, &root).map_err(|e| e.to_string())?;
+    if let Some(cache) = args.cache {
+        grader = grader.with_cache_dir(cache);
+    }
     let known: Vec<&str> = grader.tasks().iter().map(|t| t.task.id.as_str()).collect();
     if let Some(unknown) = args.tasks.iter().find(|t| !known.contains(&t.as_str())) {
         return Err(format!("unknown task `{unknown}` (known: {})", known.join(", ")));
     }
-    let options = GradeOptions { hidden: !args.public, only: args.tasks, out: args.out };
+    let options = GradeOptions { hidden: !args.public, only: args.tasks.clone(), out: args.out.clone() };
     let report = grader.grade(&submission, &options);
     print!("{}", report.table());
     if let Some(path) = &args.json {
@@ -59,4 +82,52 @@ fn run(args: Args) -> Result<ExitCode, String> {
         std::fs::write(path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(if report.all_passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, String> {
+    let exe = std::env::current_exe().map_err(|e| format!("cannot find this program: {e}"))?;
+    let mut child_args = Vec::new();
+    if args.public {
+        child_args.push("--public".to_owned());
+    }
+    if !args.tasks.is_empty() {
+        child_args.extend(["--tasks".to_owned(), args.tasks.join(",")]);
+    }
+    if let Some(root) = &args.root {
+        child_args.extend(["--root".to_owned(), root.display().to_string()]);
+    }
+    let options = BatchOptions {
+        root: batch.to_owned(),
+        out: args.out.clone().expect("clap requires --out with --batch"),
+        jobs: args.jobs,
+        timeout: Duration::from_secs(args.timeout),
+        child_args,
+    };
+    let progress = ProgressBar::new(0).with_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} submissions, {elapsed} elapsed, ~{eta} left  {msg}")
+            .expect("the template is valid"),
+    );
+    let results = batch::run(&exe, &options, &progress)?;
+    progress.finish_and_clear();
+    let mut all_passed = true;
+    for r in &results {
+        let line = match &r.outcome {
+            Outcome::Graded(report) => {
+                all_passed &= report.all_passed();
+                let passed = report.tasks.iter().filter(|t| t.passed).count();
+                format!("{passed}/{} tasks passed", report.tasks.len())
+            }
+            Outcome::Timeout => {
+                all_passed = false;
+                format!("timeout after {} s", args.timeout)
+            }
+            Outcome::Failed(why) => {
+                all_passed = false;
+                format!("error: {why}")
+            }
+        };
+        println!("{:<30} {line}  ({:.1} s)", r.name, r.seconds);
+    }
+    println!("wrote {}", options.out.join("index.html").display());
+    Ok(if all_passed { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }

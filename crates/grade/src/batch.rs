@@ -1,0 +1,363 @@
+//! Grading a class: `ROOT/<student>/` folders, each graded in a child process with a time
+//! limit, in parallel, so one submission's crash or endless loop never stops the rest. The
+//! children share an on-disk cache of reference renders.
+//!
+//! Writes, under the output folder: `summary.csv`; per student `<student>/report.json` (the
+//! grader's report), `<student>/results.json` (Gradescope's format) and the images; and a
+//! static HTML report, `index.html` with a row per student and a page per student.
+
+use crate::grader::slug;
+use crate::report::Report;
+use std::collections::VecDeque;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Debug)]
+pub struct BatchOptions {
+    pub root: PathBuf,
+    pub out: PathBuf,
+    pub jobs: usize,
+    pub timeout: Duration,
+    /// Extra arguments for every child (`--public`, `--tasks ...`, `--root ...`).
+    pub child_args: Vec<String>,
+}
+
+/// How one student's grading ended.
+#[derive(Clone, Debug)]
+pub enum Outcome {
+    Graded(Box<Report>),
+    /// The child ran out of time and was killed.
+    Timeout,
+    /// The child failed without a report (crash, setup error): its last words.
+    Failed(String),
+}
+
+#[derive(Clone, Debug)]
+pub struct StudentResult {
+    pub name: String,
+    pub folder: String,
+    pub outcome: Outcome,
+    pub seconds: f64,
+}
+
+/// The student folders under `root`, sorted, with unique file-name-safe output names.
+pub fn students(root: &Path) -> Result<Vec<(String, PathBuf, String)>, String> {
+    let mut found: Vec<(String, PathBuf)> = std::fs::read_dir(root)
+        .map_err(|e| format!("{}: {e}", root.display()))?
+        .filter_map(Result::ok)
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
+        .filter(|(name, _)| !name.starts_with('.'))
+        .collect();
+    found.sort();
+    let mut used = std::collections::HashSet::new();
+    Ok(found
+        .into_iter()
+        .map(|(name, path)| {
+            let base = match slug(&name) {
+                s if s.is_empty() => "student".to_owned(),
+                s => s,
+            };
+            let mut folder = base.clone();
+            let mut n = 2;
+            while !used.insert(folder.clone()) {
+                folder = format!("{base}-{n}");
+                n += 1;
+            }
+            (name, path, folder)
+        })
+        .collect())
+}
+
+/// Grades every student with `exe` (this program) and writes the reports.
+pub fn run(
+    exe: &Path,
+    options: &BatchOptions,
+    progress: &indicatif::ProgressBar,
+) -> Result<Vec<StudentResult>, String> {
+    let students = students(&options.root)?;
+    std::fs::create_dir_all(&options.out).map_err(|e| format!("{}: {e}", options.out.display()))?;
+    let cache = options.out.join(".cache");
+    progress.set_length(students.len() as u64);
+    let queue = Arc::new(Mutex::new(students.into_iter().enumerate().collect::<VecDeque<_>>()));
+    let results = Arc::new(Mutex::new(Vec::new()));
+    std::thread::scope(|scope| {
+        for _ in 0..options.jobs.max(1) {
+            let (queue, results) = (Arc::clone(&queue), Arc::clone(&results));
+            let cache = &cache;
+            scope.spawn(move || {
+                loop {
+                    let Some((index, (name, path, folder))) = queue.lock().unwrap().pop_front() else { break };
+                    progress.set_message(name.clone());
+                    let result = grade_one(exe, options, cache, &name, &path, &folder);
+                    results.lock().unwrap().push((index, result));
+                    progress.inc(1);
+                }
+            });
+        }
+    });
+    let mut results = Arc::try_unwrap(results).expect("workers are done").into_inner().unwrap();
+    results.sort_by_key(|(i, _)| *i);
+    let results: Vec<StudentResult> = results.into_iter().map(|(_, r)| r).collect();
+    write_outputs(&options.out, &results)?;
+    Ok(results)
+}
+
+fn grade_one(exe: &Path, options: &BatchOptions, cache: &Path, name: &str, path: &Path, folder: &str) -> StudentResult {
+    let started = Instant::now();
+    let dir = options.out.join(folder);
+    let json = dir.join("report.json");
+    let outcome = (|| {
+        std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+        let _ = std::fs::remove_file(&json);
+        let stderr_path = dir.join("grader.log");
+        let stderr = std::fs::File::create(&stderr_path).map_err(|e| e.to_string())?;
+        let mut child = Command::new(exe)
+            .arg(path)
+            .arg("--json")
+            .arg(&json)
+            .arg("--out")
+            .arg(dir.join("images"))
+            .arg("--cache")
+            .arg(cache)
+            .args(&options.child_args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(stderr)
+            .spawn()
+            .map_err(|e| format!("cannot start the grader: {e}"))?;
+        loop {
+            match child.try_wait().map_err(|e| e.to_string())? {
+                Some(_) => break,
+                None if started.elapsed() > options.timeout => {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    return Ok(Outcome::Timeout);
+                }
+                None => std::thread::sleep(Duration::from_millis(50)),
+            }
+        }
+        match std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<Report>(&t).ok()) {
+            Some(report) => Ok(Outcome::Graded(Box::new(report))),
+            None => {
+                let log = std::fs::read_to_string(&stderr_path).unwrap_or_default();
+                let last = log.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("no report written");
+                Ok(Outcome::Failed(last.to_owned()))
+            }
+        }
+    })()
+    .unwrap_or_else(Outcome::Failed);
+    StudentResult {
+        name: name.to_owned(),
+        folder: folder.to_owned(),
+        outcome,
+        seconds: started.elapsed().as_secs_f64(),
+    }
+}
+
+fn write_outputs(out: &Path, results: &[StudentResult]) -> Result<(), String> {
+    let write =
+        |path: PathBuf, text: String| std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()));
+    let task_ids: Vec<String> = results
+        .iter()
+        .find_map(|r| match &r.outcome {
+            Outcome::Graded(report) => Some(report.tasks.iter().map(|t| t.id.clone()).collect()),
+            _ => None,
+        })
+        .unwrap_or_default();
+
+    let mut csv = format!(
+        "student,status,tasks_passed,score,max_score,seconds{}\n",
+        task_ids.iter().map(|t| format!(",{t}")).collect::<String>()
+    );
+    for r in results {
+        let (status, passed, score, columns) = match &r.outcome {
+            Outcome::Graded(report) => {
+                let cols: String = task_ids
+                    .iter()
+                    .map(|id| match report.tasks.iter().find(|t| &t.id == id) {
+                        Some(t) if t.passed => ",pass".to_owned(),
+                        Some(t) if t.error.is_some() => ",error".to_owned(),
+                        Some(_) => ",fail".to_owned(),
+                        None => ",".to_owned(),
+                    })
+                    .collect();
+                let score: f64 = report.tasks.iter().map(|t| t.score).sum();
+                ("graded", report.tasks.iter().filter(|t| t.passed).count(), score, cols)
+            }
+            Outcome::Timeout => ("timeout", 0, 0.0, ",".repeat(task_ids.len())),
+            Outcome::Failed(_) => ("error", 0, 0.0, ",".repeat(task_ids.len())),
+        };
+        writeln!(
+            csv,
+            "{},{status},{passed},{score:.3},{},{:.1}{columns}",
+            csv_field(&r.name),
+            task_ids.len(),
+            r.seconds
+        )
+        .unwrap();
+        write(out.join(&r.folder).join("results.json"), gradescope(r, task_ids.len()))?;
+        write(out.join(&r.folder).join("index.html"), student_page(r))?;
+    }
+    write(out.join("summary.csv"), csv)?;
+    write(out.join("index.html"), index_page(results, &task_ids))?;
+    Ok(())
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_owned() }
+}
+
+/// Gradescope's autograder `results.json`: a test per task, worth 1 point, partial credit for
+/// the share of views that pass.
+fn gradescope(r: &StudentResult, task_count: usize) -> String {
+    let value = match &r.outcome {
+        Outcome::Graded(report) => {
+            let tests: Vec<serde_json::Value> = report
+                .tasks
+                .iter()
+                .map(|t| {
+                    let mut output = String::new();
+                    if let Some(e) = &t.error {
+                        writeln!(output, "{e}").unwrap();
+                    }
+                    for d in &t.diagnostics {
+                        writeln!(output, "{d}").unwrap();
+                    }
+                    for v in t.views.iter().filter(|v| !v.isolated.passed && !v.hidden) {
+                        writeln!(
+                            output,
+                            "view `{}` ({}): {}",
+                            v.view,
+                            v.output,
+                            v.feedback.as_deref().unwrap_or("differs")
+                        )
+                        .unwrap();
+                    }
+                    if t.views.iter().any(|v| !v.isolated.passed && v.hidden) {
+                        writeln!(output, "some hidden views differ from the reference").unwrap();
+                    }
+                    for h in &t.hints {
+                        writeln!(output, "hint: {h}").unwrap();
+                    }
+                    serde_json::json!({
+                        "name": format!("{}: {}", t.id, t.title),
+                        "score": t.score,
+                        "max_score": 1.0,
+                        "status": if t.passed { "passed" } else { "failed" },
+                        "output": output,
+                        "visibility": "visible",
+                    })
+                })
+                .collect();
+            serde_json::json!({ "score": report.tasks.iter().map(|t| t.score).sum::<f64>(), "max_score": task_count, "tests": tests })
+        }
+        Outcome::Timeout => {
+            serde_json::json!({ "score": 0, "max_score": task_count, "output": "grading ran out of time (a shader that never finishes?)" })
+        }
+        Outcome::Failed(why) => {
+            serde_json::json!({ "score": 0, "max_score": task_count, "output": format!("grading failed: {why}") })
+        }
+    };
+    serde_json::to_string_pretty(&value).expect("JSON values serialise")
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+const STYLE: &str = "body{font-family:system-ui,sans-serif;margin:2em}table{border-collapse:collapse}\
+    td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{background:#dfd}.fail{background:#fdd}\
+    .error{background:#fec}img{width:256px;image-rendering:pixelated}figure{display:inline-block;margin:4px}";
+
+fn index_page(results: &[StudentResult], task_ids: &[String]) -> String {
+    let mut html = format!(
+        "<!doctype html><meta charset=utf-8><title>shadelab grades</title><style>{STYLE}</style><h1>shadelab grades</h1><table><tr><th>student</th><th>score</th>"
+    );
+    for id in task_ids {
+        write!(html, "<th>{}</th>", escape(id)).unwrap();
+    }
+    html.push_str("</tr>");
+    for r in results {
+        write!(html, "<tr><td><a href=\"{}/index.html\">{}</a></td>", escape(&r.folder), escape(&r.name)).unwrap();
+        match &r.outcome {
+            Outcome::Graded(report) => {
+                let score: f64 = report.tasks.iter().map(|t| t.score).sum();
+                write!(html, "<td>{score:.2} / {}</td>", report.tasks.len()).unwrap();
+                for id in task_ids {
+                    let cell = match report.tasks.iter().find(|t| &t.id == id) {
+                        Some(t) if t.passed => "<td class=pass>pass</td>",
+                        Some(t) if t.error.is_some() => "<td class=error>error</td>",
+                        Some(_) => "<td class=fail>fail</td>",
+                        None => "<td></td>",
+                    };
+                    html.push_str(cell);
+                }
+            }
+            Outcome::Timeout => write!(html, "<td class=error colspan={}>timeout</td>", task_ids.len() + 1).unwrap(),
+            Outcome::Failed(why) => {
+                write!(html, "<td class=error colspan={}>error: {}</td>", task_ids.len() + 1, escape(why)).unwrap()
+            }
+        }
+        html.push_str("</tr>");
+    }
+    html.push_str("</table>");
+    html
+}
+
+fn student_page(r: &StudentResult) -> String {
+    let mut html = format!(
+        "<!doctype html><meta charset=utf-8><title>{0}</title><style>{STYLE}</style><p><a href=\"../index.html\">all students</a></p><h1>{0}</h1>",
+        escape(&r.name)
+    );
+    let Outcome::Graded(report) = &r.outcome else {
+        write!(html, "<p class=error>{}</p>", escape(&format!("{:?}", r.outcome))).unwrap();
+        return html;
+    };
+    for t in &report.tasks {
+        let class = if t.passed {
+            "pass"
+        } else if t.error.is_some() {
+            "error"
+        } else {
+            "fail"
+        };
+        write!(html, "<h2 class={class}>{} — {} ({:.2})</h2>", escape(&t.id), escape(&t.title), t.score).unwrap();
+        for line in t.error.iter().chain(&t.diagnostics).chain(&t.hints) {
+            write!(html, "<pre>{}</pre>", escape(line)).unwrap();
+        }
+        for v in &t.views {
+            let verdict = if v.isolated.passed { "pass" } else { "fail" };
+            write!(
+                html,
+                "<h3 class={verdict}>{}{} ({}): {verdict}, FLIP mean {:.4}, differing {:.2}%</h3>",
+                escape(&v.view),
+                if v.hidden { " (hidden)" } else { "" },
+                escape(&v.output),
+                v.isolated.flip_mean,
+                v.isolated.differing_fraction * 100.0
+            )
+            .unwrap();
+            if let Some(f) = &v.feedback {
+                write!(html, "<p>{}</p>", escape(f)).unwrap();
+            }
+            if let Some(images) = &v.images {
+                for (path, label) in images.iter().zip(["student", "reference", "difference (FLIP)"]) {
+                    // Links relative to this page, which sits next to the images folder.
+                    let file = Path::new(path);
+                    let relative = file.strip_prefix(file.ancestors().nth(3).unwrap_or(Path::new(""))).unwrap_or(file);
+                    write!(
+                        html,
+                        "<figure><img src=\"{}\" alt=\"{label}\"><figcaption>{label}</figcaption></figure>",
+                        escape(&relative.display().to_string())
+                    )
+                    .unwrap();
+                }
+            }
+        }
+    }
+    html
+}
