@@ -84,6 +84,8 @@ pub struct Workbench {
     pub sampling: Sampling,
     pub msaa: bool,
     pub mip_debug: bool,
+    /// Frame, reload and difference figures in the toolbar (off for reproducible snapshots).
+    pub readouts: bool,
     camera: FlyCamera,
     pub status: ShaderStatus,
     /// A message for the user (an invalid switch combination, a failed render).
@@ -141,6 +143,7 @@ impl Workbench {
             sampling: Sampling::default(),
             msaa: true,
             mip_debug: false,
+            readouts: true,
             camera,
             status: ShaderStatus::Loading,
             notice: None,
@@ -158,6 +161,22 @@ impl Workbench {
         };
         app.select(selected);
         Ok(app)
+    }
+
+    /// Moves the animation to `time` seconds (the time slider).
+    pub fn set_time(&mut self, time: f64) {
+        self.time = time.rem_euclid(TIME_RANGE);
+        self.dirty = true;
+    }
+
+    /// Whether a rendered frame is on screen (and which request made it).
+    pub fn frame_id(&self) -> Option<u64> {
+        self.last_frame.as_ref().map(|f| f.job)
+    }
+
+    /// The student's picture as last shown.
+    pub fn student_image(&self) -> Option<&image::RgbaImage> {
+        self.last_frame.as_ref().map(|f| &f.student)
     }
 
     pub fn task(&self) -> &LoadedTask {
@@ -453,6 +472,9 @@ impl Workbench {
             self.dirty |= changed;
         });
         ui.horizontal(|ui| {
+            if !self.readouts {
+                return;
+            }
             if let Some(f) = &self.last_frame {
                 ui.label(format!("frame {:.1} ms", f.student_time.as_secs_f64() * 1e3));
                 ui.label(format!("FLIP mean vs reference {:.4}", f.flip_mean));

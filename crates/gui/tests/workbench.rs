@@ -1,0 +1,127 @@
+//! The workbench driven as a student would, headless through egui_kittest's wgpu renderer on
+//! lavapipe: tasks, compare modes, the lab's keys, a broken save and its fix.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use shadelab::{CompareMode, Options, ShaderStatus, Workbench};
+use shadelab_render::workspace_root;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}
+
+/// Steps the UI until `done` holds (the worker renders and compiles on its own thread).
+fn step_until(harness: &mut Harness<'_, Workbench>, what: &str, done: impl Fn(&Workbench) -> bool) {
+    let started = Instant::now();
+    while !done(harness.state()) {
+        assert!(started.elapsed() < Duration::from_secs(60), "timed out waiting for {what}");
+        harness.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    harness.step();
+}
+
+fn workbench(shaders: PathBuf, task: &str) -> Harness<'static, Workbench> {
+    let options =
+        Options { root: workspace_root(), shaders, task: Some(task.into()), compare: CompareMode::SideBySide };
+    let app = Workbench::new(&egui::Context::default(), options).unwrap();
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .wgpu()
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app)
+}
+
+#[test]
+fn a_student_session() {
+    let shaders = std::env::temp_dir().join("shadelab-workbench-session");
+    let _ = std::fs::remove_dir_all(&shaders);
+    copy_dir(&workspace_root().join("shaders"), &shaders);
+    let mut harness = workbench(shaders.clone(), "shadow-2.4");
+
+    step_until(&mut harness, "the first frame", |a| {
+        a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
+    });
+    assert_eq!(harness.state().task().task.id, "shadow-2.4");
+
+    // Compare modes from the toolbar.
+    for (label, mode) in [
+        ("Difference", CompareMode::Difference),
+        ("Wipe", CompareMode::Wipe),
+        ("Yours", CompareMode::Student),
+        ("Side by side", CompareMode::SideBySide),
+    ] {
+        harness.get_by_label(label).click();
+        harness.step();
+        assert_eq!(harness.state().compare, mode);
+    }
+
+    // A broken save: the error panel lists it at the right line, the last good picture stays.
+    let before = harness.state().student_image().cloned().unwrap();
+    let file = shaders.join("shadow/shadow.wgsl");
+    let good = std::fs::read_to_string(&file).unwrap();
+    let broken = good.replacen("    return 1.0;\n}", "    return 1.0 +;\n}", 1);
+    let line = broken.lines().position(|l| l.contains("return 1.0 +;")).unwrap() as u32 + 1;
+    std::fs::write(&file, &broken).unwrap();
+    step_until(&mut harness, "the diagnostics", |a| matches!(a.status, ShaderStatus::Broken(_)));
+    let ShaderStatus::Broken(diagnostics) = &harness.state().status else { unreachable!() };
+    assert_eq!((diagnostics[0].path.as_path(), diagnostics[0].line), (file.as_path(), line));
+    assert!(harness.query_by_label_contains("showing the last good shader").is_some());
+    let id = harness.state().frame_id();
+    harness.state_mut().set_time(2.5); // a new frame still renders, with the last good shader
+    step_until(&mut harness, "a frame with the last good shader", |a| a.frame_id() != id);
+    // Not the neutral grey the worker shows when no shader ever compiled: the last good one drew it.
+    let after = harness.state().student_image().unwrap();
+    assert!(after.pixels().any(|p| p.0 != [60, 60, 60, 255]) && !before.pixels().all(|p| p.0 == [60, 60, 60, 255]));
+
+    // The fix clears it.
+    std::fs::write(&file, &good).unwrap();
+    step_until(&mut harness, "the fix to compile", |a| matches!(a.status, ShaderStatus::Good { .. }));
+    assert!(harness.query_by_label_contains("showing the last good shader").is_none());
+
+    // Another lab, and its filtering keys.
+    harness.get_by_label("envmap-3.3 Task 3.3: the cube-map lookup").click();
+    step_until(&mut harness, "the environment lab", |a| a.task().task.id == "envmap-3.3");
+    harness.key_press(egui::Key::I);
+    harness.step();
+    assert_eq!(harness.state().sampling.anisotropy, 1, "anisotropy is refused without mipmaps");
+    assert!(harness.state().notice.as_deref().is_some_and(|n| n.contains("mipmapping")));
+    harness.key_press(egui::Key::M);
+    harness.step();
+    harness.key_press(egui::Key::I);
+    harness.step();
+    assert!(harness.state().sampling.mipmaps && harness.state().sampling.anisotropy == 16);
+    let id = harness.state().frame_id();
+    step_until(&mut harness, "a frame with mipmaps and anisotropy", |a| a.frame_id() != id && a.frame_id().is_some());
+    harness.key_press(egui::Key::M);
+    harness.step();
+    assert_eq!(
+        (harness.state().sampling.mipmaps, harness.state().sampling.anisotropy),
+        (false, 1),
+        "M off takes anisotropy with it"
+    );
+
+    // The whole window, checked against the committed snapshot (UPDATE_SNAPSHOTS=1 remakes it).
+    harness.state_mut().readouts = false;
+    let id = harness.state().frame_id();
+    harness.state_mut().set_time(0.0);
+    step_until(&mut harness, "the final frame", |a| a.frame_id() != id);
+    harness.state_mut().notice = None;
+    harness.step();
+    harness.snapshot_options(
+        "envmap_side_by_side",
+        &egui_kittest::SnapshotOptions::new().threshold(1.5).failed_pixel_count_threshold(2000),
+    );
+
+    let _ = std::fs::remove_dir_all(&shaders);
+}
