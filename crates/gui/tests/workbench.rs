@@ -120,7 +120,7 @@ fn a_student_session() {
     harness.step();
     harness.snapshot_options(
         "envmap_side_by_side",
-        &egui_kittest::SnapshotOptions::new().threshold(1.5).failed_pixel_count_threshold(2000),
+        &egui_kittest::SnapshotOptions::new().threshold(1.5).max_failed_pixels(2000),
     );
 
     let _ = std::fs::remove_dir_all(&shaders);
