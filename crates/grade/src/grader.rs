@@ -34,6 +34,9 @@ pub struct GradeOptions {
     pub only: Vec<String>,
     /// Write student, reference and difference PNGs per view here.
     pub out: Option<PathBuf>,
+    /// Verdicts only: do not render the known mistakes to find hints (the workbench's live
+    /// task status).
+    pub skip_hints: bool,
 }
 
 #[derive(Clone)]
@@ -230,7 +233,7 @@ impl Grader {
         let passed = report.views.iter().filter(|v| v.isolated.passed).count();
         report.score = passed as f64 / report.views.len().max(1) as f64;
         report.passed = passed == report.views.len();
-        if !report.passed {
+        if !report.passed && !options.skip_hints {
             report.hints = self.hints(lab, task, &student_renders);
         }
         report

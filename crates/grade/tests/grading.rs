@@ -88,7 +88,8 @@ fn a_wrong_task_fails_only_itself() {
 
     let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
     let only: Vec<String> = ["shadow-1.1", "shadow-2.1", "shadow-2.4"].map(String::from).to_vec();
-    let report = grader.grade(&Submission::open(&dir).unwrap(), &GradeOptions { hidden: true, only, out: None });
+    let report = grader
+        .grade(&Submission::open(&dir).unwrap(), &GradeOptions { hidden: true, only, out: None, skip_hints: false });
     let task = |id: &str| report.tasks.iter().find(|t| t.id == id).unwrap();
     assert!(!task("shadow-1.1").passed);
     assert!(

@@ -44,7 +44,7 @@ fn every_wrong_variant_fails_and_every_valid_one_passes() {
             let spliced = splice(&std::fs::read_to_string(&file).unwrap(), &m.text, &functions).unwrap();
             std::fs::write(&file, spliced).unwrap();
 
-            let options = GradeOptions { hidden: true, only: vec![t.id.clone()], out: None };
+            let options = GradeOptions { hidden: true, only: vec![t.id.clone()], out: None, skip_hints: false };
             let report = grader.grade(&Submission::open(&dir).unwrap(), &options);
             let r = &report.tasks[0];
             let worst_mean = r.views.iter().map(|v| v.isolated.flip_mean).fold(0.0, f32::max);

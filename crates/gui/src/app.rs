@@ -62,6 +62,26 @@ pub enum ShaderStatus {
     Broken(Vec<Diagnostic>),
 }
 
+/// A task's live status in the task panel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TaskStatus {
+    Checking,
+    CompileError,
+    Failing,
+    Passing,
+}
+
+impl TaskStatus {
+    fn badge(self) -> (&'static str, Color32) {
+        match self {
+            TaskStatus::Checking => ("...", Color32::GRAY),
+            TaskStatus::CompileError => ("error", Color32::from_rgb(230, 140, 0)),
+            TaskStatus::Failing => ("fail", Color32::from_rgb(210, 60, 60)),
+            TaskStatus::Passing => ("pass", Color32::from_rgb(40, 170, 70)),
+        }
+    }
+}
+
 /// What the command line chose.
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -93,6 +113,11 @@ pub struct Workbench {
     pub check: Option<Result<TaskReport, String>>,
     checking: bool,
     worker: Worker,
+    /// A second worker, with its own device, that grades the lab's tasks after every
+    /// reload, so the task panel's status never holds up the view.
+    checker: Worker,
+    /// Per task id: its verdict on the public views after the last reload.
+    pub task_status: std::collections::HashMap<String, TaskStatus>,
     _watcher: Option<Watcher>,
     textures: Option<[TextureHandle; 3]>,
     last_frame: Option<Images>,
@@ -119,6 +144,8 @@ impl Workbench {
         };
         let wake = ctx.clone();
         let worker = Worker::spawn(options.root.clone(), move || wake.request_repaint());
+        let wake = ctx.clone();
+        let checker = Worker::spawn(options.root.clone(), move || wake.request_repaint());
         let reload = ctx.clone();
         let commands = worker.sender();
         let shaders = options.shaders.clone();
@@ -150,6 +177,8 @@ impl Workbench {
             check: None,
             checking: false,
             worker,
+            checker,
+            task_status: Default::default(),
             _watcher: watcher,
             textures: None,
             last_frame: None,
@@ -167,6 +196,12 @@ impl Workbench {
     pub fn set_time(&mut self, time: f64) {
         self.time = time.rem_euclid(TIME_RANGE);
         self.dirty = true;
+    }
+
+    /// The picture on screen is the one the current settings ask for: nothing changed since
+    /// the last request, and its frame has arrived.
+    pub fn settled(&self) -> bool {
+        !self.dirty && !self.in_flight && self.frame_id() == Some(self.job_id)
     }
 
     /// Whether a rendered frame is on screen (and which request made it).
@@ -234,17 +269,49 @@ impl Workbench {
         self.dirty = false;
     }
 
-    /// Applies the worker's news.
+    /// Grades the current lab's tasks on their public views, on the checker.
+    fn check_lab(&mut self) {
+        let lab = self.task().lab().to_owned();
+        for t in self.tasks.iter().filter(|t| t.lab() == lab) {
+            self.task_status.insert(t.task.id.clone(), TaskStatus::Checking);
+        }
+        self.checker.send(Command::CheckLab { lab, shaders: self.options.shaders.clone() });
+    }
+
+    /// Applies the workers' news.
     fn receive(&mut self, ctx: &egui::Context) {
+        while let Ok(event) = self.checker.events.try_recv() {
+            if let Event::LabChecked(reports) = event {
+                for r in reports {
+                    let status = if r.passed {
+                        TaskStatus::Passing
+                    } else if r.error.is_some() || !r.diagnostics.is_empty() {
+                        TaskStatus::CompileError
+                    } else {
+                        TaskStatus::Failing
+                    };
+                    // Only answers to the latest request count; a compile error seen since stays.
+                    if self.task_status.get(&r.id) == Some(&TaskStatus::Checking) {
+                        self.task_status.insert(r.id, status);
+                    }
+                }
+            }
+        }
         while let Ok(event) = self.worker.events.try_recv() {
             match event {
                 Event::Loaded(Ok(reload)) => {
                     self.status = ShaderStatus::Good { reload };
                     self.dirty = true;
+                    self.check_lab();
                 }
                 Event::Loaded(Err(diagnostics)) => {
                     self.status = ShaderStatus::Broken(diagnostics);
+                    let lab = self.task().lab().to_owned();
+                    for t in self.tasks.iter().filter(|t| t.lab() == lab) {
+                        self.task_status.insert(t.task.id.clone(), TaskStatus::CompileError);
+                    }
                 }
+                Event::LabChecked(_) => {}
                 Event::Frame(images) => {
                     self.in_flight = false;
                     let upload = |name: &str, image: &image::RgbaImage| {
@@ -382,9 +449,13 @@ impl Workbench {
         ui.heading("Tasks");
         let mut clicked = None;
         for (i, t) in self.tasks.iter().enumerate() {
-            if ui.selectable_label(i == self.selected, format!("{} {}", t.task.id, t.task.title)).clicked() {
-                clicked = Some(i);
-            }
+            ui.horizontal(|ui| {
+                let (text, colour) = self.task_status.get(&t.task.id).map_or(("", Color32::GRAY), |s| s.badge());
+                ui.label(RichText::new(format!("{text:>5}")).monospace().color(colour));
+                if ui.selectable_label(i == self.selected, format!("{} {}", t.task.id, t.task.title)).clicked() {
+                    clicked = Some(i);
+                }
+            });
         }
         if let Some(i) = clicked
             && i != self.selected

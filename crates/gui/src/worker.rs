@@ -29,6 +29,11 @@ pub enum Command {
         task: String,
         shaders: PathBuf,
     },
+    /// Grade the public views of every task of a lab (the task panel's live status).
+    CheckLab {
+        lab: String,
+        shaders: PathBuf,
+    },
 }
 
 pub struct Images {
@@ -47,6 +52,8 @@ pub enum Event {
     Loaded(Result<Duration, Vec<Diagnostic>>),
     Frame(Box<Images>),
     Checked(Result<Box<TaskReport>, String>),
+    /// Verdicts of a lab's tasks on their public views.
+    LabChecked(Vec<TaskReport>),
     Failed(String),
 }
 
@@ -113,9 +120,11 @@ impl State {
         while let Ok(first) = inbox.recv() {
             // Only the newest render request matters; loads and checks run in order.
             let mut latest_job = None;
+            let mut latest_lab_check = None;
             for command in std::iter::once(first).chain(inbox.try_iter()) {
                 match command {
                     Command::Render(job) => latest_job = Some(job),
+                    Command::CheckLab { lab, shaders } => latest_lab_check = Some((lab, shaders)),
                     Command::Load(dir) => {
                         self.shaders = Some(dir);
                         send(Event::Loaded(self.reload_all()));
@@ -126,6 +135,12 @@ impl State {
             if let Some(job) = latest_job {
                 match self.render(&job) {
                     Ok(images) => send(Event::Frame(Box::new(images))),
+                    Err(e) => send(Event::Failed(e)),
+                }
+            }
+            if let Some((lab, shaders)) = latest_lab_check {
+                match self.check_lab(&lab, &shaders) {
+                    Ok(reports) => send(Event::LabChecked(reports)),
                     Err(e) => send(Event::Failed(e)),
                 }
             }
@@ -196,13 +211,24 @@ impl State {
         })
     }
 
-    fn check(&mut self, task: &str, shaders: &std::path::Path) -> Result<Box<TaskReport>, String> {
+    fn grader(&mut self) -> Result<&mut Grader, String> {
         if self.grader.is_none() {
             self.grader = Some(Grader::new(&self.gpu, &self.root).map_err(|e| e.to_string())?);
         }
-        let grader = self.grader.as_mut().expect("just made");
+        Ok(self.grader.as_mut().expect("just made"))
+    }
+
+    fn check_lab(&mut self, lab: &str, shaders: &std::path::Path) -> Result<Vec<TaskReport>, String> {
+        let grader = self.grader()?;
+        let only: Vec<String> = grader.tasks().iter().filter(|t| t.lab() == lab).map(|t| t.task.id.clone()).collect();
         let submission = Submission::open(shaders)?;
-        let options = GradeOptions { hidden: false, only: vec![task.to_owned()], out: None };
+        Ok(grader.grade(&submission, &GradeOptions { hidden: false, only, out: None, skip_hints: true }).tasks)
+    }
+
+    fn check(&mut self, task: &str, shaders: &std::path::Path) -> Result<Box<TaskReport>, String> {
+        let grader = self.grader()?;
+        let submission = Submission::open(shaders)?;
+        let options = GradeOptions { hidden: false, only: vec![task.to_owned()], out: None, skip_hints: false };
         let report = grader.grade(&submission, &options);
         report.tasks.into_iter().next().map(Box::new).ok_or_else(|| format!("no task `{task}`"))
     }

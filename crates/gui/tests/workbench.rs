@@ -3,7 +3,7 @@
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use shadelab::{CompareMode, Options, ShaderStatus, Workbench};
+use shadelab::{CompareMode, Options, ShaderStatus, TaskStatus, Workbench};
 use shadelab_render::workspace_root;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -52,6 +52,15 @@ fn a_student_session() {
     step_until(&mut harness, "the first frame", |a| {
         a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
     });
+    // The task panel's live status: the handout fails every shadow task's public views.
+    let shadow_tasks = |a: &Workbench| {
+        a.tasks()
+            .iter()
+            .filter(|t| t.lab() == "shadow")
+            .map(|t| a.task_status.get(&t.task.id).copied())
+            .collect::<Vec<_>>()
+    };
+    step_until(&mut harness, "the task statuses", |a| shadow_tasks(a).iter().all(|s| *s == Some(TaskStatus::Failing)));
     assert_eq!(harness.state().task().task.id, "shadow-2.4");
 
     // Compare modes from the toolbar.
@@ -77,6 +86,7 @@ fn a_student_session() {
     let ShaderStatus::Broken(diagnostics) = &harness.state().status else { unreachable!() };
     assert_eq!((diagnostics[0].path.as_path(), diagnostics[0].line), (file.as_path(), line));
     assert!(harness.query_by_label_contains("showing the last good shader").is_some());
+    assert!(shadow_tasks(harness.state()).iter().all(|s| *s == Some(TaskStatus::CompileError)));
     let id = harness.state().frame_id();
     harness.state_mut().set_time(2.5); // a new frame still renders, with the last good shader
     step_until(&mut harness, "a frame with the last good shader", |a| a.frame_id() != id);
@@ -88,6 +98,9 @@ fn a_student_session() {
     std::fs::write(&file, &good).unwrap();
     step_until(&mut harness, "the fix to compile", |a| matches!(a.status, ShaderStatus::Good { .. }));
     assert!(harness.query_by_label_contains("showing the last good shader").is_none());
+    step_until(&mut harness, "the statuses after the fix", |a| {
+        shadow_tasks(a).iter().all(|s| *s == Some(TaskStatus::Failing))
+    });
 
     // Another lab, and its filtering keys.
     harness.get_by_label("envmap-3.3 Task 3.3: the cube-map lookup").click();
@@ -113,9 +126,14 @@ fn a_student_session() {
 
     // The whole window, checked against the committed snapshot (UPDATE_SNAPSHOTS=1 remakes it).
     harness.state_mut().readouts = false;
-    let id = harness.state().frame_id();
+    step_until(&mut harness, "the environment lab's statuses", |a| {
+        a.tasks()
+            .iter()
+            .filter(|t| t.lab() == "envmap")
+            .all(|t| a.task_status.get(&t.task.id) == Some(&TaskStatus::Failing))
+    });
     harness.state_mut().set_time(0.0);
-    step_until(&mut harness, "the final frame", |a| a.frame_id() != id);
+    step_until(&mut harness, "the final frame", Workbench::settled);
     harness.state_mut().notice = None;
     harness.step();
     harness.snapshot_options(
