@@ -1,22 +1,13 @@
 //! Batch mode over a small class: every submission gets a row, a hang becomes a timeout, the
 //! reports and the HTML pages (with working image links) are written.
 
-use shadelab_render::workspace_root;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
-}
+use common::copy_dir;
+
+use shadelab_render::workspace_root;
+use std::path::PathBuf;
+use std::process::Command;
 
 #[test]
 fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {

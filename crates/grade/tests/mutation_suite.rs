@@ -1,24 +1,14 @@
 //! The mutation suite: every known-wrong variant must fail its task, every valid alternative
 //! must pass, and a wrong variant must be told its own hint. Prints the confusion counts.
 
+mod common;
+
+use common::copy_dir;
+
 use shadelab_grade::mutation::Expect;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::shader::items::splice;
 use shadelab_render::{Gpu, workspace_root};
-use std::path::Path;
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
-}
 
 #[test]
 fn every_wrong_variant_fails_and_every_valid_one_passes() {

@@ -26,6 +26,12 @@ use std::sync::Arc;
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// The full-screen triangle's vertex stage (`vs_fullscreen`) for the renderer's own
+/// full-screen passes.
+pub fn fullscreen_source() -> Arc<SourceFile> {
+    SourceFile::framework("crates/render/src/passes/fullscreen.wgsl", include_str!("fullscreen.wgsl"))
+}
+
 /// The struct declarations every lab module starts with.
 pub fn types_source() -> Arc<SourceFile> {
     SourceFile::framework("crates/render/src/passes/types.wgsl", include_str!("types.wgsl"))

@@ -11,20 +11,8 @@ struct DepthView {
 @group(0) @binding(0) var depth_map: texture_depth_2d;
 @group(0) @binding(1) var<uniform> params: DepthView;
 
-struct VertexOutput {
-    @builtin(position) position: vec4<f32>,
-    @location(0) uv: vec2<f32>,
-}
-
-// One triangle that covers the viewport.
-@vertex
-fn vs_fullscreen(@builtin(vertex_index) index: u32) -> VertexOutput {
-    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
-    return VertexOutput(vec4<f32>(uv * vec2<f32>(2.0, -2.0) + vec2<f32>(-1.0, 1.0), 0.0, 1.0), uv);
-}
-
 @fragment
-fn fs_depth_view(in: VertexOutput) -> @location(0) vec4<f32> {
+fn fs_depth_view(in: FullscreenOutput) -> @location(0) vec4<f32> {
     // Letterbox: stretch the centred uv so that the map stays square.
     let scale = max(vec2<f32>(params.aspect, 1.0 / params.aspect), vec2<f32>(1.0));
     let uv = (in.uv - 0.5) * scale + 0.5;

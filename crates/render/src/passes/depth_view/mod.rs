@@ -29,7 +29,7 @@ impl DepthViewPass {
             "crates/render/src/passes/depth_view/depth_view.wgsl",
             include_str!("depth_view.wgsl"),
         );
-        let checked = shader::check(&[source], &SPEC)?;
+        let checked = shader::check(&[super::fullscreen_source(), source], &SPEC)?;
         let module = checked.create(gpu, "depth-map view").map_err(|d| vec![d])?;
         let layout = bindings::layout(&gpu.device, "depth-map view", bindings::DEPTH_VIEW, 0);
         let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

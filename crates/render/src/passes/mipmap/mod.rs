@@ -27,7 +27,7 @@ impl MipGenerator {
     pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> Result<Self, Vec<Diagnostic>> {
         let source =
             SourceFile::framework("crates/render/src/passes/mipmap/downsample.wgsl", include_str!("downsample.wgsl"));
-        let checked = shader::check(&[source], &SPEC)?;
+        let checked = shader::check(&[super::fullscreen_source(), source], &SPEC)?;
         let module = checked.create(gpu, "mipmap").map_err(|d| vec![d])?;
         let layout = super::bindings::layout(&gpu.device, "mipmap", BINDINGS, 0);
         let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
