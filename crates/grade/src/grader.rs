@@ -181,11 +181,11 @@ impl Grader {
             }
         };
 
+        let reference_variant = self.references[&lab].clone();
         let mut student_renders = Vec::new();
         for (view, hidden) in task.views(options.hidden) {
             for &output in &t.outputs {
-                let reference = self.references[&lab].clone();
-                let reference = match self.render_persistent(task, &reference, view, output) {
+                let reference = match self.render_persistent(task, &reference_variant, view, output) {
                     Ok(r) => r,
                     Err(e) => {
                         report.error = Some(format!("the reference does not render: {}", e.join("; ")));
@@ -313,6 +313,9 @@ impl Grader {
         output: Output,
     ) -> Result<Rendered, Vec<String>> {
         let key = render_key(task, variant, view, output);
+        if let Some(hit) = self.cache.get(&key) {
+            return hit.clone();
+        }
         let files = self.cache_dir.as_ref().map(|dir| {
             let mut h = DefaultHasher::new();
             (key, env!("CARGO_PKG_VERSION"), self.gpu.summary().to_string()).hash(&mut h);
