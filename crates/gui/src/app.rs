@@ -127,6 +127,8 @@ pub struct Workbench {
     in_flight: bool,
     dirty: bool,
     markdown: egui_commonmark::CommonMarkCache,
+    /// The selected task's instructions, read when it is selected.
+    instructions: String,
 }
 
 impl Workbench {
@@ -187,6 +189,7 @@ impl Workbench {
             in_flight: false,
             dirty: true,
             markdown: Default::default(),
+            instructions: String::new(),
         };
         app.select(selected);
         Ok(app)
@@ -225,6 +228,9 @@ impl Workbench {
     pub fn select(&mut self, index: usize) {
         let lab_changed = self.tasks[index].lab() != self.task().lab() || self.status == ShaderStatus::Loading;
         self.selected = index;
+        let path = self.options.root.join("tasks").join(&self.task().task.instructions);
+        self.instructions =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| format!("cannot read {}: {e}", path.display()));
         self.camera = FlyCamera::from_scene(&self.task().scene.camera);
         self.sampling = self.task().scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
         self.pcf = self.task().task.pcf;
@@ -463,10 +469,8 @@ impl Workbench {
             self.select(i);
         }
         ui.separator();
-        let path = self.options.root.join("tasks").join(&self.task().task.instructions);
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| format!("cannot read {}: {e}", path.display()));
         egui::ScrollArea::vertical().show(ui, |ui| {
-            egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &text);
+            egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &self.instructions);
             ui.separator();
             self.check_section(ui);
         });
