@@ -27,10 +27,6 @@ impl Composed {
         Self { source, pieces }
     }
 
-    pub fn files(&self) -> impl Iterator<Item = &Arc<SourceFile>> {
-        self.pieces.iter().map(|(f, _)| f)
-    }
-
     /// The file holding the composed byte `range` and the range within that file. A range
     /// that runs past its file's end is clipped to it.
     pub fn locate(&self, range: Range<usize>) -> Option<(&Arc<SourceFile>, Range<usize>)> {
