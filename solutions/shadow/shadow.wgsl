@@ -7,13 +7,17 @@
 @group(0) @binding(1) var<uniform> light: Light;
 @group(0) @binding(2) var<uniform> shadow: ShadowParams;
 // The light's depth map (Depth32Float): 0 at the light's near plane, 1 at its far plane.
-@group(0) @binding(3) var shadow_map: texture_depth_2d;
-// Nearest filtering, clamped to the edge: textureSampleLevel(shadow_map, shadow_sampler, uv, 0)
-// returns the stored depth.
+// Read as floats, the stored depth in .r:
+//   textureSampleLevel(shadow_map, shadow_sampler, uv, 0.0).r   (uv in [0, 1])
+//   textureLoad(shadow_map, texel, 0).r                          (texel in [0, size - 1])
+@group(0) @binding(3) var shadow_map: texture_2d<f32>;
+// Nearest filtering, clamped to the edge.
 @group(0) @binding(4) var shadow_sampler: sampler;
-// Hardware compare: textureSampleCompareLevel(shadow_map, shadow_compare, uv, depth) returns
-// 1.0 where depth <= stored depth (lit) and 0.0 where it is farther (shadowed).
+// Hardware compare: textureSampleCompareLevel(shadow_map_depth, shadow_compare, uv, depth)
+// returns 1.0 where depth <= stored depth (lit) and 0.0 where it is farther (shadowed).
 @group(0) @binding(5) var shadow_compare: sampler_comparison;
+// The same map as a depth texture: the type the comparison sampler needs.
+@group(0) @binding(6) var shadow_map_depth: texture_depth_2d;
 @group(1) @binding(0) var<uniform> object: Object;
 
 struct VertexOutput {
@@ -64,7 +68,7 @@ fn shadow_coefficient(coords: vec3<f32>) -> f32 {
     if any(coords.xy < vec2<f32>(0.0)) || any(coords.xy > vec2<f32>(1.0)) || coords.z > 1.0 {
         return 1.0;
     }
-    let stored = textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0);
+    let stored = textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0.0).r;
     if coords.z - shadow.bias > stored {
         return 0.0;
     }

@@ -63,13 +63,24 @@ impl Variant {
     }
 }
 
+/// Which adapter renders a variant: the student's code, or the reference and the known
+/// mistakes (another adapter only after [`Grader::with_reference_gpu`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Side {
+    Student,
+    Reference,
+}
+
 pub struct Grader {
     gpu: Gpu,
+    /// Renders the reference and the known mistakes when they should come from another
+    /// adapter than the student's renders: how verdicts are shown to hold across backends.
+    reference_gpu: Option<Gpu>,
     root: PathBuf,
     tasks: Vec<LoadedTask>,
     mutations: HashMap<String, Vec<Mutation>>,
     references: HashMap<Lab, Variant>,
-    renderers: HashMap<String, (Renderer, Option<u64>)>,
+    renderers: HashMap<(String, Side), (Renderer, Option<u64>)>,
     /// Renders by (variant, scene, view, output): references are made once per run, however
     /// many submissions, and so are renders of known mistakes.
     cache: HashMap<u64, Result<Rendered, Vec<String>>>,
@@ -98,6 +109,7 @@ impl Grader {
         }
         Ok(Self {
             gpu: gpu.clone(),
+            reference_gpu: None,
             root: root.to_owned(),
             tasks,
             mutations,
@@ -112,6 +124,22 @@ impl Grader {
     pub fn with_cache_dir(mut self, dir: PathBuf) -> Self {
         self.cache_dir = Some(dir);
         self
+    }
+
+    /// Renders the reference and the known mistakes on `gpu`, the student's code on the
+    /// grader's own adapter.
+    pub fn with_reference_gpu(mut self, gpu: &Gpu) -> Self {
+        self.reference_gpu = Some(gpu.clone());
+        self
+    }
+
+    /// The adapter of `side`, and the side whose renders it shares: one adapter renders both
+    /// sides unless a reference adapter was given.
+    fn adapter(&self, side: Side) -> (&Gpu, Side) {
+        match (&self.reference_gpu, side) {
+            (Some(gpu), Side::Reference) => (gpu, Side::Reference),
+            _ => (&self.gpu, Side::Student),
+        }
     }
 
     pub fn tasks(&self) -> &[LoadedTask] {
@@ -130,11 +158,11 @@ impl Grader {
             .cloned()
             .collect();
         let reports = tasks.iter().map(|task| self.grade_task(task, submission, options)).collect();
-        Report {
-            submission: submission.root().display().to_string(),
-            adapter: self.gpu.summary().to_string(),
-            tasks: reports,
+        let mut adapter = self.gpu.summary().to_string();
+        if let Some(reference) = &self.reference_gpu {
+            adapter = format!("{adapter}; reference on {}", reference.summary());
         }
+        Report { submission: submission.root().display().to_string(), adapter, tasks: reports }
     }
 
     fn grade_task(&mut self, task: &LoadedTask, submission: &Submission, options: &GradeOptions) -> TaskReport {
@@ -192,7 +220,7 @@ impl Grader {
                         return report;
                     }
                 };
-                let student = match self.render(task, &isolated, view, output) {
+                let student = match self.render(Side::Student, task, &isolated, view, output) {
                     Ok(r) => r,
                     Err(e) => {
                         report.error = Some("the task's functions do not compile together with the reference".into());
@@ -208,7 +236,7 @@ impl Grader {
                     .then(|| feedback(task, output, &reference, &student, &comparison))
                     .flatten();
                 let combined_scores = combined.as_ref().and_then(|c| {
-                    let r = self.render(task, c, view, output).ok()?;
+                    let r = self.render(Side::Student, task, c, view, output).ok()?;
                     Some(metric::compare(&reference.image, &r.image, &threshold).scores)
                 });
                 let images = options.out.as_ref().and_then(|dir| {
@@ -312,13 +340,14 @@ impl Grader {
         view: &ViewSpec,
         output: Output,
     ) -> Result<Rendered, Vec<String>> {
-        let key = render_key(task, variant, view, output);
+        let (gpu, side) = self.adapter(Side::Reference);
+        let key = render_key(side, task, variant, view, output);
         if let Some(hit) = self.cache.get(&key) {
             return hit.clone();
         }
         let files = self.cache_dir.as_ref().map(|dir| {
             let mut h = DefaultHasher::new();
-            (key, env!("CARGO_PKG_VERSION"), self.gpu.summary().to_string()).hash(&mut h);
+            (key, env!("CARGO_PKG_VERSION"), gpu.summary().to_string()).hash(&mut h);
             let stem = format!("{:016x}", h.finish());
             (dir.join(format!("{stem}.png")), dir.join(format!("{stem}.ms")))
         });
@@ -330,7 +359,7 @@ impl Grader {
             self.cache.insert(key, Ok(rendered.clone()));
             return Ok(rendered);
         }
-        let result = self.render(task, variant, view, output);
+        let result = self.render(side, task, variant, view, output);
         if let (Some((png, ms)), Ok(rendered)) = (&files, &result) {
             // A cache that cannot be written only costs time.
             let stored =
@@ -342,35 +371,39 @@ impl Grader {
         result
     }
 
-    /// Renders (or recalls) `variant` for one view and output of `task`.
+    /// Renders (or recalls) `variant` for one view and output of `task` on `side`'s adapter.
     fn render(
         &mut self,
+        side: Side,
         task: &LoadedTask,
         variant: &Variant,
         view: &ViewSpec,
         output: Output,
     ) -> Result<Rendered, Vec<String>> {
-        let key = render_key(task, variant, view, output);
+        let (_, side) = self.adapter(side);
+        let key = render_key(side, task, variant, view, output);
         if let Some(hit) = self.cache.get(&key) {
             return hit.clone();
         }
-        let result = self.render_uncached(task, variant, view, output);
+        let result = self.render_uncached(side, task, variant, view, output);
         self.cache.insert(key, result.clone());
         result
     }
 
     fn render_uncached(
         &mut self,
+        side: Side,
         task: &LoadedTask,
         variant: &Variant,
         view: &ViewSpec,
         output: Output,
     ) -> Result<Rendered, Vec<String>> {
         let t = &task.task;
-        let (renderer, loaded) = match self.renderers.entry(t.scene.clone()) {
+        let gpu = self.adapter(side).0.clone();
+        let (renderer, loaded) = match self.renderers.entry((t.scene.clone(), side)) {
             std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
             std::collections::hash_map::Entry::Vacant(slot) => {
-                let renderer = Renderer::new(&self.gpu, task.scene.clone(), &self.root.join("assets"))
+                let renderer = Renderer::new(&gpu, task.scene.clone(), &self.root.join("assets"))
                     .map_err(|e| vec![e.to_string()])?;
                 slot.insert((renderer, None))
             }
@@ -391,11 +424,11 @@ impl Grader {
     }
 }
 
-/// What identifies a render: the shaders' text, the scene, the view, the output.
-fn render_key(task: &LoadedTask, variant: &Variant, view: &ViewSpec, output: Output) -> u64 {
+/// What identifies a render: the adapter, the shaders' text, the scene, the view, the output.
+fn render_key(side: Side, task: &LoadedTask, variant: &Variant, view: &ViewSpec, output: Output) -> u64 {
     let t = &task.task;
     let mut h = DefaultHasher::new();
-    (variant.key, &t.scene, view.name.as_str(), view.time.to_bits(), output, t.size, t.pcf).hash(&mut h);
+    (side, variant.key, &t.scene, view.name.as_str(), view.time.to_bits(), output, t.size, t.pcf).hash(&mut h);
     if let Some(pose) = &view.camera {
         pose.position.map(f64::to_bits).hash(&mut h);
         pose.target.map(f64::to_bits).hash(&mut h);

@@ -24,15 +24,36 @@ pub struct Comparison {
     pub errors: Vec<f32>,
 }
 
+/// Channel differences up to this many 8-bit steps count as none. Renders are made in float
+/// and rounded to 8 bits for comparison, so backends whose float results differ in the last
+/// bits land one step apart at rounding boundaries; FLIP is sensitive enough in dark colours
+/// that a whole image one step off scores a mean of 0.026 (an environment shown through a
+/// constant direction, Vulkan lavapipe against GL llvmpipe).
+const ROUNDING_STEPS: u8 = 1;
+
 fn rgb8(image: &image::RgbaImage) -> nv_flip::FlipImageRgb8 {
     let rgb: Vec<u8> = image.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect();
     nv_flip::FlipImageRgb8::with_data(image.width(), image.height(), &rgb)
 }
 
+/// `test` with every channel within [`ROUNDING_STEPS`] of `reference` set to the reference's.
+fn without_rounding(reference: &image::RgbaImage, test: &image::RgbaImage) -> image::RgbaImage {
+    let mut snapped = test.clone();
+    for (t, r) in snapped.pixels_mut().zip(reference.pixels()) {
+        for (tc, rc) in t.0.iter_mut().zip(r.0) {
+            if tc.abs_diff(rc) <= ROUNDING_STEPS {
+                *tc = rc;
+            }
+        }
+    }
+    snapped
+}
+
 /// Compares `test` with `reference` (same size) under `threshold`.
 pub fn compare(reference: &image::RgbaImage, test: &image::RgbaImage, threshold: &Threshold) -> Comparison {
     assert_eq!(reference.dimensions(), test.dimensions(), "compared images differ in size");
-    let error_map = nv_flip::flip(rgb8(reference), rgb8(test), PIXELS_PER_DEGREE);
+    let test = without_rounding(reference, test);
+    let error_map = nv_flip::flip(rgb8(reference), rgb8(&test), PIXELS_PER_DEGREE);
     let mut pool = nv_flip::FlipPool::from_image(&error_map);
     let errors = error_map.to_vec();
     let differing = errors.iter().filter(|&&e| e > threshold.pixel_flip).count();
@@ -128,6 +149,17 @@ mod tests {
         });
         let c = compare(&a, &inverted, &threshold);
         assert!(!c.scores.passed && c.scores.differing_fraction > 0.5);
+    }
+
+    #[test]
+    fn one_rounding_step_is_no_difference_and_two_are() {
+        let dark = image::RgbaImage::from_pixel(64, 64, image::Rgba([42, 47, 69, 255]));
+        let threshold = Threshold { flip_mean: 0.01, pixel_flip: 0.3, pixel_fraction: 0.002 };
+        let one_up = image::RgbaImage::from_pixel(64, 64, image::Rgba([43, 47, 70, 255]));
+        assert_eq!(compare(&dark, &one_up, &threshold).scores.flip_mean, 0.0);
+        let two_up = image::RgbaImage::from_pixel(64, 64, image::Rgba([44, 49, 71, 255]));
+        let c = compare(&dark, &two_up, &threshold);
+        assert!(c.scores.flip_mean > 0.0, "{:?}", c.scores);
     }
 
     #[test]

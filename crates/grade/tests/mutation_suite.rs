@@ -1,5 +1,7 @@
 //! The mutation suite: every known-wrong variant must fail its task, every valid alternative
-//! must pass, and a wrong variant must be told its own hint. Prints the confusion counts.
+//! must pass, and a wrong variant must be told its own hint. It runs twice: all on Vulkan
+//! (lavapipe), then with the submissions rendered on GL (llvmpipe) against references rendered
+//! on Vulkan, and the two runs must give the same verdicts. Prints the confusion counts.
 
 mod common;
 
@@ -8,18 +10,25 @@ use common::copy_dir;
 use shadelab_grade::mutation::Expect;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::shader::items::splice;
-use shadelab_render::{Gpu, workspace_root};
+use shadelab_render::{Gpu, wgpu, workspace_root};
+use std::path::Path;
 
-#[test]
-fn every_wrong_variant_fails_and_every_valid_one_passes() {
+/// One graded mutation.
+#[derive(Debug, PartialEq)]
+struct Verdict {
+    task: String,
+    mutation: String,
+    passed: bool,
+}
+
+/// Grades every mutation with `grader`; returns the verdicts and what went wrong.
+fn run_suite(label: &str, grader: &mut Grader, scratch: &Path) -> (Vec<Verdict>, Vec<String>) {
     let root = workspace_root();
-    let gpu = Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)");
-    let mut grader = Grader::new(&gpu, &root).unwrap();
-    let scratch = std::env::temp_dir().join(format!("shadelab-mutations-{}", std::process::id()));
     let tasks: Vec<_> = grader.tasks().to_vec();
-
     let (mut wrong_failed, mut wrong_passed, mut valid_passed, mut valid_failed) = (0, 0, 0, 0);
     let mut problems = Vec::new();
+    let mut verdicts = Vec::new();
+    println!("== {label}");
     for task in &tasks {
         let t = &task.task;
         let mutations = grader.mutations(&t.id).to_vec();
@@ -28,11 +37,13 @@ fn every_wrong_variant_fails_and_every_valid_one_passes() {
         assert!(wrong >= 5 && valid >= 2, "{}: {wrong} wrong and {valid} valid variants; want at least 5 and 2", t.id);
         for m in &mutations {
             let dir = scratch.join(&t.id).join(&m.name);
-            copy_dir(&root.join("solutions"), &dir);
-            let file = dir.join(task.lab()).join(&t.file);
-            let functions: Vec<&str> = t.functions.iter().map(String::as_str).collect();
-            let spliced = splice(&std::fs::read_to_string(&file).unwrap(), &m.text, &functions).unwrap();
-            std::fs::write(&file, spliced).unwrap();
+            if !dir.exists() {
+                copy_dir(&root.join("solutions"), &dir);
+                let file = dir.join(task.lab()).join(&t.file);
+                let functions: Vec<&str> = t.functions.iter().map(String::as_str).collect();
+                let spliced = splice(&std::fs::read_to_string(&file).unwrap(), &m.text, &functions).unwrap();
+                std::fs::write(&file, spliced).unwrap();
+            }
 
             let options = GradeOptions { hidden: true, only: vec![t.id.clone()], out: None, skip_hints: false };
             let report = grader.grade(&Submission::open(&dir).unwrap(), &options);
@@ -48,34 +59,58 @@ fn every_wrong_variant_fails_and_every_valid_one_passes() {
                 worst_share * 100.0,
                 r.error.as_deref().map(|e| format!("{e}: {:?}", r.diagnostics)).unwrap_or_default(),
             );
+            verdicts.push(Verdict { task: t.id.clone(), mutation: m.name.clone(), passed: r.passed });
             match (&m.expect, r.passed) {
                 (Expect::Wrong { hint }, false) => {
                     wrong_failed += 1;
                     if !r.hints.contains(hint) {
                         problems.push(format!(
-                            "{}/{}: failed, but its hint was not given (hints: {:?})",
+                            "{label}: {}/{}: failed, but its hint was not given (hints: {:?})",
                             t.id, m.name, r.hints
                         ));
                     }
                 }
                 (Expect::Wrong { .. }, true) => {
                     wrong_passed += 1;
-                    problems.push(format!("{}/{}: a wrong variant passed", t.id, m.name));
+                    problems.push(format!("{label}: {}/{}: a wrong variant passed", t.id, m.name));
                 }
                 (Expect::Valid { .. }, true) => valid_passed += 1,
                 (Expect::Valid { .. }, false) => {
                     valid_failed += 1;
                     problems.push(format!(
-                        "{}/{}: a valid variant failed: {:?} {:?}",
+                        "{label}: {}/{}: a valid variant failed: {:?} {:?}",
                         t.id, m.name, r.error, r.diagnostics
                     ));
                 }
             }
         }
     }
-    let _ = std::fs::remove_dir_all(&scratch);
     println!(
-        "\nconfusion: wrong→fail {wrong_failed}, wrong→pass {wrong_passed}, valid→pass {valid_passed}, valid→fail {valid_failed}"
+        "{label}: confusion: wrong→fail {wrong_failed}, wrong→pass {wrong_passed}, valid→pass {valid_passed}, valid→fail {valid_failed}\n"
     );
+    (verdicts, problems)
+}
+
+#[test]
+fn every_wrong_variant_fails_and_every_valid_one_passes_on_both_backends() {
+    let root = workspace_root();
+    let vulkan = Gpu::on(wgpu::Backends::VULKAN).expect("a Vulkan adapter (apt-get install mesa-vulkan-drivers)");
+    let gl = Gpu::on(wgpu::Backends::GL).expect("a GL adapter (apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)");
+    let scratch = std::env::temp_dir().join(format!("shadelab-mutations-{}", std::process::id()));
+
+    let mut on_vulkan = Grader::new(&vulkan, &root).unwrap();
+    let (vulkan_verdicts, mut problems) = run_suite("Vulkan", &mut on_vulkan, &scratch);
+    drop(on_vulkan);
+    let mut across = Grader::new(&gl, &root).unwrap().with_reference_gpu(&vulkan);
+    let (gl_verdicts, gl_problems) = run_suite("GL student, Vulkan reference", &mut across, &scratch);
+    problems.extend(gl_problems);
+    let _ = std::fs::remove_dir_all(&scratch);
+
+    for (v, g) in vulkan_verdicts.iter().zip(&gl_verdicts) {
+        if v != g {
+            problems.push(format!("{}/{}: {} on Vulkan, {} across backends", v.task, v.mutation, v.passed, g.passed));
+        }
+    }
+    assert_eq!(vulkan_verdicts.len(), gl_verdicts.len());
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }

@@ -54,25 +54,25 @@ impl Gpu {
     /// (Vulkan, Metal, DX12) are tried first and GL only when they offer no adapter, so a
     /// machine with Vulkan never initialises EGL (which logs spurious driver errors).
     pub fn headless() -> Result<Self, GpuError> {
-        let attempts = match wgpu::Backends::from_env() {
-            Some(chosen) => vec![chosen],
-            None => vec![wgpu::Backends::PRIMARY, wgpu::Backends::SECONDARY],
-        };
-        let mut last_error = String::from("no backend tried");
-        for backends in attempts {
-            let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-            descriptor.backends = backends;
-            let instance = wgpu::Instance::new(descriptor);
-            let request = instance.request_adapter(&wgpu::RequestAdapterOptions {
-                power_preference: wgpu::PowerPreference::HighPerformance,
-                ..Default::default()
-            });
-            match pollster::block_on(request) {
-                Ok(adapter) => return Self::from_adapter(adapter),
-                Err(e) => last_error = e.to_string(),
-            }
+        match wgpu::Backends::from_env() {
+            Some(chosen) => Self::on(chosen),
+            None => Self::on(wgpu::Backends::PRIMARY).or_else(|_| Self::on(wgpu::Backends::SECONDARY)),
         }
-        Err(GpuError::NoAdapter(last_error))
+    }
+
+    /// Creates a device on an adapter of `backends`, whatever `WGPU_BACKEND` says.
+    pub fn on(backends: wgpu::Backends) -> Result<Self, GpuError> {
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        descriptor.backends = backends;
+        let instance = wgpu::Instance::new(descriptor);
+        let request = instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            ..Default::default()
+        });
+        match pollster::block_on(request) {
+            Ok(adapter) => Self::from_adapter(adapter),
+            Err(e) => Err(GpuError::NoAdapter(e.to_string())),
+        }
     }
 
     /// Creates the device shadelab needs on `adapter`: default WebGPU limits, no extra features,

@@ -24,6 +24,8 @@ pub use lab::Lab;
 pub use plan::View;
 pub use renderer::{RenderError, RenderRequest, Renderer};
 pub use scene::{Msaa, Scene};
+/// The wgpu this crate renders with, for callers that pick backends or adapters.
+pub use wgpu;
 
 use std::path::{Path, PathBuf};
 

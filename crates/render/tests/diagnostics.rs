@@ -143,14 +143,14 @@ fn wrong_binding_points_at_the_declaration() {
 
     // The right slot, the wrong kind of resource.
     let e = Edited::new("kind", "solutions", "shadow.wgsl", |t| {
-        t.replace("var shadow_map: texture_depth_2d;", "var shadow_map: texture_2d<f32>;").replace(
-            "textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0)",
+        t.replace("var shadow_map: texture_2d<f32>;", "var shadow_map: texture_depth_2d;").replace(
             "textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0.0).r",
+            "textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0)",
         )
     });
     let d = only(e.diagnostics());
     assert_eq!(d.line, line_of(&e.path("shadow.wgsl"), "var shadow_map"), "{d}");
-    assert!(d.message.contains("texture_depth_2d"), "{d}");
+    assert!(d.message.contains("texture_2d<f32>"), "{d}");
 }
 
 #[test]

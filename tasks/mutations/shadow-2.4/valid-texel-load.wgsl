@@ -5,6 +5,6 @@ fn shadow_coefficient(coords: vec3<f32>) -> f32 {
     }
     let size = vec2<f32>(textureDimensions(shadow_map));
     let texel = vec2<i32>(min(coords.xy * size, size - 1.0));
-    let stored = textureLoad(shadow_map, texel, 0);
+    let stored = textureLoad(shadow_map, texel, 0).r;
     return select(1.0, 0.0, coords.z - shadow.bias > stored);
 }

@@ -11,7 +11,7 @@ fn shadow_coefficient_pcf(coords: vec3<f32>) -> f32 {
             if any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) {
                 sum += 1.0;
             } else {
-                sum += textureSampleCompareLevel(shadow_map, shadow_compare, uv, coords.z - shadow.bias);
+                sum += textureSampleCompareLevel(shadow_map_depth, shadow_compare, uv, coords.z - shadow.bias);
             }
         }
     }

@@ -6,7 +6,7 @@ use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use shadelab_grade::batch::{self, BatchOptions, Outcome};
 use shadelab_grade::{GradeOptions, Grader, Submission};
-use shadelab_render::{Gpu, workspace_root};
+use shadelab_render::{Gpu, wgpu, workspace_root};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
@@ -46,6 +46,11 @@ struct Args {
     /// The checkout holding tasks/, solutions/ and assets/ (default: found automatically).
     #[arg(long)]
     root: Option<PathBuf>,
+    /// Render the reference and the known mistakes on this wgpu backend (vulkan, gl, metal,
+    /// dx12) while the submission renders on the default one (or WGPU_BACKEND): shows whether
+    /// verdicts hold across backends.
+    #[arg(long, value_name = "BACKEND")]
+    reference_backend: Option<String>,
 }
 
 fn main() -> ExitCode {
@@ -69,6 +74,14 @@ fn run(args: Args) -> Result<ExitCode, String> {
     let mut grader = Grader::new(&gpu, &root).map_err(|e| e.to_string())?;
     if let Some(cache) = args.cache {
         grader = grader.with_cache_dir(cache);
+    }
+    if let Some(name) = &args.reference_backend {
+        let backends = wgpu::Backends::from_comma_list(name);
+        if backends.is_empty() {
+            return Err(format!("unknown backend `{name}` (known: vulkan, gl, metal, dx12)"));
+        }
+        let reference = Gpu::on(backends).map_err(|e| format!("the reference backend: {e}"))?;
+        grader = grader.with_reference_gpu(&reference);
     }
     let known: Vec<&str> = grader.tasks().iter().map(|t| t.task.id.as_str()).collect();
     if let Some(unknown) = args.tasks.iter().find(|t| !known.contains(&t.as_str())) {
@@ -96,6 +109,9 @@ fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, String> {
     }
     if let Some(root) = &args.root {
         child_args.extend(["--root".to_owned(), root.display().to_string()]);
+    }
+    if let Some(backend) = &args.reference_backend {
+        child_args.extend(["--reference-backend".to_owned(), backend.clone()]);
     }
     let options = BatchOptions {
         root: batch.to_owned(),

@@ -13,13 +13,16 @@ const fn uniform(group: u32, binding: u32, size: u64) -> Binding {
 pub const CAMERA: Binding = uniform(0, 0, size_of::<CameraUniform>());
 pub const LIGHT: Binding = uniform(0, 1, size_of::<LightUniform>());
 pub const SHADOW_PARAMS: Binding = uniform(0, 2, size_of::<ShadowParamsUniform>());
-pub const SHADOW_MAP: Binding = Binding { group: 0, binding: 3, kind: BindingKind::DepthTexture };
+pub const SHADOW_MAP: Binding = Binding { group: 0, binding: 3, kind: BindingKind::DepthAsFloat };
 pub const SHADOW_SAMPLER: Binding = Binding { group: 0, binding: 4, kind: BindingKind::Sampler };
 pub const SHADOW_COMPARE: Binding = Binding { group: 0, binding: 5, kind: BindingKind::ComparisonSampler };
+/// The same map again, as a depth texture for `textureSampleCompareLevel`.
+pub const SHADOW_MAP_DEPTH: Binding = Binding { group: 0, binding: 6, kind: BindingKind::DepthTexture };
 pub const OBJECT: Binding = uniform(1, 0, size_of::<ObjectUniform>());
 
 /// The shadow lab's main pass: everything.
-pub const LIT: &[Binding] = &[CAMERA, LIGHT, SHADOW_PARAMS, SHADOW_MAP, SHADOW_SAMPLER, SHADOW_COMPARE, OBJECT];
+pub const LIT: &[Binding] =
+    &[CAMERA, LIGHT, SHADOW_PARAMS, SHADOW_MAP, SHADOW_SAMPLER, SHADOW_COMPARE, SHADOW_MAP_DEPTH, OBJECT];
 /// The environment-mapping lab: the camera, the cube map and its sampler.
 pub const ENVIRONMENT: &[Binding] = &[
     CAMERA,
@@ -39,7 +42,7 @@ pub const TEXTURED: &[Binding] = &[
 pub const SHADOW_PASS: &[Binding] = &[LIGHT, OBJECT];
 /// The depth-map debug view.
 pub const DEPTH_VIEW: &[Binding] =
-    &[Binding { group: 0, binding: 0, kind: BindingKind::DepthTexture }, uniform(0, 1, size_of::<DepthViewUniform>())];
+    &[Binding { group: 0, binding: 0, kind: BindingKind::DepthAsFloat }, uniform(0, 1, size_of::<DepthViewUniform>())];
 
 /// A bind group layout for the entries of `table` in `group`.
 pub fn layout(device: &wgpu::Device, label: &str, table: &[Binding], group: u32) -> wgpu::BindGroupLayout {
@@ -57,6 +60,11 @@ pub fn layout(device: &wgpu::Device, label: &str, table: &[Binding], group: u32)
                 },
                 BindingKind::DepthTexture => wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Depth,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                BindingKind::DepthAsFloat => wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
                     view_dimension: wgpu::TextureViewDimension::D2,
                     multisampled: false,
                 },

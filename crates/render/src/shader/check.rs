@@ -32,6 +32,10 @@ pub enum BindingKind {
     Uniform { size: u64 },
     /// `texture_depth_2d`.
     DepthTexture,
+    /// `texture_2d<f32>` over a depth texture: unfilterable, the depth in `.r`. Unlike a
+    /// `texture_depth_2d`, it can be read with `textureSampleLevel` and `textureLoad` on every
+    /// backend (the GL backend can only compare with a depth texture).
+    DepthAsFloat,
     /// `texture_2d<f32>`, filterable.
     Texture2d,
     /// `texture_cube<f32>`, filterable.
@@ -49,7 +53,7 @@ impl fmt::Display for BindingKind {
         match self {
             BindingKind::Uniform { size } => write!(f, "var<uniform> of {size} bytes"),
             BindingKind::DepthTexture => f.write_str("texture_depth_2d"),
-            BindingKind::Texture2d => f.write_str("texture_2d<f32>"),
+            BindingKind::Texture2d | BindingKind::DepthAsFloat => f.write_str("texture_2d<f32>"),
             BindingKind::TextureCube => f.write_str("texture_cube<f32>"),
             BindingKind::Sampler | BindingKind::FilteringSampler => f.write_str("sampler"),
             BindingKind::ComparisonSampler => f.write_str("sampler_comparison"),
@@ -236,11 +240,13 @@ impl CheckedModule {
 }
 
 /// A uniform is compatible when the shader's struct fits in the buffer the pass binds; WGSL
-/// has one `sampler` type for filtering and non-filtering samplers.
+/// has one `sampler` type for filtering and non-filtering samplers, and one `texture_2d<f32>`
+/// for filterable and unfilterable textures.
 fn kind_fits(expected: BindingKind, declared: Option<BindingKind>) -> bool {
     match (expected, declared) {
         (BindingKind::Uniform { size: buffer }, Some(BindingKind::Uniform { size })) => size <= buffer,
         (BindingKind::FilteringSampler, Some(BindingKind::Sampler)) => true,
+        (BindingKind::DepthAsFloat, Some(BindingKind::Texture2d)) => true,
         (e, Some(d)) => e == d,
         (_, None) => false,
     }

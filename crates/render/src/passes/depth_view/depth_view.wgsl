@@ -8,7 +8,7 @@ struct DepthView {
     aspect: f32,  // viewport width / height
 }
 
-@group(0) @binding(0) var depth_map: texture_depth_2d;
+@group(0) @binding(0) var depth_map: texture_2d<f32>;
 @group(0) @binding(1) var<uniform> params: DepthView;
 
 @fragment
@@ -21,7 +21,7 @@ fn fs_depth_view(in: FullscreenOutput) -> @location(0) vec4<f32> {
     }
     let size = vec2<f32>(textureDimensions(depth_map));
     let texel = vec2<u32>(clamp(uv * size, vec2<f32>(0.0), size - 1.0));
-    let depth = textureLoad(depth_map, texel, 0);
+    let depth = textureLoad(depth_map, texel, 0).r;
     // Invert the [0, 1] perspective depth: d = far (z - near) / (z (far - near)).
     let distance = params.near * params.far / (params.far - depth * (params.far - params.near));
     let shade = clamp((distance - params.near) / (params.far - params.near), 0.0, 1.0);
