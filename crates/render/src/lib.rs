@@ -6,6 +6,7 @@
 //! [`renderer`] (executes the plan with [`passes`]) → [`frame`] (float image + timings).
 
 pub mod frame;
+pub mod fuzz;
 pub mod gpu;
 pub mod lab;
 pub mod math;

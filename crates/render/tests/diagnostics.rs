@@ -171,7 +171,43 @@ fn unreadable_files_are_diagnostics_too() {
     std::fs::remove_file(e.path("light.wgsl")).unwrap();
     let d = e.diagnostics();
     assert_eq!(d.len(), 2, "{d:#?}");
-    assert!(d.iter().all(|d| d.stage == Stage::Load && d.line == 1));
-    assert!(d.iter().any(|d| d.path == e.path("light.wgsl") && d.message.contains("cannot read")));
-    assert!(d.iter().any(|d| d.path == e.path("shadow.wgsl") && d.message.contains("UTF-8")));
+    assert!(d.iter().all(|d| d.stage == Stage::Load));
+    assert!(d.iter().any(|d| d.path == e.path("light.wgsl") && d.message.contains("cannot read") && d.line == 1));
+    // The first byte that is not UTF-8 is placed where it is.
+    assert!(
+        d.iter()
+            .any(|d| d.path == e.path("shadow.wgsl") && d.message.contains("UTF-8") && (d.line, d.column) == (2, 1)),
+        "{d:#?}"
+    );
+}
+
+#[test]
+fn an_array_past_wgsl_memory_limits_is_refused_at_its_declaration() {
+    // 1024 x 16 bytes: twice what WGSL lets one function hold (lavapipe would take minutes
+    // over a far larger one instead of refusing it).
+    let e = Edited::new("memory", "solutions", "shadow.wgsl", |t| {
+        t.replace(
+            "    let ndc = light_clip.xyz / light_clip.w;",
+            "    var table: array<vec4<f32>, 1024>;\n    let ndc = light_clip.xyz / light_clip.w + table[7].xyz;",
+        )
+    });
+    let d = only(e.diagnostics());
+    assert_eq!(d.stage, Stage::Validate);
+    assert_eq!(d.line, line_of(&e.path("shadow.wgsl"), "var table"), "{d}");
+    assert!(d.message.contains("16384 bytes") && d.message.contains("8192"), "{d}");
+}
+
+#[test]
+fn a_statement_too_long_for_the_parser_is_refused_before_it_overflows_the_stack() {
+    // 100 000 terms overflow an 8 MiB stack in naga's front end, which aborts the process.
+    let e = Edited::new("long", "solutions", "shadow.wgsl", |t| {
+        let terms = " + 0.0".repeat(100_000);
+        t.replace(
+            "    let ndc = light_clip.xyz / light_clip.w;",
+            &format!("    let zero = 0.0{terms};\n    let ndc = light_clip.xyz / light_clip.w;"),
+        )
+    });
+    let d = only(e.diagnostics());
+    assert_eq!(d.stage, Stage::Parse);
+    assert_eq!((d.line, d.column), (line_of(&e.path("shadow.wgsl"), "let zero"), 5), "{d}");
 }

@@ -71,6 +71,11 @@ pub struct CheckedModule {
 
 /// Parses and validates `files` joined in order, then checks them against `spec`.
 pub fn check(files: &[Arc<SourceFile>], spec: &ModuleSpec) -> Result<CheckedModule, Vec<Diagnostic>> {
+    let too_long: Vec<Diagnostic> =
+        files.iter().filter_map(|f| super::limits::check_statement_sizes(f).err()).collect();
+    if !too_long.is_empty() {
+        return Err(too_long);
+    }
     let composed = Composed::new(files);
     let module = naga::front::wgsl::parse_str(&composed.source).map_err(|e| {
         let labels: Vec<_> =
@@ -105,9 +110,48 @@ pub fn check(files: &[Arc<SourceFile>], spec: &ModuleSpec) -> Result<CheckedModu
         )]
     })?;
 
+    let too_big = memory_limits(&composed, &module);
+    if !too_big.is_empty() {
+        return Err(too_big);
+    }
     let checked = CheckedModule { composed, module, info };
     let errors = checked.binding_mismatches(spec);
     if errors.is_empty() { Ok(checked) } else { Err(errors) }
+}
+
+/// WGSL's limits on the memory an invocation holds, which browsers enforce and naga does not:
+/// at most [`MAX_INVOCATION_BYTES`] in `var<private>` and in each function's `var`s. Past them
+/// lavapipe compiles for minutes, or exhausts memory, rather than refusing.
+pub const MAX_INVOCATION_BYTES: u64 = 8192;
+
+fn memory_limits(composed: &Composed, module: &naga::Module) -> Vec<Diagnostic> {
+    let size = |ty: naga::Handle<naga::Type>| u64::from(module.types[ty].inner.size(module.to_ctx()));
+    let mut errors = Vec::new();
+    let mut too_big = |what: String, total: u64, span: naga::Span| {
+        let message = format!(
+            "{what} hold {total} bytes; WGSL allows at most {MAX_INVOCATION_BYTES} per invocation (browsers refuse more)"
+        );
+        let labels: Vec<_> = span.to_range().into_iter().map(|r| (r, String::new())).collect();
+        errors.push(Diagnostic::from_spans(composed, Stage::Validate, message, &labels, None, Vec::new()));
+    };
+    let private: Vec<_> =
+        module.global_variables.iter().filter(|(_, v)| v.space == naga::AddressSpace::Private).collect();
+    let total: u64 = private.iter().map(|(_, v)| size(v.ty)).sum();
+    if total > MAX_INVOCATION_BYTES {
+        let (largest, _) = private.iter().max_by_key(|(_, v)| size(v.ty)).expect("the total is not zero");
+        too_big("the module's `var<private>` variables".into(), total, module.global_variables.get_span(*largest));
+    }
+    let functions = module.functions.iter().map(|(_, f)| f).chain(module.entry_points.iter().map(|ep| &ep.function));
+    for function in functions {
+        let total: u64 = function.local_variables.iter().map(|(_, v)| size(v.ty)).sum();
+        if total > MAX_INVOCATION_BYTES {
+            let (largest, _) =
+                function.local_variables.iter().max_by_key(|(_, v)| size(v.ty)).expect("the total is not zero");
+            let name = function.name.as_deref().unwrap_or("?");
+            too_big(format!("the `var`s of `fn {name}`"), total, function.local_variables.get_span(largest));
+        }
+    }
+    errors
 }
 
 fn missing_entry_points(composed: &Composed, module: &naga::Module, spec: &ModuleSpec) -> Vec<Diagnostic> {

@@ -64,8 +64,13 @@ impl std::error::Error for Diagnostic {}
 impl Diagnostic {
     /// An error about a file as a whole (it cannot be read): placed at 1:1.
     pub fn whole_file(path: &Path, stage: Stage, message: String) -> Self {
-        let rendered = format!("error: {message}\n  ┌─ {}\n", path.display());
-        Self { path: path.to_owned(), line: 1, column: 1, stage, message, rendered }
+        Self::at(path, stage, message, 1, 1)
+    }
+
+    /// An error at a position found without a parser (e.g. the first byte that is not UTF-8).
+    pub fn at(path: &Path, stage: Stage, message: String, line: u32, column: u32) -> Self {
+        let rendered = format!("error: {message}\n  ┌─ {}:{line}:{column}\n", path.display());
+        Self { path: path.to_owned(), line, column, stage, message, rendered }
     }
 
     /// Builds a diagnostic from labelled spans of a composed module. The first label that lands

@@ -5,9 +5,11 @@ mod check;
 mod compose;
 mod diagnostic;
 pub mod items;
+mod limits;
 mod source;
 
 pub use check::{Binding, BindingKind, CheckedModule, ModuleSpec, check};
 pub use compose::Composed;
 pub use diagnostic::{Diagnostic, Stage, line_column};
+pub use limits::MAX_OPERATORS_PER_STATEMENT;
 pub use source::{MAX_SOURCE_BYTES, ShaderSet, SourceFile, SourceKind};

@@ -45,8 +45,11 @@ impl SourceFile {
     /// A lab file from bytes already read, refused unless they are UTF-8 text.
     pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<Arc<Self>, Diagnostic> {
         let text = String::from_utf8(bytes).map_err(|e| {
-            let message = format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to());
-            Diagnostic::whole_file(path, super::Stage::Load, message)
+            let valid = e.utf8_error().valid_up_to();
+            let before = std::str::from_utf8(&e.as_bytes()[..valid]).expect("valid up to here");
+            let message = format!("not UTF-8 text (invalid byte 0x{:02x} at offset {valid})", e.as_bytes()[valid]);
+            let (line, column) = super::diagnostic::line_column(before, before.len());
+            Diagnostic::at(path, super::Stage::Load, message, line, column)
         })?;
         Ok(Arc::new(Self { path: path.to_owned(), text, kind: SourceKind::Lab }))
     }
