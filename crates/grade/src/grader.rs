@@ -133,6 +133,27 @@ impl Grader {
         self
     }
 
+    /// Makes new devices for lost ones, so that the next task (and submission) carries on.
+    /// Returns why a device was lost, if one was. Renders that failed with it are forgotten;
+    /// finished ones stay valid.
+    fn replace_lost_devices(&mut self) -> Option<String> {
+        let mut why = None;
+        for (gpu, side) in [(Some(&mut self.gpu), Side::Student), (self.reference_gpu.as_mut(), Side::Reference)] {
+            let Some(gpu) = gpu else { continue };
+            let Some(reason) = gpu.lost() else { continue };
+            match gpu.recreate() {
+                Ok(fresh) => *gpu = fresh,
+                Err(e) => log::error!("cannot re-create the lost device: {e}"),
+            }
+            self.renderers.retain(|(_, s), _| *s != side);
+            why = Some(reason);
+        }
+        if why.is_some() {
+            self.cache.retain(|_, rendered| rendered.is_ok());
+        }
+        why
+    }
+
     /// The adapter of `side`, and the side whose renders it shares: one adapter renders both
     /// sides unless a reference adapter was given.
     fn adapter(&self, side: Side) -> (&Gpu, Side) {
@@ -157,7 +178,16 @@ impl Grader {
             .filter(|t| options.only.is_empty() || options.only.contains(&t.task.id))
             .cloned()
             .collect();
-        let reports = tasks.iter().map(|task| self.grade_task(task, submission, options)).collect();
+        let mut reports = Vec::new();
+        for task in &tasks {
+            let mut report = self.grade_task(task, submission, options);
+            if let Some(why) = self.replace_lost_devices() {
+                report.passed = false;
+                report.score = 0.0;
+                report.error = Some(format!("the graphics device was lost while this task was graded ({why})"));
+            }
+            reports.push(report);
+        }
         let mut adapter = self.gpu.summary().to_string();
         if let Some(reference) = &self.reference_gpu {
             adapter = format!("{adapter}; reference on {}", reference.summary());

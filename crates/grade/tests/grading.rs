@@ -141,6 +141,49 @@ fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
 }
 
 #[test]
+fn extra_files_are_ignored() {
+    let dir = scratch("extra");
+    copy_solutions(&dir);
+    std::fs::write(dir.join("shadow/notes.txt"), "my notes").unwrap();
+    std::fs::write(dir.join("shadow/extra.wgsl"), [0xff; 64]).unwrap();
+    std::fs::create_dir_all(dir.join("shadow/backup/old")).unwrap();
+    std::os::unix::fs::symlink("/etc", dir.join("shadow/etc")).unwrap();
+    let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
+    let options = GradeOptions { hidden: false, only: vec!["shadow-2.5".into()], out: None, skip_hints: true };
+    let report = grader.grade(&Submission::open(&dir).unwrap(), &options);
+    assert!(report.all_passed(), "{}", report.table());
+}
+
+#[test]
+fn a_lost_device_fails_the_task_it_happened_in_and_grading_carries_on() {
+    // A device of its own: this test destroys it.
+    let gpu = Gpu::headless().unwrap();
+    let mut grader = Grader::new(&gpu, &workspace_root()).unwrap();
+    let options = GradeOptions {
+        hidden: false,
+        only: vec!["shadow-2.5".into(), "envmap-3.3".into()],
+        out: None,
+        skip_hints: true,
+    };
+    let first = scratch("lost-first");
+    copy_solutions(&first);
+    assert!(grader.grade(&Submission::open(&first).unwrap(), &options).all_passed());
+
+    // Another submission (so nothing comes from the render cache), graded after the loss.
+    let second = scratch("lost-second");
+    copy_solutions(&second);
+    for file in ["shadow/shadow.wgsl", "envmap/envmap.wgsl"] {
+        let text = std::fs::read_to_string(second.join(file)).unwrap();
+        std::fs::write(second.join(file), format!("// a student's copy\n{text}")).unwrap();
+    }
+    gpu.device.destroy();
+    let report = grader.grade(&Submission::open(&second).unwrap(), &options);
+    let (lost, next) = (&report.tasks[0], &report.tasks[1]);
+    assert!(!lost.passed && lost.error.as_deref().is_some_and(|e| e.contains("device was lost")), "{lost:?}");
+    assert!(next.passed, "the next task runs on a new device: {next:?}");
+}
+
+#[test]
 fn images_go_under_out_only() {
     let out = scratch("out");
     let root = workspace_root();

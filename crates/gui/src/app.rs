@@ -3,7 +3,7 @@
 
 use crate::camera::FlyCamera;
 use crate::watcher::{self, Watcher};
-use crate::worker::{Command, Event, Images, Job, Worker};
+use crate::worker::{Activity, Command, Event, Images, Job, Worker};
 use egui::{Color32, Key, RichText, TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_grade::report::TaskReport;
@@ -19,6 +19,10 @@ const FLY_SPEED: f64 = 50.0;
 const TIME_RANGE: f64 = 7.2;
 /// Rendering is on the CPU here: cap the viewport's pixel count.
 const MAX_RENDER_SIZE: [u32; 2] = [720, 540];
+/// How long a compile or a frame may take before the watchdog gives up on it: a frame takes
+/// 10–60 ms here and a first compile up to a second, so 5 s means a shader that loops for
+/// very long. Grading takes longer, so checks get ten times as much.
+pub const WATCHDOG: Duration = Duration::from_secs(5);
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CompareMode {
@@ -69,6 +73,8 @@ pub enum TaskStatus {
     CompileError,
     Failing,
     Passing,
+    /// Grading it outlasted the watchdog.
+    TooSlow,
 }
 
 impl TaskStatus {
@@ -78,6 +84,7 @@ impl TaskStatus {
             TaskStatus::CompileError => ("error", Color32::from_rgb(230, 140, 0)),
             TaskStatus::Failing => ("fail", Color32::from_rgb(210, 60, 60)),
             TaskStatus::Passing => ("pass", Color32::from_rgb(40, 170, 70)),
+            TaskStatus::TooSlow => ("slow", Color32::from_rgb(230, 140, 0)),
         }
     }
 }
@@ -89,6 +96,8 @@ pub struct Options {
     pub shaders: PathBuf,
     pub task: Option<String>,
     pub compare: CompareMode,
+    /// See [`WATCHDOG`].
+    pub watchdog: Duration,
 }
 
 pub struct Workbench {
@@ -110,6 +119,10 @@ pub struct Workbench {
     pub status: ShaderStatus,
     /// A message for the user (an invalid switch combination, a failed render).
     pub notice: Option<String>,
+    /// Set when the watchdog gave up on a command; cleared by the next good compile.
+    pub stalled: Option<String>,
+    /// Set when the device was lost and replaced.
+    pub recovered: Option<String>,
     pub check: Option<Result<TaskReport, String>>,
     checking: bool,
     worker: Worker,
@@ -176,6 +189,8 @@ impl Workbench {
             camera,
             status: ShaderStatus::Loading,
             notice: None,
+            stalled: None,
+            recovered: None,
             check: None,
             checking: false,
             worker,
@@ -307,6 +322,7 @@ impl Workbench {
             match event {
                 Event::Loaded(Ok(reload)) => {
                     self.status = ShaderStatus::Good { reload };
+                    self.stalled = None;
                     self.dirty = true;
                     self.check_lab();
                 }
@@ -352,6 +368,39 @@ impl Workbench {
                     self.in_flight = false;
                     self.notice = Some(message);
                 }
+                Event::DeviceLost(why) => {
+                    self.recovered = Some(format!("The graphics device was lost ({why}); a new one took over."));
+                }
+            }
+        }
+    }
+
+    /// Gives up on a worker whose command outlasted the watchdog: it may never finish, and
+    /// cannot be interrupted, so a new worker takes over. The render worker comes back without
+    /// the student's shaders: the next save loads them.
+    fn watchdog(&mut self) {
+        let limit =
+            |activity| if activity == Activity::Checking { self.options.watchdog * 10 } else { self.options.watchdog };
+        if let Some((elapsed, activity)) = self.worker.busy()
+            && elapsed > limit(activity)
+        {
+            self.worker.restart();
+            self.in_flight = false;
+            self.checking = false;
+            self.dirty = true;
+            self.stalled = Some(format!(
+                "Stopped waiting after {:.1} s of {}: does a loop in your shader run for very long? \
+                 Your picture is paused until your next save.",
+                elapsed.as_secs_f64(),
+                activity.describe()
+            ));
+        }
+        if let Some((elapsed, activity)) = self.checker.busy()
+            && elapsed > limit(activity)
+        {
+            self.checker.restart();
+            for status in self.task_status.values_mut().filter(|s| **s == TaskStatus::Checking) {
+                *status = TaskStatus::TooSlow;
             }
         }
     }
@@ -432,6 +481,7 @@ impl Workbench {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.receive(&ctx);
+        self.watchdog();
         self.keyboard(&ctx);
         if self.playing {
             self.time = (self.time + f64::from(ctx.input(|i| i.stable_dt).min(0.1))) % TIME_RANGE;
@@ -448,6 +498,10 @@ impl Workbench {
         }
         if self.playing || self.in_flight {
             ctx.request_repaint();
+        }
+        if self.worker.busy().is_some() || self.checker.busy().is_some() {
+            // Keep the watchdog looking while a worker is busy.
+            ctx.request_repaint_after(Duration::from_millis(250));
         }
     }
 
@@ -567,6 +621,9 @@ impl Workbench {
     }
 
     fn diagnostics_panel(&mut self, ui: &mut egui::Ui) {
+        for message in [&self.stalled, &self.recovered].into_iter().flatten() {
+            ui.colored_label(Color32::from_rgb(230, 140, 0), RichText::new(message).strong());
+        }
         match &self.status {
             ShaderStatus::Broken(diagnostics) => {
                 ui.colored_label(

@@ -7,4 +7,4 @@ pub mod camera;
 pub mod watcher;
 pub mod worker;
 
-pub use app::{CompareMode, Options, ShaderStatus, TaskStatus, Workbench};
+pub use app::{CompareMode, Options, ShaderStatus, TaskStatus, WATCHDOG, Workbench};

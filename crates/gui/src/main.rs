@@ -48,7 +48,7 @@ fn main() -> ExitCode {
         Compare::Wipe => CompareMode::Wipe,
         Compare::Difference => CompareMode::Difference,
     };
-    let options = Options { root, shaders, task: args.task, compare };
+    let options = Options { root, shaders, task: args.task, compare, watchdog: shadelab::WATCHDOG };
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_title("shadelab"),
         ..Default::default()

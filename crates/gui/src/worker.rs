@@ -1,6 +1,12 @@
 //! The render worker: a thread with its own device that compiles shaders, renders the
 //! student's and the reference's pictures and runs the grader's checks, so the UI thread never
 //! waits on the GPU — a slow or endless shader cannot freeze the window.
+//!
+//! Two faults are survived here. A lost device is replaced and the command retried on the new
+//! one. A command that runs too long cannot be interrupted (a CPU adapter has no preemption),
+//! so the UI's watchdog reads [`Worker::busy`] and calls [`Worker::restart`]: a new thread
+//! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
+//! when it finishes goes nowhere.
 
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
@@ -9,6 +15,7 @@ use shadelab_render::{Gpu, RenderRequest, Renderer, Scene};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// One picture pair to make.
@@ -55,50 +62,108 @@ pub enum Event {
     /// Verdicts of a lab's tasks on their public views.
     LabChecked(Vec<TaskReport>),
     Failed(String),
+    /// The device was lost (why); a new one took over and the command was retried.
+    DeviceLost(String),
 }
 
+/// What the worker is doing, for the watchdog.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Activity {
+    Loading,
+    Rendering,
+    Checking,
+}
+
+impl Activity {
+    pub fn describe(self) -> &'static str {
+        match self {
+            Activity::Loading => "compiling your shaders",
+            Activity::Rendering => "rendering",
+            Activity::Checking => "checking",
+        }
+    }
+}
+
+type Busy = Arc<Mutex<Option<(Instant, Activity)>>>;
+
 pub struct Worker {
-    commands: Sender<Command>,
+    /// Shared with every [`CommandSender`], so a restart redirects them too.
+    commands: Arc<Mutex<Sender<Command>>>,
     pub events: Receiver<Event>,
+    busy: Busy,
+    root: PathBuf,
+    wake: Arc<dyn Fn() + Send + Sync>,
 }
 
 impl Worker {
     /// Starts the thread; `wake` is called after every event (the UI's repaint request).
-    pub fn spawn(root: PathBuf, wake: impl Fn() + Send + 'static) -> Self {
-        let (commands, inbox) = channel();
-        let (outbox, events) = channel();
-        std::thread::Builder::new()
-            .name("shadelab render".into())
-            .spawn(move || {
-                let send = |event| {
-                    let _ = outbox.send(event);
-                    wake();
-                };
-                match Gpu::headless() {
-                    Ok(gpu) => State::new(gpu, root).run(inbox, &send),
-                    Err(e) => send(Event::Failed(e.to_string())),
-                }
-            })
-            .expect("a thread can be spawned");
-        Self { commands, events }
+    pub fn spawn(root: PathBuf, wake: impl Fn() + Send + Sync + 'static) -> Self {
+        let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(wake);
+        let (commands, events, busy) = start(root.clone(), Arc::clone(&wake));
+        Self { commands: Arc::new(Mutex::new(commands)), events, busy, root, wake }
     }
 
     pub fn send(&self, command: Command) {
-        let _ = self.commands.send(command);
+        if let Ok(commands) = self.commands.lock() {
+            let _ = commands.send(command);
+        }
     }
 
     /// A handle for other threads (the file watcher) to send commands with.
     pub fn sender(&self) -> CommandSender {
-        CommandSender(self.commands.clone())
+        CommandSender(Arc::clone(&self.commands))
+    }
+
+    /// How long the current command has run, and what it is; `None` when idle.
+    pub fn busy(&self) -> Option<(Duration, Activity)> {
+        self.busy.lock().ok().and_then(|b| b.map(|(since, what)| (since.elapsed(), what)))
+    }
+
+    /// Abandons the thread (stuck in a command) for a new one with a new device. The new
+    /// one starts with no student shaders: the next `Load` brings them.
+    pub fn restart(&mut self) {
+        let (commands, events, busy) = start(self.root.clone(), Arc::clone(&self.wake));
+        if let Ok(mut current) = self.commands.lock() {
+            *current = commands;
+        }
+        self.events = events;
+        self.busy = busy;
     }
 }
 
+/// The worker thread and its channels.
+fn start(root: PathBuf, wake: Arc<dyn Fn() + Send + Sync>) -> (Sender<Command>, Receiver<Event>, Busy) {
+    let (commands, inbox) = channel();
+    let (outbox, events) = channel();
+    let busy: Busy = Arc::new(Mutex::new(None));
+    let state_busy = Arc::clone(&busy);
+    std::thread::Builder::new()
+        .name("shadelab render".into())
+        // naga's front end recurses; the default 2 MiB is what the shader limits were sized for,
+        // more keeps a margin for the worker's own frames.
+        .stack_size(16 << 20)
+        .spawn(move || {
+            let send = |event| {
+                let _ = outbox.send(event);
+                wake();
+            };
+            match Gpu::headless() {
+                Ok(gpu) => State::new(gpu, root, state_busy).run(inbox, &send),
+                Err(e) => send(Event::Failed(e.to_string())),
+            }
+        })
+        .expect("a thread can be spawned");
+    (commands, events, busy)
+}
+
 #[derive(Clone)]
-pub struct CommandSender(Sender<Command>);
+pub struct CommandSender(Arc<Mutex<Sender<Command>>>);
 
 impl CommandSender {
     pub fn send(&self, command: Command) {
-        let _ = self.0.send(command);
+        if let Ok(commands) = self.0.lock() {
+            let _ = commands.send(command);
+        }
     }
 }
 
@@ -109,11 +174,12 @@ struct State {
     /// Per scene: the student's renderer and the reference's.
     renderers: HashMap<PathBuf, (Renderer, Renderer)>,
     grader: Option<Grader>,
+    busy: Busy,
 }
 
 impl State {
-    fn new(gpu: Gpu, root: PathBuf) -> Self {
-        Self { gpu, root, shaders: None, renderers: HashMap::new(), grader: None }
+    fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
+        Self { gpu, root, shaders: None, renderers: HashMap::new(), grader: None, busy }
     }
 
     fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
@@ -127,23 +193,61 @@ impl State {
                     Command::CheckLab { lab, shaders } => latest_lab_check = Some((lab, shaders)),
                     Command::Load(dir) => {
                         self.shaders = Some(dir);
-                        send(Event::Loaded(self.reload_all()));
+                        let loaded = self.on_device(Activity::Loading, send, Self::reload_all);
+                        send(Event::Loaded(loaded));
                     }
-                    Command::Check { task, shaders } => send(Event::Checked(self.check(&task, &shaders))),
+                    Command::Check { task, shaders } => {
+                        let checked = self.on_device(Activity::Checking, send, |s| s.check(&task, &shaders));
+                        send(Event::Checked(checked));
+                    }
                 }
             }
             if let Some(job) = latest_job {
-                match self.render(&job) {
+                match self.on_device(Activity::Rendering, send, |s| s.render(&job)) {
                     Ok(images) => send(Event::Frame(Box::new(images))),
                     Err(e) => send(Event::Failed(e)),
                 }
             }
             if let Some((lab, shaders)) = latest_lab_check {
-                match self.check_lab(&lab, &shaders) {
+                match self.on_device(Activity::Checking, send, |s| s.check_lab(&lab, &shaders)) {
                     Ok(reports) => send(Event::LabChecked(reports)),
                     Err(e) => send(Event::Failed(e)),
                 }
             }
+        }
+    }
+
+    /// Runs `f` as `activity` (visible to the watchdog). When it fails because the device was
+    /// lost, makes a new device, drops everything built on the old one and runs `f` once more.
+    fn on_device<T, E>(
+        &mut self,
+        activity: Activity,
+        send: &dyn Fn(Event),
+        mut f: impl FnMut(&mut Self) -> Result<T, E>,
+    ) -> Result<T, E> {
+        self.set_busy(Some(activity));
+        let mut result = f(self);
+        if result.is_err()
+            && let Some(why) = self.gpu.lost()
+        {
+            match self.gpu.recreate() {
+                Ok(gpu) => {
+                    self.gpu = gpu;
+                    self.renderers.clear();
+                    self.grader = None;
+                    send(Event::DeviceLost(why));
+                    result = f(self);
+                }
+                Err(e) => send(Event::Failed(format!("the device was lost ({why}) and cannot be re-created: {e}"))),
+            }
+        }
+        self.set_busy(None);
+        result
+    }
+
+    fn set_busy(&self, activity: Option<Activity>) {
+        if let Ok(mut busy) = self.busy.lock() {
+            *busy = activity.map(|a| (Instant::now(), a));
         }
     }
 
@@ -231,5 +335,33 @@ impl State {
         let options = GradeOptions { hidden: false, only: vec![task.to_owned()], out: None, skip_hints: false };
         let report = grader.grade(&submission, &options);
         report.tasks.into_iter().next().map(Box::new).ok_or_else(|| format!("no task `{task}`"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use shadelab_render::workspace_root;
+    use std::cell::RefCell;
+
+    #[test]
+    fn a_lost_device_is_replaced_and_the_render_retried() {
+        let root = workspace_root();
+        let gpu = Gpu::headless().unwrap();
+        let mut state = State::new(gpu.clone(), root.clone(), Busy::default());
+        state.shaders = Some(root.join("solutions"));
+        let scene_path = root.join("tasks/scenes/envmap.json");
+        let scene = Scene::load(&scene_path).unwrap();
+        let job = Job { id: 1, scene_path, request: RenderRequest::new(&scene, 64, 48, 0.5) };
+        let events = RefCell::new(Vec::new());
+        let send = |e: Event| events.borrow_mut().push(e);
+
+        let before = state.on_device(Activity::Rendering, &send, |s| s.render(&job)).unwrap();
+        gpu.device.destroy();
+        let after = state.on_device(Activity::Rendering, &send, |s| s.render(&job)).unwrap();
+        assert!(events.borrow().iter().any(|e| matches!(e, Event::DeviceLost(_))), "the loss is reported");
+        assert!(state.gpu.lost().is_none(), "a new device took over");
+        assert_eq!(before.reference, after.reference, "the new device renders the same picture");
+        assert_eq!(after.student, after.reference, "and the student's shaders were loaded again");
     }
 }

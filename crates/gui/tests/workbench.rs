@@ -32,9 +32,14 @@ fn step_until(harness: &mut Harness<'_, Workbench>, what: &str, done: impl Fn(&W
     harness.step();
 }
 
-fn workbench(shaders: PathBuf, task: &str) -> Harness<'static, Workbench> {
-    let options =
-        Options { root: workspace_root(), shaders, task: Some(task.into()), compare: CompareMode::SideBySide };
+fn workbench(shaders: PathBuf, task: &str, watchdog: Duration) -> Harness<'static, Workbench> {
+    let options = Options {
+        root: workspace_root(),
+        shaders,
+        task: Some(task.into()),
+        compare: CompareMode::SideBySide,
+        watchdog,
+    };
     let app = Workbench::new(&egui::Context::default(), options).unwrap();
     Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
@@ -47,7 +52,7 @@ fn a_student_session() {
     let shaders = std::env::temp_dir().join("shadelab-workbench-session");
     let _ = std::fs::remove_dir_all(&shaders);
     copy_dir(&workspace_root().join("shaders"), &shaders);
-    let mut harness = workbench(shaders.clone(), "shadow-2.4");
+    let mut harness = workbench(shaders.clone(), "shadow-2.4", shadelab::WATCHDOG);
 
     step_until(&mut harness, "the first frame", |a| {
         a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
@@ -141,5 +146,43 @@ fn a_student_session() {
         &egui_kittest::SnapshotOptions::new().threshold(1.5).max_failed_pixels(2000),
     );
 
+    let _ = std::fs::remove_dir_all(&shaders);
+}
+
+#[test]
+fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
+    let shaders = std::env::temp_dir().join("shadelab-workbench-watchdog");
+    let _ = std::fs::remove_dir_all(&shaders);
+    copy_dir(&workspace_root().join("solutions"), &shaders);
+    let mut harness = workbench(shaders.clone(), "envmap-3.3", Duration::from_secs(1));
+    step_until(&mut harness, "the first frame", |a| {
+        a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
+    });
+
+    // llvmpipe ends every invocation's loops after 65 535 iterations in all, so this loop
+    // ends too, but only after seconds per frame: far past the watchdog's second.
+    let file = shaders.join("envmap/envmap.wgsl");
+    let good = std::fs::read_to_string(&file).unwrap();
+    let slow = good.replacen(
+        "fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {",
+        "fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {\n    var n = 1u;\n    for (var i = 0u; i < 20000u; i++) { n = n * 1664525u + 1013904223u; }\n    if n == 7u { discard; }",
+        1,
+    );
+    assert_ne!(slow, good);
+    let saved = Instant::now();
+    std::fs::write(&file, &slow).unwrap();
+    step_until(&mut harness, "the watchdog", |a| a.stalled.is_some());
+    let noticed = saved.elapsed();
+    println!("noticed a frame that runs too long {:.1} s after the save (watchdog 1 s)", noticed.as_secs_f64());
+    assert!(harness.query_by_label_contains("Stopped waiting").is_some());
+
+    // The fix: the next save brings the student's picture back.
+    std::fs::write(&file, &good).unwrap();
+    step_until(&mut harness, "the fix", |a| a.stalled.is_none() && matches!(a.status, ShaderStatus::Good { .. }));
+    let id = harness.state().frame_id();
+    harness.state_mut().set_time(1.0);
+    step_until(&mut harness, "a frame after the fix", |a| a.frame_id() != id && a.settled());
+    let student = harness.state().student_image().unwrap();
+    assert!(student.pixels().any(|p| p.0 != [60, 60, 60, 255]), "the student's shaders render again");
     let _ = std::fs::remove_dir_all(&shaders);
 }

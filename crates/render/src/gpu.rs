@@ -45,6 +45,9 @@ pub struct Gpu {
     /// Errors that escaped every error scope. wgpu's default handler panics; shadelab never
     /// wants that, so they are collected here and reported instead.
     uncaptured: Arc<Mutex<Vec<String>>>,
+    /// Why the device was lost, once it is: every later call on it fails, and its owner
+    /// should make a new one ([`Gpu::recreate`]).
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 impl Gpu {
@@ -97,7 +100,25 @@ impl Gpu {
                 errors.push(error.to_string());
             }
         }));
-        Self { adapter, device, queue, uncaptured }
+        let lost = Arc::new(Mutex::new(None));
+        let sink = Arc::clone(&lost);
+        device.set_device_lost_callback(move |reason, message| {
+            log::error!("the device was lost ({reason:?}): {message}");
+            if let Ok(mut lost) = sink.lock() {
+                *lost = Some(format!("{reason:?}: {message}"));
+            }
+        });
+        Self { adapter, device, queue, uncaptured, lost }
+    }
+
+    /// Why the device was lost, if it was.
+    pub fn lost(&self) -> Option<String> {
+        self.lost.lock().ok().and_then(|l| l.clone())
+    }
+
+    /// A new device on the same backend, for carrying on after this one was lost.
+    pub fn recreate(&self) -> Result<Self, GpuError> {
+        Self::on(self.adapter.get_info().backend.into())
     }
 
     pub fn summary(&self) -> AdapterSummary {

@@ -323,7 +323,7 @@ impl Summary {
         s += &format!(
             "\n\n{} cases (seed {}) in {:.1} s ({:.1} cases/s)\n\
              rejected {}: {} with a position inside the file, {} within 3 lines of the edit ({:.1}%)\n\
-             accepted cases: median {:.1} ms; time-limit cases stopped after {:.0} ms on average (limit {} ms)\n\
+             accepted cases: median {:.1} ms; {}\n\
              panics {}, aborts {}\n",
             self.cases,
             self.seed,
@@ -334,8 +334,15 @@ impl Summary {
             self.near_edit,
             100.0 * self.near_edit as f64 / self.rejected.max(1) as f64,
             median(&accepted),
-            hung.iter().sum::<f64>() / hung.len().max(1) as f64,
-            self.timeout_ms,
+            if hung.is_empty() {
+                format!("no case reached the time limit ({} ms)", self.timeout_ms)
+            } else {
+                format!(
+                    "time-limit cases stopped after {:.0} ms on average (limit {} ms)",
+                    hung.iter().sum::<f64>() / hung.len() as f64,
+                    self.timeout_ms
+                )
+            },
             self.count(Outcome::Panic),
             self.count(Outcome::Abort),
         );
