@@ -5,11 +5,10 @@
 
 mod common;
 
-use common::copy_dir;
+use common::mutation_submission;
 
 use shadelab_grade::mutation::Expect;
 use shadelab_grade::{GradeOptions, Grader, Submission};
-use shadelab_render::shader::items::splice;
 use shadelab_render::{Gpu, wgpu, workspace_root};
 use std::path::Path;
 
@@ -23,7 +22,6 @@ struct Verdict {
 
 /// Grades every mutation with `grader`; returns the verdicts and what went wrong.
 fn run_suite(label: &str, grader: &mut Grader, scratch: &Path) -> (Vec<Verdict>, Vec<String>) {
-    let root = workspace_root();
     let tasks: Vec<_> = grader.tasks().to_vec();
     let (mut wrong_failed, mut wrong_passed, mut valid_passed, mut valid_failed) = (0, 0, 0, 0);
     let mut problems = Vec::new();
@@ -36,14 +34,7 @@ fn run_suite(label: &str, grader: &mut Grader, scratch: &Path) -> (Vec<Verdict>,
         let valid = mutations.len() - wrong;
         assert!(wrong >= 5 && valid >= 2, "{}: {wrong} wrong and {valid} valid variants; want at least 5 and 2", t.id);
         for m in &mutations {
-            let dir = scratch.join(&t.id).join(&m.name);
-            if !dir.exists() {
-                copy_dir(&root.join("solutions"), &dir);
-                let file = dir.join(task.lab()).join(&t.file);
-                let functions: Vec<&str> = t.functions.iter().map(String::as_str).collect();
-                let spliced = splice(&std::fs::read_to_string(&file).unwrap(), &m.text, &functions).unwrap();
-                std::fs::write(&file, spliced).unwrap();
-            }
+            let dir = mutation_submission(scratch, task, m);
 
             let options = GradeOptions { hidden: true, only: vec![t.id.clone()], out: None, skip_hints: false };
             let report = grader.grade(&Submission::open(&dir).unwrap(), &options);
