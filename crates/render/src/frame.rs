@@ -64,5 +64,9 @@ pub struct Frame {
     pub image: FloatImage,
     /// The light's depth map, when the request asked for it and the scene has one.
     pub shadow_map: Option<DepthImage>,
+    /// The passes this frame ran: the plan's, less the shadow map's when the map was reused
+    /// (same light, casters and shaders) and less mip generation, which runs once, when the
+    /// texture is first sampled with mipmaps.
+    pub passes: Vec<crate::plan::Pass>,
     pub timings: Timings,
 }

@@ -14,7 +14,7 @@ use crate::passes::shadow_map::ShadowMap;
 use crate::passes::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
-use crate::plan::{Plan, View};
+use crate::plan::{Pass, Plan, View};
 use crate::scene::{Camera, FrameState, Msaa, Sampling, Scene};
 use crate::shader::{Diagnostic, ShaderSet};
 use crate::target::{self, Targets};
@@ -95,7 +95,10 @@ struct ObjectSlot {
 struct ShadowResources {
     light: wgpu::Buffer,
     params: wgpu::Buffer,
+    /// A 1x1 placeholder at the far plane until a plan needs the real map.
     map: ShadowMap,
+    /// What the map was last drawn from; the same light, casters and shaders reuse it.
+    drawn_from: Option<u64>,
     light_bind_group: wgpu::BindGroup,
     nearest: wgpu::Sampler,
     compare: wgpu::Sampler,
@@ -110,11 +113,13 @@ struct TextureResources {
     params: wgpu::Buffer,
 }
 
-/// Group 0 depends on the sampler settings and the debug mode; it is rebuilt when they change.
+/// Group 0 depends on the sampler settings, the debug mode and which shadow map is bound; it
+/// is rebuilt when they change.
 #[derive(Clone, Copy, PartialEq, Eq)]
 struct FrameKey {
     sampling: Sampling,
     mip_debug: bool,
+    shadow_map_size: u32,
 }
 
 pub struct Renderer {
@@ -128,9 +133,13 @@ pub struct Renderer {
     shadow: Option<ShadowResources>,
     texture: Option<TextureResources>,
     frame: Option<(FrameKey, wgpu::BindGroup)>,
-    depth_view: DepthViewPass,
-    mip_generator: MipGenerator,
+    /// Made the first time the depth map is shown.
+    depth_view: Option<DepthViewPass>,
+    /// Made the first time a texture needs mip levels.
+    mip_generator: Option<MipGenerator>,
     programs: Option<Programs>,
+    /// Counts shader loads, so that a shadow map drawn with old shaders is not reused.
+    generation: u64,
     targets: Option<Targets>,
 }
 
@@ -174,8 +183,8 @@ impl Renderer {
             })
             .collect();
 
-        let mip_generator = MipGenerator::new(gpu, texture::FORMAT).map_err(RenderError::Shaders)?;
-        let shadow = (lab == Lab::Shadow).then(|| ShadowResources::new(gpu, &scene, &layouts));
+        let mut mip_generator = None;
+        let shadow = (lab == Lab::Shadow).then(|| ShadowResources::new(gpu, &layouts));
         let texture = match (lab, &scene.texture) {
             (Lab::Shadow, _) => None,
             (_, None) => return Err(RenderError::Scene(format!("the {} lab needs a `texture`", lab.name()))),
@@ -185,7 +194,11 @@ impl Renderer {
                     let want = if lab == Lab::Envmap { "a cube map" } else { "an image" };
                     return Err(RenderError::Scene(format!("the {} lab samples {want}", lab.name())));
                 }
-                let texture = SampledTexture::upload(gpu, &data, t.sampling.mipmaps.then_some(&mip_generator));
+                let generator = match t.sampling.mipmaps {
+                    true => Some(&*mip_generator_for(gpu, &mut mip_generator)?),
+                    false => None,
+                };
+                let texture = SampledTexture::upload(gpu, &data, generator);
                 let params = uniform_buffer(device, "texture params", size_of::<TextureParamsUniform>());
                 let uniform = TextureParamsUniform { uv_repeat: t.uv_repeat as f32, _pad: [0.0; 3] };
                 gpu.queue.write_buffer(&params, 0, bytemuck::bytes_of(&uniform));
@@ -196,7 +209,7 @@ impl Renderer {
         Ok(Self {
             gpu: gpu.clone(),
             camera: uniform_buffer(device, "camera", size_of::<CameraUniform>()),
-            depth_view: DepthViewPass::new(gpu).map_err(RenderError::Shaders)?,
+            depth_view: None,
             scene,
             lab,
             layouts,
@@ -207,6 +220,7 @@ impl Renderer {
             frame: None,
             mip_generator,
             programs: None,
+            generation: 0,
             targets: None,
         })
     }
@@ -230,6 +244,7 @@ impl Renderer {
     pub fn set_checked_shaders(&mut self, checked: CheckedPrograms) -> Result<(), Vec<Diagnostic>> {
         let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples())?;
         self.programs = Some(programs);
+        self.generation += 1;
         Ok(())
     }
 
@@ -240,7 +255,7 @@ impl Renderer {
     }
 
     pub fn plan(&self, request: &RenderRequest) -> Plan {
-        Plan::new(&self.scene, request.view, self.sampling(request))
+        Plan::new(&self.scene, request, self.sampling(request), self.texture.as_ref().map(|t| t.data.size))
     }
 
     fn sampling(&self, request: &RenderRequest) -> Sampling {
@@ -263,16 +278,36 @@ impl Renderer {
 
         let queue = &self.gpu.queue;
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&CameraUniform::new(&state)?));
-        if let Some(shadow) = &self.shadow {
-            queue.write_buffer(&shadow.light, 0, bytemuck::bytes_of(&LightUniform::new(&state)?));
+        let mut shadow_map_size = 0;
+        let mut redraw_shadow_map = false;
+        if let Some(shadow) = &mut self.shadow {
+            let light = LightUniform::new(&state)?;
+            queue.write_buffer(&shadow.light, 0, bytemuck::bytes_of(&light));
             let pcf = request.pcf.unwrap_or_else(|| self.scene.shadow().is_some_and(|s| s.pcf));
             let params = ShadowParamsUniform::new(self.scene.shadow(), pcf);
             queue.write_buffer(&shadow.params, 0, bytemuck::bytes_of(&params));
+            if let Some(size) = plan.shadow_map_size() {
+                if shadow.map.size != size {
+                    shadow.map = ShadowMap::new(&self.gpu.device, size);
+                    shadow.drawn_from = None;
+                }
+                // The map depends on the light, the casters' placement and the shaders, not on
+                // the camera: moving the camera alone reuses it.
+                let mut h = std::collections::hash_map::DefaultHasher::new();
+                std::hash::Hash::hash(&(bytemuck::bytes_of(&light), self.generation), &mut h);
+                for o in state.objects.iter().filter(|o| o.casts_shadow) {
+                    std::hash::Hash::hash(&o.model.to_cols_array().map(f64::to_bits), &mut h);
+                }
+                let key = std::hash::Hasher::finish(&h);
+                redraw_shadow_map = shadow.drawn_from != Some(key);
+                shadow.drawn_from = Some(key);
+            }
+            shadow_map_size = shadow.map.size;
         }
         for (slot, object) in self.objects.iter().zip(&state.objects) {
             queue.write_buffer(&slot.buffer, 0, bytemuck::bytes_of(&ObjectUniform::new(object)?));
         }
-        self.prepare_frame_bind_group(FrameKey { sampling, mip_debug: request.mip_debug });
+        self.prepare_frame_bind_group(FrameKey { sampling, mip_debug: request.mip_debug, shadow_map_size })?;
 
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height, t.samples) != (width, height, samples)) {
             self.targets = Some(Targets::new(&self.gpu.device, width, height, samples));
@@ -280,10 +315,17 @@ impl Renderer {
         let started = Instant::now();
         let (encoded, error) = {
             let gpu = self.gpu.clone();
-            gpu.scoped(|device| self.encode(device, &plan, request, samples))
+            gpu.scoped(|device| self.encode(device, &plan, request, samples, redraw_shadow_map))
         };
-        encoded?;
-        let render_error = error.map(|e| e.to_string()).or_else(|| {
+        let passes = encoded?;
+        let render_error = error.map(|e| {
+            // A map drawn by failed commands is not the map its key describes.
+            if let Some(shadow) = &mut self.shadow {
+                shadow.drawn_from = None;
+            }
+            e.to_string()
+        });
+        let render_error = render_error.or_else(|| {
             let uncaptured = self.gpu.take_uncaptured_errors();
             (!uncaptured.is_empty()).then(|| uncaptured.join("\n"))
         });
@@ -303,23 +345,24 @@ impl Renderer {
             }
             _ => None,
         };
-        Ok(Frame { image, shadow_map, timings: Timings { render, readback: started.elapsed() } })
+        Ok(Frame { image, shadow_map, passes, timings: Timings { render, readback: started.elapsed() } })
     }
 
     /// Makes group 0 for `key`, generating mip levels the first time a render samples them.
-    fn prepare_frame_bind_group(&mut self, key: FrameKey) {
+    fn prepare_frame_bind_group(&mut self, key: FrameKey) -> Result<(), RenderError> {
         if self.frame.as_ref().is_some_and(|(k, _)| *k == key) {
-            return;
+            return Ok(());
         }
-        let device = &self.gpu.device;
         if let Some(t) = &mut self.texture {
             if key.sampling.mipmaps && !t.texture.has_mips() {
-                t.texture = SampledTexture::upload(&self.gpu, &t.data, Some(&self.mip_generator));
+                let generator = mip_generator_for(&self.gpu, &mut self.mip_generator)?;
+                t.texture = SampledTexture::upload(&self.gpu, &t.data, Some(generator));
             }
             if key.mip_debug && t.mip_colours.is_none() {
                 t.mip_colours = Some(SampledTexture::mip_level_colours(&self.gpu, &t.data));
             }
         }
+        let device = &self.gpu.device;
         let camera = wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() };
         let bind_group = match (&self.shadow, &self.texture) {
             (Some(s), _) => device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -359,6 +402,7 @@ impl Renderer {
             (None, None) => unreachable!("Renderer::new gives every lab its resources"),
         };
         self.frame = Some((key, bind_group));
+        Ok(())
     }
 
     fn encode(
@@ -367,7 +411,8 @@ impl Renderer {
         plan: &Plan,
         request: &RenderRequest,
         samples: u32,
-    ) -> Result<(), RenderError> {
+        redraw_shadow_map: bool,
+    ) -> Result<Vec<Pass>, RenderError> {
         let programs = self.programs.as_mut().ok_or(RenderError::NoShaders)?;
         let fragment = match request.view {
             View::Final => Some(programs.final_entry()),
@@ -390,11 +435,18 @@ impl Renderer {
                 .filter(move |o| !casters_only || o.casts_shadow)
                 .map(|o| (&self.meshes[&o.mesh], &o.bind_group))
         };
+        // The passes as they run: the shadow map's only when it is not reused.
+        let mut ran: Vec<Pass> = plan.passes.clone();
         if let (Programs::Shadow { shadow_map, .. }, Some(shadow)) = (&*programs, &self.shadow)
             && plan.has_shadow_map()
         {
-            shadow_map.encode(&mut encoder, &shadow.map, &shadow.light_bind_group, draws(true));
+            if redraw_shadow_map {
+                shadow_map.encode(&mut encoder, &shadow.map, &shadow.light_bind_group, draws(true));
+            } else {
+                ran.retain(|p| !matches!(p, Pass::ShadowMap { .. }));
+            }
         }
+        ran.retain(|p| !matches!(p, Pass::MipMaps { .. }));
         let targets = self.targets.as_ref().expect("targets exist before encoding");
         let frame = &self.frame.as_ref().expect("the frame bind group is prepared before encoding").1;
         {
@@ -405,13 +457,17 @@ impl Renderer {
                     let (near, far) = self.scene.shadow().map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
                     let aspect = targets.width as f32 / targets.height as f32;
                     let params = DepthViewUniform { near, far, aspect, _pad: 0.0 };
-                    self.depth_view.encode(device, &mut pass, samples, &shadow.map.view, params);
+                    if self.depth_view.is_none() {
+                        self.depth_view = Some(DepthViewPass::new(&self.gpu).map_err(RenderError::Shaders)?);
+                    }
+                    let depth_view = self.depth_view.as_mut().expect("just made");
+                    depth_view.encode(device, &mut pass, samples, &shadow.map.view, params);
                 }
                 (None, None) => unreachable!("only the shadow lab has a depth-map view"),
             }
         }
         self.gpu.queue.submit([encoder.finish()]);
-        Ok(())
+        Ok(ran)
     }
 
     /// The lab's sampled texture, for tests and tools that inspect its mip levels.
@@ -420,18 +476,23 @@ impl Renderer {
     }
 }
 
+/// The mip generator, made the first time it is needed.
+fn mip_generator_for<'a>(gpu: &Gpu, slot: &'a mut Option<MipGenerator>) -> Result<&'a MipGenerator, RenderError> {
+    if slot.is_none() {
+        *slot = Some(MipGenerator::new(gpu, texture::FORMAT).map_err(RenderError::Shaders)?);
+    }
+    Ok(slot.as_ref().expect("just made"))
+}
+
 impl ShadowResources {
-    fn new(gpu: &Gpu, scene: &Scene, layouts: &Layouts) -> Self {
+    fn new(gpu: &Gpu, layouts: &Layouts) -> Self {
         let device = &gpu.device;
         let light = uniform_buffer(device, "light", size_of::<LightUniform>());
         let params = uniform_buffer(device, "shadow params", size_of::<ShadowParamsUniform>());
-        // A scene without a shadow-casting light still binds a map: 1x1 and cleared to the
-        // far plane, so everything is lit.
-        let size = Plan::new(scene, View::Final, Sampling::default()).shadow_map_size();
-        let map = ShadowMap::new(device, size.unwrap_or(1));
-        if size.is_none() {
-            map.clear(gpu);
-        }
+        // Until a plan needs the real map (and wherever none does), a 1x1 map cleared to the
+        // far plane is bound, so everything is lit.
+        let map = ShadowMap::new(device, 1);
+        map.clear(gpu);
         let sampler = |label: &str, compare| {
             device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some(label),
@@ -452,6 +513,7 @@ impl ShadowResources {
             light,
             params,
             map,
+            drawn_from: None,
             light_bind_group,
             nearest: sampler("shadow sampler", None),
             compare: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual)),

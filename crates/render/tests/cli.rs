@@ -1,5 +1,6 @@
 //! The `shadelab-render` command as a user runs it: exit codes, messages, output files.
 
+use shadelab_render::workspace_root;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -83,10 +84,15 @@ fn setup_errors_exit_2() {
 }
 
 #[test]
-fn plan_lists_the_passes() {
+fn plan_prints_the_golden_plans() {
+    let golden = |name: &str| {
+        std::fs::read_to_string(workspace_root().join("crates/render/tests/plans").join(format!("{name}.txt"))).unwrap()
+    };
     let o = run(&["--plan"], &[]);
     assert!(o.status.success());
-    assert_eq!(String::from_utf8_lossy(&o.stdout), "shadow-map 1024x1024 Depth32Float\nmain (lit)\n");
+    assert_eq!(String::from_utf8_lossy(&o.stdout), golden("shadow-final"));
     let o = run(&["--plan", "--view", "depth-map"], &[]);
-    assert_eq!(String::from_utf8_lossy(&o.stdout), "shadow-map 1024x1024 Depth32Float\ndepth-map view\n");
+    assert_eq!(String::from_utf8_lossy(&o.stdout), golden("shadow-depth-map"));
+    let o = run(&["--plan", "--scene", "envmap", "--mipmaps", "true", "--anisotropy", "16"], &[]);
+    assert_eq!(String::from_utf8_lossy(&o.stdout), golden("envmap-mipmaps"));
 }

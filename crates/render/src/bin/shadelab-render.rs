@@ -4,6 +4,8 @@
 //! 2 usage or setup error (no GPU adapter, missing scene, unwritable output).
 
 use clap::{Parser, ValueEnum};
+use shadelab_render::plan::Plan;
+use shadelab_render::texture::TextureData;
 use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene, View, workspace_root};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -47,7 +49,7 @@ struct Args {
     /// Folder with the generated meshes and textures.
     #[arg(long)]
     assets: Option<PathBuf>,
-    /// Print the passes the render will run and exit.
+    /// Print the passes and textures the render needs (with their sizes in bytes) and exit.
     #[arg(long)]
     plan: bool,
     /// Output PNG.
@@ -89,20 +91,33 @@ fn run(args: Args) -> Result<ExitCode, String> {
         ViewArg::DepthMap => View::DepthMap,
         ViewArg::ShadowTerm => View::ShadowTerm,
     };
+    let mut request = RenderRequest::new(&scene, args.width, args.height, args.time);
+    if let Some(n) = args.msaa {
+        request.msaa = Msaa::try_from(n)?;
+    }
+    request.view = view;
+    request.pcf = args.pcf;
+    request.mip_debug = args.mip_debug;
+    let scene_sampling = scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
+    if args.mipmaps.is_some() || args.anisotropy.is_some() {
+        let sampling = shadelab_render::scene::Sampling {
+            mipmaps: args.mipmaps.unwrap_or(scene_sampling.mipmaps),
+            anisotropy: args.anisotropy.unwrap_or(scene_sampling.anisotropy),
+        };
+        sampling.validate()?;
+        request.sampling = Some(sampling);
+    }
+    let assets = args.assets.unwrap_or_else(|| root.join("assets"));
     if args.plan {
-        let sampling = scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
-        for pass in shadelab_render::plan::Plan::new(&scene, view, sampling).passes {
-            println!("{pass}");
-        }
+        let texture_size = match &scene.texture {
+            Some(t) => Some(TextureData::load(&assets, &t.source).map_err(|e| e.to_string())?.size),
+            None => None,
+        };
+        print!("{}", Plan::new(&scene, &request, request.sampling.unwrap_or(scene_sampling), texture_size));
         return Ok(ExitCode::SUCCESS);
     }
-    let msaa = match args.msaa {
-        Some(n) => Msaa::try_from(n)?,
-        None => scene.msaa,
-    };
     let gpu = Gpu::headless().map_err(|e| e.to_string())?;
-    let mut renderer =
-        Renderer::new(&gpu, scene, &args.assets.unwrap_or_else(|| root.join("assets"))).map_err(|e| e.to_string())?;
+    let mut renderer = Renderer::new(&gpu, scene, &assets).map_err(|e| e.to_string())?;
     if let Err(diagnostics) = renderer.load_shaders(&args.shaders) {
         for d in &diagnostics {
             eprintln!("{d}");
@@ -112,20 +127,6 @@ fn run(args: Args) -> Result<ExitCode, String> {
             eprintln!("{}", d.rendered);
         }
         return Ok(ExitCode::FAILURE);
-    }
-    let mut request = RenderRequest::new(renderer.scene(), args.width, args.height, args.time);
-    request.msaa = msaa;
-    request.view = view;
-    request.pcf = args.pcf;
-    request.mip_debug = args.mip_debug;
-    if args.mipmaps.is_some() || args.anisotropy.is_some() {
-        let scene_sampling = renderer.scene().texture.as_ref().map(|t| t.sampling).unwrap_or_default();
-        let sampling = shadelab_render::scene::Sampling {
-            mipmaps: args.mipmaps.unwrap_or(scene_sampling.mipmaps),
-            anisotropy: args.anisotropy.unwrap_or(scene_sampling.anisotropy),
-        };
-        sampling.validate()?;
-        request.sampling = Some(sampling);
     }
     let frame = renderer.render(&request).map_err(|e| e.to_string())?;
     frame.image.save_png(&args.out).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
