@@ -11,6 +11,7 @@ pub mod metric;
 pub mod mutation;
 pub mod report;
 pub mod submission;
+pub mod sweep;
 
 pub use grader::{GradeOptions, Grader};
 pub use report::Report;

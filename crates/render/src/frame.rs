@@ -68,5 +68,7 @@ pub struct Frame {
     /// (same light, casters and shaders) and less mip generation, which runs once, when the
     /// texture is first sampled with mipmaps.
     pub passes: Vec<crate::plan::Pass>,
+    /// The camera's depth buffer ([0, 1], row-major), when the request asked for it.
+    pub depth: Option<Vec<f32>>,
     pub timings: Timings,
 }

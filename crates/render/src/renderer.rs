@@ -40,6 +40,9 @@ pub struct RenderRequest {
     pub mip_debug: bool,
     /// Also read the light's depth map back into [`Frame::shadow_map`].
     pub read_shadow_map: bool,
+    /// Also read the camera's depth buffer back into [`Frame::depth`] (MSAA off only): each
+    /// pixel's world position, for tools that check the picture against the geometry.
+    pub read_depth: bool,
     /// Replaces the scene's camera (position, target, up, lens).
     pub camera: Option<Camera>,
 }
@@ -56,6 +59,7 @@ impl RenderRequest {
             sampling: None,
             mip_debug: false,
             read_shadow_map: false,
+            read_depth: false,
             camera: None,
         }
     }
@@ -184,7 +188,7 @@ impl Renderer {
             .collect();
 
         let mut mip_generator = None;
-        let shadow = (lab == Lab::Shadow).then(|| ShadowResources::new(gpu, &layouts));
+        let shadow = (lab == Lab::Shadow).then(|| ShadowResources::new(gpu, &layouts, scene.shadow()));
         let texture = match (lab, &scene.texture) {
             (Lab::Shadow, _) => None,
             (_, None) => return Err(RenderError::Scene(format!("the {} lab needs a `texture`", lab.name()))),
@@ -345,7 +349,14 @@ impl Renderer {
             }
             _ => None,
         };
-        Ok(Frame { image, shadow_map, passes, timings: Timings { render, readback: started.elapsed() } })
+        let depth = match (request.read_depth, samples) {
+            (false, _) => None,
+            (true, 1) => Some(target::read_depth32(&self.gpu, &targets.depth)?),
+            (true, _) => {
+                return Err(RenderError::Scene("the camera's depth can be read back only with MSAA off".into()));
+            }
+        };
+        Ok(Frame { image, shadow_map, depth, passes, timings: Timings { render, readback: started.elapsed() } })
     }
 
     /// Makes group 0 for `key`, generating mip levels the first time a render samples them.
@@ -485,7 +496,7 @@ fn mip_generator_for<'a>(gpu: &Gpu, slot: &'a mut Option<MipGenerator>) -> Resul
 }
 
 impl ShadowResources {
-    fn new(gpu: &Gpu, layouts: &Layouts) -> Self {
+    fn new(gpu: &Gpu, layouts: &Layouts, settings: Option<&crate::scene::Shadow>) -> Self {
         let device = &gpu.device;
         let light = uniform_buffer(device, "light", size_of::<LightUniform>());
         let params = uniform_buffer(device, "shadow params", size_of::<ShadowParamsUniform>());
@@ -493,16 +504,20 @@ impl ShadowResources {
         // far plane is bound, so everything is lit.
         let map = ShadowMap::new(device, 1);
         map.clear(gpu);
-        let sampler = |label: &str, compare| {
+        let sampler = |label: &str, compare, filter| {
             device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some(label),
                 address_mode_u: wgpu::AddressMode::ClampToEdge,
                 address_mode_v: wgpu::AddressMode::ClampToEdge,
-                mag_filter: wgpu::FilterMode::Nearest,
-                min_filter: wgpu::FilterMode::Nearest,
+                mag_filter: filter,
+                min_filter: filter,
                 compare,
                 ..Default::default()
             })
+        };
+        let compare_filter = match settings.is_some_and(|s| s.hardware_pcf) {
+            true => wgpu::FilterMode::Linear,
+            false => wgpu::FilterMode::Nearest,
         };
         let light_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow-pass light"),
@@ -515,8 +530,8 @@ impl ShadowResources {
             map,
             drawn_from: None,
             light_bind_group,
-            nearest: sampler("shadow sampler", None),
-            compare: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual)),
+            nearest: sampler("shadow sampler", None, wgpu::FilterMode::Nearest),
+            compare: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual), compare_filter),
         }
     }
 }

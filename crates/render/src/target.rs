@@ -12,6 +12,8 @@ pub struct Targets {
     pub color: wgpu::Texture,
     pub color_view: wgpu::TextureView,
     multisampled_view: Option<wgpu::TextureView>,
+    /// Single-sampled targets keep the depth for readback ([`read_depth32`]).
+    pub depth: wgpu::Texture,
     pub depth_view: wgpu::TextureView,
 }
 
@@ -42,7 +44,11 @@ impl Targets {
             texture("color (multisampled)", COLOR_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
                 .create_view(&Default::default())
         });
-        let depth = texture("depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let depth_usage = match samples {
+            1 => wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            _ => wgpu::TextureUsages::RENDER_ATTACHMENT,
+        };
+        let depth = texture("depth", DEPTH_FORMAT, samples, depth_usage);
         Self {
             width,
             height,
@@ -51,6 +57,7 @@ impl Targets {
             color,
             multisampled_view,
             depth_view: depth.create_view(&Default::default()),
+            depth,
         }
     }
 
@@ -74,7 +81,11 @@ impl Targets {
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.depth_view,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                // Kept where it can be read back.
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: if self.samples == 1 { wgpu::StoreOp::Store } else { wgpu::StoreOp::Discard },
+                }),
                 stencil_ops: None,
             }),
             timestamp_writes: None,

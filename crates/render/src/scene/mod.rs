@@ -145,6 +145,10 @@ pub struct Shadow {
     /// 3x3 percentage-closer filtering (the lab's extra task).
     #[serde(default)]
     pub pcf: bool,
+    /// The comparison sampler filters linearly, so `textureSampleCompareLevel` returns the
+    /// 2x2 PCF of the four nearest texels (hardware PCF); off, it compares the nearest one.
+    #[serde(default)]
+    pub hardware_pcf: bool,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -1,0 +1,331 @@
+//! Shadow-map error against run time, measured against exact visibility.
+//!
+//! Ground truth per frame: every pixel's world position comes from the camera's depth buffer
+//! of the same render (unprojected in f64), and a ray from it to the light is cast against the
+//! casters' triangles ([`Bvh`]). Each configuration (map size × filter × bias) is rendered
+//! with the reference shaders, the filter's `shadow_coefficient_pcf` swapped in, and compared
+//! pixel by pixel: its shadow term against the exact visibility on the surfaces facing the
+//! light, and its final image (FLIP) against the final image with exact visibility, composed
+//! from the scene drawn fully lit and drawn with ambient light only.
+
+use super::raycast::Bvh;
+use crate::metric;
+use glam::{DMat4, DVec3, DVec4};
+use shadelab_render::lab::Lab;
+use shadelab_render::mesh::MeshData;
+use shadelab_render::scene::FrameState;
+use shadelab_render::shader::items::splice;
+use shadelab_render::shader::{ShaderSet, SourceFile};
+use shadelab_render::{FloatImage, Gpu, Msaa, RenderRequest, Renderer, Scene, View};
+use std::path::Path;
+use std::sync::Arc;
+
+pub const MAP_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
+pub const BIASES: [f64; 3] = [0.0005, 0.001, 0.003];
+/// Light positions along the orbit (seconds).
+pub const TIMES: [f64; 3] = [0.5, 2.0, 3.6];
+const SIZE: (u32, u32) = (400, 300);
+/// Frames timed per configuration and light position (the median counts).
+const TIMED: usize = 7;
+/// Hits closer than this to the surface point are the surface itself (world units; the
+/// figure is 3.9 tall, a depth-buffer step at the camera's distance is under 1e-3).
+const SELF_HIT: f64 = 0.01;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Filter {
+    Hard,
+    Hardware2x2,
+    Pcf3x3,
+    Pcf5x5,
+    Poisson16,
+}
+
+impl Filter {
+    pub const ALL: [Filter; 5] = [Filter::Hard, Filter::Hardware2x2, Filter::Pcf3x3, Filter::Pcf5x5, Filter::Poisson16];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Filter::Hard => "hard compare",
+            Filter::Hardware2x2 => "2x2 hardware PCF",
+            Filter::Pcf3x3 => "3x3 PCF",
+            Filter::Pcf5x5 => "5x5 PCF",
+            Filter::Poisson16 => "Poisson 16",
+        }
+    }
+
+    /// Shadow-map fetches per shaded pixel.
+    pub fn taps(self) -> u32 {
+        match self {
+            Filter::Hard => 1,
+            Filter::Hardware2x2 => 4,
+            Filter::Pcf3x3 => 9,
+            Filter::Pcf5x5 => 25,
+            Filter::Poisson16 => 16,
+        }
+    }
+
+    /// The `shadow_coefficient_pcf` swapped into the reference, if not the reference's own.
+    fn source(self) -> Option<&'static str> {
+        match self {
+            Filter::Hard | Filter::Pcf3x3 => None,
+            Filter::Hardware2x2 => Some(include_str!("filters/hardware2x2.wgsl")),
+            Filter::Pcf5x5 => Some(include_str!("filters/pcf5x5.wgsl")),
+            Filter::Poisson16 => Some(include_str!("filters/poisson16.wgsl")),
+        }
+    }
+}
+
+/// A shadow-map configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    pub map_size: u32,
+    pub filter: Filter,
+    pub bias: f64,
+}
+
+/// Every map size × filter × bias of the sweep.
+pub fn all_configs() -> Vec<Config> {
+    let mut configs = Vec::new();
+    for filter in Filter::ALL {
+        for map_size in MAP_SIZES {
+            for bias in BIASES {
+                configs.push(Config { map_size, filter, bias });
+            }
+        }
+    }
+    configs
+}
+
+/// One configuration's figures over all light positions.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub map_size: u32,
+    pub filter: Filter,
+    pub bias: f64,
+    /// Pixels judged: surfaces facing the light, over all light positions.
+    pub pixels: usize,
+    /// Shadowed here, lit in truth (acne).
+    pub false_shadow: usize,
+    /// Lit here, shadowed in truth (peter-panning, light leaks).
+    pub missing_shadow: usize,
+    pub visibility_rmse: f64,
+    pub flip_mean: f64,
+    pub millis: f64,
+}
+
+impl Row {
+    pub fn misclassified(&self) -> f64 {
+        (self.false_shadow + self.missing_shadow) as f64 / self.pixels.max(1) as f64
+    }
+
+    pub const CSV_HEADER: &str = "map_size,filter,bias,taps_per_pixel,pixels,false_shadow_px,missing_shadow_px,misclassified_fraction,visibility_rmse,flip_mean,median_render_ms";
+
+    pub fn csv(&self) -> String {
+        format!(
+            "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{:.3}",
+            self.map_size,
+            self.filter.name(),
+            self.bias,
+            self.filter.taps(),
+            self.pixels,
+            self.false_shadow,
+            self.missing_shadow,
+            self.misclassified(),
+            self.visibility_rmse,
+            self.flip_mean,
+            self.millis
+        )
+    }
+}
+
+/// What one light position needs, whatever the configuration.
+struct Truth {
+    time: f64,
+    /// Exact visibility per pixel; `None` for the background.
+    visible: Vec<Option<bool>>,
+    /// Pixels whose shadow term is judged: geometry facing the light.
+    judged: Vec<bool>,
+    /// The final image with exact visibility.
+    final_image: image::RgbaImage,
+}
+
+fn request(scene: &Scene, time: f64, view: View) -> RenderRequest {
+    let mut r = RenderRequest::new(scene, SIZE.0, SIZE.1, time);
+    r.msaa = Msaa::Off;
+    r.view = view;
+    r
+}
+
+fn renderer(gpu: &Gpu, scene: Scene, root: &Path, set: &ShaderSet) -> Result<Renderer, String> {
+    let mut r = Renderer::new(gpu, scene, &root.join("assets")).map_err(|e| e.to_string())?;
+    r.set_shaders(set).map_err(|d| d.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n"))?;
+    Ok(r)
+}
+
+fn render(r: &mut Renderer, request: &RenderRequest) -> Result<shadelab_render::Frame, String> {
+    r.render(request).map_err(|e| e.to_string())
+}
+
+/// The casters' triangles at `state`, in world space.
+fn casters(scene_state: &FrameState, root: &Path) -> Result<Vec<[DVec3; 3]>, String> {
+    let mut triangles = Vec::new();
+    for object in scene_state.objects.iter().filter(|o| o.casts_shadow) {
+        let mesh = MeshData::load_obj(&root.join("assets/meshes").join(&object.mesh)).map_err(|e| e.to_string())?;
+        let world =
+            |i: u32| object.model.transform_point3(DVec3::from(mesh.vertices[i as usize].position.map(f64::from)));
+        for t in mesh.indices.chunks_exact(3) {
+            triangles.push([world(t[0]), world(t[1]), world(t[2])]);
+        }
+    }
+    Ok(triangles)
+}
+
+fn truth(gpu: &Gpu, root: &Path, scene: &Scene, reference: &ShaderSet, time: f64) -> Result<Truth, String> {
+    let mut base = renderer(gpu, scene.clone(), root, reference)?;
+    let mut term_request = request(scene, time, View::ShadowTerm);
+    term_request.read_depth = true;
+    let frame = render(&mut base, &term_request)?;
+    let depth = frame.depth.ok_or("no depth readback")?;
+    let state = FrameState::at(scene, time, f64::from(SIZE.0) / f64::from(SIZE.1)).map_err(|e| e.to_string())?;
+    let light = state.light.as_ref().ok_or("the scene has no light")?.position;
+    let bvh = Bvh::new(casters(&state, root)?);
+    let inverse: DMat4 = (state.projection * state.view).inverse();
+    let dont_care = shadelab_render::passes::lit::DONT_CARE;
+
+    let mut visible = Vec::with_capacity(depth.len());
+    let mut judged = Vec::with_capacity(depth.len());
+    for (i, &d) in depth.iter().enumerate() {
+        let (x, y) = ((i as u32 % SIZE.0) as f64 + 0.5, (i as u32 / SIZE.0) as f64 + 0.5);
+        if d >= 1.0 {
+            visible.push(None);
+            judged.push(false);
+            continue;
+        }
+        let ndc = DVec4::new(x / f64::from(SIZE.0) * 2.0 - 1.0, 1.0 - y / f64::from(SIZE.1) * 2.0, f64::from(d), 1.0);
+        let world = inverse * ndc;
+        let world = world.truncate() / world.w;
+        visible.push(Some(!bvh.occluded(world, light, SELF_HIT)));
+        let p = frame.image.pixels[i];
+        judged.push(!(0..3).all(|c| (p[c] - dont_care[c]).abs() < 1e-3));
+    }
+
+    // Fully lit (nothing receives a shadow) and ambient only (no direct light), composed
+    // with the exact visibility: shade = ambient + v (diffuse + specular) + emission.
+    let mut lit_scene = scene.clone();
+    lit_scene.objects.iter_mut().for_each(|o| o.receives_shadow = false);
+    let lit = render(&mut renderer(gpu, lit_scene, root, reference)?, &request(scene, time, View::Final))?.image;
+    let mut dark_scene = scene.clone();
+    if let Some(l) = dark_scene.light.as_mut() {
+        l.diffuse = [0.0; 3];
+        l.specular = [0.0; 3];
+    }
+    let dark = render(&mut renderer(gpu, dark_scene, root, reference)?, &request(scene, time, View::Final))?.image;
+    let pixels = lit
+        .pixels
+        .iter()
+        .zip(&dark.pixels)
+        .zip(&visible)
+        .map(|((l, a), v)| match v {
+            Some(false) => *a,
+            _ => *l,
+        })
+        .collect();
+    let final_image = FloatImage { width: SIZE.0, height: SIZE.1, pixels }.to_rgba8();
+    Ok(Truth { time, visible, judged, final_image })
+}
+
+/// Measures `configs` at the light positions `times`; `progress` is told each finished one.
+pub fn sweep(
+    gpu: &Gpu,
+    root: &Path,
+    configs: &[Config],
+    times: &[f64],
+    mut progress: impl FnMut(&Row),
+) -> Result<Vec<Row>, String> {
+    let scene = Scene::load(&root.join("tasks/scenes/shadow.json")).map_err(|e| e.to_string())?;
+    let reference = Lab::Shadow.load(&root.join("solutions")).map_err(|d| d[0].to_string())?;
+    let truths: Vec<Truth> =
+        times.iter().map(|&t| truth(gpu, root, &scene, &reference, t)).collect::<Result<_, _>>()?;
+
+    let mut rows = Vec::new();
+    for &Config { map_size, filter, bias } in configs {
+        let set = match filter.source() {
+            None => reference.clone(),
+            Some(text) => with_filter(&reference, text)?,
+        };
+        let mut config = scene.clone();
+        let shadow = config.light.as_mut().and_then(|l| l.shadow.as_mut()).ok_or("the scene has no shadow")?;
+        shadow.map_size = map_size;
+        shadow.bias = bias;
+        shadow.hardware_pcf = filter == Filter::Hardware2x2;
+        let mut r = renderer(gpu, config.clone(), root, &set)?;
+        let mut row = Row {
+            map_size,
+            filter,
+            bias,
+            pixels: 0,
+            false_shadow: 0,
+            missing_shadow: 0,
+            visibility_rmse: 0.0,
+            flip_mean: 0.0,
+            millis: 0.0,
+        };
+        let (mut squared, mut times) = (0.0, Vec::new());
+        for truth in &truths {
+            let pcf = Some(filter != Filter::Hard);
+            let mut term_request = request(&config, truth.time, View::ShadowTerm);
+            term_request.pcf = pcf;
+            let term = render(&mut r, &term_request)?.image;
+            for ((p, v), judged) in term.pixels.iter().zip(&truth.visible).zip(&truth.judged) {
+                let (Some(v), true) = (v, judged) else { continue };
+                let (ours, exact) = (f64::from(p[0]).clamp(0.0, 1.0), if *v { 1.0 } else { 0.0 });
+                row.pixels += 1;
+                squared += (ours - exact).powi(2);
+                match (ours < 0.5, *v) {
+                    (true, true) => row.false_shadow += 1,
+                    (false, false) => row.missing_shadow += 1,
+                    _ => {}
+                }
+            }
+            let mut final_request = request(&config, truth.time, View::Final);
+            final_request.pcf = pcf;
+            let image = render(&mut r, &final_request)?.image.to_rgba8();
+            let threshold = crate::manifest::Output::Final.default_threshold();
+            row.flip_mean += f64::from(metric::compare(&truth.final_image, &image, &threshold).scores.flip_mean);
+            // Timed frames move the light by a hair, so each draws its shadow map,
+            // as an animated light does.
+            let mut frame_times: Vec<f64> = (1..=TIMED)
+                .map(|k| {
+                    final_request.time = truth.time + k as f64 * 1e-4;
+                    render(&mut r, &final_request).map(|f| f.timings.render.as_secs_f64() * 1e3)
+                })
+                .collect::<Result<_, _>>()?;
+            frame_times.sort_by(f64::total_cmp);
+            times.push(frame_times[TIMED / 2]);
+        }
+        row.visibility_rmse = (squared / row.pixels.max(1) as f64).sqrt();
+        row.flip_mean /= truths.len() as f64;
+        times.sort_by(f64::total_cmp);
+        row.millis = times[times.len() / 2];
+        progress(&row);
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// The reference with `shadow_coefficient_pcf` replaced by `text`.
+fn with_filter(reference: &ShaderSet, text: &str) -> Result<ShaderSet, String> {
+    let files = reference
+        .files()
+        .iter()
+        .map(|f| {
+            if f.path.file_name().is_some_and(|n| n == "shadow.wgsl") {
+                let spliced = splice(&f.text, text, &["shadow_coefficient_pcf"])?;
+                Ok(Arc::new(SourceFile { path: f.path.clone(), text: spliced, kind: f.kind }))
+            } else {
+                Ok(Arc::clone(f))
+            }
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(ShaderSet::from_files(&reference.root, &reference.lab, files))
+}
