@@ -138,16 +138,41 @@ impl Row {
     }
 }
 
-/// What one light position needs, whatever the configuration.
-struct Truth {
-    time: f64,
+/// Exact visibility at one light position, and the reference's render of it.
+pub struct Truth {
+    pub time: f64,
+    /// Each pixel's world position (from the camera's depth); `None` for the background.
+    pub world: Vec<Option<DVec3>>,
     /// Exact visibility per pixel; `None` for the background.
-    visible: Vec<Option<bool>>,
+    pub visible: Vec<Option<bool>>,
     /// Pixels whose shadow term is judged: geometry facing the light.
-    judged: Vec<bool>,
+    pub judged: Vec<bool>,
+    /// The reference's shadow term.
+    pub term: FloatImage,
     /// The final image with exact visibility.
-    final_image: image::RgbaImage,
+    pub final_image: image::RgbaImage,
 }
+
+/// Of the judged pixels of `term`: how many, how many shadowed but lit in truth (acne), how
+/// many lit but shadowed in truth, and the sum of squared visibility errors.
+pub fn classify(truth: &Truth, term: &FloatImage) -> (usize, usize, usize, f64) {
+    let (mut pixels, mut false_shadow, mut missing, mut squared) = (0, 0, 0, 0.0);
+    for ((p, v), judged) in term.pixels.iter().zip(&truth.visible).zip(&truth.judged) {
+        let (Some(v), true) = (v, judged) else { continue };
+        let (ours, exact) = (f64::from(p[0]).clamp(0.0, 1.0), if *v { 1.0 } else { 0.0 });
+        pixels += 1;
+        squared += (ours - exact).powi(2);
+        match (ours < 0.5, *v) {
+            (true, true) => false_shadow += 1,
+            (false, false) => missing += 1,
+            _ => {}
+        }
+    }
+    (pixels, false_shadow, missing, squared)
+}
+
+/// The picture size of the sweep and of [`truth`].
+pub const PICTURE: (u32, u32) = SIZE;
 
 fn request(scene: &Scene, time: f64, view: View) -> RenderRequest {
     let mut r = RenderRequest::new(scene, SIZE.0, SIZE.1, time);
@@ -180,7 +205,8 @@ fn casters(scene_state: &FrameState, root: &Path) -> Result<Vec<[DVec3; 3]>, Str
     Ok(triangles)
 }
 
-fn truth(gpu: &Gpu, root: &Path, scene: &Scene, reference: &ShaderSet, time: f64) -> Result<Truth, String> {
+/// Renders `scene` with `reference` at `time` and casts a ray from every pixel to the light.
+pub fn truth(gpu: &Gpu, root: &Path, scene: &Scene, reference: &ShaderSet, time: f64) -> Result<Truth, String> {
     let mut base = renderer(gpu, scene.clone(), root, reference)?;
     let mut term_request = request(scene, time, View::ShadowTerm);
     term_request.read_depth = true;
@@ -194,16 +220,19 @@ fn truth(gpu: &Gpu, root: &Path, scene: &Scene, reference: &ShaderSet, time: f64
 
     let mut visible = Vec::with_capacity(depth.len());
     let mut judged = Vec::with_capacity(depth.len());
+    let mut positions = Vec::with_capacity(depth.len());
     for (i, &d) in depth.iter().enumerate() {
         let (x, y) = ((i as u32 % SIZE.0) as f64 + 0.5, (i as u32 / SIZE.0) as f64 + 0.5);
         if d >= 1.0 {
             visible.push(None);
             judged.push(false);
+            positions.push(None);
             continue;
         }
         let ndc = DVec4::new(x / f64::from(SIZE.0) * 2.0 - 1.0, 1.0 - y / f64::from(SIZE.1) * 2.0, f64::from(d), 1.0);
         let world = inverse * ndc;
         let world = world.truncate() / world.w;
+        positions.push(Some(world));
         visible.push(Some(!bvh.occluded(world, light, SELF_HIT)));
         let p = frame.image.pixels[i];
         judged.push(!(0..3).all(|c| (p[c] - dont_care[c]).abs() < 1e-3));
@@ -231,7 +260,7 @@ fn truth(gpu: &Gpu, root: &Path, scene: &Scene, reference: &ShaderSet, time: f64
         })
         .collect();
     let final_image = FloatImage { width: SIZE.0, height: SIZE.1, pixels }.to_rgba8();
-    Ok(Truth { time, visible, judged, final_image })
+    Ok(Truth { time, world: positions, visible, judged, term: frame.image, final_image })
 }
 
 /// Measures `configs` at the light positions `times`; `progress` is told each finished one.
@@ -276,17 +305,11 @@ pub fn sweep(
             let mut term_request = request(&config, truth.time, View::ShadowTerm);
             term_request.pcf = pcf;
             let term = render(&mut r, &term_request)?.image;
-            for ((p, v), judged) in term.pixels.iter().zip(&truth.visible).zip(&truth.judged) {
-                let (Some(v), true) = (v, judged) else { continue };
-                let (ours, exact) = (f64::from(p[0]).clamp(0.0, 1.0), if *v { 1.0 } else { 0.0 });
-                row.pixels += 1;
-                squared += (ours - exact).powi(2);
-                match (ours < 0.5, *v) {
-                    (true, true) => row.false_shadow += 1,
-                    (false, false) => row.missing_shadow += 1,
-                    _ => {}
-                }
-            }
+            let (pixels, false_shadow, missing, sum) = classify(truth, &term);
+            row.pixels += pixels;
+            row.false_shadow += false_shadow;
+            row.missing_shadow += missing;
+            squared += sum;
             let mut final_request = request(&config, truth.time, View::Final);
             final_request.pcf = pcf;
             let image = render(&mut r, &final_request)?.image.to_rgba8();

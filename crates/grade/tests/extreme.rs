@@ -1,0 +1,185 @@
+//! Extreme scenes (`tasks/scenes/extreme/`), each with its expected behaviour, on the
+//! reference: every picture is read back as float and has no NaN or Inf pixel (a host matrix
+//! that is not finite fails the render), and the shadow term is checked against exact
+//! ray-cast visibility where the lab's policy says what it must be.
+
+use glam::{DMat4, DVec3};
+use shadelab_grade::sweep::shadow::{Truth, classify, truth};
+use shadelab_render::lab::Lab;
+use shadelab_render::scene::FrameState;
+use shadelab_render::shader::ShaderSet;
+use shadelab_render::{FloatImage, Gpu, Msaa, RenderRequest, Renderer, Scene, View, workspace_root};
+use std::sync::OnceLock;
+
+fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)"))
+}
+
+fn reference() -> ShaderSet {
+    Lab::Shadow.load(&workspace_root().join("solutions")).unwrap()
+}
+
+fn extreme(name: &str) -> Scene {
+    Scene::load(&workspace_root().join("tasks/scenes/extreme").join(format!("{name}.json"))).unwrap()
+}
+
+fn standard() -> Scene {
+    let mut scene = Scene::load(&workspace_root().join("tasks/scenes/shadow.json")).unwrap();
+    scene.light.as_mut().unwrap().orbit_deg_per_s = 0.0;
+    scene
+}
+
+const TIME: f64 = 1.0;
+
+/// Renders every view of `scene` at the sweep's picture size (and 1 x 1), asserting finite
+/// pixels; returns the final picture and the shadow term.
+fn finite_renders(scene: &Scene) -> (FloatImage, FloatImage) {
+    let mut r = Renderer::new(gpu(), scene.clone(), &workspace_root().join("assets")).unwrap();
+    r.set_shaders(&reference()).unwrap();
+    let (w, h) = shadelab_grade::sweep::shadow::PICTURE;
+    let mut images = Vec::new();
+    for (width, height) in [(w, h), (1, 1)] {
+        for view in [View::Final, View::ShadowTerm, View::DepthMap] {
+            let mut request = RenderRequest::new(scene, width, height, TIME);
+            request.msaa = Msaa::Off;
+            request.view = view;
+            let frame = r.render(&request).unwrap_or_else(|e| panic!("{}: {e}", scene.name));
+            assert_eq!(frame.image.non_finite_count(), 0, "{}: {view:?} at {width}x{height}", scene.name);
+            images.push(frame.image);
+        }
+    }
+    let mut images = images.into_iter();
+    (images.next().unwrap(), images.next().unwrap())
+}
+
+fn judged(name: &str, scene: &Scene) -> (Truth, usize, usize, usize) {
+    let t = truth(gpu(), &workspace_root(), scene, &reference(), TIME).unwrap();
+    let (pixels, false_shadow, missing, _) = classify(&t, &t.term);
+    println!("{name}: {pixels} judged pixels, {false_shadow} false shadow, {missing} missing shadow");
+    (t, pixels, false_shadow, missing)
+}
+
+#[test]
+fn a_light_straight_above_the_caster_gives_its_shadow_below_it() {
+    let scene = extreme("light-above");
+    finite_renders(&scene);
+    let (_, pixels, false_shadow, missing) = judged("light above", &scene);
+    assert!(pixels > 10_000);
+    assert!(((false_shadow + missing) as f64) < 0.01 * pixels as f64);
+}
+
+#[test]
+fn a_low_sun_keeps_acne_bounded() {
+    // The floor grazes the light (n.l < 0.1) and is not judged at 1 and 5 degrees; the
+    // figure's sides are. Shadows longer than the light's frustum are cut off by the policy
+    // (outside the frustum is lit), so only false shadow is bounded here.
+    for (name, bound) in [("sun-1deg", 0.02), ("sun-5deg", 0.02), ("sun-30deg", 0.01)] {
+        let scene = extreme(name);
+        finite_renders(&scene);
+        let (_, pixels, false_shadow, _) = judged(name, &scene);
+        assert!(pixels > 1_000, "{name}");
+        assert!((false_shadow as f64) < bound * pixels as f64, "{name}: {false_shadow} of {pixels}");
+    }
+}
+
+#[test]
+fn surfaces_facing_away_from_the_light_get_no_direct_light() {
+    // The light is below the floor, so the floor's top faces away from it: ambient only.
+    let scene = extreme("light-below");
+    let (lit, _) = finite_renders(&scene);
+    let mut dark = scene.clone();
+    let light = dark.light.as_mut().unwrap();
+    light.diffuse = [0.0; 3];
+    light.specular = [0.0; 3];
+    let (ambient, _) = finite_renders(&dark);
+    let t = truth(gpu(), &workspace_root(), &scene, &reference(), TIME).unwrap();
+    let floor: Vec<usize> =
+        (0..t.world.len()).filter(|&i| t.world[i].is_some_and(|p| (p.y + 1.5).abs() < 1e-3)).collect();
+    assert!(floor.len() > 10_000, "{} floor pixels", floor.len());
+    for &i in &floor {
+        let (a, b) = (lit.pixels[i], ambient.pixels[i]);
+        assert!((0..3).all(|c| (a[c] - b[c]).abs() < 2e-3), "pixel {i}: {a:?} lit, {b:?} ambient only");
+    }
+}
+
+#[test]
+fn a_caster_straddling_the_near_plane_neither_breaks_nor_floods_the_map() {
+    let scene = extreme("near-plane");
+    finite_renders(&scene);
+    let (_, pixels, false_shadow, missing) = judged("near plane", &scene);
+    // What is nearer the light than its near plane is not in the map and casts no shadow
+    // (missing shadow under the head); nothing else goes wrong.
+    assert!(pixels > 10_000);
+    assert!((false_shadow as f64) < 0.01 * pixels as f64, "{false_shadow} false shadow of {pixels}");
+    assert!(missing > 0, "the clipped head casts no shadow");
+}
+
+#[test]
+fn receivers_outside_the_light_frustum_and_behind_the_light_are_lit() {
+    let scene = extreme("narrow-light");
+    finite_renders(&scene);
+    let t = truth(gpu(), &workspace_root(), &scene, &reference(), TIME).unwrap();
+    let state = FrameState::at(&scene, TIME, 4.0 / 3.0).unwrap();
+    let light = state.light.as_ref().unwrap();
+    let light_clip = light.projection * DMat4::look_at_rh(light.position, light.target, light.up);
+    let (mut outside, mut behind) = ([0usize; 4], 0);
+    for (i, world) in t.world.iter().enumerate() {
+        let (Some(p), true) = (world, t.judged[i]) else { continue };
+        let c = light_clip * p.extend(1.0);
+        let side = if c.w <= 0.0 {
+            behind += 1;
+            None
+        } else {
+            let (x, y) = (c.x / c.w, c.y / c.w);
+            [x < -1.0, x > 1.0, y < -1.0, y > 1.0].iter().position(|&o| o)
+        };
+        if c.w > 0.0 && side.is_none() {
+            continue; // inside: judged by the other tests
+        }
+        if let Some(s) = side {
+            outside[s] += 1;
+        }
+        assert_eq!(t.term.pixels[i][0], 1.0, "pixel {i} at {p} (light clip {c}) must be lit");
+    }
+    println!("outside the light frustum: {outside:?} (left, right, bottom, top), behind the light: {behind}");
+    assert!(outside.iter().all(|&n| n > 100) && behind > 100, "every side is seen: {outside:?}, {behind}");
+}
+
+#[test]
+fn a_16_texel_map_is_coarse_and_an_8192_one_is_exact() {
+    let coarse = extreme("map-16");
+    finite_renders(&coarse);
+    let (_, pixels, false_shadow, missing) = judged("16x16", &coarse);
+    assert!(((false_shadow + missing) as f64) < 0.25 * pixels as f64);
+    let fine = extreme("map-8192");
+    finite_renders(&fine);
+    let (_, pixels, false_shadow, missing) = judged("8192x8192", &fine);
+    assert!(((false_shadow + missing) as f64) < 0.001 * pixels as f64, "{false_shadow} + {missing} of {pixels}");
+}
+
+fn flip_mean(a: &FloatImage, b: &FloatImage) -> f32 {
+    let threshold = shadelab_grade::manifest::Output::Final.default_threshold();
+    shadelab_grade::metric::compare(&a.to_rgba8(), &b.to_rgba8(), &threshold).scores.flip_mean
+}
+
+#[test]
+fn an_extreme_camera_range_and_a_far_origin_change_nothing_visible() {
+    let (normal, normal_term) = finite_renders(&standard());
+    let (range, _) = finite_renders(&extreme("camera-range"));
+    let mean = flip_mean(&normal, &range);
+    println!("camera near 1e-4, far 1e5: FLIP mean {mean:.5} against near 0.01, far 100");
+    assert!(mean < 0.01);
+
+    // Host matrices in f64 with rigid view inverses: 1e4 units out, the picture is the same.
+    let (far, far_term) = finite_renders(&extreme("far-from-origin"));
+    let mean = flip_mean(&normal, &far);
+    let differing = normal_term.pixels.iter().zip(&far_term.pixels).filter(|(a, b)| (a[0] - b[0]).abs() > 0.5).count();
+    println!("1e4 units from the origin: FLIP mean {mean:.5}, {differing} shadow-term pixels differ");
+    assert!(mean < 0.01);
+    assert!((differing as f64) < 0.005 * normal_term.pixels.len() as f64);
+    let state = FrameState::at(&extreme("far-from-origin"), TIME, 4.0 / 3.0).unwrap();
+    let rigid = state.view * state.inv_view;
+    assert!(rigid.abs_diff_eq(DMat4::IDENTITY, 1e-9), "the view inverse is exact: {rigid}");
+    let _ = DVec3::ZERO;
+}
