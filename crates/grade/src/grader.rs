@@ -430,11 +430,12 @@ impl Grader {
     ) -> Result<Rendered, Vec<String>> {
         let t = &task.task;
         let gpu = self.adapter(side).0.clone();
-        let (renderer, loaded) = match self.renderers.entry((t.scene.clone(), side)) {
+        let (scene_path, scene) = task.scene_of(view);
+        let (renderer, loaded) = match self.renderers.entry((scene_path.to_owned(), side)) {
             std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
             std::collections::hash_map::Entry::Vacant(slot) => {
-                let renderer = Renderer::new(&gpu, task.scene.clone(), &self.root.join("assets"))
-                    .map_err(|e| vec![e.to_string()])?;
+                let renderer =
+                    Renderer::new(&gpu, scene.clone(), &self.root.join("assets")).map_err(|e| vec![e.to_string()])?;
                 slot.insert((renderer, None))
             }
         };
@@ -458,7 +459,8 @@ impl Grader {
 fn render_key(side: Side, task: &LoadedTask, variant: &Variant, view: &ViewSpec, output: Output) -> u64 {
     let t = &task.task;
     let mut h = DefaultHasher::new();
-    (side, variant.key, &t.scene, view.name.as_str(), view.time.to_bits(), output, t.size, t.pcf).hash(&mut h);
+    (side, variant.key, task.scene_of(view).0, view.name.as_str(), view.time.to_bits(), output, t.size, t.pcf)
+        .hash(&mut h);
     if let Some(pose) = &view.camera {
         pose.position.map(f64::to_bits).hash(&mut h);
         pose.target.map(f64::to_bits).hash(&mut h);

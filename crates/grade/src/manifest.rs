@@ -100,6 +100,10 @@ pub struct ViewSpec {
     /// Another camera pose; the lens stays the scene's.
     #[serde(default)]
     pub camera: Option<Pose>,
+    /// Another scene of the same lab for this view (relative to `tasks/`), such as an extreme
+    /// case under `scenes/extreme/` as a hidden view.
+    #[serde(default)]
+    pub scene: Option<String>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -138,6 +142,8 @@ pub enum ManifestError {
 pub struct LoadedTask {
     pub task: Task,
     pub scene: Scene,
+    /// The scenes views name instead of the task's, by their path in the manifest.
+    pub view_scenes: std::collections::HashMap<String, Scene>,
     pub manifest_path: PathBuf,
 }
 
@@ -151,6 +157,14 @@ impl LoadedTask {
 
     pub fn lab(&self) -> &str {
         &self.scene.lab
+    }
+
+    /// The scene `view` is rendered in, and its path relative to `tasks/`.
+    pub fn scene_of<'a>(&'a self, view: &'a ViewSpec) -> (&'a str, &'a Scene) {
+        match &view.scene {
+            Some(path) => (path, &self.view_scenes[path]),
+            None => (&self.task.scene, &self.scene),
+        }
     }
 }
 
@@ -174,7 +188,21 @@ pub fn load_tasks(tasks_dir: &Path) -> Result<Vec<LoadedTask>, ManifestError> {
             return Err(invalid("a task needs functions, outputs and at least one public view".into()));
         }
         let scene = Scene::load(&tasks_dir.join(&task.scene)).map_err(|e| invalid(e.to_string()))?;
-        tasks.push(LoadedTask { task, scene, manifest_path: path });
+        let mut view_scenes = std::collections::HashMap::new();
+        for view in task.views.public.iter().chain(&task.views.hidden) {
+            if let Some(other) = &view.scene {
+                let s =
+                    Scene::load(&tasks_dir.join(other)).map_err(|e| invalid(format!("view `{}`: {e}", view.name)))?;
+                if s.lab != scene.lab {
+                    return Err(invalid(format!(
+                        "view `{}`: its scene is of the {} lab, not {}",
+                        view.name, s.lab, scene.lab
+                    )));
+                }
+                view_scenes.insert(other.clone(), s);
+            }
+        }
+        tasks.push(LoadedTask { task, scene, view_scenes, manifest_path: path });
     }
     tasks.sort_by(|a, b| a.task.id.cmp(&b.task.id));
     Ok(tasks)

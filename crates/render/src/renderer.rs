@@ -199,7 +199,7 @@ impl Renderer {
                     return Err(RenderError::Scene(format!("the {} lab samples {want}", lab.name())));
                 }
                 let generator = match t.sampling.mipmaps {
-                    true => Some(&*mip_generator_for(gpu, &mut mip_generator)?),
+                    true => Some(mip_generator_for(gpu, &mut mip_generator)?),
                     false => None,
                 };
                 let texture = SampledTexture::upload(gpu, &data, generator);

@@ -26,9 +26,12 @@ fn no_receivers(mut scene: Scene) -> Scene {
     scene
 }
 
+/// A golden file's name, its scene and how its request differs from the default.
+type Case = (&'static str, Scene, Box<dyn Fn(&mut RenderRequest)>);
+
 #[test]
 fn plans_match_the_golden_files() {
-    let cases: Vec<(&str, Scene, Box<dyn Fn(&mut RenderRequest)>)> = vec![
+    let cases: Vec<Case> = vec![
         ("shadow-final", scene("shadow"), Box::new(|_| {})),
         ("shadow-depth-map", scene("shadow"), Box::new(|r| r.view = View::DepthMap)),
         ("shadow-term", scene("shadow"), Box::new(|r| r.view = View::ShadowTerm)),

@@ -5,6 +5,7 @@
 //! largest size rendered at 4x the width and height and box-filtered down (16 samples per
 //! pixel). Error: RMSE of luminance over the whole picture.
 
+use super::luminance;
 use shadelab_render::scene::Sampling;
 use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene};
 use std::path::{Path, PathBuf};
@@ -45,10 +46,6 @@ fn assets_with_faces(root: &Path, size: u32) -> Result<PathBuf, String> {
     Ok(dir)
 }
 
-fn luminance(p: [f32; 4]) -> f64 {
-    f64::from(p[0] + p[1] + p[2]) / 3.0
-}
-
 pub fn sweep(gpu: &Gpu, root: &Path) -> Result<Vec<Row>, String> {
     let scene = Scene::load(&root.join("tasks/scenes/envmap.json")).map_err(|e| e.to_string())?;
     let request = |width, height| {
@@ -67,18 +64,7 @@ pub fn sweep(gpu: &Gpu, root: &Path) -> Result<Vec<Row>, String> {
     }
     let largest = &mut renderers.last_mut().expect("sizes are listed").1;
     let big = largest.render(&request(SIZE.0 * SUPERSAMPLE, SIZE.1 * SUPERSAMPLE)).map_err(|e| e.to_string())?.image;
-    let reference: Vec<f64> = (0..SIZE.0 * SIZE.1)
-        .map(|i| {
-            let (x, y) = (i % SIZE.0, i / SIZE.0);
-            let mut sum = 0.0;
-            for dy in 0..SUPERSAMPLE {
-                for dx in 0..SUPERSAMPLE {
-                    sum += luminance(big.pixel(x * SUPERSAMPLE + dx, y * SUPERSAMPLE + dy));
-                }
-            }
-            sum / f64::from(SUPERSAMPLE * SUPERSAMPLE)
-        })
-        .collect();
+    let reference = super::box_filtered_luminance(&big, SUPERSAMPLE);
 
     let mut rows = Vec::new();
     for (face_size, r) in &mut renderers {

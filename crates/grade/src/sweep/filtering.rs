@@ -6,6 +6,7 @@
 //! renders at the normal size; its error is the RMSE of luminance against the reference over
 //! the floor's pixels, next to its median render time.
 
+use super::luminance;
 use shadelab_render::scene::Sampling;
 use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene};
 use std::path::Path;
@@ -43,10 +44,6 @@ impl Row {
     }
 }
 
-fn luminance(p: [f32; 4]) -> f64 {
-    f64::from(p[0] + p[1] + p[2]) / 3.0
-}
-
 pub fn sweep(gpu: &Gpu, root: &Path) -> Result<Vec<Row>, String> {
     let scene = Scene::load(&root.join("tasks/scenes/filtering.json")).map_err(|e| e.to_string())?;
     let mut renderer = Renderer::new(gpu, scene.clone(), &root.join("assets")).map_err(|e| e.to_string())?;
@@ -60,18 +57,7 @@ pub fn sweep(gpu: &Gpu, root: &Path) -> Result<Vec<Row>, String> {
     let mut render = |r: &RenderRequest| renderer.render(r).map_err(|e| e.to_string());
 
     let big = render(&request(SIZE.0 * SUPERSAMPLE, SIZE.1 * SUPERSAMPLE, MODES[0].1))?.image;
-    let reference: Vec<f64> = (0..SIZE.1 * SIZE.0)
-        .map(|i| {
-            let (x, y) = (i % SIZE.0, i / SIZE.0);
-            let mut sum = 0.0;
-            for dy in 0..SUPERSAMPLE {
-                for dx in 0..SUPERSAMPLE {
-                    sum += luminance(big.pixel(x * SUPERSAMPLE + dx, y * SUPERSAMPLE + dy));
-                }
-            }
-            sum / f64::from(SUPERSAMPLE * SUPERSAMPLE)
-        })
-        .collect();
+    let reference = super::box_filtered_luminance(&big, SUPERSAMPLE);
     // The floor: what the reference does not show as the clear colour.
     let clear = scene.clear_color[0];
     let floor: Vec<usize> = (0..reference.len()).filter(|&i| (reference[i] - clear).abs() > 1e-3).collect();

@@ -12,9 +12,39 @@ pub mod raycast;
 pub mod shadow;
 
 use plot::Point;
-use shadelab_render::Gpu;
+use shadelab_render::{FloatImage, Gpu};
 use std::fmt::Write;
 use std::path::Path;
+
+fn luminance(p: [f32; 4]) -> f64 {
+    f64::from(p[0] + p[1] + p[2]) / 3.0
+}
+
+/// The luminance of `big` averaged over `factor` x `factor` blocks: a supersampled reference.
+fn box_filtered_luminance(big: &FloatImage, factor: u32) -> Vec<f64> {
+    let (width, height) = (big.width / factor, big.height / factor);
+    (0..width * height)
+        .map(|i| {
+            let (x, y) = (i % width, i / width);
+            let mut sum = 0.0;
+            for dy in 0..factor {
+                for dx in 0..factor {
+                    sum += luminance(big.pixel(x * factor + dx, y * factor + dy));
+                }
+            }
+            sum / f64::from(factor * factor)
+        })
+        .collect()
+}
+
+/// The rows of a sweep as CSV.
+fn csv<R>(header: &str, rows: &[R], line: impl Fn(&R) -> String) -> String {
+    let mut text = format!("{header}\n");
+    for r in rows {
+        writeln!(text, "{}", line(r)).expect("a String takes writes");
+    }
+    text
+}
 
 /// Runs the sweeps and writes `shadow`, `filtering` and `cubemap` `.csv` and `.png` files and
 /// `summary.txt` to `out`; returns the summary (tables and Pareto fronts).
@@ -28,11 +58,7 @@ pub fn run(gpu: &Gpu, root: &Path, out: &Path, mut progress: impl FnMut(&str)) -
     let rows = shadow::sweep(gpu, root, &shadow::all_configs(), &shadow::TIMES, |r| {
         progress(&format!("shadow {} {}² bias {}: {:.2} ms", r.filter.name(), r.map_size, r.bias, r.millis));
     })?;
-    let mut csv = format!("{}\n", shadow::Row::CSV_HEADER);
-    for r in &rows {
-        writeln!(csv, "{}", r.csv()).expect("a String takes writes");
-    }
-    write("shadow.csv", &csv)?;
+    write("shadow.csv", &csv(shadow::Row::CSV_HEADER, &rows, shadow::Row::csv))?;
     let points: Vec<Point> = rows
         .iter()
         .map(|r| Point {
@@ -76,11 +102,7 @@ pub fn run(gpu: &Gpu, root: &Path, out: &Path, mut progress: impl FnMut(&str)) -
 
     progress("texture filtering");
     let rows = filtering::sweep(gpu, root)?;
-    let mut csv = format!("{}\n", filtering::Row::CSV_HEADER);
-    for r in &rows {
-        writeln!(csv, "{}", r.csv()).expect("a String takes writes");
-    }
-    write("filtering.csv", &csv)?;
+    write("filtering.csv", &csv(filtering::Row::CSV_HEADER, &rows, filtering::Row::csv))?;
     let points: Vec<Point> = rows
         .iter()
         .map(|r| Point {
@@ -105,11 +127,7 @@ pub fn run(gpu: &Gpu, root: &Path, out: &Path, mut progress: impl FnMut(&str)) -
 
     progress("cube-map face sizes");
     let rows = cubemap::sweep(gpu, root)?;
-    let mut csv = format!("{}\n", cubemap::Row::CSV_HEADER);
-    for r in &rows {
-        writeln!(csv, "{}", r.csv()).expect("a String takes writes");
-    }
-    write("cubemap.csv", &csv)?;
+    write("cubemap.csv", &csv(cubemap::Row::CSV_HEADER, &rows, cubemap::Row::csv))?;
     let points: Vec<Point> = rows
         .iter()
         .map(|r| Point {

@@ -56,8 +56,8 @@ impl Canvas<'_> {
             return;
         }
         let p = self.image.get_pixel_mut(x as u32, y as u32);
-        for c in 0..3 {
-            p.0[c] = (f32::from(p.0[c]) * (1.0 - alpha) + f32::from(colour[c]) * alpha).round() as u8;
+        for (channel, target) in p.0.iter_mut().zip(colour) {
+            *channel = (f32::from(*channel) * (1.0 - alpha) + f32::from(target) * alpha).round() as u8;
         }
     }
 
