@@ -451,7 +451,7 @@ impl Grader {
         request.camera =
             view.camera.as_ref().map(|p| Camera { position: p.position, target: p.target, ..scene.camera.clone() });
         let frame = renderer.render(&request).map_err(|e| vec![e.to_string()])?;
-        Ok(Rendered { image: frame.image.to_rgba8(), millis: frame.timings.render.as_secs_f64() * 1e3 })
+        Ok(Rendered { image: frame.image.to_rgba8(), millis: frame.timings.frame().as_secs_f64() * 1e3 })
     }
 }
 

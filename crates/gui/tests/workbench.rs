@@ -154,13 +154,15 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     let shaders = std::env::temp_dir().join("shadelab-workbench-watchdog");
     let _ = std::fs::remove_dir_all(&shaders);
     copy_dir(&workspace_root().join("solutions"), &shaders);
-    let mut harness = workbench(shaders.clone(), "envmap-3.3", Duration::from_secs(1));
+    // Shorter than the workbench's 5 s, still far above a normal frame with a cold shader cache.
+    let watchdog = Duration::from_secs(3);
+    let mut harness = workbench(shaders.clone(), "envmap-3.3", watchdog);
     step_until(&mut harness, "the first frame", |a| {
         a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
     });
 
     // llvmpipe ends every invocation's loops after 65 535 iterations in all, so this loop
-    // ends too, but only after seconds per frame: far past the watchdog's second.
+    // ends too, but only after half a minute per frame: far past the watchdog.
     let file = shaders.join("envmap/envmap.wgsl");
     let good = std::fs::read_to_string(&file).unwrap();
     let slow = good.replacen(
@@ -173,7 +175,11 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     std::fs::write(&file, &slow).unwrap();
     step_until(&mut harness, "the watchdog", |a| a.stalled.is_some());
     let noticed = saved.elapsed();
-    println!("noticed a frame that runs too long {:.1} s after the save (watchdog 1 s)", noticed.as_secs_f64());
+    println!(
+        "noticed a frame that runs too long {:.1} s after the save (watchdog {watchdog:?})",
+        noticed.as_secs_f64()
+    );
+    assert!(noticed >= watchdog);
     assert!(harness.query_by_label_contains("Stopped waiting").is_some());
 
     // The fix: the next save brings the student's picture back.

@@ -56,7 +56,17 @@ impl DepthImage {
 pub struct Timings {
     /// Encode, submit and wait for the GPU (not the readback).
     pub render: Duration,
+    /// From the start of the first pass to the end of the last, by the GPU's timestamps, on
+    /// adapters that have them.
+    pub gpu: Option<Duration>,
     pub readback: Duration,
+}
+
+impl Timings {
+    /// The GPU's time where the adapter measures it, the wall-clock render time otherwise.
+    pub fn frame(&self) -> Duration {
+        self.gpu.unwrap_or(self.render)
+    }
 }
 
 #[derive(Clone, Debug)]

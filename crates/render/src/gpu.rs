@@ -78,12 +78,18 @@ impl Gpu {
         }
     }
 
-    /// Creates the device shadelab needs on `adapter`: default WebGPU limits, no extra features,
-    /// so what renders here renders in a browser too.
+    /// Creates the device shadelab needs on `adapter`: default WebGPU limits, and no feature
+    /// a shader could depend on, so what renders here renders in a browser too. Timestamp
+    /// queries (WebGPU's optional `timestamp-query`) are taken where the adapter has them, for
+    /// frame timings; not on GL, whose timer queries wgpu emulates.
     pub fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, GpuError> {
+        let timestamps = match adapter.get_info().backend {
+            wgpu::Backend::Gl => wgpu::Features::empty(),
+            _ => adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
+        };
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("shadelab"),
-            required_features: wgpu::Features::empty(),
+            required_features: timestamps,
             required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
             ..Default::default()
         }))?;

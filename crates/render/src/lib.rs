@@ -18,6 +18,7 @@ pub mod scene;
 pub mod shader;
 pub mod target;
 pub mod texture;
+pub mod timer;
 
 pub use frame::{DepthImage, FloatImage, Frame};
 pub use gpu::Gpu;

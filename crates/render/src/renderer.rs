@@ -19,6 +19,7 @@ use crate::scene::{Camera, FrameState, Msaa, Sampling, Scene};
 use crate::shader::{Diagnostic, ShaderSet};
 use crate::target::{self, Targets};
 use crate::texture::{self, SampledTexture, TextureData, TextureError};
+use crate::timer::{GpuTimer, Stamp};
 use std::collections::HashMap;
 use std::path::Path;
 use std::time::Instant;
@@ -144,6 +145,8 @@ pub struct Renderer {
     programs: Option<Programs>,
     /// Counts shader loads, so that a shadow map drawn with old shaders is not reused.
     generation: u64,
+    /// Frame times from the GPU's timestamps, where the device has them.
+    timer: Option<GpuTimer>,
     targets: Option<Targets>,
 }
 
@@ -225,6 +228,7 @@ impl Renderer {
             mip_generator,
             programs: None,
             generation: 0,
+            timer: GpuTimer::new(gpu),
             targets: None,
         })
     }
@@ -338,6 +342,7 @@ impl Renderer {
         }
         self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
         let render = started.elapsed();
+        let gpu_time = self.timer.as_ref().and_then(|t| t.read(&self.gpu));
 
         let started = Instant::now();
         let targets = self.targets.as_ref().expect("targets were just created");
@@ -356,7 +361,13 @@ impl Renderer {
                 return Err(RenderError::Scene("the camera's depth can be read back only with MSAA off".into()));
             }
         };
-        Ok(Frame { image, shadow_map, depth, passes, timings: Timings { render, readback: started.elapsed() } })
+        Ok(Frame {
+            image,
+            shadow_map,
+            depth,
+            passes,
+            timings: Timings { render, gpu: gpu_time, readback: started.elapsed() },
+        })
     }
 
     /// Makes group 0 for `key`, generating mip levels the first time a render samples them.
@@ -452,7 +463,8 @@ impl Renderer {
             && plan.has_shadow_map()
         {
             if redraw_shadow_map {
-                shadow_map.encode(&mut encoder, &shadow.map, &shadow.light_bind_group, draws(true));
+                let stamps = self.timer.as_ref().map(|t| t.writes(Stamp::Start));
+                shadow_map.encode(&mut encoder, &shadow.map, &shadow.light_bind_group, draws(true), stamps);
             } else {
                 ran.retain(|p| !matches!(p, Pass::ShadowMap { .. }));
             }
@@ -461,7 +473,10 @@ impl Renderer {
         let targets = self.targets.as_ref().expect("targets exist before encoding");
         let frame = &self.frame.as_ref().expect("the frame bind group is prepared before encoding").1;
         {
-            let mut pass = targets.begin_pass(&mut encoder, self.scene.clear_color);
+            let shadow_pass_ran = ran.iter().any(|p| matches!(p, Pass::ShadowMap { .. }));
+            let stamp = if shadow_pass_ran { Stamp::End } else { Stamp::Both };
+            let mut pass =
+                targets.begin_pass(&mut encoder, self.scene.clear_color, self.timer.as_ref().map(|t| t.writes(stamp)));
             match (&main_pipeline, &self.shadow) {
                 (Some(pipeline), _) => MeshPass::encode(pipeline, &mut pass, frame, draws(false)),
                 (None, Some(shadow)) => {
@@ -476,6 +491,9 @@ impl Renderer {
                 }
                 (None, None) => unreachable!("only the shadow lab has a depth-map view"),
             }
+        }
+        if let Some(timer) = &self.timer {
+            timer.resolve(&mut encoder);
         }
         self.gpu.queue.submit([encoder.finish()]);
         Ok(ran)

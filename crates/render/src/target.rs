@@ -62,7 +62,12 @@ impl Targets {
     }
 
     /// A render pass into these targets, cleared to `clear`.
-    pub fn begin_pass<'e>(&self, encoder: &'e mut wgpu::CommandEncoder, clear: [f64; 3]) -> wgpu::RenderPass<'e> {
+    pub fn begin_pass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        clear: [f64; 3],
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> wgpu::RenderPass<'e> {
         let (view, resolve_target) = match &self.multisampled_view {
             Some(ms) => (ms, Some(&self.color_view)),
             None => (&self.color_view, None),
@@ -88,7 +93,7 @@ impl Targets {
                 }),
                 stencil_ops: None,
             }),
-            timestamp_writes: None,
+            timestamp_writes,
             occlusion_query_set: None,
             multiview_mask: None,
         })

@@ -71,7 +71,7 @@ pub fn sweep(gpu: &Gpu, root: &Path) -> Result<Vec<Row>, String> {
         let req = request(SIZE.0, SIZE.1);
         let image = r.render(&req).map_err(|e| e.to_string())?.image;
         let mut times: Vec<f64> = (0..TIMED)
-            .map(|_| r.render(&req).map(|f| f.timings.render.as_secs_f64() * 1e3).map_err(|e| e.to_string()))
+            .map(|_| r.render(&req).map(|f| f.timings.frame().as_secs_f64() * 1e3).map_err(|e| e.to_string()))
             .collect::<Result<_, _>>()?;
         times.sort_by(f64::total_cmp);
         let squared: f64 = image.pixels.iter().zip(&reference).map(|(p, r)| (luminance(*p) - r).powi(2)).sum();

@@ -66,8 +66,9 @@ pub fn sweep(gpu: &Gpu, root: &Path) -> Result<Vec<Row>, String> {
     for (mode, sampling) in MODES {
         let req = request(SIZE.0, SIZE.1, sampling);
         let image = render(&req)?.image;
-        let mut times: Vec<f64> =
-            (0..TIMED).map(|_| render(&req).map(|f| f.timings.render.as_secs_f64() * 1e3)).collect::<Result<_, _>>()?;
+        let mut times: Vec<f64> = (0..TIMED)
+            .map(|_| render(&req).map(|f| f.timings.frame().as_secs_f64() * 1e3))
+            .collect::<Result<_, _>>()?;
         times.sort_by(f64::total_cmp);
         let errors: Vec<f64> = floor.iter().map(|&i| luminance(image.pixels[i]) - reference[i]).collect();
         let n = errors.len().max(1) as f64;

@@ -12,7 +12,7 @@ pub mod raycast;
 pub mod shadow;
 
 use plot::Point;
-use shadelab_render::{FloatImage, Gpu};
+use shadelab_render::{FloatImage, Gpu, wgpu};
 use std::fmt::Write;
 use std::path::Path;
 
@@ -53,7 +53,11 @@ pub fn run(gpu: &Gpu, root: &Path, out: &Path, mut progress: impl FnMut(&str)) -
     let write = |name: &str, text: &str| {
         std::fs::write(out.join(name), text).map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))
     };
-    let mut summary = format!("adapter: {}\n\n", gpu.summary());
+    let clock = match gpu.device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
+        true => "the GPU's timestamps, from the first pass's start to the last one's end",
+        false => "wall clock: encode, submit and wait (the adapter has no timestamp queries)",
+    };
+    let mut summary = format!("adapter: {}\nframe times: {clock}\n\n", gpu.summary());
 
     let rows = shadow::sweep(gpu, root, &shadow::all_configs(), &shadow::TIMES, |r| {
         progress(&format!("shadow {} {}² bias {}: {:.2} ms", r.filter.name(), r.map_size, r.bias, r.millis));

@@ -320,7 +320,7 @@ pub fn sweep(
             let mut frame_times: Vec<f64> = (1..=TIMED)
                 .map(|k| {
                     final_request.time = truth.time + k as f64 * 1e-4;
-                    render(&mut r, &final_request).map(|f| f.timings.render.as_secs_f64() * 1e3)
+                    render(&mut r, &final_request).map(|f| f.timings.frame().as_secs_f64() * 1e3)
                 })
                 .collect::<Result<_, _>>()?;
             frame_times.sort_by(f64::total_cmp);

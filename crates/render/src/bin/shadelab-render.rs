@@ -130,13 +130,15 @@ fn run(args: Args) -> Result<ExitCode, String> {
     }
     let frame = renderer.render(&request).map_err(|e| e.to_string())?;
     frame.image.save_png(&args.out).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+    let gpu_time = frame.timings.gpu.map(|t| format!(", {:.2} ms by the GPU's clock", t.as_secs_f64() * 1e3));
     println!(
-        "wrote {} ({}x{}, t = {} s, {} ms on {})",
+        "wrote {} ({}x{}, t = {} s, {} ms{} on {})",
         args.out.display(),
         args.width,
         args.height,
         args.time,
         frame.timings.render.as_millis(),
+        gpu_time.unwrap_or_default(),
         gpu.summary()
     );
     Ok(ExitCode::SUCCESS)

@@ -118,6 +118,7 @@ impl ShadowMapPass {
         map: &ShadowMap,
         light: &wgpu::BindGroup,
         casters: impl Iterator<Item = (&'a GpuMesh, &'a wgpu::BindGroup)>,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("shadow-map"),
@@ -127,7 +128,7 @@ impl ShadowMapPass {
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                 stencil_ops: None,
             }),
-            timestamp_writes: None,
+            timestamp_writes,
             occlusion_query_set: None,
             multiview_mask: None,
         });
