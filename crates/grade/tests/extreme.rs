@@ -3,7 +3,7 @@
 //! that is not finite fails the render), and the shadow term is checked against exact
 //! ray-cast visibility where the lab's policy says what it must be.
 
-use glam::{DMat4, DVec3};
+use glam::DMat4;
 use shadelab_grade::sweep::shadow::{Truth, classify, truth};
 use shadelab_render::lab::Lab;
 use shadelab_render::scene::FrameState;
@@ -181,5 +181,4 @@ fn an_extreme_camera_range_and_a_far_origin_change_nothing_visible() {
     let state = FrameState::at(&extreme("far-from-origin"), TIME, 4.0 / 3.0).unwrap();
     let rigid = state.view * state.inv_view;
     assert!(rigid.abs_diff_eq(DMat4::IDENTITY, 1e-9), "the view inverse is exact: {rigid}");
-    let _ = DVec3::ZERO;
 }

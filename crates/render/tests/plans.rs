@@ -106,7 +106,6 @@ fn the_shadow_map_is_drawn_again_only_when_the_light_or_a_caster_moves() {
     assert!(drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
     r.load_shaders(&root().join("solutions")).unwrap();
     assert!(drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
-    let _ = gpu();
 }
 
 #[test]
