@@ -121,38 +121,6 @@ const ORIGINS: &[&str] = &["shaders", "solutions"];
 const FILES: &[(Lab, &str)] =
     &[(Lab::Shadow, "light.wgsl"), (Lab::Shadow, "shadow.wgsl"), (Lab::Envmap, "envmap.wgsl")];
 
-/// Byte ranges of the file's tokens: identifiers and numbers as one token, every other
-/// non-space character alone; comments are skipped, so edits land in code.
-fn tokens(text: &str) -> Vec<std::ops::Range<usize>> {
-    let bytes = text.as_bytes();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < bytes.len() {
-        let c = bytes[i];
-        if c.is_ascii_whitespace() {
-            i += 1;
-        } else if bytes[i..].starts_with(b"//") {
-            while i < bytes.len() && bytes[i] != b'\n' {
-                i += 1;
-            }
-        } else if c.is_ascii_alphanumeric()
-            || c == b'_'
-            || c == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit)
-        {
-            let start = i;
-            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_' || bytes[i] == b'.') {
-                i += 1;
-            }
-            out.push(start..i);
-        } else {
-            let len = text[i..].chars().next().map_or(1, char::len_utf8);
-            out.push(i..i + len);
-            i += len;
-        }
-    }
-    out
-}
-
 /// Every function: the offset just inside its body (after the `{`) and a statement that
 /// returns a zero value of its return type (`return T();`, or `return;`).
 fn function_bodies(text: &str) -> Vec<(usize, String)> {
@@ -187,7 +155,7 @@ fn splice(text: &str, range: std::ops::Range<usize>, with: &str) -> Vec<u8> {
 
 /// Applies `operator` to `text`: the new bytes and where the edit is.
 fn mutate(rng: &mut Rng, operator: Operator, text: &str) -> (Vec<u8>, usize) {
-    let toks = tokens(text);
+    let toks = crate::shader::items::token_ranges(text);
     let token = |rng: &mut Rng| toks[rng.below(toks.len())].clone();
     let bodies = function_bodies(text);
     let body = |rng: &mut Rng| rng.pick(&bodies).0;
@@ -462,12 +430,5 @@ mod tests {
             assert!(a.iter().any(|c| c.operator == *op), "{} never drawn", op.name());
         }
         assert!(a.iter().all(|c| c.offset <= c.bytes.len()));
-    }
-
-    #[test]
-    fn tokens_skip_comments_and_keep_numbers_whole() {
-        let t = "// a comment\nlet x = 1.5e3 + y;";
-        let toks: Vec<&str> = tokens(t).into_iter().map(|r| &t[r]).collect();
-        assert_eq!(toks, ["let", "x", "=", "1.5e3", "+", "y", ";"]);
     }
 }

@@ -125,6 +125,11 @@ fn skip_group(tokens: &[Token], open_at: usize, open: &str, close: &str) -> usiz
     tokens.len()
 }
 
+/// Byte ranges of the tokens of `text` (see [`tokens`]), for tools that edit WGSL by token.
+pub(crate) fn token_ranges(text: &str) -> Vec<Range<usize>> {
+    tokens(text).into_iter().map(|t| t.range).collect()
+}
+
 /// Identifiers/numbers as one token each, punctuation one character each, comments dropped.
 fn tokens(text: &str) -> Vec<Token<'_>> {
     let bytes = text.as_bytes();
