@@ -186,14 +186,15 @@ fn drive(
                     let (kind, index) = (words.next().unwrap_or(""), words.next().and_then(|w| w.parse().ok()));
                     let rest = words.next().unwrap_or("");
                     let Some(index) = index else { continue };
-                    let operator = corpus.case(seed, index).operator;
+                    // Regenerating a case only for its operator: not for `start` lines.
+                    let operator = || corpus.case(seed, index).operator;
                     match kind {
                         "start" => current = Some((index, Instant::now())),
                         "done" => {
                             let f: Vec<&str> = rest.split(' ').collect();
                             record(Record {
                                 index,
-                                operator,
+                                operator: operator(),
                                 outcome: f.first().and_then(|n| Outcome::from_name(n)).unwrap_or(Outcome::Abort),
                                 positioned: f.get(1) == Some(&"true"),
                                 near_edit: f.get(2) == Some(&"true"),
@@ -206,7 +207,7 @@ fn drive(
                         "panic" => {
                             record(Record {
                                 index,
-                                operator,
+                                operator: operator(),
                                 outcome: Outcome::Panic,
                                 positioned: false,
                                 near_edit: false,
