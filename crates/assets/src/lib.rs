@@ -43,6 +43,12 @@ pub fn all_assets() -> Vec<Asset> {
             contents: png(&image),
         });
     }
+    for (face, image) in cube::FACE_NAMES.iter().zip(cube::direction_faces(cube::DIRECTION_FACE_SIZE)) {
+        assets.push(Asset {
+            relative_path: Path::new("textures/directions").join(format!("{face}.png")),
+            contents: png(&image),
+        });
+    }
     assets.push(Asset {
         relative_path: "textures/checkerboard.png".into(),
         contents: png(&textures::checkerboard(512, 8)),

@@ -240,8 +240,8 @@ fn gradescope(r: &StudentResult, task_count: usize) -> String {
                     if t.views.iter().any(|v| !v.isolated.passed && v.hidden) {
                         writeln!(output, "some hidden views differ from the reference").unwrap();
                     }
-                    for h in &t.hints {
-                        writeln!(output, "hint: {h}").unwrap();
+                    for line in t.hint_lines() {
+                        writeln!(output, "{line}").unwrap();
                     }
                     serde_json::json!({
                         "name": format!("{}: {}", t.id, t.title),
@@ -326,18 +326,18 @@ fn student_page(r: &StudentResult) -> String {
             "fail"
         };
         write!(html, "<h2 class={class}>{} — {} ({:.2})</h2>", escape(&t.id), escape(&t.title), t.score).unwrap();
-        for line in t.error.iter().chain(&t.diagnostics).chain(&t.hints) {
+        for line in t.error.iter().chain(&t.diagnostics).chain(&t.hint_lines()) {
             write!(html, "<pre>{}</pre>", escape(line)).unwrap();
         }
         for v in &t.views {
             let verdict = if v.isolated.passed { "pass" } else { "fail" };
             write!(
                 html,
-                "<h3 class={verdict}>{}{} ({}): {verdict}, FLIP mean {:.4}, differing {:.2}%</h3>",
+                "<h3 class={verdict}>{}{} ({}): {verdict}, mean error {}, differing {:.2}%</h3>",
                 escape(&v.view),
                 if v.hidden { " (hidden)" } else { "" },
                 escape(&v.output),
-                v.isolated.flip_mean,
+                escape(&v.isolated.unit.show(v.isolated.mean_error)),
                 v.isolated.differing_fraction * 100.0
             )
             .unwrap();
@@ -345,7 +345,7 @@ fn student_page(r: &StudentResult) -> String {
                 write!(html, "<p>{}</p>", escape(f)).unwrap();
             }
             if let Some(images) = &v.images {
-                for (path, label) in images.iter().zip(["student", "reference", "difference (FLIP)"]) {
+                for (path, label) in images.iter().zip(["student", "reference", "difference"]) {
                     // Links relative to this page, which sits next to the images folder.
                     let file = Path::new(path);
                     let relative = file.strip_prefix(file.ancestors().nth(3).unwrap_or(Path::new(""))).unwrap_or(file);

@@ -1,19 +1,19 @@
 //! Grading one submission: every task's functions swapped into the reference (so other tasks'
-//! mistakes cannot fail it), rendered from each of the task's views, compared with the
-//! reference render.
+//! mistakes cannot fail it), rendered from each of the task's views, and compared with the
+//! reference's renders in the unit of what the task computes (see [`crate::metric`]).
 
+use crate::cache::{self, ContentKey, KeyHasher};
 use crate::manifest::{LoadedTask, Output, ViewSpec, load_tasks};
-use crate::metric::{self, Comparison, ShadowRegions};
+use crate::metric::{self, Background, Comparison, ShadowRegions};
 use crate::mutation::{self, Expect, Mutation};
-use crate::report::{Report, TaskReport, ViewReport};
+use crate::report::{Diagnosis, Report, TaskReport, ViewReport};
 use crate::submission::Submission;
 use shadelab_render::lab::CheckedPrograms;
 use shadelab_render::scene::Camera;
-use shadelab_render::shader::items::splice;
+use shadelab_render::shader::items::{NamedText, SpliceError, splice_files};
 use shadelab_render::shader::{ShaderSet, SourceFile};
-use shadelab_render::{Gpu, Lab, RenderRequest, Renderer};
+use shadelab_render::{FloatImage, Gpu, Lab, Msaa, RenderRequest, Renderer, Scene};
 use std::collections::HashMap;
-use std::hash::{DefaultHasher, Hash, Hasher};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -41,23 +41,25 @@ pub struct GradeOptions {
 
 #[derive(Clone)]
 struct Rendered {
-    image: image::RgbaImage,
+    image: FloatImage,
     millis: f64,
 }
 
-/// A shader set with a fingerprint of its text, so renders of it can be cached.
+/// A shader set with a key of its content: its files and the framework files composed with
+/// them.
 #[derive(Clone)]
 struct Variant {
     set: ShaderSet,
-    key: u64,
+    key: ContentKey,
 }
 
 impl Variant {
-    fn new(set: ShaderSet) -> Self {
-        let mut h = DefaultHasher::new();
-        set.lab.hash(&mut h);
-        for f in set.files() {
-            (&f.path, &f.text).hash(&mut h);
+    fn new(set: ShaderSet, lab: Lab) -> Self {
+        let mut h = KeyHasher::new("variant");
+        h.str(&set.lab);
+        for f in set.files().iter().chain(&lab.framework_files()) {
+            h.str(&f.path.to_string_lossy());
+            h.str(&f.text);
         }
         Self { key: h.finish(), set }
     }
@@ -71,6 +73,17 @@ enum Side {
     Reference,
 }
 
+/// One render a view needs: a scene (perhaps with a parameter changed), the view's camera,
+/// time and filtering, the task's image size and PCF switch, and the output.
+struct Shot<'a> {
+    scene: Scene,
+    scene_key: ContentKey,
+    view: &'a ViewSpec,
+    output: Output,
+    size: [u32; 2],
+    pcf: bool,
+}
+
 pub struct Grader {
     gpu: Gpu,
     /// Renders the reference and the known mistakes when they should come from another
@@ -80,12 +93,15 @@ pub struct Grader {
     tasks: Vec<LoadedTask>,
     mutations: HashMap<String, Vec<Mutation>>,
     references: HashMap<Lab, Variant>,
-    renderers: HashMap<(String, Side), (Renderer, Option<u64>)>,
-    /// Renders by (variant, scene, view, output): references are made once per run, however
-    /// many submissions, and so are renders of known mistakes.
-    cache: HashMap<u64, Result<Rendered, Vec<String>>>,
+    /// A renderer per scene content and side, with the key of the variant it has loaded.
+    renderers: HashMap<(ContentKey, Side), (Renderer, Option<ContentKey>)>,
+    /// Renders by content key: references are made once per run, however many submissions,
+    /// and so are renders of known mistakes.
+    cache: HashMap<ContentKey, Result<Rendered, Vec<String>>>,
+    /// Content keys of asset files, read once.
+    assets: HashMap<PathBuf, ContentKey>,
     /// Where reference and known-mistake renders persist between runs (and between the
-    /// processes of a batch), keyed by their content, the renderer's version and the adapter.
+    /// processes of a batch), keyed by the content of everything that determines them.
     cache_dir: Option<PathBuf>,
 }
 
@@ -104,7 +120,7 @@ impl Grader {
                 let set = lab
                     .load(&root.join("solutions"))
                     .map_err(|d| SetupError::Other(format!("reference: {}", join(&d))))?;
-                slot.insert(Variant::new(set));
+                slot.insert(Variant::new(set, lab));
             }
         }
         Ok(Self {
@@ -116,6 +132,7 @@ impl Grader {
             references,
             renderers: HashMap::new(),
             cache: HashMap::new(),
+            assets: HashMap::new(),
             cache_dir: None,
         })
     }
@@ -205,7 +222,7 @@ impl Grader {
             views: Vec::new(),
             error: None,
             diagnostics: Vec::new(),
-            hints: Vec::new(),
+            diagnosis: None,
         };
         let lab = match Lab::from_name(task.lab()) {
             Ok(lab) => lab,
@@ -225,7 +242,7 @@ impl Grader {
         // The student's whole lab, for the diagnostics (they point into the student's own
         // files) and the combined render.
         let combined = match CheckedPrograms::check(&student) {
-            Ok(_) => Some(Variant::new(student.clone())),
+            Ok(_) => Some(Variant::new(student.clone(), lab)),
             Err(diagnostics) => {
                 report.diagnostics = diagnostics.iter().map(ToString::to_string).collect();
                 None
@@ -234,7 +251,7 @@ impl Grader {
         let isolated = match self.isolate(lab, &student, task) {
             Ok(v) => v,
             Err(e) => {
-                report.error = Some(e);
+                report.error = Some(e.to_string());
                 return report;
             }
         };
@@ -242,15 +259,22 @@ impl Grader {
         let reference_variant = self.references[&lab].clone();
         let mut student_renders = Vec::new();
         for (view, hidden) in task.views(options.hidden) {
-            for &output in &t.outputs {
-                let reference = match self.render_persistent(task, &reference_variant, view, output) {
-                    Ok(r) => r,
-                    Err(e) => {
-                        report.error = Some(format!("the reference does not render: {}", e.join("; ")));
-                        return report;
+            let (_, scene) = task.scene_of(view);
+            let background = Background { clear: scene.clear_color.map(|c| c as f32) };
+            for &output in task.outputs_of(view) {
+                let envelope = self.envelope(task, view, output);
+                let mut references = Vec::new();
+                for shot in &envelope {
+                    match self.render_persistent(&reference_variant, shot) {
+                        Ok(r) => references.push(r),
+                        Err(e) => {
+                            report.error = Some(format!("the reference does not render: {}", e.join("; ")));
+                            return report;
+                        }
                     }
-                };
-                let student = match self.render(Side::Student, task, &isolated, view, output) {
+                }
+                let nominal = &envelope[0];
+                let student = match self.render(Side::Student, &isolated, nominal) {
                     Ok(r) => r,
                     Err(e) => {
                         report.error = Some("the task's functions do not compile together with the reference".into());
@@ -260,17 +284,19 @@ impl Grader {
                         return report;
                     }
                 };
-                let threshold = t.threshold(output);
-                let comparison = metric::compare(&reference.image, &student.image, &threshold);
+                let tolerance = t.tolerance(output);
+                let reference_images: Vec<&FloatImage> = references.iter().map(|r| &r.image).collect();
+                let comparison = metric::compare(output, &reference_images, &student.image, &tolerance, background);
                 let feedback = (!comparison.scores.passed)
-                    .then(|| feedback(task, output, &reference, &student, &comparison))
+                    .then(|| feedback(output, &references[0], &student, &comparison, &tolerance, background))
                     .flatten();
                 let combined_scores = combined.as_ref().and_then(|c| {
-                    let r = self.render(Side::Student, task, c, view, output).ok()?;
-                    Some(metric::compare(&reference.image, &r.image, &threshold).scores)
+                    let r = self.render(Side::Student, c, nominal).ok()?;
+                    Some(metric::compare(output, &reference_images, &r.image, &tolerance, background).scores)
                 });
                 let images = options.out.as_ref().and_then(|dir| {
-                    write_images(dir, &t.id, &view.name, output, &student.image, &reference.image, &comparison.heat_map)
+                    let pictures = [&student.image, &references[0].image].map(|i| display(output, i));
+                    write_images(dir, &t.id, &view.name, output, &pictures, &comparison.heat_map)
                         .map_err(|e| log::error!("cannot write images: {e}"))
                         .ok()
                 });
@@ -281,60 +307,116 @@ impl Grader {
                     isolated: comparison.scores,
                     combined: combined_scores,
                     student_ms: student.millis,
-                    reference_ms: reference.millis,
+                    reference_ms: references[0].millis,
                     feedback,
                     images,
                 });
-                student_renders.push((view.clone(), output, student));
+                student_renders.push((view.clone(), output, background, student));
             }
         }
         let passed = report.views.iter().filter(|v| v.isolated.passed).count();
         report.score = passed as f64 / report.views.len().max(1) as f64;
         report.passed = passed == report.views.len();
         if !report.passed && !options.skip_hints {
-            report.hints = self.hints(lab, task, &student_renders);
+            report.diagnosis = self.diagnose(lab, task, &student_renders);
         }
         report
     }
 
-    /// The reference with the task's functions taken from the student's file (plus the
-    /// student's own helper functions and constants).
-    fn isolate(&self, lab: Lab, student: &ShaderSet, task: &LoadedTask) -> Result<Variant, String> {
-        let t = &task.task;
-        let student_file = student.get(&t.file).ok_or_else(|| format!("the submission has no {}", t.file))?;
-        self.splice_into_reference(lab, &t.file, &student_file.text, &t.functions, Some(&student_file.path))
+    /// The renders a view's verdict is judged against: the reference in the view's scene,
+    /// then at the ends of every range the task accepts (every corner, for several).
+    fn envelope<'a>(&mut self, task: &'a LoadedTask, view: &'a ViewSpec, output: Output) -> Vec<Shot<'a>> {
+        let (_, scene) = task.scene_of(view);
+        let mut scenes = vec![scene.clone()];
+        for accepted in &task.task.accepts {
+            let ends: Vec<Scene> = scenes
+                .iter()
+                .flat_map(|s| [accepted.from, accepted.to].map(|v| accepted.parameter.apply(s, v)))
+                .flatten()
+                .collect();
+            scenes.extend(ends);
+        }
+        scenes
+            .into_iter()
+            .map(|scene| {
+                let scene_key = self.scene_key(&scene);
+                Shot { scene, scene_key, view, output, size: task.task.size, pcf: task.task.pcf }
+            })
+            .collect()
     }
 
-    /// The reference with `functions` taken from `text`; the spliced file is shown as `path`
-    /// (the student's file), or keeps the reference's path when `path` is `None`.
+    /// What determines a scene's pictures: its description and every asset file it reads.
+    fn scene_key(&mut self, scene: &Scene) -> ContentKey {
+        let mut h = KeyHasher::new("scene");
+        h.bytes(&serde_json::to_vec(scene).expect("a scene serialises"));
+        for file in scene.asset_files() {
+            let key = *self
+                .assets
+                .entry(file.clone())
+                .or_insert_with(|| cache::file_key(&self.root.join("assets").join(&file)));
+            h.str(&file.to_string_lossy());
+            h.key(key);
+        }
+        h.finish()
+    }
+
+    /// The reference with the task's functions taken from the student's files, with the
+    /// student's own items they use.
+    fn isolate(&self, lab: Lab, student: &ShaderSet, task: &LoadedTask) -> Result<Variant, SpliceError> {
+        let files: Vec<(String, &Arc<SourceFile>)> = student.files().iter().map(|f| (file_name(&f.path), f)).collect();
+        let named: Vec<NamedText> = files.iter().map(|(name, f)| NamedText { name, text: &f.text }).collect();
+        let shown = student.get(&task.task.file).map(|f| f.path.clone());
+        self.splice_into_reference(lab, task, &named, shown.as_deref())
+    }
+
+    /// The reference with `task`'s functions taken from `student`; the task's file is shown as
+    /// `path` (the student's file), or keeps the reference's path when `path` is `None`.
     fn splice_into_reference(
         &self,
         lab: Lab,
-        file: &str,
-        text: &str,
-        functions: &[String],
+        task: &LoadedTask,
+        student: &[NamedText],
         path: Option<&Path>,
-    ) -> Result<Variant, String> {
+    ) -> Result<Variant, SpliceError> {
         let reference = &self.references[&lab].set;
-        let functions: Vec<&str> = functions.iter().map(String::as_str).collect();
+        let functions: Vec<&str> = task.task.functions.iter().map(String::as_str).collect();
+        let names: Vec<String> = reference.files().iter().map(|f| file_name(&f.path)).collect();
+        let ours: Vec<NamedText> =
+            reference.files().iter().zip(&names).map(|(f, name)| NamedText { name, text: &f.text }).collect();
+        let framework = lab.framework_files();
+        let framework_names: Vec<String> = framework.iter().map(|f| f.path.display().to_string()).collect();
+        let framework: Vec<NamedText> =
+            framework.iter().zip(&framework_names).map(|(f, name)| NamedText { name, text: &f.text }).collect();
+        let texts = splice_files(&ours, student, &framework, &task.task.file, &functions)?;
         let files = reference
             .files()
             .iter()
-            .map(|f| {
-                if f.path.file_name().is_some_and(|n| n == file) {
-                    let spliced = splice(&f.text, text, &functions)?;
-                    let path = path.map_or_else(|| f.path.clone(), Path::to_owned);
-                    Ok(Arc::new(SourceFile { path, text: spliced, kind: f.kind }))
-                } else {
-                    Ok(Arc::clone(f))
+            .zip(texts)
+            .zip(&names)
+            .map(|((f, text), name)| {
+                if text == f.text {
+                    return Arc::clone(f);
                 }
+                let path = match path {
+                    Some(p) if *name == task.task.file => p.to_owned(),
+                    _ => f.path.clone(),
+                };
+                Arc::new(SourceFile { path, text, kind: f.kind })
             })
-            .collect::<Result<Vec<_>, String>>()?;
-        Ok(Variant::new(ShaderSet::from_files(&reference.root, &reference.lab, files)))
+            .collect();
+        Ok(Variant::new(ShaderSet::from_files(&reference.root, &reference.lab, files), lab))
     }
 
-    /// Known mistakes whose renders the student's match in every view.
-    fn hints(&mut self, lab: Lab, task: &LoadedTask, student: &[(ViewSpec, Output, Rendered)]) -> Vec<String> {
+    /// What the student's renders say about the mistake. A cause is named only when exactly
+    /// one known mistake gives the same pictures in every view and the pictures are not ones
+    /// that many mistakes give (an empty depth map, nothing in shadow, one flat colour): then
+    /// the picture is described and the known mistakes that give it are listed.
+    fn diagnose(
+        &mut self,
+        lab: Lab,
+        task: &LoadedTask,
+        student: &[(ViewSpec, Output, Background, Rendered)],
+    ) -> Option<Diagnosis> {
         let wrong: Vec<(String, String)> = self
             .mutations(&task.task.id)
             .iter()
@@ -343,99 +425,89 @@ impl Grader {
                 Expect::Valid { .. } => None,
             })
             .collect();
-        let mut hints = Vec::new();
+        let mut candidates = Vec::new();
         for (hint, text) in wrong {
-            let Ok(variant) = self.splice_into_reference(lab, &task.task.file, &text, &task.task.functions, None)
-            else {
+            let file = [NamedText { name: &task.task.file, text: &text }];
+            let Ok(variant) = self.splice_into_reference(lab, task, &file, None) else {
                 continue;
             };
-            let matches = student.iter().all(|(view, output, rendered)| {
-                self.render_persistent(task, &variant, view, *output).is_ok_and(|m| {
-                    metric::compare(&m.image, &rendered.image, &task.task.threshold(*output)).scores.passed
+            // Stops at the first view the mistake does not reproduce.
+            let matches = student.iter().all(|(view, output, background, rendered)| {
+                let shot = self.envelope(task, view, *output).swap_remove(0);
+                self.render_persistent(&variant, &shot).is_ok_and(|m| {
+                    let tolerance = task.task.tolerance(*output);
+                    metric::compare(*output, &[&m.image], &rendered.image, &tolerance, *background).scores.passed
                 })
             });
-            if matches {
-                hints.push(hint);
+            if matches && !candidates.contains(&hint) {
+                candidates.push(hint);
             }
         }
-        hints
+        // Each view's first output is what the task is mainly judged on.
+        let mut firsts = student.iter().filter(|(view, output, ..)| task.outputs_of(view).first() == Some(output));
+        let observation = firsts
+            .clone()
+            .next()
+            .and_then(|(_, output, background, r)| metric::degenerate(*output, &r.image, *background))
+            .filter(|_| {
+                firsts.all(|(_, output, background, r)| metric::degenerate(*output, &r.image, *background).is_some())
+            });
+        match (observation, candidates.len()) {
+            (None, 0) => None,
+            (None, 1) => Some(Diagnosis::Cause { hint: candidates.remove(0) }),
+            (None, _) => Some(Diagnosis::Observation {
+                observation: "the pictures match several known mistakes, which give the same pictures".into(),
+                candidates,
+            }),
+            (Some(observation), _) => Some(Diagnosis::Observation { observation: observation.to_owned(), candidates }),
+        }
     }
 
     /// [`Grader::render`], also kept on disk when the grader has a cache folder: for the
     /// reference and the known mistakes, which every submission of a class needs.
-    fn render_persistent(
-        &mut self,
-        task: &LoadedTask,
-        variant: &Variant,
-        view: &ViewSpec,
-        output: Output,
-    ) -> Result<Rendered, Vec<String>> {
+    fn render_persistent(&mut self, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
         let (gpu, side) = self.adapter(Side::Reference);
-        let key = render_key(side, task, variant, view, output);
+        let key = render_key(gpu, variant, shot);
         if let Some(hit) = self.cache.get(&key) {
             return hit.clone();
         }
-        let files = self.cache_dir.as_ref().map(|dir| {
-            let mut h = DefaultHasher::new();
-            (key, env!("CARGO_PKG_VERSION"), gpu.summary().to_string()).hash(&mut h);
-            let stem = format!("{:016x}", h.finish());
-            (dir.join(format!("{stem}.png")), dir.join(format!("{stem}.ms")))
-        });
-        if let Some((png, ms)) = &files
-            && let (Ok(image), Ok(millis)) = (image::open(png), std::fs::read_to_string(ms))
-            && let Ok(millis) = millis.trim().parse()
+        let file = self.cache_dir.as_ref().map(|dir| dir.join(format!("{key}.png")));
+        if let Some(file) = &file
+            && let Some((image, millis)) = cache::load(file)
         {
-            let rendered = Rendered { image: image.to_rgba8(), millis };
+            let rendered = Rendered { image, millis };
             self.cache.insert(key, Ok(rendered.clone()));
             return Ok(rendered);
         }
-        let result = self.render(side, task, variant, view, output);
-        if let (Some((png, ms)), Ok(rendered)) = (&files, &result) {
+        let result = self.render(side, variant, shot);
+        if let (Some(file), Ok(rendered)) = (&file, &result) {
             // A cache that cannot be written only costs time.
-            let stored =
-                png.parent().map_or(Ok(()), std::fs::create_dir_all).ok().and_then(|()| rendered.image.save(png).ok());
-            if stored.is_some() {
-                let _ = std::fs::write(ms, rendered.millis.to_string());
+            if let Err(e) = cache::store(file, &rendered.image, rendered.millis) {
+                log::warn!("cannot keep a render in {}: {e}", file.display());
             }
         }
         result
     }
 
-    /// Renders (or recalls) `variant` for one view and output of `task` on `side`'s adapter.
-    fn render(
-        &mut self,
-        side: Side,
-        task: &LoadedTask,
-        variant: &Variant,
-        view: &ViewSpec,
-        output: Output,
-    ) -> Result<Rendered, Vec<String>> {
-        let (_, side) = self.adapter(side);
-        let key = render_key(side, task, variant, view, output);
+    /// Renders (or recalls) `variant` for one shot on `side`'s adapter.
+    fn render(&mut self, side: Side, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
+        let (gpu, side) = self.adapter(side);
+        let key = render_key(gpu, variant, shot);
         if let Some(hit) = self.cache.get(&key) {
             return hit.clone();
         }
-        let result = self.render_uncached(side, task, variant, view, output);
+        let result = self.render_uncached(side, variant, shot);
         self.cache.insert(key, result.clone());
         result
     }
 
-    fn render_uncached(
-        &mut self,
-        side: Side,
-        task: &LoadedTask,
-        variant: &Variant,
-        view: &ViewSpec,
-        output: Output,
-    ) -> Result<Rendered, Vec<String>> {
-        let t = &task.task;
+    fn render_uncached(&mut self, side: Side, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
         let gpu = self.adapter(side).0.clone();
-        let (scene_path, scene) = task.scene_of(view);
-        let (renderer, loaded) = match self.renderers.entry((scene_path.to_owned(), side)) {
+        let (renderer, loaded) = match self.renderers.entry((shot.scene_key, side)) {
             std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
             std::collections::hash_map::Entry::Vacant(slot) => {
-                let renderer =
-                    Renderer::new(&gpu, scene.clone(), &self.root.join("assets")).map_err(|e| vec![e.to_string()])?;
+                let renderer = Renderer::new(&gpu, shot.scene.clone(), &self.root.join("assets"))
+                    .map_err(|e| vec![e.to_string()])?;
                 slot.insert((renderer, None))
             }
         };
@@ -444,45 +516,63 @@ impl Grader {
             renderer.set_shaders(&variant.set).map_err(|d| d.iter().map(ToString::to_string).collect::<Vec<_>>())?;
             *loaded = Some(variant.key);
         }
-        let scene = renderer.scene().clone();
-        let mut request = RenderRequest::new(&scene, t.size[0], t.size[1], view.time);
-        request.view = output.view();
-        request.pcf = Some(t.pcf);
-        request.camera =
-            view.camera.as_ref().map(|p| Camera { position: p.position, target: p.target, ..scene.camera.clone() });
-        let frame = renderer.render(&request).map_err(|e| vec![e.to_string()])?;
-        Ok(Rendered { image: frame.image.to_rgba8(), millis: frame.timings.frame().as_secs_f64() * 1e3 })
+        let frame = renderer.render(&request(shot)).map_err(|e| vec![e.to_string()])?;
+        Ok(Rendered { image: frame.image, millis: frame.timings.frame().as_secs_f64() * 1e3 })
     }
 }
 
-/// What identifies a render: the adapter, the shaders' text, the scene, the view, the output.
-fn render_key(side: Side, task: &LoadedTask, variant: &Variant, view: &ViewSpec, output: Output) -> u64 {
-    let t = &task.task;
-    let mut h = DefaultHasher::new();
-    (side, variant.key, task.scene_of(view).0, view.name.as_str(), view.time.to_bits(), output, t.size, t.pcf)
-        .hash(&mut h);
-    if let Some(pose) = &view.camera {
-        pose.position.map(f64::to_bits).hash(&mut h);
-        pose.target.map(f64::to_bits).hash(&mut h);
+/// The render request of a shot. Quantities render with one sample per pixel.
+fn request(shot: &Shot) -> RenderRequest {
+    let Shot { scene, view, output, size, pcf, .. } = shot;
+    let mut request = RenderRequest::new(scene, size[0], size[1], view.time);
+    request.view = output.view();
+    request.pcf = Some(*pcf);
+    request.sampling = view.sampling;
+    if output.is_quantity() {
+        request.msaa = Msaa::Off;
     }
+    request.camera =
+        view.camera.as_ref().map(|p| Camera { position: p.position, target: p.target, ..scene.camera.clone() });
+    request
+}
+
+/// What identifies a render: the renderer, the adapter, the shaders' text, the scene's content,
+/// the request.
+fn render_key(gpu: &Gpu, variant: &Variant, shot: &Shot) -> ContentKey {
+    let mut h = KeyHasher::new("render");
+    h.str(shadelab_render::FINGERPRINT);
+    h.str(&gpu.summary().to_string());
+    h.key(variant.key);
+    h.key(shot.scene_key);
+    h.str(&format!("{:?}", request(shot)));
     h.finish()
 }
 
 fn feedback(
-    task: &LoadedTask,
     output: Output,
     reference: &Rendered,
     student: &Rendered,
     comparison: &Comparison,
+    tolerance: &crate::manifest::Tolerance,
+    background: Background,
 ) -> Option<String> {
-    if output == Output::ShadowTerm {
-        let clear = task.scene.clear_color.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
-        let dont_care = shadelab_render::passes::lit::DONT_CARE.map(|c| (c * 255.0).round() as u8);
-        if let Some(text) = ShadowRegions::new(&reference.image, &student.image, &[clear, dont_care]).describe() {
-            return Some(text);
-        }
+    if output == Output::ShadowTerm
+        && let Some(text) = ShadowRegions::new(&reference.image, &student.image, background).describe()
+    {
+        return Some(text);
     }
-    metric::describe_difference(&comparison.errors, reference.image.width(), task.task.threshold(output).pixel_flip)
+    metric::describe_difference(comparison, reference.image.width, tolerance)
+}
+
+/// A render as a picture for people: directions as colours (x, y, z from -1..1 to 0..1).
+fn display(output: Output, image: &FloatImage) -> image::RgbaImage {
+    match output {
+        Output::Direction => {
+            let pixels = image.pixels.iter().map(|p| [p[0] * 0.5 + 0.5, p[1] * 0.5 + 0.5, p[2] * 0.5 + 0.5, 1.0]);
+            FloatImage { width: image.width, height: image.height, pixels: pixels.collect() }.to_rgba8()
+        }
+        _ => image.to_rgba8(),
+    }
 }
 
 /// A file-name-safe form of a task or view name: letters, digits and dashes only, so nothing
@@ -504,8 +594,7 @@ fn write_images(
     task: &str,
     view: &str,
     output: Output,
-    student: &image::RgbaImage,
-    reference: &image::RgbaImage,
+    [student, reference]: &[image::RgbaImage; 2],
     diff: &image::RgbImage,
 ) -> Result<[String; 3], String> {
     let folder = dir.join(slug(task));
@@ -516,6 +605,10 @@ fn write_images(
     reference.save(&paths[1]).map_err(|e| e.to_string())?;
     diff.save(&paths[2]).map_err(|e| e.to_string())?;
     Ok(paths.map(|p| p.display().to_string()))
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
 fn join(diagnostics: &[shadelab_render::shader::Diagnostic]) -> String {

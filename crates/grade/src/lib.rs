@@ -5,6 +5,7 @@
 //! rendering, caching) → [`metric`] (FLIP) → [`report`] (table, JSON, images).
 
 pub mod batch;
+pub mod cache;
 pub mod grader;
 pub mod manifest;
 pub mod metric;

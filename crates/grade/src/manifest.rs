@@ -26,48 +26,113 @@ pub struct Task {
     /// Switches the extra task's PCF on in every view.
     #[serde(default)]
     pub pcf: bool,
-    pub views: Views,
-    /// Per output, replaces [`Output::default_threshold`].
+    /// Parameters a solution may set to another value than the scene's, within a range; the
+    /// reference is rendered at the ends of each range and a student's render passes where it
+    /// lies between them (see [`crate::metric`]).
     #[serde(default)]
-    pub thresholds: std::collections::HashMap<Output, Threshold>,
+    pub accepts: Vec<Accepted>,
+    pub views: Views,
+    /// Per output, replaces [`Output::default_tolerance`].
+    #[serde(default)]
+    pub tolerances: std::collections::HashMap<Output, Tolerance>,
 }
 
 impl Task {
-    pub fn threshold(&self, output: Output) -> Threshold {
-        self.thresholds.get(&output).copied().unwrap_or_else(|| output.default_threshold())
+    pub fn tolerance(&self, output: Output) -> Tolerance {
+        self.tolerances.get(&output).copied().unwrap_or_else(|| output.default_tolerance())
     }
 }
 
-/// The image a comparison looks at.
+/// A scene parameter a solution may choose within a range.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Accepted {
+    pub parameter: Parameter,
+    pub from: f64,
+    pub to: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Parameter {
+    /// `shadow.bias` in the shaders: the depth bias of the shadow compare.
+    #[serde(rename = "shadow.bias")]
+    ShadowBias,
+}
+
+impl Parameter {
+    /// `scene` with the parameter set to `value`, or `None` when the scene has no such
+    /// parameter (no shadow-casting light).
+    pub fn apply(self, scene: &Scene, value: f64) -> Option<Scene> {
+        let mut scene = scene.clone();
+        match self {
+            Parameter::ShadowBias => scene.light.as_mut()?.shadow.as_mut()?.bias = value,
+        }
+        Some(scene)
+    }
+}
+
+/// What a comparison looks at: an image a view renders, and how its pixels are read.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Output {
-    /// The lit (or environment-mapped) picture.
+    /// The lit (or environment-mapped) picture, judged as a person sees it (FLIP).
     Final,
-    /// The shadow coefficient alone.
+    /// The shadow coefficient alone, in coefficient units.
     ShadowTerm,
-    /// The light's depth map.
+    /// The light's depth map, in distance from the light.
     DepthMap,
+    /// The direction the environment is looked up in, in degrees.
+    Direction,
+    /// The final picture of a scene whose environment's colour encodes its direction
+    /// (`assets/textures/directions`), decoded back into a direction: what the cube lookup
+    /// returned, in degrees.
+    SampledDirection,
 }
 
 impl Output {
     pub fn view(self) -> shadelab_render::View {
         match self {
-            Output::Final => shadelab_render::View::Final,
+            Output::Final | Output::SampledDirection => shadelab_render::View::Final,
             Output::ShadowTerm => shadelab_render::View::ShadowTerm,
             Output::DepthMap => shadelab_render::View::DepthMap,
+            Output::Direction => shadelab_render::View::Direction,
         }
     }
 
-    /// How close a student image must be to the reference's. The shadow term and the depth
-    /// map are synthetic images in which every visible difference is a real one, so they
-    /// count smaller per-pixel errors than the final picture. See the README for the figures
-    /// these were chosen from.
-    pub fn default_threshold(self) -> Threshold {
+    pub fn unit(self) -> crate::metric::Unit {
+        use crate::metric::Unit;
         match self {
-            Output::Final => Threshold { flip_mean: 0.01, pixel_flip: 0.3, pixel_fraction: 0.002 },
-            Output::ShadowTerm => Threshold { flip_mean: 0.01, pixel_flip: 0.1, pixel_fraction: 0.002 },
-            Output::DepthMap => Threshold { flip_mean: 0.01, pixel_flip: 0.2, pixel_fraction: 0.002 },
+            Output::Final => Unit::Flip,
+            Output::ShadowTerm => Unit::Coefficient,
+            Output::DepthMap => Unit::DepthRange,
+            Output::Direction | Output::SampledDirection => Unit::Degrees,
+        }
+    }
+
+    /// Whether the output is a quantity rather than a picture. Quantities are rendered with
+    /// one sample per pixel: multisampling would average two surfaces' values at every edge.
+    pub fn is_quantity(self) -> bool {
+        self != Output::Final
+    }
+
+    /// How close a student's render must be to the reference's, in the output's unit.
+    /// - The picture: FLIP; a pixel differs visibly above 0.3.
+    /// - The shadow coefficient: half of one 3x3 PCF tap (1/9), so one tap more or less in
+    ///   shadow counts and float rounding does not.
+    /// - The depth map: 0.2% of the light's depth range (3.6 cm of the lab's 18 units), four
+    ///   times the half-float resolution of the view near the far plane.
+    /// - Directions: half a degree per pixel (the lab camera's pixels are 0.16° apart), and a
+    ///   degree for a sampled direction, which also carries the texture's 8-bit rounding.
+    ///
+    /// At most 0.2% of the judged pixels may exceed that (silhouette pixels whose coverage
+    /// flips with rounding), and the mean error is bounded too.
+    pub fn default_tolerance(self) -> Tolerance {
+        match self {
+            Output::Final => Tolerance { pixel: 0.3, fraction: 0.002, mean: 0.01 },
+            Output::ShadowTerm => Tolerance { pixel: 0.05, fraction: 0.002, mean: 0.01 },
+            Output::DepthMap => Tolerance { pixel: 0.002, fraction: 0.002, mean: 0.001 },
+            Output::Direction => Tolerance { pixel: 0.5, fraction: 0.002, mean: 0.1 },
+            Output::SampledDirection => Tolerance { pixel: 1.0, fraction: 0.002, mean: 0.2 },
         }
     }
 
@@ -76,6 +141,8 @@ impl Output {
             Output::Final => "final",
             Output::ShadowTerm => "shadow_term",
             Output::DepthMap => "depth_map",
+            Output::Direction => "direction",
+            Output::SampledDirection => "sampled_direction",
         }
     }
 }
@@ -104,6 +171,12 @@ pub struct ViewSpec {
     /// case under `scenes/extreme/` as a hidden view.
     #[serde(default)]
     pub scene: Option<String>,
+    /// Texture filtering for this view instead of the scene's: the lab's M and I keys.
+    #[serde(default)]
+    pub sampling: Option<shadelab_render::scene::Sampling>,
+    /// What this view is judged on, instead of the task's outputs.
+    #[serde(default)]
+    pub outputs: Option<Vec<Output>>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -113,16 +186,16 @@ pub struct Pose {
     pub target: [f64; 3],
 }
 
-/// When a student image counts as the reference's. See the README for how these were chosen.
+/// When a student's render counts as the reference's, in the output's unit.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Threshold {
-    /// Largest mean FLIP error.
-    pub flip_mean: f32,
-    /// A pixel "differs" when its FLIP error exceeds this...
-    pub pixel_flip: f32,
-    /// ...and at most this fraction of pixels may differ.
-    pub pixel_fraction: f32,
+pub struct Tolerance {
+    /// A pixel differs when its error exceeds this...
+    pub pixel: f32,
+    /// ...and at most this share of the judged pixels may differ...
+    pub fraction: f32,
+    /// ...and the mean error over them may be at most this.
+    pub mean: f32,
 }
 
 fn default_size() -> [u32; 2] {
@@ -153,6 +226,11 @@ impl LoadedTask {
         let public = self.task.views.public.iter().map(|v| (v, false));
         let hidden_views = self.task.views.hidden.iter().filter(|_| hidden).map(|v| (v, true));
         public.chain(hidden_views).collect()
+    }
+
+    /// What `view` is judged on: its own outputs, or the task's.
+    pub fn outputs_of<'a>(&'a self, view: &'a ViewSpec) -> &'a [Output] {
+        view.outputs.as_deref().unwrap_or(&self.task.outputs)
     }
 
     pub fn lab(&self) -> &str {

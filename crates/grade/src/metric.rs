@@ -1,34 +1,192 @@
-//! Image comparison: FLIP (NVIDIA's perceptual difference, as wgpu's own image tests use it),
-//! the share of pixels that differ visibly, and, for the shadow tasks, where the shadow differs.
+//! Comparing a student's render with the reference's, in the unit of what the render shows.
+//!
+//! A task's verdict follows from a tolerance in the unit of the quantity the task computes:
+//! the shadow coefficient for the shadow tasks, the light's depth for the light's view, degrees
+//! for a lookup direction, and FLIP (NVIDIA's perceptual difference, as wgpu's own image tests
+//! use it) only for the lit picture, where what matters is what a person sees.
+//!
+//! The reference is an envelope rather than one picture: where a task accepts a range of a
+//! parameter (any depth bias from 5e-4 to 3e-3, say) the reference is rendered at the ends of
+//! the range, and a student's pixel is right when it lies between them. Each pixel's error is
+//! its distance to the envelope (per channel; zero inside it), so with one reference render it
+//! is the ordinary difference.
 
-use crate::manifest::Threshold;
+use crate::manifest::{Output, Tolerance};
 use serde::{Deserialize, Serialize};
+use shadelab_render::FloatImage;
 
 /// FLIP's viewing condition: a 0.7 m away 24" 1080p monitor, FLIP's default.
 const PIXELS_PER_DEGREE: f32 = nv_flip::DEFAULT_PIXELS_PER_DEGREE;
 
+/// The unit a comparison's errors are in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Unit {
+    /// FLIP's perceptual error, 0 (the same) to 1.
+    Flip,
+    /// The shadow coefficient, 0 (in shadow) to 1 (lit).
+    Coefficient,
+    /// Distance from the light as a share of its near-to-far range.
+    DepthRange,
+    /// The angle between two directions.
+    Degrees,
+}
+
+impl Unit {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Unit::Flip => "FLIP",
+            Unit::Coefficient => "(shadow coefficient)",
+            Unit::DepthRange => "of the light's depth range",
+            Unit::Degrees => "°",
+        }
+    }
+
+    /// A value with its unit, as a student reads it.
+    pub fn show(self, value: f32) -> String {
+        match self {
+            Unit::Degrees => format!("{value:.2}°"),
+            Unit::DepthRange => format!("{:.2}% of the light's depth range", value * 100.0),
+            Unit::Coefficient => format!("{value:.3} of the shadow coefficient"),
+            Unit::Flip => format!("FLIP {value:.3}"),
+        }
+    }
+
+    /// The largest error a pixel can have: what a pixel with no value (NaN, or another kind of
+    /// pixel than the reference's) counts as.
+    fn worst(self) -> f32 {
+        match self {
+            Unit::Flip | Unit::Coefficient | Unit::DepthRange => 1.0,
+            Unit::Degrees => 180.0,
+        }
+    }
+}
+
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Scores {
-    pub flip_mean: f32,
-    pub flip_p95: f32,
-    /// Share of pixels whose FLIP error exceeds the task's per-pixel threshold.
+    pub unit: Unit,
+    /// Mean error over the judged pixels.
+    pub mean_error: f32,
+    pub p95_error: f32,
+    pub max_error: f32,
+    /// Share of the judged pixels whose error exceeds the tolerance's per-pixel limit.
     pub differing_fraction: f32,
+    /// Pixels the comparison looks at (the shadow term ignores background and surfaces facing
+    /// away from the light).
+    pub judged_pixels: usize,
     pub passed: bool,
 }
 
 pub struct Comparison {
     pub scores: Scores,
-    /// FLIP error per pixel, magma-coloured (black = same, yellow = very different).
+    /// Error per pixel, magma-coloured (black = same, yellow = twice the per-pixel limit or
+    /// more; FLIP's own scale for FLIP).
     pub heat_map: image::RgbImage,
-    /// Per-pixel FLIP values.
-    pub errors: Vec<f32>,
+    /// Per-pixel errors in the output's unit; `None` where a pixel is not judged.
+    pub errors: Vec<Option<f32>>,
 }
 
-/// Channel differences up to this many 8-bit steps count as none. Renders are made in float
-/// and rounded to 8 bits for comparison, so backends whose float results differ in the last
-/// bits land one step apart at rounding boundaries; FLIP is sensitive enough in dark colours
-/// that a whole image one step off scores a mean of 0.026 (an environment shown through a
-/// constant direction, Vulkan lavapipe against GL llvmpipe).
+/// What a shadow-term pixel shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum TermPixel {
+    Coefficient(f32),
+    /// Background, or a surface facing away from the light: the coefficient cannot matter.
+    Ignored,
+    /// NaN, or a colour the view never writes.
+    Garbage,
+}
+
+/// The colours of a render that carry no quantity: the scene's clear colour, and what the
+/// shadow-term view writes where the coefficient cannot matter.
+#[derive(Clone, Copy, Debug)]
+pub struct Background {
+    pub clear: [f32; 3],
+}
+
+impl Background {
+    fn term(&self, p: [f32; 4]) -> TermPixel {
+        let dont_care = shadelab_render::passes::lit::DONT_CARE;
+        let as_target = |c: [f32; 3]| c.map(|v| half::f16::from_f64(f64::from(v)).to_f32());
+        let rgb = [p[0], p[1], p[2]];
+        if rgb == as_target(self.clear) || rgb == as_target(dont_care) {
+            TermPixel::Ignored
+        } else if p[0] == p[1] && p[1] == p[2] && (0.0..=1.0).contains(&p[0]) {
+            TermPixel::Coefficient(p[0])
+        } else {
+            TermPixel::Garbage
+        }
+    }
+}
+
+/// Compares `student` with the envelope of `references` (one render or several, all of one
+/// size) as `output` says, under `tolerance`.
+pub fn compare(
+    output: Output,
+    references: &[&FloatImage],
+    student: &FloatImage,
+    tolerance: &Tolerance,
+    background: Background,
+) -> Comparison {
+    let first = references.first().expect("a comparison needs a reference");
+    assert!(
+        references.iter().all(|r| (r.width, r.height) == (student.width, student.height))
+            && (first.width, first.height) == (student.width, student.height),
+        "compared images differ in size"
+    );
+    let unit = output.unit();
+    let (errors, flip_heat) = match output {
+        Output::Final => {
+            let (errors, heat) = flip_errors(references, student);
+            (errors.into_iter().map(Some).collect(), Some(heat))
+        }
+        Output::ShadowTerm => (shadow_term_errors(references, student, background), None),
+        Output::DepthMap => (scalar_errors(references, student), None),
+        Output::Direction => (direction_errors(references, student, |p| [p[0], p[1], p[2]]), None),
+        Output::SampledDirection => {
+            (direction_errors(references, student, |p| [2.0 * p[0] - 1.0, 2.0 * p[1] - 1.0, 2.0 * p[2] - 1.0]), None)
+        }
+    };
+    let mut judged: Vec<f32> = errors.iter().flatten().copied().collect();
+    judged.sort_by(f32::total_cmp);
+    let n = judged.len();
+    let mean_error = if n == 0 { 0.0 } else { (judged.iter().map(|&e| f64::from(e)).sum::<f64>() / n as f64) as f32 };
+    let p95_error = if n == 0 { 0.0 } else { judged[((n - 1) as f64 * 0.95).round() as usize] };
+    let max_error = judged.last().copied().unwrap_or(0.0);
+    let differing = judged.iter().filter(|&&e| e > tolerance.pixel).count();
+    let differing_fraction = if n == 0 { 0.0 } else { differing as f32 / n as f32 };
+    let passed = mean_error <= tolerance.mean && differing_fraction <= tolerance.fraction;
+    let heat_map = flip_heat.unwrap_or_else(|| {
+        let levels: Vec<f32> =
+            errors.iter().map(|e| e.map_or(0.0, |e| (e / (2.0 * tolerance.pixel)).clamp(0.0, 1.0))).collect();
+        heat(&nv_flip::FlipImageFloat::with_data(student.width, student.height, &levels))
+    });
+    let scores = Scores { unit, mean_error, p95_error, max_error, differing_fraction, judged_pixels: n, passed };
+    Comparison { scores, heat_map, errors }
+}
+
+/// Per channel, the smallest and largest value the references give a pixel.
+fn envelope(references: &[&FloatImage], i: usize) -> ([f32; 4], [f32; 4]) {
+    let mut lo = references[0].pixels[i];
+    let mut hi = lo;
+    for r in &references[1..] {
+        for c in 0..4 {
+            lo[c] = lo[c].min(r.pixels[i][c]);
+            hi[c] = hi[c].max(r.pixels[i][c]);
+        }
+    }
+    (lo, hi)
+}
+
+/// How far `v` lies outside [lo, hi].
+fn outside(v: f32, lo: f32, hi: f32) -> f32 {
+    (lo - v).max(v - hi).max(0.0)
+}
+
+/// Channel differences up to this many 8-bit steps count as none. Pictures are compared as
+/// the 8-bit display values they are shown as, so backends whose float results differ in the
+/// last bits land one step apart at rounding boundaries; FLIP is sensitive enough in dark
+/// colours that a whole image one step off scores a mean of 0.026 (an environment shown
+/// through a constant direction, Vulkan lavapipe against GL llvmpipe).
 const ROUNDING_STEPS: u8 = 1;
 
 fn rgb8(image: &image::RgbaImage) -> nv_flip::FlipImageRgb8 {
@@ -36,8 +194,41 @@ fn rgb8(image: &image::RgbaImage) -> nv_flip::FlipImageRgb8 {
     nv_flip::FlipImageRgb8::with_data(image.width(), image.height(), &rgb)
 }
 
-/// `test` with every channel within [`ROUNDING_STEPS`] of `reference` set to the reference's.
-fn without_rounding(reference: &image::RgbaImage, test: &image::RgbaImage) -> image::RgbaImage {
+/// FLIP of the student's picture against the envelope's picture nearest to it: per channel,
+/// the student's value clamped to the references' range, then one rounding step forgiven.
+fn flip_errors(references: &[&FloatImage], student: &FloatImage) -> (Vec<f32>, image::RgbImage) {
+    let refs: Vec<image::RgbaImage> = references.iter().map(|r| r.to_rgba8()).collect();
+    let test = student.to_rgba8();
+    let mut nearest = refs[0].clone();
+    for (i, n) in nearest.pixels_mut().enumerate() {
+        let (x, y) = (i as u32 % test.width(), i as u32 / test.width());
+        let t = test.get_pixel(x, y);
+        for c in 0..3 {
+            let values = refs.iter().map(|r| r.get_pixel(x, y)[c]);
+            let (lo, hi) = values.fold((u8::MAX, u8::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
+            n[c] = t[c].clamp(lo, hi);
+        }
+    }
+    let d = flip_pictures(&nearest, &test);
+    (d.errors, d.heat_map)
+}
+
+/// FLIP between two pictures, per pixel, with its heat map.
+pub struct PictureDifference {
+    pub errors: Vec<f32>,
+    pub heat_map: image::RgbImage,
+}
+
+impl PictureDifference {
+    pub fn mean(&self) -> f32 {
+        (self.errors.iter().map(|&e| f64::from(e)).sum::<f64>() / self.errors.len().max(1) as f64) as f32
+    }
+}
+
+/// FLIP between two pictures of one size, channel differences of up to [`ROUNDING_STEPS`]
+/// forgiven.
+pub fn flip_pictures(reference: &image::RgbaImage, test: &image::RgbaImage) -> PictureDifference {
+    assert_eq!(reference.dimensions(), test.dimensions(), "compared images differ in size");
     let mut snapped = test.clone();
     for (t, r) in snapped.pixels_mut().zip(reference.pixels()) {
         for (tc, rc) in t.0.iter_mut().zip(r.0) {
@@ -46,29 +237,84 @@ fn without_rounding(reference: &image::RgbaImage, test: &image::RgbaImage) -> im
             }
         }
     }
-    snapped
+    let error_map = nv_flip::flip(rgb8(reference), rgb8(&snapped), PIXELS_PER_DEGREE);
+    PictureDifference { errors: error_map.to_vec(), heat_map: heat(&error_map) }
 }
 
-/// Compares `test` with `reference` (same size) under `threshold`.
-pub fn compare(reference: &image::RgbaImage, test: &image::RgbaImage, threshold: &Threshold) -> Comparison {
-    assert_eq!(reference.dimensions(), test.dimensions(), "compared images differ in size");
-    let test = without_rounding(reference, test);
-    let error_map = nv_flip::flip(rgb8(reference), rgb8(&test), PIXELS_PER_DEGREE);
-    let mut pool = nv_flip::FlipPool::from_image(&error_map);
-    let errors = error_map.to_vec();
-    let differing = errors.iter().filter(|&&e| e > threshold.pixel_flip).count();
-    let differing_fraction = differing as f32 / errors.len().max(1) as f32;
-    let flip_mean = pool.mean();
-    let flip_p95 = pool.get_percentile(0.95, false);
-    let passed = flip_mean <= threshold.flip_mean && differing_fraction <= threshold.pixel_fraction;
-    let heat = error_map.apply_color_lut(&nv_flip::magma_lut());
-    let heat_map = image::RgbImage::from_raw(heat.width(), heat.height(), heat.to_vec())
-        .expect("FLIP returns RGB8 of the input size");
-    Comparison { scores: Scores { flip_mean, flip_p95, differing_fraction, passed }, heat_map, errors }
+/// The mean FLIP between two pictures (see [`flip_pictures`]).
+pub fn flip_mean(reference: &image::RgbaImage, test: &image::RgbaImage) -> f32 {
+    flip_pictures(reference, test).mean()
 }
 
-/// How the shadow differs, from two shadow-term images (white lit, black shadowed, the clear
-/// colour elsewhere): what a student can act on.
+/// Values in [0, 1] through the magma colour map.
+fn heat(levels: &nv_flip::FlipImageFloat) -> image::RgbImage {
+    let heat = levels.apply_color_lut(&nv_flip::magma_lut());
+    image::RgbImage::from_raw(heat.width(), heat.height(), heat.to_vec()).expect("the LUT keeps the input size")
+}
+
+fn shadow_term_errors(references: &[&FloatImage], student: &FloatImage, background: Background) -> Vec<Option<f32>> {
+    (0..student.pixels.len())
+        .map(|i| {
+            let mut range: Option<(f32, f32)> = None;
+            for r in references {
+                match background.term(r.pixels[i]) {
+                    TermPixel::Coefficient(v) => {
+                        range = Some(range.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))));
+                    }
+                    // Where a reference shows no coefficient, the pixel is not judged.
+                    TermPixel::Ignored | TermPixel::Garbage => return None,
+                }
+            }
+            let (lo, hi) = range?;
+            Some(match background.term(student.pixels[i]) {
+                TermPixel::Coefficient(v) => outside(v, lo, hi),
+                TermPixel::Ignored | TermPixel::Garbage => Unit::Coefficient.worst(),
+            })
+        })
+        .collect()
+}
+
+/// One value per pixel, in the red channel (the depth view's distance from the light).
+fn scalar_errors(references: &[&FloatImage], student: &FloatImage) -> Vec<Option<f32>> {
+    (0..student.pixels.len())
+        .map(|i| {
+            let (lo, hi) = envelope(references, i);
+            let v = student.pixels[i][0];
+            Some(if v.is_finite() { outside(v, lo[0], hi[0]) } else { Unit::DepthRange.worst() })
+        })
+        .collect()
+}
+
+/// The angle between the student's direction and the nearest direction of the envelope.
+fn direction_errors(
+    references: &[&FloatImage],
+    student: &FloatImage,
+    decode: impl Fn([f32; 4]) -> [f32; 3],
+) -> Vec<Option<f32>> {
+    (0..student.pixels.len())
+        .map(|i| {
+            let d = glam::Vec3::from(decode(student.pixels[i]));
+            let mut lo = glam::Vec3::from(decode(references[0].pixels[i]));
+            let mut hi = lo;
+            for r in &references[1..] {
+                let v = glam::Vec3::from(decode(r.pixels[i]));
+                (lo, hi) = (lo.min(v), hi.max(v));
+            }
+            let nearest = d.clamp(lo, hi);
+            let (a, b) = (d.normalize_or_zero(), nearest.normalize_or_zero());
+            Some(if a == glam::Vec3::ZERO || b == glam::Vec3::ZERO || !a.is_finite() {
+                Unit::Degrees.worst()
+            } else {
+                // Accurate for small angles and exactly zero for equal vectors, where acos of a
+                // dot product is neither.
+                (2.0 * (a - b).length().atan2((a + b).length())).to_degrees()
+            })
+        })
+        .collect()
+}
+
+/// How the shadow differs, from two shadow-term renders (the coefficient where it matters):
+/// what a student can act on.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct ShadowRegions {
     /// Pixels the reference shows in shadow.
@@ -80,21 +326,20 @@ pub struct ShadowRegions {
 }
 
 impl ShadowRegions {
-    /// `ignore`: colours that are neither lit nor shadowed (the clear colour, the view's
-    /// "don't care" colour for surfaces facing away from the light).
-    pub fn new(reference: &image::RgbaImage, test: &image::RgbaImage, ignore: &[[u8; 3]]) -> Self {
+    pub fn new(reference: &FloatImage, test: &FloatImage, background: Background) -> Self {
         let (mut shadow, mut lit, mut missing, mut extra) = (0usize, 0usize, 0usize, 0usize);
-        for (r, t) in reference.pixels().zip(test.pixels()) {
-            if ignore.contains(&[r[0], r[1], r[2]]) {
-                continue;
-            }
-            let in_shadow = |p: &image::Rgba<u8>| p[0] < 128;
-            if in_shadow(r) {
+        for (r, t) in reference.pixels.iter().zip(&test.pixels) {
+            let TermPixel::Coefficient(r) = background.term(*r) else { continue };
+            let in_shadow = match background.term(*t) {
+                TermPixel::Coefficient(t) => t < 0.5,
+                _ => r >= 0.5,
+            };
+            if r < 0.5 {
                 shadow += 1;
-                missing += usize::from(!in_shadow(t));
+                missing += usize::from(!in_shadow);
             } else {
                 lit += 1;
-                extra += usize::from(in_shadow(t));
+                extra += usize::from(in_shadow);
             }
         }
         let share = |n: usize, of: usize| if of == 0 { 0.0 } else { n as f32 / of as f32 };
@@ -114,12 +359,13 @@ impl ShadowRegions {
     }
 }
 
-/// Where the visible differences are: their share and bounding box, in words.
-pub fn describe_difference(errors: &[f32], width: u32, threshold: f32) -> Option<String> {
+/// Where the pixels over the per-pixel limit are: their share, bounding box and the largest
+/// error, in words.
+pub fn describe_difference(comparison: &Comparison, width: u32, tolerance: &Tolerance) -> Option<String> {
     let mut bounds: Option<(u32, u32, u32, u32)> = None;
     let mut count = 0;
-    for (i, &e) in errors.iter().enumerate() {
-        if e > threshold {
+    for (i, e) in comparison.errors.iter().enumerate() {
+        if e.is_some_and(|e| e > tolerance.pixel) {
             count += 1;
             let (x, y) = (i as u32 % width, i as u32 / width);
             bounds = Some(match bounds {
@@ -128,51 +374,154 @@ pub fn describe_difference(errors: &[f32], width: u32, threshold: f32) -> Option
             });
         }
     }
-    let (x0, y0, x1, y1) = bounds?;
-    let share = 100.0 * count as f32 / errors.len() as f32;
-    Some(format!("{share:.1}% of pixels differ visibly, within x {x0}..{x1}, y {y0}..{y1}"))
+    let s = &comparison.scores;
+    let Some((x0, y0, x1, y1)) = bounds else {
+        return Some(format!("the mean error, {}, is above the limit", s.unit.show(s.mean_error)));
+    };
+    let share = 100.0 * count as f32 / s.judged_pixels.max(1) as f32;
+    Some(format!(
+        "{share:.1}% of pixels differ by more than {}, within x {x0}..{x1}, y {y0}..{y1} (at most {})",
+        s.unit.show(tolerance.pixel),
+        s.unit.show(s.max_error)
+    ))
+}
+
+/// What a render shows when it carries (almost) no information, in words: an empty depth
+/// map, no shadow or all shadow, one direction or one colour everywhere. Many different
+/// mistakes give such a picture, so it names none of them.
+pub fn degenerate(output: Output, image: &FloatImage, background: Background) -> Option<&'static str> {
+    let finite = image.pixels.iter().all(|p| p.iter().all(|c| c.is_finite()));
+    if !finite && image.pixels.iter().all(|p| p.iter().take(3).any(|c| !c.is_finite())) {
+        return Some("every pixel is NaN or infinite");
+    }
+    match output {
+        Output::DepthMap => {
+            let clear = background.clear.map(|c| half::f16::from_f64(f64::from(c)).to_f32());
+            let drawn: Vec<f32> = image.pixels.iter().filter(|p| [p[0], p[1], p[2]] != clear).map(|p| p[0]).collect();
+            (drawn.iter().all(|&d| d >= 0.999))
+                .then_some("the light's depth map is empty: the light sees nothing between its near and far planes")
+        }
+        Output::ShadowTerm => {
+            let values: Vec<f32> = image
+                .pixels
+                .iter()
+                .filter_map(|p| match background.term(*p) {
+                    TermPixel::Coefficient(v) => Some(v),
+                    _ => None,
+                })
+                .collect();
+            if values.iter().all(|&v| v >= 0.999) {
+                Some("nothing is in shadow: every surface facing the light is lit")
+            } else if values.iter().all(|&v| v <= 0.001) {
+                Some("everything is in shadow: no surface facing the light is lit")
+            } else {
+                None
+            }
+        }
+        Output::Direction | Output::SampledDirection | Output::Final => {
+            let first = image.pixels[0];
+            let flat = image.pixels.iter().all(|p| (0..3).all(|c| (p[c] - first[c]).abs() <= 1.0 / 255.0));
+            flat.then_some(match output {
+                Output::Final => "the picture is one flat colour",
+                _ => "every pixel looks the environment up in the same direction",
+            })
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// An image as a render target holds it: every channel a half float.
+    fn image(w: u32, h: u32, f: impl Fn(u32, u32) -> [f32; 4]) -> FloatImage {
+        let half = |p: [f32; 4]| p.map(|c| half::f16::from_f32(c).to_f32());
+        let pixels = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| half(f(x, y))).collect();
+        FloatImage { width: w, height: h, pixels }
+    }
+
+    const BG: Background = Background { clear: [0.9, 0.9, 0.9] };
+
     #[test]
-    fn identical_images_pass_and_inverted_fail() {
-        let a = image::RgbaImage::from_fn(32, 32, |x, y| image::Rgba([(x * 8) as u8, (y * 8) as u8, 100, 255]));
-        let threshold = Threshold { flip_mean: 0.01, pixel_flip: 0.3, pixel_fraction: 0.002 };
-        let same = compare(&a, &a, &threshold);
-        assert!(same.scores.passed && same.scores.flip_mean == 0.0);
-        let inverted = image::RgbaImage::from_fn(32, 32, |x, y| {
-            let p = a.get_pixel(x, y);
-            image::Rgba([255 - p[0], 255 - p[1], 255 - p[2], 255])
+    fn identical_pictures_pass_and_inverted_fail() {
+        let a = image(32, 32, |x, y| [x as f32 / 32.0, y as f32 / 32.0, 0.4, 1.0]);
+        let tolerance = Output::Final.default_tolerance();
+        let same = compare(Output::Final, &[&a], &a, &tolerance, BG);
+        assert!(same.scores.passed && same.scores.mean_error == 0.0);
+        let inverted = image(32, 32, |x, y| {
+            let p = a.pixel(x, y);
+            [1.0 - p[0], 1.0 - p[1], 1.0 - p[2], 1.0]
         });
-        let c = compare(&a, &inverted, &threshold);
+        let c = compare(Output::Final, &[&a], &inverted, &tolerance, BG);
         assert!(!c.scores.passed && c.scores.differing_fraction > 0.5);
     }
 
     #[test]
     fn one_rounding_step_is_no_difference_and_two_are() {
-        let dark = image::RgbaImage::from_pixel(64, 64, image::Rgba([42, 47, 69, 255]));
-        let threshold = Threshold { flip_mean: 0.01, pixel_flip: 0.3, pixel_fraction: 0.002 };
-        let one_up = image::RgbaImage::from_pixel(64, 64, image::Rgba([43, 47, 70, 255]));
-        assert_eq!(compare(&dark, &one_up, &threshold).scores.flip_mean, 0.0);
-        let two_up = image::RgbaImage::from_pixel(64, 64, image::Rgba([44, 49, 71, 255]));
-        let c = compare(&dark, &two_up, &threshold);
-        assert!(c.scores.flip_mean > 0.0, "{:?}", c.scores);
+        let step = |k: f32| image(64, 64, move |_, _| [(42.0 + k) / 255.0, 47.0 / 255.0, (69.0 + k) / 255.0, 1.0]);
+        let tolerance = Output::Final.default_tolerance();
+        assert_eq!(compare(Output::Final, &[&step(0.0)], &step(1.0), &tolerance, BG).scores.mean_error, 0.0);
+        assert!(compare(Output::Final, &[&step(0.0)], &step(2.0), &tolerance, BG).scores.mean_error > 0.0);
+    }
+
+    #[test]
+    fn a_pixel_between_the_envelopes_ends_has_no_error() {
+        let tolerance = Output::ShadowTerm.default_tolerance();
+        let lo = image(4, 1, |x, _| if x < 2 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
+        let hi = image(4, 1, |x, _| if x < 1 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
+        // Shadowed where both ends are, lit where both are, either where they disagree.
+        let between = image(4, 1, |x, _| if x == 0 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
+        let c = compare(Output::ShadowTerm, &[&lo, &hi], &between, &tolerance, BG);
+        assert_eq!(c.scores.max_error, 0.0);
+        let outside = image(4, 1, |_, _| [1.0; 4]);
+        let c = compare(Output::ShadowTerm, &[&lo, &hi], &outside, &tolerance, BG);
+        assert_eq!((c.scores.max_error, c.scores.differing_fraction), (1.0, 0.25));
+    }
+
+    #[test]
+    fn the_shadow_term_ignores_background_and_dont_care_pixels() {
+        let dont_care = shadelab_render::passes::lit::DONT_CARE;
+        let reference = image(3, 1, |x, _| match x {
+            0 => [0.9, 0.9, 0.9, 1.0],
+            1 => [dont_care[0], dont_care[1], dont_care[2], 1.0],
+            _ => [1.0; 4],
+        });
+        let student = image(3, 1, |_, _| [0.0, 0.0, 0.0, 1.0]);
+        let c = compare(Output::ShadowTerm, &[&reference], &student, &Output::ShadowTerm.default_tolerance(), BG);
+        assert_eq!(c.scores.judged_pixels, 1);
+        assert_eq!(c.errors[..2], [None, None]);
+    }
+
+    #[test]
+    fn directions_are_compared_in_degrees() {
+        let reference = image(2, 1, |_, _| [0.0, 0.0, 1.0, 1.0]);
+        let a = 1f32.to_radians();
+        let student = image(2, 1, |x, _| if x == 0 { [a.sin(), 0.0, a.cos(), 1.0] } else { [0.0, 0.0, -1.0, 1.0] });
+        let c = compare(Output::Direction, &[&reference], &student, &Output::Direction.default_tolerance(), BG);
+        assert!((c.errors[0].unwrap() - 1.0).abs() < 1e-3, "{:?}", c.errors);
+        assert!((c.errors[1].unwrap() - 180.0).abs() < 1e-3);
+        let nan = image(2, 1, |_, _| [f32::NAN, 0.0, 0.0, 1.0]);
+        let c = compare(Output::Direction, &[&reference], &nan, &Output::Direction.default_tolerance(), BG);
+        assert_eq!(c.scores.max_error, 180.0);
     }
 
     #[test]
     fn shadow_regions_count_both_ways() {
-        let clear = [230, 230, 230];
-        let reference =
-            image::RgbaImage::from_fn(4, 1, |x, _| image::Rgba(if x < 2 { [0, 0, 0, 255] } else { [255; 4] }));
-        let test = image::RgbaImage::from_fn(4, 1, |x, _| {
-            image::Rgba(if x == 0 || x == 3 { [0, 0, 0, 255] } else { [255; 4] })
-        });
-        let r = ShadowRegions::new(&reference, &test, &[clear]);
+        let reference = image(4, 1, |x, _| if x < 2 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
+        let test = image(4, 1, |x, _| if x == 0 || x == 3 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
+        let r = ShadowRegions::new(&reference, &test, BG);
         assert_eq!(r.reference_shadow, 2);
         assert_eq!((r.missing_shadow, r.false_shadow), (0.5, 0.5));
         assert!(r.describe().unwrap().contains("50% of the reference's shadow pixels are lit"));
+    }
+
+    #[test]
+    fn degenerate_pictures_are_told_apart_from_informative_ones() {
+        let lit = image(4, 1, |x, _| if x == 0 { [0.9, 0.9, 0.9, 1.0] } else { [1.0; 4] });
+        assert!(degenerate(Output::ShadowTerm, &lit, BG).unwrap().starts_with("nothing is in shadow"));
+        let some = image(4, 1, |x, _| if x == 1 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
+        assert_eq!(degenerate(Output::ShadowTerm, &some, BG), None);
+        let empty_map = image(4, 1, |x, _| if x == 0 { [0.9, 0.9, 0.9, 1.0] } else { [1.0; 4] });
+        assert!(degenerate(Output::DepthMap, &empty_map, BG).unwrap().contains("depth map is empty"));
     }
 }

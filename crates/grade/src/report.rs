@@ -25,8 +25,44 @@ pub struct TaskReport {
     pub error: Option<String>,
     /// Shader diagnostics, `path:line:col: error: message`.
     pub diagnostics: Vec<String>,
-    /// Known mistakes the student's renders match.
-    pub hints: Vec<String>,
+    /// What the failing renders say about the mistake, when they say something.
+    pub diagnosis: Option<Diagnosis>,
+}
+
+/// What a failing task's renders tell about the mistake.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Diagnosis {
+    /// Exactly one known mistake gives the student's renders in every view, and the renders
+    /// are not ones that many mistakes give: its hint names the cause.
+    Cause { hint: String },
+    /// The renders do not single out one cause: what they show, and the known mistakes that
+    /// give them (perhaps none, perhaps several).
+    Observation { observation: String, candidates: Vec<String> },
+}
+
+impl Diagnosis {
+    /// As a student reads it, a line each.
+    pub fn lines(&self) -> Vec<String> {
+        match self {
+            Diagnosis::Cause { hint } => vec![format!("hint: {hint}")],
+            Diagnosis::Observation { observation, candidates } => {
+                let mut lines = vec![format!("what the pictures show: {observation}")];
+                if !candidates.is_empty() {
+                    lines.push("known mistakes that give these pictures:".into());
+                    lines.extend(candidates.iter().map(|c| format!("  - {c}")));
+                }
+                lines
+            }
+        }
+    }
+}
+
+impl TaskReport {
+    /// The diagnosis as lines, none when there is none.
+    pub fn hint_lines(&self) -> Vec<String> {
+        self.diagnosis.as_ref().map(Diagnosis::lines).unwrap_or_default()
+    }
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -56,20 +92,13 @@ impl Report {
     pub fn table(&self) -> String {
         let mut out = String::new();
         writeln!(out, "{}  ({})", self.submission, self.adapter).unwrap();
-        writeln!(
-            out,
-            "{:<14} {:<6} {:>6} {:>10} {:>10} {:>10}  title",
-            "task", "result", "score", "FLIP mean", "FLIP p95", "differing"
-        )
-        .unwrap();
+        writeln!(out, "{:<14} {:<6} {:>6} {:>24}  title", "task", "result", "score", "worst view").unwrap();
         for t in &self.tasks {
-            let worst = t.views.iter().max_by(|a, b| a.isolated.flip_mean.total_cmp(&b.isolated.flip_mean));
-            let (mean, p95, diff) = worst.map_or((String::from("-"), String::from("-"), String::from("-")), |v| {
-                (
-                    format!("{:.4}", v.isolated.flip_mean),
-                    format!("{:.3}", v.isolated.flip_p95),
-                    format!("{:.2}%", v.isolated.differing_fraction * 100.0),
-                )
+            // The view furthest from passing: the largest share of differing pixels.
+            let worst =
+                t.views.iter().max_by(|a, b| a.isolated.differing_fraction.total_cmp(&b.isolated.differing_fraction));
+            let figure = worst.map_or(String::from("-"), |v| {
+                format!("{:.2}% differ ({})", v.isolated.differing_fraction * 100.0, v.output)
             });
             let result = if t.passed {
                 "pass"
@@ -78,12 +107,7 @@ impl Report {
             } else {
                 "FAIL"
             };
-            writeln!(
-                out,
-                "{:<14} {:<6} {:>6.2} {:>10} {:>10} {:>10}  {}",
-                t.id, result, t.score, mean, p95, diff, t.title
-            )
-            .unwrap();
+            writeln!(out, "{:<14} {:<6} {:>6.2} {:>24}  {}", t.id, result, t.score, figure, t.title).unwrap();
         }
         for t in self.tasks.iter().filter(|t| !t.passed) {
             writeln!(out, "\n{} — {}", t.id, t.title).unwrap();
@@ -98,8 +122,8 @@ impl Report {
                 let feedback = v.feedback.as_deref().unwrap_or("differs from the reference");
                 writeln!(out, "  {which} `{}` ({}): {feedback}", v.view, v.output).unwrap();
             }
-            for h in &t.hints {
-                writeln!(out, "  hint: {h}").unwrap();
+            for line in t.hint_lines() {
+                writeln!(out, "  {line}").unwrap();
             }
         }
         let passed = self.tasks.iter().filter(|t| t.passed).count();

@@ -52,7 +52,11 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
     assert_eq!(results["tests"].as_array().unwrap().len(), 2);
     let grace: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("grace-hopper/results.json")).unwrap()).unwrap();
-    assert!(grace["tests"][0]["output"].as_str().unwrap().contains("hint:"), "{grace}");
+    // The handout's black lookup: the picture is described, the placeholder named among the
+    // mistakes that give it.
+    let output = grace["tests"][0]["output"].as_str().unwrap();
+    assert!(output.contains("looks the environment up in the same direction"), "{grace}");
+    assert!(output.contains("still the handout's black placeholder"), "{grace}");
 
     // Every image a page shows exists next to it.
     let index = std::fs::read_to_string(out.join("index.html")).unwrap();

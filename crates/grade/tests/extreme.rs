@@ -159,8 +159,7 @@ fn a_16_texel_map_is_coarse_and_an_8192_one_is_exact() {
 }
 
 fn flip_mean(a: &FloatImage, b: &FloatImage) -> f32 {
-    let threshold = shadelab_grade::manifest::Output::Final.default_threshold();
-    shadelab_grade::metric::compare(&a.to_rgba8(), &b.to_rgba8(), &threshold).scores.flip_mean
+    shadelab_grade::metric::flip_mean(&a.to_rgba8(), &b.to_rgba8())
 }
 
 #[test]

@@ -49,7 +49,7 @@ fn the_reference_passes_every_task() {
         assert_eq!(t["score"], 1.0);
         for v in t["views"].as_array().unwrap() {
             assert!(v["student_ms"].as_f64().unwrap() > 0.0 && v["reference_ms"].as_f64().unwrap() > 0.0);
-            assert_eq!(v["flip_mean"], 0.0);
+            assert_eq!(v["mean_error"], 0.0);
         }
     }
 }
@@ -68,7 +68,7 @@ fn the_untouched_handout_compiles_and_fails_every_task_with_a_reason() {
             !failing.is_empty() && failing.iter().all(|v| v["feedback"].is_string()),
             "{id}: every failing view says where"
         );
-        assert!(!t["hints"].as_array().unwrap().is_empty(), "{id}: the handout is a known mistake (the placeholder)");
+        assert!(t["diagnosis"].is_object(), "{id}: the handout's pictures say something (it is a known mistake)");
     }
     assert!(stdout.contains("0 of 10 tasks passed"));
 }

@@ -8,6 +8,7 @@ mod common;
 use common::mutation_submission;
 
 use shadelab_grade::mutation::Expect;
+use shadelab_grade::report::Diagnosis;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::{Gpu, wgpu, workspace_root};
 use std::path::Path;
@@ -39,25 +40,37 @@ fn run_suite(label: &str, grader: &mut Grader, scratch: &Path) -> (Vec<Verdict>,
             let options = GradeOptions { hidden: true, only: vec![t.id.clone()], out: None, skip_hints: false };
             let report = grader.grade(&Submission::open(&dir).unwrap(), &options);
             let r = &report.tasks[0];
-            let worst_mean = r.views.iter().map(|v| v.isolated.flip_mean).fold(0.0, f32::max);
-            let worst_share = r.views.iter().map(|v| v.isolated.differing_fraction).fold(0.0, f32::max);
+            let worst =
+                r.views.iter().max_by(|a, b| a.isolated.differing_fraction.total_cmp(&b.isolated.differing_fraction));
+            let worst = worst.map_or(String::new(), |v| {
+                format!(
+                    "{} differ {:.2}%, mean {}",
+                    v.output,
+                    v.isolated.differing_fraction * 100.0,
+                    v.isolated.unit.show(v.isolated.mean_error)
+                )
+            });
             println!(
-                "{:<12} {:<40} {:<6} {:<5} FLIP mean <= {worst_mean:.4}, differing <= {:.2}%  {}",
+                "{:<12} {:<40} {:<6} {:<5} {worst}  {}",
                 t.id,
                 m.name,
                 if matches!(m.expect, Expect::Wrong { .. }) { "wrong" } else { "valid" },
                 if r.passed { "pass" } else { "fail" },
-                worst_share * 100.0,
                 r.error.as_deref().map(|e| format!("{e}: {:?}", r.diagnostics)).unwrap_or_default(),
             );
             verdicts.push(Verdict { task: t.id.clone(), mutation: m.name.clone(), passed: r.passed });
             match (&m.expect, r.passed) {
                 (Expect::Wrong { hint }, false) => {
                     wrong_failed += 1;
-                    if !r.hints.contains(hint) {
+                    let told = match &r.diagnosis {
+                        Some(Diagnosis::Cause { hint: given }) => given == hint,
+                        Some(Diagnosis::Observation { candidates, .. }) => candidates.contains(hint),
+                        None => false,
+                    };
+                    if !told {
                         problems.push(format!(
-                            "{label}: {}/{}: failed, but its hint was not given (hints: {:?})",
-                            t.id, m.name, r.hints
+                            "{label}: {}/{}: failed, but its hint is neither the cause nor a candidate ({:?})",
+                            t.id, m.name, r.diagnosis
                         ));
                     }
                 }

@@ -554,8 +554,8 @@ impl Workbench {
                 for v in report.views.iter().filter(|v| !v.isolated.passed) {
                     ui.label(format!("{} ({}): {}", v.view, v.output, v.feedback.as_deref().unwrap_or("differs")));
                 }
-                for h in &report.hints {
-                    ui.label(RichText::new(format!("hint: {h}")).italics());
+                for line in report.hint_lines() {
+                    ui.label(RichText::new(line).italics());
                 }
             }
             Some(Err(e)) => {

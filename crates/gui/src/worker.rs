@@ -302,17 +302,10 @@ impl State {
                 Duration::ZERO,
             ),
         };
-        let threshold = shadelab_grade::manifest::Output::Final.default_threshold();
-        let comparison = shadelab_grade::metric::compare(&reference_image, &student_image, &threshold);
-        let diff = image::DynamicImage::ImageRgb8(comparison.heat_map).to_rgba8();
-        Ok(Images {
-            job: job.id,
-            student: student_image,
-            reference: reference_image,
-            diff,
-            flip_mean: comparison.scores.flip_mean,
-            student_time,
-        })
+        let difference = shadelab_grade::metric::flip_pictures(&reference_image, &student_image);
+        let flip_mean = difference.mean();
+        let diff = image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8();
+        Ok(Images { job: job.id, student: student_image, reference: reference_image, diff, flip_mean, student_time })
     }
 
     fn grader(&mut self) -> Result<&mut Grader, String> {

@@ -75,8 +75,7 @@ pub struct Frame {
     /// The light's depth map, when the request asked for it and the scene has one.
     pub shadow_map: Option<DepthImage>,
     /// The passes this frame ran: the plan's, less the shadow map's when the map was reused
-    /// (same light, casters and shaders) and less mip generation, which runs once, when the
-    /// texture is first sampled with mipmaps.
+    /// (same light, casters and shaders).
     pub passes: Vec<crate::plan::Pass>,
     /// The camera's depth buffer ([0, 1], row-major), when the request asked for it.
     pub depth: Option<Vec<f32>>,

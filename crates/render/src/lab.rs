@@ -4,8 +4,9 @@ use crate::gpu::Gpu;
 use crate::passes::bindings::{self, Layouts};
 use crate::passes::mesh_pass::MeshPass;
 use crate::passes::{environment, lit, shadow_map, textured};
-use crate::shader::{self, Binding, CheckedModule, Diagnostic, ShaderSet};
+use crate::shader::{self, Binding, CheckedModule, Diagnostic, ShaderSet, SourceFile};
 use std::path::Path;
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Lab {
@@ -52,6 +53,28 @@ impl Lab {
             Lab::Envmap => bindings::ENVIRONMENT,
             Lab::Filtering => bindings::TEXTURED,
         }
+    }
+
+    /// The renderer's own files composed into this lab's modules (the shared types, the entry
+    /// points of the debug views): every name they declare is the lab's, never a student's.
+    pub fn framework_files(self) -> Vec<Arc<SourceFile>> {
+        let blank =
+            |name: &str| Arc::new(SourceFile { path: name.into(), text: String::new(), kind: shader::SourceKind::Lab });
+        let modules = match self {
+            Lab::Shadow => {
+                let (light, main) = (blank("light.wgsl"), blank("shadow.wgsl"));
+                vec![shadow_map::sources(&light), lit::sources(&light, &main)]
+            }
+            Lab::Envmap => vec![environment::sources(&blank("envmap.wgsl"))],
+            Lab::Filtering => vec![textured::sources()],
+        };
+        let mut files: Vec<Arc<SourceFile>> = Vec::new();
+        for file in modules.into_iter().flatten().filter(|f| f.kind == shader::SourceKind::Framework) {
+            if !files.iter().any(|f| f.path == file.path) {
+                files.push(file);
+            }
+        }
+        files
     }
 
     /// Reads this lab's files from a folder laid out like `shaders/`.

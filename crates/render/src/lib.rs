@@ -26,6 +26,9 @@ pub use lab::Lab;
 pub use plan::View;
 pub use renderer::{RenderError, RenderRequest, Renderer};
 pub use scene::{Msaa, Scene};
+/// A hash of the renderer's sources (Rust and WGSL) and of the dependency versions it was built
+/// with: two builds that may draw differently have different fingerprints.
+pub const FINGERPRINT: &str = env!("SHADELAB_RENDER_FINGERPRINT");
 /// The wgpu this crate renders with, for callers that pick backends or adapters.
 pub use wgpu;
 

@@ -20,14 +20,15 @@ pub enum View {
     DepthMap,
     /// The shadow coefficient alone: white lit, black shadowed.
     ShadowTerm,
+    /// The direction the environment is looked up in, as x, y, z in red, green, blue
+    /// (environment lab).
+    Direction,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pass {
     /// The casters into the light's depth map.
     ShadowMap { size: u32, casters: usize },
-    /// Mip levels of the sampled texture, made once, the first time they are sampled.
-    MipMaps { layers: u32, levels: u32 },
     /// The scene from the camera.
     Main { objects: usize },
     /// The light's depth map drawn over the viewport.
@@ -38,7 +39,6 @@ impl fmt::Display for Pass {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Pass::ShadowMap { size, casters } => write!(f, "shadow map {size}x{size}: {casters} caster(s)"),
-            Pass::MipMaps { layers, levels } => write!(f, "mip generation: {layers} layer(s) x {levels} levels, once"),
             Pass::Main { objects } => write!(f, "main: {objects} object(s)"),
             Pass::DepthView => f.write_str("depth-map view"),
         }
@@ -100,6 +100,7 @@ impl Plan {
         let shown = match view {
             View::DepthMap => true,
             View::Final | View::ShadowTerm => scene.objects.iter().any(|o| o.receives_shadow),
+            View::Direction => false,
         };
         let shadow = scene.shadow().filter(|_| casters > 0 && shown);
         let texture = scene.texture.as_ref().zip(texture_size).filter(|_| view == View::Final);
@@ -132,9 +133,6 @@ impl Plan {
         }
         if let Some((t, size)) = texture {
             let layers = if matches!(t.source, TextureSource::Cube(_)) { 6 } else { 1 };
-            if sampling.mipmaps {
-                passes.push(Pass::MipMaps { layers, levels: levels(size) });
-            }
             let name = if layers == 6 { "cube map" } else { "texture" };
             let format = crate::texture::FORMAT;
             resources.push(Resource {
@@ -159,7 +157,7 @@ impl Plan {
             }
         }
         passes.push(match view {
-            View::Final | View::ShadowTerm => Pass::Main { objects: scene.objects.len() },
+            View::Final | View::ShadowTerm | View::Direction => Pass::Main { objects: scene.objects.len() },
             View::DepthMap => Pass::DepthView,
         });
 

@@ -7,18 +7,17 @@ use crate::math::NonFiniteMatrix;
 use crate::mesh::{GpuMesh, MeshData, MeshError};
 use crate::passes::bindings::Layouts;
 use crate::passes::depth_view::DepthViewPass;
-use crate::passes::lit;
 use crate::passes::mesh_pass::MeshPass;
-use crate::passes::mipmap::MipGenerator;
 use crate::passes::shadow_map::ShadowMap;
 use crate::passes::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
+use crate::passes::{environment, lit};
 use crate::plan::{Pass, Plan, View};
 use crate::scene::{Camera, FrameState, Msaa, Sampling, Scene};
 use crate::shader::{Diagnostic, ShaderSet};
 use crate::target::{self, Targets};
-use crate::texture::{self, SampledTexture, TextureData, TextureError};
+use crate::texture::{SampledTexture, TextureData, TextureError};
 use crate::timer::{GpuTimer, Stamp};
 use std::collections::HashMap;
 use std::path::Path;
@@ -140,8 +139,6 @@ pub struct Renderer {
     frame: Option<(FrameKey, wgpu::BindGroup)>,
     /// Made the first time the depth map is shown.
     depth_view: Option<DepthViewPass>,
-    /// Made the first time a texture needs mip levels.
-    mip_generator: Option<MipGenerator>,
     programs: Option<Programs>,
     /// Counts shader loads, so that a shadow map drawn with old shaders is not reused.
     generation: u64,
@@ -190,7 +187,6 @@ impl Renderer {
             })
             .collect();
 
-        let mut mip_generator = None;
         let shadow = (lab == Lab::Shadow).then(|| ShadowResources::new(gpu, &layouts, scene.shadow()));
         let texture = match (lab, &scene.texture) {
             (Lab::Shadow, _) => None,
@@ -201,11 +197,7 @@ impl Renderer {
                     let want = if lab == Lab::Envmap { "a cube map" } else { "an image" };
                     return Err(RenderError::Scene(format!("the {} lab samples {want}", lab.name())));
                 }
-                let generator = match t.sampling.mipmaps {
-                    true => Some(mip_generator_for(gpu, &mut mip_generator)?),
-                    false => None,
-                };
-                let texture = SampledTexture::upload(gpu, &data, generator);
+                let texture = SampledTexture::upload(gpu, &data, t.sampling.mipmaps);
                 let params = uniform_buffer(device, "texture params", size_of::<TextureParamsUniform>());
                 let uniform = TextureParamsUniform { uv_repeat: t.uv_repeat as f32, _pad: [0.0; 3] };
                 gpu.queue.write_buffer(&params, 0, bytemuck::bytes_of(&uniform));
@@ -225,7 +217,6 @@ impl Renderer {
             shadow,
             texture,
             frame: None,
-            mip_generator,
             programs: None,
             generation: 0,
             timer: GpuTimer::new(gpu),
@@ -377,8 +368,7 @@ impl Renderer {
         }
         if let Some(t) = &mut self.texture {
             if key.sampling.mipmaps && !t.texture.has_mips() {
-                let generator = mip_generator_for(&self.gpu, &mut self.mip_generator)?;
-                t.texture = SampledTexture::upload(&self.gpu, &t.data, Some(generator));
+                t.texture = SampledTexture::upload(&self.gpu, &t.data, true);
             }
             if key.mip_debug && t.mip_colours.is_none() {
                 t.mip_colours = Some(SampledTexture::mip_level_colours(&self.gpu, &t.data));
@@ -438,11 +428,15 @@ impl Renderer {
         let programs = self.programs.as_mut().ok_or(RenderError::NoShaders)?;
         let fragment = match request.view {
             View::Final => Some(programs.final_entry()),
-            View::ShadowTerm if self.lab == Lab::Shadow => Some(lit::SHADOW_TERM),
             View::ShadowTerm | View::DepthMap if self.lab != Lab::Shadow => {
                 return Err(RenderError::Scene(format!("the {} lab has no light depth map", self.lab.name())));
             }
-            _ => None,
+            View::ShadowTerm => Some(lit::SHADOW_TERM),
+            View::DepthMap => None,
+            View::Direction if self.lab == Lab::Envmap => Some(environment::DIRECTION),
+            View::Direction => {
+                return Err(RenderError::Scene(format!("the {} lab has no lookup direction", self.lab.name())));
+            }
         };
         let main_pipeline = match fragment {
             Some(entry) => Some(
@@ -469,7 +463,6 @@ impl Renderer {
                 ran.retain(|p| !matches!(p, Pass::ShadowMap { .. }));
             }
         }
-        ran.retain(|p| !matches!(p, Pass::MipMaps { .. }));
         let targets = self.targets.as_ref().expect("targets exist before encoding");
         let frame = &self.frame.as_ref().expect("the frame bind group is prepared before encoding").1;
         {
@@ -503,14 +496,6 @@ impl Renderer {
     pub fn sampled_texture(&self) -> Option<&wgpu::Texture> {
         self.texture.as_ref().map(|t| &t.texture.texture)
     }
-}
-
-/// The mip generator, made the first time it is needed.
-fn mip_generator_for<'a>(gpu: &Gpu, slot: &'a mut Option<MipGenerator>) -> Result<&'a MipGenerator, RenderError> {
-    if slot.is_none() {
-        *slot = Some(MipGenerator::new(gpu, texture::FORMAT).map_err(RenderError::Shaders)?);
-    }
-    Ok(slot.as_ref().expect("just made"))
 }
 
 impl ShadowResources {

@@ -2,7 +2,6 @@
 //! sampled with mipmaps, and the samplers the scene's filtering settings describe.
 
 use crate::gpu::Gpu;
-use crate::passes::mipmap::MipGenerator;
 use crate::scene::{Sampling, TextureSource};
 use std::path::Path;
 
@@ -63,15 +62,21 @@ pub struct SampledTexture {
 }
 
 impl SampledTexture {
-    /// Uploads `data`; with `mipmaps`, allocates the full chain and generates it.
-    pub fn upload(gpu: &Gpu, data: &TextureData, mipmaps: Option<&MipGenerator>) -> Self {
-        let levels = if mipmaps.is_some() { data.full_chain() } else { 1 };
+    /// Uploads `data`; with `mipmaps`, the full chain, each level made from the one above by
+    /// [`downsample`]. WebGPU has no `generateMipmap`; the levels are computed here rather than
+    /// rendered, so that every backend samples the same texels (wgpu's GL backend cannot
+    /// render a cube face's level from a view of the face above it).
+    pub fn upload(gpu: &Gpu, data: &TextureData, mipmaps: bool) -> Self {
+        let levels = if mipmaps { data.full_chain() } else { 1 };
         let texture = create(gpu, data, levels);
         for (layer, image) in data.layers.iter().enumerate() {
             write_level(gpu, &texture, layer as u32, 0, image.as_raw());
-        }
-        if let Some(generator) = mipmaps {
-            generator.generate(gpu, &texture);
+            let mut above = std::borrow::Cow::Borrowed(image);
+            for level in 1..levels {
+                let next = downsample(&above);
+                write_level(gpu, &texture, layer as u32, level, next.as_raw());
+                above = std::borrow::Cow::Owned(next);
+            }
         }
         Self { texture, cube: data.cube }
     }
@@ -128,6 +133,22 @@ impl SampledTexture {
     }
 }
 
+/// The mip level below `image`: half its size (at least 1), each texel the box average of the
+/// 2 x 2 texels it covers, rounded to the nearest value; a last odd column or row repeats.
+pub fn downsample(image: &image::RgbaImage) -> image::RgbaImage {
+    let (w, h) = image.dimensions();
+    image::RgbaImage::from_fn((w / 2).max(1), (h / 2).max(1), |x, y| {
+        let (x0, y0) = ((2 * x).min(w - 1), (2 * y).min(h - 1));
+        let (x1, y1) = ((2 * x + 1).min(w - 1), (2 * y + 1).min(h - 1));
+        let texels =
+            [image.get_pixel(x0, y0), image.get_pixel(x1, y0), image.get_pixel(x0, y1), image.get_pixel(x1, y1)];
+        image::Rgba(std::array::from_fn(|c| {
+            let sum: u32 = texels.iter().map(|t| u32::from(t[c])).sum();
+            ((sum + 2) / 4) as u8
+        }))
+    })
+}
+
 /// Level colours of the mip debug view.
 pub const MIP_COLOURS: [[u8; 3]; 10] = [
     [230, 25, 25],
@@ -150,10 +171,7 @@ fn create(gpu: &Gpu, data: &TextureData, levels: u32) -> wgpu::Texture {
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: FORMAT,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_DST
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::RENDER_ATTACHMENT,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
     })
 }

@@ -313,8 +313,7 @@ pub fn sweep(
             let mut final_request = request(&config, truth.time, View::Final);
             final_request.pcf = pcf;
             let image = render(&mut r, &final_request)?.image.to_rgba8();
-            let threshold = crate::manifest::Output::Final.default_threshold();
-            row.flip_mean += f64::from(metric::compare(&truth.final_image, &image, &threshold).scores.flip_mean);
+            row.flip_mean += f64::from(metric::flip_mean(&truth.final_image, &image));
             // Timed frames move the light by a hair, so each draws its shadow map,
             // as an animated light does.
             let mut frame_times: Vec<f64> = (1..=TIMED)
@@ -343,7 +342,7 @@ fn with_filter(reference: &ShaderSet, text: &str) -> Result<ShaderSet, String> {
         .iter()
         .map(|f| {
             if f.path.file_name().is_some_and(|n| n == "shadow.wgsl") {
-                let spliced = splice(&f.text, text, &["shadow_coefficient_pcf"])?;
+                let spliced = splice(&f.text, text, &["shadow_coefficient_pcf"]).map_err(|e| e.to_string())?;
                 Ok(Arc::new(SourceFile { path: f.path.clone(), text: spliced, kind: f.kind }))
             } else {
                 Ok(Arc::clone(f))

@@ -4,7 +4,6 @@
 //! - [`lit`]: the shadow lab's main pass, the student's Phong + shadow shader (Tasks 2.x).
 //! - [`environment`]: the environment lab's pass, the student's cube-map shader (Tasks 3.x).
 //! - [`textured`]: the texture-filtering scene's unlit textured floor.
-//! - [`mipmap`]: mip levels rendered by downsampling (WebGPU has no `generateMipmap`).
 //! - [`depth_view`]: the light's depth map shown on screen, to check Task 1.
 //!
 //! [`mesh_pass`] is what lit, environment and textured share: drawing the scene's meshes.
@@ -14,7 +13,6 @@ pub mod depth_view;
 pub mod environment;
 pub mod lit;
 pub mod mesh_pass;
-pub mod mipmap;
 pub mod shadow_map;
 pub mod textured;
 pub mod uniforms;

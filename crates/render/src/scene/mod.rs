@@ -317,6 +317,26 @@ impl Scene {
         Ok(())
     }
 
+    /// Every file under the assets folder a render of the scene reads: its meshes (the light's
+    /// marker included) and its texture's images. What a cache of its renders must key on.
+    pub fn asset_files(&self) -> Vec<std::path::PathBuf> {
+        let mut files: Vec<std::path::PathBuf> =
+            self.objects.iter().map(|o| Path::new("meshes").join(&o.mesh)).collect();
+        if let Some(marker) = self.light.as_ref().and_then(|l| l.marker.as_ref()) {
+            files.push(Path::new("meshes").join(&marker.mesh));
+        }
+        match self.texture.as_ref().map(|t| &t.source) {
+            Some(TextureSource::Image(file)) => files.push(file.into()),
+            Some(TextureSource::Cube(dir)) => {
+                files.extend(crate::texture::CUBE_FACES.iter().map(|f| Path::new(dir).join(format!("{f}.png"))))
+            }
+            None => {}
+        }
+        files.sort();
+        files.dedup();
+        files
+    }
+
     /// The shadow settings when the scene has a shadow-casting light.
     pub fn shadow(&self) -> Option<&Shadow> {
         self.light.as_ref()?.shadow.as_ref()

@@ -42,8 +42,19 @@ impl SourceFile {
         Self::from_bytes(path, bytes)
     }
 
-    /// A lab file from bytes already read, refused unless they are UTF-8 text.
+    /// A lab file from bytes already read, refused unless they are text. Editors save text in
+    /// more than one way: UTF-8 with a byte-order mark (Notepad's and VS Code's "UTF-8 with
+    /// BOM") and UTF-16 with one (Notepad's "Unicode") are decoded like plain UTF-8, so the same
+    /// code grades the same whatever saved it; line endings (CRLF, CR) are WGSL's business and
+    /// stay as they are.
     pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<Arc<Self>, Diagnostic> {
+        let fail = |message: String| Diagnostic::whole_file(path, super::Stage::Load, message);
+        let bytes = match bytes.as_slice() {
+            [0xef, 0xbb, 0xbf, rest @ ..] => rest.to_vec(),
+            [0xff, 0xfe, rest @ ..] => utf16(rest, u16::from_le_bytes).map_err(fail)?.into_bytes(),
+            [0xfe, 0xff, rest @ ..] => utf16(rest, u16::from_be_bytes).map_err(fail)?.into_bytes(),
+            _ => bytes,
+        };
         let text = String::from_utf8(bytes).map_err(|e| {
             let valid = e.utf8_error().valid_up_to();
             let before = std::str::from_utf8(&e.as_bytes()[..valid]).expect("valid up to here");
@@ -53,6 +64,17 @@ impl SourceFile {
         })?;
         Ok(Arc::new(Self { path: path.to_owned(), text, kind: SourceKind::Lab }))
     }
+}
+
+/// UTF-16 text (after its byte-order mark) in the byte order `unit` reads.
+fn utf16(bytes: &[u8], unit: fn([u8; 2]) -> u16) -> Result<String, String> {
+    if bytes.len() % 2 != 0 {
+        return Err("UTF-16 text with an odd number of bytes".into());
+    }
+    let units = bytes.chunks_exact(2).map(|c| unit([c[0], c[1]]));
+    char::decode_utf16(units)
+        .collect::<Result<String, _>>()
+        .map_err(|e| format!("not UTF-16 text (unpaired surrogate 0x{:04x})", e.unpaired_surrogate()))
 }
 
 /// The files of one lab as found in a folder laid out like `shaders/`: `<root>/<lab>/<file>`.

@@ -8,12 +8,24 @@ use std::sync::Arc;
 
 pub const SPEC: ModuleSpec = ModuleSpec {
     label: "environment",
-    entry_points: &[(naga::ShaderStage::Vertex, "vs_main"), (naga::ShaderStage::Fragment, "fs_main")],
+    entry_points: &[
+        (naga::ShaderStage::Vertex, "vs_main"),
+        (naga::ShaderStage::Fragment, "fs_main"),
+        (naga::ShaderStage::Fragment, "fs_direction"),
+    ],
     bindings: bindings::ENVIRONMENT,
 };
 
 pub const ENTRY_POINTS: (&str, &str) = ("vs_main", "fs_main");
+/// The fragment entry point of the direction view.
+pub const DIRECTION: &str = "fs_direction";
 
+/// The module's files: the shared types, the student's shader, and the direction view's entry
+/// point that reuses the student's functions.
 pub fn sources(shader: &Arc<SourceFile>) -> Vec<Arc<SourceFile>> {
-    vec![types_source(), Arc::clone(shader)]
+    vec![
+        types_source(),
+        Arc::clone(shader),
+        SourceFile::framework("crates/render/src/passes/environment/direction.wgsl", include_str!("direction.wgsl")),
+    ]
 }
