@@ -60,6 +60,13 @@ pub enum Parameter {
 }
 
 impl Parameter {
+    /// As the shaders spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Parameter::ShadowBias => "shadow.bias",
+        }
+    }
+
     /// `scene` with the parameter set to `value`, or `None` when the scene has no such
     /// parameter (no shadow-casting light).
     pub fn apply(self, scene: &Scene, value: f64) -> Option<Scene> {
@@ -226,6 +233,84 @@ impl LoadedTask {
         let public = self.task.views.public.iter().map(|v| (v, false));
         let hidden_views = self.task.views.hidden.iter().filter(|_| hidden).map(|v| (v, true));
         public.chain(hidden_views).collect()
+    }
+
+    /// How the task is judged, in Markdown, from the manifest itself: what each view shows,
+    /// the tolerance in that quantity's unit, and the parameter ranges a solution may use. The
+    /// workbench shows it under the instructions, so the numbers a verdict follows from are the
+    /// numbers a student reads.
+    pub fn judging(&self) -> String {
+        let t = &self.task;
+        let mut outputs: Vec<Output> = Vec::new();
+        for view in t.views.public.iter().chain(&t.views.hidden) {
+            for &o in self.outputs_of(view) {
+                if !outputs.contains(&o) {
+                    outputs.push(o);
+                }
+            }
+        }
+        let mut text = format!(
+            "### How this task is judged\n\nYour task's functions are put into the reference (so that other tasks \
+             cannot fail this one) and rendered from {} views that Check runs and {} more the grader adds \
+             (other light angles, cameras and scenes). Every view must pass:\n\n",
+            t.views.public.len(),
+            t.views.hidden.len()
+        );
+        for output in outputs {
+            let tol = t.tolerance(output);
+            let unit = output.unit();
+            let what = match output {
+                Output::Final => "the picture, compared as a person sees it (FLIP, 0 same to 1 opposite)",
+                Output::ShadowTerm => {
+                    "the shadow coefficient alone (1 lit, 0 in shadow); the background and surfaces facing \
+                     away from the light, where it cannot change the picture, are not judged"
+                }
+                Output::DepthMap => "the light's depth map, as distance from the light",
+                Output::Direction => "the direction the environment is looked up in, per pixel",
+                Output::SampledDirection => {
+                    "what the cube lookup returns, seen through an environment whose colour is its direction"
+                }
+            };
+            text.push_str(&format!(
+                "- **{}**: {what}. A pixel differs when it is off by more than {}; at most {}% of the pixels \
+                 may differ, and the mean error may be at most {}.\n",
+                output.name(),
+                unit.show(tol.pixel),
+                f64::from(tol.fraction) * 100.0,
+                unit.show(tol.mean),
+            ));
+        }
+        for a in &t.accepts {
+            let nominal = match a.parameter {
+                Parameter::ShadowBias => self.scene.shadow().map(|s| s.bias),
+            };
+            text.push_str(&format!(
+                "\n`{}` may be any value from {} to {}{}: the reference is rendered at both ends, and a \
+                 pixel anywhere between the two is right.\n",
+                a.parameter.name(),
+                a.from,
+                a.to,
+                nominal.map_or(String::new(), |n| format!(" (the scene's is {n})")),
+            ));
+        }
+        let switches: Vec<String> = t
+            .views
+            .public
+            .iter()
+            .chain(&t.views.hidden)
+            .filter_map(|v| v.sampling)
+            .map(|s| match (s.mipmaps, s.anisotropy) {
+                (true, 1) => "mipmapping on (M)".to_owned(),
+                (true, n) => format!("mipmapping and {n}x anisotropic filtering on (M, I)"),
+                (false, _) => "mipmapping off".to_owned(),
+            })
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        if !switches.is_empty() {
+            text.push_str(&format!("\nSome views have {}.\n", switches.join(", some ")));
+        }
+        text
     }
 
     /// What `view` is judged on: its own outputs, or the task's.

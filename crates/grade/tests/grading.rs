@@ -218,3 +218,24 @@ fn usage_errors_exit_2() {
     let (code, ..) = grade_cli(&[root.join("solutions").to_str().unwrap(), "--tasks", "no-such-task"]);
     assert_eq!(code, Some(2));
 }
+
+/// What a student reads about the verdict is what the verdict follows from: the tolerances and
+/// accepted ranges of the manifest, under every task's instructions.
+#[test]
+fn every_task_states_how_it_is_judged() {
+    let grader = Grader::new(gpu(), &workspace_root()).unwrap();
+    for task in grader.tasks() {
+        let text = task.judging();
+        for view in task.task.views.public.iter().chain(&task.task.views.hidden) {
+            for output in task.outputs_of(view) {
+                let tolerance = task.task.tolerance(*output);
+                assert!(text.contains(&format!("**{}**", output.name())), "{}: {text}", task.task.id);
+                assert!(text.contains(&output.unit().show(tolerance.pixel)), "{}: {text}", task.task.id);
+            }
+        }
+    }
+    let bias = grader.tasks().iter().find(|t| t.task.id == "shadow-2.4").unwrap().judging();
+    assert!(bias.contains("`shadow.bias` may be any value from 0.0005 to 0.003 (the scene's is 0.001)"), "{bias}");
+    let lookup = grader.tasks().iter().find(|t| t.task.id == "envmap-3.3").unwrap().judging();
+    assert!(lookup.contains("mipmapping on (M)") && lookup.contains("16x anisotropic"), "{lookup}");
+}

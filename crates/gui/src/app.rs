@@ -244,8 +244,8 @@ impl Workbench {
         let lab_changed = self.tasks[index].lab() != self.task().lab() || self.status == ShaderStatus::Loading;
         self.selected = index;
         let path = self.options.root.join("tasks").join(&self.task().task.instructions);
-        self.instructions =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| format!("cannot read {}: {e}", path.display()));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| format!("cannot read {}: {e}", path.display()));
+        self.instructions = format!("{text}\n\n{}", self.task().judging());
         self.camera = FlyCamera::from_scene(&self.task().scene.camera);
         self.sampling = self.task().scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
         self.pcf = self.task().task.pcf;

@@ -1,0 +1,275 @@
+//! Solutions and mistakes written the way students write them rather than the way the mutation
+//! catalogue does, one per way a grader can go wrong on work nobody wrote down beforehand: a
+//! helper type, a bias anywhere in the range the task allows, a valid interpolation order, a
+//! lookup that ignores the lab's M key, two mistakes that draw the same picture, and a scene
+//! edited between two gradings into one cache. Each is graded through the command, as an
+//! instructor runs it.
+
+mod common;
+
+use common::copy_dir;
+use shadelab_render::workspace_root;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-unwritten-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A submission: the reference with `function` in `lab/file` replaced by `code` (which may
+/// declare more items after it).
+fn submission(name: &str, file: &str, function: &str, code: &str) -> PathBuf {
+    let dir = scratch(name);
+    copy_dir(&workspace_root().join("solutions"), &dir);
+    let path = dir.join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let start = text.find(&format!("fn {function}(")).unwrap_or_else(|| panic!("no fn {function} in {file}"));
+    // The function ends at the first line that is a lone `}` after its start.
+    let end = start + text[start..].find("\n}\n").unwrap() + 3;
+    std::fs::write(&path, format!("{}{code}\n{}", &text[..start], &text[end..])).unwrap();
+    dir
+}
+
+/// Grades `dir` on `task` (hidden views too) with extra arguments; the report's task entry.
+fn grade(dir: &Path, task: &str, extra: &[&str]) -> serde_json::Value {
+    let json = dir.join("report.json");
+    let output = Command::new(env!("CARGO_BIN_EXE_shadelab-grade"))
+        .arg(dir)
+        .args(["--tasks", task, "--json"])
+        .arg(&json)
+        .args(extra)
+        .output()
+        .unwrap();
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(&json)
+            .unwrap_or_else(|e| panic!("no report ({e}): {}", String::from_utf8_lossy(&output.stderr))),
+    )
+    .unwrap();
+    report["tasks"][0].clone()
+}
+
+fn passed(task: &serde_json::Value) -> bool {
+    task["passed"] == true
+}
+
+#[test]
+fn a_task_function_with_its_own_struct_alias_and_constants_is_graded() {
+    let dir = submission(
+        "helpers",
+        "shadow/shadow.wgsl",
+        "shadow_coefficient",
+        "fn shadow_coefficient(coords: vec3<f32>) -> f32 {
+    let probe = Probe(coords.xy, coords.z - shadow.bias);
+    if !inside(probe.uv) || coords.z > FAR {
+        return LIT;
+    }
+    let stored: Depth = textureSampleLevel(shadow_map, shadow_sampler, probe.uv, 0.0).r;
+    return select(LIT, SHADOWED, probe.depth > stored);
+}
+
+alias Depth = f32;
+struct Probe {
+    uv: vec2<f32>,
+    depth: Depth,
+}
+const LIT: f32 = 1.0;
+const SHADOWED: f32 = 0.0;
+override FAR: f32 = 1.0;
+
+fn inside(uv: vec2<f32>) -> bool {
+    return all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
+}",
+    );
+    let task = grade(&dir, "shadow-2.4", &[]);
+    assert!(passed(&task), "{task:#}");
+}
+
+#[test]
+fn a_helper_named_like_the_frameworks_own_is_a_clear_error() {
+    let dir = submission(
+        "clash",
+        "shadow/shadow.wgsl",
+        "shade",
+        "fn shade(ambient: vec3<f32>, diffuse: vec3<f32>, specular: vec3<f32>, emission: vec3<f32>, shadow_coeff: f32) -> vec3<f32> {
+    return ambient + shadow_coeff * (diffuse + specular) + emission + DONT_CARE * 0.0;
+}
+const DONT_CARE: vec3<f32> = vec3<f32>(0.0);",
+    );
+    let task = grade(&dir, "shadow-2.5", &[]);
+    let error = task["error"].as_str().unwrap_or_default();
+    assert!(
+        error.contains("`DONT_CARE`") && error.contains("shadow_term.wgsl") && error.contains("another name"),
+        "{task:#}"
+    );
+}
+
+/// The instructions allow any bias from 5e-4 to 3e-3; both ends pass, as does the scene's,
+/// and values outside fail.
+#[test]
+fn any_bias_in_the_stated_range_passes_and_none_outside() {
+    let with_bias = |name: &str, bias: &str| {
+        submission(
+            name,
+            "shadow/shadow.wgsl",
+            "shadow_coefficient",
+            &format!(
+                "fn shadow_coefficient(coords: vec3<f32>) -> f32 {{
+    if any(coords.xy < vec2<f32>(0.0)) || any(coords.xy > vec2<f32>(1.0)) || coords.z > 1.0 {{
+        return 1.0;
+    }}
+    let stored = textureLoad(shadow_map, vec2<i32>(coords.xy * vec2<f32>(textureDimensions(shadow_map))), 0).r;
+    return step(coords.z - {bias}, stored);
+}}"
+            ),
+        )
+    };
+    for (bias, expected) in [("0.0005", true), ("0.003", true), ("0.0002", false), ("0.008", false)] {
+        let task = grade(&with_bias(&format!("bias-{bias}"), bias), "shadow-2.4", &[]);
+        assert_eq!(passed(&task), expected, "bias {bias}: {task:#}");
+    }
+}
+
+/// Normalising the ray per vertex and interpolating the unit vectors is a valid order of
+/// operations; the direction it gives differs from the reference's by hundredths of a degree.
+#[test]
+fn a_camera_ray_normalised_per_vertex_passes() {
+    let dir = submission(
+        "normalised-ray",
+        "envmap/envmap.wgsl",
+        "camera_ray_world",
+        "fn camera_ray_world(eye_position: vec3<f32>, inv_view: mat4x4<f32>) -> vec3<f32> {
+    let r = mat3x3<f32>(inv_view[0].xyz, inv_view[1].xyz, inv_view[2].xyz);
+    return normalize(r * eye_position);
+}",
+    );
+    let task = grade(&dir, "envmap-3.1", &[]);
+    assert!(passed(&task), "{task:#}");
+    for view in task["views"].as_array().unwrap() {
+        assert!(view["max_error"].as_f64().unwrap() < 0.5, "{view:#}");
+    }
+}
+
+/// Reading level 0 explicitly ignores the lab's M key; views with mipmaps on catch it.
+#[test]
+fn a_lookup_that_ignores_mipmapping_fails() {
+    let dir = submission(
+        "level-zero",
+        "envmap/envmap.wgsl",
+        "environment_colour",
+        "fn environment_colour(direction: vec3<f32>) -> vec4<f32> {
+    let colour = textureSampleLevel(environment, environment_sampler, normalize(direction), 0.0);
+    return colour;
+}",
+    );
+    let task = grade(&dir, "envmap-3.3", &[]);
+    assert!(!passed(&task), "{task:#}");
+    let failing: Vec<&str> = task["views"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| v["passed"] == false)
+        .map(|v| v["view"].as_str().unwrap())
+        .collect();
+    assert!(!failing.is_empty() && failing.iter().all(|v| v.contains("mipmaps")), "{failing:?}");
+}
+
+/// Two different mistakes that draw the same picture get a description of the picture, not
+/// the name of one of them.
+#[test]
+fn a_picture_many_mistakes_draw_names_no_single_cause() {
+    // The inverse of the view matrix: the light's camera-to-world transform.
+    let dir = submission(
+        "inverse-view",
+        "shadow/light.wgsl",
+        "light_view_matrix",
+        "fn light_view_matrix(eye: vec3<f32>, center: vec3<f32>, up: vec3<f32>) -> mat4x4<f32> {
+    let f = normalize(center - eye);
+    let r = normalize(cross(f, up));
+    let u = cross(r, f);
+    return mat4x4<f32>(vec4<f32>(r, 0.0), vec4<f32>(u, 0.0), vec4<f32>(-f, 0.0), vec4<f32>(eye, 1.0));
+}",
+    );
+    let task = grade(&dir, "shadow-1.1", &[]);
+    assert!(!passed(&task));
+    let diagnosis = &task["diagnosis"];
+    assert_eq!(diagnosis["kind"], "observation", "{diagnosis:#}");
+    assert!(diagnosis["observation"].as_str().unwrap().contains("depth map is empty"), "{diagnosis:#}");
+
+    // Depth stored reversed: nothing is in shadow, as without the perspective divide.
+    let dir = submission(
+        "reversed-depth",
+        "shadow/shadow.wgsl",
+        "shadow_map_coords",
+        "fn shadow_map_coords(light_clip: vec4<f32>) -> vec3<f32> {
+    let ndc = light_clip.xyz / light_clip.w;
+    return vec3<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5, 1.0 - ndc.z);
+}",
+    );
+    let task = grade(&dir, "shadow-2.3", &[]);
+    assert!(!passed(&task));
+    let diagnosis = &task["diagnosis"];
+    assert_eq!(diagnosis["kind"], "observation", "{diagnosis:#}");
+    assert!(diagnosis["observation"].as_str().unwrap().contains("nothing is in shadow"), "{diagnosis:#}");
+    let candidates: Vec<&str> =
+        diagnosis["candidates"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
+    assert!(candidates.len() >= 2 && candidates.iter().any(|c| c.contains("perspective divide")), "{candidates:?}");
+}
+
+/// Renders are cached by what determines them: a scene edited between two gradings into the
+/// same cache folder is rendered anew, and so is one whose mesh changed.
+#[test]
+fn an_edited_scene_or_asset_is_rendered_anew_not_served_from_the_cache() {
+    let root = scratch("root");
+    for folder in ["tasks", "solutions", "assets", "shaders"] {
+        copy_dir(&workspace_root().join(folder), &root.join(folder));
+    }
+    let cache = scratch("cache");
+    let files = || std::fs::read_dir(&cache).unwrap().count();
+    let run =
+        |sub: &Path| grade(sub, "shadow-2.4", &["--root", root.to_str().unwrap(), "--cache", cache.to_str().unwrap()]);
+
+    // A student who hard-codes the scene's bias, 0.001.
+    let student = submission(
+        "hard-coded",
+        "shadow/shadow.wgsl",
+        "shadow_coefficient",
+        "fn shadow_coefficient(coords: vec3<f32>) -> f32 {
+    if any(coords.xy < vec2<f32>(0.0)) || any(coords.xy > vec2<f32>(1.0)) || coords.z > 1.0 {
+        return 1.0;
+    }
+    let stored = textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0.0).r;
+    return select(1.0, 0.0, coords.z - 0.001 > stored);
+}",
+    );
+    assert!(passed(&run(&student)));
+    let first = files();
+    assert!(first > 0, "the reference renders are kept");
+    assert!(passed(&run(&student)));
+    assert_eq!(files(), first, "the same scene is served from the cache");
+
+    // The instructor moves the task's range: hard-coding 0.001 is now outside it.
+    let manifest = root.join("tasks/shadow-2.4.json");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    std::fs::write(
+        &manifest,
+        text.replace("\"from\": 0.0005", "\"from\": 0.01").replace("\"to\": 0.003", "\"to\": 0.02"),
+    )
+    .unwrap();
+    let scene = root.join("tasks/scenes/shadow.json");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(&scene, text.replace("\"bias\": 0.001", "\"bias\": 0.015")).unwrap();
+    let task = run(&student);
+    assert!(!passed(&task), "the reference re-rendered with the new bias: {task:#}");
+    let second = files();
+    assert!(second > first, "new renders for the new scene");
+
+    // Any change to a mesh file's bytes changes the key too.
+    let mesh = root.join("assets/meshes/plane.obj");
+    let text = std::fs::read_to_string(&mesh).unwrap();
+    std::fs::write(&mesh, format!("{text}# edited\n")).unwrap();
+    run(&student);
+    assert!(files() > second, "new renders for the new mesh");
+}
