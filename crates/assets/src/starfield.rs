@@ -112,20 +112,58 @@ mod tests {
         p.0.iter().map(|&c| c as f32).sum::<f32>() / (3.0 * 255.0)
     }
 
+    /// Along every one of the cube's twelve edges (each seen from both faces), a border texel
+    /// differs from the texel across the edge about as much as neighbouring texels differ on
+    /// either side of it: the sum of differences across the edge is at most 2.5 times the mean
+    /// of the two faces' sums one texel in, plus a little for the empty poles (measured: at
+    /// most 1.9 times, where both sums are under 1).
     #[test]
-    fn faces_meet_without_seams() {
+    fn faces_meet_without_seams_along_all_twelve_edges() {
         let size = 128;
         let faces = faces(size);
-        // Along the +Z / +X edge, the last column of +Z and the first of +X see (almost) the
-        // same directions; their difference must be no larger than between neighbouring
-        // columns inside one face.
-        let seam: f32 = (0..size)
-            .map(|y| (luminance(faces[4].get_pixel(size - 1, y)) - luminance(faces[0].get_pixel(0, y))).abs())
-            .sum();
-        let inside: f32 = (0..size)
-            .map(|y| (luminance(faces[4].get_pixel(size - 2, y)) - luminance(faces[4].get_pixel(size - 1, y))).abs())
-            .sum();
-        assert!(seam <= 2.0 * inside + 0.5, "seam {seam} vs inside {inside}");
+        let at = |face: usize, (x, y): (u32, u32)| luminance(faces[face].get_pixel(x, y));
+        let coord = |i: f32| 2.0 * (i + 0.5) / size as f32 - 1.0;
+        let texel = |c: f32| (((c + 1.0) * 0.5 * size as f32) - 0.5).round().clamp(0.0, size as f32 - 1.0) as u32;
+        let across = |face: usize, s: f32, t: f32| {
+            let (other, s2, t2) = cube::face_coords(cube::direction(face, s, t));
+            assert_ne!(other, face, "past the edge is another face");
+            (other, (texel(s2), texel(t2)))
+        };
+        let last = size - 1;
+        let mut worst: f32 = 0.0;
+        let mut sides = 0;
+        for face in 0..6 {
+            // Per side: the border texel, its inward neighbour, and points a half and one and a
+            // half texels past the edge (the border texel across it and that one's neighbour).
+            let side = |k: usize, i: u32| {
+                let (n, f) = (i as f32, size as f32);
+                match k {
+                    0 => ((0, i), (1, i), [-1.0, -2.0].map(|p| (coord(p), coord(n)))),
+                    1 => ((last, i), (last - 1, i), [0.0, 1.0].map(|p| (coord(f + p), coord(n)))),
+                    2 => ((i, 0), (i, 1), [-1.0, -2.0].map(|p| (coord(n), coord(p)))),
+                    _ => ((i, last), (i, last - 1), [0.0, 1.0].map(|p| (coord(n), coord(f + p)))),
+                }
+            };
+            for k in 0..4 {
+                let (mut seam, mut here, mut there) = (0.0, 0.0, 0.0);
+                for i in 2..last - 1 {
+                    let (border, inner, [(s1, t1), (s2, t2)]) = side(k, i);
+                    let (other, across_border) = across(face, s1, t1);
+                    let (other2, across_inner) = across(face, s2, t2);
+                    assert_eq!(other, other2);
+                    seam += (at(face, border) - at(other, across_border)).abs();
+                    here += (at(face, border) - at(face, inner)).abs();
+                    there += (at(other, across_border) - at(other, across_inner)).abs();
+                }
+                let inside = (here + there) / 2.0;
+                println!("face {face}: seam {seam:.2}, one texel in {here:.2} and {there:.2}");
+                worst = worst.max(seam / inside.max(1e-3));
+                assert!(seam <= 2.5 * inside + 0.25, "face {face}: seam {seam} against {here} and {there} inside");
+                sides += 1;
+            }
+        }
+        println!("largest seam / inside: {worst:.2}");
+        assert_eq!(sides, 24, "12 edges, each from both of its faces");
     }
 
     #[test]

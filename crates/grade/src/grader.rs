@@ -37,6 +37,9 @@ pub struct GradeOptions {
     /// Verdicts only: do not render the known mistakes to find hints (the workbench's live
     /// task status).
     pub skip_hints: bool,
+    /// Do not render the student's whole code together (`combined` in the report), which no
+    /// verdict depends on: for tools that read verdicts only.
+    pub skip_combined: bool,
 }
 
 #[derive(Clone)]
@@ -95,8 +98,8 @@ pub struct Grader {
     references: HashMap<Lab, Variant>,
     /// A renderer per scene content and side, with the key of the variant it has loaded.
     renderers: HashMap<(ContentKey, Side), (Renderer, Option<ContentKey>)>,
-    /// Renders by content key: references are made once per run, however many submissions,
-    /// and so are renders of known mistakes.
+    /// Reference and known-mistake renders by content key: made once per run, however many
+    /// submissions.
     cache: HashMap<ContentKey, Result<Rendered, Vec<String>>>,
     /// Content keys of asset files, read once.
     assets: HashMap<PathBuf, ContentKey>,
@@ -180,6 +183,11 @@ impl Grader {
         }
     }
 
+    /// The adapter the submissions render on.
+    pub fn adapter_summary(&self) -> String {
+        self.gpu.summary().to_string()
+    }
+
     pub fn tasks(&self) -> &[LoadedTask] {
         &self.tasks
     }
@@ -195,16 +203,7 @@ impl Grader {
             .filter(|t| options.only.is_empty() || options.only.contains(&t.task.id))
             .cloned()
             .collect();
-        let mut reports = Vec::new();
-        for task in &tasks {
-            let mut report = self.grade_task(task, submission, options);
-            if let Some(why) = self.replace_lost_devices() {
-                report.passed = false;
-                report.score = 0.0;
-                report.error = Some(format!("the graphics device was lost while this task was graded ({why})"));
-            }
-            reports.push(report);
-        }
+        let reports = tasks.iter().map(|task| self.grade_task(task, submission, options)).collect();
         let mut adapter = self.gpu.summary().to_string();
         if let Some(reference) = &self.reference_gpu {
             adapter = format!("{adapter}; reference on {}", reference.summary());
@@ -212,7 +211,24 @@ impl Grader {
         Report { submission: submission.root().display().to_string(), adapter, tasks: reports }
     }
 
-    fn grade_task(&mut self, task: &LoadedTask, submission: &Submission, options: &GradeOptions) -> TaskReport {
+    /// Grades one task, which may be one of [`Grader::tasks`] with views added (the variant
+    /// generator probes with more views than a task has).
+    pub fn grade_task(&mut self, task: &LoadedTask, submission: &Submission, options: &GradeOptions) -> TaskReport {
+        let mut report = self.grade_task_on_device(task, submission, options);
+        if let Some(why) = self.replace_lost_devices() {
+            report.passed = false;
+            report.score = 0.0;
+            report.error = Some(format!("the graphics device was lost while this task was graded ({why})"));
+        }
+        report
+    }
+
+    fn grade_task_on_device(
+        &mut self,
+        task: &LoadedTask,
+        submission: &Submission,
+        options: &GradeOptions,
+    ) -> TaskReport {
         let t = &task.task;
         let mut report = TaskReport {
             id: t.id.clone(),
@@ -242,7 +258,7 @@ impl Grader {
         // The student's whole lab, for the diagnostics (they point into the student's own
         // files) and the combined render.
         let combined = match CheckedPrograms::check(&student) {
-            Ok(_) => Some(Variant::new(student.clone(), lab)),
+            Ok(_) => (!options.skip_combined).then(|| Variant::new(student.clone(), lab)),
             Err(diagnostics) => {
                 report.diagnostics = diagnostics.iter().map(ToString::to_string).collect();
                 None
@@ -265,7 +281,7 @@ impl Grader {
                 let envelope = self.envelope(task, view, output);
                 let mut references = Vec::new();
                 for shot in &envelope {
-                    match self.render_persistent(&reference_variant, shot) {
+                    match self.reference_render(&reference_variant, shot) {
                         Ok(r) => references.push(r),
                         Err(e) => {
                             report.error = Some(format!("the reference does not render: {}", e.join("; ")));
@@ -434,7 +450,7 @@ impl Grader {
             // Stops at the first view the mistake does not reproduce.
             let matches = student.iter().all(|(view, output, background, rendered)| {
                 let shot = self.envelope(task, view, *output).swap_remove(0);
-                self.render_persistent(&variant, &shot).is_ok_and(|m| {
+                self.reference_render(&variant, &shot).is_ok_and(|m| {
                     let tolerance = task.task.tolerance(*output);
                     metric::compare(*output, &[&m.image], &rendered.image, &tolerance, *background).scores.passed
                 })
@@ -463,9 +479,11 @@ impl Grader {
         }
     }
 
-    /// [`Grader::render`], also kept on disk when the grader has a cache folder: for the
-    /// reference and the known mistakes, which every submission of a class needs.
-    fn render_persistent(&mut self, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
+    /// A render of the reference or of a known mistake, which every submission of a class
+    /// needs: kept in memory for the grader's life and, when it has a cache folder, on disk.
+    /// Student renders are not kept: each is needed once, and a long session (the workbench
+    /// grading after every save, the variant generator) would otherwise grow without bound.
+    fn reference_render(&mut self, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
         let (gpu, side) = self.adapter(Side::Reference);
         let key = render_key(gpu, variant, shot);
         if let Some(hit) = self.cache.get(&key) {
@@ -486,23 +504,14 @@ impl Grader {
                 log::warn!("cannot keep a render in {}: {e}", file.display());
             }
         }
-        result
-    }
-
-    /// Renders (or recalls) `variant` for one shot on `side`'s adapter.
-    fn render(&mut self, side: Side, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
-        let (gpu, side) = self.adapter(side);
-        let key = render_key(gpu, variant, shot);
-        if let Some(hit) = self.cache.get(&key) {
-            return hit.clone();
-        }
-        let result = self.render_uncached(side, variant, shot);
         self.cache.insert(key, result.clone());
         result
     }
 
-    fn render_uncached(&mut self, side: Side, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
-        let gpu = self.adapter(side).0.clone();
+    /// Renders `variant` for one shot on `side`'s adapter.
+    fn render(&mut self, side: Side, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
+        let (gpu, side) = self.adapter(side);
+        let gpu = gpu.clone();
         let (renderer, loaded) = match self.renderers.entry((shot.scene_key, side)) {
             std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
             std::collections::hash_map::Entry::Vacant(slot) => {

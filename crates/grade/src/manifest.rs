@@ -205,6 +205,12 @@ pub struct Tolerance {
     pub mean: f32,
 }
 
+/// A share as a percentage with no more digits than it has: 0.002 as "0.2".
+fn percent(share: f32) -> String {
+    let text = format!("{:.3}", f64::from(share) * 100.0);
+    text.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
 fn default_size() -> [u32; 2] {
     [256, 192]
 }
@@ -252,7 +258,7 @@ impl LoadedTask {
         let mut text = format!(
             "### How this task is judged\n\nYour task's functions are put into the reference (so that other tasks \
              cannot fail this one) and rendered from {} views that Check runs and {} more the grader adds \
-             (other light angles, cameras and scenes). Every view must pass:\n\n",
+             (other cameras, light angles and scenes). Every view must pass:\n\n",
             t.views.public.len(),
             t.views.hidden.len()
         );
@@ -276,7 +282,7 @@ impl LoadedTask {
                  may differ, and the mean error may be at most {}.\n",
                 output.name(),
                 unit.show(tol.pixel),
-                f64::from(tol.fraction) * 100.0,
+                percent(tol.fraction),
                 unit.show(tol.mean),
             ));
         }

@@ -5,9 +5,29 @@ mod common;
 
 use common::copy_dir;
 
+use indicatif::ProgressBar;
+use shadelab_grade::batch::{self, BatchOptions, Outcome};
 use shadelab_render::workspace_root;
 use std::path::PathBuf;
-use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// The program each submission is graded by: the grader itself, except for the folder named
+/// `loops-forever`, whose child never finishes on any machine (it sleeps for an hour), so the
+/// time limit is what ends it.
+fn grader_that_hangs_on_loops_forever(dir: &std::path::Path) -> PathBuf {
+    let script = dir.join("grade-or-hang");
+    std::fs::write(
+        &script,
+        format!(
+            "#!/bin/sh\ncase \"$1\" in *loops-forever*) exec sleep 3600;; esac\nexec '{}' \"$@\"\n",
+            env!("CARGO_BIN_EXE_shadelab-grade")
+        ),
+    )
+    .unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&script, std::fs::Permissions::from_mode(0o755)).unwrap();
+    script
+}
 
 #[test]
 fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
@@ -18,22 +38,32 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
     copy_dir(&root.join("solutions"), &class.join("ada"));
     copy_dir(&root.join("shaders"), &class.join("Grace Hopper"));
     copy_dir(&root.join("solutions"), &class.join("loops-forever"));
-    let hang = class.join("loops-forever/shadow/shadow.wgsl");
-    let text = std::fs::read_to_string(&hang).unwrap().replace(
-        "    return ambient + shadow_coeff * (diffuse + specular) + emission;",
-        "    var i = 0u;\n    loop {\n        i = i + shadow.pcf_enabled;\n        if i == 0xffffffu { break; }\n    }\n    return ambient + shadow_coeff * (diffuse + specular) + emission + vec3<f32>(f32(i) * 1e-30);",
-    );
-    std::fs::write(&hang, text).unwrap();
     std::fs::create_dir_all(class.join("mallory/shadow")).unwrap();
     std::os::unix::fs::symlink("/etc/passwd", class.join("mallory/shadow/light.wgsl")).unwrap();
     std::fs::write(class.join("not-a-folder.txt"), "ignored").unwrap();
 
-    let status = Command::new(env!("CARGO_BIN_EXE_shadelab-grade"))
-        .args(["--batch", class.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .args(["--tasks", "shadow-2.5,envmap-3.3", "--public", "--timeout", "20", "--jobs", "2"])
-        .status()
-        .unwrap();
-    assert_eq!(status.code(), Some(1), "some students fail");
+    // An honest submission takes a few seconds here (see the printed times); the limit is
+    // well above that and the hanging one never ends by itself.
+    let timeout = Duration::from_secs(30);
+    let options = BatchOptions {
+        root: class.clone(),
+        out: out.clone(),
+        jobs: 2,
+        timeout,
+        child_args: ["--tasks", "shadow-2.5,envmap-3.3", "--public"].map(String::from).to_vec(),
+    };
+    let started = Instant::now();
+    let results = batch::run(&grader_that_hangs_on_loops_forever(&base), &options, &ProgressBar::hidden()).unwrap();
+    for r in &results {
+        println!("{:<14} {:.1} s {:?}", r.name, r.seconds, std::mem::discriminant(&r.outcome));
+    }
+    let hung = results.iter().find(|r| r.name == "loops-forever").unwrap();
+    assert!(matches!(hung.outcome, Outcome::Timeout), "{:?}", hung.outcome);
+    assert!(hung.seconds >= timeout.as_secs_f64() && hung.seconds < timeout.as_secs_f64() + 5.0, "{}", hung.seconds);
+    for r in results.iter().filter(|r| r.name != "loops-forever") {
+        assert!(r.seconds < timeout.as_secs_f64() / 2.0, "{} took {:.1} s, near the limit", r.name, r.seconds);
+    }
+    assert!(started.elapsed() < Duration::from_secs(120));
 
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();

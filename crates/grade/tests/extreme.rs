@@ -66,7 +66,8 @@ fn a_light_straight_above_the_caster_gives_its_shadow_below_it() {
     finite_renders(&scene);
     let (_, pixels, false_shadow, missing) = judged("light above", &scene);
     assert!(pixels > 10_000);
-    assert!(((false_shadow + missing) as f64) < 0.01 * pixels as f64);
+    // Measured on lavapipe: 7 false and 13 missing of 26 187; the bound is three times that.
+    assert!(false_shadow + missing <= 60, "{false_shadow} + {missing} of {pixels}");
 }
 
 #[test]
@@ -74,12 +75,14 @@ fn a_low_sun_keeps_acne_bounded() {
     // The floor grazes the light (n.l < 0.1) and is not judged at 1 and 5 degrees; the
     // figure's sides are. Shadows longer than the light's frustum are cut off by the policy
     // (outside the frustum is lit), so only false shadow is bounded here.
-    for (name, bound) in [("sun-1deg", 0.02), ("sun-5deg", 0.02), ("sun-30deg", 0.01)] {
+    // Measured on lavapipe: 2, 3 and 3 false-shadow pixels of about 24 000; the bound is a
+    // few times that, far below the hundreds acne gives.
+    for name in ["sun-1deg", "sun-5deg", "sun-30deg"] {
         let scene = extreme(name);
         finite_renders(&scene);
         let (_, pixels, false_shadow, _) = judged(name, &scene);
-        assert!(pixels > 1_000, "{name}");
-        assert!((false_shadow as f64) < bound * pixels as f64, "{name}: {false_shadow} of {pixels}");
+        assert!(pixels > 20_000, "{name}");
+        assert!(false_shadow <= 12, "{name}: {false_shadow} of {pixels}");
     }
 }
 
@@ -111,8 +114,9 @@ fn a_caster_straddling_the_near_plane_neither_breaks_nor_floods_the_map() {
     // What is nearer the light than its near plane is not in the map and casts no shadow
     // (missing shadow under the head); nothing else goes wrong.
     assert!(pixels > 10_000);
-    assert!((false_shadow as f64) < 0.01 * pixels as f64, "{false_shadow} false shadow of {pixels}");
-    assert!(missing > 0, "the clipped head casts no shadow");
+    // Measured: 5 false shadow (acne) and 218 missing (the head's shadow) of 24 941.
+    assert!(false_shadow <= 20, "{false_shadow} false shadow of {pixels}");
+    assert!((100..=400).contains(&missing), "the clipped head casts no shadow: {missing} missing");
 }
 
 #[test]
@@ -151,11 +155,14 @@ fn a_16_texel_map_is_coarse_and_an_8192_one_is_exact() {
     let coarse = extreme("map-16");
     finite_renders(&coarse);
     let (_, pixels, false_shadow, missing) = judged("16x16", &coarse);
-    assert!(((false_shadow + missing) as f64) < 0.25 * pixels as f64);
+    // Measured: 189 + 57 of 24 154 (1%); coarse, not broken: under 2%, and not exact.
+    assert!(((false_shadow + missing) as f64) < 0.02 * pixels as f64, "{false_shadow} + {missing} of {pixels}");
+    assert!(false_shadow + missing > 50, "a 16-texel map cannot be exact: {false_shadow} + {missing}");
     let fine = extreme("map-8192");
     finite_renders(&fine);
     let (_, pixels, false_shadow, missing) = judged("8192x8192", &fine);
-    assert!(((false_shadow + missing) as f64) < 0.001 * pixels as f64, "{false_shadow} + {missing} of {pixels}");
+    // Measured: none of 24 154.
+    assert!(false_shadow + missing <= 5, "{false_shadow} + {missing} of {pixels}");
 }
 
 fn flip_mean(a: &FloatImage, b: &FloatImage) -> f32 {
@@ -168,15 +175,17 @@ fn an_extreme_camera_range_and_a_far_origin_change_nothing_visible() {
     let (range, _) = finite_renders(&extreme("camera-range"));
     let mean = flip_mean(&normal, &range);
     println!("camera near 1e-4, far 1e5: FLIP mean {mean:.5} against near 0.01, far 100");
-    assert!(mean < 0.01);
+    // Measured: under 0.00001.
+    assert!(mean < 0.0005, "{mean}");
 
     // Host matrices in f64 with rigid view inverses: 1e4 units out, the picture is the same.
     let (far, far_term) = finite_renders(&extreme("far-from-origin"));
     let mean = flip_mean(&normal, &far);
     let differing = normal_term.pixels.iter().zip(&far_term.pixels).filter(|(a, b)| (a[0] - b[0]).abs() > 0.5).count();
     println!("1e4 units from the origin: FLIP mean {mean:.5}, {differing} shadow-term pixels differ");
-    assert!(mean < 0.01);
-    assert!((differing as f64) < 0.005 * normal_term.pixels.len() as f64);
+    // Measured: FLIP 0.00001 and one shadow-term pixel of 120 000.
+    assert!(mean < 0.0005, "{mean}");
+    assert!(differing <= 10, "{differing} shadow-term pixels differ");
     let state = FrameState::at(&extreme("far-from-origin"), TIME, 4.0 / 3.0).unwrap();
     let rigid = state.view * state.inv_view;
     assert!(rigid.abs_diff_eq(DMat4::IDENTITY, 1e-9), "the view inverse is exact: {rigid}");

@@ -1,19 +1,26 @@
 //! The grader as instructors run it: verdicts on the reference and the handout, isolation
 //! between tasks, hostile submissions, reports and images.
 
+mod common;
+
 use shadelab_grade::{GradeOptions, Grader, Submission};
-use shadelab_render::{Gpu, Lab, workspace_root};
+use shadelab_render::{Gpu, Lab, wgpu, workspace_root};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
     GPU.get_or_init(|| Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)"))
 }
 
+/// A fresh folder of this test process's own: named by the process, the caller's name and a
+/// counter, so tests running in parallel never share one.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-grading-{}-{name}", std::process::id()));
+    static COUNT: AtomicUsize = AtomicUsize::new(0);
+    let n = COUNT.fetch_add(1, Ordering::SeqCst);
+    let dir = std::env::temp_dir().join(format!("shadelab-grading-{}-{n}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -30,7 +37,7 @@ fn copy_solutions(to: &Path) {
 }
 
 fn grade_cli(args: &[&str]) -> (Option<i32>, String, serde_json::Value) {
-    let json = scratch(&format!("json-{}", args.len())).join("report.json");
+    let json = scratch("json").join("report.json");
     let output =
         Command::new(env!("CARGO_BIN_EXE_shadelab-grade")).args(args).arg("--json").arg(&json).output().unwrap();
     let report = std::fs::read_to_string(&json).map(|t| serde_json::from_str(&t).unwrap()).unwrap_or_default();
@@ -88,8 +95,10 @@ fn a_wrong_task_fails_only_itself() {
 
     let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
     let only: Vec<String> = ["shadow-1.1", "shadow-2.1", "shadow-2.4"].map(String::from).to_vec();
-    let report = grader
-        .grade(&Submission::open(&dir).unwrap(), &GradeOptions { hidden: true, only, out: None, skip_hints: false });
+    let report = grader.grade(
+        &Submission::open(&dir).unwrap(),
+        &GradeOptions { hidden: true, only, out: None, skip_hints: false, skip_combined: false },
+    );
     let task = |id: &str| report.tasks.iter().find(|t| t.id == id).unwrap();
     assert!(!task("shadow-1.1").passed);
     assert!(
@@ -149,7 +158,13 @@ fn extra_files_are_ignored() {
     std::fs::create_dir_all(dir.join("shadow/backup/old")).unwrap();
     std::os::unix::fs::symlink("/etc", dir.join("shadow/etc")).unwrap();
     let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
-    let options = GradeOptions { hidden: false, only: vec!["shadow-2.5".into()], out: None, skip_hints: true };
+    let options = GradeOptions {
+        hidden: false,
+        only: vec!["shadow-2.5".into()],
+        out: None,
+        skip_hints: true,
+        skip_combined: true,
+    };
     let report = grader.grade(&Submission::open(&dir).unwrap(), &options);
     assert!(report.all_passed(), "{}", report.table());
 }
@@ -164,6 +179,7 @@ fn a_lost_device_fails_the_task_it_happened_in_and_grading_carries_on() {
         only: vec!["shadow-2.5".into(), "envmap-3.3".into()],
         out: None,
         skip_hints: true,
+        skip_combined: true,
     };
     let first = scratch("lost-first");
     copy_solutions(&first);
@@ -183,27 +199,88 @@ fn a_lost_device_fails_the_task_it_happened_in_and_grading_carries_on() {
     assert!(next.passed, "the next task runs on a new device: {next:?}");
 }
 
+/// Every file under `dir`, with its size and modification time.
+fn tree(dir: &Path) -> std::collections::BTreeMap<PathBuf, (u64, std::time::SystemTime)> {
+    let mut files = std::collections::BTreeMap::new();
+    let mut stack = vec![dir.to_owned()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let meta = std::fs::symlink_metadata(entry.path()).unwrap();
+            if meta.is_dir() {
+                stack.push(entry.path());
+            } else {
+                files.insert(entry.path(), (meta.len(), meta.modified().unwrap()));
+            }
+        }
+    }
+    files
+}
+
+/// Images and reports go under `--out` and nowhere else, whatever the manifests and the class
+/// folders are called: task ids and view names with `..`, absolute paths and unicode, student
+/// folders with unicode and leading dashes. The submission, the checkout and the temporary
+/// folder are unchanged file for file.
 #[test]
-fn images_go_under_out_only() {
-    let out = scratch("out");
-    let root = workspace_root();
-    let (code, _, report) = grade_cli(&[
-        root.join("shaders").to_str().unwrap(),
-        "--tasks",
-        "shadow-2.5,envmap-3.3",
-        "--public",
+fn nothing_outside_out_is_written_whatever_the_names() {
+    let base = scratch("confined");
+    let root = base.join("checkout");
+    for folder in ["tasks", "solutions", "assets", "shaders"] {
+        common::copy_dir(&workspace_root().join(folder), &root.join(folder));
+    }
+    let manifest = root.join("tasks/shadow-2.5.json");
+    let mut task: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    task["id"] = "../../escape/2.5".into();
+    task["title"] = "/etc/passwd".into();
+    let names = ["../../../outside", "/tmp/absolute view", "Ωμέγα ✓ view/..", ".."];
+    for (view, name) in task["views"]["public"].as_array_mut().unwrap().iter_mut().zip(names) {
+        view["name"] = name.into();
+    }
+    std::fs::write(&manifest, serde_json::to_string_pretty(&task).unwrap()).unwrap();
+    let class = base.join("class");
+    for student in ["café ☕", "-rf", "..dots", "a/../b"] {
+        let folder = class.join(student.replace('/', "∕"));
+        common::copy_dir(&workspace_root().join("shaders"), &folder);
+    }
+    let submission = class.join("café ☕");
+    let tmp = base.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let before = [tree(&root), tree(&class), tree(&tmp)];
+
+    let out = base.join("out");
+    let run = |args: &[&str]| {
+        let status = Command::new(env!("CARGO_BIN_EXE_shadelab-grade"))
+            .args(args)
+            .args(["--root", root.to_str().unwrap(), "--tasks", "../../escape/2.5,envmap-3.3", "--public"])
+            .env("TMPDIR", &tmp)
+            .stdout(std::process::Stdio::null())
+            .status()
+            .unwrap();
+        assert_eq!(status.code(), Some(1), "{args:?}");
+    };
+    run(&[
+        submission.to_str().unwrap(),
         "--out",
-        out.to_str().unwrap(),
+        out.join("one").to_str().unwrap(),
+        "--json",
+        out.join("one.json").to_str().unwrap(),
     ]);
-    assert_eq!(code, Some(1));
-    let tasks = report["tasks"].as_array().unwrap();
-    assert_eq!(tasks.len(), 2);
-    for view in tasks.iter().flat_map(|t| t["views"].as_array().unwrap()) {
+    run(&["--batch", class.to_str().unwrap(), "--out", out.join("class").to_str().unwrap(), "--jobs", "2"]);
+
+    assert_eq!([tree(&root), tree(&class), tree(&tmp)], before, "something outside --out changed");
+    let out_canonical = out.canonicalize().unwrap();
+    let written = tree(&out);
+    assert!(written.len() > 20, "{} files", written.len());
+    for path in written.keys() {
+        let relative = path.strip_prefix(&out).unwrap();
+        assert!(relative.components().all(|c| matches!(c, std::path::Component::Normal(_))), "{}", path.display());
+        assert!(path.canonicalize().unwrap().starts_with(&out_canonical), "{}", path.display());
+    }
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("one.json")).unwrap()).unwrap();
+    for view in report["tasks"].as_array().unwrap().iter().flat_map(|t| t["views"].as_array().unwrap()) {
         assert_eq!(view["hidden"], false);
         for path in view["images"].as_array().unwrap() {
-            let path = PathBuf::from(path.as_str().unwrap());
-            assert!(path.starts_with(&out) && path.exists(), "{}", path.display());
-            let image = image::open(&path).unwrap();
+            let image = image::open(path.as_str().unwrap()).unwrap();
             assert_eq!((image.width(), image.height()), (256, 192));
         }
     }
@@ -238,4 +315,86 @@ fn every_task_states_how_it_is_judged() {
     assert!(bias.contains("`shadow.bias` may be any value from 0.0005 to 0.003 (the scene's is 0.001)"), "{bias}");
     let lookup = grader.tasks().iter().find(|t| t.task.id == "envmap-3.3").unwrap().judging();
     assert!(lookup.contains("mipmapping on (M)") && lookup.contains("16x anisotropic"), "{lookup}");
+}
+
+/// The reference rendered on another backend than the submission, a render cache shared by
+/// graders on two adapters (each keys its own renders), and the GL compiler refusing
+/// `textureSampleLevel` on a `texture_depth_2d` that Vulkan renders.
+#[test]
+fn backends_grade_alike_and_keep_their_own_cache_entries() {
+    let root = workspace_root();
+    let (code, stdout, report) = grade_cli(&[
+        root.join("solutions").to_str().unwrap(),
+        "--tasks",
+        "shadow-2.4,envmap-3.3",
+        "--reference-backend",
+        "gl",
+    ]);
+    assert_eq!(code, Some(0), "{stdout}");
+    let adapter = report["adapter"].as_str().unwrap();
+    assert!(adapter.contains("reference on") && adapter.contains("Gl"), "{adapter}");
+
+    let vulkan = Gpu::on(wgpu::Backends::VULKAN).expect("a Vulkan adapter");
+    let gl = Gpu::on(wgpu::Backends::GL).expect("a GL adapter (apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)");
+    let cache = scratch("shared-cache");
+    let count = || std::fs::read_dir(&cache).map_or(0, |d| d.count());
+    let options = GradeOptions {
+        hidden: true,
+        only: vec!["shadow-2.4".into()],
+        out: None,
+        skip_hints: true,
+        skip_combined: true,
+    };
+    let solutions = Submission::open(&root.join("solutions")).unwrap();
+    let mut on_vulkan = Grader::new(&vulkan, &root).unwrap().with_cache_dir(cache.clone());
+    assert!(on_vulkan.grade(&solutions, &options).all_passed());
+    let after_vulkan = count();
+    assert!(after_vulkan > 0);
+    let mut on_gl = Grader::new(&gl, &root).unwrap().with_cache_dir(cache.clone());
+    assert!(on_gl.grade(&solutions, &options).all_passed());
+    assert_eq!(count(), 2 * after_vulkan, "the GL grader made and kept its own reference renders");
+
+    let dir = scratch("depth-sample-level");
+    copy_solutions(&dir);
+    let file = dir.join("shadow/shadow.wgsl");
+    let text = std::fs::read_to_string(&file).unwrap().replace(
+        "let stored = textureSampleLevel(shadow_map, shadow_sampler, coords.xy, 0.0).r;",
+        "let stored = textureSampleLevel(shadow_map_depth, shadow_sampler, coords.xy, 0);",
+    );
+    std::fs::write(&file, text).unwrap();
+    let submission = Submission::open(&dir).unwrap();
+    let options = GradeOptions {
+        hidden: false,
+        only: vec!["shadow-2.4".into()],
+        out: None,
+        skip_hints: true,
+        skip_combined: true,
+    };
+    let vulkan_report = on_vulkan.grade(&submission, &options);
+    assert!(vulkan_report.all_passed(), "{}", vulkan_report.table());
+    let gl_report = on_gl.grade(&submission, &options);
+    let task = &gl_report.tasks[0];
+    assert!(!task.passed && task.error.is_some(), "{}", gl_report.table());
+    println!("GL: {:?} {:?}", task.error, task.diagnostics);
+}
+
+/// The size limit holds at its edge: a file of exactly 256 KiB is read, one byte more is not.
+#[test]
+fn the_file_size_limit_is_exact() {
+    use shadelab_grade::submission::MAX_FILE_BYTES;
+    let dir = scratch("size-limit");
+    copy_solutions(&dir);
+    let file = dir.join("shadow/light.wgsl");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let padded = |extra: u64| {
+        let mut t = text.clone();
+        t.push_str(&"/".repeat((MAX_FILE_BYTES - text.len() as u64 + extra) as usize));
+        t
+    };
+    std::fs::write(&file, padded(0)).unwrap();
+    let s = Submission::open(&dir).unwrap();
+    assert_eq!(s.file(Lab::Shadow, "light.wgsl").unwrap().text.len() as u64, MAX_FILE_BYTES);
+    std::fs::write(&file, padded(1)).unwrap();
+    let err = s.file(Lab::Shadow, "light.wgsl").unwrap_err();
+    assert!(err.message.contains(&format!("is {} bytes; the limit is {MAX_FILE_BYTES}", MAX_FILE_BYTES + 1)), "{err}");
 }

@@ -273,3 +273,73 @@ fn an_edited_scene_or_asset_is_rendered_anew_not_served_from_the_cache() {
     run(&student);
     assert!(files() > second, "new renders for the new mesh");
 }
+
+/// Known mistakes written otherwise than the catalogue writes them are told their hint, and
+/// only theirs; a mistake the catalogue does not know, whose picture says nothing in general,
+/// gets no diagnosis at all.
+#[test]
+fn a_known_mistake_in_other_words_gets_exactly_its_hint() {
+    let hint_of = |task: &str, name: &str| {
+        let path = workspace_root().join("tasks/mutations").join(task).join(format!("{name}.wgsl"));
+        let first = std::fs::read_to_string(path).unwrap().lines().next().unwrap().to_owned();
+        first.trim_start_matches("// wrong:").trim().to_owned()
+    };
+    let cases = [
+        (
+            "shadow-2.3",
+            "shadow/shadow.wgsl",
+            "shadow_map_coords",
+            "fn shadow_map_coords(light_clip: vec4<f32>) -> vec3<f32> {
+    let p = light_clip.xyz * (1.0 / light_clip.w);
+    return vec3<f32>(0.5 + 0.5 * p.x, 0.5 + 0.5 * p.y, p.z);
+}",
+            Some("wrong-v-not-flipped"),
+        ),
+        (
+            "shadow-2.5",
+            "shadow/shadow.wgsl",
+            "shade",
+            "fn shade(ambient: vec3<f32>, diffuse: vec3<f32>, specular: vec3<f32>, emission: vec3<f32>, shadow_coeff: f32) -> vec3<f32> {
+    let lit = diffuse * shadow_coeff;
+    return emission + ambient + lit + specular;
+}",
+            Some("wrong-diffuse-only"),
+        ),
+        (
+            "envmap-3.2",
+            "envmap/envmap.wgsl",
+            "lookup_direction",
+            "fn lookup_direction(camera_ray: vec3<f32>, world_normal: vec3<f32>, reflective: bool) -> vec3<f32> {
+    let r = normalize(camera_ray);
+    if reflective {
+        return reflect(normalize(world_normal), r);
+    }
+    return r;
+}",
+            Some("wrong-reflect-arguments-swapped"),
+        ),
+        (
+            "shadow-2.3",
+            "shadow/shadow.wgsl",
+            "shadow_map_coords",
+            "fn shadow_map_coords(light_clip: vec4<f32>) -> vec3<f32> {
+    let ndc = light_clip.xyz / light_clip.w;
+    return vec3<f32>(0.5 - 0.5 * ndc.x, 0.5 - 0.5 * ndc.y, ndc.z);
+}",
+            None,
+        ),
+    ];
+    for (k, (task, file, function, code, expected)) in cases.into_iter().enumerate() {
+        let dir = submission(&format!("reworded-{k}"), file, function, code);
+        let report = grade(&dir, task, &[]);
+        assert!(!passed(&report), "{task} #{k}");
+        match expected {
+            Some(name) => assert_eq!(
+                report["diagnosis"],
+                serde_json::json!({"kind": "cause", "hint": hint_of(task, name)}),
+                "{task} #{k}"
+            ),
+            None => assert!(report["diagnosis"].is_null(), "{task} #{k}: {:#}", report["diagnosis"]),
+        }
+    }
+}

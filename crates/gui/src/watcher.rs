@@ -13,15 +13,23 @@ pub const DEBOUNCE: Duration = Duration::from_millis(120);
 
 pub type Watcher = Debouncer<notify_debouncer_full::notify::RecommendedWatcher, RecommendedCache>;
 
-/// Calls `on_change` after WGSL files under `root` were created, changed, renamed or removed.
+/// Calls `on_change` after WGSL files under `root` were created, changed, renamed or removed,
+/// once their content differs from what the last call saw: an editor that deletes and
+/// re-creates a file, or saves it unchanged, costs no reload.
 pub fn watch(root: &Path, on_change: impl Fn() + Send + 'static) -> Result<Watcher, String> {
+    let folder = root.to_owned();
+    let mut seen = content_key(&folder);
     let mut debouncer = new_debouncer(DEBOUNCE, None, move |result: DebounceEventResult| match result {
         Ok(events) => {
             let relevant = events
                 .iter()
                 .any(|e| !e.kind.is_access() && e.paths.iter().any(|p| p.extension().is_some_and(|x| x == "wgsl")));
             if relevant {
-                on_change();
+                let now = content_key(&folder);
+                if now != seen {
+                    seen = now;
+                    on_change();
+                }
             }
         }
         Err(errors) => {
@@ -33,4 +41,28 @@ pub fn watch(root: &Path, on_change: impl Fn() + Send + 'static) -> Result<Watch
     .map_err(|e| format!("cannot watch {}: {e}", root.display()))?;
     debouncer.watch(root, RecursiveMode::Recursive).map_err(|e| format!("cannot watch {}: {e}", root.display()))?;
     Ok(debouncer)
+}
+
+/// A hash of every WGSL file under `root`: its path and bytes (a missing or unreadable file
+/// counts as absent).
+fn content_key(root: &Path) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut files = Vec::new();
+    let mut stack = vec![root.to_owned()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if entry.file_type().is_ok_and(|t| t.is_dir()) {
+                stack.push(path);
+            } else if path.extension().is_some_and(|x| x == "wgsl") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for file in files {
+        (file.to_string_lossy(), std::fs::read(&file).ok()).hash(&mut h);
+    }
+    h.finish()
 }

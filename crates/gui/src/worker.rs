@@ -319,13 +319,21 @@ impl State {
         let grader = self.grader()?;
         let only: Vec<String> = grader.tasks().iter().filter(|t| t.lab() == lab).map(|t| t.task.id.clone()).collect();
         let submission = Submission::open(shaders)?;
-        Ok(grader.grade(&submission, &GradeOptions { hidden: false, only, out: None, skip_hints: true }).tasks)
+        Ok(grader
+            .grade(&submission, &GradeOptions { hidden: false, only, out: None, skip_hints: true, skip_combined: true })
+            .tasks)
     }
 
     fn check(&mut self, task: &str, shaders: &std::path::Path) -> Result<Box<TaskReport>, String> {
         let grader = self.grader()?;
         let submission = Submission::open(shaders)?;
-        let options = GradeOptions { hidden: false, only: vec![task.to_owned()], out: None, skip_hints: false };
+        let options = GradeOptions {
+            hidden: false,
+            only: vec![task.to_owned()],
+            out: None,
+            skip_hints: false,
+            skip_combined: false,
+        };
         let report = grader.grade(&submission, &options);
         report.tasks.into_iter().next().map(Box::new).ok_or_else(|| format!("no task `{task}`"))
     }

@@ -1,22 +1,15 @@
-//! The file watcher against real files: writes in place, temp-file-and-rename saves (vim, VS
-//! Code), delete and re-create, and a burst of 20 saves all end in a reload that sees the
-//! latest content, which compiles.
+//! The file watcher against real files: a write in place, a temporary file renamed over the
+//! original (vim, VS Code), delete and re-create, a burst of 20 saves, and one write split by
+//! a pause each end in exactly one reload, and that reload reads the latest, whole content,
+//! which compiles.
 
 use shadelab::watcher;
 use shadelab_render::Lab;
 use shadelab_render::lab::CheckedPrograms;
 use shadelab_render::workspace_root;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::io::Write;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
-
-fn wait_for(what: &str, done: impl Fn() -> bool) {
-    let started = Instant::now();
-    while !done() {
-        assert!(started.elapsed() < Duration::from_secs(10), "timed out waiting for {what}");
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
 
 #[test]
 fn every_kind_of_save_ends_in_one_reload_of_the_latest_content() {
@@ -28,61 +21,82 @@ fn every_kind_of_save_ends_in_one_reload_of_the_latest_content() {
     }
     let file = root.join("shadow/shadow.wgsl");
     let original = std::fs::read_to_string(&file).unwrap();
-    let reloads = Arc::new(AtomicUsize::new(0));
-    let counter = Arc::clone(&reloads);
+    // What each reload sees, read when it happens, as the render worker reads it.
+    let seen: Arc<Mutex<Vec<String>>> = Arc::default();
+    let log = Arc::clone(&seen);
+    let watched = file.clone();
     let _watcher = watcher::watch(&root, move || {
-        counter.fetch_add(1, Ordering::SeqCst);
+        log.lock().unwrap().push(std::fs::read_to_string(&watched).unwrap_or_default());
     })
     .unwrap();
     std::thread::sleep(Duration::from_millis(200));
 
-    // What a reload would see now: the file's content, and whether it compiles.
     let compiles = || CheckedPrograms::check(&Lab::Shadow.load(&root).unwrap()).is_ok();
     let mut version = 0;
     let mut next = || {
         version += 1;
         format!("{original}\n// save {version}\n")
     };
-    let settle = |expect_at_least: usize, latest: &str| {
-        wait_for("a reload", || reloads.load(Ordering::SeqCst) >= expect_at_least);
-        std::thread::sleep(watcher::DEBOUNCE * 3);
-        assert_eq!(std::fs::read_to_string(&file).unwrap(), latest);
-        assert!(compiles());
+    // Waits for the reload a save causes, then for as long again as it could take to be
+    // followed by a second one, and checks there was exactly one, of `latest`.
+    let settle = |what: &str, latest: &str| {
+        let before = seen.lock().unwrap().len();
+        let started = Instant::now();
+        while seen.lock().unwrap().len() == before {
+            assert!(started.elapsed() < Duration::from_secs(10), "{what}: no reload");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        std::thread::sleep(watcher::DEBOUNCE * 4);
+        let reloads = seen.lock().unwrap();
+        let these = &reloads[before..];
+        assert_eq!(
+            these.len(),
+            1,
+            "{what}: {} reloads: {:?}",
+            these.len(),
+            these.iter().map(|t| t.len()).collect::<Vec<_>>()
+        );
+        assert_eq!(these[0], latest, "{what}: the reload read other content");
+        assert!(compiles(), "{what}");
     };
-
-    // In place.
+    // Each case starts from quiet (the previous `settle` waited out its debounce), so a reload
+    // cannot be counted for the wrong case.
     let text = next();
     std::fs::write(&file, &text).unwrap();
-    settle(1, &text);
+    settle("in place", &text);
 
-    // Temporary file renamed over the original.
-    let n = reloads.load(Ordering::SeqCst);
     let text = next();
     let temp = root.join("shadow/.shadow.wgsl.swp");
     std::fs::write(&temp, &text).unwrap();
     std::fs::rename(&temp, &file).unwrap();
-    settle(n + 1, &text);
+    settle("temporary file renamed over it", &text);
 
-    // Deleted, then written again.
-    let n = reloads.load(Ordering::SeqCst);
     std::fs::remove_file(&file).unwrap();
     std::thread::sleep(Duration::from_millis(20));
     let text = next();
     std::fs::write(&file, &text).unwrap();
-    settle(n + 1, &text);
+    settle("deleted and written again", &text);
 
-    // Twenty saves in quick succession: debounced into few reloads, the last one after the
-    // last write.
-    let n = reloads.load(Ordering::SeqCst);
     let mut text = String::new();
     for _ in 0..20 {
         text = next();
         std::fs::write(&file, &text).unwrap();
         std::thread::sleep(Duration::from_millis(5));
     }
-    settle(n + 1, &text);
-    let burst = reloads.load(Ordering::SeqCst) - n;
-    assert!(burst <= 3, "20 quick saves gave {burst} reloads");
-    println!("reloads: {} in all, {burst} for the burst of 20", reloads.load(Ordering::SeqCst));
+    settle("20 saves 5 ms apart", &text);
+
+    // Half the file, a pause of a third of the debounce (an editor flushing in pieces, a slow
+    // disk), then the rest: the half-written file is never reloaded.
+    let text = next();
+    let (first, rest) = text.split_at(text.len() / 2);
+    let mut f = std::fs::File::create(&file).unwrap();
+    f.write_all(first.as_bytes()).unwrap();
+    f.flush().unwrap();
+    std::thread::sleep(watcher::DEBOUNCE / 3);
+    f.write_all(rest.as_bytes()).unwrap();
+    drop(f);
+    settle("one write split by a pause", &text);
+
+    println!("{} reloads in all", seen.lock().unwrap().len());
     let _ = std::fs::remove_dir_all(&root);
 }

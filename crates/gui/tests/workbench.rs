@@ -49,7 +49,7 @@ fn workbench(shaders: PathBuf, task: &str, watchdog: Duration) -> Harness<'stati
 
 #[test]
 fn a_student_session() {
-    let shaders = std::env::temp_dir().join("shadelab-workbench-session");
+    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-session-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&shaders);
     copy_dir(&workspace_root().join("shaders"), &shaders);
     let mut harness = workbench(shaders.clone(), "shadow-2.4", shadelab::WATCHDOG);
@@ -141,19 +141,35 @@ fn a_student_session() {
     step_until(&mut harness, "the final frame", Workbench::settled);
     harness.state_mut().notice = None;
     harness.step();
-    harness.snapshot_options(
-        "envmap_side_by_side",
-        &egui_kittest::SnapshotOptions::new().threshold(1.5).max_failed_pixels(2000),
-    );
+    // The snapshot was made on llvmpipe; another rasterizer antialiases text and edges
+    // otherwise, so the comparison (its tolerance measured there) only holds on it.
+    let adapter = shadelab_render::Gpu::headless().unwrap().summary();
+    println!("adapter: {adapter}");
+    if adapter.is_llvmpipe() {
+        harness.snapshot_options(
+            "envmap_side_by_side",
+            &egui_kittest::SnapshotOptions::new().threshold(1.5).max_failed_pixels(2000),
+        );
+    } else {
+        println!("snapshot comparison skipped: the snapshot and its tolerance are llvmpipe's, not {adapter}'s");
+    }
 
     let _ = std::fs::remove_dir_all(&shaders);
 }
 
 #[test]
 fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
-    let shaders = std::env::temp_dir().join("shadelab-workbench-watchdog");
+    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-watchdog-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&shaders);
     copy_dir(&workspace_root().join("solutions"), &shaders);
+    // How long the slow shader below stalls a frame, and so every bound here, was measured on
+    // llvmpipe; a GPU runs it in milliseconds and the watchdog never fires.
+    let adapter = shadelab_render::Gpu::headless().unwrap().summary();
+    println!("adapter: {adapter}");
+    if !adapter.is_llvmpipe() {
+        println!("skipped: the stalling shader is only slow on llvmpipe, not on {adapter}");
+        return;
+    }
     // Shorter than the workbench's 5 s, still far above a normal frame with a cold shader cache.
     let watchdog = Duration::from_secs(3);
     let mut harness = workbench(shaders.clone(), "envmap-3.3", watchdog);
@@ -161,13 +177,15 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
         a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
     });
 
-    // llvmpipe ends every invocation's loops after 65 535 iterations in all, so this loop
-    // ends too, but only after half a minute per frame: far past the watchdog.
+    // llvmpipe ends every invocation's loops after 65 535 iterations in all, so no loop is
+    // endless there; this one stays just under that and keeps a frame busy for about a minute
+    // and a half on two cores, far past the watchdog and past the bound below, so only a
+    // worker that was really replaced can show the fix in time.
     let file = shaders.join("envmap/envmap.wgsl");
     let good = std::fs::read_to_string(&file).unwrap();
     let slow = good.replacen(
         "fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {",
-        "fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {\n    var n = 1u;\n    for (var i = 0u; i < 20000u; i++) { n = n * 1664525u + 1013904223u; }\n    if n == 7u { discard; }",
+        "fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {\n    var n = 1u;\n    for (var i = 0u; i < 60000u; i++) { n = n * 1664525u + 1013904223u; }\n    if n == 7u { discard; }",
         1,
     );
     assert_ne!(slow, good);
@@ -179,15 +197,20 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
         "noticed a frame that runs too long {:.1} s after the save (watchdog {watchdog:?})",
         noticed.as_secs_f64()
     );
-    assert!(noticed >= watchdog);
+    assert!(noticed >= watchdog && noticed < watchdog + Duration::from_secs(10), "{noticed:?}");
     assert!(harness.query_by_label_contains("Stopped waiting").is_some());
 
-    // The fix: the next save brings the student's picture back.
+    // The fix: the next save brings the student's picture back, on a new worker, long before
+    // the abandoned one could have finished its frame.
+    let fixed = Instant::now();
     std::fs::write(&file, &good).unwrap();
     step_until(&mut harness, "the fix", |a| a.stalled.is_none() && matches!(a.status, ShaderStatus::Good { .. }));
     let id = harness.state().frame_id();
     harness.state_mut().set_time(1.0);
     step_until(&mut harness, "a frame after the fix", |a| a.frame_id() != id && a.settled());
+    let recovered = fixed.elapsed();
+    println!("the fixed shader rendered {:.1} s after its save", recovered.as_secs_f64());
+    assert!(recovered < Duration::from_secs(20), "{recovered:?}");
     let student = harness.state().student_image().unwrap();
     assert!(student.pixels().any(|p| p.0 != [60, 60, 60, 255]), "the student's shaders render again");
     let _ = std::fs::remove_dir_all(&shaders);

@@ -8,7 +8,8 @@
 //! processes so that a case that never finishes, or takes the process down, is counted too.
 
 use crate::lab::Lab;
-use crate::renderer::{RenderRequest, Renderer};
+use crate::renderer::Renderer;
+use crate::request::RenderRequest;
 use crate::scene::Scene;
 use crate::shader::{Diagnostic, ShaderSet, SourceFile, Stage};
 use crate::{Gpu, workspace_root};

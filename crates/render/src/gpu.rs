@@ -25,6 +25,14 @@ pub struct AdapterSummary {
     pub driver: String,
 }
 
+impl AdapterSummary {
+    /// Mesa's llvmpipe (lavapipe on Vulkan, llvmpipe on GL): the CPU rasterizer the project's
+    /// timing-dependent and driver-specific test bounds were measured on.
+    pub fn is_llvmpipe(&self) -> bool {
+        self.name.contains("llvmpipe")
+    }
+}
+
 impl fmt::Display for AdapterSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} ({:?}, {:?}", self.name, self.backend, self.device_type)?;

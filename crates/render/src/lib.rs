@@ -2,8 +2,9 @@
 //! WGSL, with every shader error returned as a located [`shader::Diagnostic`].
 //!
 //! The flow, one module per step:
-//! [`scene`] (JSON) → [`plan`] (passes it needs) → [`shader`] (load, compose, validate) →
-//! [`renderer`] (executes the plan with [`passes`]) → [`frame`] (float image + timings).
+//! [`scene`] (JSON) and [`request`] (what to show) → [`plan`] (passes it needs) → [`shader`]
+//! (load, compose, validate) → [`renderer`] (executes the plan with [`passes`]) → [`frame`]
+//! (float image + timings).
 
 pub mod frame;
 pub mod fuzz;
@@ -14,6 +15,7 @@ pub mod mesh;
 pub mod passes;
 pub mod plan;
 pub mod renderer;
+pub mod request;
 pub mod scene;
 pub mod shader;
 pub mod target;
@@ -23,8 +25,8 @@ pub mod timer;
 pub use frame::{DepthImage, FloatImage, Frame};
 pub use gpu::Gpu;
 pub use lab::Lab;
-pub use plan::View;
-pub use renderer::{RenderError, RenderRequest, Renderer};
+pub use renderer::{RenderError, Renderer};
+pub use request::{RenderRequest, View};
 pub use scene::{Msaa, Scene};
 /// A hash of the renderer's sources (Rust and WGSL) and of the dependency versions it was built
 /// with: two builds that may draw differently have different fingerprints.

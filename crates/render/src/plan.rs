@@ -6,24 +6,9 @@
 //! no multisampled target without MSAA. [`Plan`]'s `Display` is what `shadelab-render --plan`
 //! prints and what the golden files under `crates/render/tests/plans/` hold.
 
-use crate::renderer::RenderRequest;
+use crate::request::{RenderRequest, View};
 use crate::scene::{Sampling, Scene, TextureSource};
 use std::fmt;
-
-/// What to show.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum View {
-    /// The lit scene from the camera.
-    #[default]
-    Final,
-    /// The light's depth map (the debug view for Task 1).
-    DepthMap,
-    /// The shadow coefficient alone: white lit, black shadowed.
-    ShadowTerm,
-    /// The direction the environment is looked up in, as x, y, z in red, green, blue
-    /// (environment lab).
-    Direction,
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pass {

@@ -211,3 +211,40 @@ fn a_statement_too_long_for_the_parser_is_refused_before_it_overflows_the_stack(
     assert_eq!(d.stage, Stage::Parse);
     assert_eq!((d.line, d.column), (line_of(&e.path("shadow.wgsl"), "let zero"), 5), "{d}");
 }
+
+/// The same broken line saved as editors save it — LF, CRLF, UTF-8 with a byte-order mark,
+/// UTF-16 with one — gives the same diagnostic, at the same line and column; unbroken, each
+/// compiles.
+#[test]
+fn every_editor_encoding_reads_and_reports_alike() {
+    let encodings: [(&str, fn(&str) -> Vec<u8>); 4] = [
+        ("lf", |t| t.as_bytes().to_vec()),
+        ("crlf", |t| t.replace('\n', "\r\n").into_bytes()),
+        ("bom", |t| [&[0xef, 0xbb, 0xbf][..], t.as_bytes()].concat()),
+        ("utf16", |t| [0xff, 0xfe].into_iter().chain(t.encode_utf16().flat_map(u16::to_le_bytes)).collect()),
+    ];
+    let mut seen = Vec::new();
+    for (name, encode) in encodings {
+        let root = std::env::temp_dir().join(format!("shadelab-diag-{}-encoding-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(root.join("shadow")).unwrap();
+        for file in Lab::Shadow.files() {
+            let text = std::fs::read_to_string(workspace_root().join("shaders/shadow").join(file)).unwrap();
+            std::fs::write(root.join("shadow").join(file), encode(&text)).unwrap();
+        }
+        let set = Lab::Shadow.load(&root).unwrap_or_else(|d| panic!("{name}: {d:?}"));
+        assert!(CheckedPrograms::check(&set).is_ok(), "{name}: the handout compiles");
+        let broken = std::fs::read_to_string(workspace_root().join("shaders/shadow/shadow.wgsl")).unwrap().replacen(
+            "return vec4<f32>(0.0, 0.0, 0.0, 1.0);",
+            "return vec4<f32>(0.0, 0.0, 0.0, 1.0) +;",
+            1,
+        );
+        std::fs::write(root.join("shadow/shadow.wgsl"), encode(&broken)).unwrap();
+        let set = Lab::Shadow.load(&root).unwrap();
+        let d = only(CheckedPrograms::check(&set).err().unwrap_or_default());
+        seen.push((name, d.line, d.column, d.message.clone()));
+        let _ = std::fs::remove_dir_all(&root);
+    }
+    println!("{seen:?}");
+    assert!(seen.iter().all(|s| (s.1, s.2, &s.3) == (seen[0].1, seen[0].2, &seen[0].3)), "{seen:?}");
+}

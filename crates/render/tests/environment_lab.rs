@@ -329,10 +329,12 @@ fn no_seam_where_the_view_crosses_a_cube_edge_or_corner() {
             let median = typical[typical.len() / 2];
             let glitches = typical.iter().filter(|&&s| s > 0.05).count();
             println!("{direction:?} {sampling:?}: largest step {worst:.4}, median {median:.4}, {glitches} over 0.05");
-            if direction == [1.0, 1.0, 1.0] && sampling.anisotropy > 1 {
+            if direction == [1.0, 1.0, 1.0] && sampling.anisotropy > 1 && common::gpu().summary().is_llvmpipe() {
                 // lavapipe (Mesa 22.3.6) breaks anisotropic cube sampling at the corners
-                // (about 240 steps over 0.05 here); trilinear there is seamless. A driver
-                // matter, reported rather than asserted either way.
+                // (about 240 steps over 0.05 here, of 9 000); trilinear there is seamless. A
+                // driver matter: held to what was measured, and on other adapters the
+                // corner is held to the smoothness of every other view.
+                assert!(glitches <= 300, "{glitches} steps over 0.05 at the corner with anisotropy");
                 continue;
             }
             assert!(

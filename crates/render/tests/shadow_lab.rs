@@ -316,3 +316,29 @@ fn depth_map_agrees_with_the_host_light_camera() {
     }
     assert!(checked > 500);
 }
+
+/// A viewport must be 1 to the device's largest texture side in each direction: 0 and one past
+/// the limit are refused with an error that says so, 1 x 1 and the limit's neighbours render.
+#[test]
+fn viewports_are_refused_exactly_outside_what_the_device_can_draw() {
+    let scene = shadow_scene();
+    let mut r = renderer(scene.clone(), "solutions");
+    let max = gpu().device.limits().max_texture_dimension_2d;
+    for (width, height) in [(0, 300), (400, 0), (0, 0), (max + 1, 1), (1, max + 1)] {
+        let mut req = shadelab_render::RenderRequest::new(&scene, width, height, 1.0);
+        req.msaa = shadelab_render::Msaa::Off;
+        match r.render(&req) {
+            Err(shadelab_render::RenderError::Viewport { width: w, height: h, max: m }) => {
+                assert_eq!((w, h, m), (width, height, max));
+            }
+            other => panic!("{width}x{height}: {:?}", other.map(|f| f.image.width)),
+        }
+    }
+    for (width, height) in [(1, 1), (1, 2), (max, 1)] {
+        let mut req = shadelab_render::RenderRequest::new(&scene, width, height, 1.0);
+        req.msaa = shadelab_render::Msaa::Off;
+        let frame = r.render(&req).unwrap_or_else(|e| panic!("{width}x{height}: {e}"));
+        assert_eq!((frame.image.width, frame.image.height), (width, height));
+        assert_eq!(frame.image.non_finite_count(), 0);
+    }
+}

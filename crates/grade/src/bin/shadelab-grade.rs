@@ -117,8 +117,13 @@ fn run(args: Args) -> Result<ExitCode, String> {
     if let Some(unknown) = args.tasks.iter().find(|t| !known.contains(&t.as_str())) {
         return Err(format!("unknown task `{unknown}` (known: {})", known.join(", ")));
     }
-    let options =
-        GradeOptions { hidden: !args.public, only: args.tasks.clone(), out: args.out.clone(), skip_hints: false };
+    let options = GradeOptions {
+        hidden: !args.public,
+        only: args.tasks.clone(),
+        out: args.out.clone(),
+        skip_hints: false,
+        skip_combined: false,
+    };
     let report = grader.grade(&submission, &options);
     print!("{}", report.table());
     if let Some(path) = &args.json {
