@@ -452,7 +452,11 @@ impl Grader {
                 let shot = self.envelope(task, view, *output).swap_remove(0);
                 self.reference_render(&variant, &shot).is_ok_and(|m| {
                     let tolerance = task.task.tolerance(*output);
-                    metric::compare(*output, &[&m.image], &rendered.image, &tolerance, *background).scores.passed
+                    let scores = metric::compare(*output, &[&m.image], &rendered.image, &tolerance, *background).scores;
+                    if !scores.passed {
+                        log::debug!("`{hint}` does not give view `{}` ({}): {scores:?}", view.name, output.name());
+                    }
+                    scores.passed
                 })
             });
             if matches && !candidates.contains(&hint) {
@@ -535,6 +539,7 @@ fn request(shot: &Shot) -> RenderRequest {
     let Shot { scene, view, output, size, pcf, .. } = shot;
     let mut request = RenderRequest::new(scene, size[0], size[1], view.time);
     request.view = output.view();
+    request.mip_debug = *output == Output::MipLevel;
     request.pcf = Some(*pcf);
     request.sampling = view.sampling;
     if output.is_quantity() {

@@ -84,6 +84,9 @@ impl Parameter {
 pub enum Output {
     /// The lit (or environment-mapped) picture, judged as a person sees it (FLIP).
     Final,
+    /// The same picture's colour values, per channel: for a task whose result is the colour
+    /// itself (Task 2.5's shading formula), where a change FLIP barely sees is still wrong.
+    Colour,
     /// The shadow coefficient alone, in coefficient units.
     ShadowTerm,
     /// The light's depth map, in distance from the light.
@@ -94,12 +97,17 @@ pub enum Output {
     /// (`assets/textures/directions`), decoded back into a direction: what the cube lookup
     /// returned, in degrees.
     SampledDirection,
+    /// Which mip level the lookup read: the picture with every level of the texture one
+    /// colour (the lab's mip-level view), decoded back into a level, in levels.
+    MipLevel,
 }
 
 impl Output {
     pub fn view(self) -> shadelab_render::View {
         match self {
-            Output::Final | Output::SampledDirection => shadelab_render::View::Final,
+            Output::Final | Output::Colour | Output::SampledDirection | Output::MipLevel => {
+                shadelab_render::View::Final
+            }
             Output::ShadowTerm => shadelab_render::View::ShadowTerm,
             Output::DepthMap => shadelab_render::View::DepthMap,
             Output::Direction => shadelab_render::View::Direction,
@@ -110,6 +118,8 @@ impl Output {
         use crate::metric::Unit;
         match self {
             Output::Final => Unit::Flip,
+            Output::Colour => Unit::Display,
+            Output::MipLevel => Unit::Levels,
             Output::ShadowTerm => Unit::Coefficient,
             Output::DepthMap => Unit::DepthRange,
             Output::Direction | Output::SampledDirection => Unit::Degrees,
@@ -130,12 +140,16 @@ impl Output {
     ///   times the half-float resolution of the view near the far plane.
     /// - Directions: half a degree per pixel (the lab camera's pixels are 0.16° apart), and a
     ///   degree for a sampled direction, which also carries the texture's 8-bit rounding.
+    /// - Colour values: 0.006, one and a half 8-bit steps of the displayed value.
+    /// - Mip levels: a quarter of a level.
     ///
     /// At most 0.2% of the judged pixels may exceed that (silhouette pixels whose coverage
     /// flips with rounding), and the mean error is bounded too.
     pub fn default_tolerance(self) -> Tolerance {
         match self {
             Output::Final => Tolerance { pixel: 0.3, fraction: 0.002, mean: 0.01 },
+            Output::Colour => Tolerance { pixel: 0.006, fraction: 0.002, mean: 0.001 },
+            Output::MipLevel => Tolerance { pixel: 0.25, fraction: 0.002, mean: 0.05 },
             Output::ShadowTerm => Tolerance { pixel: 0.05, fraction: 0.002, mean: 0.01 },
             Output::DepthMap => Tolerance { pixel: 0.002, fraction: 0.002, mean: 0.001 },
             Output::Direction => Tolerance { pixel: 0.5, fraction: 0.002, mean: 0.1 },
@@ -146,6 +160,8 @@ impl Output {
     pub fn name(self) -> &'static str {
         match self {
             Output::Final => "final",
+            Output::Colour => "colour",
+            Output::MipLevel => "mip_level",
             Output::ShadowTerm => "shadow_term",
             Output::DepthMap => "depth_map",
             Output::Direction => "direction",
@@ -267,6 +283,8 @@ impl LoadedTask {
             let unit = output.unit();
             let what = match output {
                 Output::Final => "the picture, compared as a person sees it (FLIP, 0 same to 1 opposite)",
+                Output::Colour => "the picture's colour values, channel by channel (0 to 1, as displayed)",
+                Output::MipLevel => "which mip level each pixel reads, shown by giving every level its own colour",
                 Output::ShadowTerm => {
                     "the shadow coefficient alone (1 lit, 0 in shadow); the background and surfaces facing \
                      away from the light, where it cannot change the picture, are not judged"

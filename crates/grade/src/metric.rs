@@ -30,6 +30,10 @@ pub enum Unit {
     DepthRange,
     /// The angle between two directions.
     Degrees,
+    /// A colour channel's displayed value, 0 to 1.
+    Display,
+    /// Mip levels of a texture.
+    Levels,
 }
 
 impl Unit {
@@ -39,6 +43,8 @@ impl Unit {
             Unit::Coefficient => "(shadow coefficient)",
             Unit::DepthRange => "of the light's depth range",
             Unit::Degrees => "°",
+            Unit::Display => "(display value)",
+            Unit::Levels => "levels",
         }
     }
 
@@ -49,6 +55,8 @@ impl Unit {
             Unit::DepthRange => format!("{:.2}% of the light's depth range", value * 100.0),
             Unit::Coefficient => format!("{value:.3} of the shadow coefficient"),
             Unit::Flip => format!("FLIP {value:.3}"),
+            Unit::Display => format!("{value:.4} of a colour channel ({:.1} 8-bit steps)", value * 255.0),
+            Unit::Levels => format!("{value:.2} mip levels"),
         }
     }
 
@@ -56,8 +64,9 @@ impl Unit {
     /// pixel than the reference's) counts as.
     fn worst(self) -> f32 {
         match self {
-            Unit::Flip | Unit::Coefficient | Unit::DepthRange => 1.0,
+            Unit::Flip | Unit::Coefficient | Unit::DepthRange | Unit::Display => 1.0,
             Unit::Degrees => 180.0,
+            Unit::Levels => 16.0,
         }
     }
 }
@@ -128,6 +137,15 @@ pub fn compare(
     background: Background,
 ) -> Comparison {
     let first = references.first().expect("a comparison needs a reference");
+    // A render that is not a mip-level picture (a known mistake that changes the colours
+    // themselves, compared with a student's for a hint) has no levels to compare: it is
+    // compared as the picture it is.
+    if output == Output::MipLevel {
+        let decoded = first.pixels.iter().filter(|p| mip_level(**p).is_some()).count();
+        if decoded * 10 < first.pixels.len() * 9 {
+            return compare(Output::Final, references, student, &Output::Final.default_tolerance(), background);
+        }
+    }
     assert!(
         references.iter().all(|r| (r.width, r.height) == (student.width, student.height))
             && (first.width, first.height) == (student.width, student.height),
@@ -141,6 +159,8 @@ pub fn compare(
         }
         Output::ShadowTerm => (shadow_term_errors(references, student, background), None),
         Output::DepthMap => (scalar_errors(references, student), None),
+        Output::Colour => (colour_errors(references, student), None),
+        Output::MipLevel => (level_errors(references, student), None),
         Output::Direction => (direction_errors(references, student, |p| [p[0], p[1], p[2]]), None),
         Output::SampledDirection => {
             (direction_errors(references, student, |p| [2.0 * p[0] - 1.0, 2.0 * p[1] - 1.0, 2.0 * p[2] - 1.0]), None)
@@ -285,6 +305,64 @@ fn scalar_errors(references: &[&FloatImage], student: &FloatImage) -> Vec<Option
         .collect()
 }
 
+/// The largest channel's distance to the envelope, in displayed values (clamped to 0..1, as
+/// the screen shows them).
+fn colour_errors(references: &[&FloatImage], student: &FloatImage) -> Vec<Option<f32>> {
+    (0..student.pixels.len())
+        .map(|i| {
+            let (lo, hi) = envelope(references, i);
+            let p = student.pixels[i];
+            Some((0..3).fold(0.0f32, |worst, c| {
+                let shown = |v: f32| v.clamp(0.0, 1.0);
+                let e = if p[c].is_nan() {
+                    Unit::Display.worst()
+                } else {
+                    outside(shown(p[c]), shown(lo[c]), shown(hi[c]))
+                };
+                worst.max(e)
+            }))
+        })
+        .collect()
+}
+
+/// The mip level a pixel of the mip-level view shows: the level colours (see
+/// `shadelab_render::texture::MIP_COLOURS`) blend linearly between neighbouring levels under
+/// trilinear filtering, so a pixel is `k + f` where it lies on the segment from level `k`'s
+/// colour to level `k + 1`'s. `None` for a colour on no segment (NaN, or not a level colour,
+/// such as one whose channels a mistake swapped).
+pub fn mip_level(p: [f32; 4]) -> Option<f32> {
+    let palette = shadelab_render::texture::MIP_COLOURS.map(|c| glam::Vec3::from(c.map(|v| f32::from(v) / 255.0)));
+    let colour = glam::Vec3::new(p[0], p[1], p[2]);
+    if !colour.is_finite() {
+        return None;
+    }
+    let mut best: Option<(f32, f32)> = None;
+    for k in 0..palette.len() - 1 {
+        let (a, b) = (palette[k], palette[k + 1]);
+        let f = ((colour - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+        let distance = (a + (b - a) * f - colour).length();
+        if best.is_none_or(|(d, _)| distance < d) {
+            best = Some((distance, k as f32 + f));
+        }
+    }
+    // The view's pixels are exact blends of two level colours up to 8-bit texels and float
+    // filtering (about 1/255); a colour farther from every segment is not a level.
+    best.filter(|(d, _)| *d < 0.01).map(|(_, level)| level)
+}
+
+fn level_errors(references: &[&FloatImage], student: &FloatImage) -> Vec<Option<f32>> {
+    (0..student.pixels.len())
+        .map(|i| {
+            let levels: Vec<f32> = references.iter().filter_map(|r| mip_level(r.pixels[i])).collect();
+            if levels.len() != references.len() {
+                return None;
+            }
+            let (lo, hi) = levels.iter().fold((f32::MAX, f32::MIN), |(lo, hi), &l| (lo.min(l), hi.max(l)));
+            Some(mip_level(student.pixels[i]).map_or(Unit::Levels.worst(), |l| outside(l, lo, hi)))
+        })
+        .collect()
+}
+
 /// The angle between the student's direction and the nearest direction of the envelope.
 fn direction_errors(
     references: &[&FloatImage],
@@ -390,11 +468,12 @@ pub fn describe_difference(comparison: &Comparison, width: u32, tolerance: &Tole
 /// map, no shadow or all shadow, one direction or one colour everywhere. Many different
 /// mistakes give such a picture, so it names none of them.
 pub fn degenerate(output: Output, image: &FloatImage, background: Background) -> Option<&'static str> {
-    let finite = image.pixels.iter().all(|p| p.iter().all(|c| c.is_finite()));
-    if !finite && image.pixels.iter().all(|p| p.iter().take(3).any(|c| !c.is_finite())) {
+    if image.pixels.iter().all(|p| p.iter().take(3).any(|c| !c.is_finite())) {
         return Some("every pixel is NaN or infinite");
     }
-    match output {
+    let first = image.pixels[0];
+    let flat = image.pixels.iter().all(|p| (0..3).all(|c| (p[c] - first[c]).abs() <= 1.0 / 255.0));
+    let specific = match output {
         Output::DepthMap => {
             let clear = background.clear.map(|c| half::f16::from_f64(f64::from(c)).to_f32());
             let drawn: Vec<f32> = image.pixels.iter().filter(|p| [p[0], p[1], p[2]] != clear).map(|p| p[0]).collect();
@@ -418,15 +497,17 @@ pub fn degenerate(output: Output, image: &FloatImage, background: Background) ->
                 None
             }
         }
-        Output::Direction | Output::SampledDirection | Output::Final => {
-            let first = image.pixels[0];
-            let flat = image.pixels.iter().all(|p| (0..3).all(|c| (p[c] - first[c]).abs() <= 1.0 / 255.0));
-            flat.then_some(match output {
-                Output::Final => "the picture is one flat colour",
-                _ => "every pixel looks the environment up in the same direction",
-            })
+        Output::MipLevel => {
+            let levels: Vec<f32> = image.pixels.iter().filter_map(|p| mip_level(*p)).collect();
+            let (lo, hi) = levels.iter().fold((f32::MAX, f32::MIN), |(lo, hi), &l| (lo.min(l), hi.max(l)));
+            (levels.len() == image.pixels.len() && hi - lo < 0.01).then_some("every pixel reads the same mip level")
         }
-    }
+        Output::Direction | Output::SampledDirection if flat => {
+            Some("every pixel looks the environment up in the same direction")
+        }
+        Output::Direction | Output::SampledDirection | Output::Final | Output::Colour => None,
+    };
+    specific.or(flat.then_some("the picture is one flat colour"))
 }
 
 #[cfg(test)]
@@ -503,6 +584,19 @@ mod tests {
         let nan = image(2, 1, |_, _| [f32::NAN, 0.0, 0.0, 1.0]);
         let c = compare(Output::Direction, &[&reference], &nan, &Output::Direction.default_tolerance(), BG);
         assert_eq!(c.scores.max_error, 180.0);
+    }
+
+    #[test]
+    fn mip_level_colours_decode_to_their_level_and_blends_between() {
+        let palette = shadelab_render::texture::MIP_COLOURS.map(|c| c.map(|v| f32::from(v) / 255.0));
+        for (k, c) in palette.iter().enumerate() {
+            let level = mip_level([c[0], c[1], c[2], 1.0]).unwrap();
+            assert!((level - k as f32).abs() < 1e-4, "level {k} read as {level}");
+        }
+        let (a, b) = (palette[2], palette[3]);
+        let blend = [0.7 * a[0] + 0.3 * b[0], 0.7 * a[1] + 0.3 * b[1], 0.7 * a[2] + 0.3 * b[2], 1.0];
+        assert!((mip_level(blend).unwrap() - 2.3).abs() < 1e-3);
+        assert_eq!(mip_level([f32::NAN, 0.0, 0.0, 1.0]), None);
     }
 
     #[test]
