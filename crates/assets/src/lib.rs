@@ -7,7 +7,6 @@
 pub mod cube;
 pub mod figure;
 pub mod mesh;
-pub mod rng;
 pub mod shapes;
 pub mod ship;
 pub mod starfield;

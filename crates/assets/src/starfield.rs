@@ -6,8 +6,8 @@
 //! so the six faces meet without seams.
 
 use crate::cube;
-use crate::rng::Rng;
 use glam::Vec3;
+use shadelab_rng::Rng;
 
 pub const FACE_SIZE: u32 = 512;
 

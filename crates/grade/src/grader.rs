@@ -76,6 +76,27 @@ enum Side {
     Reference,
 }
 
+/// Which renderer draws a variant. Each keeps its shaders loaded, so that grading a view does
+/// not recompile the reference, the student's task and the student's whole lab in turn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Lane {
+    /// The reference and the known mistakes.
+    Reference,
+    /// The task's functions in the reference: the verdict.
+    Isolated,
+    /// The student's whole lab.
+    Combined,
+}
+
+impl Lane {
+    fn side(self) -> Side {
+        match self {
+            Lane::Reference => Side::Reference,
+            Lane::Isolated | Lane::Combined => Side::Student,
+        }
+    }
+}
+
 /// One render a view needs: a scene (perhaps with a parameter changed), the view's camera,
 /// time and filtering, the task's image size and PCF switch, and the output.
 struct Shot<'a> {
@@ -96,8 +117,8 @@ pub struct Grader {
     tasks: Vec<LoadedTask>,
     mutations: HashMap<String, Vec<Mutation>>,
     references: HashMap<Lab, Variant>,
-    /// A renderer per scene content and side, with the key of the variant it has loaded.
-    renderers: HashMap<(ContentKey, Side), (Renderer, Option<ContentKey>)>,
+    /// A renderer per scene content and lane, with the key of the variant it has loaded.
+    renderers: HashMap<(ContentKey, Lane), (Renderer, Option<ContentKey>)>,
     /// Reference and known-mistake renders by content key: made once per run, however many
     /// submissions.
     cache: HashMap<ContentKey, Result<Rendered, Vec<String>>>,
@@ -158,6 +179,8 @@ impl Grader {
     /// finished ones stay valid.
     fn replace_lost_devices(&mut self) -> Option<String> {
         let mut why = None;
+        // Without a reference adapter every lane renders on the one device.
+        let shared = self.reference_gpu.is_none();
         for (gpu, side) in [(Some(&mut self.gpu), Side::Student), (self.reference_gpu.as_mut(), Side::Reference)] {
             let Some(gpu) = gpu else { continue };
             let Some(reason) = gpu.lost() else { continue };
@@ -165,7 +188,7 @@ impl Grader {
                 Ok(fresh) => *gpu = fresh,
                 Err(e) => log::error!("cannot re-create the lost device: {e}"),
             }
-            self.renderers.retain(|(_, s), _| *s != side);
+            self.renderers.retain(|(_, lane), _| !shared && lane.side() != side);
             why = Some(reason);
         }
         if why.is_some() {
@@ -174,12 +197,12 @@ impl Grader {
         why
     }
 
-    /// The adapter of `side`, and the side whose renders it shares: one adapter renders both
-    /// sides unless a reference adapter was given.
-    fn adapter(&self, side: Side) -> (&Gpu, Side) {
+    /// The adapter of `side`: the grader's own, or the reference adapter for the reference's
+    /// side when one was given.
+    fn adapter(&self, side: Side) -> &Gpu {
         match (&self.reference_gpu, side) {
-            (Some(gpu), Side::Reference) => (gpu, Side::Reference),
-            _ => (&self.gpu, Side::Student),
+            (Some(gpu), Side::Reference) => gpu,
+            _ => &self.gpu,
         }
     }
 
@@ -290,7 +313,7 @@ impl Grader {
                     }
                 }
                 let nominal = &envelope[0];
-                let student = match self.render(Side::Student, &isolated, nominal) {
+                let student = match self.render(Lane::Isolated, &isolated, nominal) {
                     Ok(r) => r,
                     Err(e) => {
                         report.error = Some("the task's functions do not compile together with the reference".into());
@@ -307,7 +330,7 @@ impl Grader {
                     .then(|| feedback(output, &references[0], &student, &comparison, &tolerance, background))
                     .flatten();
                 let combined_scores = combined.as_ref().and_then(|c| {
-                    let r = self.render(Side::Student, c, nominal).ok()?;
+                    let r = self.render(Lane::Combined, c, nominal).ok()?;
                     Some(metric::compare(output, &reference_images, &r.image, &tolerance, background).scores)
                 });
                 let images = options.out.as_ref().and_then(|dir| {
@@ -488,8 +511,7 @@ impl Grader {
     /// Student renders are not kept: each is needed once, and a long session (the workbench
     /// grading after every save, the variant generator) would otherwise grow without bound.
     fn reference_render(&mut self, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
-        let (gpu, side) = self.adapter(Side::Reference);
-        let key = render_key(gpu, variant, shot);
+        let key = render_key(self.adapter(Side::Reference), variant, shot);
         if let Some(hit) = self.cache.get(&key) {
             return hit.clone();
         }
@@ -501,7 +523,7 @@ impl Grader {
             self.cache.insert(key, Ok(rendered.clone()));
             return Ok(rendered);
         }
-        let result = self.render(side, variant, shot);
+        let result = self.render(Lane::Reference, variant, shot);
         if let (Some(file), Ok(rendered)) = (&file, &result) {
             // A cache that cannot be written only costs time.
             if let Err(e) = cache::store(file, &rendered.image, rendered.millis) {
@@ -512,11 +534,10 @@ impl Grader {
         result
     }
 
-    /// Renders `variant` for one shot on `side`'s adapter.
-    fn render(&mut self, side: Side, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
-        let (gpu, side) = self.adapter(side);
-        let gpu = gpu.clone();
-        let (renderer, loaded) = match self.renderers.entry((shot.scene_key, side)) {
+    /// Renders `variant` for one shot with `lane`'s renderer of the shot's scene.
+    fn render(&mut self, lane: Lane, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
+        let gpu = self.adapter(lane.side()).clone();
+        let (renderer, loaded) = match self.renderers.entry((shot.scene_key, lane)) {
             std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
             std::collections::hash_map::Entry::Vacant(slot) => {
                 let renderer = Renderer::new(&gpu, shot.scene.clone(), &self.root.join("assets"))

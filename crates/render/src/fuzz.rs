@@ -13,35 +13,9 @@ use crate::request::RenderRequest;
 use crate::scene::Scene;
 use crate::shader::{Diagnostic, ShaderSet, SourceFile, Stage};
 use crate::{Gpu, workspace_root};
+use shadelab_rng::Rng;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-
-/// splitmix64: tiny, seedable, and the same on every platform, so a case number names one
-/// input forever.
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `0..n` (`n` > 0).
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-
-    fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
-        &items[self.below(items.len())]
-    }
-}
 
 /// What was done to the file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -181,7 +155,7 @@ fn mutate(rng: &mut Rng, operator: Operator, text: &str) -> (Vec<u8>, usize) {
         }
         Operator::RandomBytes => {
             let at = rng.below(text.len() + 1);
-            let noise: Vec<u8> = (0..1 + rng.below(8)).map(|_| rng.next() as u8).collect();
+            let noise: Vec<u8> = (0..1 + rng.below(8)).map(|_| rng.next_u64() as u8).collect();
             let mut out = text.as_bytes()[..at].to_vec();
             out.extend_from_slice(&noise);
             out.extend_from_slice(&text.as_bytes()[at..]);
