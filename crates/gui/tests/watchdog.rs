@@ -1,0 +1,73 @@
+//! The watchdog, in a test binary of its own: the shader it gives up on keeps a CPU busy until
+//! the process ends, which must not slow other tests down.
+
+mod common;
+
+use common::{copy_dir, step_until, workbench};
+use egui_kittest::kittest::Queryable;
+use shadelab::ShaderStatus;
+use shadelab_render::workspace_root;
+use std::time::{Duration, Instant};
+
+#[test]
+fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
+    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-watchdog-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&shaders);
+    copy_dir(&workspace_root().join("solutions"), &shaders);
+    // How long the slow shader below stalls a frame, and so every bound here, was measured on
+    // llvmpipe; a GPU runs it in milliseconds and the watchdog never fires.
+    let adapter = shadelab_render::Gpu::headless().unwrap().summary();
+    println!("adapter: {adapter}");
+    if !adapter.is_llvmpipe() {
+        println!("skipped: the stalling shader is only slow on llvmpipe, not on {adapter}");
+        return;
+    }
+    // Shorter than the workbench's 5 s, still far above a normal frame with a cold shader cache.
+    let watchdog = Duration::from_secs(3);
+    let mut harness = workbench(shaders.clone(), "envmap-3.3", watchdog);
+    step_until(&mut harness, "the first frame", |a| {
+        a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
+    });
+
+    // llvmpipe ends every invocation's loops after 65 535 iterations in all, so no loop is
+    // endless there; this one stays just under that with a heavy body and keeps one frame
+    // busy for about 50 s (48.7 s measured at 420 x 310 with 4x MSAA on two cores), far past
+    // the watchdog and past the bound below: only a worker that was really replaced can show
+    // the fix in time.
+    let file = shaders.join("envmap/envmap.wgsl");
+    let good = std::fs::read_to_string(&file).unwrap();
+    let slow = good.replacen(
+        "fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {",
+        &format!(
+            "fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {{\n    var n = 1u;\n    for (var i = 0u; i < 60000u; i++) {{\n{}    }}\n    if n == 7u {{ discard; }}",
+            "        n = n * 1664525u + 1013904223u;\n        n = (n ^ (n >> 13u)) * 747796405u;\n        n = (n ^ (n >> 7u)) * 2891336453u;\n        n = (n ^ (n >> 17u)) * 1664525u + i;\n".repeat(3)
+        ),
+        1,
+    );
+    assert_ne!(slow, good);
+    let saved = Instant::now();
+    std::fs::write(&file, &slow).unwrap();
+    step_until(&mut harness, "the watchdog", |a| a.stalled.is_some());
+    let noticed = saved.elapsed();
+    println!(
+        "noticed a frame that runs too long {:.1} s after the save (watchdog {watchdog:?})",
+        noticed.as_secs_f64()
+    );
+    assert!(noticed >= watchdog && noticed < watchdog + Duration::from_secs(10), "{noticed:?}");
+    assert!(harness.query_by_label_contains("Stopped waiting").is_some());
+
+    // The fix: the next save brings the student's picture back, on a new worker, long before
+    // the abandoned one could have finished its frame.
+    let fixed = Instant::now();
+    std::fs::write(&file, &good).unwrap();
+    step_until(&mut harness, "the fix", |a| a.stalled.is_none() && matches!(a.status, ShaderStatus::Good { .. }));
+    let id = harness.state().frame_id();
+    harness.state_mut().set_time(1.0);
+    step_until(&mut harness, "a frame after the fix", |a| a.frame_id() != id && a.settled());
+    let recovered = fixed.elapsed();
+    println!("the fixed shader rendered {:.1} s after its save", recovered.as_secs_f64());
+    assert!(recovered < Duration::from_secs(20), "{recovered:?}");
+    let student = harness.state().student_image().unwrap();
+    assert!(student.pixels().any(|p| p.0 != [60, 60, 60, 255]), "the student's shaders render again");
+    let _ = std::fs::remove_dir_all(&shaders);
+}
