@@ -63,13 +63,17 @@ fn grade_three_times(pick: impl Fn(&LoadedTask, &[Mutation]) -> Vec<Option<Mutat
 
 #[test]
 fn a_sample_graded_three_times_gives_identical_scores() {
-    let seed: usize = std::env::var("SHADELAB_DETERMINISM_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
+    let seed: u64 = std::env::var("SHADELAB_DETERMINISM_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
     println!("seed {seed} (SHADELAB_DETERMINISM_SEED overrides it)");
     let views = grade_three_times(|task, mutations| {
-        let n = mutations.len().max(1);
-        let k = seed.wrapping_add(task.task.id.len() * 7);
+        // One generator per task, so the sample of a task does not depend on the tasks before it.
+        let mut rng = shadelab_rng::Rng::new(
+            seed ^ task.task.id.bytes().fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b))),
+        );
         let mut picked = vec![None];
-        picked.extend([k % n, (k * 3 + 1) % n].iter().filter_map(|&i| mutations.get(i).cloned()).map(Some));
+        if !mutations.is_empty() {
+            picked.extend((0..2).map(|_| Some(rng.pick(mutations).clone())));
+        }
         picked.dedup_by(|a, b| a.as_ref().map(|m| &m.name) == b.as_ref().map(|m| &m.name));
         picked
     });

@@ -136,15 +136,14 @@ fn every_wrong_variant_fails_and_every_valid_one_passes_on_both_backends() {
     drop(on_vulkan);
 
     let seed: u64 = std::env::var("SHADELAB_GL_SAMPLE_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(3);
+    let mut rng = shadelab_rng::Rng::new(seed);
     let chosen: Vec<usize> = (0..all.len())
         .filter(|&i| {
             let (verdict, margin) = &vulkan_verdicts[i];
             let valid = matches!(all[i].1.expect, Expect::Valid { .. });
             let near = !verdict.passed && *margin < 4.0;
-            // A seeded third of the rest: a hash of the seed and the index.
-            let sampled = (seed.wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(i as u64 * 0xbf58_476d_1ce4_e5b9)
-                >> 33)
-                .is_multiple_of(3);
+            // A seeded third of the rest; drawn for every index so a seed names one sample.
+            let sampled = rng.below(3) == 0;
             valid || near || sampled
         })
         .collect();
