@@ -8,7 +8,6 @@ use crate::metric::{self, Background, Comparison, ShadowRegions};
 use crate::mutation::{self, Expect, Mutation};
 use crate::report::{Diagnosis, Report, TaskReport, ViewReport};
 use crate::submission::Submission;
-use shadelab_render::lab::CheckedPrograms;
 use shadelab_render::scene::Camera;
 use shadelab_render::shader::items::{NamedText, SpliceError, splice_files};
 use shadelab_render::shader::{ShaderSet, SourceFile};
@@ -139,7 +138,7 @@ impl Grader {
         for t in &tasks {
             mutations
                 .insert(t.task.id.clone(), mutation::load(&root.join("tasks"), &t.task.id).map_err(SetupError::Other)?);
-            let lab = Lab::from_name(t.lab()).map_err(SetupError::Other)?;
+            let lab = t.lab();
             if let std::collections::hash_map::Entry::Vacant(slot) = references.entry(lab) {
                 let set = lab
                     .load(&root.join("solutions"))
@@ -263,13 +262,7 @@ impl Grader {
             diagnostics: Vec::new(),
             diagnosis: None,
         };
-        let lab = match Lab::from_name(task.lab()) {
-            Ok(lab) => lab,
-            Err(e) => {
-                report.error = Some(e);
-                return report;
-            }
-        };
+        let lab = task.lab();
         let student = match submission.shader_set(lab) {
             Ok(set) => set,
             Err(diagnostics) => {
@@ -280,7 +273,7 @@ impl Grader {
         };
         // The student's whole lab, for the diagnostics (they point into the student's own
         // files) and the combined render.
-        let combined = match CheckedPrograms::check(&student) {
+        let combined = match lab.check(&student) {
             Ok(_) => (!options.skip_combined).then(|| Variant::new(student.clone(), lab)),
             Err(diagnostics) => {
                 report.diagnostics = diagnostics.iter().map(ToString::to_string).collect();

@@ -1,7 +1,7 @@
 //! Task manifests: `tasks/*.json`, one per task the grader judges.
 
 use serde::{Deserialize, Serialize};
-use shadelab_render::Scene;
+use shadelab_render::{Lab, Scene};
 use std::path::{Path, PathBuf};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -342,8 +342,8 @@ impl LoadedTask {
         view.outputs.as_deref().unwrap_or(&self.task.outputs)
     }
 
-    pub fn lab(&self) -> &str {
-        &self.scene.lab
+    pub fn lab(&self) -> Lab {
+        self.scene.lab
     }
 
     /// The scene `view` is rendered in, and its path relative to `tasks/`.

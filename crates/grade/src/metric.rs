@@ -114,7 +114,7 @@ pub struct Background {
 
 impl Background {
     fn term(&self, p: [f32; 4]) -> TermPixel {
-        let dont_care = shadelab_render::passes::lit::DONT_CARE;
+        let dont_care = shadelab_render::SHADOW_TERM_DONT_CARE;
         let as_target = |c: [f32; 3]| c.map(|v| half::f16::from_f64(f64::from(v)).to_f32());
         let rgb = [p[0], p[1], p[2]];
         if rgb == as_target(self.clear) || rgb == as_target(dont_care) {
@@ -561,7 +561,7 @@ mod tests {
 
     #[test]
     fn the_shadow_term_ignores_background_and_dont_care_pixels() {
-        let dont_care = shadelab_render::passes::lit::DONT_CARE;
+        let dont_care = shadelab_render::SHADOW_TERM_DONT_CARE;
         let reference = image(3, 1, |x, _| match x {
             0 => [0.9, 0.9, 0.9, 1.0],
             1 => [dont_care[0], dont_care[1], dont_care[2], 1.0],

@@ -5,7 +5,7 @@
 
 use glam::DMat4;
 use shadelab_grade::sweep::shadow::{Truth, classify, truth};
-use shadelab_render::lab::Lab;
+use shadelab_render::Lab;
 use shadelab_render::scene::FrameState;
 use shadelab_render::shader::ShaderSet;
 use shadelab_render::{FloatImage, Gpu, Msaa, RenderRequest, Renderer, Scene, View, workspace_root};
@@ -17,7 +17,7 @@ fn gpu() -> &'static Gpu {
 }
 
 fn reference() -> ShaderSet {
-    Lab::Shadow.load(&workspace_root().join("solutions")).unwrap()
+    shadow_lab().load(&workspace_root().join("solutions")).unwrap()
 }
 
 fn extreme(name: &str) -> Scene {
@@ -189,4 +189,9 @@ fn an_extreme_camera_range_and_a_far_origin_change_nothing_visible() {
     let state = FrameState::at(&extreme("far-from-origin"), TIME, 4.0 / 3.0).unwrap();
     let rigid = state.view * state.inv_view;
     assert!(rigid.abs_diff_eq(DMat4::IDENTITY, 1e-9), "the view inverse is exact: {rigid}");
+}
+
+/// The shadow lab, which these tests exercise.
+fn shadow_lab() -> Lab {
+    Lab::from_name("shadow").expect("the shadow lab is registered")
 }

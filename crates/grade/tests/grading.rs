@@ -120,13 +120,13 @@ fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
     std::os::unix::fs::symlink(dir.join("elsewhere"), dir.join("envmap")).unwrap(); // a linked lab folder
     let submission = Submission::open(&dir).unwrap();
 
-    let light = submission.file(Lab::Shadow, "light.wgsl").unwrap_err();
+    let light = submission.file(shadow_lab(), "light.wgsl").unwrap_err();
     assert!(light.message.contains("symbolic link"), "{light}");
-    let main = submission.file(Lab::Shadow, "shadow.wgsl").unwrap_err();
+    let main = submission.file(shadow_lab(), "shadow.wgsl").unwrap_err();
     assert!(main.message.contains("not a regular file"), "{main}");
-    let env = submission.file(Lab::Envmap, "envmap.wgsl").unwrap_err();
+    let env = submission.file(Lab::from_name("envmap").unwrap(), "envmap.wgsl").unwrap_err();
     assert!(env.message.contains("symbolic link"), "{env}");
-    assert!(submission.file(Lab::Shadow, "../../etc/passwd").unwrap_err().message.contains("plain relative path"));
+    assert!(submission.file(shadow_lab(), "../../etc/passwd").unwrap_err().message.contains("plain relative path"));
 
     // Oversized, binary, missing.
     let big = scratch("big");
@@ -136,9 +136,9 @@ fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
     std::fs::write(big.join("envmap/envmap.wgsl"), [0xff, 0x00, 0xfe, 0x12]).unwrap();
     std::fs::remove_file(big.join("shadow/light.wgsl")).unwrap();
     let s = Submission::open(&big).unwrap();
-    assert!(s.file(Lab::Shadow, "shadow.wgsl").unwrap_err().message.contains("the limit is"));
-    assert!(s.file(Lab::Envmap, "envmap.wgsl").unwrap_err().message.contains("UTF-8"));
-    assert!(s.file(Lab::Shadow, "light.wgsl").unwrap_err().message.contains("missing"));
+    assert!(s.file(shadow_lab(), "shadow.wgsl").unwrap_err().message.contains("the limit is"));
+    assert!(s.file(Lab::from_name("envmap").unwrap(), "envmap.wgsl").unwrap_err().message.contains("UTF-8"));
+    assert!(s.file(shadow_lab(), "light.wgsl").unwrap_err().message.contains("missing"));
 
     // Grading them reports every task as an error and carries on.
     let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
@@ -393,8 +393,13 @@ fn the_file_size_limit_is_exact() {
     };
     std::fs::write(&file, padded(0)).unwrap();
     let s = Submission::open(&dir).unwrap();
-    assert_eq!(s.file(Lab::Shadow, "light.wgsl").unwrap().text.len() as u64, MAX_FILE_BYTES);
+    assert_eq!(s.file(shadow_lab(), "light.wgsl").unwrap().text.len() as u64, MAX_FILE_BYTES);
     std::fs::write(&file, padded(1)).unwrap();
-    let err = s.file(Lab::Shadow, "light.wgsl").unwrap_err();
+    let err = s.file(shadow_lab(), "light.wgsl").unwrap_err();
     assert!(err.message.contains(&format!("is {} bytes; the limit is {MAX_FILE_BYTES}", MAX_FILE_BYTES + 1)), "{err}");
+}
+
+/// The shadow lab, which these tests exercise.
+fn shadow_lab() -> Lab {
+    Lab::from_name("shadow").expect("the shadow lab is registered")
 }

@@ -9,7 +9,7 @@ use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_grade::report::TaskReport;
 use shadelab_render::scene::Sampling;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Lab, Msaa, RenderRequest, View};
+use shadelab_render::{Control, Lab, Msaa, RenderRequest, View};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -155,7 +155,7 @@ impl Workbench {
                 let known: Vec<_> = tasks.iter().map(|t| t.task.id.as_str()).collect();
                 format!("unknown task `{id}` (known: {})", known.join(", "))
             })?,
-            None => tasks.iter().position(|t| t.lab() == "shadow").unwrap_or(0),
+            None => tasks.iter().position(|t| t.lab() == Lab::ALL[0]).unwrap_or(0),
         };
         let wake = ctx.clone();
         let worker = Worker::spawn(options.root.clone(), move || wake.request_repaint());
@@ -259,7 +259,30 @@ impl Workbench {
     }
 
     fn lab(&self) -> Lab {
-        Lab::from_name(self.task().lab()).unwrap_or(Lab::Shadow)
+        self.task().lab()
+    }
+
+    /// Whether `control` is on now.
+    fn is_on(&self, control: Control) -> bool {
+        match control {
+            Control::Pcf => self.pcf,
+            Control::DepthMap => self.depth_map,
+            Control::Mipmaps => self.sampling.mipmaps,
+            Control::Anisotropy => self.sampling.anisotropy > 1,
+            Control::MipLevelColours => self.mip_debug,
+        }
+    }
+
+    /// Flips `control` (its checkbox or its key).
+    fn toggle(&mut self, control: Control) {
+        match control {
+            Control::Pcf => self.pcf = !self.pcf,
+            Control::DepthMap => self.depth_map = !self.depth_map,
+            Control::Mipmaps => return self.toggle_mipmaps(),
+            Control::Anisotropy => return self.toggle_anisotropy(),
+            Control::MipLevelColours => self.mip_debug = !self.mip_debug,
+        }
+        self.dirty = true;
     }
 
     fn request(&self, size: [u32; 2]) -> RenderRequest {
@@ -267,13 +290,17 @@ impl Workbench {
         let mut r = RenderRequest::new(scene, size[0], size[1], self.time);
         r.msaa = if self.msaa { Msaa::X4 } else { Msaa::Off };
         r.camera = Some(self.camera.to_camera(&scene.camera));
-        if self.lab() == Lab::Shadow {
+        let lab = self.lab();
+        if lab.has_control(Control::Pcf) {
             r.pcf = Some(self.pcf);
-            r.view = if self.depth_map { View::DepthMap } else { View::Final };
-        } else {
-            r.sampling = Some(self.sampling);
-            r.mip_debug = self.mip_debug && self.lab() == Lab::Filtering;
         }
+        if lab.has_control(Control::DepthMap) && self.depth_map {
+            r.view = View::DepthMap;
+        }
+        if lab.has_control(Control::Mipmaps) || lab.has_control(Control::Anisotropy) {
+            r.sampling = Some(self.sampling);
+        }
+        r.mip_debug = self.mip_debug && lab.has_control(Control::MipLevelColours);
         r
     }
 
@@ -292,7 +319,7 @@ impl Workbench {
 
     /// Grades the current lab's tasks on their public views, on the checker.
     fn check_lab(&mut self) {
-        let lab = self.task().lab().to_owned();
+        let lab = self.lab();
         for t in self.tasks.iter().filter(|t| t.lab() == lab) {
             self.task_status.insert(t.task.id.clone(), TaskStatus::Checking);
         }
@@ -409,37 +436,33 @@ impl Workbench {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        let (dt, keys) = ctx.input(|i| {
+        let controls = self.lab().spec().controls;
+        let (dt, keys, toggled) = ctx.input(|i| {
             let held = |k| i.key_down(k);
             let axis = |plus, minus| f64::from(u8::from(held(plus))) - f64::from(u8::from(held(minus)));
-            let pressed = [Key::M, Key::I, Key::R, Key::P, Key::T, Key::Space].map(|k| i.key_pressed(k));
+            let pressed = [Key::R, Key::Space].map(|k| i.key_pressed(k));
+            let toggled: Vec<Control> = controls
+                .iter()
+                .copied()
+                .filter(|c| c.key().and_then(Key::from_name).is_some_and(|k| i.key_pressed(k)))
+                .collect();
             (
                 f64::from(i.stable_dt).min(0.1),
                 (axis(Key::W, Key::S), axis(Key::D, Key::A), axis(Key::E, Key::Q), pressed),
+                toggled,
             )
         });
-        let (forward, right, up, [m, i, r, p, t, space]) = keys;
+        let (forward, right, up, [r, space]) = keys;
         if forward != 0.0 || right != 0.0 || up != 0.0 {
             self.camera.fly(forward * FLY_SPEED * dt, right * FLY_SPEED * dt, up * FLY_SPEED * dt);
             self.dirty = true;
             ctx.request_repaint();
         }
-        if m {
-            self.toggle_mipmaps();
-        }
-        if i {
-            self.toggle_anisotropy();
+        for control in toggled {
+            self.toggle(control);
         }
         if r {
             self.camera.reset();
-            self.dirty = true;
-        }
-        if p {
-            self.pcf = !self.pcf;
-            self.dirty = true;
-        }
-        if t {
-            self.depth_map = !self.depth_map;
             self.dirty = true;
         }
         if space {
@@ -578,27 +601,13 @@ impl Workbench {
                 self.dirty = true;
             }
             ui.separator();
-            let mut changed = ui.checkbox(&mut self.msaa, "MSAA 4x").changed();
-            match self.lab() {
-                Lab::Shadow => {
-                    changed |= ui.checkbox(&mut self.pcf, "PCF (P)").changed();
-                    changed |= ui.checkbox(&mut self.depth_map, "Depth map (T)").changed();
-                }
-                Lab::Envmap | Lab::Filtering => {
-                    let mut mip = self.sampling.mipmaps;
-                    if ui.checkbox(&mut mip, "Mipmaps (M)").changed() {
-                        self.toggle_mipmaps();
-                    }
-                    let mut aniso = self.sampling.anisotropy > 1;
-                    if ui.checkbox(&mut aniso, "Anisotropic 16x (I)").changed() {
-                        self.toggle_anisotropy();
-                    }
-                    if self.lab() == Lab::Filtering {
-                        changed |= ui.checkbox(&mut self.mip_debug, "Colour mip levels").changed();
-                    }
+            self.dirty |= ui.checkbox(&mut self.msaa, "MSAA 4x").changed();
+            for &control in self.lab().spec().controls {
+                let mut on = self.is_on(control);
+                if ui.checkbox(&mut on, control.label()).changed() {
+                    self.toggle(control);
                 }
             }
-            self.dirty |= changed;
         });
         ui.horizontal(|ui| {
             if !self.readouts {
@@ -613,7 +622,7 @@ impl Workbench {
             {
                 ui.label(format!("reload {:.1} ms", reload.as_secs_f64() * 1e3));
             }
-            ui.label(format!("shaders: {}", self.options.shaders.join(self.task().lab()).display()));
+            ui.label(format!("shaders: {}", self.options.shaders.join(self.lab().name()).display()));
         });
         if let Some(notice) = &self.notice {
             ui.colored_label(Color32::from_rgb(200, 120, 0), notice);

@@ -11,7 +11,7 @@
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Gpu, RenderRequest, Renderer, Scene};
+use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -38,7 +38,7 @@ pub enum Command {
     },
     /// Grade the public views of every task of a lab (the task panel's live status).
     CheckLab {
-        lab: String,
+        lab: Lab,
         shaders: PathBuf,
     },
 }
@@ -209,7 +209,7 @@ impl State {
                 }
             }
             if let Some((lab, shaders)) = latest_lab_check {
-                match self.on_device(Activity::Checking, send, |s| s.check_lab(&lab, &shaders)) {
+                match self.on_device(Activity::Checking, send, |s| s.check_lab(lab, &shaders)) {
                     Ok(reports) => send(Event::LabChecked(reports)),
                     Err(e) => send(Event::Failed(e)),
                 }
@@ -315,7 +315,7 @@ impl State {
         Ok(self.grader.as_mut().expect("just made"))
     }
 
-    fn check_lab(&mut self, lab: &str, shaders: &std::path::Path) -> Result<Vec<TaskReport>, String> {
+    fn check_lab(&mut self, lab: Lab, shaders: &std::path::Path) -> Result<Vec<TaskReport>, String> {
         let grader = self.grader()?;
         let only: Vec<String> = grader.tasks().iter().filter(|t| t.lab() == lab).map(|t| t.task.id.clone()).collect();
         let submission = Submission::open(shaders)?;

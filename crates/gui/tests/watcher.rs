@@ -5,7 +5,6 @@
 
 use shadelab::watcher;
 use shadelab_render::Lab;
-use shadelab_render::lab::CheckedPrograms;
 use shadelab_render::workspace_root;
 use std::io::Write;
 use std::sync::{Arc, Mutex};
@@ -16,7 +15,7 @@ fn every_kind_of_save_ends_in_one_reload_of_the_latest_content() {
     let root = std::env::temp_dir().join(format!("shadelab-watch-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     std::fs::create_dir_all(root.join("shadow")).unwrap();
-    for name in Lab::Shadow.files() {
+    for name in shadow_lab().files() {
         std::fs::copy(workspace_root().join("shaders/shadow").join(name), root.join("shadow").join(name)).unwrap();
     }
     let file = root.join("shadow/shadow.wgsl");
@@ -31,7 +30,7 @@ fn every_kind_of_save_ends_in_one_reload_of_the_latest_content() {
     .unwrap();
     std::thread::sleep(Duration::from_millis(200));
 
-    let compiles = || CheckedPrograms::check(&Lab::Shadow.load(&root).unwrap()).is_ok();
+    let compiles = || shadow_lab().check(&shadow_lab().load(&root).unwrap()).is_ok();
     let mut version = 0;
     let mut next = || {
         version += 1;
@@ -99,4 +98,9 @@ fn every_kind_of_save_ends_in_one_reload_of_the_latest_content() {
 
     println!("{} reloads in all", seen.lock().unwrap().len());
     let _ = std::fs::remove_dir_all(&root);
+}
+
+/// The shadow lab, which these tests exercise.
+fn shadow_lab() -> Lab {
+    Lab::from_name("shadow").expect("the shadow lab is registered")
 }

@@ -22,7 +22,7 @@ fn a_student_session() {
     let shadow_tasks = |a: &Workbench| {
         a.tasks()
             .iter()
-            .filter(|t| t.lab() == "shadow")
+            .filter(|t| t.lab().name() == "shadow")
             .map(|t| a.task_status.get(&t.task.id).copied())
             .collect::<Vec<_>>()
     };
@@ -95,7 +95,7 @@ fn a_student_session() {
     step_until(&mut harness, "the environment lab's statuses", |a| {
         a.tasks()
             .iter()
-            .filter(|t| t.lab() == "envmap")
+            .filter(|t| t.lab().name() == "envmap")
             .all(|t| a.task_status.get(&t.task.id) == Some(&TaskStatus::Failing))
     });
     harness.state_mut().set_time(0.0);

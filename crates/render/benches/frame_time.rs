@@ -5,7 +5,7 @@
 //! after 3 warm-up frames). Reload time is what a save costs the workbench: read the files,
 //! parse + validate with naga, create shader modules and pipelines.
 
-use shadelab_render::lab::{CheckedPrograms, Lab};
+use shadelab_render::Lab;
 use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene, workspace_root};
 use std::time::{Duration, Instant};
 
@@ -67,9 +67,9 @@ fn main() {
     let (mut read, mut check, mut create, mut whole) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..FRAMES {
         let t0 = Instant::now();
-        let set = Lab::Shadow.load(&root.join("solutions")).unwrap();
+        let set = shadow_lab().load(&root.join("solutions")).unwrap();
         let t1 = Instant::now();
-        let checked = CheckedPrograms::check(&set).unwrap();
+        let checked = Lab::from_name(&set.lab).unwrap().check(&set).unwrap();
         let t2 = Instant::now();
         renderer.set_checked_shaders(checked).unwrap();
         let t3 = Instant::now();
@@ -88,4 +88,9 @@ fn main() {
         ms(percentile(&mut whole, 0.95)),
         ms(first)
     );
+}
+
+/// The shadow lab, which these tests exercise.
+fn shadow_lab() -> Lab {
+    Lab::from_name("shadow").expect("the shadow lab is registered")
 }

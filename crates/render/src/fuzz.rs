@@ -7,7 +7,7 @@
 //! A case runs in-process ([`Harness::run`]); the `shadelab-fuzz` command runs cases in child
 //! processes so that a case that never finishes, or takes the process down, is counted too.
 
-use crate::lab::Lab;
+use crate::labs::Lab;
 use crate::renderer::Renderer;
 use crate::request::RenderRequest;
 use crate::scene::Scene;
@@ -93,8 +93,10 @@ pub struct Case {
 }
 
 const ORIGINS: &[&str] = &["shaders", "solutions"];
-const FILES: &[(Lab, &str)] =
-    &[(Lab::Shadow, "light.wgsl"), (Lab::Shadow, "shadow.wgsl"), (Lab::Envmap, "envmap.wgsl")];
+/// Every file a student edits, in every lab.
+fn lab_files() -> impl Iterator<Item = (Lab, &'static str)> {
+    Lab::ALL.iter().flat_map(|&lab| lab.files().iter().map(move |&file| (lab, file)))
+}
 
 /// Every function: the offset just inside its body (after the `{`) and a statement that
 /// returns a zero value of its return type (`return T();`, or `return;`).
@@ -258,10 +260,10 @@ impl Corpus {
     pub fn load(root: &Path) -> Result<Self, String> {
         let mut files = Vec::new();
         for origin in ORIGINS {
-            for (lab, name) in FILES {
+            for (lab, name) in lab_files() {
                 let path = root.join(origin).join(lab.name()).join(name);
                 let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-                files.push((*origin, *lab, *name, text));
+                files.push((*origin, lab, name, text));
             }
         }
         Ok(Self { files })
@@ -337,9 +339,9 @@ impl Harness {
     pub fn new(gpu: &Gpu) -> Result<Self, String> {
         let root = workspace_root();
         let mut renderers = Vec::new();
-        for (lab, scene) in [(Lab::Shadow, "shadow"), (Lab::Envmap, "envmap")] {
-            let scene =
-                Scene::load(&root.join("tasks/scenes").join(format!("{scene}.json"))).map_err(|e| e.to_string())?;
+        for lab in Lab::ALL.iter().copied().filter(|lab| !lab.files().is_empty()) {
+            let path = root.join("tasks/scenes").join(format!("{}.json", lab.spec().scene));
+            let scene = Scene::load(&path).map_err(|e| e.to_string())?;
             let renderer = Renderer::new(gpu, scene, &root.join("assets")).map_err(|e| e.to_string())?;
             renderers.push((lab, renderer));
         }

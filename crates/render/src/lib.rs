@@ -4,12 +4,12 @@
 //! The flow, one module per step:
 //! [`scene`] (JSON) and [`request`] (what to show) → [`plan`] (passes it needs) → [`shader`]
 //! (load, compose, validate) → [`renderer`] (executes the plan with [`passes`]) → [`frame`]
-//! (float image + timings).
+//! (float image + timings). [`labs`] describes each lab once; every step asks it.
 
 pub mod frame;
 pub mod fuzz;
 pub mod gpu;
-pub mod lab;
+pub mod labs;
 pub mod math;
 pub mod mesh;
 pub mod passes;
@@ -24,7 +24,7 @@ pub mod timer;
 
 pub use frame::{DepthImage, FloatImage, Frame};
 pub use gpu::Gpu;
-pub use lab::Lab;
+pub use labs::{CheckedLab, Control, Lab, SHADOW_TERM_DONT_CARE, UnknownLab};
 pub use renderer::{RenderError, Renderer};
 pub use request::{RenderRequest, View};
 pub use scene::{Msaa, Scene};

@@ -1,4 +1,4 @@
-//! Which passes and resources a render needs, derived from the scene and the request.
+//! Which passes and textures a render needs, derived from the scene and the request.
 //!
 //! Nothing is drawn or allocated that the picture does not need: no shadow-map pass or map
 //! without a shadow-casting light, a caster and something that shows the shadow; no mip chain
@@ -6,8 +6,10 @@
 //! no multisampled target without MSAA. [`Plan`]'s `Display` is what `shadelab-render --plan`
 //! prints and what the golden files under `crates/render/tests/plans/` hold.
 
+use crate::labs::Draw;
 use crate::request::{RenderRequest, View};
 use crate::scene::{Sampling, Scene, TextureSource};
+use crate::shader::Resource as Bound;
 use std::fmt;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -32,7 +34,7 @@ impl fmt::Display for Pass {
 
 /// A texture the plan allocates.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Resource {
+pub struct Texture {
     pub name: &'static str,
     pub format: wgpu::TextureFormat,
     pub width: u32,
@@ -42,7 +44,7 @@ pub struct Resource {
     pub samples: u32,
 }
 
-impl Resource {
+impl Texture {
     pub fn bytes(&self) -> u64 {
         let texel = u64::from(self.format.block_copy_size(None).unwrap_or(4));
         let base = u64::from(self.width) * u64::from(self.height) * texel * u64::from(self.samples);
@@ -52,7 +54,7 @@ impl Resource {
     }
 }
 
-impl fmt::Display for Resource {
+impl fmt::Display for Texture {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{:<24} {}x{}", self.name, self.width, self.height)?;
         if self.layers > 1 {
@@ -72,7 +74,7 @@ impl fmt::Display for Resource {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Plan {
     pub passes: Vec<Pass>,
-    pub resources: Vec<Resource>,
+    pub textures: Vec<Texture>,
 }
 
 impl Plan {
@@ -81,21 +83,23 @@ impl Plan {
     /// (a cube face), which lives in its file.
     pub fn new(scene: &Scene, request: &RenderRequest, sampling: Sampling, texture_size: Option<u32>) -> Self {
         let view = request.view;
+        let draw = scene.lab.draw(view);
         let casters = scene.objects.iter().filter(|o| o.casts_shadow).count();
-        let shown = match view {
-            View::DepthMap => true,
-            View::Final | View::ShadowTerm => scene.objects.iter().any(|o| o.receives_shadow),
-            View::Direction => false,
+        let shown = match draw {
+            Some(Draw::LightDepthMap) => true,
+            Some(Draw::Fragment(_)) => view.shows_shadows() && scene.objects.iter().any(|o| o.receives_shadow),
+            None => false,
         };
-        let shadow = scene.shadow().filter(|_| casters > 0 && shown);
-        let texture = scene.texture.as_ref().zip(texture_size).filter(|_| view == View::Final);
+        let shadow = scene.shadow().filter(|_| scene.lab.has_shadow_map() && casters > 0 && shown);
+        let texture =
+            scene.texture.as_ref().zip(texture_size).filter(|_| scene.lab.texture().is_some() && view == View::Final);
         let levels = |size: u32| if sampling.mipmaps { u32::BITS - size.leading_zeros() } else { 1 };
 
         let mut passes = Vec::new();
-        let mut resources = Vec::new();
+        let mut textures = Vec::new();
         if let Some(s) = shadow {
             passes.push(Pass::ShadowMap { size: s.map_size, casters });
-            resources.push(Resource {
+            textures.push(Texture {
                 name: "shadow map",
                 format: crate::passes::DEPTH_FORMAT,
                 width: s.map_size,
@@ -104,9 +108,9 @@ impl Plan {
                 levels: 1,
                 samples: 1,
             });
-        } else if scene.lab == "shadow" {
+        } else if scene.lab.binds(Bound::ShadowMap) {
             // The lab's shader declares the map, so something must be bound: 1x1 at the far plane.
-            resources.push(Resource {
+            textures.push(Texture {
                 name: "shadow map (placeholder)",
                 format: crate::passes::DEPTH_FORMAT,
                 width: 1,
@@ -120,7 +124,7 @@ impl Plan {
             let layers = if matches!(t.source, TextureSource::Cube(_)) { 6 } else { 1 };
             let name = if layers == 6 { "cube map" } else { "texture" };
             let format = crate::texture::FORMAT;
-            resources.push(Resource {
+            textures.push(Texture {
                 name,
                 format,
                 width: size,
@@ -130,7 +134,7 @@ impl Plan {
                 samples: 1,
             });
             if request.mip_debug {
-                resources.push(Resource {
+                textures.push(Texture {
                     name: "mip-level colours",
                     format,
                     width: size,
@@ -141,19 +145,19 @@ impl Plan {
                 });
             }
         }
-        passes.push(match view {
-            View::Final | View::ShadowTerm | View::Direction => Pass::Main { objects: scene.objects.len() },
-            View::DepthMap => Pass::DepthView,
+        passes.push(match draw {
+            Some(Draw::LightDepthMap) => Pass::DepthView,
+            Some(Draw::Fragment(_)) | None => Pass::Main { objects: scene.objects.len() },
         });
 
         let (width, height, samples) = (request.width, request.height, request.msaa.samples());
-        let target = |name, format, samples| Resource { name, format, width, height, layers: 1, levels: 1, samples };
-        resources.push(target("colour", crate::passes::COLOR_FORMAT, 1));
+        let target = |name, format, samples| Texture { name, format, width, height, layers: 1, levels: 1, samples };
+        textures.push(target("colour", crate::passes::COLOR_FORMAT, 1));
         if samples > 1 {
-            resources.push(target("colour (multisampled)", crate::passes::COLOR_FORMAT, samples));
+            textures.push(target("colour (multisampled)", crate::passes::COLOR_FORMAT, samples));
         }
-        resources.push(target("depth", crate::passes::DEPTH_FORMAT, samples));
-        Self { passes, resources }
+        textures.push(target("depth", crate::passes::DEPTH_FORMAT, samples));
+        Self { passes, textures }
     }
 
     pub fn shadow_map_size(&self) -> Option<u32> {
@@ -168,7 +172,7 @@ impl Plan {
     }
 
     pub fn bytes(&self) -> u64 {
-        self.resources.iter().map(Resource::bytes).sum()
+        self.textures.iter().map(Texture::bytes).sum()
     }
 }
 
@@ -179,8 +183,8 @@ impl fmt::Display for Plan {
             writeln!(f, "  {pass}")?;
         }
         writeln!(f, "textures:")?;
-        for resource in &self.resources {
-            writeln!(f, "  {resource}")?;
+        for texture in &self.textures {
+            writeln!(f, "  {texture}")?;
         }
         writeln!(f, "total: {} bytes", self.bytes())
     }

@@ -2,21 +2,20 @@
 
 use crate::frame::{DepthImage, FloatImage, Frame, Timings};
 use crate::gpu::Gpu;
-use crate::lab::{CheckedPrograms, Lab, Programs};
+use crate::labs::{CheckedLab, Draw, Lab, Programs, TextureKind};
 use crate::math::NonFiniteMatrix;
 use crate::mesh::{GpuMesh, MeshData, MeshError};
-use crate::passes::bindings::Layouts;
+use crate::passes::bindings::{self, Layouts};
 use crate::passes::depth_view::DepthViewPass;
 use crate::passes::mesh_pass::MeshPass;
 use crate::passes::shadow_map::ShadowMap;
 use crate::passes::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
-use crate::passes::{environment, lit};
 use crate::plan::{Pass, Plan};
 use crate::request::{RenderRequest, View};
 use crate::scene::{FrameState, Sampling, Scene};
-use crate::shader::{Diagnostic, ShaderSet};
+use crate::shader::{Diagnostic, Resource, ShaderSet};
 use crate::target::{self, Targets};
 use crate::texture::{SampledTexture, TextureData, TextureError};
 use crate::timer::{GpuTimer, Stamp};
@@ -40,6 +39,17 @@ pub enum RenderError {
     Viewport { width: u32, height: u32, max: u32 },
     #[error("{0}")]
     Scene(String),
+    #[error("the {lab} lab has no {view:?} view")]
+    NoView { lab: Lab, view: View },
+    #[error("the {lab} lab's scene has no texture: it samples {}", if *.cube { "a cube map" } else { "an image" })]
+    NoTexture { lab: Lab, cube: bool },
+    #[error("the {lab} lab samples {}, and the scene's texture is {}", if *.cube { "a cube map" } else { "an image" }, if *.cube { "an image" } else { "a cube map" })]
+    WrongTexture { lab: Lab, cube: bool },
+    #[error("the camera's depth can be read back only with MSAA off")]
+    DepthWithMsaa,
+    /// A lab whose table names a resource this renderer does not make for it.
+    #[error("the {lab} lab binds {resource}, which the renderer has not made for it")]
+    Unbound { lab: Lab, resource: Resource },
     #[error("the GPU reported: {0}")]
     Gpu(String),
     #[error(transparent)]
@@ -54,9 +64,9 @@ struct ObjectSlot {
     bind_group: wgpu::BindGroup,
 }
 
-/// What the shadow lab adds: the light, the depth map and the samplers that read it.
+/// What a lab with a shadow pass adds: the depth map, the samplers that read it, its
+/// parameters and the light's bind group for drawing it.
 struct ShadowResources {
-    light: wgpu::Buffer,
     params: wgpu::Buffer,
     /// A 1x1 placeholder at the far plane until a plan needs the real map.
     map: ShadowMap,
@@ -68,12 +78,12 @@ struct ShadowResources {
 }
 
 /// What a textured lab adds: the texture (with mips once they are asked for), the mip-level
-/// debug texture (made when first shown) and the texture parameters.
+/// debug texture (made when first shown) and the texture parameters, where the lab binds them.
 struct TextureResources {
     data: TextureData,
     texture: SampledTexture,
     mip_colours: Option<SampledTexture>,
-    params: wgpu::Buffer,
+    params: Option<wgpu::Buffer>,
 }
 
 /// Group 0 depends on the sampler settings, the debug mode and which shadow map is bound; it
@@ -93,6 +103,9 @@ pub struct Renderer {
     meshes: HashMap<String, GpuMesh>,
     objects: Vec<ObjectSlot>,
     camera: wgpu::Buffer,
+    /// Where the lab binds the light.
+    light: Option<wgpu::Buffer>,
+    /// Where the lab draws a shadow map.
     shadow: Option<ShadowResources>,
     texture: Option<TextureResources>,
     frame: Option<(FrameKey, wgpu::BindGroup)>,
@@ -120,7 +133,7 @@ impl Renderer {
     /// [`Renderer::set_shaders`].
     pub fn new(gpu: &Gpu, scene: Scene, assets: &Path) -> Result<Self, RenderError> {
         scene.validate().map_err(RenderError::Scene)?;
-        let lab = Lab::from_name(&scene.lab).map_err(RenderError::Scene)?;
+        let lab = scene.lab;
         let device = &gpu.device;
         let layouts = Layouts::new(device, lab.main_pass_bindings());
 
@@ -137,29 +150,43 @@ impl Renderer {
             .iter()
             .map(|o| {
                 let buffer = uniform_buffer(device, &o.mesh, size_of::<ObjectUniform>());
+                let entries = bindings::entries(layouts.main_pass, 1, |r| {
+                    (r == Resource::Object).then(|| buffer.as_entire_binding())
+                })
+                .map_err(|resource| RenderError::Unbound { lab, resource })?;
                 let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(&o.mesh),
                     layout: &layouts.object,
-                    entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+                    entries: &entries,
                 });
-                ObjectSlot { mesh: o.mesh.clone(), casts_shadow: o.casts_shadow, buffer, bind_group }
+                Ok(ObjectSlot { mesh: o.mesh.clone(), casts_shadow: o.casts_shadow, buffer, bind_group })
             })
-            .collect();
+            .collect::<Result<_, RenderError>>()?;
 
-        let shadow = (lab == Lab::Shadow).then(|| ShadowResources::new(gpu, &layouts, scene.shadow()));
-        let texture = match (lab, &scene.texture) {
-            (Lab::Shadow, _) => None,
-            (_, None) => return Err(RenderError::Scene(format!("the {} lab needs a `texture`", lab.name()))),
-            (_, Some(t)) => {
+        let light = lab.binds(Resource::Light).then(|| uniform_buffer(device, "light", size_of::<LightUniform>()));
+        let shadow = match (&light, lab.has_shadow_map()) {
+            (Some(light), true) => Some(
+                ShadowResources::new(gpu, &layouts, light, scene.shadow())
+                    .map_err(|resource| RenderError::Unbound { lab, resource })?,
+            ),
+            (None, true) => return Err(RenderError::Unbound { lab, resource: Resource::Light }),
+            (_, false) => None,
+        };
+        let texture = match (lab.texture(), &scene.texture) {
+            (None, _) => None,
+            (Some(kind), None) => return Err(RenderError::NoTexture { lab, cube: kind == TextureKind::Cube }),
+            (Some(kind), Some(t)) => {
                 let data = TextureData::load(assets, &t.source)?;
-                if (lab == Lab::Envmap) != data.cube {
-                    let want = if lab == Lab::Envmap { "a cube map" } else { "an image" };
-                    return Err(RenderError::Scene(format!("the {} lab samples {want}", lab.name())));
+                if (kind == TextureKind::Cube) != data.cube {
+                    return Err(RenderError::WrongTexture { lab, cube: kind == TextureKind::Cube });
                 }
                 let texture = SampledTexture::upload(gpu, &data, t.sampling.mipmaps);
-                let params = uniform_buffer(device, "texture params", size_of::<TextureParamsUniform>());
-                let uniform = TextureParamsUniform { uv_repeat: t.uv_repeat as f32, _pad: [0.0; 3] };
-                gpu.queue.write_buffer(&params, 0, bytemuck::bytes_of(&uniform));
+                let params = lab.binds(Resource::TextureParams).then(|| {
+                    let params = uniform_buffer(device, "texture params", size_of::<TextureParamsUniform>());
+                    let uniform = TextureParamsUniform { uv_repeat: t.uv_repeat as f32, _pad: [0.0; 3] };
+                    gpu.queue.write_buffer(&params, 0, bytemuck::bytes_of(&uniform));
+                    params
+                });
                 Some(TextureResources { data, texture, mip_colours: None, params })
             }
         };
@@ -167,6 +194,7 @@ impl Renderer {
         Ok(Self {
             gpu: gpu.clone(),
             camera: uniform_buffer(device, "camera", size_of::<CameraUniform>()),
+            light,
             depth_view: None,
             scene,
             lab,
@@ -194,12 +222,20 @@ impl Renderer {
     /// Compiles `set`. On failure the previous shaders stay in use and the diagnostics are
     /// returned; the renderer keeps drawing the last good version.
     pub fn set_shaders(&mut self, set: &ShaderSet) -> Result<(), Vec<Diagnostic>> {
-        let checked = CheckedPrograms::check(set)?;
+        let checked = self.lab.check(set)?;
         self.set_checked_shaders(checked)
     }
 
     /// The device half of [`Renderer::set_shaders`], for callers that checked elsewhere.
-    pub fn set_checked_shaders(&mut self, checked: CheckedPrograms) -> Result<(), Vec<Diagnostic>> {
+    pub fn set_checked_shaders(&mut self, checked: CheckedLab) -> Result<(), Vec<Diagnostic>> {
+        if checked.lab() != self.lab {
+            let message = format!("shaders of the {} lab given to a renderer of the {} lab", checked.lab(), self.lab);
+            return Err(vec![Diagnostic::whole_file(
+                std::path::Path::new(self.lab.name()),
+                crate::shader::Stage::Load,
+                message,
+            )]);
+        }
         let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples())?;
         self.programs = Some(programs);
         self.generation += 1;
@@ -238,9 +274,15 @@ impl Renderer {
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&CameraUniform::new(&state)?));
         let mut shadow_map_size = 0;
         let mut redraw_shadow_map = false;
-        if let Some(shadow) = &mut self.shadow {
-            let light = LightUniform::new(&state)?;
-            queue.write_buffer(&shadow.light, 0, bytemuck::bytes_of(&light));
+        let light = match &self.light {
+            Some(buffer) => {
+                let light = LightUniform::new(&state)?;
+                queue.write_buffer(buffer, 0, bytemuck::bytes_of(&light));
+                Some(light)
+            }
+            None => None,
+        };
+        if let (Some(shadow), Some(light)) = (&mut self.shadow, light) {
             let pcf = request.pcf.unwrap_or_else(|| self.scene.shadow().is_some_and(|s| s.pcf));
             let params = ShadowParamsUniform::new(self.scene.shadow(), pcf);
             queue.write_buffer(&shadow.params, 0, bytemuck::bytes_of(&params));
@@ -307,9 +349,7 @@ impl Renderer {
         let depth = match (request.read_depth, samples) {
             (false, _) => None,
             (true, 1) => Some(target::read_depth32(&self.gpu, &targets.depth)?),
-            (true, _) => {
-                return Err(RenderError::Scene("the camera's depth can be read back only with MSAA off".into()));
-            }
+            (true, _) => return Err(RenderError::DepthWithMsaa),
         };
         Ok(Frame {
             image,
@@ -334,44 +374,33 @@ impl Renderer {
             }
         }
         let device = &self.gpu.device;
-        let camera = wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() };
-        let bind_group = match (&self.shadow, &self.texture) {
-            (Some(s), _) => device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("frame"),
-                layout: &self.layouts.frame,
-                entries: &[
-                    camera,
-                    wgpu::BindGroupEntry { binding: 1, resource: s.light.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 2, resource: s.params.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&s.map.view) },
-                    wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(&s.nearest) },
-                    wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&s.compare) },
-                    wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&s.map.view) },
-                ],
-            }),
-            (None, Some(t)) => {
-                let shown = match (&t.mip_colours, key.mip_debug) {
-                    (Some(colours), true) => colours,
-                    _ => &t.texture,
-                };
-                let view = shown.view(key.sampling.mipmaps);
-                let sampler = shown.sampler(device, key.sampling);
-                let mut entries = vec![
-                    camera,
-                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-                    wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&sampler) },
-                ];
-                if self.lab == Lab::Filtering {
-                    entries.push(wgpu::BindGroupEntry { binding: 3, resource: t.params.as_entire_binding() });
-                }
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("frame"),
-                    layout: &self.layouts.frame,
-                    entries: &entries,
-                })
-            }
-            (None, None) => unreachable!("Renderer::new gives every lab its resources"),
-        };
+        // The texture shown and its sampler, made for this key; the table says where they go.
+        let texture = self.texture.as_ref().map(|t| {
+            let shown = match (&t.mip_colours, key.mip_debug) {
+                (Some(colours), true) => colours,
+                _ => &t.texture,
+            };
+            (shown.view(key.sampling.mipmaps), shown.sampler(device, key.sampling), t.params.as_ref())
+        });
+        let shadow = self.shadow.as_ref();
+        let entries = bindings::entries(self.layouts.main_pass, 0, |resource| match resource {
+            Resource::Camera => Some(self.camera.as_entire_binding()),
+            Resource::Light => self.light.as_ref().map(wgpu::Buffer::as_entire_binding),
+            Resource::ShadowParams => shadow.map(|s| s.params.as_entire_binding()),
+            Resource::ShadowMap => shadow.map(|s| wgpu::BindingResource::TextureView(&s.map.view)),
+            Resource::ShadowSampler => shadow.map(|s| wgpu::BindingResource::Sampler(&s.nearest)),
+            Resource::ShadowCompare => shadow.map(|s| wgpu::BindingResource::Sampler(&s.compare)),
+            Resource::Texture => texture.as_ref().map(|(view, ..)| wgpu::BindingResource::TextureView(view)),
+            Resource::TextureSampler => texture.as_ref().map(|(_, sampler, _)| wgpu::BindingResource::Sampler(sampler)),
+            Resource::TextureParams => texture.as_ref().and_then(|(.., params)| params.map(|p| p.as_entire_binding())),
+            Resource::Object | Resource::DepthViewParams => None,
+        })
+        .map_err(|resource| RenderError::Unbound { lab: self.lab, resource })?;
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &self.layouts.frame,
+            entries: &entries,
+        });
         self.frame = Some((key, bind_group));
         Ok(())
     }
@@ -385,23 +414,13 @@ impl Renderer {
         redraw_shadow_map: bool,
     ) -> Result<Vec<Pass>, RenderError> {
         let programs = self.programs.as_mut().ok_or(RenderError::NoShaders)?;
-        let fragment = match request.view {
-            View::Final => Some(programs.final_entry()),
-            View::ShadowTerm | View::DepthMap if self.lab != Lab::Shadow => {
-                return Err(RenderError::Scene(format!("the {} lab has no light depth map", self.lab.name())));
-            }
-            View::ShadowTerm => Some(lit::SHADOW_TERM),
-            View::DepthMap => None,
-            View::Direction if self.lab == Lab::Envmap => Some(environment::DIRECTION),
-            View::Direction => {
-                return Err(RenderError::Scene(format!("the {} lab has no lookup direction", self.lab.name())));
-            }
-        };
-        let main_pipeline = match fragment {
-            Some(entry) => Some(
-                programs.main().pipeline(&self.gpu, entry, samples).map_err(|d| RenderError::Shaders(vec![d]))?.clone(),
+        let lab = self.lab;
+        let draw = lab.draw(request.view).ok_or(RenderError::NoView { lab, view: request.view })?;
+        let main_pipeline = match draw {
+            Draw::Fragment(entry) => Some(
+                programs.main.pipeline(&self.gpu, entry, samples).map_err(|d| RenderError::Shaders(vec![d]))?.clone(),
             ),
-            None => None,
+            Draw::LightDepthMap => None,
         };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         let draws = |casters_only: bool| {
@@ -412,7 +431,7 @@ impl Renderer {
         };
         // The passes as they run: the shadow map's only when it is not reused.
         let mut ran: Vec<Pass> = plan.passes.clone();
-        if let (Programs::Shadow { shadow_map, .. }, Some(shadow)) = (&*programs, &self.shadow)
+        if let (Programs { shadow_map: Some(shadow_map), .. }, Some(shadow)) = (&*programs, &self.shadow)
             && plan.has_shadow_map()
         {
             if redraw_shadow_map {
@@ -431,6 +450,7 @@ impl Renderer {
                 targets.begin_pass(&mut encoder, self.scene.clear_color, self.timer.as_ref().map(|t| t.writes(stamp)));
             match (&main_pipeline, &self.shadow) {
                 (Some(pipeline), _) => MeshPass::encode(pipeline, &mut pass, frame, draws(false)),
+                (None, None) => return Err(RenderError::Unbound { lab, resource: Resource::ShadowMap }),
                 (None, Some(shadow)) => {
                     let (near, far) = self.scene.shadow().map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
                     let aspect = targets.width as f32 / targets.height as f32;
@@ -441,7 +461,6 @@ impl Renderer {
                     let depth_view = self.depth_view.as_mut().expect("just made");
                     depth_view.encode(device, &mut pass, samples, &shadow.map.view, params);
                 }
-                (None, None) => unreachable!("only the shadow lab has a depth-map view"),
             }
         }
         if let Some(timer) = &self.timer {
@@ -458,9 +477,13 @@ impl Renderer {
 }
 
 impl ShadowResources {
-    fn new(gpu: &Gpu, layouts: &Layouts, settings: Option<&crate::scene::Shadow>) -> Self {
+    fn new(
+        gpu: &Gpu,
+        layouts: &Layouts,
+        light: &wgpu::Buffer,
+        settings: Option<&crate::scene::Shadow>,
+    ) -> Result<Self, Resource> {
         let device = &gpu.device;
-        let light = uniform_buffer(device, "light", size_of::<LightUniform>());
         let params = uniform_buffer(device, "shadow params", size_of::<ShadowParamsUniform>());
         // Until a plan needs the real map (and wherever none does), a 1x1 map cleared to the
         // far plane is bound, so everything is lit.
@@ -481,19 +504,20 @@ impl ShadowResources {
             true => wgpu::FilterMode::Linear,
             false => wgpu::FilterMode::Nearest,
         };
+        let entries =
+            bindings::entries(bindings::SHADOW_PASS, 0, |r| (r == Resource::Light).then(|| light.as_entire_binding()))?;
         let light_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow-pass light"),
             layout: &layouts.light,
-            entries: &[wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() }],
+            entries: &entries,
         });
-        Self {
-            light,
+        Ok(Self {
             params,
             map,
             drawn_from: None,
             light_bind_group,
             nearest: sampler("shadow sampler", None, wgpu::FilterMode::Nearest),
             compare: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual), compare_filter),
-        }
+        })
     }
 }

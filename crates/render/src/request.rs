@@ -19,6 +19,15 @@ pub enum View {
     Direction,
 }
 
+impl View {
+    pub const ALL: [View; 4] = [View::Final, View::DepthMap, View::ShadowTerm, View::Direction];
+
+    /// Whether the view shows where shadows fall (and so needs the shadow map drawn).
+    pub fn shows_shadows(self) -> bool {
+        matches!(self, View::Final | View::ShadowTerm)
+    }
+}
+
 /// One picture to make.
 #[derive(Clone, Debug)]
 pub struct RenderRequest {

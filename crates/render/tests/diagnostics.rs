@@ -1,7 +1,7 @@
 //! Bad edits to the handout give a diagnostic on the right line of the student's file.
 //! These run on the CPU: checking needs no device.
 
-use shadelab_render::lab::{CheckedPrograms, Lab};
+use shadelab_render::Lab;
 use shadelab_render::shader::{Diagnostic, Stage};
 use shadelab_render::workspace_root;
 use std::path::{Path, PathBuf};
@@ -16,7 +16,7 @@ impl Edited {
         let root = std::env::temp_dir().join(format!("shadelab-diag-{}-{tag}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
         std::fs::create_dir_all(root.join("shadow")).unwrap();
-        for name in Lab::Shadow.files() {
+        for name in shadow_lab().files() {
             let text = std::fs::read_to_string(workspace_root().join(from).join("shadow").join(name)).unwrap();
             let text = if *name == file { edit(text) } else { text };
             std::fs::write(root.join("shadow").join(name), text).unwrap();
@@ -25,11 +25,11 @@ impl Edited {
     }
 
     fn diagnostics(&self) -> Vec<Diagnostic> {
-        let set = match Lab::Shadow.load(&self.root) {
+        let set = match shadow_lab().load(&self.root) {
             Ok(set) => set,
             Err(d) => return d,
         };
-        match CheckedPrograms::check(&set) {
+        match Lab::from_name(&set.lab).unwrap().check(&set) {
             Ok(_) => Vec::new(),
             Err(d) => d,
         }
@@ -63,7 +63,7 @@ fn handout_and_solutions_check_clean() {
     for lab in Lab::ALL {
         for folder in ["shaders", "solutions"] {
             let set = lab.load(&workspace_root().join(folder)).unwrap();
-            if let Err(d) = CheckedPrograms::check(&set) {
+            if let Err(d) = lab.check(&set) {
                 panic!("{folder}/{}: {d:#?}", lab.name());
             }
         }
@@ -228,23 +228,28 @@ fn every_editor_encoding_reads_and_reports_alike() {
         let root = std::env::temp_dir().join(format!("shadelab-diag-{}-encoding-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
         std::fs::create_dir_all(root.join("shadow")).unwrap();
-        for file in Lab::Shadow.files() {
+        for file in shadow_lab().files() {
             let text = std::fs::read_to_string(workspace_root().join("shaders/shadow").join(file)).unwrap();
             std::fs::write(root.join("shadow").join(file), encode(&text)).unwrap();
         }
-        let set = Lab::Shadow.load(&root).unwrap_or_else(|d| panic!("{name}: {d:?}"));
-        assert!(CheckedPrograms::check(&set).is_ok(), "{name}: the handout compiles");
+        let set = shadow_lab().load(&root).unwrap_or_else(|d| panic!("{name}: {d:?}"));
+        assert!(Lab::from_name(&set.lab).unwrap().check(&set).is_ok(), "{name}: the handout compiles");
         let broken = std::fs::read_to_string(workspace_root().join("shaders/shadow/shadow.wgsl")).unwrap().replacen(
             "return vec4<f32>(0.0, 0.0, 0.0, 1.0);",
             "return vec4<f32>(0.0, 0.0, 0.0, 1.0) +;",
             1,
         );
         std::fs::write(root.join("shadow/shadow.wgsl"), encode(&broken)).unwrap();
-        let set = Lab::Shadow.load(&root).unwrap();
-        let d = only(CheckedPrograms::check(&set).err().unwrap_or_default());
+        let set = shadow_lab().load(&root).unwrap();
+        let d = only(Lab::from_name(&set.lab).unwrap().check(&set).err().unwrap_or_default());
         seen.push((name, d.line, d.column, d.message.clone()));
         let _ = std::fs::remove_dir_all(&root);
     }
     println!("{seen:?}");
     assert!(seen.iter().all(|s| (s.1, s.2, &s.3) == (seen[0].1, seen[0].2, &seen[0].3)), "{seen:?}");
+}
+
+/// The shadow lab, which these tests exercise.
+fn shadow_lab() -> Lab {
+    Lab::from_name("shadow").expect("the shadow lab is registered")
 }

@@ -10,8 +10,6 @@ use serde::Serialize;
 use shadelab_grade::manifest::{LoadedTask, Output, Parameter, Pose, ViewSpec};
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
-use shadelab_render::Lab;
-use shadelab_render::lab::CheckedPrograms;
 use shadelab_render::shader::items::{self, ItemKind};
 use std::path::{Path, PathBuf};
 
@@ -123,7 +121,7 @@ impl TaskFigures {
 
 /// What the generator needs about `task`, from the reference and the manifest.
 pub fn source(root: &Path, task: &LoadedTask) -> Result<Source, String> {
-    let lab = Lab::from_name(task.lab())?;
+    let lab = task.lab();
     let t = &task.task;
     let reference = lab.load(&root.join("solutions")).map_err(|d| format!("{d:?}"))?;
     let file = reference.get(&t.file).ok_or_else(|| format!("the reference has no {}", t.file))?;
@@ -188,7 +186,7 @@ pub fn probes(task: &LoadedTask) -> Vec<ViewSpec> {
 /// The reference's task file with `variant` in place of the task function, as the editor
 /// the variant names saves it.
 fn write_submission(root: &Path, dir: &Path, task: &LoadedTask, variant: &Variant) -> Result<(), String> {
-    let lab = Lab::from_name(task.lab())?;
+    let lab = task.lab();
     let _ = std::fs::remove_dir_all(dir);
     for name in lab.files() {
         let from = root.join("solutions").join(lab.name()).join(name);
@@ -235,8 +233,8 @@ fn judge(grader: &mut Grader, root: &Path, dir: &Path, task: &LoadedTask, probed
     let Ok(submission) = Submission::open(dir) else {
         return Verdict::DoesNotCompile { message: "the folder cannot be opened".into() };
     };
-    let lab = Lab::from_name(task.lab()).expect("the task's lab was checked");
-    let compiled = submission.shader_set(lab).map_err(|d| d).and_then(|set| CheckedPrograms::check(&set).map(|_| ()));
+    let lab = task.lab();
+    let compiled = submission.shader_set(lab).and_then(|set| lab.check(&set).map(|_| ()));
     if let Err(diagnostics) = compiled {
         let message = diagnostics.first().map(ToString::to_string).unwrap_or_default();
         return Verdict::DoesNotCompile { message: message.lines().next().unwrap_or_default().to_owned() };

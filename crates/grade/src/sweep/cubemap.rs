@@ -75,7 +75,7 @@ pub fn sweep(gpu: &Gpu, root: &Path) -> Result<Vec<Row>, String> {
             .collect::<Result<_, _>>()?;
         times.sort_by(f64::total_cmp);
         let squared: f64 = image.pixels.iter().zip(&reference).map(|(p, r)| (luminance(*p) - r).powi(2)).sum();
-        let texture_bytes = r.plan(&req).resources.iter().filter(|t| t.name == "cube map").map(|t| t.bytes()).sum();
+        let texture_bytes = r.plan(&req).textures.iter().filter(|t| t.name == "cube map").map(|t| t.bytes()).sum();
         rows.push(Row {
             face_size: *face_size,
             texture_bytes,

@@ -11,7 +11,6 @@
 use super::raycast::Bvh;
 use crate::metric;
 use glam::{DMat4, DVec3, DVec4};
-use shadelab_render::lab::Lab;
 use shadelab_render::mesh::MeshData;
 use shadelab_render::scene::FrameState;
 use shadelab_render::shader::items::splice;
@@ -216,7 +215,7 @@ pub fn truth(gpu: &Gpu, root: &Path, scene: &Scene, reference: &ShaderSet, time:
     let light = state.light.as_ref().ok_or("the scene has no light")?.position;
     let bvh = Bvh::new(casters(&state, root)?);
     let inverse: DMat4 = (state.projection * state.view).inverse();
-    let dont_care = shadelab_render::passes::lit::DONT_CARE;
+    let dont_care = shadelab_render::SHADOW_TERM_DONT_CARE;
 
     let mut visible = Vec::with_capacity(depth.len());
     let mut judged = Vec::with_capacity(depth.len());
@@ -272,7 +271,8 @@ pub fn sweep(
     mut progress: impl FnMut(&Row),
 ) -> Result<Vec<Row>, String> {
     let scene = Scene::load(&root.join("tasks/scenes/shadow.json")).map_err(|e| e.to_string())?;
-    let reference = Lab::Shadow.load(&root.join("solutions")).map_err(|d| d[0].to_string())?;
+    let lab = scene.lab;
+    let reference = lab.load(&root.join("solutions")).map_err(|d| d[0].to_string())?;
     let truths: Vec<Truth> =
         times.iter().map(|&t| truth(gpu, root, &scene, &reference, t)).collect::<Result<_, _>>()?;
 

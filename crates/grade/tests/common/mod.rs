@@ -28,7 +28,7 @@ pub fn mutation_submission(scratch: &Path, task: &LoadedTask, mutation: &Mutatio
     let dir = scratch.join(&t.id).join(&mutation.name);
     if !dir.exists() {
         copy_dir(&workspace_root().join("solutions"), &dir);
-        let file = dir.join(task.lab()).join(&t.file);
+        let file = dir.join(task.lab().name()).join(&t.file);
         let functions: Vec<&str> = t.functions.iter().map(String::as_str).collect();
         let spliced = splice(&std::fs::read_to_string(&file).unwrap(), &mutation.text, &functions).unwrap();
         std::fs::write(&file, spliced).unwrap();

@@ -4,45 +4,51 @@
 use super::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
-use crate::shader::{Binding, BindingKind};
+use crate::shader::{Binding, BindingKind, Resource};
 
-const fn uniform(group: u32, binding: u32, size: u64) -> Binding {
-    Binding { group, binding, kind: BindingKind::Uniform { size } }
+const fn slot(group: u32, binding: u32, kind: BindingKind, resource: Resource) -> Binding {
+    Binding { group, binding, kind, resource }
 }
 
-pub const CAMERA: Binding = uniform(0, 0, size_of::<CameraUniform>());
-pub const LIGHT: Binding = uniform(0, 1, size_of::<LightUniform>());
-pub const SHADOW_PARAMS: Binding = uniform(0, 2, size_of::<ShadowParamsUniform>());
-pub const SHADOW_MAP: Binding = Binding { group: 0, binding: 3, kind: BindingKind::DepthAsFloat };
-pub const SHADOW_SAMPLER: Binding = Binding { group: 0, binding: 4, kind: BindingKind::Sampler };
-pub const SHADOW_COMPARE: Binding = Binding { group: 0, binding: 5, kind: BindingKind::ComparisonSampler };
-/// The same map again, as a depth texture for `textureSampleCompareLevel`.
-pub const SHADOW_MAP_DEPTH: Binding = Binding { group: 0, binding: 6, kind: BindingKind::DepthTexture };
-pub const OBJECT: Binding = uniform(1, 0, size_of::<ObjectUniform>());
+const fn uniform(group: u32, binding: u32, size: u64, resource: Resource) -> Binding {
+    slot(group, binding, BindingKind::Uniform { size }, resource)
+}
 
-/// The shadow lab's main pass: everything.
-pub const LIT: &[Binding] =
-    &[CAMERA, LIGHT, SHADOW_PARAMS, SHADOW_MAP, SHADOW_SAMPLER, SHADOW_COMPARE, SHADOW_MAP_DEPTH, OBJECT];
-/// The environment-mapping lab: the camera, the cube map and its sampler.
-pub const ENVIRONMENT: &[Binding] = &[
-    CAMERA,
-    Binding { group: 0, binding: 1, kind: BindingKind::TextureCube },
-    Binding { group: 0, binding: 2, kind: BindingKind::FilteringSampler },
-    OBJECT,
-];
-/// The texture-filtering scene: the camera, the floor texture, its sampler and its repeat.
-pub const TEXTURED: &[Binding] = &[
-    CAMERA,
-    Binding { group: 0, binding: 1, kind: BindingKind::Texture2d },
-    Binding { group: 0, binding: 2, kind: BindingKind::FilteringSampler },
-    uniform(0, 3, size_of::<TextureParamsUniform>()),
-    OBJECT,
-];
+pub const CAMERA: Binding = uniform(0, 0, size_of::<CameraUniform>(), Resource::Camera);
+pub const LIGHT: Binding = uniform(0, 1, size_of::<LightUniform>(), Resource::Light);
+pub const SHADOW_PARAMS: Binding = uniform(0, 2, size_of::<ShadowParamsUniform>(), Resource::ShadowParams);
+pub const SHADOW_MAP: Binding = slot(0, 3, BindingKind::DepthAsFloat, Resource::ShadowMap);
+pub const SHADOW_SAMPLER: Binding = slot(0, 4, BindingKind::Sampler, Resource::ShadowSampler);
+pub const SHADOW_COMPARE: Binding = slot(0, 5, BindingKind::ComparisonSampler, Resource::ShadowCompare);
+/// The same map again, as a depth texture for `textureSampleCompareLevel`.
+pub const SHADOW_MAP_DEPTH: Binding = slot(0, 6, BindingKind::DepthTexture, Resource::ShadowMap);
+pub const OBJECT: Binding = uniform(1, 0, size_of::<ObjectUniform>(), Resource::Object);
+pub const TEXTURE_2D: Binding = slot(0, 1, BindingKind::Texture2d, Resource::Texture);
+pub const TEXTURE_CUBE: Binding = slot(0, 1, BindingKind::TextureCube, Resource::Texture);
+pub const TEXTURE_SAMPLER: Binding = slot(0, 2, BindingKind::FilteringSampler, Resource::TextureSampler);
+pub const TEXTURE_PARAMS: Binding = uniform(0, 3, size_of::<TextureParamsUniform>(), Resource::TextureParams);
+
 /// The shadow-map pass: the light and the object, never the map it writes.
 pub const SHADOW_PASS: &[Binding] = &[LIGHT, OBJECT];
 /// The depth-map debug view.
-pub const DEPTH_VIEW: &[Binding] =
-    &[Binding { group: 0, binding: 0, kind: BindingKind::DepthAsFloat }, uniform(0, 1, size_of::<DepthViewUniform>())];
+pub const DEPTH_VIEW: &[Binding] = &[
+    slot(0, 0, BindingKind::DepthAsFloat, Resource::ShadowMap),
+    uniform(0, 1, size_of::<DepthViewUniform>(), Resource::DepthViewParams),
+];
+
+/// The entries of `table` in `group`, each filled by `fill`; the first resource `fill` does
+/// not have is the error.
+pub fn entries<'a>(
+    table: &[Binding],
+    group: u32,
+    fill: impl Fn(Resource) -> Option<wgpu::BindingResource<'a>>,
+) -> Result<Vec<wgpu::BindGroupEntry<'a>>, Resource> {
+    table
+        .iter()
+        .filter(|b| b.group == group)
+        .map(|b| Ok(wgpu::BindGroupEntry { binding: b.binding, resource: fill(b.resource).ok_or(b.resource)? }))
+        .collect()
+}
 
 /// A bind group layout for the entries of `table` in `group`.
 pub fn layout(device: &wgpu::Device, label: &str, table: &[Binding], group: u32) -> wgpu::BindGroupLayout {
@@ -91,14 +97,17 @@ pub fn layout(device: &wgpu::Device, label: &str, table: &[Binding], group: u32)
 /// (the object), the same everywhere, so one object bind group serves the shadow-map pass and
 /// the main pass.
 pub struct Layouts {
+    /// The main pass's table, which the frame bind group is filled from.
+    pub main_pass: &'static [Binding],
     pub frame: wgpu::BindGroupLayout,
     pub light: wgpu::BindGroupLayout,
     pub object: wgpu::BindGroupLayout,
 }
 
 impl Layouts {
-    pub fn new(device: &wgpu::Device, main_pass: &[Binding]) -> Self {
+    pub fn new(device: &wgpu::Device, main_pass: &'static [Binding]) -> Self {
         Self {
+            main_pass,
             frame: layout(device, "frame", main_pass, 0),
             light: layout(device, "shadow-pass light", SHADOW_PASS, 0),
             object: layout(device, "object", main_pass, 1),

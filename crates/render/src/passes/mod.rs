@@ -1,23 +1,18 @@
-//! The render passes, one module each, with the WGSL the renderer itself owns next to them.
+//! The render passes every lab is drawn with, one module each, with the WGSL the renderer
+//! itself owns next to them. What a lab composes into them lives in [`crate::labs`].
 //!
 //! - [`shadow_map`]: casters drawn from the light into a depth texture (uses Task 1.1).
-//! - [`lit`]: the shadow lab's main pass, the student's Phong + shadow shader (Tasks 2.x).
-//! - [`environment`]: the environment lab's pass, the student's cube-map shader (Tasks 3.x).
-//! - [`textured`]: the texture-filtering scene's unlit textured floor.
+//! - [`mesh_pass`]: the scene's meshes drawn from the camera with a lab's main module.
 //! - [`depth_view`]: the light's depth map shown on screen, to check Task 1.
-//!
-//! [`mesh_pass`] is what lit, environment and textured share: drawing the scene's meshes.
+//! - [`bindings`]: what each pass binds, as tables; [`uniforms`]: the buffers' layouts.
 
 pub mod bindings;
 pub mod depth_view;
-pub mod environment;
-pub mod lit;
 pub mod mesh_pass;
 pub mod shadow_map;
-pub mod textured;
 pub mod uniforms;
 
-use crate::shader::SourceFile;
+use crate::shader::{Source, SourceFile};
 use std::sync::Arc;
 
 /// Colour targets are linear float so metrics see NaN, Inf and values above 1 as they are.
@@ -31,6 +26,5 @@ pub fn fullscreen_source() -> Arc<SourceFile> {
 }
 
 /// The struct declarations every lab module starts with.
-pub fn types_source() -> Arc<SourceFile> {
-    SourceFile::framework("crates/render/src/passes/types.wgsl", include_str!("types.wgsl"))
-}
+pub const TYPES: Source =
+    Source::Framework { path: "crates/render/src/passes/types.wgsl", text: include_str!("types.wgsl") };

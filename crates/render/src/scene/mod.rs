@@ -7,6 +7,7 @@ mod animate;
 
 pub use animate::{FrameState, ObjectState};
 
+use crate::labs::Lab;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -14,8 +15,8 @@ use std::path::Path;
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     pub name: String,
-    /// The lab whose shaders draw this scene: a folder name under `shaders/` and `solutions/`.
-    pub lab: String,
+    /// The lab whose shaders draw this scene (its folder name under `shaders/` and `solutions/`).
+    pub lab: Lab,
     pub camera: Camera,
     pub clear_color: [f64; 3],
     #[serde(default)]

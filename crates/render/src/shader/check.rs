@@ -19,11 +19,56 @@ pub struct ModuleSpec {
     pub bindings: &'static [Binding],
 }
 
+/// One slot a pass binds: where, of what type, and what the renderer puts there. The same
+/// table checks the student's declarations, builds the bind group layouts and fills the bind
+/// groups, so no binding number is written twice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Binding {
     pub group: u32,
     pub binding: u32,
     pub kind: BindingKind,
+    pub resource: Resource,
+}
+
+/// What fills a slot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Resource {
+    Camera,
+    Light,
+    ShadowParams,
+    /// The light's depth map (as a float texture or a depth texture, by the slot's kind).
+    ShadowMap,
+    /// Nearest filtering, for reading the map's depths.
+    ShadowSampler,
+    /// Depth comparison, for `textureSampleCompare`.
+    ShadowCompare,
+    /// The lab's image or cube map (or its mip-level colours in that debug mode).
+    Texture,
+    /// The lab's texture sampler, as the filtering switches set it.
+    TextureSampler,
+    TextureParams,
+    /// The object drawn: its model and normal matrices and material.
+    Object,
+    /// The near and far planes and aspect ratio of the depth-map view.
+    DepthViewParams,
+}
+
+impl fmt::Display for Resource {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Resource::Camera => "the camera",
+            Resource::Light => "the light",
+            Resource::ShadowParams => "the shadow parameters",
+            Resource::ShadowMap => "the light's depth map",
+            Resource::ShadowSampler => "the shadow map's sampler",
+            Resource::ShadowCompare => "the shadow map's comparison sampler",
+            Resource::Texture => "the lab's texture",
+            Resource::TextureSampler => "the texture's sampler",
+            Resource::TextureParams => "the texture parameters",
+            Resource::Object => "the object",
+            Resource::DepthViewParams => "the depth view's parameters",
+        })
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -197,10 +242,11 @@ impl CheckedModule {
                         describe(spec.bindings),
                     )),
                     Some(b) if !kind_fits(b.kind, declared) => Some(format!(
-                        "`{}` at @group({}) @binding({}) must be a {}, not a {}",
+                        "`{}` at @group({}) @binding({}) is {} and must be a {}, not a {}",
                         var.name.as_deref().unwrap_or("?"),
                         rb.group,
                         rb.binding,
+                        b.resource,
                         b.kind,
                         declared.map_or_else(|| "resource of another kind".to_owned(), |k| k.to_string()),
                     )),
@@ -299,7 +345,7 @@ fn kind_fits(expected: BindingKind, declared: Option<BindingKind>) -> bool {
 fn describe(bindings: &[Binding]) -> String {
     bindings
         .iter()
-        .map(|b| format!("@group({}) @binding({}) ({})", b.group, b.binding, b.kind))
+        .map(|b| format!("@group({}) @binding({}) ({}, {})", b.group, b.binding, b.kind, b.resource))
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -8,8 +8,8 @@ pub mod items;
 mod limits;
 mod source;
 
-pub use check::{Binding, BindingKind, CheckedModule, ModuleSpec, check};
+pub use check::{Binding, BindingKind, CheckedModule, ModuleSpec, Resource, check};
 pub use compose::Composed;
 pub use diagnostic::{Diagnostic, Stage, line_column};
 pub use limits::MAX_OPERATORS_PER_STATEMENT;
-pub use source::{MAX_SOURCE_BYTES, ShaderSet, SourceFile, SourceKind};
+pub use source::{MAX_SOURCE_BYTES, ShaderSet, Source, SourceFile, SourceKind};

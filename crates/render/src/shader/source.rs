@@ -114,3 +114,12 @@ impl ShaderSet {
         &self.files
     }
 }
+
+/// One file of a module, in composition order: how a lab says what its modules are made of.
+#[derive(Clone, Copy, Debug)]
+pub enum Source {
+    /// A file the student edits, by its name in the lab's folder.
+    Student(&'static str),
+    /// The renderer's own WGSL, compiled in; its path names it in diagnostics.
+    Framework { path: &'static str, text: &'static str },
+}

@@ -5,7 +5,7 @@ use super::COLOR_FORMAT;
 use super::bindings;
 use super::uniforms::DepthViewUniform;
 use crate::gpu::Gpu;
-use crate::shader::{self, Diagnostic, ModuleSpec, SourceFile};
+use crate::shader::{self, Diagnostic, ModuleSpec, Resource, SourceFile};
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
@@ -87,13 +87,16 @@ impl DepthViewPass {
             contents: bytemuck::bytes_of(&params),
             usage: wgpu::BufferUsages::UNIFORM,
         });
+        let entries = bindings::entries(bindings::DEPTH_VIEW, 0, |resource| match resource {
+            Resource::ShadowMap => Some(wgpu::BindingResource::TextureView(map)),
+            Resource::DepthViewParams => Some(params.as_entire_binding()),
+            _ => None,
+        })
+        .expect("DEPTH_VIEW binds the map and the parameters");
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("depth-map view"),
             layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(map) },
-                wgpu::BindGroupEntry { binding: 1, resource: params.as_entire_binding() },
-            ],
+            entries: &entries,
         });
         pass.set_pipeline(self.pipeline(device, samples));
         pass.set_bind_group(0, &bind_group, &[]);

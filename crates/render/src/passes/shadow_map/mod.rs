@@ -3,27 +3,22 @@
 //! Depth only — no colour target, no fragment shader. The vertex shader calls the student's
 //! `light_view_matrix` (Task 1.1), so the map is exactly what their light camera sees.
 
+use super::DEPTH_FORMAT;
 use super::bindings::{self, Layouts};
-use super::{DEPTH_FORMAT, types_source};
 use crate::gpu::Gpu;
 use crate::mesh::{GpuMesh, Vertex};
-use crate::shader::{CheckedModule, Diagnostic, ModuleSpec, SourceFile};
-use std::sync::Arc;
+use crate::shader::{CheckedModule, Diagnostic, ModuleSpec, Source};
 
+/// What the pass requires of its module: `vs_depth`, binding the light and the object.
 pub const SPEC: ModuleSpec = ModuleSpec {
     label: "shadow-map",
     entry_points: &[(naga::ShaderStage::Vertex, "vs_depth")],
     bindings: bindings::SHADOW_PASS,
 };
 
-/// The module's files: the shared types, the student's light camera, the pass itself.
-pub fn sources(light_camera: &Arc<SourceFile>) -> Vec<Arc<SourceFile>> {
-    vec![
-        types_source(),
-        Arc::clone(light_camera),
-        SourceFile::framework("crates/render/src/passes/shadow_map/depth.wgsl", include_str!("depth.wgsl")),
-    ]
-}
+/// The pass's own vertex stage, composed after the lab's files that define the light camera.
+pub const DEPTH: Source =
+    Source::Framework { path: "crates/render/src/passes/shadow_map/depth.wgsl", text: include_str!("depth.wgsl") };
 
 /// The light's depth map, written by this pass and sampled by the main pass.
 pub struct ShadowMap {
