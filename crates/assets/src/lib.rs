@@ -53,6 +53,8 @@ pub fn all_assets() -> Vec<Asset> {
         contents: png(&textures::checkerboard(512, 8)),
     });
     assets
+        .push(Asset { relative_path: "textures/bumps.png".into(), contents: png(&textures::bump_normal_map(256, 4)) });
+    assets
 }
 
 /// PNG bytes; the encoder is deterministic, so the bytes are too.

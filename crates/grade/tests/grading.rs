@@ -50,7 +50,7 @@ fn the_reference_passes_every_task() {
     let (code, stdout, report) = grade_cli(&[root.join("solutions").to_str().unwrap()]);
     assert_eq!(code, Some(0), "{stdout}");
     let tasks = report["tasks"].as_array().unwrap();
-    assert_eq!(tasks.len(), 10);
+    assert_eq!(tasks.len(), task_count());
     for t in tasks {
         assert_eq!(t["passed"], true, "{}", t["id"]);
         assert_eq!(t["score"], 1.0);
@@ -77,7 +77,7 @@ fn the_untouched_handout_compiles_and_fails_every_task_with_a_reason() {
         );
         assert!(t["diagnosis"].is_object(), "{id}: the handout's pictures say something (it is a known mistake)");
     }
-    assert!(stdout.contains("0 of 10 tasks passed"));
+    assert!(stdout.contains(&format!("0 of {} tasks passed", task_count())));
 }
 
 /// A wrong Task 1.1 fails Task 1.1 only; the combined render shows its effect elsewhere.
@@ -135,7 +135,9 @@ fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
     std::fs::write(big.join("shadow/shadow.wgsl"), huge).unwrap();
     std::fs::write(big.join("envmap/envmap.wgsl"), [0xff, 0x00, 0xfe, 0x12]).unwrap();
     std::fs::remove_file(big.join("shadow/light.wgsl")).unwrap();
+    std::fs::remove_dir_all(big.join("normalmap")).unwrap();
     let s = Submission::open(&big).unwrap();
+    assert!(s.file(Lab::from_name("normalmap").unwrap(), "normalmap.wgsl").unwrap_err().message.contains("missing"));
     assert!(s.file(shadow_lab(), "shadow.wgsl").unwrap_err().message.contains("the limit is"));
     assert!(s.file(Lab::from_name("envmap").unwrap(), "envmap.wgsl").unwrap_err().message.contains("UTF-8"));
     assert!(s.file(shadow_lab(), "light.wgsl").unwrap_err().message.contains("missing"));
@@ -144,7 +146,7 @@ fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
     let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
     for submission in [&submission, &s, &Submission::open(&scratch("empty")).unwrap()] {
         let report = grader.grade(submission, &GradeOptions::default());
-        assert_eq!(report.tasks.len(), 10);
+        assert_eq!(report.tasks.len(), task_count());
         assert!(report.tasks.iter().all(|t| !t.passed && t.error.is_some() && !t.diagnostics.is_empty()));
     }
 }
@@ -402,4 +404,11 @@ fn the_file_size_limit_is_exact() {
 /// The shadow lab, which these tests exercise.
 fn shadow_lab() -> Lab {
     Lab::from_name("shadow").expect("the shadow lab is registered")
+}
+
+/// Every task of every lab, from the manifests.
+fn task_count() -> usize {
+    let count = shadelab_grade::manifest::load_tasks(&workspace_root().join("tasks")).unwrap().len();
+    assert!(count >= 10, "the labs' tasks: {count}");
+    count
 }

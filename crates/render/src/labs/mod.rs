@@ -12,6 +12,7 @@
 
 mod envmap;
 mod filtering;
+mod normalmap;
 mod shadow;
 
 /// The colour of the shadow-term view where a surface faces away from the light: neither lit nor
@@ -130,7 +131,7 @@ fn known_names() -> String {
 
 impl Lab {
     /// Every lab, in the order the workbench lists them; the first is the default.
-    pub const ALL: &[Lab] = &[Lab(&shadow::LAB), Lab(&envmap::LAB), Lab(&filtering::LAB)];
+    pub const ALL: &[Lab] = &[Lab(&shadow::LAB), Lab(&envmap::LAB), Lab(&filtering::LAB), Lab(&normalmap::LAB)];
 
     pub fn from_name(name: &str) -> Result<Self, UnknownLab> {
         Self::ALL.iter().copied().find(|lab| lab.name() == name).ok_or_else(|| UnknownLab { name: name.to_owned() })
@@ -343,6 +344,8 @@ mod tests {
             }
             assert_eq!(lab.has_shadow_map(), lab.binds(Resource::ShadowMap), "{lab}: the map is drawn and bound");
         }
-        assert!(Lab::from_name("nope").unwrap_err().to_string().contains("known: shadow, envmap, filtering"));
+        assert!(
+            Lab::from_name("nope").unwrap_err().to_string().contains("known: shadow, envmap, filtering, normalmap")
+        );
     }
 }

@@ -6,11 +6,12 @@ use super::uniforms::{
 };
 use crate::shader::{Binding, BindingKind, Resource};
 
-const fn slot(group: u32, binding: u32, kind: BindingKind, resource: Resource) -> Binding {
+/// A slot of a lab's own table.
+pub const fn slot(group: u32, binding: u32, kind: BindingKind, resource: Resource) -> Binding {
     Binding { group, binding, kind, resource }
 }
 
-const fn uniform(group: u32, binding: u32, size: u64, resource: Resource) -> Binding {
+pub const fn uniform(group: u32, binding: u32, size: u64, resource: Resource) -> Binding {
     slot(group, binding, BindingKind::Uniform { size }, resource)
 }
 

@@ -1,0 +1,10 @@
+// wrong: the vector to the light used at its length, so N.L is far above 1
+fn lit_colour(normal: vec3<f32>, to_light: vec3<f32>, to_eye: vec3<f32>) -> vec3<f32> {
+    let m = object.material;
+    let n = normalize(normal);
+    let l = to_light;
+    let e = normalize(to_eye);
+    let diffuse = max(dot(n, l), 0.0);
+    let specular = pow(max(dot(reflect(-normalize(l), n), e), 0.0), m.shininess);
+    return saturate(light.ambient * m.ambient) + saturate(diffuse * light.diffuse * m.diffuse) + saturate(specular * light.specular * m.specular) + m.emission;
+}

@@ -1,0 +1,10 @@
+// wrong: N.L not clamped at 0, so faces turned away from the light subtract from the ambient
+fn lit_colour(normal: vec3<f32>, to_light: vec3<f32>, to_eye: vec3<f32>) -> vec3<f32> {
+    let m = object.material;
+    let n = normalize(normal);
+    let l = normalize(to_light);
+    let e = normalize(to_eye);
+    let diffuse = dot(n, l);
+    let specular = pow(max(dot(reflect(-l, n), e), 0.0), m.shininess);
+    return saturate(light.ambient * m.ambient) + diffuse * light.diffuse * m.diffuse + saturate(specular * light.specular * m.specular) + m.emission;
+}
