@@ -285,12 +285,10 @@ impl LoadedTask {
                 Output::Final => "the picture, compared as a person sees it (FLIP, 0 same to 1 opposite)",
                 Output::Colour => "the picture's colour values, channel by channel (0 to 1, as displayed)",
                 Output::MipLevel => "which mip level each pixel reads, shown by giving every level its own colour",
-                Output::ShadowTerm => {
-                    "the shadow coefficient alone (1 lit, 0 in shadow); the background and surfaces facing \
-                     away from the light, where it cannot change the picture, are not judged"
+                // A whole debug view: the lab says what it shows.
+                Output::ShadowTerm | Output::DepthMap | Output::Direction => {
+                    self.lab().shows(output.view()).unwrap_or("a view this lab does not have")
                 }
-                Output::DepthMap => "the light's depth map, as distance from the light",
-                Output::Direction => "the direction the environment is looked up in, per pixel",
                 Output::SampledDirection => {
                     "what the cube lookup returns, seen through an environment whose colour is its direction"
                 }
@@ -387,6 +385,17 @@ pub fn load_tasks(tasks_dir: &Path) -> Result<Vec<LoadedTask>, ManifestError> {
                     )));
                 }
                 view_scenes.insert(other.clone(), s);
+            }
+        }
+        let views = task.views.public.iter().chain(&task.views.hidden);
+        for output in task.outputs.iter().chain(views.flat_map(|v| v.outputs.iter().flatten())) {
+            if scene.lab.draw(output.view()).is_none() {
+                return Err(invalid(format!(
+                    "output `{}`: the {} lab has no {:?} view to judge it on",
+                    output.name(),
+                    scene.lab,
+                    output.view()
+                )));
             }
         }
         tasks.push(LoadedTask { task, scene, view_scenes, manifest_path: path });

@@ -502,9 +502,7 @@ pub fn degenerate(output: Output, image: &FloatImage, background: Background) ->
             let (lo, hi) = levels.iter().fold((f32::MAX, f32::MIN), |(lo, hi), &l| (lo.min(l), hi.max(l)));
             (levels.len() == image.pixels.len() && hi - lo < 0.01).then_some("every pixel reads the same mip level")
         }
-        Output::Direction | Output::SampledDirection if flat => {
-            Some("every pixel looks the environment up in the same direction")
-        }
+        Output::Direction | Output::SampledDirection if flat => Some("every pixel has the same direction"),
         Output::Direction | Output::SampledDirection | Output::Final | Output::Colour => None,
     };
     specific.or(flat.then_some("the picture is one flat colour"))

@@ -85,7 +85,7 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
     // The handout's black lookup: the picture is described, the placeholder named among the
     // mistakes that give it.
     let output = grace["tests"][0]["output"].as_str().unwrap();
-    assert!(output.contains("looks the environment up in the same direction"), "{grace}");
+    assert!(output.contains("every pixel has the same direction"), "{grace}");
     assert!(output.contains("still the handout's black placeholder"), "{grace}");
 
     // Every image a page shows exists next to it.

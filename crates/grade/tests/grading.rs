@@ -412,3 +412,26 @@ fn task_count() -> usize {
     assert!(count >= 10, "the labs' tasks: {count}");
     count
 }
+
+/// A manifest judged on a view its lab does not have, and a scene of a lab nobody registered,
+/// are refused when the tasks load, each naming the file and what is wrong.
+#[test]
+fn manifests_are_checked_against_their_lab() {
+    let tasks = scratch("tasks");
+    common::copy_dir(&workspace_root().join("tasks"), &tasks);
+    let manifest = tasks.join("normalmap-4.1.json");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    std::fs::write(&manifest, text.replacen("\"direction\"", "\"shadow_term\"", 1)).unwrap();
+    let error = shadelab_grade::manifest::load_tasks(&tasks).unwrap_err().to_string();
+    assert!(
+        error.contains("normalmap-4.1.json") && error.contains("the normalmap lab has no ShadowTerm view"),
+        "{error}"
+    );
+
+    std::fs::write(&manifest, &text).unwrap();
+    let scene = tasks.join("scenes/normalmap.json");
+    let scene_text = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(&scene, scene_text.replacen("\"lab\": \"normalmap\"", "\"lab\": \"bumps\"", 1)).unwrap();
+    let error = shadelab_grade::manifest::load_tasks(&tasks).unwrap_err().to_string();
+    assert!(error.contains("normalmap.json") && error.contains("unknown lab `bumps`"), "{error}");
+}

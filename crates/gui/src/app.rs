@@ -232,6 +232,11 @@ impl Workbench {
         self.last_frame.as_ref().map(|f| &f.student)
     }
 
+    /// The reference's picture as last shown.
+    pub fn reference_image(&self) -> Option<&image::RgbaImage> {
+        self.last_frame.as_ref().map(|f| &f.reference)
+    }
+
     pub fn task(&self) -> &LoadedTask {
         &self.tasks[self.selected]
     }

@@ -117,3 +117,47 @@ fn a_student_session() {
 
     let _ = std::fs::remove_dir_all(&shaders);
 }
+
+/// The normal-mapping lab, which only its description and its data add, in the workbench: its
+/// switches, the student's render beside the reference's, the live statuses and a mistake.
+#[test]
+fn the_normal_mapping_lab_in_the_workbench() {
+    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-normalmap-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&shaders);
+    copy_dir(&workspace_root().join("solutions"), &shaders);
+    let mut harness = workbench(shaders.clone(), "normalmap-4.2", shadelab::WATCHDOG);
+    step_until(&mut harness, "the first frame", |a| {
+        a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
+    });
+    assert!(harness.query_by_label("Mipmaps (M)").is_some() && harness.query_by_label("Anisotropic 16x (I)").is_some());
+    assert!(harness.query_by_label("PCF (P)").is_none(), "the shadow lab's switches are not this lab's");
+    step_until(&mut harness, "the final frame", Workbench::settled);
+    assert_eq!(harness.state().student_image(), harness.state().reference_image(), "the reference's own code");
+
+    let statuses = |a: &Workbench, want: TaskStatus| {
+        a.tasks().iter().filter(|t| t.lab().name() == "normalmap").all(|t| {
+            let expected = if t.task.id == "normalmap-4.2" { want } else { TaskStatus::Passing };
+            a.task_status.get(&t.task.id) == Some(&expected)
+        })
+    };
+    step_until(&mut harness, "every task passing", |a| statuses(a, TaskStatus::Passing));
+
+    harness.key_press(egui::Key::M);
+    harness.step();
+    assert!(harness.state().sampling.mipmaps, "M switches the normal map's mipmaps");
+
+    // The green channel read the other way up: Task 4.2 fails, the others still pass.
+    let file = shaders.join("normalmap/normalmap.wgsl");
+    let good = std::fs::read_to_string(&file).unwrap();
+    let flipped = good.replacen(
+        "let tangent_space = texel * 2.0 - 1.0;",
+        "let tangent_space = (texel * 2.0 - 1.0) * vec3<f32>(1.0, -1.0, 1.0);",
+        1,
+    );
+    assert_ne!(flipped, good);
+    std::fs::write(&file, &flipped).unwrap();
+    step_until(&mut harness, "Task 4.2 failing", |a| statuses(a, TaskStatus::Failing));
+    step_until(&mut harness, "the frame of the mistake", Workbench::settled);
+    assert_ne!(harness.state().student_image(), harness.state().reference_image());
+    let _ = std::fs::remove_dir_all(&shaders);
+}

@@ -47,8 +47,8 @@ pub struct LabSpec {
     pub main_pass: Module,
     /// The main pass's vertex entry point and the fragment entry point of the final image.
     pub entry_points: (&'static str, &'static str),
-    /// The views besides the final image, and how each is drawn.
-    pub views: &'static [(View, Draw)],
+    /// The views besides the final image.
+    pub views: &'static [LabView],
     /// The switches the workbench shows for this lab, in order.
     pub controls: &'static [Control],
 }
@@ -58,6 +58,15 @@ pub struct LabSpec {
 pub struct Module {
     pub spec: ModuleSpec,
     pub sources: &'static [Source],
+}
+
+/// A view besides the final image: how it is drawn and what it shows.
+#[derive(Debug)]
+pub struct LabView {
+    pub view: View,
+    pub draw: Draw,
+    /// What a pixel of it is, for the instructions' "how this task is judged".
+    pub shows: &'static str,
 }
 
 /// How a view is drawn.
@@ -177,8 +186,13 @@ impl Lab {
     pub fn draw(self, view: View) -> Option<Draw> {
         match view {
             View::Final => Some(Draw::Fragment(self.0.entry_points.1)),
-            _ => self.0.views.iter().find(|(v, _)| *v == view).map(|(_, d)| *d),
+            _ => self.0.views.iter().find(|v| v.view == view).map(|v| v.draw),
         }
+    }
+
+    /// What `view` shows in this lab, where it is one of the lab's debug views.
+    pub fn shows(self, view: View) -> Option<&'static str> {
+        self.0.views.iter().find(|v| v.view == view).map(|v| v.shows)
     }
 
     pub fn has_control(self, control: Control) -> bool {
@@ -344,8 +358,6 @@ mod tests {
             }
             assert_eq!(lab.has_shadow_map(), lab.binds(Resource::ShadowMap), "{lab}: the map is drawn and bound");
         }
-        assert!(
-            Lab::from_name("nope").unwrap_err().to_string().contains("known: shadow, envmap, filtering, normalmap")
-        );
+        assert!(Lab::ALL.iter().all(|lab| Lab::from_name("nope").unwrap_err().to_string().contains(lab.name())));
     }
 }

@@ -1,7 +1,7 @@
 //! Environment mapping: Tasks 3.1–3.3 in `envmap.wgsl`. The sky sphere is drawn with the
 //! camera ray and the ship with the reflected ray, both looked up in the star-field cube map.
 
-use super::{Control, Draw, LabSpec, Module};
+use super::{Control, Draw, LabSpec, LabView, Module};
 use crate::passes::{TYPES, bindings};
 use crate::request::View;
 use crate::shader::{ModuleSpec, Source};
@@ -28,6 +28,10 @@ pub const LAB: LabSpec = LabSpec {
         sources: &[TYPES, Source::Student("envmap.wgsl"), DIRECTION],
     },
     entry_points: ("vs_main", "fs_main"),
-    views: &[(View::Direction, Draw::Fragment("fs_direction"))],
+    views: &[LabView {
+        view: View::Direction,
+        draw: Draw::Fragment("fs_direction"),
+        shows: "the direction the environment is looked up in, per pixel",
+    }],
     controls: &[Control::Mipmaps, Control::Anisotropy],
 };

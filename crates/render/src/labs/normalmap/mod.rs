@@ -2,7 +2,7 @@
 //! derivatives, the normal map's texel decoded and taken out of tangent space, and Phong
 //! lighting with the perturbed normal, on a floor and a sphere under an orbiting light.
 
-use super::{Control, Draw, LabSpec, Module};
+use super::{Control, Draw, LabSpec, LabView, Module};
 use crate::passes::{TYPES, bindings};
 use crate::request::View;
 use crate::shader::{BindingKind, ModuleSpec, Resource, Source};
@@ -37,6 +37,10 @@ pub const LAB: LabSpec = LabSpec {
         sources: &[TYPES, Source::Student("normalmap.wgsl"), NORMAL_VIEW],
     },
     entry_points: ("vs_main", "fs_main"),
-    views: &[(View::Direction, Draw::Fragment("fs_direction"))],
+    views: &[LabView {
+        view: View::Direction,
+        draw: Draw::Fragment("fs_direction"),
+        shows: "the perturbed normal, per pixel, in eye space",
+    }],
     controls: &[Control::Mipmaps, Control::Anisotropy],
 };

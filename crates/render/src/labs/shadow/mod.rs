@@ -4,7 +4,7 @@
 //! Two passes: the casters drawn from the light into its depth map with the student's light
 //! camera, then the scene from the camera with Phong lighting and the shadow term.
 
-use super::{Control, Draw, LabSpec, Module};
+use super::{Control, Draw, LabSpec, LabView, Module};
 use crate::passes::{TYPES, bindings, shadow_map};
 use crate::request::View;
 use crate::shader::{ModuleSpec, Source};
@@ -49,6 +49,18 @@ pub const LAB: LabSpec = LabSpec {
         sources: &[TYPES, Source::Student("light.wgsl"), Source::Student("shadow.wgsl"), SHADOW_TERM],
     },
     entry_points: ("vs_main", "fs_main"),
-    views: &[(View::ShadowTerm, Draw::Fragment("fs_shadow_term")), (View::DepthMap, Draw::LightDepthMap)],
+    views: &[
+        LabView {
+            view: View::ShadowTerm,
+            draw: Draw::Fragment("fs_shadow_term"),
+            shows: "the shadow coefficient alone (1 lit, 0 in shadow); the background and surfaces facing away \
+                    from the light, where it cannot change the picture, are not judged",
+        },
+        LabView {
+            view: View::DepthMap,
+            draw: Draw::LightDepthMap,
+            shows: "the light's depth map, as distance from the light",
+        },
+    ],
     controls: &[Control::Pcf, Control::DepthMap],
 };
