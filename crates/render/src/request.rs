@@ -4,8 +4,9 @@
 
 use crate::scene::{Camera, Msaa, Sampling, Scene};
 
-/// What to show.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+/// What to show (`shadelab-render --view`, in kebab case: `final`, `depth-map`, ...).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum View {
     /// The lit scene from the camera.
     #[default]
@@ -14,8 +15,8 @@ pub enum View {
     DepthMap,
     /// The shadow coefficient alone: white lit, black shadowed.
     ShadowTerm,
-    /// The direction the environment is looked up in, as x, y, z in red, green, blue
-    /// (environment lab).
+    /// A direction the lab computes per pixel (the lookup direction of the environment lab,
+    /// the perturbed normal of the normal-mapping lab), as x, y, z in red, green, blue.
     Direction,
 }
 

@@ -3,7 +3,7 @@
 //! Exit codes: 0 rendered, 1 the shaders have errors (printed as `path:line:col: error: ...`),
 //! 2 usage or setup error (no GPU adapter, missing scene, unwritable output).
 
-use clap::{Parser, ValueEnum};
+use clap::Parser;
 use shadelab_render::plan::Plan;
 use shadelab_render::texture::TextureData;
 use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene, View, workspace_root};
@@ -31,8 +31,8 @@ struct Args {
     #[arg(long)]
     msaa: Option<u32>,
     /// What to draw.
-    #[arg(long, value_enum, default_value_t = ViewArg::Final)]
-    view: ViewArg,
+    #[arg(long, value_enum, default_value_t = View::Final)]
+    view: View,
     /// Switch the extra task's 3x3 PCF on or off (default: the scene's setting).
     #[arg(long)]
     pcf: Option<bool>,
@@ -57,16 +57,6 @@ struct Args {
     out: PathBuf,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum ViewArg {
-    /// The lit scene.
-    Final,
-    /// The light's depth map (check Task 1.1 with it).
-    DepthMap,
-    /// The shadow coefficient alone (white lit, black shadowed).
-    ShadowTerm,
-}
-
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     match run(Args::parse()) {
@@ -86,16 +76,11 @@ fn run(args: Args) -> Result<ExitCode, String> {
         root.join("tasks/scenes").join(format!("{}.json", args.scene))
     };
     let scene = Scene::load(&scene_path).map_err(|e| e.to_string())?;
-    let view = match args.view {
-        ViewArg::Final => View::Final,
-        ViewArg::DepthMap => View::DepthMap,
-        ViewArg::ShadowTerm => View::ShadowTerm,
-    };
     let mut request = RenderRequest::new(&scene, args.width, args.height, args.time);
     if let Some(n) = args.msaa {
         request.msaa = Msaa::try_from(n)?;
     }
-    request.view = view;
+    request.view = args.view;
     request.pcf = args.pcf;
     request.mip_debug = args.mip_debug;
     let scene_sampling = scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
@@ -129,7 +114,12 @@ fn run(args: Args) -> Result<ExitCode, String> {
         return Ok(ExitCode::FAILURE);
     }
     let frame = renderer.render(&request).map_err(|e| e.to_string())?;
-    frame.image.save_png(&args.out).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+    let mut image = frame.image;
+    if args.view == View::Direction {
+        // Directions run from -1 to 1: shown as colours from 0 to 1.
+        image.pixels.iter_mut().for_each(|p| *p = [p[0] * 0.5 + 0.5, p[1] * 0.5 + 0.5, p[2] * 0.5 + 0.5, 1.0]);
+    }
+    image.save_png(&args.out).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
     let gpu_time = frame.timings.gpu.map(|t| format!(", {:.2} ms by the GPU's clock", t.as_secs_f64() * 1e3));
     println!(
         "wrote {} ({}x{}, t = {} s, {} ms{} on {})",
