@@ -12,7 +12,6 @@ pub mod metric;
 pub mod mutation;
 pub mod report;
 pub mod submission;
-pub mod sweep;
 
 pub use grader::{GradeOptions, Grader};
 pub use report::Report;

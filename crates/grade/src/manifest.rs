@@ -368,7 +368,7 @@ pub fn load_tasks(tasks_dir: &Path) -> Result<Vec<LoadedTask>, ManifestError> {
         }
         let text = std::fs::read_to_string(&path).map_err(|e| read_err(&path, &e))?;
         let invalid = |message: String| ManifestError::Invalid { path: path.display().to_string(), message };
-        let task: Task = serde_json::from_str(&text).map_err(|e| invalid(e.to_string()))?;
+        let task: Task = shadelab_render::json::parse(&text).map_err(|e| invalid(e.to_string()))?;
         if task.functions.is_empty() || task.outputs.is_empty() || task.views.public.is_empty() {
             return Err(invalid("a task needs functions, outputs and at least one public view".into()));
         }

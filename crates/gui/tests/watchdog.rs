@@ -15,11 +15,13 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     let _ = std::fs::remove_dir_all(&shaders);
     copy_dir(&workspace_root().join("solutions"), &shaders);
     // How long the slow shader below stalls a frame, and so every bound here, was measured on
-    // llvmpipe; a GPU runs it in milliseconds and the watchdog never fires.
+    // lavapipe; a GPU runs it in milliseconds and the watchdog never fires. On llvmpipe's GL the
+    // abandoned frame keeps the driver's rasterizer threads, so a new worker's first frame waits
+    // for it: the recovery bound only holds on Vulkan, where each device has its own.
     let adapter = shadelab_render::Gpu::headless().unwrap().summary();
     println!("adapter: {adapter}");
-    if !adapter.is_llvmpipe() {
-        println!("skipped: the stalling shader is only slow on llvmpipe, not on {adapter}");
+    if !(adapter.is_llvmpipe() && adapter.backend == shadelab_render::wgpu::Backend::Vulkan) {
+        println!("skipped: the stalling shader's timings hold on lavapipe (Vulkan), not on {adapter}");
         return;
     }
     // Shorter than the workbench's 5 s, still far above a normal frame with a cold shader cache.

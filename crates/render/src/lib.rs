@@ -7,8 +7,8 @@
 //! (float image + timings). [`labs`] describes each lab once; every step asks it.
 
 pub mod frame;
-pub mod fuzz;
 pub mod gpu;
+pub mod json;
 pub mod labs;
 pub mod math;
 pub mod mesh;

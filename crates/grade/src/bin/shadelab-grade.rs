@@ -2,7 +2,7 @@
 //!
 //! Exit codes: 0 every task passes, 1 some task fails, 2 usage or setup error.
 
-use clap::{Parser, Subcommand};
+use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use shadelab_grade::batch::{self, BatchOptions, Outcome};
 use shadelab_grade::{GradeOptions, Grader, Submission};
@@ -12,17 +12,10 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 #[derive(Parser)]
-#[command(
-    name = "shadelab-grade",
-    about = "Grade shadelab submissions against the reference",
-    args_conflicts_with_subcommands = true,
-    subcommand_negates_reqs = true
-)]
+#[command(name = "shadelab-grade", about = "Grade shadelab submissions against the reference")]
 struct Args {
-    #[command(subcommand)]
-    command: Option<Tool>,
-    /// The submission: a folder laid out like shaders/ (shadow/light.wgsl, shadow/shadow.wgsl,
-    /// envmap/envmap.wgsl).
+    /// The submission: a folder laid out like shaders/ (a folder per lab: shadow/light.wgsl,
+    /// shadow/shadow.wgsl, envmap/envmap.wgsl, normalmap/normalmap.wgsl).
     #[arg(required_unless_present = "batch", conflicts_with = "batch")]
     submission: Option<PathBuf>,
     /// Grade every folder ROOT/<student>/ (each in its own process, with a time limit) and
@@ -60,21 +53,6 @@ struct Args {
     reference_backend: Option<String>,
 }
 
-#[derive(Subcommand)]
-enum Tool {
-    /// Measure error against run time: shadow maps (size x filter x bias) against exact
-    /// ray-cast visibility, and texture filtering against a supersampled reference. Writes CSVs,
-    /// PNG plots with their Pareto fronts and a summary.
-    Sweep {
-        /// Where the CSVs, plots and summary go.
-        #[arg(long, default_value = "docs/sweeps")]
-        out: PathBuf,
-        /// The checkout holding tasks/, solutions/ and assets/ (default: found automatically).
-        #[arg(long)]
-        root: Option<PathBuf>,
-    },
-}
-
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     match run(Args::parse()) {
@@ -87,14 +65,6 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode, String> {
-    if let Some(Tool::Sweep { out, root }) = &args.command {
-        let root = root.clone().unwrap_or_else(workspace_root);
-        let gpu = Gpu::headless().map_err(|e| e.to_string())?;
-        let summary = shadelab_grade::sweep::run(&gpu, &root, out, |step| eprintln!("{step}"))?;
-        print!("{summary}");
-        println!("wrote {}", out.display());
-        return Ok(ExitCode::SUCCESS);
-    }
     if let Some(batch) = &args.batch {
         return run_batch(batch, &args);
     }

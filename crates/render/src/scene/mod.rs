@@ -44,12 +44,34 @@ pub struct Texturing {
 
 /// Paths relative to the assets folder.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", try_from = "TextureSourceFields")]
 pub enum TextureSource {
     /// A folder holding `px.png nx.png py.png ny.png pz.png nz.png`.
     Cube(String),
     /// One image, repeated.
     Image(String),
+}
+
+/// A texture source as written: exactly one of its two keys. Read through this so that an
+/// unknown key is named and a missing one is explained (serde's own message for an enum is
+/// "expected value").
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TextureSourceFields {
+    cube: Option<String>,
+    image: Option<String>,
+}
+
+impl TryFrom<TextureSourceFields> for TextureSource {
+    type Error = &'static str;
+
+    fn try_from(fields: TextureSourceFields) -> Result<Self, Self::Error> {
+        match (fields.cube, fields.image) {
+            (Some(folder), None) => Ok(TextureSource::Cube(folder)),
+            (None, Some(file)) => Ok(TextureSource::Image(file)),
+            _ => Err("a texture source is either {\"cube\": FOLDER} (six faces) or {\"image\": FILE}, one of the two"),
+        }
+    }
 }
 
 /// Texture filtering. Magnification and minification are always linear; mipmapping adds
@@ -281,7 +303,7 @@ pub enum SceneError {
     #[error("cannot read scene {path}: {source}")]
     Read { path: String, source: std::io::Error },
     #[error("{path}: {source}")]
-    Parse { path: String, source: serde_json::Error },
+    Parse { path: String, source: crate::json::JsonError },
     #[error("{path}: {message}")]
     Invalid { path: String, message: String },
 }
@@ -291,7 +313,7 @@ impl Scene {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read { path: shown.clone(), source })?;
         let scene: Scene =
-            serde_json::from_str(&text).map_err(|source| SceneError::Parse { path: shown.clone(), source })?;
+            crate::json::parse(&text).map_err(|source| SceneError::Parse { path: shown.clone(), source })?;
         scene.validate().map_err(|message| SceneError::Invalid { path: shown, message })?;
         Ok(scene)
     }

@@ -248,7 +248,7 @@ fn skip_group(tokens: &[Token], open_at: usize, open: &str, close: &str) -> usiz
 }
 
 /// Byte ranges of the tokens of `text` (see [`tokens`]), for tools that edit WGSL by token.
-pub(crate) fn token_ranges(text: &str) -> Vec<Range<usize>> {
+pub fn token_ranges(text: &str) -> Vec<Range<usize>> {
     tokens(text).into_iter().map(|t| t.range).collect()
 }
 

@@ -9,8 +9,8 @@
 //! from the scene drawn fully lit and drawn with ambient light only.
 
 use super::raycast::Bvh;
-use crate::metric;
 use glam::{DMat4, DVec3, DVec4};
+use shadelab_grade::metric;
 use shadelab_render::mesh::MeshData;
 use shadelab_render::scene::FrameState;
 use shadelab_render::shader::items::splice;

@@ -7,12 +7,8 @@
 //! A case runs in-process ([`Harness::run`]); the `shadelab-fuzz` command runs cases in child
 //! processes so that a case that never finishes, or takes the process down, is counted too.
 
-use crate::labs::Lab;
-use crate::renderer::Renderer;
-use crate::request::RenderRequest;
-use crate::scene::Scene;
-use crate::shader::{Diagnostic, ShaderSet, SourceFile, Stage};
-use crate::{Gpu, workspace_root};
+use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile, Stage};
+use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene, workspace_root};
 use shadelab_rng::Rng;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -132,7 +128,7 @@ fn splice(text: &str, range: std::ops::Range<usize>, with: &str) -> Vec<u8> {
 
 /// Applies `operator` to `text`: the new bytes and where the edit is.
 fn mutate(rng: &mut Rng, operator: Operator, text: &str) -> (Vec<u8>, usize) {
-    let toks = crate::shader::items::token_ranges(text);
+    let toks = shadelab_render::shader::items::token_ranges(text);
     let token = |rng: &mut Rng| toks[rng.below(toks.len())].clone();
     let bodies = function_bodies(text);
     let body = |rng: &mut Rng| rng.pick(&bodies).0;

@@ -4,11 +4,11 @@
 //! ray-cast visibility where the lab's policy says what it must be.
 
 use glam::DMat4;
-use shadelab_grade::sweep::shadow::{Truth, classify, truth};
 use shadelab_render::Lab;
 use shadelab_render::scene::FrameState;
 use shadelab_render::shader::ShaderSet;
 use shadelab_render::{FloatImage, Gpu, Msaa, RenderRequest, Renderer, Scene, View, workspace_root};
+use shadelab_sweep::shadow::{Truth, classify, truth};
 use std::sync::OnceLock;
 
 fn gpu() -> &'static Gpu {
@@ -37,7 +37,7 @@ const TIME: f64 = 1.0;
 fn finite_renders(scene: &Scene) -> (FloatImage, FloatImage) {
     let mut r = Renderer::new(gpu(), scene.clone(), &workspace_root().join("assets")).unwrap();
     r.set_shaders(&reference()).unwrap();
-    let (w, h) = shadelab_grade::sweep::shadow::PICTURE;
+    let (w, h) = shadelab_sweep::shadow::PICTURE;
     let mut images = Vec::new();
     for (width, height) in [(w, h), (1, 1)] {
         for view in [View::Final, View::ShadowTerm, View::DepthMap] {

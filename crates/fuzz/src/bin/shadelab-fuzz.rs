@@ -6,7 +6,7 @@
 //! panic, abort or unpositioned diagnostic; 1 some; 2 usage or setup error.
 
 use clap::Parser;
-use shadelab_render::fuzz::{Corpus, Harness, Operator, Outcome};
+use shadelab_fuzz::shaders::{Corpus, Harness, Operator, Outcome};
 use shadelab_render::{Gpu, workspace_root};
 use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader, Write};
@@ -17,8 +17,14 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 #[derive(Parser)]
-#[command(name = "shadelab-fuzz", about = "Fuzz the shader path (read, parse, validate, pipeline, render)")]
+#[command(
+    name = "shadelab-fuzz",
+    about = "Fuzz the shader path (read, parse, validate, pipeline, render), or the scene and task JSON loaders"
+)]
 struct Args {
+    /// What to fuzz: student shaders, or the scenes and task manifests an instructor writes.
+    #[arg(long, value_enum, default_value_t = Target::Shaders)]
+    target: Target,
     /// Number of cases.
     #[arg(long, default_value_t = 10_000)]
     cases: u64,
@@ -43,9 +49,19 @@ struct Args {
     to: u64,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Target {
+    Shaders,
+    Data,
+}
+
 fn main() -> ExitCode {
     let args = Args::parse();
-    let result = if args.worker { worker(&args) } else { parent(&args) };
+    let result = match (args.target, args.worker) {
+        (Target::Data, _) => data(&args),
+        (Target::Shaders, true) => worker(&args),
+        (Target::Shaders, false) => parent(&args),
+    };
     match result {
         Ok(code) => code,
         Err(message) => {
@@ -93,6 +109,69 @@ fn worker(args: &Args) -> Result<ExitCode, String> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The JSON loaders, in this process: they touch no device and cannot loop, so a panic is the
+/// only failure a child process would add, and `catch_unwind` counts it here.
+fn data(args: &Args) -> Result<ExitCode, String> {
+    use shadelab_fuzz::data::{Corpus, Harness, Mutation, Outcome};
+    let tasks = workspace_root().join("tasks");
+    let corpus = Corpus::load(&tasks)?;
+    let scratch = std::env::temp_dir().join(format!("shadelab-fuzz-data-{}", std::process::id()));
+    let harness = Harness::new(&tasks, &scratch)?;
+    std::panic::set_hook(Box::new(|_| {}));
+    let started = Instant::now();
+    // Per mutation: loaded, refused, unplaced, panicked.
+    let mut counts: BTreeMap<Mutation, [u64; 4]> = BTreeMap::new();
+    let mut notable: Vec<serde_json::Value> = Vec::new();
+    for index in 0..args.cases {
+        let case = corpus.case(args.seed, index);
+        let outcome = harness.run(&case);
+        let slot = match &outcome {
+            Outcome::Loaded => 0,
+            Outcome::Refused => 1,
+            Outcome::Unplaced(_) => 2,
+            Outcome::Panicked(_) => 3,
+        };
+        counts.entry(case.mutation).or_default()[slot] += 1;
+        if let Outcome::Unplaced(message) | Outcome::Panicked(message) = &outcome
+            && notable.len() < 20
+        {
+            notable.push(serde_json::json!({
+                "case": index, "mutation": case.mutation.name(), "file": case.file.display().to_string(),
+                "field": case.field, "panicked": slot == 3, "message": message,
+            }));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
+    let seconds = started.elapsed().as_secs_f64();
+    let total = counts.values().fold([0u64; 4], |a, c| [a[0] + c[0], a[1] + c[1], a[2] + c[2], a[3] + c[3]]);
+    println!("{} cases (seed {}) of scenes and task manifests in {seconds:.1} s", args.cases, args.seed);
+    println!("{:<16} {:>8} {:>8} {:>9} {:>8}", "mutation", "loaded", "refused", "unplaced", "panics");
+    for (m, c) in &counts {
+        println!("{:<16} {:>8} {:>8} {:>9} {:>8}", m.name(), c[0], c[1], c[2], c[3]);
+    }
+    println!("{:<16} {:>8} {:>8} {:>9} {:>8}", "all", total[0], total[1], total[2], total[3]);
+    for n in &notable {
+        println!("  {n}");
+    }
+    if let Some(path) = &args.json {
+        let by_mutation: serde_json::Map<String, serde_json::Value> = counts
+            .iter()
+            .map(|(m, c)| {
+                let row = serde_json::json!({"loaded": c[0], "refused": c[1], "unplaced": c[2], "panics": c[3]});
+                (m.name().to_owned(), row)
+            })
+            .collect();
+        let json = serde_json::json!({
+            "cases": args.cases, "seed": args.seed, "seconds": seconds,
+            "loaded": total[0], "refused": total[1], "unplaced": total[2], "panics": total[3],
+            "by_mutation": by_mutation, "notable": notable,
+        });
+        let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
+        std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(if total[2] == 0 && total[3] == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
 /// One case as the parent saw it.

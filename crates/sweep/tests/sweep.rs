@@ -1,8 +1,8 @@
 //! The shadow sweep's ground truth against the renderer: a fine map with the lab's bias
 //! agrees with exact ray-cast visibility almost everywhere, and no bias shows as acne.
 
-use shadelab_grade::sweep::shadow::{self, Config, Filter};
 use shadelab_render::{Gpu, workspace_root};
+use shadelab_sweep::shadow::{self, Config, Filter};
 
 #[test]
 fn a_fine_shadow_map_agrees_with_ray_cast_visibility_and_no_bias_shows_as_acne() {

@@ -1,4 +1,4 @@
-//! Error against run time: the sweeps behind `shadelab-grade sweep`.
+//! Error against run time: the sweeps behind the `shadelab-sweep` command.
 //!
 //! [`shadow`] measures shadow maps (size × filter × bias) against exact ray-cast visibility,
 //! [`filtering`] texture filtering and [`cubemap`] the cube map's face size against
