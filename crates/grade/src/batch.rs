@@ -6,6 +6,7 @@
 //! grader's report), `<student>/results.json` (Gradescope's format) and the images; and a
 //! static HTML report, `index.html` with a row per student and a page per student.
 
+use crate::FileError;
 use crate::grader::slug;
 use crate::report::Report;
 use std::collections::VecDeque;
@@ -44,9 +45,9 @@ pub struct StudentResult {
 }
 
 /// The student folders under `root`, sorted, with unique file-name-safe output names.
-pub fn students(root: &Path) -> Result<Vec<(String, PathBuf, String)>, String> {
+pub fn students(root: &Path) -> Result<Vec<(String, PathBuf, String)>, FileError> {
     let mut found: Vec<(String, PathBuf)> = std::fs::read_dir(root)
-        .map_err(|e| format!("{}: {e}", root.display()))?
+        .map_err(FileError::at(root))?
         .filter_map(Result::ok)
         .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
         .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
@@ -77,9 +78,9 @@ pub fn run(
     exe: &Path,
     options: &BatchOptions,
     progress: &indicatif::ProgressBar,
-) -> Result<Vec<StudentResult>, String> {
+) -> Result<Vec<StudentResult>, FileError> {
     let students = students(&options.root)?;
-    std::fs::create_dir_all(&options.out).map_err(|e| format!("{}: {e}", options.out.display()))?;
+    std::fs::create_dir_all(&options.out).map_err(FileError::at(&options.out))?;
     let cache = options.out.join(".cache");
     progress.set_length(students.len() as u64);
     let queue = Arc::new(Mutex::new(students.into_iter().enumerate().collect::<VecDeque<_>>()));
@@ -158,9 +159,8 @@ fn grade_one(exe: &Path, options: &BatchOptions, cache: &Path, name: &str, path:
     }
 }
 
-fn write_outputs(out: &Path, results: &[StudentResult]) -> Result<(), String> {
-    let write =
-        |path: PathBuf, text: String| std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()));
+fn write_outputs(out: &Path, results: &[StudentResult]) -> Result<(), FileError> {
+    let write = |path: PathBuf, text: String| std::fs::write(&path, text).map_err(FileError::at(&path));
     let task_ids: Vec<String> = results
         .iter()
         .find_map(|r| match &r.outcome {
@@ -179,9 +179,7 @@ fn write_outputs(out: &Path, results: &[StudentResult]) -> Result<(), String> {
                 let cols: String = task_ids
                     .iter()
                     .map(|id| match report.tasks.iter().find(|t| &t.id == id) {
-                        Some(t) if t.passed => ",pass".to_owned(),
-                        Some(t) if t.error.is_some() => ",error".to_owned(),
-                        Some(_) => ",fail".to_owned(),
+                        Some(t) => format!(",{}", t.verdict().as_str()),
                         None => ",".to_owned(),
                     })
                     .collect();
@@ -288,13 +286,10 @@ fn index_page(results: &[StudentResult], task_ids: &[String]) -> String {
                 let score: f64 = report.tasks.iter().map(|t| t.score).sum();
                 write!(html, "<td>{score:.2} / {}</td>", report.tasks.len()).unwrap();
                 for id in task_ids {
-                    let cell = match report.tasks.iter().find(|t| &t.id == id) {
-                        Some(t) if t.passed => "<td class=pass>pass</td>",
-                        Some(t) if t.error.is_some() => "<td class=error>error</td>",
-                        Some(_) => "<td class=fail>fail</td>",
-                        None => "<td></td>",
-                    };
-                    html.push_str(cell);
+                    match report.tasks.iter().find(|t| &t.id == id) {
+                        Some(t) => write!(html, "<td class={0}>{0}</td>", t.verdict().as_str()).unwrap(),
+                        None => html.push_str("<td></td>"),
+                    }
                 }
             }
             Outcome::Timeout => write!(html, "<td class=error colspan={}>timeout</td>", task_ids.len() + 1).unwrap(),
@@ -318,13 +313,7 @@ fn student_page(r: &StudentResult) -> String {
         return html;
     };
     for t in &report.tasks {
-        let class = if t.passed {
-            "pass"
-        } else if t.error.is_some() {
-            "error"
-        } else {
-            "fail"
-        };
+        let class = t.verdict().as_str();
         write!(html, "<h2 class={class}>{} — {} ({:.2})</h2>", escape(&t.id), escape(&t.title), t.score).unwrap();
         for line in t.error.iter().chain(&t.diagnostics).chain(&t.hint_lines()) {
             write!(html, "<pre>{}</pre>", escape(line)).unwrap();

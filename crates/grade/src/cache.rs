@@ -8,8 +8,9 @@
 //! never serves a render of something else.
 
 use shadelab_render::FloatImage;
+use std::collections::HashMap;
 use std::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A 128-bit content hash.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -64,19 +65,85 @@ pub fn file_key(path: &Path) -> ContentKey {
 
 /// Keeps a render as a 16-bit PNG of its half-float bits (lossless: the targets are
 /// Rgba16Float) with its time in `<file>.ms`.
-pub fn store(file: &Path, image: &FloatImage, millis: f64) -> Result<(), String> {
+pub fn store(file: &Path, image: &FloatImage, millis: f64) -> Result<(), StoreError> {
     if let Some(dir) = file.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+        std::fs::create_dir_all(dir)?;
     }
     let bits: Vec<u16> = image.pixels.iter().flat_map(|p| p.map(|c| half::f16::from_f32(c).to_bits())).collect();
     let png = image::ImageBuffer::<image::Rgba<u16>, Vec<u16>>::from_raw(image.width, image.height, bits)
-        .ok_or("the image's size does not match its pixels")?;
+        .ok_or(StoreError::Size { width: image.width, height: image.height, pixels: image.pixels.len() })?;
     // Written under another name and renamed, so that a process of the batch that reads the
     // cache at the same moment never sees half a file.
     let partial = file.with_extension(format!("{}.partial", std::process::id()));
-    png.save_with_format(&partial, image::ImageFormat::Png).map_err(|e| e.to_string())?;
-    std::fs::rename(&partial, file).map_err(|e| e.to_string())?;
-    std::fs::write(file.with_extension("ms"), millis.to_string()).map_err(|e| e.to_string())
+    png.save_with_format(&partial, image::ImageFormat::Png)?;
+    std::fs::rename(&partial, file)?;
+    Ok(std::fs::write(file.with_extension("ms"), millis.to_string())?)
+}
+
+/// Why a render could not be kept (which only costs time: it is rendered again next time).
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+    #[error(transparent)]
+    Png(#[from] image::ImageError),
+    #[error("a {width}x{height} image with {pixels} pixels")]
+    Size { width: u32, height: u32, pixels: usize },
+}
+
+/// A render and how long it took, in milliseconds.
+#[derive(Clone, Debug)]
+pub struct Rendered {
+    pub image: FloatImage,
+    pub millis: f64,
+}
+
+/// A render or the diagnostics of why it failed (a failure is kept too: it would fail again).
+pub type RenderResult = Result<Rendered, Vec<String>>;
+
+/// The renders every submission of a class needs (the reference's, the known mistakes'), by
+/// content key: in memory for the cache's life and, with a folder, on disk, where the
+/// processes of a batch and later runs find them. Failures stay in memory only.
+#[derive(Default)]
+pub struct RenderCache {
+    memory: HashMap<ContentKey, RenderResult>,
+    dir: Option<PathBuf>,
+}
+
+impl RenderCache {
+    pub fn on_disk(dir: PathBuf) -> Self {
+        Self { memory: HashMap::new(), dir: Some(dir) }
+    }
+
+    fn file(&self, key: ContentKey) -> Option<PathBuf> {
+        self.dir.as_ref().map(|dir| dir.join(format!("{key}.png")))
+    }
+
+    /// What is kept under `key`, from memory or else from disk.
+    pub fn get(&mut self, key: ContentKey) -> Option<RenderResult> {
+        if let Some(hit) = self.memory.get(&key) {
+            return Some(hit.clone());
+        }
+        let (image, millis) = load(&self.file(key)?)?;
+        let rendered = Rendered { image, millis };
+        self.memory.insert(key, Ok(rendered.clone()));
+        Some(Ok(rendered))
+    }
+
+    pub fn insert(&mut self, key: ContentKey, result: RenderResult) {
+        if let (Some(file), Ok(rendered)) = (self.file(key), &result) {
+            // A cache that cannot be written only costs time.
+            if let Err(e) = store(&file, &rendered.image, rendered.millis) {
+                log::warn!("cannot keep a render in {}: {e}", file.display());
+            }
+        }
+        self.memory.insert(key, result);
+    }
+
+    /// Forgets the failures: after a device was lost they may have been its fault.
+    pub fn forget_failures(&mut self) {
+        self.memory.retain(|_, r| r.is_ok());
+    }
 }
 
 /// A render [`store`] kept, if it is there and whole.

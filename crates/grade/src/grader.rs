@@ -2,7 +2,7 @@
 //! mistakes cannot fail it), rendered from each of the task's views, and compared with the
 //! reference's renders in the unit of what the task computes (see [`crate::metric`]).
 
-use crate::cache::{self, ContentKey, KeyHasher};
+use crate::cache::{self, ContentKey, KeyHasher, RenderCache, RenderResult, Rendered};
 use crate::manifest::{LoadedTask, Output, ViewSpec, load_tasks};
 use crate::metric::{self, Background, Comparison, ShadowRegions};
 use crate::mutation::{self, Expect, Mutation};
@@ -10,7 +10,7 @@ use crate::report::{Diagnosis, Report, TaskReport, ViewReport};
 use crate::submission::Submission;
 use shadelab_render::scene::Camera;
 use shadelab_render::shader::items::{NamedText, SpliceError, splice_files};
-use shadelab_render::shader::{ShaderSet, SourceFile};
+use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile};
 use shadelab_render::{FloatImage, Gpu, Lab, Msaa, RenderRequest, Renderer, Scene};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -20,8 +20,11 @@ use std::sync::Arc;
 pub enum SetupError {
     #[error(transparent)]
     Manifest(#[from] crate::manifest::ManifestError),
-    #[error("{0}")]
-    Other(String),
+    #[error(transparent)]
+    Mutations(#[from] crate::mutation::MutationError),
+    /// The reference WGSL under `solutions/` does not load or compile.
+    #[error("reference: {}", join(.0))]
+    Reference(Vec<Diagnostic>),
 }
 
 /// Which tasks and views to grade, and where to put images.
@@ -39,12 +42,6 @@ pub struct GradeOptions {
     /// Do not render the student's whole code together (`combined` in the report), which no
     /// verdict depends on: for tools that read verdicts only.
     pub skip_combined: bool,
-}
-
-#[derive(Clone)]
-struct Rendered {
-    image: FloatImage,
-    millis: f64,
 }
 
 /// A shader set with a key of its content: its files and the framework files composed with
@@ -118,14 +115,11 @@ pub struct Grader {
     references: HashMap<Lab, Variant>,
     /// A renderer per scene content and lane, with the key of the variant it has loaded.
     renderers: HashMap<(ContentKey, Lane), (Renderer, Option<ContentKey>)>,
-    /// Reference and known-mistake renders by content key: made once per run, however many
-    /// submissions.
-    cache: HashMap<ContentKey, Result<Rendered, Vec<String>>>,
+    /// Reference and known-mistake renders: made once per run (or per class, on disk),
+    /// however many submissions.
+    cache: RenderCache,
     /// Content keys of asset files, read once.
     assets: HashMap<PathBuf, ContentKey>,
-    /// Where reference and known-mistake renders persist between runs (and between the
-    /// processes of a batch), keyed by the content of everything that determines them.
-    cache_dir: Option<PathBuf>,
 }
 
 impl Grader {
@@ -136,13 +130,10 @@ impl Grader {
         let mut mutations = HashMap::new();
         let mut references = HashMap::new();
         for t in &tasks {
-            mutations
-                .insert(t.task.id.clone(), mutation::load(&root.join("tasks"), &t.task.id).map_err(SetupError::Other)?);
+            mutations.insert(t.task.id.clone(), mutation::load(&root.join("tasks"), &t.task.id)?);
             let lab = t.lab();
             if let std::collections::hash_map::Entry::Vacant(slot) = references.entry(lab) {
-                let set = lab
-                    .load(&root.join("solutions"))
-                    .map_err(|d| SetupError::Other(format!("reference: {}", join(&d))))?;
+                let set = lab.load(&root.join("solutions")).map_err(SetupError::Reference)?;
                 slot.insert(Variant::new(set, lab));
             }
         }
@@ -154,15 +145,14 @@ impl Grader {
             mutations,
             references,
             renderers: HashMap::new(),
-            cache: HashMap::new(),
+            cache: RenderCache::default(),
             assets: HashMap::new(),
-            cache_dir: None,
         })
     }
 
     /// Keeps reference and known-mistake renders in `dir` across runs.
     pub fn with_cache_dir(mut self, dir: PathBuf) -> Self {
-        self.cache_dir = Some(dir);
+        self.cache = RenderCache::on_disk(dir);
         self
     }
 
@@ -191,7 +181,7 @@ impl Grader {
             why = Some(reason);
         }
         if why.is_some() {
-            self.cache.retain(|_, rendered| rendered.is_ok());
+            self.cache.forget_failures();
         }
         why
     }
@@ -503,32 +493,18 @@ impl Grader {
     /// needs: kept in memory for the grader's life and, when it has a cache folder, on disk.
     /// Student renders are not kept: each is needed once, and a long session (the workbench
     /// grading after every save, the variant generator) would otherwise grow without bound.
-    fn reference_render(&mut self, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
+    fn reference_render(&mut self, variant: &Variant, shot: &Shot) -> RenderResult {
         let key = render_key(self.adapter(Side::Reference), variant, shot);
-        if let Some(hit) = self.cache.get(&key) {
-            return hit.clone();
-        }
-        let file = self.cache_dir.as_ref().map(|dir| dir.join(format!("{key}.png")));
-        if let Some(file) = &file
-            && let Some((image, millis)) = cache::load(file)
-        {
-            let rendered = Rendered { image, millis };
-            self.cache.insert(key, Ok(rendered.clone()));
-            return Ok(rendered);
+        if let Some(hit) = self.cache.get(key) {
+            return hit;
         }
         let result = self.render(Lane::Reference, variant, shot);
-        if let (Some(file), Ok(rendered)) = (&file, &result) {
-            // A cache that cannot be written only costs time.
-            if let Err(e) = cache::store(file, &rendered.image, rendered.millis) {
-                log::warn!("cannot keep a render in {}: {e}", file.display());
-            }
-        }
         self.cache.insert(key, result.clone());
         result
     }
 
     /// Renders `variant` for one shot with `lane`'s renderer of the shot's scene.
-    fn render(&mut self, lane: Lane, variant: &Variant, shot: &Shot) -> Result<Rendered, Vec<String>> {
+    fn render(&mut self, lane: Lane, variant: &Variant, shot: &Shot) -> RenderResult {
         let gpu = self.adapter(lane.side()).clone();
         let (renderer, loaded) = match self.renderers.entry((shot.scene_key, lane)) {
             std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
@@ -624,14 +600,14 @@ fn write_images(
     output: Output,
     [student, reference]: &[image::RgbaImage; 2],
     diff: &image::RgbImage,
-) -> Result<[String; 3], String> {
+) -> Result<[String; 3], image::ImageError> {
     let folder = dir.join(slug(task));
-    std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+    std::fs::create_dir_all(&folder)?;
     let base = format!("{}-{}", slug(view), output.name().replace('_', "-"));
     let paths = ["student", "reference", "diff"].map(|kind| folder.join(format!("{base}-{kind}.png")));
-    student.save(&paths[0]).map_err(|e| e.to_string())?;
-    reference.save(&paths[1]).map_err(|e| e.to_string())?;
-    diff.save(&paths[2]).map_err(|e| e.to_string())?;
+    student.save(&paths[0])?;
+    reference.save(&paths[1])?;
+    diff.save(&paths[2])?;
     Ok(paths.map(|p| p.display().to_string()))
 }
 
@@ -639,6 +615,6 @@ fn file_name(path: &Path) -> String {
     path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
-fn join(diagnostics: &[shadelab_render::shader::Diagnostic]) -> String {
+fn join(diagnostics: &[Diagnostic]) -> String {
     diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
 }

@@ -14,5 +14,20 @@ pub mod report;
 pub mod submission;
 
 pub use grader::{GradeOptions, Grader};
+
+/// A file or folder that could not be read or written, with its path.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {source}", path.display())]
+pub struct FileError {
+    pub path: std::path::PathBuf,
+    pub source: std::io::Error,
+}
+
+impl FileError {
+    /// For `map_err`: the error of an operation on `path`.
+    pub fn at(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> FileError + '_ {
+        move |source| FileError { path: path.to_owned(), source }
+    }
+}
 pub use report::Report;
 pub use submission::Submission;

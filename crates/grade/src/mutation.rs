@@ -4,6 +4,7 @@
 //! student whose picture matches a known mistake is told its name); the tests grade all of
 //! them and check every verdict.
 
+use crate::FileError;
 use std::path::{Path, PathBuf};
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -12,6 +13,14 @@ pub enum Expect {
     Wrong { hint: String },
     /// A correct alternative, with what makes it different.
     Valid { why: String },
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum MutationError {
+    #[error(transparent)]
+    Unreadable(#[from] FileError),
+    #[error("{}: the first line must be `// wrong: <hint>` or `// valid: <why>`", .0.display())]
+    FirstLine(PathBuf),
 }
 
 #[derive(Clone, Debug)]
@@ -24,23 +33,23 @@ pub struct Mutation {
 }
 
 /// All mutations of `task`, sorted by file name. A missing folder means none.
-pub fn load(tasks_dir: &Path, task: &str) -> Result<Vec<Mutation>, String> {
+pub fn load(tasks_dir: &Path, task: &str) -> Result<Vec<Mutation>, MutationError> {
     let dir = tasks_dir.join("mutations").join(task);
     let Ok(entries) = std::fs::read_dir(&dir) else { return Ok(Vec::new()) };
     let mut mutations = Vec::new();
     for entry in entries {
-        let path = entry.map_err(|e| e.to_string())?.path();
+        let path = entry.map_err(FileError::at(&dir))?.path();
         if path.extension().is_none_or(|e| e != "wgsl") {
             continue;
         }
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = std::fs::read_to_string(&path).map_err(FileError::at(&path))?;
         let first = text.lines().next().unwrap_or_default();
         let expect = if let Some(hint) = first.strip_prefix("// wrong:") {
             Expect::Wrong { hint: hint.trim().to_owned() }
         } else if let Some(why) = first.strip_prefix("// valid:") {
             Expect::Valid { why: why.trim().to_owned() }
         } else {
-            return Err(format!("{}: the first line must be `// wrong: <hint>` or `// valid: <why>`", path.display()));
+            return Err(MutationError::FirstLine(path));
         };
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         mutations.push(Mutation { task: task.to_owned(), name, path, expect, text });

@@ -58,7 +58,40 @@ impl Diagnosis {
     }
 }
 
+/// What became of a task, in the three words every report (terminal, CSV, HTML, the
+/// workbench's task list) uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Every view matches the reference within the task's tolerance.
+    Pass,
+    /// The task's code ran and some view is outside the tolerance.
+    Fail,
+    /// The task could not be judged: a file could not be read or its functions do not compile
+    /// (compile errors elsewhere in the lab leave the task judged on its own functions).
+    Error,
+}
+
+impl Verdict {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "fail",
+            Verdict::Error => "error",
+        }
+    }
+}
+
 impl TaskReport {
+    pub fn verdict(&self) -> Verdict {
+        if self.passed {
+            Verdict::Pass
+        } else if self.error.is_some() {
+            Verdict::Error
+        } else {
+            Verdict::Fail
+        }
+    }
+
     /// The diagnosis as lines, none when there is none.
     pub fn hint_lines(&self) -> Vec<String> {
         self.diagnosis.as_ref().map(Diagnosis::lines).unwrap_or_default()
@@ -100,12 +133,9 @@ impl Report {
             let figure = worst.map_or(String::from("-"), |v| {
                 format!("{:.2}% differ ({})", v.isolated.differing_fraction * 100.0, v.output)
             });
-            let result = if t.passed {
-                "pass"
-            } else if t.error.is_some() {
-                "error"
-            } else {
-                "FAIL"
+            let result = match t.verdict() {
+                Verdict::Fail => "FAIL",
+                v => v.as_str(),
             };
             writeln!(out, "{:<14} {:<6} {:>6.2} {:>24}  {}", t.id, result, t.score, figure, t.title).unwrap();
         }

@@ -6,6 +6,7 @@
 //! [`MAX_FILE_BYTES`], or is not UTF-8. Every refusal is a per-file diagnostic; nothing outside
 //! the folder is ever opened.
 
+use crate::FileError;
 use shadelab_render::Lab;
 use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile, Stage};
 use std::path::{Component, Path, PathBuf};
@@ -14,6 +15,16 @@ use std::sync::Arc;
 /// Largest shader file accepted from a submission.
 pub const MAX_FILE_BYTES: u64 = 256 * 1024;
 
+/// Why a submission cannot be graded at all (a file in it that cannot be read fails only the
+/// tasks that need it, with a [`Diagnostic`]).
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    #[error(transparent)]
+    Unreadable(#[from] FileError),
+    #[error("{} is not a folder", .0.display())]
+    NotAFolder(PathBuf),
+}
+
 #[derive(Clone, Debug)]
 pub struct Submission {
     root: PathBuf,
@@ -21,12 +32,12 @@ pub struct Submission {
 
 impl Submission {
     /// Opens `root` (which may itself be given through a link by the instructor).
-    pub fn open(root: &Path) -> Result<Self, String> {
-        let meta = std::fs::metadata(root).map_err(|e| format!("{}: {e}", root.display()))?;
+    pub fn open(root: &Path) -> Result<Self, OpenError> {
+        let meta = std::fs::metadata(root).map_err(FileError::at(root))?;
         if !meta.is_dir() {
-            return Err(format!("{} is not a folder", root.display()));
+            return Err(OpenError::NotAFolder(root.to_owned()));
         }
-        let root = root.canonicalize().map_err(|e| format!("{}: {e}", root.display()))?;
+        let root = root.canonicalize().map_err(FileError::at(root))?;
         Ok(Self { root })
     }
 

@@ -6,8 +6,8 @@ use crate::watcher::{self, Watcher};
 use crate::worker::{Activity, Command, Event, Images, Job, Worker};
 use egui::{Color32, Key, RichText, TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
-use shadelab_grade::report::TaskReport;
-use shadelab_render::scene::Sampling;
+use shadelab_grade::report::{TaskReport, Verdict};
+use shadelab_render::scene::{InvalidSampling, Sampling};
 use shadelab_render::shader::Diagnostic;
 use shadelab_render::{Control, Lab, Msaa, RenderRequest, View};
 use std::path::PathBuf;
@@ -336,12 +336,10 @@ impl Workbench {
         while let Ok(event) = self.checker.events.try_recv() {
             if let Event::LabChecked(reports) = event {
                 for r in reports {
-                    let status = if r.passed {
-                        TaskStatus::Passing
-                    } else if r.error.is_some() || !r.diagnostics.is_empty() {
-                        TaskStatus::CompileError
-                    } else {
-                        TaskStatus::Failing
+                    let status = match r.verdict() {
+                        Verdict::Pass => TaskStatus::Passing,
+                        Verdict::Fail => TaskStatus::Failing,
+                        Verdict::Error => TaskStatus::CompileError,
                     };
                     // Only answers to the latest request count; a compile error seen since stays.
                     if self.task_status.get(&r.id) == Some(&TaskStatus::Checking) {
@@ -495,13 +493,13 @@ impl Workbench {
                 self.dirty = true;
             }
             // Anisotropy off first when mipmaps go off; otherwise say why not.
-            Err(_) if !next.mipmaps => {
+            Err(InvalidSampling::AnisotropyWithoutMipmaps(_)) if !next.mipmaps => {
                 self.sampling = Sampling { mipmaps: false, anisotropy: 1 };
                 self.notice =
                     Some("mipmapping off: anisotropic filtering switched off too (it needs all filters linear)".into());
                 self.dirty = true;
             }
-            Err(e) => self.notice = Some(e),
+            Err(e) => self.notice = Some(e.to_string()),
         }
     }
 

@@ -318,7 +318,7 @@ impl State {
     fn check_lab(&mut self, lab: Lab, shaders: &std::path::Path) -> Result<Vec<TaskReport>, String> {
         let grader = self.grader()?;
         let only: Vec<String> = grader.tasks().iter().filter(|t| t.lab() == lab).map(|t| t.task.id.clone()).collect();
-        let submission = Submission::open(shaders)?;
+        let submission = Submission::open(shaders).map_err(|e| e.to_string())?;
         Ok(grader
             .grade(&submission, &GradeOptions { hidden: false, only, out: None, skip_hints: true, skip_combined: true })
             .tasks)
@@ -326,7 +326,7 @@ impl State {
 
     fn check(&mut self, task: &str, shaders: &std::path::Path) -> Result<Box<TaskReport>, String> {
         let grader = self.grader()?;
-        let submission = Submission::open(shaders)?;
+        let submission = Submission::open(shaders).map_err(|e| e.to_string())?;
         let options = GradeOptions {
             hidden: false,
             only: vec![task.to_owned()],

@@ -14,7 +14,7 @@ use crate::passes::uniforms::{
 };
 use crate::plan::{Pass, Plan};
 use crate::request::{RenderRequest, View};
-use crate::scene::{FrameState, Sampling, Scene};
+use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sampling, Scene};
 use crate::shader::{Diagnostic, Resource, ShaderSet};
 use crate::target::{self, Targets};
 use crate::texture::{SampledTexture, TextureData, TextureError};
@@ -37,8 +37,12 @@ pub enum RenderError {
     NoShaders,
     #[error("viewport {width}x{height} is not drawable: each side must be 1..={max}")]
     Viewport { width: u32, height: u32, max: u32 },
-    #[error("{0}")]
-    Scene(String),
+    #[error(transparent)]
+    Scene(#[from] InvalidScene),
+    #[error(transparent)]
+    Sampling(#[from] InvalidSampling),
+    #[error(transparent)]
+    Camera(#[from] InvalidCamera),
     #[error("the {lab} lab has no {view:?} view")]
     NoView { lab: Lab, view: View },
     #[error("the {lab} lab's scene has no texture: it samples {}", if *.cube { "a cube map" } else { "an image" })]
@@ -132,7 +136,7 @@ impl Renderer {
     /// Uploads the scene's meshes and textures and creates its buffers; shaders come with
     /// [`Renderer::set_shaders`].
     pub fn new(gpu: &Gpu, scene: Scene, assets: &Path) -> Result<Self, RenderError> {
-        scene.validate().map_err(RenderError::Scene)?;
+        scene.validate()?;
         let lab = scene.lab;
         let device = &gpu.device;
         let layouts = Layouts::new(device, lab.main_pass_bindings());
@@ -263,10 +267,10 @@ impl Renderer {
             return Err(RenderError::Viewport { width, height, max });
         }
         let sampling = self.sampling(request);
-        sampling.validate().map_err(RenderError::Scene)?;
+        sampling.validate()?;
         let samples = request.msaa.samples();
         let camera = request.camera.as_ref().unwrap_or(&self.scene.camera);
-        camera.validate().map_err(RenderError::Scene)?;
+        camera.validate()?;
         let state = FrameState::with_camera(&self.scene, camera, request.time, f64::from(width) / f64::from(height))?;
         let plan = self.plan(request);
 

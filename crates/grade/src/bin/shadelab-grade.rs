@@ -64,28 +64,31 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(args: Args) -> Result<ExitCode, String> {
+/// Errors end the command with their message (exit code 2); verdicts never do.
+type Failure = Box<dyn std::error::Error>;
+
+fn run(args: Args) -> Result<ExitCode, Failure> {
     if let Some(batch) = &args.batch {
         return run_batch(batch, &args);
     }
     let root = args.root.clone().unwrap_or_else(workspace_root);
     let submission = Submission::open(args.submission.as_deref().expect("clap requires a submission"))?;
-    let gpu = Gpu::headless().map_err(|e| e.to_string())?;
-    let mut grader = Grader::new(&gpu, &root).map_err(|e| e.to_string())?;
+    let gpu = Gpu::headless()?;
+    let mut grader = Grader::new(&gpu, &root)?;
     if let Some(cache) = args.cache {
         grader = grader.with_cache_dir(cache);
     }
     if let Some(name) = &args.reference_backend {
         let backends = wgpu::Backends::from_comma_list(name);
         if backends.is_empty() {
-            return Err(format!("unknown backend `{name}` (known: vulkan, gl, metal, dx12)"));
+            return Err(format!("unknown backend `{name}` (known: vulkan, gl, metal, dx12)").into());
         }
         let reference = Gpu::on(backends).map_err(|e| format!("the reference backend: {e}"))?;
         grader = grader.with_reference_gpu(&reference);
     }
     let known: Vec<&str> = grader.tasks().iter().map(|t| t.task.id.as_str()).collect();
     if let Some(unknown) = args.tasks.iter().find(|t| !known.contains(&t.as_str())) {
-        return Err(format!("unknown task `{unknown}` (known: {})", known.join(", ")));
+        return Err(format!("unknown task `{unknown}` (known: {})", known.join(", ")).into());
     }
     let options = GradeOptions {
         hidden: !args.public,
@@ -97,13 +100,13 @@ fn run(args: Args) -> Result<ExitCode, String> {
     let report = grader.grade(&submission, &options);
     print!("{}", report.table());
     if let Some(path) = &args.json {
-        let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+        let json = serde_json::to_string_pretty(&report)?;
         std::fs::write(path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(if report.all_passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
-fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, String> {
+fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, Failure> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find this program: {e}"))?;
     let mut child_args = Vec::new();
     if args.public {

@@ -89,7 +89,7 @@ fn run(args: Args) -> Result<ExitCode, String> {
             mipmaps: args.mipmaps.unwrap_or(scene_sampling.mipmaps),
             anisotropy: args.anisotropy.unwrap_or(scene_sampling.anisotropy),
         };
-        sampling.validate()?;
+        sampling.validate().map_err(|e| e.to_string())?;
         request.sampling = Some(sampling);
     }
     let assets = args.assets.unwrap_or_else(|| root.join("assets"));

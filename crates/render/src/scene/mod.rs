@@ -94,18 +94,24 @@ impl Default for Sampling {
 
 impl Sampling {
     /// WebGPU allows anisotropy only when every filter is linear, the mipmap filter included.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidSampling> {
         if !(1..=16).contains(&self.anisotropy) {
-            return Err(format!("anisotropy must be 1..=16, got {}", self.anisotropy));
+            return Err(InvalidSampling::Anisotropy(self.anisotropy));
         }
         if self.anisotropy > 1 && !self.mipmaps {
-            return Err(format!(
-                "anisotropic filtering (x{}) needs all filters linear, the mipmap filter included: switch mipmapping on",
-                self.anisotropy
-            ));
+            return Err(InvalidSampling::AnisotropyWithoutMipmaps(self.anisotropy));
         }
         Ok(())
     }
+}
+
+/// Sampler settings WebGPU refuses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum InvalidSampling {
+    #[error("anisotropy must be 1..=16, got {0}")]
+    Anisotropy(u16),
+    #[error("anisotropic filtering (x{0}) needs all filters linear, the mipmap filter included: switch mipmapping on")]
+    AnisotropyWithoutMipmaps(u16),
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -121,15 +127,24 @@ pub struct Camera {
 }
 
 impl Camera {
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidCamera> {
         if !(self.near > 0.0 && self.far > self.near) {
-            return Err(format!("camera: need 0 < near < far, got near {} far {}", self.near, self.far));
+            return Err(InvalidCamera::Range { near: self.near, far: self.far });
         }
         if !(self.fovy_deg > 0.0 && self.fovy_deg < 180.0) {
-            return Err(format!("camera: fovy_deg must be in (0, 180), got {}", self.fovy_deg));
+            return Err(InvalidCamera::FieldOfView(self.fovy_deg));
         }
         Ok(())
     }
+}
+
+/// A camera no projection can be made from.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum InvalidCamera {
+    #[error("camera: need 0 < near < far, got near {near} far {far}")]
+    Range { near: f64, far: f64 },
+    #[error("camera: fovy_deg must be in (0, 180), got {0}")]
+    FieldOfView(f64),
 }
 
 /// A point light that may orbit the y axis and may cast shadows.
@@ -304,8 +319,24 @@ pub enum SceneError {
     Read { path: String, source: std::io::Error },
     #[error("{path}: {source}")]
     Parse { path: String, source: crate::json::JsonError },
-    #[error("{path}: {message}")]
-    Invalid { path: String, message: String },
+    #[error("{path}: {source}")]
+    Invalid { path: String, source: InvalidScene },
+}
+
+/// What the types of a scene cannot exclude: ranges and sizes that would make a render
+/// meaningless.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum InvalidScene {
+    #[error(transparent)]
+    Camera(#[from] InvalidCamera),
+    #[error("light.shadow: need 0 < near < far, got {near} {far}")]
+    ShadowRange { near: f64, far: f64 },
+    #[error("light.shadow.map_size must be 1..=8192, got {0}")]
+    MapSize(u32),
+    #[error("texture.sampling: {0}")]
+    TextureSampling(InvalidSampling),
+    #[error("object {0}: scale must be finite and non-zero")]
+    Scale(String),
 }
 
 impl Scene {
@@ -314,27 +345,27 @@ impl Scene {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read { path: shown.clone(), source })?;
         let scene: Scene =
             crate::json::parse(&text).map_err(|source| SceneError::Parse { path: shown.clone(), source })?;
-        scene.validate().map_err(|message| SceneError::Invalid { path: shown, message })?;
+        scene.validate().map_err(|source| SceneError::Invalid { path: shown, source })?;
         Ok(scene)
     }
 
     /// Checks what the types cannot: ranges and sizes that would make a render meaningless.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidScene> {
         self.camera.validate()?;
         if let Some(shadow) = self.light.as_ref().and_then(|l| l.shadow.as_ref()) {
             if !(shadow.near > 0.0 && shadow.far > shadow.near) {
-                return Err(format!("light.shadow: need 0 < near < far, got {} {}", shadow.near, shadow.far));
+                return Err(InvalidScene::ShadowRange { near: shadow.near, far: shadow.far });
             }
             if !(1..=8192).contains(&shadow.map_size) {
-                return Err(format!("light.shadow.map_size must be 1..=8192, got {}", shadow.map_size));
+                return Err(InvalidScene::MapSize(shadow.map_size));
             }
         }
         if let Some(texture) = &self.texture {
-            texture.sampling.validate().map_err(|e| format!("texture.sampling: {e}"))?;
+            texture.sampling.validate().map_err(InvalidScene::TextureSampling)?;
         }
         for object in &self.objects {
             if object.transform.scale.iter().any(|s| *s == 0.0 || !s.is_finite()) {
-                return Err(format!("object {}: scale must be finite and non-zero", object.name));
+                return Err(InvalidScene::Scale(object.name.clone()));
             }
         }
         Ok(())
