@@ -2,9 +2,10 @@
 //! save, errors shown in place while the last good shader keeps rendering, and the
 //! reference beside it.
 
-pub mod app;
 pub mod camera;
+mod panels;
 pub mod watcher;
+mod workbench;
 pub mod worker;
 
-pub use app::{CompareMode, Options, ShaderStatus, TaskStatus, WATCHDOG, Workbench};
+pub use workbench::{CompareMode, Options, ShaderStatus, TaskStatus, WATCHDOG, Workbench};

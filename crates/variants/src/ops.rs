@@ -599,7 +599,9 @@ fn by_columns(ctx: &Ctx, f: &Function, n: usize) -> Option<Edited> {
 }
 
 fn normalise_direction(ctx: &Ctx, f: &Function, n: usize) -> Option<Edited> {
-    if !ctx.facts.direction_result {
+    // Only a vector's length is free: a task judged on a direction may return the basis it is
+    // made from (Task 4.1's tangent frame), which `normalize` does not take.
+    if !ctx.facts.direction_result || !f.ret.as_deref().is_some_and(|t| t.starts_with("vec")) {
         return None;
     }
     nth_stmt(f, n / 2, &mut |body, i| match &body[i] {
