@@ -128,7 +128,7 @@ fn splice(text: &str, range: std::ops::Range<usize>, with: &str) -> Vec<u8> {
 
 /// Applies `operator` to `text`: the new bytes and where the edit is.
 fn mutate(rng: &mut Rng, operator: Operator, text: &str) -> (Vec<u8>, usize) {
-    let toks = shadelab_render::shader::items::token_ranges(text);
+    let toks = shadelab_render::shader::token_ranges(text);
     let token = |rng: &mut Rng| toks[rng.below(toks.len())].clone();
     let bodies = function_bodies(text);
     let body = |rng: &mut Rng| rng.pick(&bodies).0;

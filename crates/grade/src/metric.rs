@@ -245,7 +245,7 @@ impl PictureDifference {
     }
 }
 
-/// FLIP between two pictures of one size, channel differences of up to [`ROUNDING_STEPS`]
+/// FLIP between two pictures of one size, channel differences of up to `ROUNDING_STEPS`
 /// forgiven.
 pub fn flip_pictures(reference: &image::RgbaImage, test: &image::RgbaImage) -> PictureDifference {
     assert_eq!(reference.dimensions(), test.dimensions(), "compared images differ in size");

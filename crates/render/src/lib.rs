@@ -2,32 +2,36 @@
 //! WGSL, with every shader error returned as a located [`shader::Diagnostic`].
 //!
 //! The flow, one module per step:
-//! [`scene`] (JSON) and [`request`] (what to show) → [`plan`] (passes it needs) → [`shader`]
-//! (load, compose, validate) → [`renderer`] (executes the plan with [`passes`]) → [`frame`]
-//! (float image + timings). [`labs`] describes each lab once; every step asks it.
+//! [`scene`] (JSON) and `request` ([`RenderRequest`], [`View`]) → [`plan`] (the passes it
+//! needs) → [`shader`] (load, compose, validate) → `renderer` ([`Renderer`] executes the plan
+//! with the passes in `passes/`) → `frame` ([`Frame`]: float image and timings). `labs/`
+//! describes each lab once ([`Lab`]); every step asks it. The modules whose types are
+//! re-exported here are private; the rest are the API of their step.
 
-pub mod frame;
-pub mod gpu;
+mod frame;
+mod gpu;
 pub mod json;
-pub mod labs;
+mod labs;
 pub mod math;
 pub mod mesh;
-pub mod passes;
+mod passes;
 pub mod plan;
-pub mod renderer;
-pub mod request;
+mod renderer;
+mod request;
 pub mod scene;
 pub mod shader;
 pub mod target;
 pub mod texture;
-pub mod timer;
+mod timer;
+mod view;
 
-pub use frame::{DepthImage, FloatImage, Frame};
-pub use gpu::Gpu;
-pub use labs::{CheckedLab, Control, Lab, SHADOW_TERM_DONT_CARE, UnknownLab};
+pub use frame::{DepthImage, FloatImage, Frame, Timings};
+pub use gpu::{AdapterSummary, Gpu, GpuError};
+pub use labs::{CheckedLab, Control, Draw, Lab, LabSpec, LabView, SHADOW_TERM_DONT_CARE, TextureKind, UnknownLab};
 pub use renderer::{RenderError, Renderer};
-pub use request::{RenderRequest, View};
+pub use request::RenderRequest;
 pub use scene::{Msaa, Scene};
+pub use view::View;
 /// A hash of the renderer's sources (Rust and WGSL) and of the dependency versions it was built
 /// with: two builds that may draw differently have different fingerprints.
 pub const FINGERPRINT: &str = env!("SHADELAB_RENDER_FINGERPRINT");

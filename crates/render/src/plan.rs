@@ -7,9 +7,10 @@
 //! prints and what the golden files under `crates/render/tests/plans/` hold.
 
 use crate::labs::Draw;
-use crate::request::{RenderRequest, View};
+use crate::request::RenderRequest;
 use crate::scene::{Sampling, Scene, TextureSource};
 use crate::shader::Resource as Bound;
+use crate::view::View;
 use std::fmt;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -13,12 +13,13 @@ use crate::passes::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
 use crate::plan::{Pass, Plan};
-use crate::request::{RenderRequest, View};
+use crate::request::RenderRequest;
 use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sampling, Scene};
 use crate::shader::{Diagnostic, Resource, ShaderSet};
 use crate::target::{self, Targets};
 use crate::texture::{SampledTexture, TextureData, TextureError};
 use crate::timer::{GpuTimer, Stamp};
+use crate::view::View;
 use std::collections::HashMap;
 use std::path::Path;
 use std::time::Instant;

@@ -3,31 +3,7 @@
 //! (which runs them).
 
 use crate::scene::{Camera, Msaa, Sampling, Scene};
-
-/// What to show (`shadelab-render --view`, in kebab case: `final`, `depth-map`, ...).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum View {
-    /// The lit scene from the camera.
-    #[default]
-    Final,
-    /// The light's depth map (the debug view for Task 1).
-    DepthMap,
-    /// The shadow coefficient alone: white lit, black shadowed.
-    ShadowTerm,
-    /// A direction the lab computes per pixel (the lookup direction of the environment lab,
-    /// the perturbed normal of the normal-mapping lab), as x, y, z in red, green, blue.
-    Direction,
-}
-
-impl View {
-    pub const ALL: [View; 4] = [View::Final, View::DepthMap, View::ShadowTerm, View::Direction];
-
-    /// Whether the view shows where shadows fall (and so needs the shadow map drawn).
-    pub fn shows_shadows(self) -> bool {
-        matches!(self, View::Final | View::ShadowTerm)
-    }
-}
+use crate::view::View;
 
 /// One picture to make.
 #[derive(Clone, Debug)]
@@ -44,9 +20,9 @@ pub struct RenderRequest {
     pub sampling: Option<Sampling>,
     /// Shows which mip level is read, by colouring each level (texture-filtering scene).
     pub mip_debug: bool,
-    /// Also read the light's depth map back into [`Frame::shadow_map`].
+    /// Also read the light's depth map back into [`crate::Frame::shadow_map`].
     pub read_shadow_map: bool,
-    /// Also read the camera's depth buffer back into [`Frame::depth`] (MSAA off only): each
+    /// Also read the camera's depth buffer back into [`crate::Frame::depth`] (MSAA off only): each
     /// pixel's world position, for tools that check the picture against the geometry.
     pub read_depth: bool,
     /// Replaces the scene's camera (position, target, up, lens).

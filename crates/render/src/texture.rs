@@ -2,14 +2,12 @@
 //! sampled with mipmaps, and the samplers the scene's filtering settings describe.
 
 use crate::gpu::Gpu;
-use crate::scene::{Sampling, TextureSource};
+use crate::scene::{CUBE_FACES, Sampling, TextureSource};
 use std::path::Path;
 
 /// Textures hold display values, like everything else in shadelab (see `FloatImage`), so they
 /// are plain `Rgba8Unorm` and mip levels average those values.
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-
-pub const CUBE_FACES: [&str; 6] = ["px", "nx", "py", "ny", "pz", "nz"];
 
 #[derive(Debug, thiserror::Error)]
 #[error("texture {path}: {message}")]

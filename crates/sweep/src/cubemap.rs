@@ -40,7 +40,7 @@ fn assets_with_faces(root: &Path, size: u32) -> Result<PathBuf, String> {
     if !meshes.exists() {
         std::os::unix::fs::symlink(root.join("assets/meshes"), &meshes).map_err(|e| e.to_string())?;
     }
-    for (image, name) in shadelab_assets::starfield::faces(size).iter().zip(shadelab_render::texture::CUBE_FACES) {
+    for (image, name) in shadelab_assets::starfield::faces(size).iter().zip(shadelab_render::scene::CUBE_FACES) {
         image.save(faces.join(format!("{name}.png"))).map_err(|e| e.to_string())?;
     }
     Ok(dir)

@@ -10,7 +10,7 @@ use serde::Serialize;
 use shadelab_grade::manifest::{LoadedTask, Output, Parameter, Pose, ViewSpec};
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
-use shadelab_render::shader::items::{self, ItemKind};
+use shadelab_render::shader::{self, ItemKind};
 use std::path::{Path, PathBuf};
 
 pub struct Options {
@@ -128,7 +128,7 @@ pub fn source(root: &Path, task: &LoadedTask) -> Result<Source, String> {
     let [function] = t.functions.as_slice() else {
         return Err(format!("{}: variants are made of one task function, not {}", t.id, t.functions.len()));
     };
-    let item = items::items(&file.text)
+    let item = shader::items(&file.text)
         .into_iter()
         .find(|i| i.kind == ItemKind::Function && i.name == *function)
         .ok_or_else(|| format!("the reference has no fn {function}"))?;
@@ -195,7 +195,7 @@ fn write_submission(root: &Path, dir: &Path, task: &LoadedTask, variant: &Varian
         let text = std::fs::read_to_string(&from).map_err(|e| format!("{}: {e}", from.display()))?;
         let text = if *name == task.task.file {
             let functions: Vec<&str> = task.task.functions.iter().map(String::as_str).collect();
-            items::splice(&text, &variant.code, &functions).map_err(|e| e.to_string())?
+            shader::splice(&text, &variant.code, &functions).map_err(|e| e.to_string())?
         } else {
             text
         };

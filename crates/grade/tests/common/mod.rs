@@ -2,7 +2,7 @@
 
 use shadelab_grade::manifest::LoadedTask;
 use shadelab_grade::mutation::Mutation;
-use shadelab_render::shader::items::splice;
+use shadelab_render::shader::splice;
 use shadelab_render::workspace_root;
 use std::path::{Path, PathBuf};
 

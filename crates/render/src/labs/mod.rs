@@ -23,10 +23,10 @@ use crate::gpu::Gpu;
 use crate::passes::bindings::Layouts;
 use crate::passes::mesh_pass::MeshPass;
 use crate::passes::shadow_map::ShadowMapPass;
-use crate::request::View;
 use crate::shader::{
     self, Binding, BindingKind, CheckedModule, Diagnostic, ModuleSpec, Resource, ShaderSet, Source, SourceFile,
 };
+use crate::view::View;
 use std::fmt;
 use std::path::Path;
 use std::sync::Arc;

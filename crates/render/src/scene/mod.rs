@@ -42,6 +42,9 @@ pub struct Texturing {
     pub uv_repeat: f64,
 }
 
+/// The files of a cube map, `<face>.png` in its folder, in the order of wgpu's layers.
+pub const CUBE_FACES: [&str; 6] = ["px", "nx", "py", "ny", "pz", "nz"];
+
 /// Paths relative to the assets folder.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", try_from = "TextureSourceFields")]
@@ -382,7 +385,7 @@ impl Scene {
         match self.texture.as_ref().map(|t| &t.source) {
             Some(TextureSource::Image(file)) => files.push(file.into()),
             Some(TextureSource::Cube(dir)) => {
-                files.extend(crate::texture::CUBE_FACES.iter().map(|f| Path::new(dir).join(format!("{f}.png"))))
+                files.extend(CUBE_FACES.iter().map(|f| Path::new(dir).join(format!("{f}.png"))))
             }
             None => {}
         }

@@ -164,11 +164,6 @@ fn identifiers(text: &str) -> Vec<String> {
         .collect()
 }
 
-/// Token-wise equality: the same code however it is spaced and commented.
-pub fn same_tokens(a: &str, b: &str) -> bool {
-    tokens(a).iter().map(|t| t.text).eq(tokens(b).iter().map(|t| t.text))
-}
-
 /// The top-level items of `text`, in order. Comments are skipped; unbalanced braces end the
 /// scan at the end of the text rather than failing.
 pub fn items(text: &str) -> Vec<Item> {
@@ -247,7 +242,7 @@ fn skip_group(tokens: &[Token], open_at: usize, open: &str, close: &str) -> usiz
     tokens.len()
 }
 
-/// Byte ranges of the tokens of `text` (see [`tokens`]), for tools that edit WGSL by token.
+/// Byte ranges of the tokens of `text` (the scanner's tokens: comments skipped), for tools that edit WGSL by token.
 pub fn token_ranges(text: &str) -> Vec<Range<usize>> {
     tokens(text).into_iter().map(|t| t.range).collect()
 }

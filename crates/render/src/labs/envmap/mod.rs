@@ -3,8 +3,8 @@
 
 use super::{Control, Draw, LabSpec, LabView, Module};
 use crate::passes::{TYPES, bindings};
-use crate::request::View;
 use crate::shader::{ModuleSpec, Source};
+use crate::view::View;
 
 /// The direction view's entry point reuses the student's functions.
 const DIRECTION: Source =

@@ -4,8 +4,8 @@
 
 use super::{Control, Draw, LabSpec, LabView, Module};
 use crate::passes::{TYPES, bindings};
-use crate::request::View;
 use crate::shader::{BindingKind, ModuleSpec, Resource, Source};
+use crate::view::View;
 
 /// The normal view's entry point reuses the student's functions.
 const NORMAL_VIEW: Source = Source::Framework {

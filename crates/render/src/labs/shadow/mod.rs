@@ -6,8 +6,8 @@
 
 use super::{Control, Draw, LabSpec, LabView, Module};
 use crate::passes::{TYPES, bindings, shadow_map};
-use crate::request::View;
 use crate::shader::{ModuleSpec, Source};
+use crate::view::View;
 
 /// What the shadow-term view shows where the surface faces away from the light (keep in step
 /// with `DONT_CARE` in shadow_term.wgsl).

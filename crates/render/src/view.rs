@@ -1,0 +1,27 @@
+//! The pictures a lab can show. On its own, below the lab descriptions (which list their
+//! views) and the requests (which ask for one).
+
+/// What to show (`shadelab-render --view`, in kebab case: `final`, `depth-map`, ...).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum View {
+    /// The lit scene from the camera.
+    #[default]
+    Final,
+    /// The light's depth map (the debug view for Task 1).
+    DepthMap,
+    /// The shadow coefficient alone: white lit, black shadowed.
+    ShadowTerm,
+    /// A direction the lab computes per pixel (the lookup direction of the environment lab,
+    /// the perturbed normal of the normal-mapping lab), as x, y, z in red, green, blue.
+    Direction,
+}
+
+impl View {
+    pub const ALL: [View; 4] = [View::Final, View::DepthMap, View::ShadowTerm, View::Direction];
+
+    /// Whether the view shows where shadows fall (and so needs the shadow map drawn).
+    pub fn shows_shadows(self) -> bool {
+        matches!(self, View::Final | View::ShadowTerm)
+    }
+}
