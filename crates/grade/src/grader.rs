@@ -5,7 +5,8 @@
 use crate::cache::{self, ContentKey, KeyHasher, RenderCache, RenderResult, Rendered};
 use crate::manifest::{LoadedTask, Output, ViewSpec, load_tasks};
 use crate::metric::{self, Background, Comparison, ShadowRegions};
-use crate::mutation::{self, Expect, Mutation};
+use crate::mutation::{Expect, Mutation};
+use crate::reference::Reference;
 use crate::report::{Diagnosis, Report, TaskReport, ViewReport};
 use crate::submission::Submission;
 use shadelab_render::scene::Camera;
@@ -21,7 +22,9 @@ pub enum SetupError {
     Manifest(#[from] crate::manifest::ManifestError),
     #[error(transparent)]
     Mutations(#[from] crate::mutation::MutationError),
-    /// The reference WGSL under `solutions/` does not load or compile.
+    #[error(transparent)]
+    NoReference(#[from] crate::reference::ReferenceError),
+    /// The reference WGSL does not load.
     #[error("reference: {}", join(.0))]
     Reference(Vec<Diagnostic>),
 }
@@ -122,17 +125,18 @@ pub struct Grader {
 }
 
 impl Grader {
-    /// Loads the tasks under `root/tasks`, the reference under `root/solutions`, the assets
-    /// under `root/assets`.
+    /// Loads the tasks under `root/tasks`, the reference (a checkout's `solutions/` or a
+    /// bundle's pack, see [`Reference`]), the assets under `root/assets`.
     pub fn new(gpu: &Gpu, root: &Path) -> Result<Self, SetupError> {
         let tasks = load_tasks(&root.join("tasks"))?;
+        let reference = Reference::open(root)?;
         let mut mutations = HashMap::new();
         let mut references = HashMap::new();
         for t in &tasks {
-            mutations.insert(t.task.id.clone(), mutation::load(&root.join("tasks"), &t.task.id)?);
+            mutations.insert(t.task.id.clone(), reference.mutations(&t.task.id)?);
             let lab = t.lab();
             if let std::collections::hash_map::Entry::Vacant(slot) = references.entry(lab) {
-                let set = lab.load(&root.join("solutions")).map_err(SetupError::Reference)?;
+                let set = reference.lab(lab).map_err(SetupError::Reference)?;
                 slot.insert(Variant::new(set, lab));
             }
         }

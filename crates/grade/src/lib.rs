@@ -5,11 +5,13 @@
 //! rendering, caching) → [`metric`] (FLIP) → [`report`] (table, JSON, images).
 
 pub mod batch;
+pub mod bundle;
 pub mod cache;
 pub mod grader;
 pub mod manifest;
 pub mod metric;
 pub mod mutation;
+pub mod reference;
 pub mod report;
 pub mod submission;
 

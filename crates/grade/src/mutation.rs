@@ -32,6 +32,20 @@ pub struct Mutation {
     pub text: String,
 }
 
+/// One mutation file of `task`, read from `path`.
+pub fn parse(task: &str, path: &Path, text: &str) -> Result<Mutation, MutationError> {
+    let first = text.lines().next().unwrap_or_default();
+    let expect = if let Some(hint) = first.strip_prefix("// wrong:") {
+        Expect::Wrong { hint: hint.trim().to_owned() }
+    } else if let Some(why) = first.strip_prefix("// valid:") {
+        Expect::Valid { why: why.trim().to_owned() }
+    } else {
+        return Err(MutationError::FirstLine(path.to_owned()));
+    };
+    let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    Ok(Mutation { task: task.to_owned(), name, path: path.to_owned(), expect, text: text.to_owned() })
+}
+
 /// All mutations of `task`, sorted by file name. A missing folder means none.
 pub fn load(tasks_dir: &Path, task: &str) -> Result<Vec<Mutation>, MutationError> {
     let dir = tasks_dir.join("mutations").join(task);
@@ -43,16 +57,7 @@ pub fn load(tasks_dir: &Path, task: &str) -> Result<Vec<Mutation>, MutationError
             continue;
         }
         let text = std::fs::read_to_string(&path).map_err(FileError::at(&path))?;
-        let first = text.lines().next().unwrap_or_default();
-        let expect = if let Some(hint) = first.strip_prefix("// wrong:") {
-            Expect::Wrong { hint: hint.trim().to_owned() }
-        } else if let Some(why) = first.strip_prefix("// valid:") {
-            Expect::Valid { why: why.trim().to_owned() }
-        } else {
-            return Err(MutationError::FirstLine(path));
-        };
-        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        mutations.push(Mutation { task: task.to_owned(), name, path, expect, text });
+        mutations.push(parse(task, &path, &text)?);
     }
     mutations.sort_by(|a, b| a.name.cmp(&b.name));
     Ok(mutations)

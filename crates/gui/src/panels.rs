@@ -104,11 +104,13 @@ impl Workbench {
         {
             self.select(i);
         }
+        // Check above the instructions, so a long task list or long instructions never push it
+        // out of sight.
+        ui.separator();
+        self.check_section(ui);
         ui.separator();
         egui::ScrollArea::vertical().show(ui, |ui| {
             egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &self.instructions);
-            ui.separator();
-            self.check_section(ui);
         });
     }
 

@@ -8,6 +8,7 @@
 //! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
 //! when it finishes goes nowhere.
 
+use shadelab_grade::reference::Reference;
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::shader::Diagnostic;
@@ -273,9 +274,11 @@ impl State {
         if !self.renderers.contains_key(scene_path) {
             let scene = Scene::load(scene_path).map_err(|e| e.to_string())?;
             let assets = self.root.join("assets");
+            let lab = scene.lab;
             let mut student = Renderer::new(&self.gpu, scene.clone(), &assets).map_err(|e| e.to_string())?;
             let mut reference = Renderer::new(&self.gpu, scene, &assets).map_err(|e| e.to_string())?;
-            reference.load_shaders(&self.root.join("solutions")).map_err(|d| format!("reference: {}", d[0]))?;
+            let set = Reference::open(&self.root).map_err(|e| e.to_string())?.lab(lab);
+            set.and_then(|set| reference.set_shaders(&set)).map_err(|d| format!("reference: {}", d[0]))?;
             if let Some(dir) = &self.shaders {
                 // A broken file leaves the student's renderer without shaders until a good
                 // save; the UI shows the diagnostics it gets from `Load`.

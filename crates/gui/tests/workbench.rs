@@ -3,17 +3,36 @@
 
 mod common;
 
-use common::{copy_dir, step_until, workbench};
+use common::{copy_dir, step_until, workbench, workbench_in};
 use egui_kittest::kittest::Queryable;
 use shadelab::{CompareMode, ShaderStatus, TaskStatus, Workbench};
 use shadelab_render::workspace_root;
+use std::path::PathBuf;
 
 #[test]
 fn a_student_session() {
-    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-session-{}", std::process::id()));
+    student_session(workspace_root(), "checkout", true);
+}
+
+/// The same session in the bundle a course hands out, which has no solutions/ and no
+/// mutation files: the reference comes from its pack, and Check still grades.
+#[test]
+fn a_student_session_in_a_bundle() {
+    let bundle = std::env::temp_dir().join(format!("shadelab-workbench-bundle-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&bundle);
+    shadelab_grade::bundle::write(&workspace_root(), &bundle).unwrap();
+    assert!(!bundle.join("solutions").exists() && !bundle.join("tasks/mutations").exists());
+    student_session(bundle.clone(), "bundle", false);
+    let _ = std::fs::remove_dir_all(&bundle);
+}
+
+/// `snapshot`: compare the window with the committed snapshot at the end (the checkout's
+/// instructions list hidden views a bundle's do not, so only the checkout's window is it).
+fn student_session(root: PathBuf, name: &str, snapshot: bool) {
+    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-session-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&shaders);
-    copy_dir(&workspace_root().join("shaders"), &shaders);
-    let mut harness = workbench(shaders.clone(), "shadow-2.4", shadelab::WATCHDOG);
+    copy_dir(&root.join("shaders"), &shaders);
+    let mut harness = workbench_in(root, shaders.clone(), "shadow-2.4", shadelab::WATCHDOG);
 
     step_until(&mut harness, "the first frame", |a| {
         a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
@@ -40,6 +59,12 @@ fn a_student_session() {
         harness.step();
         assert_eq!(harness.state().compare, mode);
     }
+
+    // Check: the selected task on its public views, with the known mistake's hint.
+    harness.get_by_label("Check (public views)").click();
+    step_until(&mut harness, "the check", |a| a.check.is_some());
+    let report = harness.state().check.clone().unwrap().expect("the check runs");
+    assert!(!report.passed && report.diagnosis.is_some(), "the handout fails Task 2.4 with a diagnosis");
 
     // A broken save: the error panel lists it at the right line, the last good picture stays.
     let before = harness.state().student_image().cloned().unwrap();
@@ -106,7 +131,9 @@ fn a_student_session() {
     // otherwise, so the comparison (its tolerance measured there) only holds on it.
     let adapter = shadelab_render::Gpu::headless().unwrap().summary();
     println!("adapter: {adapter}");
-    if adapter.is_llvmpipe() {
+    if !snapshot {
+        println!("no snapshot for the {name}'s window");
+    } else if adapter.is_llvmpipe() {
         harness.snapshot_options(
             "envmap_side_by_side",
             &egui_kittest::SnapshotOptions::new().threshold(1.5).max_failed_pixels(2000),

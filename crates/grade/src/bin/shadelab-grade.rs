@@ -12,8 +12,16 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 #[derive(Parser)]
-#[command(name = "shadelab-grade", about = "Grade shadelab submissions against the reference")]
+#[command(
+    name = "shadelab-grade",
+    version,
+    about = "Grade shadelab submissions against the reference",
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
 struct Args {
+    #[command(subcommand)]
+    command: Option<Command>,
     /// The submission: a folder laid out like shaders/ (a folder per lab: shadow/light.wgsl,
     /// shadow/shadow.wgsl, envmap/envmap.wgsl, normalmap/normalmap.wgsl).
     #[arg(required_unless_present = "batch", conflicts_with = "batch")]
@@ -64,10 +72,36 @@ fn main() -> ExitCode {
     }
 }
 
+#[derive(clap::Subcommand)]
+enum Command {
+    /// Write the student bundle: the handout, the tasks with their public views, the assets and
+    /// the reference packed for the workbench and Check; no solutions, mutations or hidden views.
+    Bundle {
+        /// The folder to write (a new or empty one, or an earlier bundle, which is replaced).
+        #[arg(long)]
+        out: PathBuf,
+        /// The checkout to bundle (default: found automatically).
+        #[arg(long)]
+        root: Option<PathBuf>,
+    },
+}
+
 /// Errors end the command with their message (exit code 2); verdicts never do.
 type Failure = Box<dyn std::error::Error>;
 
 fn run(args: Args) -> Result<ExitCode, Failure> {
+    if let Some(Command::Bundle { out, root }) = &args.command {
+        let root = root.clone().unwrap_or_else(workspace_root);
+        let written = shadelab_grade::bundle::write(&root, out)?;
+        println!(
+            "wrote {}: {} tasks, {} files, {:.1} MB",
+            out.display(),
+            written.tasks,
+            written.files,
+            written.bytes as f64 / 1e6
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     if let Some(batch) = &args.batch {
         return run_batch(batch, &args);
     }

@@ -33,13 +33,12 @@ pub fn step_until(harness: &mut Harness<'_, Workbench>, what: &str, done: impl F
 }
 
 pub fn workbench(shaders: PathBuf, task: &str, watchdog: Duration) -> Harness<'static, Workbench> {
-    let options = Options {
-        root: workspace_root(),
-        shaders,
-        task: Some(task.into()),
-        compare: CompareMode::SideBySide,
-        watchdog,
-    };
+    workbench_in(workspace_root(), shaders, task, watchdog)
+}
+
+/// The workbench on the tasks, reference and assets of `root`: a checkout or a student bundle.
+pub fn workbench_in(root: PathBuf, shaders: PathBuf, task: &str, watchdog: Duration) -> Harness<'static, Workbench> {
+    let options = Options { root, shaders, task: Some(task.into()), compare: CompareMode::SideBySide, watchdog };
     let app = Workbench::new(&egui::Context::default(), options).unwrap();
     Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))

@@ -1,0 +1,95 @@
+//! The student bundle: the answer key stays out of it, and Check in it grades as the full
+//! grader does on the public views.
+
+mod common;
+
+use shadelab_grade::{GradeOptions, Grader, Submission};
+use shadelab_render::shader::{ItemKind, items};
+use shadelab_render::{Gpu, workspace_root};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+fn files_under(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() { files_under(&path, out) } else { out.push(path) }
+    }
+}
+
+/// The functions of a WGSL text by name, their text without any whitespace.
+fn functions(text: &str) -> BTreeMap<String, String> {
+    items(text)
+        .into_iter()
+        .filter(|i| i.kind == ItemKind::Function)
+        .map(|i| (i.name, text[i.range].chars().filter(|c| !c.is_whitespace()).collect()))
+        .collect()
+}
+
+fn bundle(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-bundle-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let written = shadelab_grade::bundle::write(&workspace_root(), &dir).unwrap();
+    println!("bundle: {} tasks, {} files, {} bytes", written.tasks, written.files, written.bytes);
+    dir
+}
+
+#[test]
+fn no_answer_is_in_the_bundle() {
+    let root = workspace_root();
+    let dir = bundle("scan");
+    assert!(!dir.join("solutions").exists() && !dir.join("tasks/mutations").exists());
+
+    // Every function of the reference and of the mutation files that is not the handout's own
+    // (the framework code the handout shares), with its whitespace removed.
+    let mut answers: Vec<(PathBuf, String, String)> = Vec::new();
+    let mut sources = Vec::new();
+    files_under(&root.join("solutions"), &mut sources);
+    files_under(&root.join("tasks/mutations"), &mut sources);
+    let mut handout_files = Vec::new();
+    files_under(&root.join("shaders"), &mut handout_files);
+    let handout: Vec<String> =
+        handout_files.iter().flat_map(|f| functions(&std::fs::read_to_string(f).unwrap()).into_values()).collect();
+    for source in sources.iter().filter(|p| p.extension().is_some_and(|e| e == "wgsl")) {
+        for (name, body) in functions(&std::fs::read_to_string(source).unwrap()) {
+            if !handout.contains(&body) {
+                answers.push((source.clone(), name, body));
+            }
+        }
+    }
+    assert!(answers.len() > 50, "the answers to look for: {}", answers.len());
+
+    let mut shipped = Vec::new();
+    files_under(&dir, &mut shipped);
+    for file in &shipped {
+        let bytes = std::fs::read(file).unwrap();
+        let text: String = String::from_utf8_lossy(&bytes).chars().filter(|c| !c.is_whitespace()).collect();
+        for (source, name, body) in &answers {
+            assert!(!text.contains(body.as_str()), "{} holds `{name}` of {}", file.display(), source.display());
+        }
+        if file.extension().is_some_and(|e| e == "json") && file.parent() == Some(&dir.join("tasks")) {
+            let manifest: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+            assert!(manifest["views"].get("hidden").is_none(), "{} lists hidden views", file.display());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn check_in_the_bundle_gives_the_full_graders_public_verdicts() {
+    let root = workspace_root();
+    let dir = bundle("grade");
+    let gpu = Gpu::headless().unwrap();
+    let options = GradeOptions { hidden: false, skip_combined: true, ..Default::default() };
+    let (mut full, mut student) = (Grader::new(&gpu, &root).unwrap(), Grader::new(&gpu, &dir).unwrap());
+    assert_eq!(full.tasks().len(), student.tasks().len());
+    for shaders in ["shaders", "solutions"] {
+        let submission = Submission::open(&root.join(shaders)).unwrap();
+        let (a, b) = (full.grade(&submission, &options), student.grade(&submission, &options));
+        for (a, b) in a.tasks.iter().zip(&b.tasks) {
+            assert_eq!((&a.id, a.passed, a.score), (&b.id, b.passed, b.score), "{shaders}");
+            assert_eq!(a.diagnosis, b.diagnosis, "{shaders} {}: the same hint", a.id);
+        }
+        println!("{shaders}: {} of {} tasks pass in both", a.tasks.iter().filter(|t| t.passed).count(), a.tasks.len());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
