@@ -8,6 +8,7 @@
 
 use crate::FileError;
 use crate::grader::slug;
+use crate::manifest::LoadedTask;
 use crate::report::Report;
 use std::collections::VecDeque;
 use std::fmt::Write as _;
@@ -24,6 +25,8 @@ pub struct BatchOptions {
     pub timeout: Duration,
     /// Extra arguments for every child (`--public`, `--tasks ...`, `--root ...`).
     pub child_args: Vec<String>,
+    /// The tasks the children grade, as they are scored.
+    pub tasks: Vec<Scoring>,
 }
 
 /// How one student's grading ended.
@@ -103,7 +106,7 @@ pub fn run(
     let mut results = Arc::try_unwrap(results).expect("workers are done").into_inner().unwrap();
     results.sort_by_key(|(i, _)| *i);
     let results: Vec<StudentResult> = results.into_iter().map(|(_, r)| r).collect();
-    write_outputs(&options.out, &results)?;
+    write_outputs(&options.out, &results, &options.tasks)?;
     Ok(results)
 }
 
@@ -159,45 +162,43 @@ fn grade_one(exe: &Path, options: &BatchOptions, cache: &Path, name: &str, path:
     }
 }
 
-fn write_outputs(out: &Path, results: &[StudentResult]) -> Result<(), FileError> {
+/// `summary.csv` (a row per student: an id an LMS gradebook import can match, the points per
+/// task), and per student `results.json` and `index.html`, then the class's `index.html`.
+fn write_outputs(out: &Path, results: &[StudentResult], tasks: &[Scoring]) -> Result<(), FileError> {
     let write = |path: PathBuf, text: String| std::fs::write(&path, text).map_err(FileError::at(&path));
-    let task_ids: Vec<String> = results
-        .iter()
-        .find_map(|r| match &r.outcome {
-            Outcome::Graded(report) => Some(report.tasks.iter().map(|t| t.id.clone()).collect()),
-            _ => None,
-        })
-        .unwrap_or_default();
-
+    let task_ids: Vec<String> = tasks.iter().map(|t| t.id.clone()).collect();
     let mut csv = format!(
-        "student,status,tasks_passed,score,max_score,seconds{}\n",
+        "student,id,status,tasks_passed,score,max_score,seconds{}\n",
         task_ids.iter().map(|t| format!(",{t}")).collect::<String>()
     );
     for r in results {
-        let (status, passed, score, columns) = match &r.outcome {
+        let (status, passed, columns) = match &r.outcome {
             Outcome::Graded(report) => {
                 let cols: String = task_ids
                     .iter()
                     .map(|id| match report.tasks.iter().find(|t| &t.id == id) {
-                        Some(t) => format!(",{}", t.verdict().as_str()),
+                        Some(t) => format!(",{:.3}", t.earned()),
                         None => ",".to_owned(),
                     })
                     .collect();
-                let score: f64 = report.tasks.iter().map(|t| t.score).sum();
-                ("graded", report.tasks.iter().filter(|t| t.passed).count(), score, cols)
+                ("graded", report.tasks.iter().filter(|t| t.passed).count(), cols)
             }
-            Outcome::Timeout => ("timeout", 0, 0.0, ",".repeat(task_ids.len())),
-            Outcome::Failed(_) => ("error", 0, 0.0, ",".repeat(task_ids.len())),
+            Outcome::Timeout => ("timeout", 0, ",0.000".repeat(task_ids.len())),
+            Outcome::Failed(_) => ("error", 0, ",0.000".repeat(task_ids.len())),
         };
+        let results_json = gradescope(r, tasks);
+        let score = results_json["score"].as_f64().unwrap_or_default();
         writeln!(
             csv,
-            "{},{status},{passed},{score:.3},{},{:.1}{columns}",
+            "{},{},{status},{passed},{score:.3},{},{:.1}{columns}",
             csv_field(&r.name),
-            task_ids.len(),
+            csv_field(&r.folder),
+            Scoring::maximum(tasks),
             r.seconds
         )
         .unwrap();
-        write(out.join(&r.folder).join("results.json"), gradescope(r, task_ids.len()))?;
+        let json = serde_json::to_string_pretty(&results_json).expect("JSON values serialise");
+        write(out.join(&r.folder).join("results.json"), json)?;
         write(out.join(&r.folder).join("index.html"), student_page(r))?;
     }
     write(out.join("summary.csv"), csv)?;
@@ -209,58 +210,119 @@ fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_owned() }
 }
 
-/// Gradescope's autograder `results.json`: a test per task, worth 1 point, partial credit for
-/// the share of views that pass.
-fn gradescope(r: &StudentResult, task_count: usize) -> String {
-    let value = match &r.outcome {
-        Outcome::Graded(report) => {
-            let tests: Vec<serde_json::Value> = report
-                .tasks
-                .iter()
-                .map(|t| {
-                    let mut output = String::new();
-                    if let Some(e) = &t.error {
-                        writeln!(output, "{e}").unwrap();
-                    }
-                    for d in &t.diagnostics {
-                        writeln!(output, "{d}").unwrap();
-                    }
-                    for v in t.views.iter().filter(|v| !v.isolated.passed && !v.hidden) {
-                        writeln!(
-                            output,
-                            "view `{}` ({}): {}",
-                            v.view,
-                            v.output,
-                            v.feedback.as_deref().unwrap_or("differs")
-                        )
-                        .unwrap();
-                    }
-                    if t.views.iter().any(|v| !v.isolated.passed && v.hidden) {
-                        writeln!(output, "some hidden views differ from the reference").unwrap();
-                    }
-                    for line in t.hint_lines() {
+/// What a task is worth and how many views decide it: known before grading, so that a
+/// submission that timed out is scored against the same tests as one that finished.
+#[derive(Clone, Debug)]
+pub struct Scoring {
+    pub id: String,
+    pub title: String,
+    pub points: f64,
+    pub extra_credit: bool,
+    /// Comparisons on the public views: each view in each of the task's outputs.
+    pub public: usize,
+    /// Comparisons on the hidden views; none when they are not graded (`--public`).
+    pub hidden: usize,
+}
+
+impl Scoring {
+    pub fn of(task: &LoadedTask, hidden: bool) -> Self {
+        let t = &task.task;
+        Self {
+            id: t.id.clone(),
+            title: t.title.clone(),
+            points: t.points,
+            extra_credit: t.extra_credit,
+            public: t.views.public.iter().map(|v| task.outputs_of(v).len()).sum(),
+            hidden: if hidden { t.views.hidden.iter().map(|v| task.outputs_of(v).len()).sum() } else { 0 },
+        }
+    }
+
+    /// The assignment's maximum: every task's points but the extra credit.
+    pub fn maximum(tasks: &[Scoring]) -> f64 {
+        tasks.iter().filter(|t| !t.extra_credit).map(|t| t.points).sum()
+    }
+}
+
+/// Gradescope's autograder `results.json` (gradescope-autograders.readthedocs.io, "Autograder
+/// Specifications"): per task a test for its public views, visible, and one for its hidden
+/// views, shown `after_published`; each comparison (a view in one of the task's outputs) earns
+/// an equal share of the task's points, as in the grader's score. Extra
+/// credit tests have a `max_score` of 0, so what they earn counts beyond the maximum. A
+/// submission that timed out or crashed gets every test at 0 with the reason.
+pub fn gradescope(r: &StudentResult, tasks: &[Scoring]) -> serde_json::Value {
+    let report = match &r.outcome {
+        Outcome::Graded(report) => Some(report.as_ref()),
+        _ => None,
+    };
+    let not_graded = match &r.outcome {
+        Outcome::Graded(_) => None,
+        Outcome::Timeout => Some("grading ran out of time (does a loop in your shaders run for very long?)".to_owned()),
+        Outcome::Failed(why) => Some(format!("grading failed: {why}")),
+    };
+    let mut tests = Vec::new();
+    for s in tasks {
+        let t = report.and_then(|report| report.tasks.iter().find(|t| t.id == s.id));
+        let views = (s.public + s.hidden).max(1) as f64;
+        for (hidden, count) in [(false, s.public), (true, s.hidden)] {
+            if count == 0 {
+                continue;
+            }
+            let share = s.points * count as f64 / views;
+            let mut output = String::new();
+            let mut passing = 0;
+            match (t, &not_graded) {
+                (Some(t), _) => {
+                    for line in t.error.iter().chain(&t.diagnostics) {
                         writeln!(output, "{line}").unwrap();
                     }
-                    serde_json::json!({
-                        "name": format!("{}: {}", t.id, t.title),
-                        "score": t.score,
-                        "max_score": 1.0,
-                        "status": if t.passed { "passed" } else { "failed" },
-                        "output": output,
-                        "visibility": "visible",
-                    })
-                })
-                .collect();
-            serde_json::json!({ "score": report.tasks.iter().map(|t| t.score).sum::<f64>(), "max_score": task_count, "tests": tests })
+                    for v in t.views.iter().filter(|v| v.hidden == hidden) {
+                        passing += usize::from(v.isolated.passed);
+                        let verdict = if v.isolated.passed {
+                            "pass".to_owned()
+                        } else {
+                            v.feedback.clone().unwrap_or_else(|| "differs from the reference".to_owned())
+                        };
+                        writeln!(output, "view `{}` ({}): {verdict}", v.view, v.output).unwrap();
+                    }
+                    if !hidden {
+                        for line in t.hint_lines() {
+                            writeln!(output, "{line}").unwrap();
+                        }
+                    }
+                }
+                (None, Some(why)) => writeln!(output, "not graded: {why}").unwrap(),
+                (None, None) => writeln!(output, "not graded: the task was not in the report").unwrap(),
+            }
+            let score = s.points * passing as f64 / views;
+            tests.push(serde_json::json!({
+                "name": format!("{}: {}{}", s.id, s.title, if hidden { " (hidden views)" } else { "" }),
+                "number": s.id,
+                "score": round(score),
+                "max_score": if s.extra_credit { 0.0 } else { round(share) },
+                "status": if passing == count { "passed" } else { "failed" },
+                "output": output,
+                "visibility": if hidden { "after_published" } else { "visible" },
+            }));
         }
-        Outcome::Timeout => {
-            serde_json::json!({ "score": 0, "max_score": task_count, "output": "grading ran out of time (a shader that never finishes?)" })
-        }
-        Outcome::Failed(why) => {
-            serde_json::json!({ "score": 0, "max_score": task_count, "output": format!("grading failed: {why}") })
-        }
+    }
+    let score: f64 = tests.iter().filter_map(|t| t["score"].as_f64()).sum();
+    let output = match &not_graded {
+        Some(why) => why.clone(),
+        None => format!("{:.2} of {} points", score, Scoring::maximum(tasks)),
     };
-    serde_json::to_string_pretty(&value).expect("JSON values serialise")
+    serde_json::json!({
+        "score": round(score),
+        "execution_time": r.seconds.round() as u64,
+        "output": output,
+        "visibility": "visible",
+        "stdout_visibility": "hidden",
+        "tests": tests,
+    })
+}
+
+/// Points to three decimals, as every figure a student sees.
+fn round(points: f64) -> f64 {
+    (points * 1000.0).round() / 1000.0
 }
 
 fn escape(s: &str) -> String {
@@ -283,8 +345,9 @@ fn index_page(results: &[StudentResult], task_ids: &[String]) -> String {
         write!(html, "<tr><td><a href=\"{}/index.html\">{}</a></td>", escape(&r.folder), escape(&r.name)).unwrap();
         match &r.outcome {
             Outcome::Graded(report) => {
-                let score: f64 = report.tasks.iter().map(|t| t.score).sum();
-                write!(html, "<td>{score:.2} / {}</td>", report.tasks.len()).unwrap();
+                let score: f64 = report.tasks.iter().map(|t| t.earned()).sum();
+                let max: f64 = report.tasks.iter().filter(|t| !t.extra_credit).map(|t| t.points).sum();
+                write!(html, "<td>{score:.2} / {max}</td>").unwrap();
                 for id in task_ids {
                     match report.tasks.iter().find(|t| &t.id == id) {
                         Some(t) => write!(html, "<td class={0}>{0}</td>", t.verdict().as_str()).unwrap(),
@@ -314,7 +377,8 @@ fn student_page(r: &StudentResult) -> String {
     };
     for t in &report.tasks {
         let class = t.verdict().as_str();
-        write!(html, "<h2 class={class}>{} — {} ({:.2})</h2>", escape(&t.id), escape(&t.title), t.score).unwrap();
+        let points = format!("{:.2} of {} points{}", t.earned(), t.points, if t.extra_credit { ", extra" } else { "" });
+        write!(html, "<h2 class={class}>{} — {} ({points})</h2>", escape(&t.id), escape(&t.title)).unwrap();
         for line in t.error.iter().chain(&t.diagnostics).chain(&t.hint_lines()) {
             write!(html, "<pre>{}</pre>", escape(line)).unwrap();
         }

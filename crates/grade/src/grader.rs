@@ -248,6 +248,8 @@ impl Grader {
         let mut report = TaskReport {
             id: t.id.clone(),
             title: t.title.clone(),
+            points: t.points,
+            extra_credit: t.extra_credit,
             passed: false,
             score: 0.0,
             views: Vec::new(),

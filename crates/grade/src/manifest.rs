@@ -35,6 +35,13 @@ pub struct Task {
     /// Per output, replaces [`Output::default_tolerance`].
     #[serde(default)]
     pub tolerances: std::collections::HashMap<Output, Tolerance>,
+    /// What the task is worth; each comparison (a view in one of its outputs) carries an equal
+    /// share (partial credit).
+    #[serde(default = "one_point")]
+    pub points: f64,
+    /// Counted beyond the assignment's maximum (the lab's extra task).
+    #[serde(default)]
+    pub extra_credit: bool,
 }
 
 impl Task {
@@ -229,6 +236,10 @@ fn percent(share: f32) -> String {
 
 fn default_size() -> [u32; 2] {
     [256, 192]
+}
+
+fn one_point() -> f64 {
+    1.0
 }
 
 #[derive(Debug, thiserror::Error)]

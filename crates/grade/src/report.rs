@@ -16,6 +16,11 @@ pub struct Report {
 pub struct TaskReport {
     pub id: String,
     pub title: String,
+    /// What the task is worth, and whether beyond the assignment's maximum.
+    #[serde(default = "one_point")]
+    pub points: f64,
+    #[serde(default)]
+    pub extra_credit: bool,
     /// Every view of the task's isolated render matches the reference.
     pub passed: bool,
     /// Share of the task's comparisons that pass, 0 to 1.
@@ -81,7 +86,16 @@ impl Verdict {
     }
 }
 
+fn one_point() -> f64 {
+    1.0
+}
+
 impl TaskReport {
+    /// The points earned: the task's points times the share of its views that pass.
+    pub fn earned(&self) -> f64 {
+        self.points * self.score
+    }
+
     pub fn verdict(&self) -> Verdict {
         if self.passed {
             Verdict::Pass

@@ -6,7 +6,10 @@ mod common;
 use common::copy_dir;
 
 use indicatif::ProgressBar;
-use shadelab_grade::batch::{self, BatchOptions, Outcome};
+use shadelab_grade::batch::{self, BatchOptions, Outcome, Scoring, StudentResult};
+use shadelab_grade::manifest::load_tasks;
+use shadelab_grade::{GradeOptions, Grader, Submission};
+use shadelab_render::Gpu;
 use shadelab_render::workspace_root;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -51,6 +54,12 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
         jobs: 2,
         timeout,
         child_args: ["--tasks", "shadow-2.5,envmap-3.3", "--public"].map(String::from).to_vec(),
+        tasks: load_tasks(&root.join("tasks"))
+            .unwrap()
+            .iter()
+            .filter(|t| ["shadow-2.5", "envmap-3.3"].contains(&t.task.id.as_str()))
+            .map(|t| Scoring::of(t, false))
+            .collect(),
     };
     let started = Instant::now();
     let results = batch::run(&grader_that_hangs_on_loops_forever(&base), &options, &ProgressBar::hidden()).unwrap();
@@ -67,21 +76,32 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
 
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
-    assert_eq!(rows[0], "student,status,tasks_passed,score,max_score,seconds,envmap-3.3,shadow-2.5");
+    // A row per student with an id a gradebook import can match and the points per task.
+    assert_eq!(rows[0], "student,id,status,tasks_passed,score,max_score,seconds,envmap-3.3,shadow-2.5");
     assert_eq!(rows.len(), 5, "{csv}");
-    assert!(rows[1].starts_with("Grace Hopper,graded,0,"), "{csv}");
-    assert!(rows[2].starts_with("ada,graded,2,2.000,2,") && rows[2].ends_with(",pass,pass"), "{csv}");
-    assert!(rows[3].starts_with("loops-forever,timeout,0,"), "{csv}");
-    assert!(rows[4].starts_with("mallory,graded,0,") && rows[4].ends_with(",error,error"), "{csv}");
+    assert!(rows[1].starts_with("Grace Hopper,grace-hopper,graded,0,0.000,2,"), "{csv}");
+    assert!(rows[1].ends_with(",0.000,0.000"), "{csv}");
+    assert!(rows[2].starts_with("ada,ada,graded,2,2.000,2,") && rows[2].ends_with(",1.000,1.000"), "{csv}");
+    assert!(rows[3].starts_with("loops-forever,loops-forever,timeout,0,0.000,2,"), "{csv}");
+    assert!(rows[4].starts_with("mallory,mallory,graded,0,0.000,2,"), "{csv}");
 
-    // Gradescope's format, one test per task.
-    let results: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("ada/results.json")).unwrap()).unwrap();
+    // Gradescope's format: a test per task (public views only here), each valid by the spec,
+    // the timed-out submission's too.
+    let read = |folder: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join(folder).join("results.json")).unwrap()).unwrap()
+    };
+    for folder in ["ada", "grace-hopper", "loops-forever", "mallory"] {
+        conforms(&read(folder));
+    }
+    let results = read("ada");
     assert_eq!(results["score"], 2.0);
-    assert_eq!(results["max_score"], 2);
     assert_eq!(results["tests"].as_array().unwrap().len(), 2);
-    let grace: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("grace-hopper/results.json")).unwrap()).unwrap();
+    assert!(results["tests"].as_array().unwrap().iter().all(|t| t["score"] == 1.0 && t["max_score"] == 1.0));
+    let hung = read("loops-forever");
+    assert_eq!(hung["score"], 0.0);
+    assert!(hung["output"].as_str().unwrap().contains("ran out of time"), "{hung}");
+    assert!(hung["tests"].as_array().unwrap().iter().all(|t| t["score"] == 0.0 && t["max_score"] == 1.0), "{hung}");
+    let grace = read("grace-hopper");
     // The handout's black lookup: the picture is described, the placeholder named among the
     // mistakes that give it.
     let output = grace["tests"][0]["output"].as_str().unwrap();
@@ -102,4 +122,71 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
         }
     }
     let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Checks a `results.json` against Gradescope's autograder specification: only its fields,
+/// scores within their maxima (a maximum of 0 is extra credit), the statuses and visibilities
+/// it names.
+fn conforms(results: &serde_json::Value) {
+    const TOP: &[&str] =
+        &["score", "execution_time", "output", "visibility", "stdout_visibility", "extra_data", "tests"];
+    const TEST: &[&str] =
+        &["score", "max_score", "status", "name", "number", "output", "tags", "visibility", "extra_data"];
+    const VISIBILITY: &[&str] = &["visible", "hidden", "after_due_date", "after_published"];
+    let top = results.as_object().unwrap();
+    assert!(top.keys().all(|k| TOP.contains(&k.as_str())), "{results}");
+    assert!(top["score"].as_f64().unwrap() >= 0.0 && top["execution_time"].is_u64() && top["output"].is_string());
+    for v in ["visibility", "stdout_visibility"] {
+        assert!(VISIBILITY.contains(&top[v].as_str().unwrap()), "{v}: {results}");
+    }
+    let mut sum = 0.0;
+    for test in top["tests"].as_array().unwrap() {
+        let t = test.as_object().unwrap();
+        assert!(t.keys().all(|k| TEST.contains(&k.as_str())), "{test}");
+        let (score, max) = (t["score"].as_f64().unwrap(), t["max_score"].as_f64().unwrap());
+        assert!(score >= 0.0 && (max == 0.0 || score <= max + 1e-9), "{test}");
+        assert!(["passed", "failed"].contains(&t["status"].as_str().unwrap()), "{test}");
+        assert!(VISIBILITY.contains(&t["visibility"].as_str().unwrap()), "{test}");
+        assert!(t["name"].is_string() && t["output"].is_string(), "{test}");
+        sum += score;
+    }
+    assert!((sum - top["score"].as_f64().unwrap()).abs() < 1e-6, "the score is the tests' sum: {results}");
+}
+
+#[test]
+fn hidden_views_show_after_publishing_and_extra_credit_counts_beyond_the_maximum() {
+    let root = workspace_root();
+    let gpu = Gpu::headless().unwrap();
+    let mut grader = Grader::new(&gpu, &root).unwrap();
+    let task = grader.tasks().iter().find(|t| t.task.id == "shadow-pcf").unwrap().clone();
+    assert!(task.task.extra_credit, "the lab's extra task");
+    let options =
+        GradeOptions { hidden: true, only: vec!["shadow-pcf".into()], skip_combined: true, ..Default::default() };
+    let report = grader.grade(&Submission::open(&root.join("solutions")).unwrap(), &options);
+    let result = StudentResult {
+        name: "ada".into(),
+        folder: "ada".into(),
+        outcome: Outcome::Graded(Box::new(report)),
+        seconds: 3.2,
+    };
+    let scoring = Scoring::of(&task, true);
+    let results = batch::gradescope(&result, std::slice::from_ref(&scoring));
+    conforms(&results);
+    let tests = results["tests"].as_array().unwrap();
+    assert_eq!(tests.len(), 2, "public and hidden views: {results}");
+    assert_eq!(
+        (tests[0]["visibility"].as_str(), tests[1]["visibility"].as_str()),
+        (Some("visible"), Some("after_published"))
+    );
+    assert!(tests.iter().all(|t| t["max_score"] == 0.0), "extra credit: {results}");
+    let (public, hidden) = (scoring.public as f64, scoring.hidden as f64);
+    let expected = [public, hidden].map(|n| (task.task.points * n / (public + hidden) * 1000.0).round() / 1000.0);
+    assert_eq!([tests[0]["score"].as_f64().unwrap(), tests[1]["score"].as_f64().unwrap()], expected);
+    assert_eq!(
+        results["score"].as_f64().unwrap(),
+        expected[0] + expected[1],
+        "beyond a maximum of {}",
+        Scoring::maximum(&[scoring])
+    );
+    assert!(tests[1]["output"].as_str().unwrap().lines().count() == hidden as usize, "a line per hidden comparison");
 }

@@ -4,7 +4,7 @@
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use shadelab_grade::batch::{self, BatchOptions, Outcome};
+use shadelab_grade::batch::{self, BatchOptions, Outcome, Scoring};
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::{Gpu, wgpu, workspace_root};
 use std::path::PathBuf;
@@ -155,12 +155,19 @@ fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, Failure> 
     if let Some(backend) = &args.reference_backend {
         child_args.extend(["--reference-backend".to_owned(), backend.clone()]);
     }
+    let root = args.root.clone().unwrap_or_else(workspace_root);
+    let tasks = shadelab_grade::manifest::load_tasks(&root.join("tasks"))?
+        .iter()
+        .filter(|t| args.tasks.is_empty() || args.tasks.contains(&t.task.id))
+        .map(|t| Scoring::of(t, !args.public))
+        .collect();
     let options = BatchOptions {
         root: batch.to_owned(),
         out: args.out.clone().expect("clap requires --out with --batch"),
         jobs: args.jobs,
         timeout: Duration::from_secs(args.timeout),
         child_args,
+        tasks,
     };
     let progress = ProgressBar::new(0).with_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} submissions, {elapsed} elapsed, ~{eta} left  {msg}")
