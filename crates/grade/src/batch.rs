@@ -96,7 +96,7 @@ pub fn run(
                 loop {
                     let Some((index, (name, path, folder))) = queue.lock().unwrap().pop_front() else { break };
                     progress.set_message(name.clone());
-                    let result = grade_one(exe, options, cache, &name, &path, &folder);
+                    let result = grade_one(exe, options, Some(cache), &name, &path, &folder);
                     results.lock().unwrap().push((index, result));
                     progress.inc(1);
                 }
@@ -110,7 +110,16 @@ pub fn run(
     Ok(results)
 }
 
-fn grade_one(exe: &Path, options: &BatchOptions, cache: &Path, name: &str, path: &Path, folder: &str) -> StudentResult {
+/// Grades one submission in a child process (`exe`, this program) with the batch's time
+/// limit; its report, images and log go to `<out>/<folder>/`.
+pub(crate) fn grade_one(
+    exe: &Path,
+    options: &BatchOptions,
+    cache: Option<&Path>,
+    name: &str,
+    path: &Path,
+    folder: &str,
+) -> StudentResult {
     let started = Instant::now();
     let dir = options.out.join(folder);
     let json = dir.join("report.json");
@@ -119,14 +128,12 @@ fn grade_one(exe: &Path, options: &BatchOptions, cache: &Path, name: &str, path:
         let _ = std::fs::remove_file(&json);
         let stderr_path = dir.join("grader.log");
         let stderr = std::fs::File::create(&stderr_path).map_err(|e| e.to_string())?;
-        let mut child = Command::new(exe)
-            .arg(path)
-            .arg("--json")
-            .arg(&json)
-            .arg("--out")
-            .arg(dir.join("images"))
-            .arg("--cache")
-            .arg(cache)
+        let mut command = Command::new(exe);
+        command.arg(path).arg("--json").arg(&json).arg("--out").arg(dir.join("images"));
+        if let Some(cache) = cache {
+            command.arg("--cache").arg(cache);
+        }
+        let mut child = command
             .args(&options.child_args)
             .stdin(Stdio::null())
             .stdout(Stdio::null())
@@ -218,9 +225,9 @@ pub struct Scoring {
     pub title: String,
     pub points: f64,
     pub extra_credit: bool,
-    /// Comparisons on the public views: each view in each of the task's outputs.
+    pub partial_credit: bool,
     pub public: usize,
-    /// Comparisons on the hidden views; none when they are not graded (`--public`).
+    /// None when the hidden views are not graded (`--public`).
     pub hidden: usize,
 }
 
@@ -232,8 +239,9 @@ impl Scoring {
             title: t.title.clone(),
             points: t.points,
             extra_credit: t.extra_credit,
-            public: t.views.public.iter().map(|v| task.outputs_of(v).len()).sum(),
-            hidden: if hidden { t.views.hidden.iter().map(|v| task.outputs_of(v).len()).sum() } else { 0 },
+            partial_credit: t.partial_credit,
+            public: t.views.public.len(),
+            hidden: if hidden { t.views.hidden.len() } else { 0 },
         }
     }
 
@@ -245,8 +253,8 @@ impl Scoring {
 
 /// Gradescope's autograder `results.json` (gradescope-autograders.readthedocs.io, "Autograder
 /// Specifications"): per task a test for its public views, visible, and one for its hidden
-/// views, shown `after_published`; each comparison (a view in one of the task's outputs) earns
-/// an equal share of the task's points, as in the grader's score. Extra
+/// views, shown `after_published`; each view that passes in every output earns an equal share
+/// of the task's points (all of them only when the task passes, without partial credit). Extra
 /// credit tests have a `max_score` of 0, so what they earn counts beyond the maximum. A
 /// submission that timed out or crashed gets every test at 0 with the reason.
 pub fn gradescope(r: &StudentResult, tasks: &[Scoring]) -> serde_json::Value {
@@ -275,8 +283,11 @@ pub fn gradescope(r: &StudentResult, tasks: &[Scoring]) -> serde_json::Value {
                     for line in t.error.iter().chain(&t.diagnostics) {
                         writeln!(output, "{line}").unwrap();
                     }
+                    passing = t.views_passing(Some(hidden)).0;
+                    if !s.partial_credit && !t.passed {
+                        passing = 0;
+                    }
                     for v in t.views.iter().filter(|v| v.hidden == hidden) {
-                        passing += usize::from(v.isolated.passed);
                         let verdict = if v.isolated.passed {
                             "pass".to_owned()
                         } else {

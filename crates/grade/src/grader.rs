@@ -250,6 +250,7 @@ impl Grader {
             title: t.title.clone(),
             points: t.points,
             extra_credit: t.extra_credit,
+            partial_credit: t.partial_credit,
             passed: false,
             score: 0.0,
             views: Vec::new(),
@@ -341,9 +342,9 @@ impl Grader {
                 student_renders.push((view.clone(), output, background, student));
             }
         }
-        let passed = report.views.iter().filter(|v| v.isolated.passed).count();
-        report.score = passed as f64 / report.views.len().max(1) as f64;
-        report.passed = passed == report.views.len();
+        let (passed, views) = report.views_passing(None);
+        report.score = passed as f64 / views.max(1) as f64;
+        report.passed = passed == views;
         if !report.passed && !options.skip_hints {
             report.diagnosis = self.diagnose(lab, task, &student_renders);
         }

@@ -8,6 +8,7 @@ pub mod batch;
 pub mod bundle;
 pub mod cache;
 pub mod grader;
+pub mod gradescope;
 pub mod manifest;
 pub mod metric;
 pub mod mutation;

@@ -35,13 +35,16 @@ pub struct Task {
     /// Per output, replaces [`Output::default_tolerance`].
     #[serde(default)]
     pub tolerances: std::collections::HashMap<Output, Tolerance>,
-    /// What the task is worth; each comparison (a view in one of its outputs) carries an equal
-    /// share (partial credit).
+    /// What the task is worth.
     #[serde(default = "one_point")]
     pub points: f64,
     /// Counted beyond the assignment's maximum (the lab's extra task).
     #[serde(default)]
     pub extra_credit: bool,
+    /// Whether some views passing earn a share of the points (each view an equal share); off,
+    /// the task earns its points only when every view passes.
+    #[serde(default = "yes")]
+    pub partial_credit: bool,
 }
 
 impl Task {
@@ -240,6 +243,10 @@ fn default_size() -> [u32; 2] {
 
 fn one_point() -> f64 {
     1.0
+}
+
+fn yes() -> bool {
+    true
 }
 
 #[derive(Debug, thiserror::Error)]

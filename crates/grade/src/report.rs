@@ -21,9 +21,12 @@ pub struct TaskReport {
     pub points: f64,
     #[serde(default)]
     pub extra_credit: bool,
+    /// Whether a share of the points is earned when only some views pass.
+    #[serde(default = "yes")]
+    pub partial_credit: bool,
     /// Every view of the task's isolated render matches the reference.
     pub passed: bool,
-    /// Share of the task's comparisons that pass, 0 to 1.
+    /// Share of the task's views that pass (in every output they are judged in), 0 to 1.
     pub score: f64,
     pub views: Vec<ViewReport>,
     /// Why the task could not be graded (unreadable file, compile error), if so.
@@ -90,10 +93,28 @@ fn one_point() -> f64 {
     1.0
 }
 
+fn yes() -> bool {
+    true
+}
+
 impl TaskReport {
-    /// The points earned: the task's points times the share of its views that pass.
+    /// The points earned: the task's points times the share of its views that pass, or all or
+    /// nothing without partial credit.
     pub fn earned(&self) -> f64 {
-        self.points * self.score
+        if self.partial_credit { self.points * self.score } else { self.points * f64::from(u8::from(self.passed)) }
+    }
+
+    /// Views that pass in every output they are judged in, and views, of the public or the
+    /// hidden ones (`Some(hidden)`) or of all (`None`).
+    pub fn views_passing(&self, hidden: Option<bool>) -> (usize, usize) {
+        let mut views: Vec<(&str, bool, bool)> = Vec::new();
+        for v in self.views.iter().filter(|v| hidden.is_none_or(|h| v.hidden == h)) {
+            match views.iter_mut().find(|(name, h, _)| *name == v.view && *h == v.hidden) {
+                Some((_, _, passed)) => *passed &= v.isolated.passed,
+                None => views.push((&v.view, v.hidden, v.isolated.passed)),
+            }
+        }
+        (views.iter().filter(|(.., passed)| *passed).count(), views.len())
     }
 
     pub fn verdict(&self) -> Verdict {

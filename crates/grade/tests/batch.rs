@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::copy_dir;
+use common::{conforms, copy_dir};
 
 use indicatif::ProgressBar;
 use shadelab_grade::batch::{self, BatchOptions, Outcome, Scoring, StudentResult};
@@ -124,35 +124,6 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
     let _ = std::fs::remove_dir_all(&base);
 }
 
-/// Checks a `results.json` against Gradescope's autograder specification: only its fields,
-/// scores within their maxima (a maximum of 0 is extra credit), the statuses and visibilities
-/// it names.
-fn conforms(results: &serde_json::Value) {
-    const TOP: &[&str] =
-        &["score", "execution_time", "output", "visibility", "stdout_visibility", "extra_data", "tests"];
-    const TEST: &[&str] =
-        &["score", "max_score", "status", "name", "number", "output", "tags", "visibility", "extra_data"];
-    const VISIBILITY: &[&str] = &["visible", "hidden", "after_due_date", "after_published"];
-    let top = results.as_object().unwrap();
-    assert!(top.keys().all(|k| TOP.contains(&k.as_str())), "{results}");
-    assert!(top["score"].as_f64().unwrap() >= 0.0 && top["execution_time"].is_u64() && top["output"].is_string());
-    for v in ["visibility", "stdout_visibility"] {
-        assert!(VISIBILITY.contains(&top[v].as_str().unwrap()), "{v}: {results}");
-    }
-    let mut sum = 0.0;
-    for test in top["tests"].as_array().unwrap() {
-        let t = test.as_object().unwrap();
-        assert!(t.keys().all(|k| TEST.contains(&k.as_str())), "{test}");
-        let (score, max) = (t["score"].as_f64().unwrap(), t["max_score"].as_f64().unwrap());
-        assert!(score >= 0.0 && (max == 0.0 || score <= max + 1e-9), "{test}");
-        assert!(["passed", "failed"].contains(&t["status"].as_str().unwrap()), "{test}");
-        assert!(VISIBILITY.contains(&t["visibility"].as_str().unwrap()), "{test}");
-        assert!(t["name"].is_string() && t["output"].is_string(), "{test}");
-        sum += score;
-    }
-    assert!((sum - top["score"].as_f64().unwrap()).abs() < 1e-6, "the score is the tests' sum: {results}");
-}
-
 #[test]
 fn hidden_views_show_after_publishing_and_extra_credit_counts_beyond_the_maximum() {
     let root = workspace_root();
@@ -188,5 +159,8 @@ fn hidden_views_show_after_publishing_and_extra_credit_counts_beyond_the_maximum
         "beyond a maximum of {}",
         Scoring::maximum(&[scoring])
     );
-    assert!(tests[1]["output"].as_str().unwrap().lines().count() == hidden as usize, "a line per hidden comparison");
+    assert!(
+        tests[1]["output"].as_str().unwrap().lines().count() >= hidden as usize,
+        "a line per hidden view and output"
+    );
 }

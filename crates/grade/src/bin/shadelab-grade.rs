@@ -84,6 +84,35 @@ enum Command {
         #[arg(long)]
         root: Option<PathBuf>,
     },
+    /// Grade one Gradescope upload: AUTOGRADER/submission (laid out like shaders/ or flat) in a
+    /// child process with a time limit, every view, into AUTOGRADER/results/results.json.
+    Gradescope {
+        /// The autograder folder.
+        #[arg(long, default_value = "/autograder")]
+        autograder: PathBuf,
+        /// The checkout with tasks/, solutions/ and assets/ (default: found automatically).
+        #[arg(long)]
+        root: Option<PathBuf>,
+        /// Keep reference renders here between submissions.
+        #[arg(long)]
+        cache: Option<PathBuf>,
+        /// Only these task ids, comma-separated (default: all).
+        #[arg(long, value_delimiter = ',')]
+        tasks: Vec<String>,
+        /// Seconds the grading may take before it is stopped (the results still name every test).
+        #[arg(long, default_value_t = 600)]
+        timeout: u64,
+    },
+    /// Write the autograder zip to upload to Gradescope: setup.sh, run_autograder and the
+    /// checkout they build and grade with.
+    Autograder {
+        /// The zip to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// The checkout to pack (default: found automatically).
+        #[arg(long)]
+        root: Option<PathBuf>,
+    },
 }
 
 /// Errors end the command with their message (exit code 2); verdicts never do.
@@ -100,6 +129,37 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
             written.files,
             written.bytes as f64 / 1e6
         );
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(Command::Autograder { out, root }) = &args.command {
+        let root = root.clone().unwrap_or_else(workspace_root);
+        let bytes = shadelab_grade::gradescope::kit(&root, out)?;
+        println!("wrote {}: {:.1} MB", out.display(), bytes as f64 / 1e6);
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(Command::Gradescope { autograder, root, cache, tasks, timeout }) = &args.command {
+        let root = root.clone().unwrap_or_else(workspace_root);
+        let mut child_args = vec!["--root".to_owned(), root.display().to_string()];
+        if let Some(cache) = cache {
+            child_args.extend(["--cache".to_owned(), cache.display().to_string()]);
+        }
+        if !tasks.is_empty() {
+            child_args.extend(["--tasks".to_owned(), tasks.join(",")]);
+        }
+        let scoring = shadelab_grade::manifest::load_tasks(&root.join("tasks"))?
+            .iter()
+            .filter(|t| tasks.is_empty() || tasks.contains(&t.task.id))
+            .map(|t| Scoring::of(t, true))
+            .collect();
+        let run = shadelab_grade::gradescope::Autograder {
+            dir: autograder.clone(),
+            child_args,
+            timeout: Duration::from_secs(*timeout),
+            tasks: scoring,
+        };
+        let exe = std::env::current_exe().map_err(|e| format!("cannot find this program: {e}"))?;
+        let results = shadelab_grade::gradescope::run(&exe, &run)?;
+        println!("{}", results["output"].as_str().unwrap_or_default());
         return Ok(ExitCode::SUCCESS);
     }
     if let Some(batch) = &args.batch {

@@ -1,0 +1,236 @@
+//! Gradescope's autograder: one submission per container, uploaded to
+//! `/autograder/submission` as the student's files (often flat, sometimes in folders), results
+//! expected in `/autograder/results/results.json` (gradescope-autograders.readthedocs.io,
+//! "Autograder Specifications"). [`run`] lays the upload out like `shaders/`, grades it in a
+//! child process with a time limit and writes the results, which exist whatever happened to
+//! the child. [`kit`] writes the zip an instructor uploads: `setup.sh`, `run_autograder` and
+//! the checkout they build and grade with.
+
+use crate::FileError;
+use crate::batch::{self, BatchOptions, Scoring};
+use shadelab_render::Lab;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// One autograder run.
+pub struct Autograder {
+    /// The `/autograder` folder (or a folder laid out like it).
+    pub dir: PathBuf,
+    /// Arguments for the grading child: `--root`, `--tasks`, `--cache`.
+    pub child_args: Vec<String>,
+    pub timeout: Duration,
+    pub tasks: Vec<Scoring>,
+}
+
+/// Grades `dir/submission` with `exe` (this program) and writes `dir/results/results.json`.
+/// Returns what it wrote.
+pub fn run(exe: &Path, a: &Autograder) -> Result<serde_json::Value, FileError> {
+    let work = a.dir.join("work");
+    let submission = work.join("submission");
+    let _ = std::fs::remove_dir_all(&work);
+    let notes = lay_out(&a.dir.join("submission"), &submission)?;
+    let options = BatchOptions {
+        root: work.clone(),
+        out: work.clone(),
+        jobs: 1,
+        timeout: a.timeout,
+        child_args: a.child_args.clone(),
+        tasks: a.tasks.clone(),
+    };
+    let result = batch::grade_one(exe, &options, None, "submission", &submission, "graded");
+    let mut results = batch::gradescope(&result, &a.tasks);
+    if !notes.is_empty() {
+        let output = results["output"].as_str().unwrap_or_default().to_owned();
+        results["output"] = format!("{}\n{output}", notes.join("\n")).into();
+    }
+    let folder = a.dir.join("results");
+    std::fs::create_dir_all(&folder).map_err(FileError::at(&folder))?;
+    let path = folder.join("results.json");
+    let text = serde_json::to_string_pretty(&results).expect("JSON values serialise");
+    std::fs::write(&path, text).map_err(FileError::at(&path))?;
+    Ok(results)
+}
+
+/// Copies the lab files of `upload` into `into`, laid out like `shaders/`: each file from
+/// `<lab>/<file>` where it is there, else the file of that name nearest the upload's top
+/// (every lab file has a name of its own). Links are not followed. Returns a note for each
+/// file that is missing.
+fn lay_out(upload: &Path, into: &Path) -> Result<Vec<String>, FileError> {
+    let mut found = Vec::new();
+    find(upload, 0, &mut found);
+    found.sort_by_key(|p| (p.components().count(), p.clone()));
+    let mut notes = Vec::new();
+    for lab in Lab::ALL {
+        for name in lab.files() {
+            let nested = upload.join(lab.name()).join(name);
+            let source = if nested.symlink_metadata().is_ok_and(|m| m.is_file()) {
+                Some(nested)
+            } else {
+                found.iter().find(|p| p.file_name().is_some_and(|n| n == *name)).cloned()
+            };
+            let target = into.join(lab.name()).join(name);
+            std::fs::create_dir_all(target.parent().expect("in a lab folder")).map_err(FileError::at(into))?;
+            match source {
+                Some(source) => {
+                    std::fs::copy(&source, &target).map_err(FileError::at(&source))?;
+                }
+                None => notes.push(format!("no {name} in the upload (the {} lab's tasks need it)", lab.name())),
+            }
+        }
+    }
+    Ok(notes)
+}
+
+/// Regular files under `dir`, four folders deep at most, links skipped.
+fn find(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for entry in entries.flatten() {
+        let Ok(kind) = entry.file_type() else { continue };
+        if kind.is_file() {
+            out.push(entry.path());
+        } else if kind.is_dir() && depth < 4 {
+            find(&entry.path(), depth + 1, out);
+        }
+    }
+}
+
+/// The `setup.sh` Gradescope runs once when it builds the image (Ubuntu): Mesa's lavapipe, a
+/// Rust toolchain, the grader built from the checkout in the zip, and the reference's renders
+/// made once on this image's adapter, so that each submission renders only its own.
+const SETUP: &str = r#"#!/usr/bin/env bash
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 \
+  libgl1-mesa-dri g++ curl ca-certificates
+curl -sSf https://sh.rustup.rs | sh -s -- -y --profile minimal
+. "$HOME/.cargo/env"
+cd /autograder/source/shadelab
+cargo build --release -p shadelab-grade
+install -m 755 target/release/shadelab-grade /usr/local/bin/shadelab-grade
+shadelab-grade --root . --cache /autograder/source/cache solutions > /autograder/source/reference.log || true
+"#;
+
+/// The `run_autograder` Gradescope runs per submission. `SHADELAB_AUTOGRADER` and
+/// `SHADELAB_GRADER` point it at another folder and program (the tests run it so); extra
+/// arguments go to the grader.
+const RUN: &str = r#"#!/usr/bin/env bash
+dir="${SHADELAB_AUTOGRADER:-/autograder}"
+grader="${SHADELAB_GRADER:-shadelab-grade}"
+root="${SHADELAB_ROOT:-$dir/source/shadelab}"
+exec "$grader" gradescope --autograder "$dir" --root "$root" --cache "$dir/source/cache" "$@"
+"#;
+
+/// The files of a checkout the autograder builds and grades with.
+const CHECKOUT: &[&str] = &["Cargo.toml", "Cargo.lock", "crates", "tasks", "solutions", "shaders", "assets"];
+
+/// Writes `setup.sh`, `run_autograder` and the checkout at `root` into the zip at `out`.
+/// Returns its size in bytes.
+pub fn kit(root: &Path, out: &Path) -> Result<u64, FileError> {
+    let mut zip = Zip::default();
+    zip.add("setup.sh", SETUP.as_bytes(), true);
+    zip.add("run_autograder", RUN.as_bytes(), true);
+    for entry in CHECKOUT {
+        add_tree(&mut zip, root, &root.join(entry))?;
+    }
+    let bytes = zip.finish();
+    let mut file = std::fs::File::create(out).map_err(FileError::at(out))?;
+    file.write_all(&bytes).map_err(FileError::at(out))?;
+    Ok(bytes.len() as u64)
+}
+
+fn add_tree(zip: &mut Zip, root: &Path, path: &Path) -> Result<(), FileError> {
+    let meta = path.symlink_metadata().map_err(FileError::at(path))?;
+    if meta.is_dir() {
+        let mut entries: Vec<PathBuf> =
+            std::fs::read_dir(path).map_err(FileError::at(path))?.flatten().map(|e| e.path()).collect();
+        entries.sort();
+        for entry in entries.iter().filter(|e| e.file_name().is_none_or(|n| n != "target")) {
+            add_tree(zip, root, entry)?;
+        }
+    } else if meta.is_file() {
+        let bytes = std::fs::read(path).map_err(FileError::at(path))?;
+        let name = Path::new("shadelab").join(path.strip_prefix(root).expect("under the root"));
+        zip.add(&name.to_string_lossy().replace('\\', "/"), &bytes, false);
+    }
+    Ok(())
+}
+
+/// A zip archive with stored (uncompressed) entries: what Gradescope's upload takes, without a
+/// compression library.
+#[derive(Default)]
+struct Zip {
+    data: Vec<u8>,
+    central: Vec<u8>,
+    entries: u16,
+}
+
+impl Zip {
+    fn add(&mut self, name: &str, bytes: &[u8], executable: bool) {
+        let crc = crc32(bytes);
+        let offset = self.data.len() as u32;
+        let (size, name_len) = (bytes.len() as u32, name.len() as u16);
+        // Local file header: version 2.0, no flags, stored, no time.
+        for field in [&0x0403_4b50u32.to_le_bytes()[..], &20u16.to_le_bytes(), &[0; 2], &[0; 2], &[0; 4]] {
+            self.data.extend_from_slice(field);
+        }
+        for field in [crc, size, size] {
+            self.data.extend_from_slice(&field.to_le_bytes());
+        }
+        self.data.extend_from_slice(&name_len.to_le_bytes());
+        self.data.extend_from_slice(&[0; 2]);
+        self.data.extend_from_slice(name.as_bytes());
+        self.data.extend_from_slice(bytes);
+        // Central directory entry, made by Unix (3) so the mode in the external attributes counts.
+        let mode: u32 = if executable { 0o100755 } else { 0o100644 };
+        self.central.extend_from_slice(&0x0201_4b50u32.to_le_bytes());
+        self.central.extend_from_slice(&(0x0300u16 | 20).to_le_bytes());
+        for field in [20u16, 0, 0, 0, 0] {
+            self.central.extend_from_slice(&field.to_le_bytes());
+        }
+        for field in [crc, size, size] {
+            self.central.extend_from_slice(&field.to_le_bytes());
+        }
+        for field in [name_len, 0, 0, 0, 0] {
+            self.central.extend_from_slice(&field.to_le_bytes());
+        }
+        self.central.extend_from_slice(&(mode << 16).to_le_bytes());
+        self.central.extend_from_slice(&offset.to_le_bytes());
+        self.central.extend_from_slice(name.as_bytes());
+        self.entries += 1;
+    }
+
+    fn finish(mut self) -> Vec<u8> {
+        let (offset, size) = (self.data.len() as u32, self.central.len() as u32);
+        self.data.append(&mut self.central);
+        self.data.extend_from_slice(&0x0605_4b50u32.to_le_bytes());
+        for field in [0u16, 0, self.entries, self.entries] {
+            self.data.extend_from_slice(&field.to_le_bytes());
+        }
+        self.data.extend_from_slice(&size.to_le_bytes());
+        self.data.extend_from_slice(&offset.to_le_bytes());
+        self.data.extend_from_slice(&[0; 2]);
+        self.data
+    }
+}
+
+/// CRC-32 (IEEE), as zip wants it.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
+        }
+    }
+    !crc
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn crc32_of_the_check_string() {
+        assert_eq!(super::crc32(b"123456789"), 0xCBF4_3926);
+    }
+}
