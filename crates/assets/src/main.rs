@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(about = "Generate shadelab's meshes and images")]
+#[command(version, about = "Generate shadelab's meshes and images")]
 struct Args {
     /// Folder to write into; defaults to the checkout's assets/.
     #[arg(long)]

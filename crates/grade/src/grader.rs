@@ -223,7 +223,12 @@ impl Grader {
         if let Some(reference) = &self.reference_gpu {
             adapter = format!("{adapter}; reference on {}", reference.summary());
         }
-        Report { submission: submission.root().display().to_string(), adapter, tasks: reports }
+        Report {
+            schema_version: Report::SCHEMA_VERSION,
+            submission: submission.root().display().to_string(),
+            adapter,
+            tasks: reports,
+        }
     }
 
     /// Grades one task, which may be one of [`Grader::tasks`] with views added (the variant

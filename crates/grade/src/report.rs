@@ -7,6 +7,9 @@ use std::fmt::Write;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Report {
+    /// [`Report::SCHEMA_VERSION`] when written: tools that read report.json check it.
+    #[serde(default)]
+    pub schema_version: u32,
     pub submission: String,
     pub adapter: String,
     pub tasks: Vec<TaskReport>,
@@ -152,6 +155,9 @@ pub struct ViewReport {
 }
 
 impl Report {
+    /// Raised when a field changes meaning or goes away; added fields keep it.
+    pub const SCHEMA_VERSION: u32 = 1;
+
     pub fn all_passed(&self) -> bool {
         self.tasks.iter().all(|t| t.passed)
     }

@@ -93,6 +93,11 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
     for folder in ["ada", "grace-hopper", "loops-forever", "mallory"] {
         conforms(&read(folder));
     }
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ada/report.json")).unwrap()).unwrap();
+    assert_eq!(report["schema_version"], shadelab_grade::Report::SCHEMA_VERSION);
+    let log = std::fs::read_to_string(out.join("ada/grader.log")).unwrap();
+    assert!(!log.contains("XDG_RUNTIME_DIR"), "no Mesa noise in the grader's log: {log}");
     let results = read("ada");
     assert_eq!(results["score"], 2.0);
     assert_eq!(results["tests"].as_array().unwrap().len(), 2);

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "shadelab", about = "The shadelab workbench: edit the lab's WGSL, see it live")]
+#[command(name = "shadelab", version, about = "The shadelab workbench: edit the lab's WGSL, see it live")]
 struct Args {
     /// The task to open, e.g. shadow-2.4 (default: the first shadow-lab task).
     #[arg(long)]

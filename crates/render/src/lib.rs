@@ -40,6 +40,21 @@ pub use wgpu;
 
 use std::path::{Path, PathBuf};
 
+/// Mesa's Wayland loader prints "error: XDG_RUNTIME_DIR is invalid or not set in the
+/// environment" at every device creation where the variable is unset (a headless machine, a
+/// container, Gradescope): noise above the diagnostics a user reads. Any absolute path
+/// silences it; this sets the temporary folder. A set variable is left as it is.
+///
+/// # Safety
+/// It sets an environment variable: call it before any other thread exists (first thing in
+/// `main`).
+pub unsafe fn quiet_mesa() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // SAFETY: the caller promises no other thread exists to read the environment.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
+}
+
 /// The checkout's root: where `tasks/`, `shaders/`, `solutions/` and `assets/` live. The
 /// current directory when it holds `tasks/` and `assets/` (a checkout, or an unpacked
 /// release), otherwise the checkout this crate was built from.

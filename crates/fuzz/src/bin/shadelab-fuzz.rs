@@ -19,6 +19,7 @@ use std::time::{Duration, Instant};
 #[derive(Parser)]
 #[command(
     name = "shadelab-fuzz",
+    version,
     about = "Fuzz the shader path (read, parse, validate, pipeline, render), or the scene and task JSON loaders"
 )]
 struct Args {

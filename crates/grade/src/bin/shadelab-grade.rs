@@ -62,6 +62,8 @@ struct Args {
 }
 
 fn main() -> ExitCode {
+    // SAFETY: first thing in `main`, before any other thread exists.
+    unsafe { shadelab_render::quiet_mesa() };
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     match run(Args::parse()) {
         Ok(code) => code,

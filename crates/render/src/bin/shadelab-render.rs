@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "shadelab-render", about = "Render a shadelab scene headlessly to a PNG")]
+#[command(name = "shadelab-render", version, about = "Render a shadelab scene headlessly to a PNG")]
 struct Args {
     /// Scene name under tasks/scenes/ (e.g. `shadow`) or a path to a scene JSON file.
     #[arg(long, default_value = "shadow")]
@@ -58,6 +58,8 @@ struct Args {
 }
 
 fn main() -> ExitCode {
+    // SAFETY: first thing in `main`, before any other thread exists.
+    unsafe { shadelab_render::quiet_mesa() };
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     match run(Args::parse()) {
         Ok(code) => code,

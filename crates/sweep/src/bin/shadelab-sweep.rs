@@ -8,7 +8,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "shadelab-sweep", about = "Error against run time for shadow maps, texture filtering and cube maps")]
+#[command(
+    name = "shadelab-sweep",
+    version,
+    about = "Error against run time for shadow maps, texture filtering and cube maps"
+)]
 struct Args {
     /// Where the CSVs, plots and summary go.
     #[arg(long, default_value = "docs/sweeps")]
