@@ -2,21 +2,11 @@
 //! full run is 100 000 cases): no case may panic, and every refusal names its file and the
 //! field that was broken.
 
-use std::process::Command;
+mod common;
 
 #[test]
 fn a_fixed_sample_of_broken_scenes_and_manifests_is_refused_with_its_place() {
-    let json = std::env::temp_dir().join(format!("shadelab-fuzz-data-{}.json", std::process::id()));
-    let output = Command::new(env!("CARGO_BIN_EXE_shadelab-fuzz"))
-        .args(["--target", "data", "--cases", "2000", "--seed", "7", "--json"])
-        .arg(&json)
-        .output()
-        .unwrap();
-    let table = String::from_utf8_lossy(&output.stdout);
-    println!("{table}");
-    assert!(output.status.success(), "{table}\n{}", String::from_utf8_lossy(&output.stderr));
-    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    let _ = std::fs::remove_file(&json);
+    let report = common::fuzz("data", &["--target", "data", "--cases", "2000", "--seed", "7"]);
     assert_eq!(report["cases"], 2000);
     assert_eq!((report["panics"].as_u64(), report["unplaced"].as_u64()), (Some(0), Some(0)), "{report}");
     // Every kind of breakage was tried and refused at least once, and some broken files still
