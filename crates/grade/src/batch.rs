@@ -27,10 +27,40 @@ pub struct BatchOptions {
     pub child_args: Vec<String>,
     /// The tasks the children grade, as they are scored.
     pub tasks: Vec<Scoring>,
+    /// Grade only this slice of the class; [`merge`] joins the slices' outputs.
+    pub shard: Option<Shard>,
+}
+
+/// The `index`-th (from 1) of `count` disjoint slices of a class: every `count`-th student in
+/// name order, so that slices are about the same size and each student is in exactly one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    /// `I/N` with 1 <= I <= N.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (i, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: a shard is I/N, e.g. 2/4"))?;
+        let (index, count) = (i.trim().parse::<usize>(), n.trim().parse::<usize>());
+        match (index, count) {
+            (Ok(index), Ok(count)) if (1..=count).contains(&index) => Ok(Self { index, count }),
+            _ => Err(format!("`{s}`: a shard is I/N with 1 <= I <= N")),
+        }
+    }
+}
+
+impl Shard {
+    fn takes(self, position: usize) -> bool {
+        position % self.count == self.index - 1
+    }
 }
 
 /// How one student's grading ended.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Outcome {
     Graded(Box<Report>),
     /// The child ran out of time and was killed.
@@ -39,7 +69,8 @@ pub enum Outcome {
     Failed(String),
 }
 
-#[derive(Clone, Debug)]
+/// One student's row, also kept as `<folder>/student.json` so that shards can be merged.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct StudentResult {
     pub name: String,
     pub folder: String,
@@ -82,7 +113,13 @@ pub fn run(
     options: &BatchOptions,
     progress: &indicatif::ProgressBar,
 ) -> Result<Vec<StudentResult>, FileError> {
-    let students = students(&options.root)?;
+    // Folder names are made for the whole class, so that every shard names a student alike.
+    let students: Vec<_> = students(&options.root)?
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| options.shard.is_none_or(|s| s.takes(*i)))
+        .map(|(_, s)| s)
+        .collect();
     std::fs::create_dir_all(&options.out).map_err(FileError::at(&options.out))?;
     let cache = options.out.join(".cache");
     progress.set_length(students.len() as u64);
@@ -206,10 +243,79 @@ fn write_outputs(out: &Path, results: &[StudentResult], tasks: &[Scoring]) -> Re
         .unwrap();
         let json = serde_json::to_string_pretty(&results_json).expect("JSON values serialise");
         write(out.join(&r.folder).join("results.json"), json)?;
+        write(out.join(&r.folder).join("student.json"), serde_json::to_string(r).expect("a result serialises"))?;
         write(out.join(&r.folder).join("index.html"), student_page(r))?;
     }
     write(out.join("summary.csv"), csv)?;
+    write(out.join("scoring.json"), serde_json::to_string_pretty(tasks).expect("scoring serialises"))?;
     write(out.join("index.html"), index_page(results, &task_ids))?;
+    Ok(())
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    #[error(transparent)]
+    Io(#[from] FileError),
+    #[error("{}: {source}", path.display())]
+    Json { path: PathBuf, source: serde_json::Error },
+    #[error("{} graded other tasks than {}: merge shards of one run", .0.display(), .1.display())]
+    Mismatch(PathBuf, PathBuf),
+    #[error("{0} is in more than one shard")]
+    Twice(String),
+}
+
+/// Joins the outputs of a class graded in shards (`--shard I/N` into one folder each) into
+/// `out`: the students' folders, and one summary, set of results and HTML report, as one
+/// unsharded run writes them.
+pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Vec<StudentResult>, MergeError> {
+    let read = |path: PathBuf| -> Result<String, MergeError> {
+        Ok(std::fs::read_to_string(&path).map_err(FileError::at(&path))?)
+    };
+    let mut tasks: Option<(PathBuf, Vec<Scoring>)> = None;
+    let mut results: Vec<StudentResult> = Vec::new();
+    std::fs::create_dir_all(out).map_err(FileError::at(out))?;
+    for shard in shards {
+        let path = shard.join("scoring.json");
+        let scoring: Vec<Scoring> =
+            serde_json::from_str(&read(path.clone())?).map_err(|source| MergeError::Json { path, source })?;
+        match &tasks {
+            Some((first, known)) if *known != scoring => {
+                return Err(MergeError::Mismatch(shard.clone(), first.clone()));
+            }
+            Some(_) => {}
+            None => tasks = Some((shard.clone(), scoring)),
+        }
+        let entries = std::fs::read_dir(shard).map_err(FileError::at(shard))?;
+        let mut folders: Vec<PathBuf> =
+            entries.flatten().map(|e| e.path()).filter(|p| p.join("student.json").is_file()).collect();
+        folders.sort();
+        for folder in folders {
+            let path = folder.join("student.json");
+            let result: StudentResult =
+                serde_json::from_str(&read(path.clone())?).map_err(|source| MergeError::Json { path, source })?;
+            if results.iter().any(|r| r.folder == result.folder) {
+                return Err(MergeError::Twice(result.name));
+            }
+            copy_tree(&folder, &out.join(&result.folder))?;
+            results.push(result);
+        }
+    }
+    results.sort_by(|a, b| a.name.cmp(&b.name));
+    let tasks = tasks.map(|(_, t)| t).unwrap_or_default();
+    write_outputs(out, &results, &tasks)?;
+    Ok(results)
+}
+
+fn copy_tree(from: &Path, to: &Path) -> Result<(), FileError> {
+    std::fs::create_dir_all(to).map_err(FileError::at(to))?;
+    for entry in std::fs::read_dir(from).map_err(FileError::at(from))?.flatten() {
+        let (source, target) = (entry.path(), to.join(entry.file_name()));
+        if source.is_dir() {
+            copy_tree(&source, &target)?;
+        } else {
+            std::fs::copy(&source, &target).map_err(FileError::at(&source))?;
+        }
+    }
     Ok(())
 }
 
@@ -219,7 +325,7 @@ fn csv_field(s: &str) -> String {
 
 /// What a task is worth and how many views decide it: known before grading, so that a
 /// submission that timed out is scored against the same tests as one that finished.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Scoring {
     pub id: String,
     pub title: String,

@@ -37,6 +37,7 @@ pub fn run(exe: &Path, a: &Autograder) -> Result<serde_json::Value, FileError> {
         timeout: a.timeout,
         child_args: a.child_args.clone(),
         tasks: a.tasks.clone(),
+        shard: None,
     };
     let result = batch::grade_one(exe, &options, None, "submission", &submission, "graded");
     let mut results = batch::gradescope(&result, &a.tasks);

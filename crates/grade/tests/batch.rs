@@ -6,7 +6,7 @@ mod common;
 use common::{conforms, copy_dir};
 
 use indicatif::ProgressBar;
-use shadelab_grade::batch::{self, BatchOptions, Outcome, Scoring, StudentResult};
+use shadelab_grade::batch::{self, BatchOptions, Outcome, Scoring, Shard, StudentResult};
 use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::Gpu;
@@ -60,6 +60,7 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
             .filter(|t| ["shadow-2.5", "envmap-3.3"].contains(&t.task.id.as_str()))
             .map(|t| Scoring::of(t, false))
             .collect(),
+        shard: None,
     };
     let started = Instant::now();
     let results = batch::run(&grader_that_hangs_on_loops_forever(&base), &options, &ProgressBar::hidden()).unwrap();
@@ -168,4 +169,89 @@ fn hidden_views_show_after_publishing_and_extra_credit_counts_beyond_the_maximum
         tests[1]["output"].as_str().unwrap().lines().count() >= hidden as usize,
         "a line per hidden view and output"
     );
+}
+
+/// A class graded in four shards and merged gives what one batch gives: the same rows, the
+/// same results, the same student folders.
+#[test]
+fn four_shards_merged_equal_one_batch() {
+    let base = std::env::temp_dir().join(format!("shadelab-shards-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let root = workspace_root();
+    let class = base.join("class");
+    for (name, from) in [
+        ("ada", "solutions"),
+        ("Émilie du Châtelet", "solutions"),
+        ("grace", "shaders"),
+        ("linus", "shaders"),
+        ("mary", "solutions"),
+    ] {
+        copy_dir(&root.join(from).join("envmap"), &class.join(name).join("envmap"));
+    }
+    let tasks: Vec<Scoring> = load_tasks(&root.join("tasks"))
+        .unwrap()
+        .iter()
+        .filter(|t| t.task.id == "envmap-3.1")
+        .map(|t| Scoring::of(t, false))
+        .collect();
+    let options = |out: &str, shard: Option<Shard>| BatchOptions {
+        root: class.clone(),
+        out: base.join(out),
+        jobs: 2,
+        timeout: Duration::from_secs(120),
+        child_args: ["--tasks", "envmap-3.1", "--public"].map(String::from).to_vec(),
+        tasks: tasks.clone(),
+        shard,
+    };
+    let exe = PathBuf::from(env!("CARGO_BIN_EXE_shadelab-grade"));
+    let whole = batch::run(&exe, &options("whole", None), &ProgressBar::hidden()).unwrap();
+    let passed: Vec<bool> = whole
+        .iter()
+        .map(|r| match &r.outcome {
+            Outcome::Graded(report) => report.all_passed(),
+            other => panic!("{}: {other:?}", r.name),
+        })
+        .collect();
+    assert_eq!(passed, [true, false, false, true, true], "ada, grace, linus, mary, Émilie (in byte order)");
+    let mut shards = Vec::new();
+    let mut graded = 0;
+    for index in 1..=4 {
+        let name = format!("shard-{index}");
+        graded +=
+            batch::run(&exe, &options(&name, Some(Shard { index, count: 4 })), &ProgressBar::hidden()).unwrap().len();
+        shards.push(base.join(name));
+    }
+    assert_eq!(graded, whole.len(), "every student in exactly one shard");
+    let merged = batch::merge(&shards, &base.join("merged")).unwrap();
+    assert_eq!(
+        merged.iter().map(|r| &r.folder).collect::<Vec<_>>(),
+        whole.iter().map(|r| &r.folder).collect::<Vec<_>>()
+    );
+
+    // Timings differ from run to run; everything else is the same.
+    let without_seconds = |dir: &str| -> Vec<String> {
+        let csv = std::fs::read_to_string(base.join(dir).join("summary.csv")).unwrap();
+        csv.lines()
+            .map(|l| {
+                let mut fields: Vec<&str> = l.split(',').collect();
+                fields.remove(6);
+                fields.join(",")
+            })
+            .collect()
+    };
+    assert_eq!(without_seconds("merged"), without_seconds("whole"));
+    for r in &whole {
+        let results = |dir: &str| {
+            let mut v: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(base.join(dir).join(&r.folder).join("results.json")).unwrap(),
+            )
+            .unwrap();
+            v.as_object_mut().unwrap().remove("execution_time");
+            v
+        };
+        assert_eq!(results("merged"), results("whole"), "{}", r.name);
+        assert!(base.join("merged").join(&r.folder).join("report.json").is_file());
+    }
+    assert!("5/4".parse::<Shard>().is_err() && "0/4".parse::<Shard>().is_err() && "2/4".parse::<Shard>().is_ok());
+    let _ = std::fs::remove_dir_all(&base);
 }

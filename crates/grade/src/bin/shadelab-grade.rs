@@ -30,6 +30,10 @@ struct Args {
     /// write summary.csv, Gradescope results.json files and an HTML report to --out.
     #[arg(long, value_name = "ROOT", requires = "out")]
     batch: Option<PathBuf>,
+    /// Grade only the I-th of N disjoint slices of the class (e.g. 2/4), for a job array;
+    /// `merge` joins the slices' output folders.
+    #[arg(long, value_name = "I/N", requires = "batch")]
+    shard: Option<batch::Shard>,
     /// Submissions graded at once in batch mode.
     #[arg(long, default_value_t = std::thread::available_parallelism().map_or(1, |n| n.get()))]
     jobs: usize,
@@ -105,6 +109,16 @@ enum Command {
         #[arg(long, default_value_t = 600)]
         timeout: u64,
     },
+    /// Join the output folders of a class graded in shards (--batch --shard I/N) into one:
+    /// the students' folders, summary.csv, results and the HTML report.
+    Merge {
+        /// The folder to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// The shards' output folders.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+    },
     /// Write the autograder zip to upload to Gradescope: setup.sh, run_autograder and the
     /// checkout they build and grade with.
     Autograder {
@@ -131,6 +145,11 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
             written.files,
             written.bytes as f64 / 1e6
         );
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(Command::Merge { out, shards }) = &args.command {
+        let results = batch::merge(shards, out)?;
+        println!("wrote {}: {} students from {} shards", out.join("index.html").display(), results.len(), shards.len());
         return Ok(ExitCode::SUCCESS);
     }
     if let Some(Command::Autograder { out, root }) = &args.command {
@@ -230,6 +249,7 @@ fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, Failure> 
         timeout: Duration::from_secs(args.timeout),
         child_args,
         tasks,
+        shard: args.shard,
     };
     let progress = ProgressBar::new(0).with_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} submissions, {elapsed} elapsed, ~{eta} left  {msg}")
