@@ -304,7 +304,7 @@ impl Harness {
     /// Copies `tasks` into `scratch` (which it empties first).
     pub fn new(tasks: &Path, scratch: &Path) -> Result<Self, String> {
         let _ = std::fs::remove_dir_all(scratch);
-        copy_dir(tasks, &scratch.join("tasks")).map_err(|e| format!("{}: {e}", scratch.display()))?;
+        shadelab_grade::copy_dir(tasks, &scratch.join("tasks")).map_err(|e| e.to_string())?;
         Ok(Self { tasks: tasks.to_path_buf(), scratch: scratch.to_path_buf() })
     }
 
@@ -351,18 +351,4 @@ impl Harness {
             ),
         }
     }
-}
-
-fn copy_dir(from: &Path, to: &Path) -> std::io::Result<()> {
-    std::fs::create_dir_all(to)?;
-    for entry in std::fs::read_dir(from)? {
-        let entry = entry?;
-        let target = to.join(entry.file_name());
-        if entry.file_type()?.is_dir() {
-            copy_dir(&entry.path(), &target)?;
-        } else {
-            std::fs::copy(entry.path(), target)?;
-        }
-    }
-    Ok(())
 }

@@ -296,7 +296,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Vec<StudentResult>, Merge
             if results.iter().any(|r| r.folder == result.folder) {
                 return Err(MergeError::Twice(result.name));
             }
-            copy_tree(&folder, &out.join(&result.folder))?;
+            crate::copy_dir(&folder, &out.join(&result.folder))?;
             results.push(result);
         }
     }
@@ -304,19 +304,6 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Vec<StudentResult>, Merge
     let tasks = tasks.map(|(_, t)| t).unwrap_or_default();
     write_outputs(out, &results, &tasks)?;
     Ok(results)
-}
-
-fn copy_tree(from: &Path, to: &Path) -> Result<(), FileError> {
-    std::fs::create_dir_all(to).map_err(FileError::at(to))?;
-    for entry in std::fs::read_dir(from).map_err(FileError::at(from))?.flatten() {
-        let (source, target) = (entry.path(), to.join(entry.file_name()));
-        if source.is_dir() {
-            copy_tree(&source, &target)?;
-        } else {
-            std::fs::copy(&source, &target).map_err(FileError::at(&source))?;
-        }
-    }
-    Ok(())
 }
 
 fn csv_field(s: &str) -> String {

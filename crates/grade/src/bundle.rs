@@ -5,8 +5,8 @@
 //! it as in a checkout (`shadelab --root BUNDLE`, `shadelab-grade --root BUNDLE shaders
 //! --public`), and Check there gives the full grader's public verdicts.
 
-use crate::FileError;
 use crate::manifest::{ManifestError, load_tasks};
+use crate::{FileError, copy_dir};
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -90,20 +90,6 @@ fn prepare(out: &Path) -> Result<(), BundleError> {
     }
     let tasks = out.join("tasks");
     std::fs::create_dir_all(&tasks).map_err(FileError::at(&tasks))?;
-    Ok(())
-}
-
-fn copy_dir(from: &Path, to: &Path) -> Result<(), FileError> {
-    std::fs::create_dir_all(to).map_err(FileError::at(to))?;
-    for entry in std::fs::read_dir(from).map_err(FileError::at(from))? {
-        let entry = entry.map_err(FileError::at(from))?;
-        let (source, target) = (entry.path(), to.join(entry.file_name()));
-        if entry.file_type().map_err(FileError::at(&source))?.is_dir() {
-            copy_dir(&source, &target)?;
-        } else {
-            std::fs::copy(&source, &target).map_err(FileError::at(&source))?;
-        }
-    }
     Ok(())
 }
 

@@ -32,5 +32,21 @@ impl FileError {
         move |source| FileError { path: path.to_owned(), source }
     }
 }
+
+/// Copies the folder tree `from` into `to`, file by file (a link to a file is copied as the
+/// file; a link to a folder is not entered).
+pub fn copy_dir(from: &std::path::Path, to: &std::path::Path) -> Result<(), FileError> {
+    std::fs::create_dir_all(to).map_err(FileError::at(to))?;
+    for entry in std::fs::read_dir(from).map_err(FileError::at(from))? {
+        let entry = entry.map_err(FileError::at(from))?;
+        let (source, target) = (entry.path(), to.join(entry.file_name()));
+        if entry.file_type().map_err(FileError::at(&source))?.is_dir() {
+            copy_dir(&source, &target)?;
+        } else {
+            std::fs::copy(&source, &target).map_err(FileError::at(&source))?;
+        }
+    }
+    Ok(())
+}
 pub use report::Report;
 pub use submission::Submission;

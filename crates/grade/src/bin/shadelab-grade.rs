@@ -167,11 +167,7 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
         if !tasks.is_empty() {
             child_args.extend(["--tasks".to_owned(), tasks.join(",")]);
         }
-        let scoring = shadelab_grade::manifest::load_tasks(&root.join("tasks"))?
-            .iter()
-            .filter(|t| tasks.is_empty() || tasks.contains(&t.task.id))
-            .map(|t| Scoring::of(t, true))
-            .collect();
+        let scoring = scoring(&root, tasks, true)?;
         let run = shadelab_grade::gradescope::Autograder {
             dir: autograder.clone(),
             child_args,
@@ -221,6 +217,15 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
     Ok(if report.all_passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
+/// How the tasks a run grades (`only`, or all) are scored, hidden views counted or not.
+fn scoring(root: &std::path::Path, only: &[String], hidden: bool) -> Result<Vec<Scoring>, Failure> {
+    Ok(shadelab_grade::manifest::load_tasks(&root.join("tasks"))?
+        .iter()
+        .filter(|t| only.is_empty() || only.contains(&t.task.id))
+        .map(|t| Scoring::of(t, hidden))
+        .collect())
+}
+
 fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, Failure> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find this program: {e}"))?;
     let mut child_args = Vec::new();
@@ -237,11 +242,7 @@ fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, Failure> 
         child_args.extend(["--reference-backend".to_owned(), backend.clone()]);
     }
     let root = args.root.clone().unwrap_or_else(workspace_root);
-    let tasks = shadelab_grade::manifest::load_tasks(&root.join("tasks"))?
-        .iter()
-        .filter(|t| args.tasks.is_empty() || args.tasks.contains(&t.task.id))
-        .map(|t| Scoring::of(t, !args.public))
-        .collect();
+    let tasks = scoring(&root, &args.tasks, !args.public)?;
     let options = BatchOptions {
         root: batch.to_owned(),
         out: args.out.clone().expect("clap requires --out with --batch"),

@@ -6,18 +6,9 @@ use shadelab_render::shader::splice;
 use shadelab_render::workspace_root;
 use std::path::{Path, PathBuf};
 
-/// Copies a folder tree (a submission) file by file.
+/// Copies a folder tree (a submission, a lab folder); a test fails when it cannot.
 pub fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
+    shadelab_grade::copy_dir(from, to).unwrap();
 }
 
 /// A submission under `scratch`: the reference with `mutation` swapped in for `task`'s

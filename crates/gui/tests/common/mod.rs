@@ -8,17 +8,9 @@ use shadelab_render::workspace_root;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+/// Copies a folder tree (a submission, a lab folder); a test fails when it cannot.
 pub fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
+    shadelab_grade::copy_dir(from, to).unwrap();
 }
 
 /// Steps the UI until `done` holds (the worker renders and compiles on its own thread).
