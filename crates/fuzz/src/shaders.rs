@@ -8,7 +8,7 @@
 //! processes so that a case that never finishes, or takes the process down, is counted too.
 
 use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile, Stage};
-use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene, workspace_root};
+use shadelab_render::{Gpu, Lab, RenderRequest, Renderers, Scene, workspace_root};
 use shadelab_rng::Rng;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -328,18 +328,17 @@ pub struct CaseResult {
 /// them across saves.
 pub struct Harness {
     root: PathBuf,
-    renderers: Vec<(Lab, Renderer)>,
+    renderers: Renderers<Lab>,
 }
 
 impl Harness {
+    /// Makes the renderer of every lab with files to fuzz, so that a broken scene shows here
+    /// rather than as a case's outcome.
     pub fn new(gpu: &Gpu) -> Result<Self, String> {
         let root = workspace_root();
-        let mut renderers = Vec::new();
+        let mut renderers = Renderers::new(gpu, &root.join("assets"));
         for lab in Lab::ALL.iter().copied().filter(|lab| !lab.files().is_empty()) {
-            let path = root.join("tasks/scenes").join(format!("{}.json", lab.spec().scene));
-            let scene = Scene::load(&path).map_err(|e| e.to_string())?;
-            let renderer = Renderer::new(gpu, scene, &root.join("assets")).map_err(|e| e.to_string())?;
-            renderers.push((lab, renderer));
+            renderers.get(lab, || lab_scene(&root, lab)).map_err(|e| e.to_string())?;
         }
         Ok(Self { root, renderers })
     }
@@ -376,7 +375,9 @@ impl Harness {
         let files: Vec<Arc<SourceFile>> =
             set.files().iter().map(|f| if f.path == path { Arc::clone(&mutated) } else { Arc::clone(f) }).collect();
         let set = ShaderSet::from_files(&lab_root, case.lab.name(), files.clone());
-        let renderer = &mut self.renderers.iter_mut().find(|(l, _)| *l == case.lab).expect("every fuzzed lab").1;
+        let Ok(renderer) = self.renderers.get(case.lab, || lab_scene(&self.root, case.lab)) else {
+            return CaseResult { outcome: Outcome::RenderError, positioned: true, near_edit: true };
+        };
         if let Err(diagnostics) = renderer.set_shaders(&set) {
             return rejected(&diagnostics, &files);
         }
@@ -387,6 +388,11 @@ impl Harness {
         };
         CaseResult { outcome, positioned: true, near_edit: true }
     }
+}
+
+/// The lab's own scene, which its cases render.
+fn lab_scene(root: &Path, lab: Lab) -> Result<Scene, Box<dyn std::error::Error>> {
+    Ok(Scene::load(&root.join("tasks/scenes").join(format!("{}.json", lab.spec().scene)))?)
 }
 
 #[cfg(test)]

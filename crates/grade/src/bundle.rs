@@ -72,9 +72,45 @@ pub fn write(root: &Path, out: &Path) -> Result<Written, BundleError> {
     std::fs::write(&pack_path, pack).map_err(FileError::at(&pack_path))?;
     let readme = out.join("README.md");
     std::fs::write(&readme, STUDENT_README).map_err(FileError::at(&readme))?;
+    write_framework(out)?;
+    write_editor_setup(root, out)?;
     load_tasks(&out.join("tasks"))?;
     let (files, bytes) = size(out)?;
     Ok(Written { files, bytes, tasks })
+}
+
+/// The renderer's own WGSL that the lab files are composed with (the shared types, the debug
+/// views' entry points), at the paths the handout's comments and the diagnostics name, so that
+/// a student can read what `Camera` or `Light` holds.
+fn write_framework(out: &Path) -> Result<(), FileError> {
+    for lab in shadelab_render::Lab::ALL {
+        for file in lab.framework_files() {
+            let path = out.join(&file.path);
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir).map_err(FileError::at(dir))?;
+            }
+            std::fs::write(&path, &file.text).map_err(FileError::at(&path))?;
+        }
+    }
+    Ok(())
+}
+
+/// The checkout's `.vscode/` with its tasks running the installed commands instead of
+/// building them with cargo, which a bundle has nothing to build from.
+fn write_editor_setup(root: &Path, out: &Path) -> Result<(), FileError> {
+    let (from, to) = (root.join(".vscode"), out.join(".vscode"));
+    if !from.is_dir() {
+        return Ok(());
+    }
+    copy_dir(&from, &to)?;
+    let tasks = to.join("tasks.json");
+    if let Ok(text) = std::fs::read_to_string(&tasks) {
+        let text = ["shadelab-render", "shadelab-grade", "shadelab"]
+            .iter()
+            .fold(text, |text, command| text.replace(&format!("cargo run --release -q -p {command} --"), command));
+        std::fs::write(&tasks, text).map_err(FileError::at(&tasks))?;
+    }
+    Ok(())
 }
 
 /// An empty folder to write into: a new one, an empty one, or an earlier bundle (removed).
@@ -116,6 +152,12 @@ Edit the WGSL under `shaders/`; the tasks and their instructions are in the work
 
     shadelab --root .          # the workbench: your shaders live, the reference beside them
     shadelab-grade --root . shaders --public   # Check from the command line
+    shadelab-render --check --shaders shaders  # compile only: errors as file:line:col
+
+In VS Code, open this folder: the build task (Ctrl+Shift+B) runs the check and marks the
+errors in your files; the recommended WGSL extension highlights them. In vim, `:set
+makeprg=shadelab-render\\ --check\\ --shaders\\ shaders` and `:make` fill the quickfix list.
+The types your files use (Camera, Light, ...) are in crates/render/src/passes/types.wgsl.
 
 Every save re-renders; an error is shown at its line in your file while the last good shader
 keeps rendering. Check grades the selected task on its public views, as the course's grader

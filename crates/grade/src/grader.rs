@@ -11,7 +11,7 @@ use crate::report::{Diagnosis, Report, TaskReport, ViewReport};
 use crate::submission::Submission;
 use shadelab_render::scene::Camera;
 use shadelab_render::shader::{Diagnostic, NamedText, ShaderSet, SourceFile, SpliceError, splice_files};
-use shadelab_render::{FloatImage, Gpu, Lab, Msaa, RenderRequest, Renderer, Scene};
+use shadelab_render::{FloatImage, Gpu, Lab, Msaa, RenderError, RenderRequest, Renderers, Scene};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -107,16 +107,16 @@ struct Shot<'a> {
 }
 
 pub struct Grader {
-    gpu: Gpu,
+    /// The student's renders, and every other one without a reference adapter. Keyed by scene
+    /// content and lane; each renderer keeps the variant it last drew loaded.
+    renderers: Renderers<(ContentKey, Lane)>,
     /// Renders the reference and the known mistakes when they should come from another
     /// adapter than the student's renders: how verdicts are shown to hold across backends.
-    reference_gpu: Option<Gpu>,
+    reference_renderers: Option<Renderers<(ContentKey, Lane)>>,
     root: PathBuf,
     tasks: Vec<LoadedTask>,
     mutations: HashMap<String, Vec<Mutation>>,
     references: HashMap<Lab, Variant>,
-    /// A renderer per scene content and lane, with the key of the variant it has loaded.
-    renderers: HashMap<(ContentKey, Lane), (Renderer, Option<ContentKey>)>,
     /// Reference and known-mistake renders: made once per run (or per class, on disk),
     /// however many submissions.
     cache: RenderCache,
@@ -141,13 +141,12 @@ impl Grader {
             }
         }
         Ok(Self {
-            gpu: gpu.clone(),
-            reference_gpu: None,
+            renderers: Renderers::new(gpu, &root.join("assets")),
+            reference_renderers: None,
             root: root.to_owned(),
             tasks,
             mutations,
             references,
-            renderers: HashMap::new(),
             cache: RenderCache::default(),
             assets: HashMap::new(),
         })
@@ -162,7 +161,7 @@ impl Grader {
     /// Renders the reference and the known mistakes on `gpu`, the student's code on the
     /// grader's own adapter.
     pub fn with_reference_gpu(mut self, gpu: &Gpu) -> Self {
-        self.reference_gpu = Some(gpu.clone());
+        self.reference_renderers = Some(Renderers::new(gpu, &self.root.join("assets")));
         self
     }
 
@@ -171,16 +170,14 @@ impl Grader {
     /// finished ones stay valid.
     fn replace_lost_devices(&mut self) -> Option<String> {
         let mut why = None;
-        // Without a reference adapter every lane renders on the one device.
-        let shared = self.reference_gpu.is_none();
-        for (gpu, side) in [(Some(&mut self.gpu), Side::Student), (self.reference_gpu.as_mut(), Side::Reference)] {
-            let Some(gpu) = gpu else { continue };
-            let Some(reason) = gpu.lost() else { continue };
-            match gpu.recreate() {
-                Ok(fresh) => *gpu = fresh,
-                Err(e) => log::error!("cannot re-create the lost device: {e}"),
-            }
-            self.renderers.retain(|(_, lane), _| !shared && lane.side() != side);
+        let assets = self.root.join("assets");
+        for renderers in std::iter::once(&mut self.renderers).chain(self.reference_renderers.as_mut()) {
+            let Some(reason) = renderers.gpu().lost() else { continue };
+            let gpu = renderers.gpu().recreate().unwrap_or_else(|e| {
+                log::error!("cannot re-create the lost device: {e}");
+                renderers.gpu().clone()
+            });
+            *renderers = Renderers::new(&gpu, &assets);
             why = Some(reason);
         }
         if why.is_some() {
@@ -192,15 +189,15 @@ impl Grader {
     /// The adapter of `side`: the grader's own, or the reference adapter for the reference's
     /// side when one was given.
     fn adapter(&self, side: Side) -> &Gpu {
-        match (&self.reference_gpu, side) {
-            (Some(gpu), Side::Reference) => gpu,
-            _ => &self.gpu,
+        match (&self.reference_renderers, side) {
+            (Some(renderers), Side::Reference) => renderers.gpu(),
+            _ => self.renderers.gpu(),
         }
     }
 
     /// The adapter the submissions render on.
     pub fn adapter_summary(&self) -> String {
-        self.gpu.summary().to_string()
+        self.renderers.gpu().summary().to_string()
     }
 
     pub fn tasks(&self) -> &[LoadedTask] {
@@ -219,8 +216,8 @@ impl Grader {
             .cloned()
             .collect();
         let reports = tasks.iter().map(|task| self.grade_task(task, submission, options)).collect();
-        let mut adapter = self.gpu.summary().to_string();
-        if let Some(reference) = &self.reference_gpu {
+        let mut adapter = self.renderers.gpu().summary().to_string();
+        if let Some(reference) = self.reference_renderers.as_ref().map(Renderers::gpu) {
             adapter = format!("{adapter}; reference on {}", reference.summary());
         }
         Report {
@@ -516,20 +513,14 @@ impl Grader {
 
     /// Renders `variant` for one shot with `lane`'s renderer of the shot's scene.
     fn render(&mut self, lane: Lane, variant: &Variant, shot: &Shot) -> RenderResult {
-        let gpu = self.adapter(lane.side()).clone();
-        let (renderer, loaded) = match self.renderers.entry((shot.scene_key, lane)) {
-            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-            std::collections::hash_map::Entry::Vacant(slot) => {
-                let renderer = Renderer::new(&gpu, shot.scene.clone(), &self.root.join("assets"))
-                    .map_err(|e| vec![e.to_string()])?;
-                slot.insert((renderer, None))
-            }
+        let renderers = match (&mut self.reference_renderers, lane.side()) {
+            (Some(renderers), Side::Reference) => renderers,
+            _ => &mut self.renderers,
         };
-        if *loaded != Some(variant.key) {
-            *loaded = None;
-            renderer.set_shaders(&variant.set).map_err(|d| d.iter().map(ToString::to_string).collect::<Vec<_>>())?;
-            *loaded = Some(variant.key);
-        }
+        let renderer = renderers
+            .get((shot.scene_key, lane), || Ok::<_, RenderError>(shot.scene.clone()))
+            .map_err(|e| vec![e.to_string()])?;
+        renderer.set_shaders(&variant.set).map_err(|d| d.iter().map(ToString::to_string).collect::<Vec<_>>())?;
         let frame = renderer.render(&request(shot)).map_err(|e| vec![e.to_string()])?;
         Ok(Rendered { image: frame.image, millis: frame.timings.frame().as_secs_f64() * 1e3 })
     }

@@ -38,6 +38,14 @@ fn no_answer_is_in_the_bundle() {
     let root = workspace_root();
     let dir = bundle("scan");
     assert!(!dir.join("solutions").exists() && !dir.join("tasks/mutations").exists());
+    // The editor setup runs the installed commands (there is nothing to build in a bundle),
+    // and the types the handout's comments point to are where they say.
+    let tasks = std::fs::read_to_string(dir.join(".vscode/tasks.json")).unwrap();
+    assert!(tasks.contains("\"command\": \"shadelab-render --check --shaders shaders\""), "{tasks}");
+    assert!(!tasks.contains("cargo"), "{tasks}");
+    let handout = std::fs::read_to_string(dir.join("shaders/shadow/shadow.wgsl")).unwrap();
+    let types = "crates/render/src/passes/types.wgsl";
+    assert!(handout.contains(types) && dir.join(types).is_file());
 
     // Every function of the reference and of the mutation files that is not the handout's own
     // (the framework code the handout shares), with its whitespace removed.

@@ -12,9 +12,8 @@ use shadelab_grade::reference::Reference;
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene};
-use std::collections::HashMap;
-use std::path::PathBuf;
+use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Renderers, Scene};
+use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -168,19 +167,26 @@ impl CommandSender {
     }
 }
 
+/// Whose shaders a renderer draws with.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum Role {
+    Student,
+    Reference,
+}
+
 struct State {
-    gpu: Gpu,
     root: PathBuf,
     shaders: Option<PathBuf>,
-    /// Per scene: the student's renderer and the reference's.
-    renderers: HashMap<PathBuf, (Renderer, Renderer)>,
+    /// Per scene file: the student's renderer and the reference's.
+    renderers: Renderers<(PathBuf, Role)>,
     grader: Option<Grader>,
     busy: Busy,
 }
 
 impl State {
     fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
-        Self { gpu, root, shaders: None, renderers: HashMap::new(), grader: None, busy }
+        let renderers = Renderers::new(&gpu, &root.join("assets"));
+        Self { root, shaders: None, renderers, grader: None, busy }
     }
 
     fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
@@ -229,12 +235,11 @@ impl State {
         self.set_busy(Some(activity));
         let mut result = f(self);
         if result.is_err()
-            && let Some(why) = self.gpu.lost()
+            && let Some(why) = self.renderers.gpu().lost()
         {
-            match self.gpu.recreate() {
+            match self.renderers.gpu().recreate() {
                 Ok(gpu) => {
-                    self.gpu = gpu;
-                    self.renderers.clear();
+                    self.renderers = Renderers::new(&gpu, &self.root.join("assets"));
                     self.grader = None;
                     send(Event::DeviceLost(why));
                     result = f(self);
@@ -262,7 +267,7 @@ impl State {
         }
         let started = Instant::now();
         let mut errors = Vec::new();
-        for (student, _) in self.renderers.values_mut() {
+        for (_, student) in self.renderers.iter_mut().filter(|((_, role), _)| *role == Role::Student) {
             if let Err(d) = student.load_shaders(dir) {
                 errors = d;
             }
@@ -270,29 +275,38 @@ impl State {
         if errors.is_empty() { Ok(started.elapsed()) } else { Err(errors) }
     }
 
-    fn renderers(&mut self, scene_path: &PathBuf) -> Result<&mut (Renderer, Renderer), String> {
-        if !self.renderers.contains_key(scene_path) {
-            let scene = Scene::load(scene_path).map_err(|e| e.to_string())?;
-            let assets = self.root.join("assets");
-            let lab = scene.lab;
-            let mut student = Renderer::new(&self.gpu, scene.clone(), &assets).map_err(|e| e.to_string())?;
-            let mut reference = Renderer::new(&self.gpu, scene, &assets).map_err(|e| e.to_string())?;
-            let set = Reference::open(&self.root).map_err(|e| e.to_string())?.lab(lab);
-            set.and_then(|set| reference.set_shaders(&set)).map_err(|d| format!("reference: {}", d[0]))?;
-            if let Some(dir) = &self.shaders {
-                // A broken file leaves the student's renderer without shaders until a good
-                // save; the UI shows the diagnostics it gets from `Load`.
-                let _ = student.load_shaders(dir);
+    /// The renderer of `role` for a scene file, with its shaders loaded when it is made: the
+    /// reference's, and the student's last save (a broken save leaves it without shaders until
+    /// a good one; the UI shows the diagnostics it gets from `Load`).
+    fn renderer(&mut self, scene_path: &Path, role: Role) -> Result<&mut Renderer, String> {
+        let mut made = false;
+        let renderer = self
+            .renderers
+            .get((scene_path.to_owned(), role), || {
+                made = true;
+                Scene::load(scene_path).map_err(Box::<dyn std::error::Error>::from)
+            })
+            .map_err(|e| e.to_string())?;
+        if made {
+            match (role, &self.shaders) {
+                (Role::Reference, _) => {
+                    let set = Reference::open(&self.root).map_err(|e| e.to_string())?.lab(renderer.lab());
+                    set.and_then(|set| renderer.set_shaders(&set)).map_err(|d| format!("reference: {}", d[0]))?;
+                }
+                (Role::Student, Some(dir)) => {
+                    let _ = renderer.load_shaders(dir);
+                }
+                (Role::Student, None) => {}
             }
-            self.renderers.insert(scene_path.clone(), (student, reference));
         }
-        Ok(self.renderers.get_mut(scene_path).expect("just inserted"))
+        Ok(renderer)
     }
 
     fn render(&mut self, job: &Job) -> Result<Images, String> {
-        let (student, reference) = self.renderers(&job.scene_path)?;
+        let reference = self.renderer(&job.scene_path, Role::Reference)?;
         let reference_frame = reference.render(&job.request).map_err(|e| e.to_string())?;
         let reference_image = reference_frame.image.to_rgba8();
+        let student = self.renderer(&job.scene_path, Role::Student)?;
         let (student_image, student_time) = match student.render(&job.request) {
             Ok(frame) => (frame.image.to_rgba8(), frame.timings.render),
             // No good shaders yet: show a neutral grey so the compare views still line up.
@@ -313,7 +327,7 @@ impl State {
 
     fn grader(&mut self) -> Result<&mut Grader, String> {
         if self.grader.is_none() {
-            self.grader = Some(Grader::new(&self.gpu, &self.root).map_err(|e| e.to_string())?);
+            self.grader = Some(Grader::new(self.renderers.gpu(), &self.root).map_err(|e| e.to_string())?);
         }
         Ok(self.grader.as_mut().expect("just made"))
     }
@@ -364,7 +378,7 @@ mod tests {
         gpu.device.destroy();
         let after = state.on_device(Activity::Rendering, &send, |s| s.render(&job)).unwrap();
         assert!(events.borrow().iter().any(|e| matches!(e, Event::DeviceLost(_))), "the loss is reported");
-        assert!(state.gpu.lost().is_none(), "a new device took over");
+        assert!(state.renderers.gpu().lost().is_none(), "a new device took over");
         assert_eq!(before.reference, after.reference, "the new device renders the same picture");
         assert_eq!(after.student, after.reference, "and the student's shaders were loaded again");
     }

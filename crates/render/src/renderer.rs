@@ -15,13 +15,14 @@ use crate::passes::uniforms::{
 use crate::plan::{Pass, Plan};
 use crate::request::RenderRequest;
 use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sampling, Scene};
-use crate::shader::{Diagnostic, Resource, ShaderSet};
+use crate::shader::{Diagnostic, Resource, ShaderSet, SourceFile};
 use crate::target::{self, Targets};
 use crate::texture::{SampledTexture, TextureData, TextureError};
 use crate::timer::{GpuTimer, Stamp};
 use crate::view::View;
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::Arc;
 use std::time::Instant;
 
 #[derive(Debug, thiserror::Error)]
@@ -117,6 +118,9 @@ pub struct Renderer {
     /// Made the first time the depth map is shown.
     depth_view: Option<DepthViewPass>,
     programs: Option<Programs>,
+    /// The files `programs` were compiled from, when they came through
+    /// [`Renderer::set_shaders`]: the same text again needs no compiling.
+    loaded: Vec<Arc<SourceFile>>,
     /// Counts shader loads, so that a shadow map drawn with old shaders is not reused.
     generation: u64,
     /// Frame times from the GPU's timestamps, where the device has them.
@@ -210,6 +214,7 @@ impl Renderer {
             texture,
             frame: None,
             programs: None,
+            loaded: Vec::new(),
             generation: 0,
             timer: GpuTimer::new(gpu),
             targets: None,
@@ -224,11 +229,23 @@ impl Renderer {
         self.lab
     }
 
-    /// Compiles `set`. On failure the previous shaders stay in use and the diagnostics are
-    /// returned; the renderer keeps drawing the last good version.
+    /// Compiles `set`, unless it is the text (and paths) already in use. On failure the
+    /// previous shaders stay in use and the diagnostics are returned; the renderer keeps
+    /// drawing the last good version.
     pub fn set_shaders(&mut self, set: &ShaderSet) -> Result<(), Vec<Diagnostic>> {
+        let same =
+            |a: &Arc<SourceFile>, b: &Arc<SourceFile>| Arc::ptr_eq(a, b) || (a.path == b.path && a.text == b.text);
+        let files = set.files();
+        if self.programs.is_some()
+            && files.len() == self.loaded.len()
+            && files.iter().zip(&self.loaded).all(|(a, b)| same(a, b))
+        {
+            return Ok(());
+        }
         let checked = self.lab.check(set)?;
-        self.set_checked_shaders(checked)
+        self.set_checked_shaders(checked)?;
+        self.loaded = files.to_vec();
+        Ok(())
     }
 
     /// The device half of [`Renderer::set_shaders`], for callers that checked elsewhere.
@@ -243,6 +260,7 @@ impl Renderer {
         }
         let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples())?;
         self.programs = Some(programs);
+        self.loaded.clear();
         self.generation += 1;
         Ok(())
     }

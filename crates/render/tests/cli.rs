@@ -32,7 +32,7 @@ fn renders_a_png_of_the_requested_size() {
             "48",
             "--msaa",
             "1",
-            "--out",
+            "--png",
             out.to_str().unwrap(),
         ],
         &[],
@@ -56,7 +56,7 @@ fn broken_shaders_exit_1_with_editor_parsable_lines() {
     std::fs::write(&main, &text).unwrap();
     let line = text.lines().position(|l| l.contains("return 1.0 +;")).unwrap() + 1;
 
-    let o = run(&["--shaders", dir.to_str().unwrap(), "--out", temp("never.png").to_str().unwrap()], &[]);
+    let o = run(&["--shaders", dir.to_str().unwrap(), "--png", temp("never.png").to_str().unwrap()], &[]);
     assert_eq!(o.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&o.stderr);
     let expected = format!("{}:{line}:17: error: expected expression", main.display());
@@ -68,7 +68,7 @@ fn broken_shaders_exit_1_with_editor_parsable_lines() {
 #[test]
 fn no_adapter_names_the_fix() {
     // No Metal on Linux: the request finds no adapter at all.
-    let o = run(&["--out", temp("none.png").to_str().unwrap()], &[("WGPU_BACKEND", "metal")]);
+    let o = run(&["--png", temp("none.png").to_str().unwrap()], &[("WGPU_BACKEND", "metal")]);
     assert_eq!(o.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(stderr.contains("apt-get install -y mesa-vulkan-drivers"), "{stderr}");
@@ -95,4 +95,52 @@ fn plan_prints_the_golden_plans() {
     assert_eq!(String::from_utf8_lossy(&o.stdout), golden("shadow-depth-map"));
     let o = run(&["--plan", "--scene", "envmap", "--mipmaps", "true", "--anisotropy", "16"], &[]);
     assert_eq!(String::from_utf8_lossy(&o.stdout), golden("envmap-mipmaps"));
+}
+
+/// The editor setup's build task (`.vscode/tasks.json`), run as VS Code runs it in a folder
+/// with a broken save: its problem matcher finds the error at the student's line.
+#[test]
+fn the_editor_task_marks_the_error_at_the_students_line() {
+    let root = workspace_root();
+    let tasks: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join(".vscode/tasks.json")).unwrap()).unwrap();
+    let task = tasks["tasks"].as_array().unwrap().iter().find(|t| t["group"]["isDefault"] == true).unwrap();
+    let command = task["command"].as_str().unwrap();
+    let args: Vec<&str> = command.split_once(" -- ").unwrap().1.split_whitespace().collect();
+    let pattern = &task["problemMatcher"]["pattern"];
+    let regex = regex::Regex::new(pattern["regexp"].as_str().unwrap()).unwrap();
+    let group = |name: &str| pattern[name].as_u64().unwrap() as usize;
+
+    let folder = temp("editor");
+    let _ = std::fs::remove_dir_all(&folder);
+    for lab in ["shadow", "envmap", "normalmap"] {
+        std::fs::create_dir_all(folder.join("shaders").join(lab)).unwrap();
+        for entry in std::fs::read_dir(root.join("shaders").join(lab)).unwrap() {
+            let from = entry.unwrap().path();
+            std::fs::copy(&from, folder.join("shaders").join(lab).join(from.file_name().unwrap())).unwrap();
+        }
+    }
+    let main = folder.join("shaders/envmap/envmap.wgsl");
+    let text = std::fs::read_to_string(&main).unwrap();
+    let line = text.lines().position(|l| l.starts_with("fn lookup_direction")).unwrap() + 2;
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.insert(line - 1, "    let broken: f32 = vec3<f32>(1.0);");
+    std::fs::write(&main, lines.join("\n")).unwrap();
+
+    let root_arg = root.display().to_string();
+    let o = Command::new(env!("CARGO_BIN_EXE_shadelab-render"))
+        .args(&args)
+        .args(["--root", &root_arg])
+        .current_dir(&folder)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let output = String::from_utf8_lossy(&o.stderr);
+    let problems: Vec<(String, usize)> = output
+        .lines()
+        .filter_map(|l| regex.captures(l))
+        .map(|c| (c[group("file")].to_owned(), c[group("line")].parse().unwrap()))
+        .collect();
+    assert_eq!(problems, [("shaders/envmap/envmap.wgsl".to_owned(), line)], "{output}");
+    std::fs::remove_dir_all(folder).unwrap();
 }

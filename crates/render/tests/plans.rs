@@ -7,6 +7,7 @@ mod common;
 use common::{gpu, renderer, request, root, shadow_scene};
 use shadelab_render::plan::{Pass, Plan};
 use shadelab_render::scene::{Camera, Sampling};
+use shadelab_render::shader::{ShaderSet, SourceFile};
 use shadelab_render::texture::TextureData;
 use shadelab_render::{Msaa, RenderRequest, Renderer, Scene, View};
 
@@ -102,9 +103,19 @@ fn the_shadow_map_is_drawn_again_only_when_the_light_or_a_caster_moves() {
     // ...and the picture is what a fresh renderer draws.
     let fresh = renderer(scene.clone(), "solutions").render(&at(1.0, [3.0, 2.0, -9.0])).unwrap();
     assert_eq!(moved.image.pixels, fresh.image.pixels);
-    // Time moves the light (and spins the figure): drawn again. New shaders: drawn again.
+    // Time moves the light (and spins the figure): drawn again.
     assert!(drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
+    // The same files saved again are not new shaders (nothing is compiled): reused.
     r.load_shaders(&root().join("solutions")).unwrap();
+    assert!(!drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
+    // Changed text is: drawn again.
+    let set = r.lab().load(&root().join("solutions")).unwrap();
+    let files = set
+        .files()
+        .iter()
+        .map(|f| SourceFile::from_bytes(&f.path, format!("{}\n// saved again\n", f.text).into_bytes()).unwrap())
+        .collect();
+    r.set_shaders(&ShaderSet::from_files(&set.root, &set.lab, files)).unwrap();
     assert!(drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
 }
 

@@ -124,7 +124,7 @@ enum Command {
     Autograder {
         /// The zip to write.
         #[arg(long)]
-        out: PathBuf,
+        zip: PathBuf,
         /// The checkout to pack (default: found automatically).
         #[arg(long)]
         root: Option<PathBuf>,
@@ -152,10 +152,10 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
         println!("wrote {}: {} students from {} shards", out.join("index.html").display(), results.len(), shards.len());
         return Ok(ExitCode::SUCCESS);
     }
-    if let Some(Command::Autograder { out, root }) = &args.command {
+    if let Some(Command::Autograder { zip, root }) = &args.command {
         let root = root.clone().unwrap_or_else(workspace_root);
-        let bytes = shadelab_grade::gradescope::kit(&root, out)?;
-        println!("wrote {}: {:.1} MB", out.display(), bytes as f64 / 1e6);
+        let bytes = shadelab_grade::gradescope::kit(&root, zip)?;
+        println!("wrote {}: {:.1} MB", zip.display(), bytes as f64 / 1e6);
         return Ok(ExitCode::SUCCESS);
     }
     if let Some(Command::Gradescope { autograder, root, cache, tasks, timeout }) = &args.command {

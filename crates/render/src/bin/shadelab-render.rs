@@ -1,21 +1,25 @@
-//! Renders a lab scene headlessly to a PNG, or reports the shader diagnostics.
+//! Renders a lab scene headlessly to a PNG, or reports the shader diagnostics; `--check`
+//! only compiles every lab's files (what an editor's build task runs).
 //!
-//! Exit codes: 0 rendered, 1 the shaders have errors (printed as `path:line:col: error: ...`),
-//! 2 usage or setup error (no GPU adapter, missing scene, unwritable output).
+//! Exit codes: 0 rendered (or checked), 1 the shaders have errors (printed as
+//! `path:line:col: error: ...`), 2 usage or setup error (no GPU adapter, missing scene,
+//! unwritable output).
 
 use clap::Parser;
 use shadelab_render::plan::Plan;
+use shadelab_render::shader::Diagnostic;
 use shadelab_render::texture::TextureData;
-use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene, View, workspace_root};
-use std::path::PathBuf;
+use shadelab_render::{Gpu, Lab, Msaa, RenderRequest, Renderer, Scene, View, workspace_root};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
 #[command(name = "shadelab-render", version, about = "Render a shadelab scene headlessly to a PNG")]
 struct Args {
     /// Scene name under tasks/scenes/ (e.g. `shadow`) or a path to a scene JSON file.
-    #[arg(long, default_value = "shadow")]
-    scene: String,
+    /// Default: `shadow`; with `--check`, every lab.
+    #[arg(long)]
+    scene: Option<String>,
     /// Folder laid out like shaders/: the handout (`shaders`), the reference (`solutions`) or a
     /// student's copy.
     #[arg(long, default_value = "shaders")]
@@ -46,15 +50,23 @@ struct Args {
     /// Colour each mip level (texture-filtering scene) to show which level is read.
     #[arg(long)]
     mip_debug: bool,
-    /// Folder with the generated meshes and textures.
+    /// Folder with the generated meshes and textures (default: the root's `assets/`).
     #[arg(long)]
     assets: Option<PathBuf>,
+    /// The checkout or student bundle whose tasks/scenes and assets to use (default: the
+    /// current folder when it is one, else the checkout this was built from).
+    #[arg(long)]
+    root: Option<PathBuf>,
+    /// Compile the shaders of every lab found in `--shaders` (or the scene's lab) on the GPU,
+    /// print their errors and render nothing.
+    #[arg(long, conflicts_with_all = ["plan", "png"])]
+    check: bool,
     /// Print the passes and textures the render needs (with their sizes in bytes) and exit.
     #[arg(long)]
     plan: bool,
-    /// Output PNG.
-    #[arg(long, short, default_value = "out.png")]
-    out: PathBuf,
+    /// The PNG to write.
+    #[arg(long, default_value = "out.png")]
+    png: PathBuf,
 }
 
 fn main() -> ExitCode {
@@ -70,14 +82,35 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(args: Args) -> Result<ExitCode, String> {
-    let root = workspace_root();
-    let scene_path = if args.scene.ends_with(".json") {
-        PathBuf::from(&args.scene)
+/// The scene a `--scene` argument names: a JSON file, or a name under the root's tasks/scenes.
+fn scene_path(root: &Path, scene: &str) -> PathBuf {
+    if scene.ends_with(".json") {
+        PathBuf::from(scene)
     } else {
-        root.join("tasks/scenes").join(format!("{}.json", args.scene))
-    };
-    let scene = Scene::load(&scene_path).map_err(|e| e.to_string())?;
+        root.join("tasks/scenes").join(format!("{scene}.json"))
+    }
+}
+
+/// Prints diagnostics as editors read them (one `path:line:col: error:` line each), then
+/// with their excerpts.
+fn print_diagnostics(diagnostics: &[Diagnostic]) {
+    for d in diagnostics {
+        eprintln!("{d}");
+    }
+    eprintln!();
+    for d in diagnostics {
+        eprintln!("{}", d.rendered);
+    }
+}
+
+fn run(args: Args) -> Result<ExitCode, String> {
+    let root = args.root.clone().unwrap_or_else(workspace_root);
+    let assets = args.assets.clone().unwrap_or_else(|| root.join("assets"));
+    if args.check {
+        return check(&args, &root, &assets);
+    }
+    let scene =
+        Scene::load(&scene_path(&root, args.scene.as_deref().unwrap_or("shadow"))).map_err(|e| e.to_string())?;
     let mut request = RenderRequest::new(&scene, args.width, args.height, args.time);
     if let Some(n) = args.msaa {
         request.msaa = Msaa::try_from(n)?;
@@ -94,7 +127,6 @@ fn run(args: Args) -> Result<ExitCode, String> {
         sampling.validate().map_err(|e| e.to_string())?;
         request.sampling = Some(sampling);
     }
-    let assets = args.assets.unwrap_or_else(|| root.join("assets"));
     if args.plan {
         let texture_size = match &scene.texture {
             Some(t) => Some(TextureData::load(&assets, &t.source).map_err(|e| e.to_string())?.size),
@@ -106,13 +138,7 @@ fn run(args: Args) -> Result<ExitCode, String> {
     let gpu = Gpu::headless().map_err(|e| e.to_string())?;
     let mut renderer = Renderer::new(&gpu, scene, &assets).map_err(|e| e.to_string())?;
     if let Err(diagnostics) = renderer.load_shaders(&args.shaders) {
-        for d in &diagnostics {
-            eprintln!("{d}");
-        }
-        eprintln!();
-        for d in &diagnostics {
-            eprintln!("{}", d.rendered);
-        }
+        print_diagnostics(&diagnostics);
         return Ok(ExitCode::FAILURE);
     }
     let frame = renderer.render(&request).map_err(|e| e.to_string())?;
@@ -121,11 +147,11 @@ fn run(args: Args) -> Result<ExitCode, String> {
         // Directions run from -1 to 1: shown as colours from 0 to 1.
         image.pixels.iter_mut().for_each(|p| *p = [p[0] * 0.5 + 0.5, p[1] * 0.5 + 0.5, p[2] * 0.5 + 0.5, 1.0]);
     }
-    image.save_png(&args.out).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+    image.save_png(&args.png).map_err(|e| format!("cannot write {}: {e}", args.png.display()))?;
     let gpu_time = frame.timings.gpu.map(|t| format!(", {:.2} ms by the GPU's clock", t.as_secs_f64() * 1e3));
     println!(
         "wrote {} ({}x{}, t = {} s, {} ms{} on {})",
-        args.out.display(),
+        args.png.display(),
         args.width,
         args.height,
         args.time,
@@ -134,4 +160,41 @@ fn run(args: Args) -> Result<ExitCode, String> {
         gpu.summary()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--check`: every lab with a folder in `--shaders` (or the scene's lab) compiled for its
+/// scene, as the workbench and the grader compile it.
+fn check(args: &Args, root: &Path, assets: &Path) -> Result<ExitCode, String> {
+    let scenes: Vec<PathBuf> = match &args.scene {
+        Some(scene) => vec![scene_path(root, scene)],
+        None => Lab::ALL
+            .iter()
+            .filter(|lab| !lab.files().is_empty() && args.shaders.join(lab.name()).is_dir())
+            .map(|lab| scene_path(root, lab.spec().scene))
+            .collect(),
+    };
+    if scenes.is_empty() {
+        return Err(format!("no lab folder ({}) in {}", lab_names().join(", "), args.shaders.display()));
+    }
+    let gpu = Gpu::headless().map_err(|e| e.to_string())?;
+    let mut checked = Vec::new();
+    let mut errors = Vec::new();
+    for path in scenes {
+        let scene = Scene::load(&path).map_err(|e| e.to_string())?;
+        let mut renderer = Renderer::new(&gpu, scene, assets).map_err(|e| e.to_string())?;
+        match renderer.load_shaders(&args.shaders) {
+            Ok(()) => checked.push(renderer.lab().name()),
+            Err(d) => errors.extend(d),
+        }
+    }
+    if !errors.is_empty() {
+        print_diagnostics(&errors);
+        return Ok(ExitCode::FAILURE);
+    }
+    println!("no errors in {} ({})", args.shaders.display(), checked.join(", "));
+    Ok(ExitCode::SUCCESS)
+}
+
+fn lab_names() -> Vec<&'static str> {
+    Lab::ALL.iter().filter(|lab| !lab.files().is_empty()).map(|lab| lab.name()).collect()
 }
