@@ -1,11 +1,17 @@
 //! Edit-to-pixels latency: from writing a shader file to a frame rendered with it, through the
-//! workbench's own path (file watcher → render worker reload → render), 50 edits.
+//! workbench's own path (file watcher → render worker reload → render), 50 edits at 480x360
+//! and at 800x600, each size alone and with the workbench's live-status grading running on
+//! its second worker (started after each frame, as the workbench starts it, so the next save
+//! lands while it grades). Prints the median and p95 and where the time goes: the watcher
+//! (quiet time and settle check), the compile, the render; and when the FLIP difference
+//! follows.
 //!
 //! `cargo bench -p shadelab --bench edit_latency`.
 
 use shadelab::watcher;
 use shadelab::worker::{Command, Event, Job, Worker};
-use shadelab_render::{RenderRequest, Scene, workspace_root};
+use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 const EDITS: usize = 50;
@@ -17,56 +23,112 @@ fn main() {
     for name in ["light.wgsl", "shadow.wgsl"] {
         std::fs::copy(root.join("solutions/shadow").join(name), dir.join("shadow").join(name)).unwrap();
     }
+    println!(
+        "edit-to-pixels, shadow lab, {EDITS} edits each (watcher: {} ms quiet + {} ms settle)",
+        watcher::DEBOUNCE.as_millis(),
+        watcher::SETTLE.as_millis()
+    );
+    println!(
+        "{:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10}",
+        "size", "grading", "p50 ms", "p95 ms", "watch ms", "compile", "render", "+FLIP ms"
+    );
+    for size in [[480, 360], [800, 600]] {
+        for grading in [false, true] {
+            run(&root, &dir, size, grading);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Medians of one run's parts, in milliseconds.
+struct Sample {
+    total: Duration,
+    watch: Duration,
+    compile: Duration,
+    render: Duration,
+    difference: Duration,
+}
+
+fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
-    let worker = Worker::spawn(root.clone(), || {});
+    let worker = Worker::spawn(root.to_owned(), || {});
+    let checker = Worker::spawn(root.to_owned(), || {});
     let sender = worker.sender();
-    let watched = dir.clone();
-    let _watcher = watcher::watch(&dir, move || sender.send(Command::Load(watched.clone()))).unwrap();
-    let job = |id| Job { id, scene_path: scene_path.clone(), request: RenderRequest::new(&scene, 480, 360, 2.0) };
-
-    // Warm up: renderers, reference, first compile.
-    worker.send(Command::Load(dir.clone()));
-    worker.send(Command::Render(job(0)));
-    let wait = |what: &str, accept: &dyn Fn(&Event) -> bool| loop {
-        match worker.events.recv_timeout(Duration::from_secs(30)) {
-            Ok(e) if accept(&e) => return,
+    let watched = dir.to_owned();
+    let _watcher = watcher::watch(dir, move || sender.send(Command::Load(watched.clone()))).unwrap();
+    let job =
+        |id| Job { id, scene_path: scene_path.clone(), request: RenderRequest::new(&scene, size[0], size[1], 2.0) };
+    let wait = |what: &str, accept: &mut dyn FnMut(&Event) -> bool| loop {
+        match worker.events.recv_timeout(Duration::from_secs(60)) {
+            Ok(e) if accept(&e) => return Instant::now(),
             Ok(Event::Failed(e)) => panic!("{e}"),
             Ok(_) => {}
             Err(_) => panic!("timed out waiting for {what}"),
         }
     };
-    wait("the first frame", &|e| matches!(e, Event::Frame(_)));
+    // Warm up: renderers, reference, first compile, the grader's first check.
+    worker.send(Command::Load(dir.to_owned()));
+    worker.send(Command::Render(job(0)));
+    wait("the first frame", &mut |e| matches!(e, Event::Difference(_)));
+    if grading {
+        checker.send(Command::CheckLab { lab: Lab::from_name("shadow").unwrap(), shaders: dir.to_owned() });
+        while !matches!(checker.events.recv_timeout(Duration::from_secs(120)), Ok(Event::LabChecked(_))) {}
+    }
 
+    // Every run edits the reference's file afresh.
     let file = dir.join("shadow/shadow.wgsl");
-    let original = std::fs::read_to_string(&file).unwrap();
-    let mut latencies = Vec::new();
+    let original = std::fs::read_to_string(root.join("solutions/shadow/shadow.wgsl")).unwrap();
+    let mut samples = Vec::new();
     for edit in 1..=EDITS {
         // A change that reaches the pixels: the ambient term scaled a little differently.
         let text = original.replacen(
             "return ambient + shadow_coeff",
-            &format!("return ambient * {:.3} + shadow_coeff", 1.0 + edit as f64 * 0.001),
+            &format!("return ambient * {:.5} + shadow_coeff", 1.0 + (edit + size[0] as usize) as f64 * 0.0001),
             1,
         );
         let started = Instant::now();
         std::fs::write(&file, text).unwrap();
-        wait("the reload", &|e| matches!(e, Event::Loaded(Ok(_))));
+        let mut compile = Duration::ZERO;
+        let loaded = wait("the reload", &mut |e| match e {
+            Event::Loaded(Ok(d)) => {
+                compile = *d;
+                true
+            }
+            _ => false,
+        });
         worker.send(Command::Render(job(edit as u64)));
-        wait("the frame", &|e| matches!(e, Event::Frame(f) if f.job == edit as u64));
-        latencies.push(started.elapsed());
+        let framed = wait("the frame", &mut |e| matches!(e, Event::Frame(f) if f.job == edit as u64));
+        if grading {
+            // As the workbench does: the lab's live status, graded after the frame.
+            checker.send(Command::CheckLab { lab: Lab::from_name("shadow").unwrap(), shaders: dir.to_owned() });
+        }
+        let differenced = wait("the difference", &mut |e| matches!(e, Event::Difference(d) if d.job == edit as u64));
+        samples.push(Sample {
+            total: framed - started,
+            watch: (loaded - started).saturating_sub(compile),
+            compile,
+            render: framed - loaded,
+            difference: differenced - framed,
+        });
+        // A student's next save comes a moment later, while the grading may still run.
+        std::thread::sleep(Duration::from_millis(100));
     }
-    latencies.sort();
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let part = |f: fn(&Sample) -> Duration, q: f64| {
+        let mut v: Vec<Duration> = samples.iter().map(f).collect();
+        v.sort();
+        ms(v[((v.len() - 1) as f64 * q).round() as usize])
+    };
     println!(
-        "edit-to-pixels over {EDITS} edits (480x360, shadow lab, watcher debounce {} ms):",
-        watcher::DEBOUNCE.as_millis()
+        "{:<8} {:<8} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>10.1}",
+        format!("{}x{}", size[0], size[1]),
+        if grading { "running" } else { "idle" },
+        part(|s| s.total, 0.5),
+        part(|s| s.total, 0.95),
+        part(|s| s.watch, 0.5),
+        part(|s| s.compile, 0.5),
+        part(|s| s.render, 0.5),
+        part(|s| s.difference, 0.5),
     );
-    println!(
-        "  median {:.1} ms, p95 {:.1} ms, min {:.1} ms, max {:.1} ms",
-        ms(latencies[EDITS / 2]),
-        ms(latencies[EDITS * 95 / 100]),
-        ms(latencies[0]),
-        ms(latencies[EDITS - 1])
-    );
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -174,7 +174,9 @@ impl Workbench {
             }
             if let Some(f) = &self.last_frame {
                 ui.label(format!("frame {:.1} ms", f.student_time.as_secs_f64() * 1e3));
-                ui.label(format!("FLIP mean vs reference {:.4}", f.flip_mean));
+            }
+            if let Some(mean) = self.flip_mean() {
+                ui.label(format!("FLIP mean vs reference {mean:.4}"));
             }
             if let ShaderStatus::Good { reload } = &self.status
                 && !reload.is_zero()

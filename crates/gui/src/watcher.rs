@@ -1,32 +1,43 @@
 //! Watching the student's shader folder: every save, however the editor makes it (in place,
 //! or a temporary file renamed over the original as vim and VS Code do), ends in one reload
-//! once the writes settle.
+//! once the writes settle: no event for [`DEBOUNCE`], then the same content read twice
+//! [`SETTLE`] apart.
 
 use notify_debouncer_full::notify::RecursiveMode;
 use notify_debouncer_full::{DebounceEventResult, Debouncer, RecommendedCache, new_debouncer};
 use std::path::Path;
 use std::time::Duration;
 
-/// Quiet time after the last write before a reload: long enough to swallow a half-written
-/// file and an editor's rename dance, short enough to feel immediate.
-pub const DEBOUNCE: Duration = Duration::from_millis(120);
+/// Quiet time after the last event before the content is read: an editor's save (truncate
+/// and write, or write a temporary file and rename it) raises its events within a few
+/// milliseconds, and every millisecond here is one the student waits for the picture.
+pub const DEBOUNCE: Duration = Duration::from_millis(30);
+
+/// How long the content must stay the same after the quiet time: a file written in pieces
+/// with pauses (an editor flushing a large buffer, a slow disk) is still changing, and is not
+/// reloaded half-written; its next write raises the next event.
+pub const SETTLE: Duration = Duration::from_millis(10);
+
+/// How often the debouncer looks for a quiet time.
+const TICK: Duration = Duration::from_millis(5);
 
 pub type Watcher = Debouncer<notify_debouncer_full::notify::RecommendedWatcher, RecommendedCache>;
 
 /// Calls `on_change` after WGSL files under `root` were created, changed, renamed or removed,
-/// once their content differs from what the last call saw: an editor that deletes and
-/// re-creates a file, or saves it unchanged, costs no reload.
+/// once their content has settled and differs from what the last call saw: an editor that
+/// deletes and re-creates a file, or saves it unchanged, costs no reload.
 pub fn watch(root: &Path, on_change: impl Fn() + Send + 'static) -> Result<Watcher, String> {
     let folder = root.to_owned();
     let mut seen = content_key(&folder);
-    let mut debouncer = new_debouncer(DEBOUNCE, None, move |result: DebounceEventResult| match result {
+    let mut debouncer = new_debouncer(DEBOUNCE, Some(TICK), move |result: DebounceEventResult| match result {
         Ok(events) => {
             let relevant = events
                 .iter()
                 .any(|e| !e.kind.is_access() && e.paths.iter().any(|p| p.extension().is_some_and(|x| x == "wgsl")));
             if relevant {
                 let now = content_key(&folder);
-                if now != seen {
+                std::thread::sleep(SETTLE);
+                if now != seen && now == content_key(&folder) {
                     seen = now;
                     on_change();
                 }

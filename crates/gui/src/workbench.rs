@@ -123,6 +123,11 @@ pub struct Workbench {
     pub(crate) _watcher: Option<Watcher>,
     pub(crate) textures: Option<[TextureHandle; 3]>,
     pub(crate) last_frame: Option<Images>,
+    /// The job and FLIP mean of the difference image shown, which arrives after its frame.
+    pub(crate) difference: Option<(u64, f32)>,
+    /// A reload is waiting for its frame before the lab's live status is graded: the checker
+    /// shares the CPU with the render worker, and the picture comes first.
+    pub(crate) check_after_frame: bool,
     pub(crate) job_id: u64,
     /// Pixels of the pictures the worker renders, following the viewport's size.
     pub(crate) render_size: [u32; 2],
@@ -188,6 +193,8 @@ impl Workbench {
             _watcher: watcher,
             textures: None,
             last_frame: None,
+            difference: None,
+            check_after_frame: false,
             job_id: 0,
             render_size: [480, 360],
             in_flight: false,
@@ -206,9 +213,17 @@ impl Workbench {
     }
 
     /// The picture on screen is the one the current settings ask for: nothing changed since
-    /// the last request, and its frame has arrived.
+    /// the last request, and its frame and difference have arrived.
     pub fn settled(&self) -> bool {
-        !self.dirty && !self.in_flight && self.frame_id() == Some(self.job_id)
+        !self.dirty
+            && !self.in_flight
+            && self.frame_id() == Some(self.job_id)
+            && self.difference.is_some_and(|(job, _)| job == self.job_id)
+    }
+
+    /// FLIP mean of the student's picture against the reference's, when it has arrived.
+    pub fn flip_mean(&self) -> Option<f32> {
+        self.difference.map(|(_, mean)| mean)
     }
 
     /// Whether a rendered frame is on screen (and which request made it).
@@ -349,7 +364,7 @@ impl Workbench {
                     self.status = ShaderStatus::Good { reload };
                     self.stalled = None;
                     self.dirty = true;
-                    self.check_lab();
+                    self.check_after_frame = true;
                 }
                 Event::Loaded(Err(diagnostics)) => {
                     self.status = ShaderStatus::Broken(diagnostics);
@@ -361,29 +376,41 @@ impl Workbench {
                 Event::LabChecked(_) => {}
                 Event::Frame(images) => {
                     self.in_flight = false;
-                    let upload = |name: &str, image: &image::RgbaImage| {
+                    let picture = |image: &image::RgbaImage| {
                         let size = [image.width() as usize, image.height() as usize];
-                        (name.to_owned(), egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw()))
+                        egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw())
                     };
-                    let images_in = [
-                        upload("student", &images.student),
-                        upload("reference", &images.reference),
-                        upload("diff", &images.diff),
-                    ];
+                    let (student, reference) = (picture(&images.student), picture(&images.reference));
                     match &mut self.textures {
-                        Some(textures) => {
-                            for (t, (_, image)) in textures.iter_mut().zip(images_in) {
-                                t.set(image, TextureOptions::LINEAR);
-                            }
+                        Some([s, r, _]) => {
+                            s.set(student, TextureOptions::LINEAR);
+                            r.set(reference, TextureOptions::LINEAR);
                         }
                         None => {
+                            // The difference follows; until then it is blank.
+                            let blank = egui::ColorImage::filled(student.size, egui::Color32::BLACK);
                             self.textures = Some(
-                                images_in.map(|(name, image)| ctx.load_texture(name, image, TextureOptions::LINEAR)),
+                                [("student", student), ("reference", reference), ("diff", blank)]
+                                    .map(|(name, image)| ctx.load_texture(name, image, TextureOptions::LINEAR)),
                             );
                         }
                     }
                     self.last_frame = Some(*images);
                     self.notice = None;
+                    if std::mem::take(&mut self.check_after_frame) {
+                        self.check_lab();
+                    }
+                }
+                Event::Difference(difference) => {
+                    if let Some([_, _, diff]) = &mut self.textures {
+                        let image = &difference.heat_map;
+                        let size = [image.width() as usize, image.height() as usize];
+                        diff.set(
+                            egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw()),
+                            TextureOptions::LINEAR,
+                        );
+                    }
+                    self.difference = Some((difference.job, difference.flip_mean));
                 }
                 Event::Checked(result) => {
                     self.checking = false;
@@ -392,6 +419,9 @@ impl Workbench {
                 Event::Failed(message) => {
                     self.in_flight = false;
                     self.notice = Some(message);
+                    if std::mem::take(&mut self.check_after_frame) {
+                        self.check_lab();
+                    }
                 }
                 Event::DeviceLost(why) => {
                     self.recovered = Some(format!("The graphics device was lost ({why}); a new one took over."));

@@ -47,10 +47,16 @@ pub struct Images {
     pub job: u64,
     pub student: image::RgbaImage,
     pub reference: image::RgbaImage,
-    /// FLIP heat map of student vs reference.
-    pub diff: image::RgbaImage,
-    pub flip_mean: f32,
     pub student_time: Duration,
+}
+
+/// How a job's student picture differs from the reference's. Sent after the pictures, which
+/// are what a student waits for after a save; FLIP takes about as long as a render.
+pub struct Difference {
+    pub job: u64,
+    /// FLIP heat map of student vs reference.
+    pub heat_map: image::RgbaImage,
+    pub flip_mean: f32,
 }
 
 pub enum Event {
@@ -58,6 +64,7 @@ pub enum Event {
     /// the last good ones keep rendering.
     Loaded(Result<Duration, Vec<Diagnostic>>),
     Frame(Box<Images>),
+    Difference(Box<Difference>),
     Checked(Result<Box<TaskReport>, String>),
     /// Verdicts of a lab's tasks on their public views.
     LabChecked(Vec<TaskReport>),
@@ -179,6 +186,9 @@ struct State {
     shaders: Option<PathBuf>,
     /// Per scene file: the student's renderer and the reference's.
     renderers: Renderers<(PathBuf, Role)>,
+    /// The reference's last picture and what it was of: the reference never changes, so a
+    /// save re-renders only the student's side.
+    reference_picture: Option<(PathBuf, RenderRequest, image::RgbaImage)>,
     grader: Option<Grader>,
     busy: Busy,
 }
@@ -186,7 +196,7 @@ struct State {
 impl State {
     fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
         let renderers = Renderers::new(&gpu, &root.join("assets"));
-        Self { root, shaders: None, renderers, grader: None, busy }
+        Self { root, shaders: None, renderers, reference_picture: None, grader: None, busy }
     }
 
     fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
@@ -211,7 +221,16 @@ impl State {
             }
             if let Some(job) = latest_job {
                 match self.on_device(Activity::Rendering, send, |s| s.render(&job)) {
-                    Ok(images) => send(Event::Frame(Box::new(images))),
+                    Ok(images) => {
+                        let (reference, student) = (images.reference.clone(), images.student.clone());
+                        send(Event::Frame(Box::new(images)));
+                        let difference = shadelab_grade::metric::flip_pictures(&reference, &student);
+                        send(Event::Difference(Box::new(Difference {
+                            job: job.id,
+                            flip_mean: difference.mean(),
+                            heat_map: image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8(),
+                        })));
+                    }
                     Err(e) => send(Event::Failed(e)),
                 }
             }
@@ -240,6 +259,7 @@ impl State {
             match self.renderers.gpu().recreate() {
                 Ok(gpu) => {
                     self.renderers = Renderers::new(&gpu, &self.root.join("assets"));
+                    self.reference_picture = None;
                     self.grader = None;
                     send(Event::DeviceLost(why));
                     result = f(self);
@@ -302,13 +322,27 @@ impl State {
         Ok(renderer)
     }
 
-    fn render(&mut self, job: &Job) -> Result<Images, String> {
+    /// The reference's picture for `job`: the last one when it was of the same scene and request.
+    fn reference_picture(&mut self, job: &Job) -> Result<image::RgbaImage, String> {
+        if let Some((scene, request, picture)) = &self.reference_picture
+            && *scene == job.scene_path
+            && *request == job.request
+        {
+            return Ok(picture.clone());
+        }
         let reference = self.renderer(&job.scene_path, Role::Reference)?;
-        let reference_frame = reference.render(&job.request).map_err(|e| e.to_string())?;
-        let reference_image = reference_frame.image.to_rgba8();
+        let picture = reference.render(&job.request).map_err(|e| e.to_string())?.image.to_rgba8();
+        self.reference_picture = Some((job.scene_path.clone(), job.request.clone(), picture.clone()));
+        Ok(picture)
+    }
+
+    fn render(&mut self, job: &Job) -> Result<Images, String> {
+        let reference_image = self.reference_picture(job)?;
         let student = self.renderer(&job.scene_path, Role::Student)?;
         let (student_image, student_time) = match student.render(&job.request) {
             Ok(frame) => (frame.image.to_rgba8(), frame.timings.render),
+            // The device is gone: `on_device` replaces it and renders again.
+            Err(e) if self.renderers.gpu().lost().is_some() => return Err(e.to_string()),
             // No good shaders yet: show a neutral grey so the compare views still line up.
             Err(_) => (
                 image::RgbaImage::from_pixel(
@@ -319,10 +353,7 @@ impl State {
                 Duration::ZERO,
             ),
         };
-        let difference = shadelab_grade::metric::flip_pictures(&reference_image, &student_image);
-        let flip_mean = difference.mean();
-        let diff = image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8();
-        Ok(Images { job: job.id, student: student_image, reference: reference_image, diff, flip_mean, student_time })
+        Ok(Images { job: job.id, student: student_image, reference: reference_image, student_time })
     }
 
     fn grader(&mut self) -> Result<&mut Grader, String> {

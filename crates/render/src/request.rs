@@ -6,7 +6,7 @@ use crate::scene::{Camera, Msaa, Sampling, Scene};
 use crate::view::View;
 
 /// One picture to make.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RenderRequest {
     /// Seconds since the scene's start (drives the light's orbit and the objects' spin).
     pub time: f64,

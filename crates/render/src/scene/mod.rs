@@ -117,7 +117,7 @@ pub enum InvalidSampling {
     AnisotropyWithoutMipmaps(u16),
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Camera {
     pub position: [f64; 3],
