@@ -122,6 +122,10 @@ pub struct Grader {
     cache: RenderCache,
     /// Content keys of asset files, read once.
     assets: HashMap<PathBuf, ContentKey>,
+    /// The student's whole-lab renders of the submission being graded: the tasks of a lab
+    /// share many views, and the whole lab draws the same picture for each. Cleared for every
+    /// submission (and kept small), unlike the reference's renders.
+    combined: HashMap<ContentKey, Rendered>,
 }
 
 impl Grader {
@@ -149,6 +153,7 @@ impl Grader {
             references,
             cache: RenderCache::default(),
             assets: HashMap::new(),
+            combined: HashMap::new(),
         })
     }
 
@@ -209,6 +214,7 @@ impl Grader {
     }
 
     pub fn grade(&mut self, submission: &Submission, options: &GradeOptions) -> Report {
+        self.combined.clear();
         let tasks: Vec<LoadedTask> = self
             .tasks
             .iter()
@@ -321,7 +327,7 @@ impl Grader {
                     .then(|| feedback(output, &references[0], &student, &comparison, &tolerance, background))
                     .flatten();
                 let combined_scores = combined.as_ref().and_then(|c| {
-                    let r = self.render(Lane::Combined, c, nominal).ok()?;
+                    let r = self.combined_render(c, nominal).ok()?;
                     Some(metric::compare(output, &reference_images, &r.image, &tolerance, background).scores)
                 });
                 let images = options.out.as_ref().and_then(|dir| {
@@ -461,8 +467,10 @@ impl Grader {
             let Ok(variant) = self.splice_into_reference(lab, task, &file, None) else {
                 continue;
             };
-            // Stops at the first view the mistake does not reproduce.
-            let matches = student.iter().all(|(view, output, background, rendered)| {
+            // Stops at the first view the mistake does not reproduce, trying the quantities
+            // before the pictures (FLIP costs the most to compare).
+            let (quantities, pictures): (Vec<_>, Vec<_>) = student.iter().partition(|(_, o, ..)| *o != Output::Final);
+            let matches = quantities.into_iter().chain(pictures).all(|(view, output, background, rendered)| {
                 let shot = self.envelope(task, view, *output).swap_remove(0);
                 self.reference_render(&variant, &shot).is_ok_and(|m| {
                     let tolerance = task.task.tolerance(*output);
@@ -509,6 +517,21 @@ impl Grader {
         let result = self.render(Lane::Reference, variant, shot);
         self.cache.insert(key, result.clone());
         result
+    }
+
+    /// The student's whole lab rendered for one shot, once per submission.
+    fn combined_render(&mut self, variant: &Variant, shot: &Shot) -> RenderResult {
+        const KEPT: usize = 512;
+        let key = render_key(self.adapter(Side::Student), variant, shot);
+        if let Some(hit) = self.combined.get(&key) {
+            return Ok(hit.clone());
+        }
+        let rendered = self.render(Lane::Combined, variant, shot)?;
+        if self.combined.len() >= KEPT {
+            self.combined.clear();
+        }
+        self.combined.insert(key, rendered.clone());
+        Ok(rendered)
     }
 
     /// Renders `variant` for one shot with `lane`'s renderer of the shot's scene.

@@ -257,7 +257,15 @@ pub fn flip_pictures(reference: &image::RgbaImage, test: &image::RgbaImage) -> P
             }
         }
     }
-    let error_map = nv_flip::flip(rgb8(reference), rgb8(&snapped), PIXELS_PER_DEGREE);
+    // FLIP of a picture against itself is 0 at every pixel: the common case of a right
+    // answer, and the costliest part of comparing it.
+    let same = snapped.pixels().zip(reference.pixels()).all(|(t, r)| t.0[..3] == r.0[..3]);
+    let error_map = if same {
+        let zeros = vec![0.0; (reference.width() * reference.height()) as usize];
+        nv_flip::FlipImageFloat::with_data(reference.width(), reference.height(), &zeros)
+    } else {
+        nv_flip::flip(rgb8(reference), rgb8(&snapped), PIXELS_PER_DEGREE)
+    };
     PictureDifference { errors: error_map.to_vec(), heat_map: heat(&error_map) }
 }
 
@@ -520,6 +528,27 @@ mod tests {
     }
 
     const BG: Background = Background { clear: [0.9, 0.9, 0.9] };
+
+    #[test]
+    fn pictures_alike_to_a_rounding_step_skip_flip_with_its_own_answer() {
+        let a = image(64, 48, |x, y| [x as f32 / 64.0, y as f32 / 48.0, ((x * y) % 7) as f32 / 7.0, 1.0]).to_rgba8();
+        // One 8-bit step off in a checkerboard of pixels, alpha anything: the same picture.
+        let mut b = a.clone();
+        for (i, p) in b.pixels_mut().enumerate() {
+            if i % 2 == 0 {
+                p.0[0] = p.0[0].saturating_add(1);
+            }
+            p.0[3] = 7;
+        }
+        let shortcut = flip_pictures(&a, &b);
+        let full = nv_flip::flip(rgb8(&a), rgb8(&a), PIXELS_PER_DEGREE);
+        assert!(full.to_vec().iter().all(|&e| e == 0.0), "FLIP of a picture against itself is 0");
+        assert_eq!(shortcut.errors, full.to_vec());
+        assert_eq!(shortcut.heat_map, heat(&full));
+        // Two steps off is a difference, measured by FLIP.
+        b.pixels_mut().next().unwrap().0[0] = a.pixels().next().unwrap().0[0].wrapping_add(40);
+        assert!(flip_pictures(&a, &b).errors[0] > 0.0);
+    }
 
     #[test]
     fn identical_pictures_pass_and_inverted_fail() {
