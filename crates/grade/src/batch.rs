@@ -1,6 +1,9 @@
-//! Grading a class: `ROOT/<student>/` folders, each graded in a child process with a time
-//! limit, in parallel, so one submission's crash or endless loop never stops the rest. The
-//! children share an on-disk cache of reference renders.
+//! Grading a class: `ROOT/<student>/` folders, graded in parallel by child processes with a
+//! time limit per submission, so one submission's crash or endless loop never stops the rest.
+//! Each job keeps its child (a [`Server`]) from one submission to the next, so the class pays
+//! for starting a grader (device, tasks, reference, compiled pipelines) once per job; a child
+//! that runs past the limit is killed and the next submission gets a new one. The children
+//! share an on-disk cache of reference renders.
 //!
 //! Writes, under the output folder: `summary.csv`; per student `<student>/report.json` (the
 //! grader's report), `<student>/results.json` (Gradescope's format) and the images; and a
@@ -12,8 +15,10 @@ use crate::manifest::LoadedTask;
 use crate::report::Report;
 use std::collections::VecDeque;
 use std::fmt::Write as _;
+use std::io::{BufRead as _, Write as _};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -130,10 +135,11 @@ pub fn run(
             let (queue, results) = (Arc::clone(&queue), Arc::clone(&results));
             let cache = &cache;
             scope.spawn(move || {
+                let mut server = None;
                 loop {
                     let Some((index, (name, path, folder))) = queue.lock().unwrap().pop_front() else { break };
                     progress.set_message(name.clone());
-                    let result = grade_one(exe, options, Some(cache), &name, &path, &folder);
+                    let result = grade_one(exe, options, Some(cache), &mut server, &name, &path, &folder);
                     results.lock().unwrap().push((index, result));
                     progress.inc(1);
                 }
@@ -147,12 +153,103 @@ pub fn run(
     Ok(results)
 }
 
-/// Grades one submission in a child process (`exe`, this program) with the batch's time
-/// limit; its report, images and log go to `<out>/<folder>/`.
+/// One submission for a [`Server`]: where it is and where its report and images go. `id`
+/// ends the reply, so that nothing a submission makes the grader print can pass for it.
+#[derive(serde::Serialize, serde::Deserialize)]
+pub struct Request {
+    pub id: String,
+    pub submission: PathBuf,
+    pub json: PathBuf,
+    pub images: PathBuf,
+}
+
+impl Request {
+    /// The line the server writes to its standard error when it is done with this request.
+    pub fn done_line(&self) -> String {
+        format!("shadelab-grade done {}", self.id)
+    }
+}
+
+/// A grader child process (`exe --serve`) that grades the requests written to its standard
+/// input one by one. Its standard error carries its log and, after each request, the
+/// request's [`Request::done_line`]. Dropping it kills the child and any process it started
+/// (it leads a process group of its own).
+pub struct Server {
+    child: Child,
+    stdin: ChildStdin,
+    lines: Receiver<String>,
+}
+
+impl Server {
+    fn start(exe: &Path, options: &BatchOptions, cache: Option<&Path>) -> Result<Self, String> {
+        let mut command = Command::new(exe);
+        command.arg("--serve");
+        #[cfg(unix)]
+        std::os::unix::process::CommandExt::process_group(&mut command, 0);
+        if let Some(cache) = cache {
+            command.arg("--cache").arg(cache);
+        }
+        let mut child = command
+            .args(&options.child_args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .map_err(|e| format!("cannot start the grader: {e}"))?;
+        let (stdin, stderr) = match (child.stdin.take(), child.stderr.take()) {
+            (Some(stdin), Some(stderr)) => (stdin, stderr),
+            _ => return Err("the grader started without its pipes".into()),
+        };
+        let (send, lines) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            for line in std::io::BufReader::new(stderr).lines() {
+                let Ok(line) = line else { break };
+                if send.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        Ok(Self { child, stdin, lines })
+    }
+
+    fn send(&mut self, request: &Request) -> std::io::Result<()> {
+        let line = serde_json::to_string(request).expect("a request serialises");
+        writeln!(self.stdin, "{line}")?;
+        self.stdin.flush()
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        #[cfg(unix)]
+        if let Ok(group) = i32::try_from(self.child.id()) {
+            // SAFETY: kill(2) with a negative pid signals that process group: the child's own,
+            // made at its start; it touches no memory of this process.
+            unsafe { libc::kill(-group, libc::SIGKILL) };
+        }
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A request id no submission can know in advance.
+fn request_id() -> String {
+    use std::hash::{BuildHasher, Hasher};
+    static COUNT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+    h.write_u64(COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed));
+    h.write_u128(std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default().as_nanos());
+    format!("{:016x}{:08x}", h.finish(), std::process::id())
+}
+
+/// Grades one submission with `server` (started from `exe`, this program, when there is none)
+/// within the batch's time limit; its report, images and log go to `<out>/<folder>/`. A
+/// server that runs out of time or dies is dropped, and the next submission starts another.
 pub(crate) fn grade_one(
     exe: &Path,
     options: &BatchOptions,
     cache: Option<&Path>,
+    server: &mut Option<Server>,
     name: &str,
     path: &Path,
     folder: &str,
@@ -160,38 +257,48 @@ pub(crate) fn grade_one(
     let started = Instant::now();
     let dir = options.out.join(folder);
     let json = dir.join("report.json");
+    let log_path = dir.join("grader.log");
     let outcome = (|| {
         std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
         let _ = std::fs::remove_file(&json);
-        let stderr_path = dir.join("grader.log");
-        let stderr = std::fs::File::create(&stderr_path).map_err(|e| e.to_string())?;
-        let mut command = Command::new(exe);
-        command.arg(path).arg("--json").arg(&json).arg("--out").arg(dir.join("images"));
-        if let Some(cache) = cache {
-            command.arg("--cache").arg(cache);
+        let mut log = std::fs::File::create(&log_path).map_err(|e| e.to_string())?;
+        let request =
+            Request { id: request_id(), submission: path.to_owned(), json: json.clone(), images: dir.join("images") };
+        // A kept server may have died since its last submission: one new one is tried.
+        let mut sent = false;
+        for _ in 0..2 {
+            let running = match server {
+                Some(running) => running,
+                None => server.insert(Server::start(exe, options, cache)?),
+            };
+            if running.send(&request).is_ok() {
+                sent = true;
+                break;
+            }
+            *server = None;
         }
-        let mut child = command
-            .args(&options.child_args)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(stderr)
-            .spawn()
-            .map_err(|e| format!("cannot start the grader: {e}"))?;
-        loop {
-            match child.try_wait().map_err(|e| e.to_string())? {
-                Some(_) => break,
-                None if started.elapsed() > options.timeout => {
-                    let _ = child.kill();
-                    let _ = child.wait();
+        if !sent {
+            return Err("cannot send the submission to the grader".to_owned());
+        }
+        let done = request.done_line();
+        while let Some(running) = server.as_mut() {
+            match running.lines.recv_timeout(options.timeout.saturating_sub(started.elapsed())) {
+                Ok(line) if line == done => break,
+                Ok(line) => {
+                    let _ = writeln!(log, "{line}");
+                }
+                Err(RecvTimeoutError::Timeout) => {
+                    *server = None;
                     return Ok(Outcome::Timeout);
                 }
-                None => std::thread::sleep(Duration::from_millis(50)),
+                // The child ended (a crash): what it said is in the log.
+                Err(RecvTimeoutError::Disconnected) => *server = None,
             }
         }
         match std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<Report>(&t).ok()) {
             Some(report) => Ok(Outcome::Graded(Box::new(report))),
             None => {
-                let log = std::fs::read_to_string(&stderr_path).unwrap_or_default();
+                let log = std::fs::read_to_string(&log_path).unwrap_or_default();
                 let last = log.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("no report written");
                 Ok(Outcome::Failed(last.to_owned()))
             }

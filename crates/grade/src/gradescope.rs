@@ -39,7 +39,7 @@ pub fn run(exe: &Path, a: &Autograder) -> Result<serde_json::Value, FileError> {
         tasks: a.tasks.clone(),
         shard: None,
     };
-    let result = batch::grade_one(exe, &options, None, "submission", &submission, "graded");
+    let result = batch::grade_one(exe, &options, None, &mut None, "submission", &submission, "graded");
     let mut results = batch::gradescope(&result, &a.tasks);
     if !notes.is_empty() {
         let output = results["output"].as_str().unwrap_or_default().to_owned();

@@ -14,15 +14,15 @@ use shadelab_render::workspace_root;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-/// The program each submission is graded by: the grader itself, except for the folder named
-/// `loops-forever`, whose child never finishes on any machine (it sleeps for an hour), so the
-/// time limit is what ends it.
+/// The program each submission is graded by: the grader itself, with its requests passed
+/// through, except that the request for the folder named `loops-forever` is never passed on
+/// and the child sleeps for an hour, on any machine, so the time limit is what ends it.
 fn grader_that_hangs_on_loops_forever(dir: &std::path::Path) -> PathBuf {
     let script = dir.join("grade-or-hang");
     std::fs::write(
         &script,
         format!(
-            "#!/bin/sh\ncase \"$1\" in *loops-forever*) exec sleep 3600;; esac\nexec '{}' \"$@\"\n",
+            "#!/bin/sh\nwhile IFS= read -r line; do\n  case \"$line\" in *loops-forever*) exec sleep 3600;; esac\n  printf '%s\\n' \"$line\"\ndone | '{}' \"$@\"\n",
             env!("CARGO_BIN_EXE_shadelab-grade")
         ),
     )

@@ -24,7 +24,7 @@ struct Args {
     command: Option<Command>,
     /// The submission: a folder laid out like shaders/ (a folder per lab: shadow/light.wgsl,
     /// shadow/shadow.wgsl, envmap/envmap.wgsl, normalmap/normalmap.wgsl).
-    #[arg(required_unless_present = "batch", conflicts_with = "batch")]
+    #[arg(required_unless_present_any = ["batch", "serve"], conflicts_with_all = ["batch", "serve"])]
     submission: Option<PathBuf>,
     /// Grade every folder ROOT/<student>/ (each in its own process, with a time limit) and
     /// write summary.csv, Gradescope results.json files and an HTML report to --out.
@@ -63,6 +63,10 @@ struct Args {
     /// verdicts hold across backends.
     #[arg(long, value_name = "BACKEND")]
     reference_backend: Option<String>,
+    /// Batch mode's child: grade the requests read from standard input, one JSON line each,
+    /// with one grader (see `batch::Server`).
+    #[arg(long, hide = true, conflicts_with = "batch")]
+    serve: bool,
 }
 
 fn main() -> ExitCode {
@@ -182,25 +186,11 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
     if let Some(batch) = &args.batch {
         return run_batch(batch, &args);
     }
-    let root = args.root.clone().unwrap_or_else(workspace_root);
+    if args.serve {
+        return serve(&args);
+    }
     let submission = Submission::open(args.submission.as_deref().expect("clap requires a submission"))?;
-    let gpu = Gpu::headless()?;
-    let mut grader = Grader::new(&gpu, &root)?;
-    if let Some(cache) = args.cache {
-        grader = grader.with_cache_dir(cache);
-    }
-    if let Some(name) = &args.reference_backend {
-        let backends = wgpu::Backends::from_comma_list(name);
-        if backends.is_empty() {
-            return Err(format!("unknown backend `{name}` (known: vulkan, gl, metal, dx12)").into());
-        }
-        let reference = Gpu::on(backends).map_err(|e| format!("the reference backend: {e}"))?;
-        grader = grader.with_reference_gpu(&reference);
-    }
-    let known: Vec<&str> = grader.tasks().iter().map(|t| t.task.id.as_str()).collect();
-    if let Some(unknown) = args.tasks.iter().find(|t| !known.contains(&t.as_str())) {
-        return Err(format!("unknown task `{unknown}` (known: {})", known.join(", ")).into());
-    }
+    let mut grader = grader(&args)?;
     let options = GradeOptions {
         hidden: !args.public,
         only: args.tasks.clone(),
@@ -215,6 +205,57 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
         std::fs::write(path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(if report.all_passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+/// `--serve`: one grader for every request on standard input. A request that cannot be
+/// graded says why on standard error; every request ends with its done line there.
+fn serve(args: &Args) -> Result<ExitCode, Failure> {
+    let mut grader = grader(args)?;
+    for line in std::io::stdin().lines() {
+        let request: batch::Request = serde_json::from_str(&line?)?;
+        let graded = (|| -> Result<(), Failure> {
+            let submission = Submission::open(&request.submission)?;
+            let options = GradeOptions {
+                hidden: !args.public,
+                only: args.tasks.clone(),
+                out: Some(request.images.clone()),
+                skip_hints: false,
+                skip_combined: false,
+            };
+            let report = grader.grade(&submission, &options);
+            let json = serde_json::to_string_pretty(&report)?;
+            std::fs::write(&request.json, json).map_err(|e| format!("cannot write {}: {e}", request.json.display()))?;
+            Ok(())
+        })();
+        if let Err(e) = graded {
+            eprintln!("error: {e}");
+        }
+        eprintln!("{}", request.done_line());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The grader the arguments describe: its root, cache, reference backend and tasks.
+fn grader(args: &Args) -> Result<Grader, Failure> {
+    let root = args.root.clone().unwrap_or_else(workspace_root);
+    let gpu = Gpu::headless()?;
+    let mut grader = Grader::new(&gpu, &root)?;
+    if let Some(cache) = &args.cache {
+        grader = grader.with_cache_dir(cache.clone());
+    }
+    if let Some(name) = &args.reference_backend {
+        let backends = wgpu::Backends::from_comma_list(name);
+        if backends.is_empty() {
+            return Err(format!("unknown backend `{name}` (known: vulkan, gl, metal, dx12)").into());
+        }
+        let reference = Gpu::on(backends).map_err(|e| format!("the reference backend: {e}"))?;
+        grader = grader.with_reference_gpu(&reference);
+    }
+    let known: Vec<&str> = grader.tasks().iter().map(|t| t.task.id.as_str()).collect();
+    if let Some(unknown) = args.tasks.iter().find(|t| !known.contains(&t.as_str())) {
+        return Err(format!("unknown task `{unknown}` (known: {})", known.join(", ")).into());
+    }
+    Ok(grader)
 }
 
 /// How the tasks a run grades (`only`, or all) are scored, hidden views counted or not.
