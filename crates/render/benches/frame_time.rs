@@ -1,4 +1,4 @@
-//! Frame time of the shadow lab and shader reload time, printed as a table.
+//! Frame time of every lab and shader reload time, printed as tables.
 //!
 //! `cargo bench -p shadelab-render --bench frame_time`. Frame time is render + readback of
 //! one frame at t = 2 s with the reference shaders (median and 95th percentile of 20 frames
@@ -55,6 +55,37 @@ fn main() {
                     format!("{size}x{size}"),
                     msaa.samples(),
                     if pcf { "3x3" } else { "off" },
+                    ms(percentile(&mut total, 0.5)),
+                    ms(percentile(&mut total, 0.95)),
+                    ms(percentile(&mut render, 0.5)),
+                );
+            }
+        }
+    }
+
+    for name in ["envmap", "filtering", "normalmap"] {
+        let scene = Scene::load(&root.join("tasks/scenes").join(format!("{name}.json"))).unwrap();
+        let mut renderer = Renderer::new(&gpu, scene.clone(), &root.join("assets")).unwrap();
+        renderer.load_shaders(&root.join("solutions")).unwrap();
+        println!("\n{name} lab, reference shaders, the scene's filtering, t = 2 s");
+        println!("{:>10} {:>5} {:>12} {:>10} {:>14}", "size", "msaa", "median ms", "p95 ms", "render-only ms");
+        for size in [512, 1024] {
+            for msaa in [Msaa::Off, Msaa::X4] {
+                let mut request = RenderRequest::new(&scene, size, size, 2.0);
+                request.msaa = msaa;
+                let (mut total, mut render) = (Vec::new(), Vec::new());
+                for i in 0..WARMUP + FRAMES {
+                    let t = Instant::now();
+                    let frame = renderer.render(&request).unwrap();
+                    if i >= WARMUP {
+                        total.push(t.elapsed());
+                        render.push(frame.timings.render);
+                    }
+                }
+                println!(
+                    "{:>10} {:>5} {:>12} {:>10} {:>14}",
+                    format!("{size}x{size}"),
+                    msaa.samples(),
                     ms(percentile(&mut total, 0.5)),
                     ms(percentile(&mut total, 0.95)),
                     ms(percentile(&mut render, 0.5)),

@@ -114,14 +114,15 @@ pub struct Subresource {
 }
 
 /// Copies one level of one layer of a single-sampled texture (or its depth aspect) to the
-/// CPU, rows unpadded.
-fn read_texture(
+/// CPU and hands `row` each row of texels, top first, straight from the mapped buffer.
+fn read_texture_rows(
     gpu: &Gpu,
     texture: &wgpu::Texture,
     at: Subresource,
     aspect: wgpu::TextureAspect,
     bytes_per_texel: u32,
-) -> Result<Vec<u8>, ReadbackError> {
+    mut row_texels: impl FnMut(u32, &[u8]),
+) -> Result<(), ReadbackError> {
     let (width, height) = ((texture.width() >> at.level).max(1), (texture.height() >> at.level).max(1));
     let row = width * bytes_per_texel;
     let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -159,23 +160,45 @@ fn read_texture(
     gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| ReadbackError::Map(e.to_string()))?;
     receiver.recv().map_err(|e| ReadbackError::Map(e.to_string()))?.map_err(|e| ReadbackError::Map(e.to_string()))?;
     let data = slice.get_mapped_range().map_err(|e| ReadbackError::Map(e.to_string()))?;
-    let mut out = Vec::with_capacity((row * height) as usize);
     for r in 0..height {
         let start = (r * padded) as usize;
-        out.extend_from_slice(&data[start..start + row as usize]);
+        row_texels(r, &data[start..start + row as usize]);
     }
     drop(data);
     buffer.unmap();
+    Ok(())
+}
+
+/// [`read_texture_rows`] into one buffer, rows unpadded.
+fn read_texture(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    at: Subresource,
+    aspect: wgpu::TextureAspect,
+    bytes_per_texel: u32,
+) -> Result<Vec<u8>, ReadbackError> {
+    let mut out = Vec::new();
+    read_texture_rows(gpu, texture, at, aspect, bytes_per_texel, |_, row| out.extend_from_slice(row))?;
     Ok(out)
 }
 
-/// RGBA as f32 from an `Rgba16Float` texture.
+/// RGBA as f32 from an `Rgba16Float` texture. Converted a slice at a time (with the CPU's
+/// half-float instructions where it has them): per value, the conversion cost as much as the
+/// copy from the GPU.
 pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<[f32; 4]>, ReadbackError> {
-    let bytes = read_texture(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8)?;
-    Ok(bytes
-        .chunks_exact(8)
-        .map(|px| std::array::from_fn(|c| half::f16::from_le_bytes([px[2 * c], px[2 * c + 1]]).to_f32()))
-        .collect())
+    use half::slice::{HalfBitsSliceExt as _, HalfFloatSliceExt as _};
+    let width = texture.width() as usize;
+    let mut pixels = vec![[0.0f32; 4]; width * texture.height() as usize];
+    let mut bits = vec![0u16; width * 4];
+    read_texture_rows(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8, |r, row| {
+        // Little-endian half floats; copied out, since a mapped row need not be 2-aligned.
+        for (b, pair) in bits.iter_mut().zip(row.chunks_exact(2)) {
+            *b = u16::from_le_bytes([pair[0], pair[1]]);
+        }
+        let out = &mut pixels[r as usize * width..(r as usize + 1) * width];
+        bits.reinterpret_cast::<half::f16>().convert_to_f32_slice(bytemuck::cast_slice_mut(out));
+    })?;
+    Ok(pixels)
 }
 
 /// Depth values from a `Depth32Float` texture.

@@ -1,9 +1,11 @@
 //! The pictures a lab can show. On its own, below the lab descriptions (which list their
 //! views) and the requests (which ask for one).
 
-/// What to show (`shadelab-render --view`, in kebab case: `final`, `depth-map`, ...).
+/// What to show (`shadelab-render --view final|depth_map|shadow_term|direction`): spelt as the
+/// manifests' outputs and the reports spell them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
 pub enum View {
     /// The lit scene from the camera.
     #[default]

@@ -91,7 +91,7 @@ fn plan_prints_the_golden_plans() {
     let o = run(&["--plan"], &[]);
     assert!(o.status.success());
     assert_eq!(String::from_utf8_lossy(&o.stdout), golden("shadow-final"));
-    let o = run(&["--plan", "--view", "depth-map"], &[]);
+    let o = run(&["--plan", "--view", "depth_map"], &[]);
     assert_eq!(String::from_utf8_lossy(&o.stdout), golden("shadow-depth-map"));
     let o = run(&["--plan", "--scene", "envmap", "--mipmaps", "true", "--anisotropy", "16"], &[]);
     assert_eq!(String::from_utf8_lossy(&o.stdout), golden("envmap-mipmaps"));
