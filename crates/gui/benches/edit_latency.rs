@@ -2,9 +2,10 @@
 //! workbench's own path (file watcher → render worker reload → render), 50 edits at 480x360
 //! and at 800x600, each size alone and with the workbench's live-status grading running on
 //! its second worker (started after each frame, as the workbench starts it, so the next save
-//! lands while it grades). Prints the median and p95 and where the time goes: the watcher
-//! (quiet time and settle check), the compile, the render; and when the FLIP difference
-//! follows.
+//! lands while it grades). Every edit is a text never compiled before, as a student's is.
+//! Prints the median and p95 and where the time goes: the watcher (quiet time and settle
+//! check), the compile (naga and pipeline creation), the render (lavapipe compiles the new
+//! shaders to machine code at their first draw); and when the FLIP difference follows.
 //!
 //! `cargo bench -p shadelab --bench edit_latency`.
 
@@ -79,12 +80,17 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
     // Every run edits the reference's file afresh.
     let file = dir.join("shadow/shadow.wgsl");
     let original = std::fs::read_to_string(root.join("solutions/shadow/shadow.wgsl")).unwrap();
+    let nonce = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_nanos() % 1_000_000_007
+        + u128::from(size[0])
+        + u128::from(grading);
     let mut samples = Vec::new();
     for edit in 1..=EDITS {
-        // A change that reaches the pixels: the ambient term scaled a little differently.
+        // A change every pixel shows: the ambient term half as strong again, a little
+        // differently each time, in a text no earlier run wrote (Mesa keeps compiled shaders
+        // on disk by their text; a student's edit is always new to it).
         let text = original.replacen(
             "return ambient + shadow_coeff",
-            &format!("return ambient * {:.5} + shadow_coeff", 1.0 + (edit + size[0] as usize) as f64 * 0.0001),
+            &format!("return ambient * {:.5} + shadow_coeff * {nonce}.0 / {nonce}.0", 1.5 + edit as f64 * 0.0001),
             1,
         );
         let started = Instant::now();

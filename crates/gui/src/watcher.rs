@@ -11,15 +11,15 @@ use std::time::Duration;
 /// Quiet time after the last event before the content is read: an editor's save (truncate
 /// and write, or write a temporary file and rename it) raises its events within a few
 /// milliseconds, and every millisecond here is one the student waits for the picture.
-pub const DEBOUNCE: Duration = Duration::from_millis(30);
+pub const DEBOUNCE: Duration = Duration::from_millis(20);
 
 /// How long the content must stay the same after the quiet time: a file written in pieces
 /// with pauses (an editor flushing a large buffer, a slow disk) is still changing, and is not
 /// reloaded half-written; its next write raises the next event.
-pub const SETTLE: Duration = Duration::from_millis(10);
+pub const SETTLE: Duration = Duration::from_millis(8);
 
 /// How often the debouncer looks for a quiet time.
-const TICK: Duration = Duration::from_millis(5);
+const TICK: Duration = Duration::from_millis(4);
 
 pub type Watcher = Debouncer<notify_debouncer_full::notify::RecommendedWatcher, RecommendedCache>;
 
