@@ -38,6 +38,10 @@ fn main() {
             run(&root, &dir, size, grading);
         }
     }
+    println!("\ncamera moving (the next frame asked for as each arrives, as the workbench does while dragging):");
+    for size in [[480, 360], [800, 600]] {
+        drag(&root, size);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -136,5 +140,48 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
         part(|s| s.compile, 0.5),
         part(|s| s.render, 0.5),
         part(|s| s.difference, 0.5),
+    );
+}
+
+/// Frames per second through the worker while the camera moves: both pictures rendered each
+/// frame (the reference's changes too), 4x MSAA, the difference skipped while frames follow.
+fn drag(root: &Path, size: [u32; 2]) {
+    const FRAMES: u64 = 60;
+    let scene_path = root.join("tasks/scenes/shadow.json");
+    let scene = Scene::load(&scene_path).unwrap();
+    let worker = Worker::spawn(root.to_owned(), || {});
+    worker.send(Command::Load(root.join("solutions")));
+    let job = |id: u64| {
+        let mut request = RenderRequest::new(&scene, size[0], size[1], 2.0);
+        let mut camera = scene.camera.clone();
+        let angle = id as f64 * 0.01;
+        let [x, y, z] = camera.position;
+        camera.position = [x * angle.cos() - z * angle.sin(), y, x * angle.sin() + z * angle.cos()];
+        request.camera = Some(camera);
+        Job { id, scene_path: scene_path.clone(), request }
+    };
+    let frame = |id: u64| {
+        worker.send(Command::Render(job(id)));
+        loop {
+            match worker.events.recv_timeout(Duration::from_secs(60)) {
+                Ok(Event::Frame(f)) if f.job == id => return,
+                Ok(Event::Failed(e)) => panic!("{e}"),
+                Ok(_) => {}
+                Err(_) => panic!("no frame"),
+            }
+        }
+    };
+    frame(0);
+    let started = Instant::now();
+    for id in 1..=FRAMES {
+        frame(id);
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    println!(
+        "  {}x{}, 4x MSAA: {:.1} frames per second ({:.1} ms a frame)",
+        size[0],
+        size[1],
+        FRAMES as f64 / seconds,
+        seconds * 1e3 / FRAMES as f64
     );
 }

@@ -174,6 +174,11 @@ impl CommandSender {
     }
 }
 
+/// How long after a frame the worker waits for the UI's next request before it computes the
+/// frame's difference: the UI asks for the next frame as soon as one arrives while the
+/// camera moves.
+const FOLLOW_UP: Duration = Duration::from_millis(40);
+
 /// Whose shaders a renderer draws with.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum Role {
@@ -200,7 +205,9 @@ impl State {
     }
 
     fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
-        while let Ok(first) = inbox.recv() {
+        // A command that arrived while a difference was pending, taken first next time.
+        let mut next = None;
+        while let Some(first) = next.take().or_else(|| inbox.recv().ok()) {
             // Only the newest render request matters; loads and checks run in order.
             let mut latest_job = None;
             let mut latest_lab_check = None;
@@ -224,12 +231,21 @@ impl State {
                     Ok(images) => {
                         let (reference, student) = (images.reference.clone(), images.student.clone());
                         send(Event::Frame(Box::new(images)));
-                        let difference = shadelab_grade::metric::flip_pictures(&reference, &student);
-                        send(Event::Difference(Box::new(Difference {
-                            job: job.id,
-                            flip_mean: difference.mean(),
-                            heat_map: image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8(),
-                        })));
+                        // While the camera moves, the next frame's request follows at once and
+                        // this difference would be stale before it was done: it is skipped,
+                        // and the frames come as fast as they render.
+                        match inbox.recv_timeout(FOLLOW_UP) {
+                            Ok(Command::Render(newer)) => next = Some(Command::Render(newer)),
+                            other => {
+                                next = other.ok();
+                                let difference = shadelab_grade::metric::flip_pictures(&reference, &student);
+                                send(Event::Difference(Box::new(Difference {
+                                    job: job.id,
+                                    flip_mean: difference.mean(),
+                                    heat_map: image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8(),
+                                })));
+                            }
+                        }
                     }
                     Err(e) => send(Event::Failed(e)),
                 }
