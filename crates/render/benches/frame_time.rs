@@ -21,6 +21,26 @@ fn ms(d: Duration) -> String {
     format!("{:.1}", d.as_secs_f64() * 1e3)
 }
 
+/// `request` rendered after the warm-up frames: the whole frame's median and p95, and the
+/// median of the render alone, as table columns.
+fn measure(renderer: &mut Renderer, request: &RenderRequest) -> String {
+    let (mut total, mut render) = (Vec::new(), Vec::new());
+    for i in 0..WARMUP + FRAMES {
+        let t = Instant::now();
+        let frame = renderer.render(request).unwrap();
+        if i >= WARMUP {
+            total.push(t.elapsed());
+            render.push(frame.timings.render);
+        }
+    }
+    format!(
+        "{:>12} {:>10} {:>14}",
+        ms(percentile(&mut total, 0.5)),
+        ms(percentile(&mut total, 0.95)),
+        ms(percentile(&mut render, 0.5))
+    )
+}
+
 fn main() {
     let root = workspace_root();
     let started = Instant::now();
@@ -40,24 +60,12 @@ fn main() {
                 let mut request = RenderRequest::new(&scene, size, size, 2.0);
                 request.msaa = msaa;
                 request.pcf = Some(pcf);
-                let mut total = Vec::new();
-                let mut render = Vec::new();
-                for i in 0..WARMUP + FRAMES {
-                    let t = Instant::now();
-                    let frame = renderer.render(&request).unwrap();
-                    if i >= WARMUP {
-                        total.push(t.elapsed());
-                        render.push(frame.timings.render);
-                    }
-                }
+                let pcf = if pcf { "3x3" } else { "off" };
                 println!(
-                    "{:>10} {:>5} {:>5} {:>12} {:>10} {:>14}",
+                    "{:>10} {:>5} {pcf:>5} {}",
                     format!("{size}x{size}"),
                     msaa.samples(),
-                    if pcf { "3x3" } else { "off" },
-                    ms(percentile(&mut total, 0.5)),
-                    ms(percentile(&mut total, 0.95)),
-                    ms(percentile(&mut render, 0.5)),
+                    measure(&mut renderer, &request)
                 );
             }
         }
@@ -73,23 +81,7 @@ fn main() {
             for msaa in [Msaa::Off, Msaa::X4] {
                 let mut request = RenderRequest::new(&scene, size, size, 2.0);
                 request.msaa = msaa;
-                let (mut total, mut render) = (Vec::new(), Vec::new());
-                for i in 0..WARMUP + FRAMES {
-                    let t = Instant::now();
-                    let frame = renderer.render(&request).unwrap();
-                    if i >= WARMUP {
-                        total.push(t.elapsed());
-                        render.push(frame.timings.render);
-                    }
-                }
-                println!(
-                    "{:>10} {:>5} {:>12} {:>10} {:>14}",
-                    format!("{size}x{size}"),
-                    msaa.samples(),
-                    ms(percentile(&mut total, 0.5)),
-                    ms(percentile(&mut total, 0.95)),
-                    ms(percentile(&mut render, 0.5)),
-                );
+                println!("{:>10} {:>5} {}", format!("{size}x{size}"), msaa.samples(), measure(&mut renderer, &request));
             }
         }
     }
