@@ -83,8 +83,10 @@ pub fn write(root: &Path, out: &Path) -> Result<Written, BundleError> {
 /// views' entry points), at the paths the handout's comments and the diagnostics name, so that
 /// a student can read what `Camera` or `Light` holds.
 fn write_framework(out: &Path) -> Result<(), FileError> {
+    let mut written = BTreeSet::new();
     for lab in shadelab_render::Lab::ALL {
-        for file in lab.framework_files() {
+        // Labs share some (the types): each is written once.
+        for file in lab.framework_files().into_iter().filter(|f| written.insert(f.path.clone())) {
             let path = out.join(&file.path);
             if let Some(dir) = path.parent() {
                 std::fs::create_dir_all(dir).map_err(FileError::at(dir))?;

@@ -241,11 +241,13 @@ fn default_size() -> [u32; 2] {
     [256, 192]
 }
 
-fn one_point() -> f64 {
+/// A task's points when its manifest (or an older report) gives none.
+pub(crate) fn one_point() -> f64 {
     1.0
 }
 
-fn yes() -> bool {
+/// Partial credit when the manifest (or an older report) does not say.
+pub(crate) fn yes() -> bool {
     true
 }
 

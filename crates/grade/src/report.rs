@@ -20,12 +20,12 @@ pub struct TaskReport {
     pub id: String,
     pub title: String,
     /// What the task is worth, and whether beyond the assignment's maximum.
-    #[serde(default = "one_point")]
+    #[serde(default = "crate::manifest::one_point")]
     pub points: f64,
     #[serde(default)]
     pub extra_credit: bool,
     /// Whether a share of the points is earned when only some views pass.
-    #[serde(default = "yes")]
+    #[serde(default = "crate::manifest::yes")]
     pub partial_credit: bool,
     /// Every view of the task's isolated render matches the reference.
     pub passed: bool,
@@ -90,14 +90,6 @@ impl Verdict {
             Verdict::Error => "error",
         }
     }
-}
-
-fn one_point() -> f64 {
-    1.0
-}
-
-fn yes() -> bool {
-    true
 }
 
 impl TaskReport {
