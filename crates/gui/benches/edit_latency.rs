@@ -10,7 +10,7 @@
 //! `cargo bench -p shadelab --bench edit_latency`.
 
 use shadelab::watcher;
-use shadelab::worker::{Command, Event, Job, Worker};
+use shadelab::worker::{Command, Event, Job, Shown, Worker};
 use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -40,7 +40,9 @@ fn main() {
     }
     println!("\ncamera moving (the next frame asked for as each arrives, as the workbench does while dragging):");
     for size in [[480, 360], [800, 600]] {
-        drag(&root, size);
+        for shown in [Shown::Both, Shown::Student] {
+            drag(&root, size, shown);
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -62,8 +64,12 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
     let sender = worker.sender();
     let watched = dir.to_owned();
     let _watcher = watcher::watch(dir, move || sender.send(Command::Load(watched.clone()))).unwrap();
-    let job =
-        |id| Job { id, scene_path: scene_path.clone(), request: RenderRequest::new(&scene, size[0], size[1], 2.0) };
+    let job = |id| Job {
+        id,
+        scene_path: scene_path.clone(),
+        request: RenderRequest::new(&scene, size[0], size[1], 2.0),
+        shown: Shown::Both,
+    };
     let wait = |what: &str, accept: &mut dyn FnMut(&Event) -> bool| loop {
         match worker.events.recv_timeout(Duration::from_secs(60)) {
             Ok(e) if accept(&e) => return Instant::now(),
@@ -143,9 +149,10 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
     );
 }
 
-/// Frames per second through the worker while the camera moves: both pictures rendered each
-/// frame (the reference's changes too), 4x MSAA, the difference skipped while frames follow.
-fn drag(root: &Path, size: [u32; 2]) {
+/// Frames per second through the worker while the camera moves, 4x MSAA: the pictures a
+/// compare mode shows rendered each frame (both: side by side, wipe and difference; the
+/// student's: "yours"), the rest of the pair and the difference left while frames follow.
+fn drag(root: &Path, size: [u32; 2], shown: Shown) {
     const FRAMES: u64 = 60;
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
@@ -158,7 +165,7 @@ fn drag(root: &Path, size: [u32; 2]) {
         let [x, y, z] = camera.position;
         camera.position = [x * angle.cos() - z * angle.sin(), y, x * angle.sin() + z * angle.cos()];
         request.camera = Some(camera);
-        Job { id, scene_path: scene_path.clone(), request }
+        Job { id, scene_path: scene_path.clone(), request, shown }
     };
     let frame = |id: u64| {
         worker.send(Command::Render(job(id)));
@@ -178,9 +185,10 @@ fn drag(root: &Path, size: [u32; 2]) {
     }
     let seconds = started.elapsed().as_secs_f64();
     println!(
-        "  {}x{}, 4x MSAA: {:.1} frames per second ({:.1} ms a frame)",
+        "  {}x{}, 4x MSAA, {:<13} {:.1} frames per second ({:.1} ms a frame)",
         size[0],
         size[1],
+        format!("{shown:?}:"),
         FRAMES as f64 / seconds,
         seconds * 1e3 / FRAMES as f64
     );

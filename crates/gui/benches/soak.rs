@@ -8,7 +8,7 @@
 //! `cargo bench -p shadelab --bench soak`.
 
 use shadelab::watcher;
-use shadelab::worker::{Command, Event, Job, Worker};
+use shadelab::worker::{Command, Event, Job, Shown, Worker};
 use shadelab_render::{RenderRequest, Scene, workspace_root};
 use shadelab_rng::Rng;
 use std::time::{Duration, Instant};
@@ -38,7 +38,12 @@ fn main() {
     let sender = worker.sender();
     let watched = dir.clone();
     let _watcher = watcher::watch(&dir, move || sender.send(Command::Load(watched.clone()))).unwrap();
-    let job = |id| Job { id, scene_path: scene_path.clone(), request: RenderRequest::new(&scene, 480, 360, 2.0) };
+    let job = |id| Job {
+        id,
+        scene_path: scene_path.clone(),
+        request: RenderRequest::new(&scene, 480, 360, 2.0),
+        shown: Shown::Both,
+    };
     let next = |what: &str| match worker.events.recv_timeout(Duration::from_secs(60)) {
         Ok(e) => e,
         Err(_) => panic!("no answer to {what}"),

@@ -150,7 +150,9 @@ impl Workbench {
     fn controls(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             for mode in CompareMode::ALL {
-                ui.selectable_value(&mut self.compare, mode, mode.label());
+                if ui.selectable_label(self.compare == mode, mode.label()).clicked() {
+                    self.set_compare(mode);
+                }
             }
             ui.separator();
             if ui.button(if self.playing { "Pause" } else { "Play" }).clicked() {

@@ -4,7 +4,7 @@
 
 use crate::camera::FlyCamera;
 use crate::watcher::{self, Watcher};
-use crate::worker::{Activity, Command, Event, Images, Job, Worker};
+use crate::worker::{Activity, Command, Event, Images, Job, Shown, Worker};
 use egui::{TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_grade::report::{TaskReport, Verdict};
@@ -44,6 +44,15 @@ impl CompareMode {
         CompareMode::Wipe,
         CompareMode::Difference,
     ];
+
+    /// The pictures this mode puts on screen.
+    pub fn shown(self) -> Shown {
+        match self {
+            CompareMode::Student => Shown::Student,
+            CompareMode::Reference => Shown::Reference,
+            CompareMode::SideBySide | CompareMode::Wipe | CompareMode::Difference => Shown::Both,
+        }
+    }
 
     pub fn label(self) -> &'static str {
         match self {
@@ -93,7 +102,7 @@ pub struct Workbench {
     pub(crate) options: Options,
     pub(crate) tasks: Vec<LoadedTask>,
     pub(crate) selected: usize,
-    pub compare: CompareMode,
+    pub(crate) compare: CompareMode,
     pub(crate) wipe: f32,
     pub time: f64,
     pub playing: bool,
@@ -231,14 +240,29 @@ impl Workbench {
         self.last_frame.as_ref().map(|f| f.job)
     }
 
-    /// The student's picture as last shown.
+    /// The student's picture of the last frame (none while the camera moves in the
+    /// reference's view).
     pub fn student_image(&self) -> Option<&image::RgbaImage> {
-        self.last_frame.as_ref().map(|f| &f.student)
+        self.last_frame.as_ref().and_then(|f| f.student.as_ref())
     }
 
-    /// The reference's picture as last shown.
+    /// The reference's picture of the last frame (none while the camera moves in the
+    /// student's view).
     pub fn reference_image(&self) -> Option<&image::RgbaImage> {
-        self.last_frame.as_ref().map(|f| &f.reference)
+        self.last_frame.as_ref().and_then(|f| f.reference.as_ref())
+    }
+
+    pub fn compare(&self) -> CompareMode {
+        self.compare
+    }
+
+    /// Shows `mode`; renders again when the last frame lacks a picture it shows.
+    pub fn set_compare(&mut self, mode: CompareMode) {
+        self.compare = mode;
+        let shown = mode.shown();
+        let lacking = (shown != Shown::Reference && self.student_image().is_none())
+            || (shown != Shown::Student && self.reference_image().is_none());
+        self.dirty |= lacking;
     }
 
     pub fn task(&self) -> &LoadedTask {
@@ -320,6 +344,7 @@ impl Workbench {
             id: self.job_id,
             scene_path: self.options.root.join("tasks").join(&self.task().task.scene),
             request: self.request(size),
+            shown: self.compare.shown(),
         };
         self.worker.send(Command::Render(job));
         self.in_flight = true;
@@ -380,19 +405,16 @@ impl Workbench {
                         let size = [image.width() as usize, image.height() as usize];
                         egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw())
                     };
-                    let (student, reference) = (picture(&images.student), picture(&images.reference));
-                    match &mut self.textures {
-                        Some([s, r, _]) => {
-                            s.set(student, TextureOptions::LINEAR);
-                            r.set(reference, TextureOptions::LINEAR);
-                        }
-                        None => {
-                            // The difference follows; until then it is blank.
-                            let blank = egui::ColorImage::filled(student.size, egui::Color32::BLACK);
-                            self.textures = Some(
-                                [("student", student), ("reference", reference), ("diff", blank)]
-                                    .map(|(name, image)| ctx.load_texture(name, image, TextureOptions::LINEAR)),
-                            );
+                    let [student, reference] = [&images.student, &images.reference].map(|p| p.as_ref().map(picture));
+                    let textures = self.textures.get_or_insert_with(|| {
+                        // Until a picture arrives, it is blank (the difference follows its pair).
+                        let blank = egui::ColorImage::filled([1, 1], egui::Color32::BLACK);
+                        ["student", "reference", "diff"]
+                            .map(|name| ctx.load_texture(name, blank.clone(), TextureOptions::LINEAR))
+                    });
+                    for (texture, picture) in textures.iter_mut().zip([student, reference]) {
+                        if let Some(picture) = picture {
+                            texture.set(picture, TextureOptions::LINEAR);
                         }
                     }
                     self.last_frame = Some(*images);

@@ -25,6 +25,27 @@ pub struct Job {
     /// Scene file; renderers are kept per scene.
     pub scene_path: PathBuf,
     pub request: RenderRequest,
+    /// The pictures the view shows: rendered first. The rest of the pair follows once no
+    /// newer job comes (the camera rests), so a moving camera pays only for what is on screen.
+    pub shown: Shown,
+}
+
+/// Which of a job's pictures the compare mode shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shown {
+    Student,
+    Reference,
+    Both,
+}
+
+impl Shown {
+    fn student(self) -> bool {
+        self != Shown::Reference
+    }
+
+    fn reference(self) -> bool {
+        self != Shown::Student
+    }
 }
 
 pub enum Command {
@@ -43,15 +64,17 @@ pub enum Command {
     },
 }
 
+/// A job's pictures: those it shows, or the whole pair once the camera rests.
+#[derive(Clone)]
 pub struct Images {
     pub job: u64,
-    pub student: image::RgbaImage,
-    pub reference: image::RgbaImage,
+    pub student: Option<image::RgbaImage>,
+    pub reference: Option<image::RgbaImage>,
     pub student_time: Duration,
 }
 
-/// How a job's student picture differs from the reference's. Sent after the pictures, which
-/// are what a student waits for after a save; FLIP takes about as long as a render.
+/// How a job's student picture differs from the reference's. Sent after the whole pair; the
+/// pictures are what a student waits for after a save, and FLIP takes about as long as a render.
 pub struct Difference {
     pub job: u64,
     /// FLIP heat map of student vs reference.
@@ -63,6 +86,8 @@ pub enum Event {
     /// The student's shaders compiled (how long read + check + pipelines took), or not: then
     /// the last good ones keep rendering.
     Loaded(Result<Duration, Vec<Diagnostic>>),
+    /// A job's shown pictures; when that was not the whole pair, a second `Frame` of the same
+    /// job brings the pair once the camera rests.
     Frame(Box<Images>),
     Difference(Box<Difference>),
     Checked(Result<Box<TaskReport>, String>),
@@ -227,23 +252,17 @@ impl State {
                 }
             }
             if let Some(job) = latest_job {
-                match self.on_device(Activity::Rendering, send, |s| s.render(&job)) {
-                    Ok(images) => {
-                        let (reference, student) = (images.reference.clone(), images.student.clone());
-                        send(Event::Frame(Box::new(images)));
-                        // While the camera moves, the next frame's request follows at once and
-                        // this difference would be stale before it was done: it is skipped,
-                        // and the frames come as fast as they render.
+                match self.on_device(Activity::Rendering, send, |s| s.render(&job, job.shown)) {
+                    Ok(shown) => {
+                        send(Event::Frame(Box::new(shown.clone())));
+                        // While the camera moves, the next frame's request follows at once:
+                        // the rest of the pair and the difference would be stale before they
+                        // were done, so they wait, and the frames come as fast as they render.
                         match inbox.recv_timeout(FOLLOW_UP) {
                             Ok(Command::Render(newer)) => next = Some(Command::Render(newer)),
                             other => {
                                 next = other.ok();
-                                let difference = shadelab_grade::metric::flip_pictures(&reference, &student);
-                                send(Event::Difference(Box::new(Difference {
-                                    job: job.id,
-                                    flip_mean: difference.mean(),
-                                    heat_map: image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8(),
-                                })));
+                                self.finish_pair(&job, shown, send);
                             }
                         }
                     }
@@ -352,24 +371,66 @@ impl State {
         Ok(picture)
     }
 
-    fn render(&mut self, job: &Job) -> Result<Images, String> {
-        let reference_image = self.reference_picture(job)?;
-        let student = self.renderer(&job.scene_path, Role::Student)?;
-        let (student_image, student_time) = match student.render(&job.request) {
-            Ok(frame) => (frame.image.to_rgba8(), frame.timings.render),
-            // The device is gone: `on_device` replaces it and renders again.
-            Err(e) if self.renderers.gpu().lost().is_some() => return Err(e.to_string()),
-            // No good shaders yet: show a neutral grey so the compare views still line up.
-            Err(_) => (
-                image::RgbaImage::from_pixel(
-                    reference_image.width(),
-                    reference_image.height(),
-                    image::Rgba([60, 60, 60, 255]),
-                ),
-                Duration::ZERO,
-            ),
+    /// The pictures of `job` that `which` names.
+    fn render(&mut self, job: &Job, which: Shown) -> Result<Images, String> {
+        let reference = if which.reference() { Some(self.reference_picture(job)?) } else { None };
+        let (student, student_time) = if which.student() {
+            let (picture, time) = self.student_picture(job)?;
+            (Some(picture), time)
+        } else {
+            (None, Duration::ZERO)
         };
-        Ok(Images { job: job.id, student: student_image, reference: reference_image, student_time })
+        Ok(Images { job: job.id, student, reference, student_time })
+    }
+
+    /// Renders what `shown` lacks of the pair, sends the pair when it was not whole, then
+    /// the pair's difference.
+    fn finish_pair(&mut self, job: &Job, shown: Images, send: &dyn Fn(Event)) {
+        let pair = match (shown.student, shown.reference) {
+            (Some(student), Some(reference)) => Some((student, reference)),
+            (student, reference) => {
+                let missing = if student.is_none() { Shown::Student } else { Shown::Reference };
+                match self.on_device(Activity::Rendering, send, |s| s.render(job, missing)) {
+                    Ok(rest) => {
+                        let pair = Images {
+                            job: job.id,
+                            student: student.or(rest.student),
+                            reference: reference.or(rest.reference),
+                            student_time: shown.student_time.max(rest.student_time),
+                        };
+                        send(Event::Frame(Box::new(pair.clone())));
+                        pair.student.zip(pair.reference)
+                    }
+                    Err(e) => {
+                        send(Event::Failed(e));
+                        None
+                    }
+                }
+            }
+        };
+        if let Some((student, reference)) = pair {
+            let difference = shadelab_grade::metric::flip_pictures(&reference, &student);
+            send(Event::Difference(Box::new(Difference {
+                job: job.id,
+                flip_mean: difference.mean(),
+                heat_map: image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8(),
+            })));
+        }
+    }
+
+    /// The student's picture for `job` and its render time; a neutral grey of the job's size
+    /// while no good shaders have loaded, so the compare views still line up.
+    fn student_picture(&mut self, job: &Job) -> Result<(image::RgbaImage, Duration), String> {
+        let student = self.renderer(&job.scene_path, Role::Student)?;
+        match student.render(&job.request) {
+            Ok(frame) => Ok((frame.image.to_rgba8(), frame.timings.render)),
+            // The device is gone: `on_device` replaces it and renders again.
+            Err(e) if self.renderers.gpu().lost().is_some() => Err(e.to_string()),
+            Err(_) => Ok((
+                image::RgbaImage::from_pixel(job.request.width, job.request.height, image::Rgba([60, 60, 60, 255])),
+                Duration::ZERO,
+            )),
+        }
     }
 
     fn grader(&mut self) -> Result<&mut Grader, String> {
@@ -417,16 +478,58 @@ mod tests {
         state.shaders = Some(root.join("solutions"));
         let scene_path = root.join("tasks/scenes/envmap.json");
         let scene = Scene::load(&scene_path).unwrap();
-        let job = Job { id: 1, scene_path, request: RenderRequest::new(&scene, 64, 48, 0.5) };
+        let job = Job { id: 1, scene_path, request: RenderRequest::new(&scene, 64, 48, 0.5), shown: Shown::Both };
         let events = RefCell::new(Vec::new());
         let send = |e: Event| events.borrow_mut().push(e);
 
-        let before = state.on_device(Activity::Rendering, &send, |s| s.render(&job)).unwrap();
+        let before = state.on_device(Activity::Rendering, &send, |s| s.render(&job, Shown::Both)).unwrap();
         gpu.device.destroy();
-        let after = state.on_device(Activity::Rendering, &send, |s| s.render(&job)).unwrap();
+        let after = state.on_device(Activity::Rendering, &send, |s| s.render(&job, Shown::Both)).unwrap();
         assert!(events.borrow().iter().any(|e| matches!(e, Event::DeviceLost(_))), "the loss is reported");
         assert!(state.renderers.gpu().lost().is_none(), "a new device took over");
         assert_eq!(before.reference, after.reference, "the new device renders the same picture");
         assert_eq!(after.student, after.reference, "and the student's shaders were loaded again");
+    }
+
+    /// While the camera moves only what the view shows is rendered; once it rests, the rest
+    /// of the pair and its difference follow.
+    #[test]
+    fn the_pair_is_finished_when_no_newer_job_follows() {
+        let root = workspace_root();
+        let worker = Worker::spawn(root.clone(), || {});
+        worker.send(Command::Load(root.join("solutions")));
+        let scene_path = root.join("tasks/scenes/shadow.json");
+        let scene = Scene::load(&scene_path).unwrap();
+        let job = |id, shown| Job {
+            id,
+            scene_path: scene_path.clone(),
+            request: RenderRequest::new(&scene, 64, 48, id as f64),
+            shown,
+        };
+        let next = || worker.events.recv_timeout(Duration::from_secs(120)).expect("an event");
+        let skip_loads = |mut e: Event| {
+            while matches!(e, Event::Loaded(_)) {
+                e = next();
+            }
+            e
+        };
+
+        // Two jobs at once, as a moving camera sends them: only the newest is rendered.
+        worker.send(Command::Render(job(1, Shown::Student)));
+        worker.send(Command::Render(job(2, Shown::Student)));
+        let Event::Frame(shown) = skip_loads(next()) else { panic!("a frame first") };
+        assert_eq!((shown.job, shown.student.is_some(), shown.reference.is_none()), (2, true, true));
+        let Event::Frame(pair) = next() else { panic!("then the pair") };
+        assert_eq!(pair.job, 2);
+        assert_eq!(pair.student, shown.student, "the shown picture is not rendered again");
+        assert_eq!(pair.reference, pair.student, "the reference's own shaders draw the same");
+        let Event::Difference(difference) = next() else { panic!("then the difference") };
+        assert_eq!((difference.job, difference.flip_mean), (2, 0.0));
+
+        // A job that shows both sends one frame, then its difference.
+        worker.send(Command::Render(job(3, Shown::Both)));
+        let Event::Frame(both) = next() else { panic!("a frame") };
+        assert!(both.student.is_some() && both.reference.is_some());
+        assert!(matches!(next(), Event::Difference(d) if d.job == 3));
     }
 }

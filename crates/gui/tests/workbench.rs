@@ -57,7 +57,7 @@ fn student_session(root: PathBuf, name: &str, snapshot: bool) {
     ] {
         harness.get_by_label(label).click();
         harness.step();
-        assert_eq!(harness.state().compare, mode);
+        assert_eq!(harness.state().compare(), mode);
     }
 
     // Check: the selected task on its public views, with the known mistake's hint.
