@@ -10,6 +10,7 @@
 
 mod frame;
 mod gpu;
+pub mod inspect;
 pub mod json;
 mod labs;
 pub mod math;

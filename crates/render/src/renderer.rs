@@ -2,7 +2,8 @@
 
 use crate::frame::{DepthImage, FloatImage, Frame, Timings};
 use crate::gpu::Gpu;
-use crate::labs::{CheckedLab, Draw, Lab, Programs, TextureKind};
+use crate::inspect::Reading;
+use crate::labs::{CheckedLab, Draw, InspectorError, Lab, Programs, TextureKind};
 use crate::math::NonFiniteMatrix;
 use crate::mesh::{GpuMesh, MeshData, MeshError};
 use crate::passes::bindings::{self, Layouts};
@@ -60,6 +61,10 @@ pub enum RenderError {
     Gpu(String),
     #[error(transparent)]
     Readback(#[from] target::ReadbackError),
+    #[error(transparent)]
+    Inspector(#[from] InspectorError),
+    #[error("pixel ({}, {}) is outside the {width}x{height} picture", .pixel[0], .pixel[1])]
+    PixelOutside { pixel: [u32; 2], width: u32, height: u32 },
 }
 
 /// Per-object GPU state: its uniform buffer and the bind group that shows it to every pass.
@@ -90,6 +95,13 @@ struct TextureResources {
     texture: SampledTexture,
     mip_colours: Option<SampledTexture>,
     params: Option<wgpu::Buffer>,
+}
+
+/// What [`Renderer::prepare`] decided for a request.
+struct Prepared {
+    plan: Plan,
+    samples: u32,
+    redraw_shadow_map: bool,
 }
 
 /// Group 0 depends on the sampler settings, the debug mode and which shadow map is bound; it
@@ -279,7 +291,9 @@ impl Renderer {
         request.sampling.or(self.scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default()
     }
 
-    pub fn render(&mut self, request: &RenderRequest) -> Result<Frame, RenderError> {
+    /// Validates `request`, writes the uniforms, decides whether the shadow map is drawn again
+    /// and makes the frame's bind group and targets: what a frame and an inspection share.
+    fn prepare(&mut self, request: &RenderRequest) -> Result<Prepared, RenderError> {
         let max = self.gpu.device.limits().max_texture_dimension_2d;
         let (width, height) = (request.width, request.height);
         if !(1..=max).contains(&width) || !(1..=max).contains(&height) {
@@ -335,26 +349,14 @@ impl Renderer {
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height, t.samples) != (width, height, samples)) {
             self.targets = Some(Targets::new(&self.gpu.device, width, height, samples));
         }
+        Ok(Prepared { plan, samples, redraw_shadow_map })
+    }
+
+    pub fn render(&mut self, request: &RenderRequest) -> Result<Frame, RenderError> {
+        let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
+        let (width, height) = (request.width, request.height);
         let started = Instant::now();
-        let (encoded, error) = {
-            let gpu = self.gpu.clone();
-            gpu.scoped(|device| self.encode(device, &plan, request, samples, redraw_shadow_map))
-        };
-        let passes = encoded?;
-        let render_error = error.map(|e| {
-            // A map drawn by failed commands is not the map its key describes.
-            if let Some(shadow) = &mut self.shadow {
-                shadow.drawn_from = None;
-            }
-            e.to_string()
-        });
-        let render_error = render_error.or_else(|| {
-            let uncaptured = self.gpu.take_uncaptured_errors();
-            (!uncaptured.is_empty()).then(|| uncaptured.join("\n"))
-        });
-        if let Some(e) = render_error {
-            return Err(RenderError::Gpu(e));
-        }
+        let passes = self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
         self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
         let render = started.elapsed();
         let gpu_time = self.timer.as_ref().and_then(|t| t.read(&self.gpu));
@@ -381,6 +383,80 @@ impl Renderer {
             passes,
             timings: Timings { render, gpu: gpu_time, readback: started.elapsed() },
         })
+    }
+
+    /// What the lab's task functions compute at `pixel` of `request`'s picture: the scene drawn
+    /// at that pixel alone with the lab's inspector module, which calls the loaded shaders'
+    /// functions on the fragment the picture shows there.
+    pub fn inspect(&mut self, request: &RenderRequest, pixel: [u32; 2]) -> Result<Reading, RenderError> {
+        let (width, height) = (request.width, request.height);
+        if pixel[0] >= width || pixel[1] >= height {
+            return Err(RenderError::PixelOutside { pixel, width, height });
+        }
+        let Prepared { plan, redraw_shadow_map, .. } = self.prepare(request)?;
+        self.encode_checked(|s, device| {
+            let programs = s.programs.as_ref().ok_or(RenderError::NoShaders)?;
+            let pass = programs.inspector(&s.gpu, &s.layouts, s.lab.spec().entry_points.0)?;
+            let mut encoder =
+                device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("inspector") });
+            s.encode_shadow_map(&mut encoder, &plan, redraw_shadow_map, None);
+            let targets = s.targets.as_ref().expect("targets exist before encoding");
+            let frame = &s.frame.as_ref().expect("the frame bind group is prepared before encoding").1;
+            let objects: Vec<_> = s.objects.iter().map(|o| (&s.meshes[&o.mesh], &o.bind_group)).collect();
+            pass.encode(&s.gpu, &mut encoder, &targets.color_view, pixel, frame, &objects);
+            s.gpu.queue.submit([encoder.finish()]);
+            Ok(())
+        })?;
+        let programs = self.programs.as_ref().ok_or(RenderError::NoShaders)?;
+        let pass = programs.inspector(&self.gpu, &self.layouts, self.lab.spec().entry_points.0)?;
+        let mut values = pass.read(&self.gpu)?;
+        if let Some(values) = &mut values {
+            values.truncate(self.lab.inspector_values().len());
+        }
+        Ok(Reading { lab: self.lab, pixel, values })
+    }
+
+    /// Runs `encode` in an error scope. Any GPU error fails the call, and a shadow map drawn by
+    /// failed commands is not the map its key describes, so it is forgotten.
+    fn encode_checked<T>(
+        &mut self,
+        encode: impl FnOnce(&mut Self, &wgpu::Device) -> Result<T, RenderError>,
+    ) -> Result<T, RenderError> {
+        let (encoded, error) = {
+            let gpu = self.gpu.clone();
+            gpu.scoped(|device| encode(self, device))
+        };
+        let value = encoded?;
+        let error = error.map(|e| e.to_string()).or_else(|| {
+            let uncaptured = self.gpu.take_uncaptured_errors();
+            (!uncaptured.is_empty()).then(|| uncaptured.join("\n"))
+        });
+        if let Some(e) = error {
+            if let Some(shadow) = &mut self.shadow {
+                shadow.drawn_from = None;
+            }
+            return Err(RenderError::Gpu(e));
+        }
+        Ok(value)
+    }
+
+    /// Draws the light's depth map when the plan needs it and `redraw` says the one drawn is
+    /// stale; whether it drew.
+    fn encode_shadow_map(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        plan: &Plan,
+        redraw: bool,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> bool {
+        let pass = self.programs.as_ref().and_then(|p| p.shadow_map.as_ref());
+        let (Some(pass), Some(shadow)) = (pass, &self.shadow) else { return false };
+        if !(plan.has_shadow_map() && redraw) {
+            return false;
+        }
+        let casters = self.objects.iter().filter(|o| o.casts_shadow).map(|o| (&self.meshes[&o.mesh], &o.bind_group));
+        pass.encode(encoder, &shadow.map, &shadow.light_bind_group, casters, timestamps);
+        true
     }
 
     /// Makes group 0 for `key`, generating mip levels the first time a render samples them.
@@ -416,7 +492,7 @@ impl Renderer {
             Resource::Texture => texture.as_ref().map(|(view, ..)| wgpu::BindingResource::TextureView(view)),
             Resource::TextureSampler => texture.as_ref().map(|(_, sampler, _)| wgpu::BindingResource::Sampler(sampler)),
             Resource::TextureParams => texture.as_ref().and_then(|(.., params)| params.map(|p| p.as_entire_binding())),
-            Resource::Object | Resource::DepthViewParams => None,
+            Resource::Object | Resource::DepthViewParams | Resource::Probe => None,
         })
         .map_err(|resource| RenderError::Unbound { lab: self.lab, resource })?;
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -454,15 +530,9 @@ impl Renderer {
         };
         // The passes as they run: the shadow map's only when it is not reused.
         let mut ran: Vec<Pass> = plan.passes.clone();
-        if let (Programs { shadow_map: Some(shadow_map), .. }, Some(shadow)) = (&*programs, &self.shadow)
-            && plan.has_shadow_map()
-        {
-            if redraw_shadow_map {
-                let stamps = self.timer.as_ref().map(|t| t.writes(Stamp::Start));
-                shadow_map.encode(&mut encoder, &shadow.map, &shadow.light_bind_group, draws(true), stamps);
-            } else {
-                ran.retain(|p| !matches!(p, Pass::ShadowMap { .. }));
-            }
+        let stamps = self.timer.as_ref().map(|t| t.writes(Stamp::Start));
+        if !self.encode_shadow_map(&mut encoder, plan, redraw_shadow_map, stamps) {
+            ran.retain(|p| !matches!(p, Pass::ShadowMap { .. }));
         }
         let targets = self.targets.as_ref().expect("targets exist before encoding");
         let frame = &self.frame.as_ref().expect("the frame bind group is prepared before encoding").1;

@@ -152,6 +152,16 @@ fn read_texture_rows(
     );
     gpu.queue.submit([encoder.finish()]);
 
+    map_and_read(gpu, &buffer, |data| {
+        for r in 0..height {
+            let start = (r * padded) as usize;
+            row_texels(r, &data[start..start + row as usize]);
+        }
+    })
+}
+
+/// Maps a `MAP_READ` buffer once the queue's work is done and hands `read` its bytes.
+fn map_and_read<T>(gpu: &Gpu, buffer: &wgpu::Buffer, read: impl FnOnce(&[u8]) -> T) -> Result<T, ReadbackError> {
     let slice = buffer.slice(..);
     let (sender, receiver) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |result| {
@@ -160,13 +170,10 @@ fn read_texture_rows(
     gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| ReadbackError::Map(e.to_string()))?;
     receiver.recv().map_err(|e| ReadbackError::Map(e.to_string()))?.map_err(|e| ReadbackError::Map(e.to_string()))?;
     let data = slice.get_mapped_range().map_err(|e| ReadbackError::Map(e.to_string()))?;
-    for r in 0..height {
-        let start = (r * padded) as usize;
-        row_texels(r, &data[start..start + row as usize]);
-    }
+    let out = read(&data);
     drop(data);
     buffer.unmap();
-    Ok(())
+    Ok(out)
 }
 
 /// [`read_texture_rows`] into one buffer, rows unpadded.
@@ -210,4 +217,18 @@ pub fn read_depth32(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<f32>, Read
 /// RGBA8 texels of one level and layer of an `Rgba8Unorm` texture.
 pub fn read_rgba8(gpu: &Gpu, texture: &wgpu::Texture, at: Subresource) -> Result<Vec<u8>, ReadbackError> {
     read_texture(gpu, texture, at, wgpu::TextureAspect::All, 4)
+}
+
+/// The bytes of a buffer (made with `COPY_SRC`), once the work queued before has run.
+pub fn read_buffer(gpu: &Gpu, source: &wgpu::Buffer) -> Result<Vec<u8>, ReadbackError> {
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: source.size(),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, source.size());
+    gpu.queue.submit([encoder.finish()]);
+    map_and_read(gpu, &buffer, |data| data.to_vec())
 }

@@ -20,13 +20,16 @@ mod shadow;
 pub use shadow::DONT_CARE as SHADOW_TERM_DONT_CARE;
 
 use crate::gpu::Gpu;
+use crate::inspect::Value;
 use crate::passes::bindings::Layouts;
+use crate::passes::inspect::{self as inspect_pass, InspectPass};
 use crate::passes::mesh_pass::MeshPass;
 use crate::passes::shadow_map::ShadowMapPass;
 use crate::shader::{
     self, Binding, BindingKind, CheckedModule, Diagnostic, ModuleSpec, Resource, ShaderSet, Source, SourceFile,
 };
 use crate::view::View;
+use std::cell::OnceCell;
 use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
@@ -51,6 +54,19 @@ pub struct LabSpec {
     pub views: &'static [LabView],
     /// The switches the workbench shows for this lab, in order.
     pub controls: &'static [Control],
+    /// The pixel inspector, for labs with tasks to inspect.
+    pub inspector: Option<Inspector>,
+}
+
+/// A lab's pixel inspector: a file composed after the main pass's sources (and the probe
+/// buffer's, `passes/inspect/probe.wgsl`) whose `fs_inspect` calls the task functions on the
+/// fragment at the probed pixel and writes `probe.values[i]` for each of `values`, in order.
+#[derive(Debug)]
+pub struct Inspector {
+    pub source: Source,
+    /// The main pass's table and the probe buffer ([`bindings::with_probe`]).
+    pub bindings: &'static [Binding],
+    pub values: &'static [Value],
 }
 
 /// One shader module: what its pass requires of it and the files it is composed from.
@@ -195,6 +211,11 @@ impl Lab {
         self.0.views.iter().find(|v| v.view == view).map(|v| v.shows)
     }
 
+    /// What the lab's pixel inspector shows, in task order (none for a lab without one).
+    pub fn inspector_values(self) -> &'static [Value] {
+        self.0.inspector.as_ref().map_or(&[], |i| i.values)
+    }
+
     pub fn has_control(self, control: Control) -> bool {
         self.0.controls.contains(&control)
     }
@@ -203,7 +224,7 @@ impl Lab {
     /// points of the debug views): every name they declare is the lab's, never a student's.
     pub fn framework_files(self) -> Vec<Arc<SourceFile>> {
         let mut files: Vec<Arc<SourceFile>> = Vec::new();
-        for source in self.modules().flat_map(|m| m.sources) {
+        for source in self.modules().flat_map(|m| m.sources).chain(self.inspector_sources()) {
             if let Source::Framework { path, text } = *source
                 && !files.iter().any(|f| f.path == Path::new(path))
             {
@@ -215,6 +236,14 @@ impl Lab {
 
     fn modules(self) -> impl Iterator<Item = &'static Module> {
         self.0.shadow_pass.iter().chain([&self.0.main_pass])
+    }
+
+    /// The inspector's module: the main pass's sources, the probe buffer's and the lab's
+    /// inspector file.
+    fn inspector_sources(self) -> impl Iterator<Item = &'static Source> {
+        let inspector = self.0.inspector.as_ref();
+        let main = inspector.map(|_| self.0.main_pass.sources).unwrap_or_default();
+        main.iter().chain(inspector.map(|_| &inspect_pass::PROBE)).chain(inspector.map(|i| &i.source))
     }
 
     /// Reads this lab's files from a folder laid out like `shaders/`.
@@ -231,23 +260,38 @@ impl Lab {
         if set.lab != self.name() {
             return Err(not_this_lab(format!("these are the {} lab's files, not the {} lab's", set.lab, self.name())));
         }
-        let compose = |module: &Module| -> Result<Vec<Arc<SourceFile>>, Vec<Diagnostic>> {
-            module
-                .sources
-                .iter()
-                .map(|source| match *source {
-                    Source::Student(name) => {
-                        set.get(name).cloned().ok_or_else(|| not_this_lab(format!("no {name} in this folder")))
-                    }
-                    Source::Framework { path, text } => Ok(SourceFile::framework(path, text)),
-                })
-                .collect()
-        };
-        let check = |module: &Module| shader::check(&compose(module)?, &module.spec);
+        let compose =
+            |sources: &mut dyn Iterator<Item = &'static Source>| -> Result<Vec<Arc<SourceFile>>, Vec<Diagnostic>> {
+                sources
+                    .map(|source| match *source {
+                        Source::Student(name) => {
+                            set.get(name).cloned().ok_or_else(|| not_this_lab(format!("no {name} in this folder")))
+                        }
+                        Source::Framework { path, text } => Ok(SourceFile::framework(path, text)),
+                    })
+                    .collect()
+            };
+        let check = |module: &Module| shader::check(&compose(&mut module.sources.iter())?, &module.spec);
         let shadow_map = self.0.shadow_pass.as_ref().map(check).transpose();
         let main = check(&self.0.main_pass);
         match (shadow_map, main) {
-            (Ok(shadow_map), Ok(main)) => Ok(CheckedLab { lab: self, shadow_map, main }),
+            (Ok(shadow_map), Ok(main)) => {
+                // The inspector is checked with the rest, so a save costs one check; its
+                // failure leaves the picture drawing and is reported when it is asked for.
+                let inspector = self.0.inspector.as_ref().map(|inspector| {
+                    let spec = ModuleSpec {
+                        label: "inspector",
+                        // The vertex stage is the main pass's, checked there.
+                        entry_points: &[
+                            (naga::ShaderStage::Fragment, inspect_pass::DEPTH_ENTRY),
+                            (naga::ShaderStage::Fragment, inspect_pass::VALUES_ENTRY),
+                        ],
+                        bindings: inspector.bindings,
+                    };
+                    shader::check(&compose(&mut self.inspector_sources())?, &spec)
+                });
+                Ok(CheckedLab { lab: self, shadow_map, main, inspector })
+            }
             (a, b) => {
                 let mut all: Vec<Diagnostic> = Vec::new();
                 for d in a.err().into_iter().chain(b.err()).flatten() {
@@ -305,6 +349,8 @@ pub struct CheckedLab {
     lab: Lab,
     shadow_map: Option<CheckedModule>,
     main: CheckedModule,
+    /// Present when the lab has an inspector.
+    inspector: Option<Result<CheckedModule, Vec<Diagnostic>>>,
 }
 
 impl CheckedLab {
@@ -319,7 +365,8 @@ impl CheckedLab {
         let shadow_map = self.shadow_map.map(|m| ShadowMapPass::new(gpu, layouts, &m).map_err(one)).transpose()?;
         let main = MeshPass::new(gpu, layouts, self.main, spec.main_pass.spec.label, spec.entry_points, samples)
             .map_err(one)?;
-        Ok(Programs { shadow_map, main })
+        let inspector = self.inspector.map(|checked| InspectorModule { checked, pass: OnceCell::new() });
+        Ok(Programs { shadow_map, main, inspector })
     }
 }
 
@@ -328,6 +375,39 @@ pub struct Programs {
     /// Present exactly when the lab has a shadow pass.
     pub shadow_map: Option<ShadowMapPass>,
     pub main: MeshPass,
+    /// Present when the lab has an inspector.
+    inspector: Option<InspectorModule>,
+}
+
+/// The inspector's module, checked; its pipelines are made at the first inspection, since
+/// most frames never need them.
+pub struct InspectorModule {
+    /// Refused when the inspector cannot be composed with these shaders (a name of the
+    /// student's clashes with the inspector's, say); the picture draws all the same.
+    checked: Result<CheckedModule, Vec<Diagnostic>>,
+    pass: OnceCell<Result<InspectPass, Diagnostic>>,
+}
+
+impl Programs {
+    /// The inspector's pass, made now if it was not yet.
+    pub fn inspector(&self, gpu: &Gpu, layouts: &Layouts, vertex_entry: &str) -> Result<&InspectPass, InspectorError> {
+        let module = self.inspector.as_ref().ok_or(InspectorError::NotInThisLab)?;
+        let checked = module.checked.as_ref().map_err(|d| InspectorError::Refused(d.clone()))?;
+        module
+            .pass
+            .get_or_init(|| InspectPass::new(gpu, layouts, checked, vertex_entry))
+            .as_ref()
+            .map_err(|d| InspectorError::Refused(vec![d.clone()]))
+    }
+}
+
+/// Why a lab's inspector cannot run.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum InspectorError {
+    #[error("this lab has no pixel inspector")]
+    NotInThisLab,
+    #[error("the inspector cannot be built with these shaders: {}", .0.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("; "))]
+    Refused(Vec<Diagnostic>),
 }
 
 #[cfg(test)]
@@ -357,6 +437,19 @@ mod tests {
                 }
             }
             assert_eq!(lab.has_shadow_map(), lab.binds(Resource::ShadowMap), "{lab}: the map is drawn and bound");
+            if let Some(inspector) = &lab.0.inspector {
+                let main = lab.main_pass_bindings();
+                assert_eq!(
+                    &inspector.bindings[..main.len()],
+                    main,
+                    "{lab}: the inspector binds what the main pass does"
+                );
+                assert_eq!(
+                    &inspector.bindings[main.len()..],
+                    &[crate::passes::bindings::PROBE],
+                    "{lab}: and its buffer"
+                );
+            }
         }
         assert!(Lab::ALL.iter().all(|lab| Lab::from_name("nope").unwrap_err().to_string().contains(lab.name())));
     }

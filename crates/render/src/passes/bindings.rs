@@ -1,6 +1,7 @@
 //! The resources each pass binds, declared once: the same table builds the wgpu bind group
 //! layouts and checks the student's declarations (see [`crate::shader::check`]).
 
+use super::inspect::PROBE_BYTES;
 use super::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
@@ -28,6 +29,22 @@ pub const TEXTURE_2D: Binding = slot(0, 1, BindingKind::Texture2d, Resource::Tex
 pub const TEXTURE_CUBE: Binding = slot(0, 1, BindingKind::TextureCube, Resource::Texture);
 pub const TEXTURE_SAMPLER: Binding = slot(0, 2, BindingKind::FilteringSampler, Resource::TextureSampler);
 pub const TEXTURE_PARAMS: Binding = uniform(0, 3, size_of::<TextureParamsUniform>(), Resource::TextureParams);
+
+/// The pixel inspector's buffer, in a group of its own so the main pass's groups stay as they are.
+pub const PROBE: Binding = slot(2, 0, BindingKind::Storage { size: PROBE_BYTES }, Resource::Probe);
+
+/// A main pass's table with the inspector's buffer added: what the inspector's module binds.
+/// `M` must be `N + 1`.
+pub const fn with_probe<const N: usize, const M: usize>(table: [Binding; N]) -> [Binding; M] {
+    assert!(M == N + 1, "the inspector's table is the main pass's and one more slot");
+    let mut out = [PROBE; M];
+    let mut i = 0;
+    while i < N {
+        out[i] = table[i];
+        i += 1;
+    }
+    out
+}
 
 /// The shadow-map pass: the light and the object, never the map it writes.
 pub const SHADOW_PASS: &[Binding] = &[LIGHT, OBJECT];
@@ -58,10 +75,19 @@ pub fn layout(device: &wgpu::Device, label: &str, table: &[Binding], group: u32)
         .filter(|b| b.group == group)
         .map(|b| wgpu::BindGroupLayoutEntry {
             binding: b.binding,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            // WebGPU lets no vertex shader write a buffer.
+            visibility: match b.kind {
+                BindingKind::Storage { .. } => wgpu::ShaderStages::FRAGMENT,
+                _ => wgpu::ShaderStages::VERTEX_FRAGMENT,
+            },
             ty: match b.kind {
                 BindingKind::Uniform { size } => wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(size),
+                },
+                BindingKind::Storage { size } => wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: false },
                     has_dynamic_offset: false,
                     min_binding_size: wgpu::BufferSize::new(size),
                 },

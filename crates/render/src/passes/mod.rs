@@ -4,10 +4,13 @@
 //! - [`shadow_map`]: casters drawn from the light into a depth texture (uses Task 1.1).
 //! - [`mesh_pass`]: the scene's meshes drawn from the camera with a lab's main module.
 //! - [`depth_view`]: the light's depth map shown on screen, to check Task 1.
+//! - [`inspect`]: the pixel inspector, the scene drawn at one pixel with the lab's values
+//!   written to a buffer.
 //! - [`bindings`]: what each pass binds, as tables; [`uniforms`]: the buffers' layouts.
 
 pub mod bindings;
 pub mod depth_view;
+pub mod inspect;
 pub mod mesh_pass;
 pub mod shadow_map;
 pub mod uniforms;

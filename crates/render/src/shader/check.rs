@@ -51,6 +51,8 @@ pub enum Resource {
     Object,
     /// The near and far planes and aspect ratio of the depth-map view.
     DepthViewParams,
+    /// The pixel inspector's buffer: the pixel asked about, and the values written there.
+    Probe,
 }
 
 impl fmt::Display for Resource {
@@ -67,6 +69,7 @@ impl fmt::Display for Resource {
             Resource::TextureParams => "the texture parameters",
             Resource::Object => "the object",
             Resource::DepthViewParams => "the depth view's parameters",
+            Resource::Probe => "the pixel inspector's buffer",
         })
     }
 }
@@ -75,6 +78,9 @@ impl fmt::Display for Resource {
 pub enum BindingKind {
     /// A uniform buffer of this many bytes.
     Uniform { size: u64 },
+    /// A `var<storage, read_write>` buffer of this many bytes, written by fragments (so
+    /// visible to the fragment stage only).
+    Storage { size: u64 },
     /// `texture_depth_2d`.
     DepthTexture,
     /// `texture_2d<f32>` over a depth texture: unfilterable, the depth in `.r`. Unlike a
@@ -97,6 +103,7 @@ impl fmt::Display for BindingKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             BindingKind::Uniform { size } => write!(f, "var<uniform> of {size} bytes"),
+            BindingKind::Storage { size } => write!(f, "var<storage, read_write> of {size} bytes"),
             BindingKind::DepthTexture => f.write_str("texture_depth_2d"),
             BindingKind::Texture2d | BindingKind::DepthAsFloat => f.write_str("texture_2d<f32>"),
             BindingKind::TextureCube => f.write_str("texture_cube<f32>"),
@@ -270,6 +277,9 @@ impl CheckedModule {
             (naga::AddressSpace::Uniform, _) => {
                 Some(BindingKind::Uniform { size: inner.size(self.module.to_ctx()) as u64 })
             }
+            (naga::AddressSpace::Storage { access }, _) if access.contains(naga::StorageAccess::STORE) => {
+                Some(BindingKind::Storage { size: inner.size(self.module.to_ctx()) as u64 })
+            }
             (
                 naga::AddressSpace::Handle,
                 naga::TypeInner::Image {
@@ -334,7 +344,8 @@ impl CheckedModule {
 /// for filterable and unfilterable textures.
 fn kind_fits(expected: BindingKind, declared: Option<BindingKind>) -> bool {
     match (expected, declared) {
-        (BindingKind::Uniform { size: buffer }, Some(BindingKind::Uniform { size })) => size <= buffer,
+        (BindingKind::Uniform { size: buffer }, Some(BindingKind::Uniform { size }))
+        | (BindingKind::Storage { size: buffer }, Some(BindingKind::Storage { size })) => size <= buffer,
         (BindingKind::FilteringSampler, Some(BindingKind::Sampler)) => true,
         (BindingKind::DepthAsFloat, Some(BindingKind::Texture2d)) => true,
         (e, Some(d)) => e == d,

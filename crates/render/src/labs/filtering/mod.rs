@@ -30,4 +30,5 @@ pub const LAB: LabSpec = LabSpec {
     entry_points: ("vs_textured", "fs_textured"),
     views: &[],
     controls: &[Control::Mipmaps, Control::Anisotropy, Control::MipLevelColours],
+    inspector: None,
 };

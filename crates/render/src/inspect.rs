@@ -1,0 +1,335 @@
+//! The pixel inspector's values: what each lab's inspector writes at a pixel
+//! ([`Renderer::inspect`](crate::Renderer::inspect)), and how the student's values are compared
+//! with the reference's, each in its own unit, to name the first that differs in task order.
+
+use crate::labs::Lab;
+use std::fmt::Write as _;
+
+/// One value a lab's inspector shows, in the order its `fs_inspect` writes them (the lab's
+/// task order).
+#[derive(Debug)]
+pub struct Value {
+    pub name: &'static str,
+    /// The task whose code computes it (`"shadow-2.3"`), or `None` for the lab's own code.
+    pub task: Option<&'static str>,
+    pub quantity: Quantity,
+    /// The names of its components, as many as it has (at most four).
+    pub components: &'static [&'static str],
+}
+
+/// What a value is, which says how two of them are compared and shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// A point in scene units (eye or light space).
+    Position,
+    /// Homogeneous clip coordinates: the same when they project to the same point.
+    Clip,
+    /// A direction: compared by angle, whatever its length.
+    Direction,
+    /// A vector the task makes unit length (a column of an orthonormal frame): compared
+    /// component by component, so a length that is off shows too.
+    UnitVector,
+    /// Texture coordinates or a depth in [0, 1].
+    Coords,
+    /// A depth as a depth map stores it.
+    Depth,
+    /// Whole numbers: a texel, a cube face.
+    Index,
+    /// A shadow coefficient or compare result, 0 (shadowed) to 1 (lit).
+    Coefficient,
+    /// Linear RGB.
+    Colour,
+    /// A mip level, fractional.
+    Level,
+    /// A setting of the lab (the bias, whether an object reflects).
+    Setting,
+}
+
+/// How far apart two directions may be.
+pub const DIRECTION_DEGREES: f32 = 0.1;
+
+impl Quantity {
+    /// The tolerance, in the quantity's unit, as the inspector's panel states it.
+    pub fn tolerance(self) -> &'static str {
+        match self {
+            Quantity::Position => "1e-3 units + 1e-4 of the distance",
+            Quantity::Clip => "1e-4 after dividing by w",
+            Quantity::Direction => "0.1°",
+            Quantity::UnitVector => "1e-3 per component",
+            Quantity::Coords => "1e-4",
+            Quantity::Depth => "1e-5",
+            Quantity::Index => "exact",
+            Quantity::Coefficient => "1e-3",
+            Quantity::Colour => "2/255",
+            Quantity::Level => "0.25 levels",
+            Quantity::Setting => "1e-6",
+        }
+    }
+
+    /// What is compared component by component: the values themselves, normalised for a
+    /// direction, divided by w for clip coordinates.
+    fn compared(self, v: [f32; 4], n: usize) -> Vec<f32> {
+        match self {
+            Quantity::Direction => {
+                let length = v[..n].iter().map(|c| c * c).sum::<f32>().sqrt();
+                v[..n].iter().map(|c| c / length).collect()
+            }
+            Quantity::Clip => v[..3].iter().map(|c| c / v[3]).collect(),
+            _ => v[..n].to_vec(),
+        }
+    }
+
+    fn component_tolerance(self, reference: f32) -> f32 {
+        match self {
+            Quantity::Position => 1e-3 + 1e-4 * reference.abs(),
+            Quantity::Clip | Quantity::Coords => 1e-4,
+            Quantity::UnitVector => 1e-3,
+            Quantity::Direction => DIRECTION_DEGREES.to_radians().sin(),
+            Quantity::Depth => 1e-5,
+            Quantity::Index => 0.5,
+            Quantity::Coefficient => 1e-3,
+            Quantity::Colour => 2.0 / 255.0,
+            Quantity::Level => 0.25,
+            Quantity::Setting => 1e-6 * reference.abs().max(1.0),
+        }
+    }
+
+    /// Whether `student` differs from `reference`, each of `n` components.
+    pub fn differs(self, student: [f32; 4], reference: [f32; 4], n: usize) -> bool {
+        if self == Quantity::Direction {
+            let dot: f32 = (0..n).map(|i| student[i] * reference[i]).sum();
+            let length = |v: [f32; 4]| v[..n].iter().map(|c| c * c).sum::<f32>().sqrt();
+            let cos = dot / (length(student) * length(reference));
+            // Two zero vectors are alike; a zero against a direction is not.
+            if length(student) == 0.0 || length(reference) == 0.0 {
+                return length(student) != length(reference);
+            }
+            return cos.is_nan() || cos < DIRECTION_DEGREES.to_radians().cos();
+        }
+        if self == Quantity::Clip && (student[3] > 0.0) != (reference[3] > 0.0) {
+            return true;
+        }
+        !self.components_differing(student, reference, n).is_empty()
+    }
+
+    /// The components that differ, compared as [`Quantity::compared`] says.
+    fn components_differing(self, student: [f32; 4], reference: [f32; 4], n: usize) -> Vec<usize> {
+        let (s, r) = (self.compared(student, n), self.compared(reference, n));
+        (0..s.len()).filter(|&i| !alike(s[i], r[i], self.component_tolerance(r[i]))).collect()
+    }
+
+    fn format(self, v: f32) -> String {
+        if !v.is_finite() {
+            return format!("{v}");
+        }
+        match self {
+            Quantity::Index => format!("{v:.0}"),
+            Quantity::Depth | Quantity::Coords => format!("{v:.5}"),
+            Quantity::Clip | Quantity::Direction | Quantity::UnitVector | Quantity::Setting => format!("{v:.4}"),
+            Quantity::Position | Quantity::Coefficient | Quantity::Colour => format!("{v:.3}"),
+            Quantity::Level => format!("{v:.2}"),
+        }
+    }
+}
+
+/// Equal within `tolerance`; NaN is like NaN only.
+fn alike(a: f32, b: f32, tolerance: f32) -> bool {
+    (a.is_nan() && b.is_nan()) || a == b || (a - b).abs() <= tolerance
+}
+
+/// What the inspector read at one pixel with one side's shaders.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reading {
+    pub lab: Lab,
+    pub pixel: [u32; 2],
+    /// One entry per [`Value`] of the lab; `None` where no surface covers the pixel.
+    pub values: Option<Vec<[f32; 4]>>,
+}
+
+/// One value of both sides.
+#[derive(Debug)]
+pub struct Row {
+    pub value: &'static Value,
+    pub student: [f32; 4],
+    pub reference: [f32; 4],
+    pub differs: bool,
+}
+
+impl Row {
+    /// The value of one side as text, its components separated by commas.
+    pub fn show(&self, v: [f32; 4]) -> String {
+        let n = self.value.components.len();
+        v[..n].iter().map(|&c| self.value.quantity.format(c)).collect::<Vec<_>>().join(", ")
+    }
+
+    /// What differs, component by component, with the relation a common mistake leaves
+    /// between the two where exactly one holds: "v is flipped (1 − the reference's)".
+    pub fn explain(&self) -> String {
+        let q = self.value.quantity;
+        let n = self.value.components.len();
+        let names = self.value.components;
+        if q == Quantity::Clip && (self.student[3] > 0.0) != (self.reference[3] > 0.0) {
+            return "w has the other sign: the point is behind the light in one of them".into();
+        }
+        if q == Quantity::Direction && n > 1 {
+            let dot: f32 = (0..n).map(|i| self.student[i] * self.reference[i]).sum();
+            let length = |v: [f32; 4]| v[..n].iter().map(|c| c * c).sum::<f32>().sqrt();
+            let cos = (dot / (length(self.student) * length(self.reference))).clamp(-1.0, 1.0);
+            if cos.is_nan() {
+                return "one of them has no direction (zero length or not a number)".into();
+            }
+            let angle = cos.acos().to_degrees();
+            if angle > 179.9 {
+                return "it points the opposite way".into();
+            }
+            return format!("{angle:.1}° apart");
+        }
+        let (s, r) = (q.compared(self.student, n), q.compared(self.reference, n));
+        let differing = q.components_differing(self.student, self.reference, n);
+        let mut parts = Vec::new();
+        for &i in &differing {
+            let tolerance = q.component_tolerance(r[i]);
+            let swapped =
+                differing.iter().find(|&&j| j != i && alike(s[i], r[j], tolerance) && alike(s[j], r[i], tolerance));
+            let relations = [
+                (
+                    q == Quantity::Coords && alike(s[i], 1.0 - r[i], tolerance),
+                    "is flipped (1 − the reference's)".to_owned(),
+                ),
+                (r[i].abs() > tolerance && alike(s[i], -r[i], tolerance), "has the other sign".to_owned()),
+                (swapped.is_some(), format!("is the reference's {}", swapped.map_or("", |&j| names[j]))),
+            ];
+            let holding: Vec<&String> = relations.iter().filter(|(holds, _)| *holds).map(|(_, text)| text).collect();
+            let name = if q == Quantity::Clip { format!("{}/w", names[i]) } else { names[i].to_owned() };
+            match holding.as_slice() {
+                [only] => parts.push(format!("{name} {only}")),
+                _ => parts.push(format!("{name} differs ({} against {})", q.format(s[i]), q.format(r[i]))),
+            }
+        }
+        if parts.is_empty() { "differs".into() } else { parts.join(", ") }
+    }
+}
+
+/// Both sides' values at one pixel, row by row in task order.
+#[derive(Debug)]
+pub struct Comparison {
+    pub pixel: [u32; 2],
+    /// Empty where neither side has a surface at the pixel.
+    pub rows: Vec<Row>,
+    /// Whether only one side has a surface there (a vertex stage that moved it).
+    pub coverage_differs: bool,
+}
+
+impl Comparison {
+    pub fn new(student: &Reading, reference: &Reading) -> Self {
+        let values = reference.lab.inspector_values();
+        let rows = match (&student.values, &reference.values) {
+            (Some(s), Some(r)) => values
+                .iter()
+                .zip(s.iter().zip(r))
+                .map(|(value, (&s, &r))| Row {
+                    value,
+                    student: s,
+                    reference: r,
+                    differs: value.quantity.differs(s, r, value.components.len()),
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        Self { pixel: reference.pixel, rows, coverage_differs: student.values.is_some() != reference.values.is_some() }
+    }
+
+    /// The first row that differs, in task order.
+    pub fn first_difference(&self) -> Option<&Row> {
+        self.rows.iter().find(|r| r.differs)
+    }
+
+    /// One sentence for the panel: the first difference and what it is, or that all agree.
+    pub fn summary(&self) -> String {
+        let mut text = String::new();
+        if self.coverage_differs {
+            let _ = write!(text, "Only one side draws a surface at this pixel: the vertex stage places it elsewhere.");
+            return text;
+        }
+        if self.rows.is_empty() {
+            return "No surface at this pixel (the background).".into();
+        }
+        match self.first_difference() {
+            None => text.push_str("Every value agrees with the reference's here."),
+            Some(row) => {
+                let task = row.value.task.map(|t| format!(" ({t})")).unwrap_or_default();
+                let _ = write!(text, "Your {}{task} differs first: {}.", row.value.name, row.explain());
+            }
+        }
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reading(values: Vec<[f32; 4]>) -> Reading {
+        Reading { lab: Lab::from_name("shadow").unwrap(), pixel: [3, 4], values: Some(values) }
+    }
+
+    /// The shadow lab's values with `change` applied to the student's copy.
+    fn compare(change: impl Fn(&mut Vec<[f32; 4]>)) -> Comparison {
+        let n = Lab::from_name("shadow").unwrap().inspector_values().len();
+        let reference: Vec<[f32; 4]> = (0..n).map(|i| [0.25 + i as f32, 0.5, 0.125, 1.0]).collect();
+        let mut student = reference.clone();
+        change(&mut student);
+        Comparison::new(&reading(student), &reading(reference))
+    }
+
+    #[test]
+    fn the_first_difference_is_named_with_what_relates_the_two() {
+        assert_eq!(compare(|_| {}).summary(), "Every value agrees with the reference's here.");
+        // Coordinates (u, v, depth) with v flipped: named as such, and before what follows.
+        let flipped = compare(|v| {
+            v[5][1] = 1.0 - v[5][1] + 0.25;
+            v[9][0] = 0.0;
+        });
+        assert_eq!(flipped.first_difference().unwrap().value.task, Some("shadow-2.3"));
+        assert!(flipped.summary().contains("v differs"), "{}", flipped.summary());
+        let flipped = compare(|v| v[5][0] = 1.0 - v[5][0]);
+        assert!(flipped.summary().contains("u is flipped"), "{}", flipped.summary());
+        // Clip coordinates that project to the same point agree; the other sign of w does not.
+        assert!(compare(|v| v[3] = v[3].map(|c| c * 2.0)).first_difference().is_none());
+        let behind = compare(|v| v[3] = v[3].map(|c| -c));
+        assert!(behind.summary().contains("w has the other sign"), "{}", behind.summary());
+        // Within a tolerance in the value's unit: 1e-4 for coordinates.
+        assert!(compare(|v| v[5][0] += 5e-5).first_difference().is_none());
+        assert!(compare(|v| v[5][0] += 5e-4).first_difference().is_some());
+        // A NaN differs from a number.
+        assert!(compare(|v| v[9][0] = f32::NAN).summary().contains("NaN"));
+    }
+
+    #[test]
+    fn directions_are_compared_by_angle() {
+        let q = Quantity::Direction;
+        assert!(!q.differs([1.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 0.0], 3), "the length does not count");
+        assert!(q.differs([1.0, 0.01, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], 3), "0.57° apart");
+        assert!(q.differs([0.0; 4], [1.0, 0.0, 0.0, 0.0], 3), "no direction");
+        assert!(!Quantity::UnitVector.differs([1.0, 0.0, 0.0, 0.0], [1.0005, 0.0, 0.0, 0.0], 3));
+        assert!(Quantity::UnitVector.differs([2.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], 3), "the length counts");
+    }
+
+    /// Each lab's inspector file writes every value its list names, once, and no other.
+    #[test]
+    fn every_inspector_writes_the_values_its_lab_lists() {
+        for lab in Lab::ALL {
+            let Some(inspector) = &lab.spec().inspector else { continue };
+            let crate::shader::Source::Framework { text, .. } = inspector.source else {
+                panic!("{lab}: the inspector is the renderer's own file")
+            };
+            assert!(inspector.values.len() <= crate::passes::inspect::MAX_VALUES, "{lab}: too many values");
+            for i in 0..crate::passes::inspect::MAX_VALUES {
+                let writes = text.matches(&format!("probe.values[{i}] =")).count();
+                let expected = usize::from(i < inspector.values.len());
+                assert_eq!(writes, expected, "{lab}: probe.values[{i}] is written {writes} times");
+            }
+            assert!(inspector.values.iter().all(|v| (1..=4).contains(&v.components.len())));
+        }
+    }
+}
