@@ -274,6 +274,13 @@ pub fn flip_mean(reference: &image::RgbaImage, test: &image::RgbaImage) -> f32 {
     flip_pictures(reference, test).mean()
 }
 
+/// The heat map's colour of a FLIP value in [0, 1], for a legend beside it.
+pub fn flip_colour(value: f32) -> [u8; 3] {
+    let one = nv_flip::FlipImageFloat::with_data(1, 1, &[value.clamp(0.0, 1.0)]);
+    let rgb = heat(&one);
+    rgb.get_pixel(0, 0).0
+}
+
 /// Values in [0, 1] through the magma colour map.
 fn heat(levels: &nv_flip::FlipImageFloat) -> image::RgbImage {
     let heat = levels.apply_color_lut(&nv_flip::magma_lut());

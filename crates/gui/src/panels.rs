@@ -4,8 +4,8 @@
 
 use crate::workbench::{CompareMode, FLY_SPEED, MAX_RENDER_SIZE, ShaderStatus, TIME_RANGE, TaskStatus, Workbench};
 use egui::{Color32, Key, RichText};
-use shadelab_render::Control;
 use shadelab_render::shader::Diagnostic;
+use shadelab_render::{Control, SHADOW_TERM_DONT_CARE, View};
 use std::time::Duration;
 
 impl TaskStatus {
@@ -73,6 +73,9 @@ impl Workbench {
         egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| self.task_panel(ui));
         egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
         egui::Panel::bottom("diagnostics").show(ui, |ui| self.diagnostics_panel(ui));
+        if self.inspector.is_some() {
+            egui::Panel::right("inspector").resizable(true).default_size(380.0).show(ui, |ui| self.inspector_panel(ui));
+        }
         egui::CentralPanel::default().show(ui, |ui| self.viewport(ui));
 
         if self.dirty && !self.in_flight {
@@ -122,6 +125,7 @@ impl Workbench {
         if self.checking {
             ui.label("checking…");
         }
+        let mut jump = None;
         match &self.check {
             Some(Ok(report)) => {
                 let (text, colour) = if report.passed {
@@ -134,8 +138,12 @@ impl Workbench {
                     ui.label(RichText::new(e).monospace());
                 }
                 for v in report.views.iter().filter(|v| !v.isolated.passed) {
-                    ui.label(format!("{} ({}): {}", v.view, v.output, v.feedback.as_deref().unwrap_or("differs")));
+                    let text = format!("{} ({}): {}", v.view, v.output, v.feedback.as_deref().unwrap_or("differs"));
+                    if ui.link(text).on_hover_text("show this view, yours beside the reference's").clicked() {
+                        jump = Some(v.view.clone());
+                    }
                 }
+
                 for line in report.hint_lines() {
                     ui.label(RichText::new(line).italics());
                 }
@@ -144,6 +152,9 @@ impl Workbench {
                 ui.colored_label(Color32::RED, e);
             }
             None => {}
+        }
+        if let Some(view) = jump {
+            self.jump_to_view(&view);
         }
     }
 
@@ -162,8 +173,19 @@ impl Workbench {
                 self.dirty = true;
             }
             ui.separator();
+            let views = self.views();
+            if views.len() > 1 {
+                ui.label("view:");
+                for view in views {
+                    let shows = self.lab().shows(view).unwrap_or("the lab's picture");
+                    if ui.selectable_label(self.view == view, view_label(view)).on_hover_text(shows).clicked() {
+                        self.show_view(view);
+                    }
+                }
+                ui.separator();
+            }
             self.dirty |= ui.checkbox(&mut self.msaa, "MSAA 4x").changed();
-            for &control in self.lab().spec().controls {
+            for &control in self.lab().spec().controls.iter().filter(|c| **c != Control::DepthMap) {
                 let mut on = self.is_on(control);
                 if ui.checkbox(&mut on, control.label()).changed() {
                     self.toggle(control);
@@ -187,6 +209,14 @@ impl Workbench {
             }
             ui.label(format!("shaders: {}", self.options.shaders.join(self.lab().name()).display()));
         });
+        if self.view == View::ShadowTerm {
+            let [r, g, b] = SHADOW_TERM_DONT_CARE.map(|c| (c * 255.0) as u8);
+            ui.horizontal_wrapped(|ui| {
+                ui.label("shadow term: white lit, black in shadow, grey a PCF edge;");
+                ui.colored_label(Color32::from_rgb(r, g, b), "blue");
+                ui.label("where the surface faces away from the light (or is the background): not judged, since the coefficient cannot change the picture there");
+            });
+        }
         if let Some(notice) = &self.notice {
             ui.colored_label(Color32::from_rgb(200, 120, 0), notice);
         }
@@ -239,32 +269,44 @@ impl Workbench {
             ui.centered_and_justified(|ui| ui.label("rendering…"));
             return;
         };
-        let [student, reference, diff] = textures;
+        let [student, reference, diff] = textures.clone();
         let size = egui::vec2(wanted[0] as f32, wanted[1] as f32) / ppp;
+        let sense = egui::Sense::click_and_drag();
+        let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        // Each area shows a whole picture of the render's size: where a click maps to a pixel.
+        let mut areas: Vec<egui::Rect> = Vec::new();
         let response = match self.compare {
-            CompareMode::Student => {
-                ui.add(egui::Image::new(student).fit_to_exact_size(size).sense(egui::Sense::drag()))
-            }
-            CompareMode::Reference => {
-                ui.add(egui::Image::new(reference).fit_to_exact_size(size).sense(egui::Sense::drag()))
-            }
-            CompareMode::Difference => {
-                ui.add(egui::Image::new(diff).fit_to_exact_size(size).sense(egui::Sense::drag()))
+            CompareMode::Student | CompareMode::Reference | CompareMode::Difference => {
+                let (rect, response) = ui.allocate_exact_size(size, sense);
+                let texture = match self.compare {
+                    CompareMode::Student => &student,
+                    CompareMode::Reference => &reference,
+                    _ => &diff,
+                };
+                ui.painter().image(texture.id(), rect, full, Color32::WHITE);
+                areas.push(rect);
+                if self.compare == CompareMode::Difference {
+                    flip_legend(ui, rect);
+                }
+                response
             }
             CompareMode::SideBySide => {
-                ui.horizontal(|ui| {
-                    ui.spacing_mut().item_spacing.x = 0.0;
-                    let a = ui.add(egui::Image::new(student).fit_to_exact_size(size).sense(egui::Sense::drag()));
-                    let b = ui.add(egui::Image::new(reference).fit_to_exact_size(size).sense(egui::Sense::drag()));
-                    a.union(b)
-                })
-                .inner
+                let (rect, response) = ui.allocate_exact_size(egui::vec2(size.x * 2.0, size.y), sense);
+                let left = egui::Rect::from_min_size(rect.min, size);
+                let right = egui::Rect::from_min_size(left.right_top(), size);
+                ui.painter().image(student.id(), left, full, Color32::WHITE);
+                ui.painter().image(reference.id(), right, full, Color32::WHITE);
+                ui.painter().vline(left.right(), rect.y_range(), egui::Stroke::new(2.0, Color32::YELLOW));
+                label_corner(ui, left, "yours");
+                label_corner(ui, right, "reference");
+                areas.extend([left, right]);
+                response
             }
             CompareMode::Wipe => {
-                let (rect, response) = ui.allocate_exact_size(size, egui::Sense::drag());
+                let (rect, response) = ui.allocate_exact_size(size, sense);
                 let split = rect.left() + rect.width() * self.wipe;
                 let uv_split = self.wipe;
-                let painter = ui.painter();
+                let painter = ui.painter().clone();
                 let left = egui::Rect::from_min_max(rect.min, egui::pos2(split, rect.bottom()));
                 let right = egui::Rect::from_min_max(egui::pos2(split, rect.top()), rect.max);
                 painter.image(
@@ -280,9 +322,12 @@ impl Workbench {
                     Color32::WHITE,
                 );
                 painter.vline(split, rect.y_range(), egui::Stroke::new(2.0, Color32::YELLOW));
+                label_corner(ui, rect, "yours | reference");
+                areas.push(rect);
                 // Dragging near the line moves it; elsewhere it turns the camera.
                 if let Some(pos) = response.interact_pointer_pos()
                     && (pos.x - split).abs() < 12.0
+                    && response.dragged()
                 {
                     self.wipe = ((pos.x - rect.left()) / rect.width()).clamp(0.0, 1.0);
                     return;
@@ -290,12 +335,144 @@ impl Workbench {
                 response
             }
         };
+        let response = response.on_hover_text("drag to turn the camera; click to inspect a pixel");
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "the picture"));
         if response.dragged() {
             let d = response.drag_delta() * ppp;
             self.camera.drag(f64::from(d.x), f64::from(d.y));
             self.dirty = true;
         }
+        // A click (no drag) inspects the pixel under the pointer.
+        if response.clicked()
+            && let Some(pos) = response.interact_pointer_pos()
+            && let Some(area) = areas.iter().find(|a| a.contains(pos))
+        {
+            let at = (pos - area.min) / area.size();
+            let pixel = [
+                ((at.x * wanted[0] as f32) as u32).min(wanted[0] - 1),
+                ((at.y * wanted[1] as f32) as u32).min(wanted[1] - 1),
+            ];
+            self.inspect(pixel);
+        }
+        if let Some(inspector) = &self.inspector {
+            for area in &areas {
+                let at = egui::vec2(
+                    (inspector.pixel[0] as f32 + 0.5) / wanted[0] as f32,
+                    (inspector.pixel[1] as f32 + 0.5) / wanted[1] as f32,
+                );
+                let centre = area.min + at * area.size();
+                let stroke = egui::Stroke::new(1.5, Color32::from_rgb(0, 220, 255));
+                ui.painter().circle_stroke(centre, 6.0, stroke);
+                ui.painter().hline(centre.x - 10.0..=centre.x - 4.0, centre.y, stroke);
+                ui.painter().hline(centre.x + 4.0..=centre.x + 10.0, centre.y, stroke);
+            }
+        }
     }
+
+    /// The pixel inspector's panel: both sides' values at the pinned pixel, in task order,
+    /// those that differ marked, the first named.
+    pub(crate) fn inspector_panel(&mut self, ui: &mut egui::Ui) {
+        let Some(inspector) = &self.inspector else { return };
+        let mut close = false;
+        ui.horizontal(|ui| {
+            ui.heading("Pixel inspector");
+            close = ui.button("close").clicked();
+        });
+        ui.label(format!("pixel ({}, {}); click another to move it", inspector.pixel[0], inspector.pixel[1]));
+        match &inspector.comparison {
+            None => {
+                ui.label("reading the values…");
+            }
+            Some(Err(e)) => {
+                ui.colored_label(Color32::from_rgb(220, 60, 60), e);
+            }
+            Some(Ok(comparison)) => {
+                let colour = if comparison.first_difference().is_some() || comparison.coverage_differs {
+                    Color32::from_rgb(220, 60, 60)
+                } else {
+                    Color32::from_rgb(40, 160, 60)
+                };
+                ui.label(RichText::new(comparison.summary()).color(colour).strong());
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    egui::Grid::new("inspector values").striped(true).num_columns(3).show(ui, |ui| {
+                        ui.label(RichText::new("value").strong());
+                        ui.label(RichText::new("yours").strong());
+                        ui.label(RichText::new("reference").strong());
+                        ui.end_row();
+                        for row in &comparison.rows {
+                            let name = match row.value.task {
+                                Some(task) => format!("{} ({task})", row.value.name),
+                                None => row.value.name.to_owned(),
+                            };
+                            let hover = format!(
+                                "{}; compared within {}",
+                                row.value.components.join(", "),
+                                row.value.quantity.tolerance()
+                            );
+                            ui.label(name).on_hover_text(hover);
+                            let yours = RichText::new(row.show(row.student)).monospace();
+                            ui.label(if row.differs { yours.color(Color32::from_rgb(230, 80, 80)) } else { yours });
+                            ui.label(RichText::new(row.show(row.reference)).monospace());
+                            ui.end_row();
+                        }
+                    });
+                });
+            }
+        }
+        if close {
+            self.close_inspector();
+        }
+    }
+}
+
+/// The view's name on its button (the depth map keeps the T key of the original lab).
+fn view_label(view: View) -> &'static str {
+    match view {
+        View::Final => "final image",
+        View::ShadowTerm => "shadow term",
+        View::DepthMap => "depth map (T)",
+        View::Direction => "direction",
+    }
+}
+
+/// A caption in the top-left corner of a picture (a label, so tests and screen readers find it).
+fn label_corner(ui: &mut egui::Ui, rect: egui::Rect, text: &str) {
+    let caption = RichText::new(text).color(Color32::WHITE).background_color(Color32::from_black_alpha(170));
+    let at = egui::Rect::from_min_size(rect.left_top() + egui::vec2(6.0, 4.0), egui::vec2(rect.width() - 12.0, 18.0));
+    ui.put(at, egui::Label::new(caption).selectable(false));
+}
+
+/// FLIP's colour scale under the difference picture: black no visible difference, yellow
+/// the largest.
+fn flip_legend(ui: &egui::Ui, rect: egui::Rect) {
+    let painter = ui.painter();
+    let bar = egui::Rect::from_min_size(rect.left_bottom() + egui::vec2(8.0, -26.0), egui::vec2(160.0, 10.0));
+    const STEPS: usize = 32;
+    for i in 0..STEPS {
+        let t = i as f32 / (STEPS - 1) as f32;
+        let [r, g, b] = shadelab_grade::metric::flip_colour(t);
+        let x = bar.left() + bar.width() * i as f32 / STEPS as f32;
+        let cell = egui::Rect::from_min_size(
+            egui::pos2(x, bar.top()),
+            egui::vec2(bar.width() / STEPS as f32 + 0.5, bar.height()),
+        );
+        painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, b));
+    }
+    let font = egui::FontId::proportional(11.0);
+    painter.text(
+        bar.left_bottom() + egui::vec2(0.0, 2.0),
+        egui::Align2::LEFT_TOP,
+        "FLIP 0",
+        font.clone(),
+        Color32::WHITE,
+    );
+    painter.text(
+        bar.right_bottom() + egui::vec2(0.0, 2.0),
+        egui::Align2::RIGHT_TOP,
+        "1 (most visible)",
+        font,
+        Color32::WHITE,
+    );
 }
 
 /// Opens the file at the line in `$VISUAL`/`$EDITOR` (`vim +12 file`, `code -g file:12:3`), or

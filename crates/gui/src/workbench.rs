@@ -8,6 +8,7 @@ use crate::worker::{Activity, Command, Event, Images, Job, Shown, Worker};
 use egui::{TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_grade::report::{TaskReport, Verdict};
+use shadelab_render::inspect::Comparison;
 use shadelab_render::scene::{InvalidSampling, Sampling};
 use shadelab_render::shader::Diagnostic;
 use shadelab_render::{Control, Lab, Msaa, RenderRequest, View};
@@ -107,7 +108,8 @@ pub struct Workbench {
     pub time: f64,
     pub playing: bool,
     pub pcf: bool,
-    pub depth_map: bool,
+    /// What the picture shows: the final image or one of the lab's views.
+    pub view: View,
     pub sampling: Sampling,
     pub msaa: bool,
     pub mip_debug: bool,
@@ -145,6 +147,21 @@ pub struct Workbench {
     pub(crate) markdown: egui_commonmark::CommonMarkCache,
     /// The selected task's instructions, read when it is selected.
     pub(crate) instructions: String,
+    /// The pixel inspector, while a pixel is pinned.
+    pub(crate) inspector: Option<PixelInspector>,
+    /// The scene of the manifest view Check jumped to, when it is not the task's (its path
+    /// in the manifest).
+    pub(crate) view_scene: Option<String>,
+}
+
+/// A pinned pixel and what the inspector said of it.
+pub struct PixelInspector {
+    /// In the render's pixels.
+    pub pixel: [u32; 2],
+    /// The job the last question was about: asked again when a newer frame rests.
+    pub(crate) asked: u64,
+    /// `None` until the first answer.
+    pub comparison: Option<Result<Comparison, String>>,
 }
 
 impl Workbench {
@@ -184,7 +201,7 @@ impl Workbench {
             time: 2.0,
             playing: false,
             pcf: false,
-            depth_map: false,
+            view: View::Final,
             sampling: Sampling::default(),
             msaa: true,
             mip_debug: false,
@@ -210,6 +227,8 @@ impl Workbench {
             dirty: true,
             markdown: Default::default(),
             instructions: String::new(),
+            inspector: None,
+            view_scene: None,
         };
         app.select(selected);
         Ok(app)
@@ -279,16 +298,59 @@ impl Workbench {
         let path = self.options.root.join("tasks").join(&self.task().task.instructions);
         let text = std::fs::read_to_string(&path).unwrap_or_else(|e| format!("cannot read {}: {e}", path.display()));
         self.instructions = format!("{text}\n\n{}", self.task().judging());
+        self.view_scene = None;
         self.camera = FlyCamera::from_scene(&self.task().scene.camera);
         self.sampling = self.task().scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
         self.pcf = self.task().task.pcf;
-        self.depth_map = self.task().task.outputs.iter().all(|o| *o == shadelab_grade::manifest::Output::DepthMap);
+        let depth_map_task = self.task().task.outputs.iter().all(|o| *o == shadelab_grade::manifest::Output::DepthMap);
+        self.view = if depth_map_task { View::DepthMap } else { View::Final };
         self.check = None;
         self.dirty = true;
         if lab_changed {
             self.request_frame();
             self.worker.send(Command::Load(self.options.shaders.clone()));
         }
+    }
+
+    /// Where the camera stands (world space).
+    pub fn camera_position(&self) -> [f64; 3] {
+        self.camera.position.into()
+    }
+
+    /// The scene shown: the task's, or the one of the view Check jumped to.
+    pub(crate) fn scene(&self) -> &shadelab_render::Scene {
+        let task = self.task();
+        self.view_scene.as_ref().and_then(|path| task.view_scenes.get(path)).unwrap_or(&task.scene)
+    }
+
+    fn scene_path(&self) -> PathBuf {
+        let file = self.view_scene.as_ref().unwrap_or(&self.task().task.scene);
+        self.options.root.join("tasks").join(file)
+    }
+
+    /// Shows a view of the selected task's manifest (a failing view in Check's result): its
+    /// scene, camera, time, filtering and output, side by side with the reference.
+    pub fn jump_to_view(&mut self, name: &str) -> bool {
+        let task = self.task();
+        let views = task.task.views.public.iter().chain(&task.task.views.hidden);
+        let Some(spec) = views.into_iter().find(|v| v.name == name).cloned() else { return false };
+        let output = spec.outputs.as_ref().unwrap_or(&task.task.outputs).first().copied();
+        self.view_scene = spec.scene.clone().filter(|path| task.view_scenes.contains_key(path));
+        let scene = self.scene().clone();
+        let camera = match &spec.camera {
+            Some(pose) => {
+                shadelab_render::scene::Camera { position: pose.position, target: pose.target, ..scene.camera.clone() }
+            }
+            None => scene.camera.clone(),
+        };
+        self.camera = FlyCamera::from_scene(&camera);
+        self.time = spec.time.rem_euclid(TIME_RANGE);
+        self.playing = false;
+        self.sampling = spec.sampling.or(scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default();
+        self.view = output.map(|o| o.view()).filter(|v| self.lab().draw(*v).is_some()).unwrap_or(View::Final);
+        self.set_compare(CompareMode::SideBySide);
+        self.dirty = true;
+        true
     }
 
     pub(crate) fn lab(&self) -> Lab {
@@ -299,18 +361,32 @@ impl Workbench {
     pub(crate) fn is_on(&self, control: Control) -> bool {
         match control {
             Control::Pcf => self.pcf,
-            Control::DepthMap => self.depth_map,
+            Control::DepthMap => self.view == View::DepthMap,
             Control::Mipmaps => self.sampling.mipmaps,
             Control::Anisotropy => self.sampling.anisotropy > 1,
             Control::MipLevelColours => self.mip_debug,
         }
     }
 
+    /// Shows `view` (the final image or one of the lab's views).
+    pub fn show_view(&mut self, view: View) {
+        self.view = view;
+        self.dirty = true;
+    }
+
+    /// The views the lab can show: the final image first.
+    pub fn views(&self) -> Vec<View> {
+        let lab = self.lab();
+        std::iter::once(View::Final).chain(lab.spec().views.iter().map(|v| v.view)).collect()
+    }
+
     /// Flips `control` (its checkbox or its key).
     pub(crate) fn toggle(&mut self, control: Control) {
         match control {
             Control::Pcf => self.pcf = !self.pcf,
-            Control::DepthMap => self.depth_map = !self.depth_map,
+            Control::DepthMap => {
+                return self.show_view(if self.view == View::DepthMap { View::Final } else { View::DepthMap });
+            }
             Control::Mipmaps => return self.toggle_mipmaps(),
             Control::Anisotropy => return self.toggle_anisotropy(),
             Control::MipLevelColours => self.mip_debug = !self.mip_debug,
@@ -319,7 +395,7 @@ impl Workbench {
     }
 
     pub(crate) fn request(&self, size: [u32; 2]) -> RenderRequest {
-        let scene = &self.task().scene;
+        let scene = self.scene();
         let mut r = RenderRequest::new(scene, size[0], size[1], self.time);
         r.msaa = if self.msaa { Msaa::X4 } else { Msaa::Off };
         r.camera = Some(self.camera.to_camera(&scene.camera));
@@ -327,8 +403,8 @@ impl Workbench {
         if lab.has_control(Control::Pcf) {
             r.pcf = Some(self.pcf);
         }
-        if lab.has_control(Control::DepthMap) && self.depth_map {
-            r.view = View::DepthMap;
+        if lab.draw(self.view).is_some() {
+            r.view = self.view;
         }
         if lab.has_control(Control::Mipmaps) || lab.has_control(Control::Anisotropy) {
             r.sampling = Some(self.sampling);
@@ -342,13 +418,52 @@ impl Workbench {
         let size = self.render_size;
         let job = Job {
             id: self.job_id,
-            scene_path: self.options.root.join("tasks").join(&self.task().task.scene),
+            scene_path: self.scene_path(),
             request: self.request(size),
             shown: self.compare.shown(),
         };
         self.worker.send(Command::Render(job));
         self.in_flight = true;
         self.dirty = false;
+    }
+
+    /// Pins `pixel` (of the render) and asks both sides' values there.
+    pub fn inspect(&mut self, pixel: [u32; 2]) {
+        let keep = self.inspector.take().filter(|i| i.pixel == pixel).and_then(|i| i.comparison);
+        self.inspector = Some(PixelInspector { pixel, asked: 0, comparison: keep });
+        self.ask_inspector();
+    }
+
+    /// The pinned pixel's values, once they have come.
+    pub fn inspection(&self) -> Option<&Result<Comparison, String>> {
+        self.inspector.as_ref().and_then(|i| i.comparison.as_ref())
+    }
+
+    pub fn close_inspector(&mut self) {
+        self.inspector = None;
+    }
+
+    /// Asks the worker about the pinned pixel in the current picture.
+    fn ask_inspector(&mut self) {
+        let size = self.render_size;
+        let job = Job {
+            id: self.job_id,
+            scene_path: self.scene_path(),
+            request: self.request(size),
+            shown: self.compare.shown(),
+        };
+        let depth_map = self.view == View::DepthMap;
+        let Some(inspector) = &mut self.inspector else { return };
+        inspector.pixel = [inspector.pixel[0].min(size[0] - 1), inspector.pixel[1].min(size[1] - 1)];
+        if depth_map {
+            inspector.comparison = Some(Err(
+                "the depth map is the light's picture, not a fragment of the scene: inspect the final image or the shadow term"
+                    .into(),
+            ));
+            return;
+        }
+        inspector.asked = job.id;
+        self.worker.send(Command::Inspect { pixel: inspector.pixel, job });
     }
 
     /// Grades the selected task on its public views, with hints (the Check button).
@@ -433,6 +548,17 @@ impl Workbench {
                         );
                     }
                     self.difference = Some((difference.job, difference.flip_mean));
+                    // The camera rests on a new picture: the pinned pixel's values follow it.
+                    if self.inspector.as_ref().is_some_and(|i| i.asked != difference.job) {
+                        self.ask_inspector();
+                    }
+                }
+                Event::Inspected(answer) => {
+                    if let Some(inspector) = &mut self.inspector
+                        && inspector.pixel == answer.pixel
+                    {
+                        inspector.comparison = Some(answer.comparison);
+                    }
                 }
                 Event::Checked(result) => {
                     self.checking = false;

@@ -11,8 +11,9 @@
 use shadelab_grade::reference::Reference;
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
+use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Renderers, Scene};
+use shadelab_render::{Gpu, Lab, RenderError, RenderRequest, Renderer, Renderers, Scene};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
@@ -62,6 +63,19 @@ pub enum Command {
         lab: Lab,
         shaders: PathBuf,
     },
+    /// Read the lab's values at one pixel of a job's picture, the student's and the
+    /// reference's (the pixel inspector).
+    Inspect {
+        job: Job,
+        pixel: [u32; 2],
+    },
+}
+
+/// The inspector's answer for one pixel.
+pub struct Inspected {
+    pub job: u64,
+    pub pixel: [u32; 2],
+    pub comparison: Result<Comparison, String>,
 }
 
 /// A job's pictures: those it shows, or the whole pair once the camera rests.
@@ -93,6 +107,7 @@ pub enum Event {
     Checked(Result<Box<TaskReport>, String>),
     /// Verdicts of a lab's tasks on their public views.
     LabChecked(Vec<TaskReport>),
+    Inspected(Box<Inspected>),
     Failed(String),
     /// The device was lost (why); a new one took over and the command was retried.
     DeviceLost(String),
@@ -104,6 +119,7 @@ pub enum Activity {
     Loading,
     Rendering,
     Checking,
+    Inspecting,
 }
 
 impl Activity {
@@ -112,6 +128,7 @@ impl Activity {
             Activity::Loading => "compiling your shaders",
             Activity::Rendering => "rendering",
             Activity::Checking => "checking",
+            Activity::Inspecting => "inspecting a pixel",
         }
     }
 }
@@ -248,6 +265,10 @@ impl State {
                     Command::Check { task, shaders } => {
                         let checked = self.on_device(Activity::Checking, send, |s| s.check(&task, &shaders));
                         send(Event::Checked(checked));
+                    }
+                    Command::Inspect { job, pixel } => {
+                        let comparison = self.on_device(Activity::Inspecting, send, |s| s.inspect(&job, pixel));
+                        send(Event::Inspected(Box::new(Inspected { job: job.id, pixel, comparison })));
                     }
                 }
             }
@@ -431,6 +452,18 @@ impl State {
                 Duration::ZERO,
             )),
         }
+    }
+
+    /// Both sides' values at `pixel` of `job`'s picture.
+    fn inspect(&mut self, job: &Job, pixel: [u32; 2]) -> Result<Comparison, String> {
+        let reference =
+            self.renderer(&job.scene_path, Role::Reference)?.inspect(&job.request, pixel).map_err(|e| e.to_string())?;
+        let student = self.renderer(&job.scene_path, Role::Student)?;
+        let student = student.inspect(&job.request, pixel).map_err(|e| match e {
+            RenderError::NoShaders => "your shaders have not compiled yet".to_owned(),
+            e => e.to_string(),
+        })?;
+        Ok(Comparison::new(&student, &reference))
     }
 
     fn grader(&mut self) -> Result<&mut Grader, String> {

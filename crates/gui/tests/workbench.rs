@@ -6,7 +6,7 @@ mod common;
 use common::{copy_dir, step_until, workbench, workbench_in};
 use egui_kittest::kittest::Queryable;
 use shadelab::{CompareMode, ShaderStatus, TaskStatus, Workbench};
-use shadelab_render::workspace_root;
+use shadelab_render::{View, workspace_root};
 use std::path::PathBuf;
 
 #[test]
@@ -185,6 +185,76 @@ fn the_normal_mapping_lab_in_the_workbench() {
     std::fs::write(&file, &flipped).unwrap();
     step_until(&mut harness, "Task 4.2 failing", |a| statuses(a, TaskStatus::Failing));
     step_until(&mut harness, "the frame of the mistake", Workbench::settled);
+    assert_ne!(harness.state().student_image(), harness.state().reference_image());
+    let _ = std::fs::remove_dir_all(&shaders);
+}
+
+/// The pixel inspector and Check's jump to a failing view, on a known mistake of Task 2.3
+/// (v not flipped): a click on the picture lists both sides' values and names the shadow-map
+/// coordinates; a failing view in Check's result moves the camera there, side by side.
+#[test]
+fn the_pixel_inspector_and_the_jump_to_a_failing_view() {
+    let root = workspace_root();
+    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-inspector-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&shaders);
+    copy_dir(&root.join("solutions"), &shaders);
+    let file = shaders.join("shadow/shadow.wgsl");
+    let mistake = std::fs::read_to_string(root.join("tasks/mutations/shadow-2.3/wrong-v-not-flipped.wgsl")).unwrap();
+    let spliced =
+        shadelab_render::shader::splice(&std::fs::read_to_string(&file).unwrap(), &mistake, &["shadow_map_coords"]);
+    std::fs::write(&file, spliced.unwrap()).unwrap();
+    let mut harness = workbench(shaders.clone(), "shadow-2.3", shadelab::WATCHDOG);
+    step_until(&mut harness, "the first frame", Workbench::settled);
+    for label in ["yours", "reference", "final image", "shadow term", "depth map (T)"] {
+        assert!(harness.query_by_label(label).is_some(), "`{label}` is shown");
+    }
+
+    // The shadow-term view, with its colours explained.
+    harness.get_by_label("shadow term").click();
+    harness.step();
+    assert_eq!(harness.state().view, View::ShadowTerm);
+    assert!(harness.query_by_label_contains("faces away from the light (or is the background)").is_some());
+    step_until(&mut harness, "the shadow term", Workbench::settled);
+
+    // A click on the picture: both sides' values, the first difference named.
+    // At the middle of the student's half, a little below the centre: the floor beside the figure.
+    let picture = harness.get_by_label("the picture").rect();
+    let at = picture.min + egui::vec2(picture.width() * 0.25, picture.height() * 0.6);
+    harness.hover_at(at);
+    for pressed in [true, false] {
+        let (button, modifiers) = (egui::PointerButton::Primary, egui::Modifiers::default());
+        harness.event(egui::Event::PointerButton { pos: at, button, pressed, modifiers });
+    }
+    step_until(&mut harness, "the inspector's answer", |a| a.inspection().is_some());
+    let comparison = harness.state().inspection().unwrap().as_ref().expect("the inspector reads the pixel");
+    assert!(!comparison.rows.is_empty(), "a surface is under the centre of the picture");
+    let first = comparison.first_difference().expect("the mistake shows at the centre");
+    assert_eq!(first.value.task, Some("shadow-2.3"), "{}", comparison.summary());
+    for label in ["Pixel inspector", "yours", "reference", "shadow-map coords (shadow-2.3)", "eye-space position"] {
+        assert!(harness.query_all_by_label(label).next().is_some(), "the panel shows `{label}`");
+    }
+    assert!(harness.query_by_label_contains("differs first").is_some());
+
+    // Check, then its failing view: the camera, time and output move there.
+    harness.get_by_label("Check (public views)").click();
+    step_until(&mut harness, "the check", |a| a.check.is_some());
+    let report = harness.state().check.clone().unwrap().expect("the check runs");
+    let failing = report.views.iter().find(|v| !v.isolated.passed).expect("a failing view").clone();
+    let before = harness.state().camera_position();
+    harness.get_by_label_contains(&format!("{} ({}):", failing.view, failing.output)).click();
+    harness.step();
+    let task = harness.state().task().task.clone();
+    let spec = task.views.public.iter().find(|v| v.name == failing.view).unwrap();
+    assert_eq!(harness.state().time, spec.time);
+    assert_eq!(harness.state().compare(), CompareMode::SideBySide);
+    let output = spec.outputs.as_ref().unwrap_or(&task.outputs)[0];
+    assert_eq!(harness.state().view, output.view());
+    if let Some(pose) = &spec.camera {
+        assert_ne!(harness.state().camera_position(), before);
+        let at = harness.state().camera_position();
+        assert!((0..3).all(|i| (at[i] - pose.position[i]).abs() < 1e-6), "{at:?} is {:?}", pose.position);
+    }
+    step_until(&mut harness, "the failing view's frame", Workbench::settled);
     assert_ne!(harness.state().student_image(), harness.state().reference_image());
     let _ = std::fs::remove_dir_all(&shaders);
 }

@@ -163,7 +163,7 @@ impl Row {
     }
 
     /// What differs, component by component, with the relation a common mistake leaves
-    /// between the two where exactly one holds: "v is flipped (1 − the reference's)".
+    /// between the two where exactly one holds: "v is flipped (1 - the reference's)".
     pub fn explain(&self) -> String {
         let q = self.value.quantity;
         let n = self.value.components.len();
@@ -194,7 +194,7 @@ impl Row {
             let relations = [
                 (
                     q == Quantity::Coords && alike(s[i], 1.0 - r[i], tolerance),
-                    "is flipped (1 − the reference's)".to_owned(),
+                    "is flipped (1 - the reference's)".to_owned(),
                 ),
                 (r[i].abs() > tolerance && alike(s[i], -r[i], tolerance), "has the other sign".to_owned()),
                 (swapped.is_some(), format!("is the reference's {}", swapped.map_or("", |&j| names[j]))),
