@@ -86,6 +86,34 @@ fn main() {
         }
     }
 
+    println!("\npixel inspector: one click, both sides (student and reference renderers), 480x360, t = 2 s");
+    println!("{:>10} {:>12} {:>10} {:>12}", "lab", "median ms", "p95 ms", "first ms");
+    for name in ["shadow", "envmap", "normalmap"] {
+        let scene = Scene::load(&root.join("tasks/scenes").join(format!("{name}.json"))).unwrap();
+        let mut sides = [(); 2].map(|_| {
+            let mut r = Renderer::new(&gpu, scene.clone(), &root.join("assets")).unwrap();
+            r.load_shaders(&root.join("solutions")).unwrap();
+            r
+        });
+        let request = RenderRequest::new(&scene, 480, 360, 2.0);
+        let mut times = Vec::new();
+        for i in 0..=FRAMES {
+            let pixel = [(i as u32 * 37) % 480, 120 + (i as u32 * 11) % 200];
+            let t = Instant::now();
+            for side in &mut sides {
+                side.inspect(&request, pixel).unwrap();
+            }
+            times.push(t.elapsed());
+        }
+        let first = times.remove(0);
+        println!(
+            "{name:>10} {:>12} {:>10} {:>12}",
+            ms(percentile(&mut times, 0.5)),
+            ms(percentile(&mut times, 0.95)),
+            ms(first)
+        );
+    }
+
     println!("\nshader reload ({FRAMES} reloads of solutions/shadow; the first pays the JIT cache)");
     let (mut read, mut check, mut create, mut whole) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..FRAMES {
