@@ -140,7 +140,7 @@ fn mip_levels_are_box_averages_of_the_level_above() {
     req.sampling = Some(Sampling { mipmaps: true, anisotropy: 1 });
     r.render(&req).unwrap();
     let texture = r.sampled_texture().unwrap();
-    assert_eq!(texture.mip_level_count(), 10, "512² has a 10-level chain");
+    assert_eq!(texture.mip_level_count(), 11, "1024² has an 11-level chain");
     for layer in 0..6 {
         for level in 1..texture.mip_level_count() {
             let above = read_rgba8(gpu(), texture, Subresource { level: level - 1, layer }).unwrap();

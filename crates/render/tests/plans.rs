@@ -131,5 +131,9 @@ fn passes_a_scene_does_not_use_are_never_built() {
     let mut with_mips = request(&envmap, 0.0);
     with_mips.sampling = Some(Sampling { mipmaps: true, anisotropy: 1 });
     r.render(&with_mips).unwrap();
-    assert_eq!(r.sampled_texture().unwrap().mip_level_count(), 10, "made when first sampled with mipmaps");
+    assert_eq!(
+        r.sampled_texture().unwrap().mip_level_count(),
+        11,
+        "made when first sampled with mipmaps (1024² faces)"
+    );
 }

@@ -20,7 +20,7 @@ mod shadow;
 pub use shadow::DONT_CARE as SHADOW_TERM_DONT_CARE;
 
 use crate::gpu::Gpu;
-use crate::inspect::Value;
+use crate::inspect::value::Value;
 use crate::passes::bindings::Layouts;
 use crate::passes::inspect::{self as inspect_pass, InspectPass};
 use crate::passes::mesh_pass::MeshPass;

@@ -2,7 +2,7 @@
 //! camera ray and the ship with the reflected ray, both looked up in the star-field cube map.
 
 use super::{Control, Draw, Inspector, LabSpec, LabView, Module};
-use crate::inspect::{Quantity, Value};
+use crate::inspect::value::{Quantity, Value};
 use crate::passes::{TYPES, bindings};
 use crate::shader::{Binding, ModuleSpec, Source};
 use crate::view::View;

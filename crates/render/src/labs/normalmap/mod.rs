@@ -3,7 +3,7 @@
 //! lighting with the perturbed normal, on a floor and a sphere under an orbiting light.
 
 use super::{Control, Draw, Inspector, LabSpec, LabView, Module};
-use crate::inspect::{Quantity, Value};
+use crate::inspect::value::{Quantity, Value};
 use crate::passes::{TYPES, bindings};
 use crate::shader::{Binding, BindingKind, ModuleSpec, Resource, Source};
 use crate::view::View;

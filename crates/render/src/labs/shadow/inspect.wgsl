@@ -1,6 +1,6 @@
 // The shadow lab's pixel inspector: the values of Tasks 1.1 to 2.5 at the probed fragment,
 // each from the student's own functions, written in the order `INSPECTED` in mod.rs names
-// them. Composed after the main pass's files and passes/inspect/probe.wgsl.
+// them. Composed after the main pass's files and passes/inspect/inspector_probe.wgsl.
 
 @fragment
 fn fs_inspect(in: VertexOutput) -> @location(0) vec4<f32> {
@@ -23,27 +23,27 @@ fn fs_inspect(in: VertexOutput) -> @location(0) vec4<f32> {
     let coefficient = fragment_shadow(in.light_clip);
     let colour = shade(terms.ambient, terms.diffuse, terms.specular, object.material.emission, coefficient);
 
-    if probe_selects(in.clip_position) {
-        probe.values[0] = vec4<f32>(in.eye_position, 0.0);
-        probe.values[1] = vec4<f32>(normalize(in.eye_normal), 0.0);
-        probe.values[2] = light_view * camera.inv_view * eye;
-        probe.values[3] = eye_to_light * eye;
-        probe.values[4] = in.light_clip;
-        probe.values[5] = vec4<f32>(coords, 0.0);
-        probe.values[6] = vec4<f32>(vec2<f32>(texel), 0.0, 0.0);
-        probe.values[7] = vec4<f32>(stored);
-        probe.values[8] = vec4<f32>(shadow.bias);
-        probe.values[9] = vec4<f32>(shadow_coefficient(coords));
-        probe.values[10] = vec4<f32>(taps[0], 0.0);
-        probe.values[11] = vec4<f32>(taps[1], 0.0);
-        probe.values[12] = vec4<f32>(taps[2], 0.0);
-        probe.values[13] = vec4<f32>(shadow_coefficient_pcf(coords));
-        probe.values[14] = vec4<f32>(coefficient);
-        probe.values[15] = vec4<f32>(terms.ambient, 0.0);
-        probe.values[16] = vec4<f32>(terms.diffuse, 0.0);
-        probe.values[17] = vec4<f32>(terms.specular, 0.0);
-        probe.values[18] = vec4<f32>(colour, 0.0);
-        probe.hit = 1u;
+    if inspector_selects(in.clip_position) {
+        inspector_probe.values[0] = vec4<f32>(in.eye_position, 0.0);
+        inspector_probe.values[1] = vec4<f32>(normalize(in.eye_normal), 0.0);
+        inspector_probe.values[2] = light_view * camera.inv_view * eye;
+        inspector_probe.values[3] = eye_to_light * eye;
+        inspector_probe.values[4] = in.light_clip;
+        inspector_probe.values[5] = vec4<f32>(coords, 0.0);
+        inspector_probe.values[6] = vec4<f32>(vec2<f32>(texel), 0.0, 0.0);
+        inspector_probe.values[7] = vec4<f32>(stored);
+        inspector_probe.values[8] = vec4<f32>(shadow.bias);
+        inspector_probe.values[9] = vec4<f32>(shadow_coefficient(coords));
+        inspector_probe.values[10] = vec4<f32>(taps[0], 0.0);
+        inspector_probe.values[11] = vec4<f32>(taps[1], 0.0);
+        inspector_probe.values[12] = vec4<f32>(taps[2], 0.0);
+        inspector_probe.values[13] = vec4<f32>(shadow_coefficient_pcf(coords));
+        inspector_probe.values[14] = vec4<f32>(coefficient);
+        inspector_probe.values[15] = vec4<f32>(terms.ambient, 0.0);
+        inspector_probe.values[16] = vec4<f32>(terms.diffuse, 0.0);
+        inspector_probe.values[17] = vec4<f32>(terms.specular, 0.0);
+        inspector_probe.values[18] = vec4<f32>(colour, 0.0);
+        inspector_probe.hit = 1u;
     }
     return vec4<f32>(colour, 1.0);
 }

@@ -5,7 +5,7 @@
 //! camera, then the scene from the camera with Phong lighting and the shadow term.
 
 use super::{Control, Draw, Inspector, LabSpec, LabView, Module};
-use crate::inspect::{Quantity, Value};
+use crate::inspect::value::{Quantity, Value};
 use crate::passes::{TYPES, bindings, shadow_map};
 use crate::shader::{Binding, ModuleSpec, Source};
 use crate::view::View;

@@ -18,7 +18,7 @@ pub const PROBE: Source =
     Source::Framework { path: "crates/render/src/passes/inspect/probe.wgsl", text: include_str!("probe.wgsl") };
 
 /// The fragment entry points of an inspector module: the nearest depth, then the values.
-pub const DEPTH_ENTRY: &str = "fs_probe_depth";
+pub const DEPTH_ENTRY: &str = "fs_inspector_depth";
 pub const VALUES_ENTRY: &str = "fs_inspect";
 
 /// Values a lab's inspector can write (`values` in probe.wgsl).

@@ -1,11 +1,11 @@
 // The pixel inspector's buffer and the two fragment stages every lab's inspector uses. The
 // inspector draws the scene twice, scissored to the pixel asked about, with no depth test:
-// first `fs_probe_depth` keeps the nearest depth of every fragment there, then the lab's
+// first `fs_inspector_depth` keeps the nearest depth of every fragment there, then the lab's
 // `fs_inspect` writes its values from the fragment at that depth, the one the picture shows.
 // (A depth test would not do: a fragment's writes to a buffer happen even when the test then
 // rejects it.)
 
-struct Probe {
+struct InspectorProbe {
     pixel: vec2<u32>,
     // The nearest fragment's depth, as bits (non-negative floats order as their bits do).
     depth: atomic<u32>,
@@ -14,16 +14,16 @@ struct Probe {
     values: array<vec4<f32>, 24>,
 }
 
-@group(2) @binding(0) var<storage, read_write> probe: Probe;
+@group(2) @binding(0) var<storage, read_write> inspector_probe: InspectorProbe;
 
-fn probe_covers(position: vec4<f32>) -> bool {
-    return all(vec2<u32>(position.xy) == probe.pixel);
+fn inspector_covers(position: vec4<f32>) -> bool {
+    return all(vec2<u32>(position.xy) == inspector_probe.pixel);
 }
 
 @fragment
-fn fs_probe_depth(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    if probe_covers(position) {
-        atomicMin(&probe.depth, bitcast<u32>(position.z));
+fn fs_inspector_depth(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    if inspector_covers(position) {
+        atomicMin(&inspector_probe.depth, bitcast<u32>(position.z));
     }
     return vec4<f32>(0.0);
 }
@@ -31,6 +31,6 @@ fn fs_probe_depth(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f
 // Whether this fragment is the one the picture shows at the probed pixel. The lab's
 // `fs_inspect` computes every value first, in uniform control flow (derivatives and
 // `textureSample` need it), and writes them only where this holds.
-fn probe_selects(position: vec4<f32>) -> bool {
-    return probe_covers(position) && bitcast<u32>(position.z) == atomicLoad(&probe.depth);
+fn inspector_selects(position: vec4<f32>) -> bool {
+    return inspector_covers(position) && bitcast<u32>(position.z) == atomicLoad(&inspector_probe.depth);
 }
