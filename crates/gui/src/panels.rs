@@ -74,7 +74,11 @@ impl Workbench {
         egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
         egui::Panel::bottom("diagnostics").show(ui, |ui| self.diagnostics_panel(ui));
         if self.inspector.is_some() {
-            egui::Panel::right("inspector").resizable(true).default_size(380.0).show(ui, |ui| self.inspector_panel(ui));
+            egui::Panel::right("inspector")
+                .resizable(true)
+                .default_size(360.0)
+                .size_range(280.0..=560.0)
+                .show(ui, |ui| self.inspector_panel(ui));
         }
         egui::CentralPanel::default().show(ui, |ui| self.viewport(ui));
 
@@ -214,7 +218,7 @@ impl Workbench {
             ui.horizontal_wrapped(|ui| {
                 ui.label("shadow term: white lit, black in shadow, grey a PCF edge;");
                 ui.colored_label(Color32::from_rgb(r, g, b), "blue");
-                ui.label("where the surface faces away from the light (or is the background): not judged, since the coefficient cannot change the picture there");
+                ui.label("where the surface faces away from the light: not judged, since the coefficient cannot change the picture there (nor is the background)");
             });
         }
         if let Some(notice) = &self.notice {
@@ -392,30 +396,34 @@ impl Workbench {
                 } else {
                     Color32::from_rgb(40, 160, 60)
                 };
-                ui.label(RichText::new(comparison.summary()).color(colour).strong());
+                ui.add(egui::Label::new(RichText::new(comparison.summary()).color(colour).strong()).wrap());
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    egui::Grid::new("inspector values").striped(true).num_columns(3).show(ui, |ui| {
-                        ui.label(RichText::new("value").strong());
-                        ui.label(RichText::new("yours").strong());
-                        ui.label(RichText::new("reference").strong());
-                        ui.end_row();
-                        for row in &comparison.rows {
-                            let name = match row.value.task {
-                                Some(task) => format!("{} ({task})", row.value.name),
-                                None => row.value.name.to_owned(),
-                            };
-                            let hover = format!(
-                                "{}; compared within {}",
-                                row.value.components.join(", "),
-                                row.value.quantity.tolerance()
-                            );
-                            ui.label(name).on_hover_text(hover);
-                            let yours = RichText::new(row.show(row.student)).monospace();
-                            ui.label(if row.differs { yours.color(Color32::from_rgb(230, 80, 80)) } else { yours });
-                            ui.label(RichText::new(row.show(row.reference)).monospace());
-                            ui.end_row();
+                    // A value per block: its name, then both sides' values under it, so the
+                    // panel stays narrow beside the picture.
+                    for row in &comparison.rows {
+                        let name = match row.value.task {
+                            Some(task) => format!("{} ({task})", row.value.name),
+                            None => row.value.name.to_owned(),
+                        };
+                        let hover = format!(
+                            "{}; compared within {}",
+                            row.value.components.join(", "),
+                            row.value.quantity.tolerance()
+                        );
+                        let name = if row.differs { RichText::new(name).strong() } else { RichText::new(name) };
+                        ui.add(egui::Label::new(name).wrap()).on_hover_text(hover);
+                        let red = Color32::from_rgb(230, 80, 80);
+                        for (side, values, marked) in
+                            [("yours", row.student, row.differs), ("reference", row.reference, false)]
+                        {
+                            ui.horizontal(|ui| {
+                                ui.add_sized([70.0, 14.0], egui::Label::new(RichText::new(side).small()));
+                                let text = RichText::new(row.show(values)).monospace();
+                                ui.label(if marked { text.color(red) } else { text });
+                            });
                         }
-                    });
+                        ui.add_space(4.0);
+                    }
                 });
             }
         }

@@ -213,7 +213,7 @@ fn the_pixel_inspector_and_the_jump_to_a_failing_view() {
     harness.get_by_label("shadow term").click();
     harness.step();
     assert_eq!(harness.state().view, View::ShadowTerm);
-    assert!(harness.query_by_label_contains("faces away from the light (or is the background)").is_some());
+    assert!(harness.query_by_label_contains("where the surface faces away from the light: not judged").is_some());
     step_until(&mut harness, "the shadow term", Workbench::settled);
 
     // A click on the picture: both sides' values, the first difference named.
@@ -233,7 +233,7 @@ fn the_pixel_inspector_and_the_jump_to_a_failing_view() {
     for label in ["Pixel inspector", "yours", "reference", "shadow-map coords (shadow-2.3)", "eye-space position"] {
         assert!(harness.query_all_by_label(label).next().is_some(), "the panel shows `{label}`");
     }
-    assert!(harness.query_by_label_contains("differs first").is_some());
+    assert!(harness.query_by_label_contains("The first value that differs").is_some());
 
     // Check, then its failing view: the camera, time and output move there.
     harness.get_by_label("Check (public views)").click();

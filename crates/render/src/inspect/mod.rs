@@ -132,7 +132,7 @@ impl Comparison {
             None => text.push_str("Every value agrees with the reference's here."),
             Some(row) => {
                 let task = row.value.task.map(|t| format!(" ({t})")).unwrap_or_default();
-                let _ = write!(text, "Your {}{task} differs first: {}.", row.value.name, row.explain());
+                let _ = write!(text, "The first value that differs: your {}{task}: {}.", row.value.name, row.explain());
             }
         }
         text
