@@ -394,7 +394,9 @@ impl Workbench {
         self.dirty = true;
     }
 
-    pub(crate) fn request(&self, size: [u32; 2]) -> RenderRequest {
+    /// What the current settings ask the renderer for, at the viewport's size.
+    fn request(&self) -> RenderRequest {
+        let size = self.render_size;
         let scene = self.scene();
         let mut r = RenderRequest::new(scene, size[0], size[1], self.time);
         r.msaa = if self.msaa { Msaa::X4 } else { Msaa::Off };
@@ -413,16 +415,14 @@ impl Workbench {
         r
     }
 
+    /// The current settings as job `self.job_id`.
+    fn job(&self) -> Job {
+        Job { id: self.job_id, scene_path: self.scene_path(), request: self.request(), shown: self.compare.shown() }
+    }
+
     pub(crate) fn request_frame(&mut self) {
         self.job_id += 1;
-        let size = self.render_size;
-        let job = Job {
-            id: self.job_id,
-            scene_path: self.scene_path(),
-            request: self.request(size),
-            shown: self.compare.shown(),
-        };
-        self.worker.send(Command::Render(job));
+        self.worker.send(Command::Render(self.job()));
         self.in_flight = true;
         self.dirty = false;
     }
@@ -445,13 +445,7 @@ impl Workbench {
 
     /// Asks the worker about the pinned pixel in the current picture.
     fn ask_inspector(&mut self) {
-        let size = self.render_size;
-        let job = Job {
-            id: self.job_id,
-            scene_path: self.scene_path(),
-            request: self.request(size),
-            shown: self.compare.shown(),
-        };
+        let (job, size) = (self.job(), self.render_size);
         let depth_map = self.view == View::DepthMap;
         let Some(inspector) = &mut self.inspector else { return };
         inspector.pixel = [inspector.pixel[0].min(size[0] - 1), inspector.pixel[1].min(size[1] - 1)];
