@@ -522,12 +522,6 @@ impl Renderer {
             Draw::LightDepthMap => None,
         };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        let draws = |casters_only: bool| {
-            self.objects
-                .iter()
-                .filter(move |o| !casters_only || o.casts_shadow)
-                .map(|o| (&self.meshes[&o.mesh], &o.bind_group))
-        };
         // The passes as they run: the shadow map's only when it is not reused.
         let mut ran: Vec<Pass> = plan.passes.clone();
         let stamps = self.timer.as_ref().map(|t| t.writes(Stamp::Start));
@@ -542,7 +536,10 @@ impl Renderer {
             let mut pass =
                 targets.begin_pass(&mut encoder, self.scene.clear_color, self.timer.as_ref().map(|t| t.writes(stamp)));
             match (&main_pipeline, &self.shadow) {
-                (Some(pipeline), _) => MeshPass::encode(pipeline, &mut pass, frame, draws(false)),
+                (Some(pipeline), _) => {
+                    let objects = self.objects.iter().map(|o| (&self.meshes[&o.mesh], &o.bind_group));
+                    MeshPass::encode(pipeline, &mut pass, frame, objects);
+                }
                 (None, None) => return Err(RenderError::Unbound { lab, resource: Resource::ShadowMap }),
                 (None, Some(shadow)) => {
                     let (near, far) = self.scene.shadow().map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
