@@ -8,6 +8,12 @@ use egui_kittest::kittest::Queryable;
 use shadelab::{CompareMode, ShaderStatus, TaskStatus, Workbench};
 use shadelab_render::{View, workspace_root};
 use std::path::PathBuf;
+use std::time::Duration;
+
+/// The watchdog of these sessions. The watchdog has its own test (watchdog.rs); here a loaded
+/// machine, whose first frame of the 1024² sky in a debug build can outlast the workbench's
+/// 5 s, must not trip it and leave a paused picture in the snapshot.
+const PATIENT: Duration = Duration::from_secs(60);
 
 #[test]
 fn a_student_session() {
@@ -32,7 +38,7 @@ fn student_session(root: PathBuf, name: &str, snapshot: bool) {
     let shaders = std::env::temp_dir().join(format!("shadelab-workbench-session-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&shaders);
     copy_dir(&root.join("shaders"), &shaders);
-    let mut harness = workbench_in(root, shaders.clone(), "shadow-2.4", shadelab::WATCHDOG);
+    let mut harness = workbench_in(root, shaders.clone(), "shadow-2.4", PATIENT);
 
     step_until(&mut harness, "the first frame", |a| {
         a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
@@ -152,7 +158,7 @@ fn the_normal_mapping_lab_in_the_workbench() {
     let shaders = std::env::temp_dir().join(format!("shadelab-workbench-normalmap-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&shaders);
     copy_dir(&workspace_root().join("solutions"), &shaders);
-    let mut harness = workbench(shaders.clone(), "normalmap-4.2", shadelab::WATCHDOG);
+    let mut harness = workbench(shaders.clone(), "normalmap-4.2", PATIENT);
     step_until(&mut harness, "the first frame", |a| {
         a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
     });
@@ -203,7 +209,7 @@ fn the_pixel_inspector_and_the_jump_to_a_failing_view() {
     let spliced =
         shadelab_render::shader::splice(&std::fs::read_to_string(&file).unwrap(), &mistake, &["shadow_map_coords"]);
     std::fs::write(&file, spliced.unwrap()).unwrap();
-    let mut harness = workbench(shaders.clone(), "shadow-2.3", shadelab::WATCHDOG);
+    let mut harness = workbench(shaders.clone(), "shadow-2.3", PATIENT);
     step_until(&mut harness, "the first frame", Workbench::settled);
     for label in ["yours", "reference", "final image", "shadow term", "depth map (T)"] {
         assert!(harness.query_by_label(label).is_some(), "`{label}` is shown");
