@@ -279,8 +279,8 @@ impl Workbench {
     pub fn set_compare(&mut self, mode: CompareMode) {
         self.compare = mode;
         let shown = mode.shown();
-        let lacking = (shown != Shown::Reference && self.student_image().is_none())
-            || (shown != Shown::Student && self.reference_image().is_none());
+        let lacking = (shown.student() && self.student_image().is_none())
+            || (shown.reference() && self.reference_image().is_none());
         self.dirty |= lacking;
     }
 

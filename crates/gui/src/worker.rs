@@ -40,11 +40,13 @@ pub enum Shown {
 }
 
 impl Shown {
-    fn student(self) -> bool {
+    /// Whether the student's picture is among them.
+    pub fn student(self) -> bool {
         self != Shown::Reference
     }
 
-    fn reference(self) -> bool {
+    /// Whether the reference's picture is among them.
+    pub fn reference(self) -> bool {
         self != Shown::Student
     }
 }
