@@ -15,8 +15,9 @@ use crate::manifest::{Output, Tolerance};
 use serde::{Deserialize, Serialize};
 use shadelab_render::FloatImage;
 
-/// FLIP's viewing condition: a 0.7 m away 24" 1080p monitor, FLIP's default.
-const PIXELS_PER_DEGREE: f32 = nv_flip::DEFAULT_PIXELS_PER_DEGREE;
+/// FLIP's viewing condition, its reference tool's default: a 0.7 m wide 4K monitor seen from
+/// 0.7 m, about 67 pixels per degree.
+const PIXELS_PER_DEGREE: f32 = flip_rs::DEFAULT_PPD;
 
 /// The unit a comparison's errors are in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -178,7 +179,7 @@ pub fn compare(
     let heat_map = flip_heat.unwrap_or_else(|| {
         let levels: Vec<f32> =
             errors.iter().map(|e| e.map_or(0.0, |e| (e / (2.0 * tolerance.pixel)).clamp(0.0, 1.0))).collect();
-        heat(&nv_flip::FlipImageFloat::with_data(student.width, student.height, &levels))
+        heat(student.width, student.height, &levels)
     });
     let scores = Scores { unit, mean_error, p95_error, max_error, differing_fraction, judged_pixels: n, passed };
     Comparison { scores, heat_map, errors }
@@ -209,9 +210,10 @@ fn outside(v: f32, lo: f32, hi: f32) -> f32 {
 /// through a constant direction, Vulkan lavapipe against GL llvmpipe).
 const ROUNDING_STEPS: u8 = 1;
 
-fn rgb8(image: &image::RgbaImage) -> nv_flip::FlipImageRgb8 {
+fn rgb8(image: &image::RgbaImage) -> flip_rs::RgbImage<u8> {
     let rgb: Vec<u8> = image.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect();
-    nv_flip::FlipImageRgb8::with_data(image.width(), image.height(), &rgb)
+    flip_rs::RgbImage::new(image.width() as usize, image.height() as usize, rgb)
+        .expect("an RGB buffer of the picture's own size")
 }
 
 /// FLIP of the student's picture against the envelope's picture nearest to it: per channel,
@@ -260,13 +262,16 @@ pub fn flip_pictures(reference: &image::RgbaImage, test: &image::RgbaImage) -> P
     // FLIP of a picture against itself is 0 at every pixel: the common case of a right
     // answer, and the costliest part of comparing it.
     let same = snapped.pixels().zip(reference.pixels()).all(|(t, r)| t.0[..3] == r.0[..3]);
-    let error_map = if same {
-        let zeros = vec![0.0; (reference.width() * reference.height()) as usize];
-        nv_flip::FlipImageFloat::with_data(reference.width(), reference.height(), &zeros)
+    let (width, height) = reference.dimensions();
+    let errors = if same || width == 0 || height == 0 {
+        vec![0.0; (width * height) as usize]
     } else {
-        nv_flip::flip(rgb8(reference), rgb8(&snapped), PIXELS_PER_DEGREE)
+        flip_rs::ldr_flip(&rgb8(reference), &rgb8(&snapped), PIXELS_PER_DEGREE)
+            .expect("FLIP takes two 8-bit pictures of one size at its default viewing distance")
+            .into_pixels()
     };
-    PictureDifference { errors: error_map.to_vec(), heat_map: heat(&error_map) }
+    let heat_map = heat(width, height, &errors);
+    PictureDifference { errors, heat_map }
 }
 
 /// The mean FLIP between two pictures (see [`flip_pictures`]).
@@ -276,15 +281,14 @@ pub fn flip_mean(reference: &image::RgbaImage, test: &image::RgbaImage) -> f32 {
 
 /// The heat map's colour of a FLIP value in [0, 1], for a legend beside it.
 pub fn flip_colour(value: f32) -> [u8; 3] {
-    let one = nv_flip::FlipImageFloat::with_data(1, 1, &[value.clamp(0.0, 1.0)]);
-    let rgb = heat(&one);
-    rgb.get_pixel(0, 0).0
+    let [r, g, b] = flip_rs::MAGMA[(value.clamp(0.0, 1.0) * 255.0 + 0.5) as usize];
+    [r, g, b].map(|c| (c * 255.0).round() as u8)
 }
 
-/// Values in [0, 1] through the magma colour map.
-fn heat(levels: &nv_flip::FlipImageFloat) -> image::RgbImage {
-    let heat = levels.apply_color_lut(&nv_flip::magma_lut());
-    image::RgbImage::from_raw(heat.width(), heat.height(), heat.to_vec()).expect("the LUT keeps the input size")
+/// Values in [0, 1] through FLIP's magma colour map, as FLIP's own tool shows its error maps.
+fn heat(width: u32, height: u32, levels: &[f32]) -> image::RgbImage {
+    let rgb = levels.iter().flat_map(|&v| flip_colour(v)).collect();
+    image::RgbImage::from_raw(width, height, rgb).expect("one colour per level")
 }
 
 fn shadow_term_errors(references: &[&FloatImage], student: &FloatImage, background: Background) -> Vec<Option<f32>> {
@@ -548,10 +552,10 @@ mod tests {
             p.0[3] = 7;
         }
         let shortcut = flip_pictures(&a, &b);
-        let full = nv_flip::flip(rgb8(&a), rgb8(&a), PIXELS_PER_DEGREE);
-        assert!(full.to_vec().iter().all(|&e| e == 0.0), "FLIP of a picture against itself is 0");
-        assert_eq!(shortcut.errors, full.to_vec());
-        assert_eq!(shortcut.heat_map, heat(&full));
+        let full = flip_rs::ldr_flip(&rgb8(&a), &rgb8(&a), PIXELS_PER_DEGREE).unwrap().into_pixels();
+        assert!(full.iter().all(|&e| e == 0.0), "FLIP of a picture against itself is 0");
+        assert_eq!(shortcut.errors, full);
+        assert_eq!(shortcut.heat_map, heat(a.width(), a.height(), &full));
         // Two steps off is a difference, measured by FLIP.
         b.pixels_mut().next().unwrap().0[0] = a.pixels().next().unwrap().0[0].wrapping_add(40);
         assert!(flip_pictures(&a, &b).errors[0] > 0.0);
