@@ -49,7 +49,13 @@ impl Reference {
             return Err(ReferenceError::Missing(root.to_owned()));
         }
         let bytes = std::fs::read(&path).map_err(FileError::at(&path))?;
-        let files = unpack(&bytes).ok_or(ReferenceError::Damaged(path))?;
+        Self::from_pack(root, &bytes)
+    }
+
+    /// The reference in a bundle's pack, read already (the browser fetches it); its files are
+    /// named as if under `root`.
+    pub fn from_pack(root: &Path, bytes: &[u8]) -> Result<Self, ReferenceError> {
+        let files = unpack(bytes).ok_or_else(|| ReferenceError::Damaged(root.join(PACK)))?;
         Ok(Self { root: root.to_owned(), pack: Some(files) })
     }
 

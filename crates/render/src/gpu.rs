@@ -153,6 +153,7 @@ impl Gpu {
     /// Runs `f` inside error scopes and returns its result together with the first error it
     /// caused, if any: a validation error, or an internal one (a backend that fails to compile
     /// a shader the validator accepted, as GL can).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn scoped<T>(&self, f: impl FnOnce(&wgpu::Device) -> T) -> (T, Option<wgpu::Error>) {
         let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -160,5 +161,15 @@ impl Gpu {
         let validation = pollster::block_on(validation.pop());
         let internal = pollster::block_on(internal.pop());
         (value, validation.or(internal))
+    }
+
+    /// In a browser an error scope is answered through a promise, which resolves only once
+    /// control is back in the event loop: waiting for it here would never end. There, errors
+    /// arrive through the uncaptured-error callback instead, and the renderer reads them
+    /// ([`Gpu::take_uncaptured_errors`]) after each frame. Shaders reach the device only after
+    /// naga has validated them, as it does natively, so what the student sees is the same.
+    #[cfg(target_arch = "wasm32")]
+    pub fn scoped<T>(&self, f: impl FnOnce(&wgpu::Device) -> T) -> (T, Option<wgpu::Error>) {
+        (f(&self.device), None)
     }
 }

@@ -8,6 +8,7 @@
 //! describes each lab once ([`Lab`]); every step asks it. The modules whose types are
 //! re-exported here are private; the rest are the API of their step.
 
+pub mod assets;
 mod frame;
 mod gpu;
 pub mod inspect;

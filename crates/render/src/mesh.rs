@@ -2,7 +2,6 @@
 
 use bytemuck::{Pod, Zeroable};
 use std::path::Path;
-use wgpu::util::DeviceExt;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -44,9 +43,19 @@ impl MeshData {
     /// Reads an OBJ file (all its models merged). Missing normals are an error rather than a
     /// silent default, since lighting would be meaningless.
     pub fn load_obj(path: &Path) -> Result<Self, MeshError> {
-        let err = |message: String| MeshError { path: path.display().to_string(), message };
+        let bytes =
+            std::fs::read(path).map_err(|e| MeshError { path: path.display().to_string(), message: e.to_string() })?;
+        Self::from_obj(&path.display().to_string(), &bytes)
+    }
+
+    /// Parses the OBJ text `bytes` (all its models merged), named `shown` in errors. Materials
+    /// are not read: the labs shade every surface themselves.
+    pub fn from_obj(shown: &str, bytes: &[u8]) -> Result<Self, MeshError> {
+        let err = |message: String| MeshError { path: shown.to_owned(), message };
         let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-        let (models, _) = tobj::load_obj(path, &options).map_err(|e| err(e.to_string()))?;
+        let no_materials = |_: &Path| Err(tobj::LoadError::OpenFileFailed);
+        let (models, _) = tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &options, no_materials)
+            .map_err(|e| err(e.to_string()))?;
         let mut data = MeshData::default();
         for model in models {
             let m = model.mesh;
@@ -80,18 +89,26 @@ pub struct GpuMesh {
 }
 
 impl GpuMesh {
-    pub fn upload(device: &wgpu::Device, label: &str, data: &MeshData) -> Self {
+    /// Uploads `data` through the queue rather than into buffers mapped at creation: a
+    /// browser may refuse a mapping of a few hundred kilobytes (Chromium on SwiftShader
+    /// refuses the figure's 193 KB of vertices), while a queue write of any size goes.
+    pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, data: &MeshData) -> Self {
+        let buffer = |bytes: &[u8], usage: wgpu::BufferUsages| {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                // Queue writes go in multiples of 4 bytes.
+                size: (bytes.len() as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT),
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let mut padded = bytes.to_vec();
+            padded.resize(buffer.size() as usize, 0);
+            queue.write_buffer(&buffer, 0, &padded);
+            buffer
+        };
         Self {
-            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytemuck::cast_slice(&data.vertices),
-                usage: wgpu::BufferUsages::VERTEX,
-            }),
-            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytemuck::cast_slice(&data.indices),
-                usage: wgpu::BufferUsages::INDEX,
-            }),
+            vertices: buffer(bytemuck::cast_slice(&data.vertices), wgpu::BufferUsages::VERTEX),
+            indices: buffer(bytemuck::cast_slice(&data.indices), wgpu::BufferUsages::INDEX),
             index_count: data.indices.len() as u32,
         }
     }

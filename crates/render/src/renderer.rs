@@ -1,5 +1,6 @@
 //! Draws a scene with a lab's shaders into offscreen targets and reads the result back.
 
+use crate::assets::Assets;
 use crate::frame::{DepthImage, FloatImage, Frame, Timings};
 use crate::gpu::Gpu;
 use crate::inspect::Reading;
@@ -24,7 +25,7 @@ use crate::view::View;
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
-use std::time::Instant;
+use web_time::Instant;
 
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
@@ -152,7 +153,7 @@ fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer
 impl Renderer {
     /// Uploads the scene's meshes and textures and creates its buffers; shaders come with
     /// [`Renderer::set_shaders`].
-    pub fn new(gpu: &Gpu, scene: Scene, assets: &Path) -> Result<Self, RenderError> {
+    pub fn new(gpu: &Gpu, scene: Scene, assets: &(impl Assets + ?Sized)) -> Result<Self, RenderError> {
         scene.validate()?;
         let lab = scene.lab;
         let device = &gpu.device;
@@ -162,8 +163,11 @@ impl Renderer {
         let mut meshes = HashMap::new();
         for object in &state.objects {
             if !meshes.contains_key(&object.mesh) {
-                let data = MeshData::load_obj(&assets.join("meshes").join(&object.mesh))?;
-                meshes.insert(object.mesh.clone(), GpuMesh::upload(device, &object.mesh, &data));
+                let path = Path::new("meshes").join(&object.mesh);
+                let bytes =
+                    assets.read(&path).map_err(|e| MeshError { path: assets.show(&path), message: e.to_string() })?;
+                let data = MeshData::from_obj(&assets.show(&path), &bytes)?;
+                meshes.insert(object.mesh.clone(), GpuMesh::upload(device, &gpu.queue, &object.mesh, &data));
             }
         }
         let objects = state
@@ -350,6 +354,16 @@ impl Renderer {
             self.targets = Some(Targets::new(&self.gpu.device, width, height, samples));
         }
         Ok(Prepared { plan, samples, redraw_shadow_map })
+    }
+
+    /// Draws `request` into the renderer's colour target (`Rgba16Float`, display values) and
+    /// returns it, without waiting for the GPU or reading the picture back: for showing the
+    /// picture where it is, as the browser's workbench does, where nothing may block on the
+    /// GPU. The target is the renderer's own and is drawn over by its next frame.
+    pub fn draw(&mut self, request: &RenderRequest) -> Result<&wgpu::Texture, RenderError> {
+        let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
+        self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
+        Ok(&self.targets.as_ref().expect("targets were just created").color)
     }
 
     pub fn render(&mut self, request: &RenderRequest) -> Result<Frame, RenderError> {

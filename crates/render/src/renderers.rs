@@ -40,7 +40,7 @@ impl<K: Eq + Hash> Renderers<K> {
         use std::collections::hash_map::Entry;
         match self.by_key.entry(key) {
             Entry::Occupied(e) => Ok(e.into_mut()),
-            Entry::Vacant(slot) => Ok(slot.insert(Renderer::new(&self.gpu, scene()?, &self.assets)?)),
+            Entry::Vacant(slot) => Ok(slot.insert(Renderer::new(&self.gpu, scene()?, self.assets.as_path())?)),
         }
     }
 

@@ -1,6 +1,7 @@
 //! Textures a lab samples: loaded from `assets/`, uploaded, given a mip chain only when
 //! sampled with mipmaps, and the samplers the scene's filtering settings describe.
 
+use crate::assets::Assets;
 use crate::gpu::Gpu;
 use crate::scene::{CUBE_FACES, Sampling, TextureSource};
 use std::path::Path;
@@ -25,16 +26,16 @@ pub struct TextureData {
 }
 
 impl TextureData {
-    pub fn load(assets: &Path, source: &TextureSource) -> Result<Self, TextureError> {
+    pub fn load(assets: &(impl Assets + ?Sized), source: &TextureSource) -> Result<Self, TextureError> {
         let read = |path: &Path| {
-            image::open(path)
-                .map(|i| i.to_rgba8())
-                .map_err(|e| TextureError { path: path.display().to_string(), message: e.to_string() })
+            let fail = |message: String| TextureError { path: assets.show(path), message };
+            let bytes = assets.read(path).map_err(|e| fail(e.to_string()))?;
+            image::load_from_memory(&bytes).map(|i| i.to_rgba8()).map_err(|e| fail(e.to_string()))
         };
         let (cube, layers) = match source {
-            TextureSource::Image(file) => (false, vec![read(&assets.join(file))?]),
+            TextureSource::Image(file) => (false, vec![read(Path::new(file))?]),
             TextureSource::Cube(dir) => {
-                let dir = assets.join(dir);
+                let dir = Path::new(dir);
                 (true, CUBE_FACES.iter().map(|f| read(&dir.join(format!("{f}.png")))).collect::<Result<_, _>>()?)
             }
         };

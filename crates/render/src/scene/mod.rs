@@ -346,8 +346,13 @@ impl Scene {
     pub fn load(path: &Path) -> Result<Self, SceneError> {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read { path: shown.clone(), source })?;
+        Self::from_json(shown, &text)
+    }
+
+    /// A scene from its JSON text, named `shown` in errors.
+    pub fn from_json(shown: String, text: &str) -> Result<Self, SceneError> {
         let scene: Scene =
-            crate::json::parse(&text).map_err(|source| SceneError::Parse { path: shown.clone(), source })?;
+            crate::json::parse(text).map_err(|source| SceneError::Parse { path: shown.clone(), source })?;
         scene.validate().map_err(|source| SceneError::Invalid { path: shown, source })?;
         Ok(scene)
     }

@@ -1,0 +1,415 @@
+//! The page's app: the bundle's labs, each with its tasks and instructions, the student's files
+//! in the editor, and the student's picture beside the reference's, both drawn on the
+//! browser's device and shown where they were drawn.
+//!
+//! What the native workbench does on threads happens here in the event loop: an edit is
+//! compiled once the text has rested for [`SETTLE`], pictures are drawn only when something
+//! they show changed, and nothing waits on the GPU.
+
+use crate::bundle::Bundle;
+use crate::editor::{self, Mark};
+use crate::storage;
+use eframe::egui_wgpu::{self, wgpu};
+use shadelab_grade::manifest::Task;
+use shadelab_grade::reference::Reference;
+use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile};
+use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene};
+use std::cell::RefCell;
+use std::path::Path;
+use std::rc::Rc;
+use web_time::{Duration, Instant};
+
+/// How long the text must rest after a keystroke before it is compiled and drawn.
+pub const SETTLE: Duration = Duration::from_millis(300);
+/// The pictures' size: what SwiftShader, a CPU, draws at an interactive rate.
+const PICTURE: [u32; 2] = [480, 360];
+
+/// The bundle, once it has arrived.
+type Arrival = Rc<RefCell<Option<Result<Bundle, String>>>>;
+
+pub struct WebWorkbench {
+    render_state: Option<egui_wgpu::RenderState>,
+    state: State,
+}
+
+enum State {
+    Loading(Arrival),
+    Failed(String),
+    Ready(Box<Session>),
+}
+
+/// Which pictures are shown.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Compare {
+    SideBySide,
+    Student,
+    Reference,
+}
+
+struct Session {
+    bundle: Bundle,
+    reference: Reference,
+    labs: Vec<Lab>,
+    tasks: Vec<Task>,
+    lab: LabSession,
+    compare: Compare,
+}
+
+/// One lab open in the page.
+struct LabSession {
+    lab: Lab,
+    scene: Scene,
+    /// The lab's files as the student has them, by name.
+    files: Vec<(String, String)>,
+    open_file: usize,
+    task: Option<String>,
+    student: Renderer,
+    reference: Renderer,
+    /// The pictures egui shows: each renderer's own colour target, with its id in egui.
+    shown: [Option<(wgpu::Texture, egui::TextureId)>; 2],
+    /// Errors of the last compile, or of the last frame.
+    diagnostics: Vec<Diagnostic>,
+    /// A frame's failure that is not the student's text (the device's, say).
+    frame_error: Option<String>,
+    edited_at: Option<Instant>,
+    stale: bool,
+    scroll_to: Option<usize>,
+    started: Instant,
+    animate: bool,
+    time: f64,
+}
+
+impl WebWorkbench {
+    /// The app on eframe's device, fetching the bundle from `base` (relative to the page).
+    #[cfg(target_arch = "wasm32")]
+    pub fn fetching(cc: &eframe::CreationContext<'_>, base: &'static str) -> Self {
+        let arrival: Arrival = Rc::default();
+        let sink = Rc::clone(&arrival);
+        let ctx = cc.egui_ctx.clone();
+        wasm_bindgen_futures::spawn_local(async move {
+            let fetched = Bundle::fetch(base).await;
+            *sink.borrow_mut() = Some(fetched);
+            ctx.request_repaint();
+        });
+        Self { render_state: cc.wgpu_render_state.clone(), state: State::Loading(arrival) }
+    }
+
+    /// The app on `render_state`'s device with a bundle already read.
+    pub fn with_bundle(render_state: Option<egui_wgpu::RenderState>, bundle: Bundle) -> Self {
+        Self { render_state, state: State::Loading(Rc::new(RefCell::new(Some(Ok(bundle))))) }
+    }
+
+    fn start(&mut self) {
+        let State::Loading(arrival) = &self.state else { return };
+        let Some(arrived) = arrival.borrow_mut().take() else { return };
+        let Some(render_state) = &self.render_state else {
+            self.state = State::Failed("this browser gave the page no WebGPU device".into());
+            return;
+        };
+        self.state = match arrived.and_then(|bundle| Session::new(bundle, render_state)) {
+            Ok(session) => {
+                log::info!("the {} lab is ready", session.lab.lab);
+                State::Ready(Box::new(session))
+            }
+            Err(e) => {
+                log::error!("the lab cannot start: {e}");
+                State::Failed(e)
+            }
+        };
+    }
+}
+
+impl eframe::App for WebWorkbench {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.start();
+        match &mut self.state {
+            State::Loading(_) => {
+                ui.centered_and_justified(|ui| ui.label("Loading the lab..."));
+            }
+            State::Failed(why) => {
+                ui.centered_and_justified(|ui| ui.label(format!("The lab cannot start: {why}")));
+            }
+            State::Ready(session) => {
+                let render_state = self.render_state.as_ref().expect("a session has a device");
+                session.ui(ui, render_state);
+            }
+        }
+    }
+}
+
+impl Session {
+    fn new(bundle: Bundle, render_state: &egui_wgpu::RenderState) -> Result<Self, String> {
+        let reference = bundle.reference().map_err(|e| e.to_string())?;
+        let labs = bundle.labs();
+        let first = *labs.first().ok_or("the bundle has no lab with a handout")?;
+        let tasks = tasks(&bundle);
+        let lab = LabSession::new(&bundle, &reference, first, render_state)?;
+        Ok(Self { bundle, reference, labs, tasks, lab, compare: Compare::SideBySide })
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState) {
+        let mut switch_to = None;
+        egui::Panel::top("toolbar").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.strong("shadelab");
+                for &lab in &self.labs {
+                    if ui.selectable_label(self.lab.lab == lab, lab.name()).clicked() && self.lab.lab != lab {
+                        switch_to = Some(lab);
+                    }
+                }
+                ui.separator();
+                ui.selectable_value(&mut self.compare, Compare::SideBySide, "side by side");
+                ui.selectable_value(&mut self.compare, Compare::Student, "yours");
+                ui.selectable_value(&mut self.compare, Compare::Reference, "reference");
+                ui.separator();
+                if ui.checkbox(&mut self.lab.animate, "animate").changed() {
+                    self.lab.stale = true;
+                }
+            });
+        });
+        if let Some(lab) = switch_to {
+            match LabSession::new(&self.bundle, &self.reference, lab, render_state) {
+                Ok(session) => self.lab = session,
+                Err(e) => self.lab.frame_error = Some(e),
+            }
+        }
+        let lab = &mut self.lab;
+        let lab_tasks: Vec<&Task> =
+            self.tasks.iter().filter(|t| t.id.starts_with(&format!("{}-", lab.lab.name()))).collect();
+        egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| lab.tasks_ui(ui, &self.bundle, &lab_tasks));
+        });
+        egui::Panel::right("pictures").resizable(true).default_size(PICTURE[0] as f32 + 16.0).show(ui, |ui| {
+            lab.pictures_ui(ui, render_state, self.compare);
+        });
+        egui::CentralPanel::default().show(ui, |ui| lab.editor_ui(ui));
+        lab.settle(ui.ctx());
+    }
+}
+
+/// Every task manifest in the bundle, in id order.
+fn tasks(bundle: &Bundle) -> Vec<Task> {
+    let mut tasks: Vec<Task> = bundle
+        .paths()
+        .filter(|p| p.parent() == Some(Path::new("tasks")) && p.extension().is_some_and(|e| e == "json"))
+        .filter_map(|p| serde_json::from_str(&bundle.text(&p.to_string_lossy()).ok()?).ok())
+        .collect();
+    tasks.sort_by(|a: &Task, b| a.id.cmp(&b.id));
+    tasks
+}
+
+impl LabSession {
+    fn new(
+        bundle: &Bundle,
+        reference: &Reference,
+        lab: Lab,
+        render_state: &egui_wgpu::RenderState,
+    ) -> Result<Self, String> {
+        let gpu =
+            Gpu::from_parts(render_state.adapter.clone(), render_state.device.clone(), render_state.queue.clone());
+        let scene = bundle.scene(lab).map_err(|e| e.to_string())?;
+        let assets = bundle.assets();
+        let student = Renderer::new(&gpu, scene.clone(), &assets).map_err(|e| e.to_string())?;
+        let mut reference_renderer = Renderer::new(&gpu, scene.clone(), &assets).map_err(|e| e.to_string())?;
+        let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
+        reference_renderer.set_shaders(&reference_set).map_err(|d| join(&d))?;
+        let files = lab
+            .files()
+            .iter()
+            .map(|name| {
+                let kept = storage::load(&storage::key(lab.name(), name));
+                let text = kept.map_or_else(|| bundle.handout(lab, name).map_err(|e| e.to_string()), Ok)?;
+                Ok(((*name).to_owned(), text))
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let mut session = Self {
+            lab,
+            scene,
+            files,
+            open_file: 0,
+            task: None,
+            student,
+            reference: reference_renderer,
+            shown: [None, None],
+            diagnostics: Vec::new(),
+            frame_error: None,
+            edited_at: None,
+            stale: true,
+            scroll_to: None,
+            started: Instant::now(),
+            animate: false,
+            time: 0.0,
+        };
+        session.compile();
+        Ok(session)
+    }
+
+    /// The student's files as a shader set, named as the handout's files are.
+    fn shader_set(&self) -> Result<ShaderSet, Vec<Diagnostic>> {
+        let root = Path::new("shaders");
+        let mut files = Vec::new();
+        let mut errors = Vec::new();
+        for (name, text) in &self.files {
+            let path = root.join(self.lab.name()).join(name);
+            match SourceFile::from_bytes(&path, text.as_bytes().to_vec()) {
+                Ok(file) => files.push(file),
+                Err(d) => errors.push(d),
+            }
+        }
+        if errors.is_empty() { Ok(ShaderSet::from_files(root, self.lab.name(), files)) } else { Err(errors) }
+    }
+
+    /// Compiles the student's files; on failure the last good shaders keep drawing.
+    fn compile(&mut self) {
+        let result = self.shader_set().and_then(|set| self.student.set_shaders(&set));
+        self.diagnostics = result.err().unwrap_or_default();
+        self.stale = true;
+    }
+
+    /// Compiles an edit once the text has rested.
+    fn settle(&mut self, ctx: &egui::Context) {
+        if let Some(at) = self.edited_at {
+            let rested = at.elapsed();
+            if rested >= SETTLE {
+                self.edited_at = None;
+                self.compile();
+                ctx.request_repaint();
+            } else {
+                ctx.request_repaint_after(SETTLE - rested);
+            }
+        }
+        if self.animate {
+            ctx.request_repaint();
+        }
+    }
+
+    fn tasks_ui(&mut self, ui: &mut egui::Ui, bundle: &Bundle, tasks: &[&Task]) {
+        ui.heading("Tasks");
+        for task in tasks {
+            let open = self.task.as_deref() == Some(task.id.as_str());
+            if ui.selectable_label(open, format!("{}  {}", task.id, task.title)).clicked() {
+                self.task = Some(task.id.clone());
+                if let Some(i) = self.files.iter().position(|(name, _)| *name == task.file) {
+                    self.open_file = i;
+                }
+            }
+        }
+        let Some(task) = tasks.iter().find(|t| Some(t.id.as_str()) == self.task.as_deref()) else { return };
+        ui.separator();
+        let text = &self.files[self.open_file].1;
+        for (function, line) in editor::function_lines(text, &task.functions) {
+            if ui.link(format!("fn {function}  (line {line})")).clicked() {
+                self.scroll_to = Some(line);
+            }
+        }
+        ui.separator();
+        if let Ok(instructions) = bundle.text(&format!("tasks/{}", task.instructions)) {
+            ui.label(instructions);
+        }
+    }
+
+    fn editor_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for (i, (name, _)) in self.files.iter().enumerate() {
+                if ui.selectable_label(self.open_file == i, name).clicked() {
+                    self.open_file = i;
+                }
+            }
+        });
+        let path = Path::new("shaders").join(self.lab.name()).join(&self.files[self.open_file].0);
+        let marks: Vec<Mark> = self
+            .diagnostics
+            .iter()
+            .filter(|d| d.path == path)
+            .map(|d| Mark { line: d.line as usize, message: d.message.clone() })
+            .collect();
+        egui::Panel::bottom("diagnostics").resizable(true).show(ui, |ui| {
+            egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
+                if self.diagnostics.is_empty() && self.frame_error.is_none() {
+                    ui.label("Compiled: no errors.");
+                }
+                for d in &self.diagnostics {
+                    ui.colored_label(egui::Color32::from_rgb(230, 90, 80), d.to_string());
+                }
+                if let Some(e) = &self.frame_error {
+                    ui.colored_label(egui::Color32::from_rgb(230, 90, 80), e);
+                }
+                if !self.diagnostics.is_empty() {
+                    ui.label("The pictures show your last version that compiled.");
+                }
+            });
+        });
+        let (name, text) = &mut self.files[self.open_file];
+        let edited = editor::show(ui, text, &marks, self.scroll_to.take());
+        if edited.changed {
+            if !storage::save(&storage::key(self.lab.name(), name), text) {
+                self.frame_error = Some("the browser would not keep your edit (its storage is full or off)".into());
+            }
+            self.edited_at = Some(Instant::now());
+        }
+    }
+
+    fn pictures_ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState, compare: Compare) {
+        if self.animate {
+            self.time = self.started.elapsed().as_secs_f64();
+            self.stale = true;
+        }
+        if self.stale {
+            self.stale = false;
+            self.draw(render_state);
+        }
+        let size = egui::vec2(PICTURE[0] as f32, PICTURE[1] as f32);
+        let sides: &[(usize, &str)] = match compare {
+            Compare::SideBySide => &[(0, "yours"), (1, "reference")],
+            Compare::Student => &[(0, "yours")],
+            Compare::Reference => &[(1, "reference")],
+        };
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            for &(side, label) in sides {
+                ui.label(label);
+                if let Some((_, id)) = &self.shown[side] {
+                    ui.image((*id, size));
+                }
+            }
+        });
+    }
+
+    /// Draws both pictures where egui samples them. The targets hold display values, which is
+    /// what egui takes a texture's texels to be, so nothing is copied or converted; a target
+    /// made anew (a new size) is registered anew.
+    fn draw(&mut self, render_state: &egui_wgpu::RenderState) {
+        let request = RenderRequest::new(&self.scene, PICTURE[0], PICTURE[1], self.time);
+        self.frame_error = None;
+        for (side, renderer) in [&mut self.student, &mut self.reference].into_iter().enumerate() {
+            let picture = match renderer.draw(&request) {
+                Ok(picture) => picture,
+                Err(e) => {
+                    self.frame_error = Some(e.to_string());
+                    continue;
+                }
+            };
+            if self.shown[side].as_ref().is_some_and(|(shown, _)| shown == picture) {
+                continue;
+            }
+            let view = picture.create_view(&Default::default());
+            let mut egui_renderer = render_state.renderer.write();
+            let id = match self.shown[side].take() {
+                Some((_, id)) => {
+                    egui_renderer.update_egui_texture_from_wgpu_texture(
+                        &render_state.device,
+                        &view,
+                        wgpu::FilterMode::Linear,
+                        id,
+                    );
+                    id
+                }
+                None => egui_renderer.register_native_texture(&render_state.device, &view, wgpu::FilterMode::Linear),
+            };
+            self.shown[side] = Some((picture.clone(), id));
+        }
+    }
+}
+
+fn join(diagnostics: &[Diagnostic]) -> String {
+    diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
+}

@@ -1,0 +1,94 @@
+//! The in-page WGSL editor: the file's text with line numbers, the lines an error points at
+//! marked, and a list of the task functions the file holds, each a button that scrolls to it.
+
+use egui::text::{LayoutJob, TextFormat};
+use egui::{Color32, FontId, TextBuffer};
+
+/// Where a line of the file is marked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mark {
+    /// 1-based, as the diagnostics count.
+    pub line: usize,
+    pub message: String,
+}
+
+/// What the editor did this frame.
+#[derive(Default)]
+pub struct Edited {
+    pub changed: bool,
+}
+
+/// The 1-based lines where `fn NAME` is declared in `text`, for each name of `functions` the
+/// text declares.
+pub fn function_lines(text: &str, functions: &[String]) -> Vec<(String, usize)> {
+    let mut found = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let Some(rest) = line.trim_start().strip_prefix("fn ") else { continue };
+        let name: String = rest.trim_start().chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+        if functions.contains(&name) {
+            found.push((name, i + 1));
+        }
+    }
+    found
+}
+
+/// Shows `text` for editing, with `marks` on their lines; `scroll_to` (a 1-based line) is
+/// brought into view this frame.
+pub fn show(ui: &mut egui::Ui, text: &mut String, marks: &[Mark], scroll_to: Option<usize>) -> Edited {
+    let font = FontId::monospace(13.0);
+    let row = ui.fonts_mut(|f| f.row_height(&font));
+    let marked: std::collections::BTreeSet<usize> = marks.iter().map(|m| m.line).collect();
+    let mut edited = Edited::default();
+    let mut scroll = egui::ScrollArea::both().id_salt("editor").auto_shrink([false; 2]);
+    if let Some(line) = scroll_to {
+        scroll = scroll.vertical_scroll_offset(row * line.saturating_sub(4) as f32);
+    }
+    scroll.show(ui, |ui| {
+        ui.horizontal_top(|ui| {
+            let lines = text.lines().count().max(1) + usize::from(text.ends_with('\n'));
+            let numbers: String = (1..=lines).map(|n| format!("{n:>4}\n")).collect();
+            let mut numbers_job = LayoutJob::default();
+            for (i, number) in numbers.lines().enumerate() {
+                let colour = if marked.contains(&(i + 1)) { Color32::from_rgb(230, 90, 80) } else { Color32::GRAY };
+                numbers_job.append(&format!("{number}\n"), 0.0, TextFormat::simple(font.clone(), colour));
+            }
+            ui.label(numbers_job);
+            let mut layouter = |ui: &egui::Ui, buffer: &dyn TextBuffer, wrap_width: f32| {
+                let mut job = LayoutJob::default();
+                for (i, line) in buffer.as_str().split_inclusive('\n').enumerate() {
+                    let mut format = TextFormat::simple(font.clone(), ui.visuals().text_color());
+                    if marked.contains(&(i + 1)) {
+                        format.background = Color32::from_rgba_unmultiplied(200, 60, 50, 70);
+                    }
+                    job.append(line, 0.0, format);
+                }
+                // No wrapping: a wrapped line would push the line numbers out of step.
+                let _ = wrap_width;
+                job.wrap.max_width = f32::INFINITY;
+                ui.fonts_mut(|f| f.layout_job(job))
+            };
+            let response = ui.add(
+                egui::TextEdit::multiline(text)
+                    .id_salt("wgsl")
+                    .code_editor()
+                    .desired_rows(40)
+                    .lock_focus(true)
+                    .layouter(&mut layouter),
+            );
+            edited.changed = response.changed();
+        });
+    });
+    edited
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn task_functions_are_found_at_their_lines() {
+        let text = "// a\nfn helper() {}\n\nfn  shadow_coefficient(x: f32) -> f32 {\n  return x;\n}\n";
+        let found = function_lines(text, &["shadow_coefficient".to_owned(), "missing".to_owned()]);
+        assert_eq!(found, vec![("shadow_coefficient".to_owned(), 4)]);
+    }
+}

@@ -1,0 +1,34 @@
+//! The student's files kept in the browser's storage, so a reload or a closed tab loses
+//! nothing. Natively (tests, tools) nothing is kept.
+
+/// The key a lab file is kept under.
+pub fn key(lab: &str, file: &str) -> String {
+    format!("shadelab/shaders/{lab}/{file}")
+}
+
+#[cfg(target_arch = "wasm32")]
+fn local() -> Option<web_sys::Storage> {
+    web_sys::window()?.local_storage().ok()?
+}
+
+/// The text kept under `key`, if any.
+pub fn load(key: &str) -> Option<String> {
+    #[cfg(target_arch = "wasm32")]
+    return local()?.get_item(key).ok()?;
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = key;
+        None
+    }
+}
+
+/// Keeps `text` under `key`; false when the browser refused (storage full or disabled).
+pub fn save(key: &str, text: &str) -> bool {
+    #[cfg(target_arch = "wasm32")]
+    return local().is_some_and(|s| s.set_item(key, text).is_ok());
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = (key, text);
+        true
+    }
+}
