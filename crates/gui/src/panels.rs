@@ -182,7 +182,7 @@ impl Workbench {
                 ui.label("view:");
                 for view in views {
                     let shows = self.lab().shows(view).unwrap_or("the lab's picture");
-                    if ui.selectable_label(self.view == view, view_label(view)).on_hover_text(shows).clicked() {
+                    if ui.selectable_label(self.view == view, view.label()).on_hover_text(shows).clicked() {
                         self.show_view(view);
                     }
                 }
@@ -430,16 +430,6 @@ impl Workbench {
         if close {
             self.close_inspector();
         }
-    }
-}
-
-/// The view's name on its button (the depth map keeps the T key of the original lab).
-fn view_label(view: View) -> &'static str {
-    match view {
-        View::Final => "final image",
-        View::ShadowTerm => "shadow term",
-        View::DepthMap => "depth map (T)",
-        View::Direction => "direction",
     }
 }
 

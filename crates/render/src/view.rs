@@ -22,6 +22,16 @@ pub enum View {
 impl View {
     pub const ALL: [View; 4] = [View::Final, View::DepthMap, View::ShadowTerm, View::Direction];
 
+    /// The view's name on its button (the depth map keeps the T key of the original lab).
+    pub fn label(self) -> &'static str {
+        match self {
+            View::Final => "final image",
+            View::ShadowTerm => "shadow term",
+            View::DepthMap => "depth map (T)",
+            View::Direction => "direction",
+        }
+    }
+
     /// Whether the view shows where shadows fall (and so needs the shadow map drawn).
     pub fn shows_shadows(self) -> bool {
         matches!(self, View::Final | View::ShadowTerm)

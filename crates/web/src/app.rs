@@ -8,12 +8,13 @@
 
 use crate::bundle::Bundle;
 use crate::editor::{self, Mark};
+use crate::status::{self, Status};
 use crate::storage;
 use eframe::egui_wgpu::{self, wgpu};
 use shadelab_grade::manifest::Task;
 use shadelab_grade::reference::Reference;
 use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile};
-use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene};
+use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene, View};
 use std::cell::RefCell;
 use std::path::Path;
 use std::rc::Rc;
@@ -23,6 +24,10 @@ use web_time::{Duration, Instant};
 pub const SETTLE: Duration = Duration::from_millis(300);
 /// The pictures' size: what SwiftShader, a CPU, draws at an interactive rate.
 const PICTURE: [u32; 2] = [480, 360];
+/// The animation's length and where it starts, as in the native workbench: at 2 s the light
+/// is in front of the figure and its shadow falls on the floor.
+const TIME_RANGE: f64 = 7.2;
+const START_TIME: f64 = 2.0;
 
 /// The bundle, once it has arrived.
 type Arrival = Rc<RefCell<Option<Result<Bundle, String>>>>;
@@ -30,6 +35,7 @@ type Arrival = Rc<RefCell<Option<Result<Bundle, String>>>>;
 pub struct WebWorkbench {
     render_state: Option<egui_wgpu::RenderState>,
     state: State,
+    status: Status,
 }
 
 enum State {
@@ -72,11 +78,15 @@ struct LabSession {
     /// A frame's failure that is not the student's text (the device's, say).
     frame_error: Option<String>,
     edited_at: Option<Instant>,
+    compiles: u64,
+    draws: u64,
+    draw_ms: f64,
     stale: bool,
     scroll_to: Option<usize>,
-    started: Instant,
+    last_tick: Instant,
     animate: bool,
     time: f64,
+    view: View,
 }
 
 impl WebWorkbench {
@@ -91,12 +101,12 @@ impl WebWorkbench {
             *sink.borrow_mut() = Some(fetched);
             ctx.request_repaint();
         });
-        Self { render_state: cc.wgpu_render_state.clone(), state: State::Loading(arrival) }
+        Self { render_state: cc.wgpu_render_state.clone(), state: State::Loading(arrival), status: Status::default() }
     }
 
     /// The app on `render_state`'s device with a bundle already read.
     pub fn with_bundle(render_state: Option<egui_wgpu::RenderState>, bundle: Bundle) -> Self {
-        Self { render_state, state: State::Loading(Rc::new(RefCell::new(Some(Ok(bundle))))) }
+        Self { render_state, state: State::Loading(Rc::new(RefCell::new(Some(Ok(bundle))))), status: Status::default() }
     }
 
     fn start(&mut self) {
@@ -122,18 +132,24 @@ impl WebWorkbench {
 impl eframe::App for WebWorkbench {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.start();
+        let status = &mut self.status;
         match &mut self.state {
             State::Loading(_) => {
+                status.state = "loading";
                 ui.centered_and_justified(|ui| ui.label("Loading the lab..."));
             }
             State::Failed(why) => {
+                status.state = "failed";
+                status.failure = Some(why.clone());
                 ui.centered_and_justified(|ui| ui.label(format!("The lab cannot start: {why}")));
             }
             State::Ready(session) => {
+                status.state = "ready";
                 let render_state = self.render_state.as_ref().expect("a session has a device");
-                session.ui(ui, render_state);
+                session.ui(ui, render_state, status);
             }
         }
+        status.publish();
     }
 }
 
@@ -147,7 +163,8 @@ impl Session {
         Ok(Self { bundle, reference, labs, tasks, lab, compare: Compare::SideBySide })
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState) {
+    /// The whole page; what it shows goes into `status` too.
+    fn ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState, status: &mut Status) {
         let mut switch_to = None;
         egui::Panel::top("toolbar").show(ui, |ui| {
             ui.horizontal(|ui| {
@@ -165,6 +182,20 @@ impl Session {
                 if ui.checkbox(&mut self.lab.animate, "animate").changed() {
                     self.lab.stale = true;
                 }
+                if ui.add(egui::Slider::new(&mut self.lab.time, 0.0..=TIME_RANGE).text("t (s)")).changed() {
+                    self.lab.stale = true;
+                }
+                ui.separator();
+                status.views.clear();
+                let views = std::iter::once(View::Final).chain(self.lab.lab.spec().views.iter().map(|v| v.view));
+                for view in views {
+                    let button = ui.selectable_label(self.lab.view == view, view.label());
+                    if button.clicked() && self.lab.view != view {
+                        self.lab.view = view;
+                        self.lab.stale = true;
+                    }
+                    status.views.push((view.label().to_owned(), status::rect(button.rect)));
+                }
             });
         });
         if let Some(lab) = switch_to {
@@ -179,11 +210,20 @@ impl Session {
         egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| lab.tasks_ui(ui, &self.bundle, &lab_tasks));
         });
+        status.pictures.clear();
         egui::Panel::right("pictures").resizable(true).default_size(PICTURE[0] as f32 + 16.0).show(ui, |ui| {
-            lab.pictures_ui(ui, render_state, self.compare);
+            lab.pictures_ui(ui, render_state, self.compare, status);
         });
-        egui::CentralPanel::default().show(ui, |ui| lab.editor_ui(ui));
+        egui::CentralPanel::default().show(ui, |ui| lab.editor_ui(ui, status));
         lab.settle(ui.ctx());
+        status.lab = Some(lab.lab.name().to_owned());
+        status.compiles = lab.compiles;
+        status.diagnostics = lab
+            .diagnostics
+            .iter()
+            .map(|d| status::Mark { path: d.path.display().to_string(), line: d.line, message: d.message.clone() })
+            .collect();
+        status.frame_error = lab.frame_error.clone();
     }
 }
 
@@ -234,11 +274,15 @@ impl LabSession {
             diagnostics: Vec::new(),
             frame_error: None,
             edited_at: None,
+            compiles: 0,
+            draws: 0,
+            draw_ms: 0.0,
             stale: true,
             scroll_to: None,
-            started: Instant::now(),
+            last_tick: Instant::now(),
             animate: false,
-            time: 0.0,
+            time: START_TIME,
+            view: View::Final,
         };
         session.compile();
         Ok(session)
@@ -263,6 +307,7 @@ impl LabSession {
     fn compile(&mut self) {
         let result = self.shader_set().and_then(|set| self.student.set_shaders(&set));
         self.diagnostics = result.err().unwrap_or_default();
+        self.compiles += 1;
         self.stale = true;
     }
 
@@ -308,12 +353,15 @@ impl LabSession {
         }
     }
 
-    fn editor_ui(&mut self, ui: &mut egui::Ui) {
+    fn editor_ui(&mut self, ui: &mut egui::Ui, status: &mut Status) {
+        status.tabs.clear();
         ui.horizontal(|ui| {
             for (i, (name, _)) in self.files.iter().enumerate() {
-                if ui.selectable_label(self.open_file == i, name).clicked() {
+                let tab = ui.selectable_label(self.open_file == i, name);
+                if tab.clicked() {
                     self.open_file = i;
                 }
+                status.tabs.push((name.clone(), status::rect(tab.rect)));
             }
         });
         let path = Path::new("shaders").join(self.lab.name()).join(&self.files[self.open_file].0);
@@ -341,6 +389,8 @@ impl LabSession {
         });
         let (name, text) = &mut self.files[self.open_file];
         let edited = editor::show(ui, text, &marks, self.scroll_to.take());
+        status.editor = Some(status::rect(edited.rect));
+        status.open_file = Some((name.clone(), text.len()));
         if edited.changed {
             if !storage::save(&storage::key(self.lab.name(), name), text) {
                 self.frame_error = Some("the browser would not keep your edit (its storage is full or off)".into());
@@ -349,15 +399,27 @@ impl LabSession {
         }
     }
 
-    fn pictures_ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState, compare: Compare) {
+    fn pictures_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        render_state: &egui_wgpu::RenderState,
+        compare: Compare,
+        status: &mut Status,
+    ) {
         if self.animate {
-            self.time = self.started.elapsed().as_secs_f64();
+            self.time = (self.time + self.last_tick.elapsed().as_secs_f64().min(0.1)) % TIME_RANGE;
             self.stale = true;
         }
+        self.last_tick = Instant::now();
         if self.stale {
             self.stale = false;
+            let started = Instant::now();
             self.draw(render_state);
+            self.draws += 1;
+            self.draw_ms = started.elapsed().as_secs_f64() * 1e3;
         }
+        status.draws = self.draws;
+        status.draw_ms = self.draw_ms;
         let size = egui::vec2(PICTURE[0] as f32, PICTURE[1] as f32);
         let sides: &[(usize, &str)] = match compare {
             Compare::SideBySide => &[(0, "yours"), (1, "reference")],
@@ -368,7 +430,8 @@ impl LabSession {
             for &(side, label) in sides {
                 ui.label(label);
                 if let Some((_, id)) = &self.shown[side] {
-                    ui.image((*id, size));
+                    let shown = ui.image((*id, size));
+                    status.pictures.push((label.to_owned(), status::rect(shown.rect)));
                 }
             }
         });
@@ -378,7 +441,8 @@ impl LabSession {
     /// what egui takes a texture's texels to be, so nothing is copied or converted; a target
     /// made anew (a new size) is registered anew.
     fn draw(&mut self, render_state: &egui_wgpu::RenderState) {
-        let request = RenderRequest::new(&self.scene, PICTURE[0], PICTURE[1], self.time);
+        let mut request = RenderRequest::new(&self.scene, PICTURE[0], PICTURE[1], self.time);
+        request.view = self.view;
         self.frame_error = None;
         for (side, renderer) in [&mut self.student, &mut self.reference].into_iter().enumerate() {
             let picture = match renderer.draw(&request) {

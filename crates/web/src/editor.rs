@@ -13,9 +13,10 @@ pub struct Mark {
 }
 
 /// What the editor did this frame.
-#[derive(Default)]
 pub struct Edited {
     pub changed: bool,
+    /// Where the text is on screen.
+    pub rect: egui::Rect,
 }
 
 /// The 1-based lines where `fn NAME` is declared in `text`, for each name of `functions` the
@@ -38,7 +39,7 @@ pub fn show(ui: &mut egui::Ui, text: &mut String, marks: &[Mark], scroll_to: Opt
     let font = FontId::monospace(13.0);
     let row = ui.fonts_mut(|f| f.row_height(&font));
     let marked: std::collections::BTreeSet<usize> = marks.iter().map(|m| m.line).collect();
-    let mut edited = Edited::default();
+    let mut edited = Edited { changed: false, rect: egui::Rect::NOTHING };
     let mut scroll = egui::ScrollArea::both().id_salt("editor").auto_shrink([false; 2]);
     if let Some(line) = scroll_to {
         scroll = scroll.vertical_scroll_offset(row * line.saturating_sub(4) as f32);
@@ -76,6 +77,7 @@ pub fn show(ui: &mut egui::Ui, text: &mut String, marks: &[Mark], scroll_to: Opt
                     .layouter(&mut layouter),
             );
             edited.changed = response.changed();
+            edited.rect = response.rect;
         });
     });
     edited

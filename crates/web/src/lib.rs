@@ -9,6 +9,7 @@
 mod app;
 pub mod bundle;
 mod editor;
+mod status;
 mod storage;
 
 pub use app::{SETTLE, WebWorkbench};

@@ -1,0 +1,51 @@
+//! What the page shows, published as JSON in `window.shadelabStatus` after every frame: for
+//! scripts that drive the page (the browser test), which cannot see inside the canvas. It
+//! names where each picture and the editor are, in CSS pixels, and what the last compile said.
+
+use serde::Serialize;
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Status {
+    /// "loading", "failed" or "ready".
+    pub state: &'static str,
+    pub failure: Option<String>,
+    pub lab: Option<String>,
+    /// Compiles of the student's files so far (each settled edit is one).
+    pub compiles: u64,
+    /// Frames in which the pictures were drawn.
+    pub draws: u64,
+    pub diagnostics: Vec<Mark>,
+    pub frame_error: Option<String>,
+    /// `[x, y, width, height]` of each picture shown, by "yours" and "reference".
+    pub pictures: Vec<(String, [f32; 4])>,
+    pub editor: Option<[f32; 4]>,
+    /// The view buttons, by label.
+    pub views: Vec<(String, [f32; 4])>,
+    /// The lab's files' tabs above the editor, by file name.
+    pub tabs: Vec<(String, [f32; 4])>,
+    /// The open file's name and its text's length in bytes.
+    pub open_file: Option<(String, usize)>,
+    /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
+    pub draw_ms: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Mark {
+    pub path: String,
+    pub line: u32,
+    pub message: String,
+}
+
+pub fn rect(r: egui::Rect) -> [f32; 4] {
+    [r.min.x, r.min.y, r.width(), r.height()]
+}
+
+impl Status {
+    /// Publishes the status to the page (natively, nowhere).
+    pub fn publish(&self) {
+        #[cfg(target_arch = "wasm32")]
+        if let (Some(window), Ok(json)) = (web_sys::window(), serde_json::to_string(self)) {
+            let _ = js_sys::Reflect::set(&window, &"shadelabStatus".into(), &json.into());
+        }
+    }
+}

@@ -1,0 +1,217 @@
+//! A headless Chromium driven through the DevTools protocol over a pipe
+//! (`--remote-debugging-pipe`: JSON messages ended by a NUL byte on file descriptors 3 and 4),
+//! so the test needs no WebSocket client and no Node.
+
+use serde_json::{Value, json};
+use std::io::{BufRead, BufReader, Write};
+use std::os::fd::AsRawFd;
+use std::os::unix::process::CommandExt;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
+use std::time::{Duration, Instant};
+
+/// The flags that give a headless Chromium a WebGPU device on SwiftShader whose canvas is
+/// composited: Dawn on SwiftShader's Vulkan, and the compositor on Vulkan too, so the canvas's
+/// images can be shared (with ANGLE's GL alone the device is destroyed at the first present).
+const FLAGS: &[&str] = &[
+    "--headless=new",
+    "--no-sandbox",
+    "--enable-unsafe-webgpu",
+    "--use-webgpu-adapter=swiftshader",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--ignore-gpu-blocklist",
+    "--enable-gpu",
+    "--enable-features=Vulkan",
+    "--use-vulkan=swiftshader",
+    "--window-size=1400,900",
+    "--remote-debugging-pipe",
+];
+
+pub struct Browser {
+    child: Child,
+    to: std::io::PipeWriter,
+    from: Receiver<Value>,
+    next_id: u64,
+    session: String,
+    /// Console messages and exceptions seen so far, for a failing test's message.
+    pub console: Vec<String>,
+}
+
+impl Browser {
+    /// Starts `chromium` with a fresh profile in `profile` and opens one page.
+    pub fn start(profile: &Path) -> Self {
+        let (chrome_reads, to) = std::io::pipe().expect("a pipe");
+        let (from, chrome_writes) = std::io::pipe().expect("a pipe");
+        let (read_fd, write_fd) = (chrome_reads.as_raw_fd(), chrome_writes.as_raw_fd());
+        let mut command = Command::new("chromium");
+        command
+            .args(FLAGS)
+            .arg(format!("--user-data-dir={}", profile.display()))
+            .arg("about:blank")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null());
+        // SAFETY: dup2 is async-signal-safe, and the descriptors are open in the parent.
+        unsafe {
+            command.pre_exec(move || {
+                if libc::dup2(read_fd, 3) < 0 || libc::dup2(write_fd, 4) < 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let child = command.spawn().expect("chromium runs (the tests install it: ./dev test)");
+        drop((chrome_reads, chrome_writes));
+        let (sink, messages) = channel();
+        std::thread::spawn(move || {
+            let mut reader = BufReader::new(from);
+            let mut message = Vec::new();
+            while reader.read_until(0, &mut message).is_ok_and(|n| n > 0) {
+                message.pop();
+                if let Ok(value) = serde_json::from_slice(&message) {
+                    if sink.send(value).is_err() {
+                        break;
+                    }
+                }
+                message.clear();
+            }
+        });
+        let mut browser = Self { child, to, from: messages, next_id: 0, session: String::new(), console: Vec::new() };
+        let target = browser.call_browser("Target.createTarget", json!({ "url": "about:blank" }));
+        let target = target["targetId"].as_str().expect("a target id").to_owned();
+        let attached = browser.call_browser("Target.attachToTarget", json!({ "targetId": target, "flatten": true }));
+        browser.session = attached["sessionId"].as_str().expect("a session").to_owned();
+        browser.call("Runtime.enable", json!({}));
+        browser.call("Page.enable", json!({}));
+        browser
+    }
+
+    fn send(&mut self, method: &str, params: Value, session: Option<String>) -> Value {
+        self.next_id += 1;
+        let id = self.next_id;
+        let mut message = json!({ "id": id, "method": method, "params": params });
+        if let Some(session) = session {
+            message["sessionId"] = session.into();
+        }
+        let mut bytes = serde_json::to_vec(&message).expect("JSON");
+        bytes.push(0);
+        self.to.write_all(&bytes).expect("chromium reads its pipe");
+        let deadline = Instant::now() + Duration::from_secs(120);
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.from.recv_timeout(left) {
+                Ok(m) if m["id"] == id => {
+                    assert!(m.get("error").is_none(), "{method} failed: {}", m["error"]);
+                    return m["result"].clone();
+                }
+                Ok(m) => self.note(&m),
+                Err(RecvTimeoutError::Timeout) => panic!("chromium did not answer {method}"),
+                Err(RecvTimeoutError::Disconnected) => panic!("chromium ended while asked {method}"),
+            }
+        }
+    }
+
+    fn note(&mut self, m: &Value) {
+        match m["method"].as_str() {
+            Some("Runtime.consoleAPICalled") => {
+                let args = m["params"]["args"].as_array().cloned().unwrap_or_default();
+                let text: Vec<String> =
+                    args.iter().map(|a| a["value"].as_str().map_or_else(|| a.to_string(), str::to_owned)).collect();
+                self.console.push(text.join(" "));
+            }
+            Some("Runtime.exceptionThrown") => {
+                self.console.push(format!("exception: {}", m["params"]["exceptionDetails"]));
+            }
+            _ => {}
+        }
+    }
+
+    fn call_browser(&mut self, method: &str, params: Value) -> Value {
+        self.send(method, params, None)
+    }
+
+    /// A command to the page.
+    pub fn call(&mut self, method: &str, params: Value) -> Value {
+        let session = self.session.clone();
+        self.send(method, params, Some(session))
+    }
+
+    /// The value of the JavaScript expression `expression`.
+    pub fn evaluate(&mut self, expression: &str) -> Value {
+        let r = self.call("Runtime.evaluate", json!({ "expression": expression, "returnByValue": true }));
+        r["result"]["value"].clone()
+    }
+
+    pub fn navigate(&mut self, url: &str) {
+        self.call("Page.navigate", json!({ "url": url }));
+    }
+
+    /// The page as a PNG, decoded.
+    pub fn screenshot(&mut self) -> image::RgbaImage {
+        let shot = self.call("Page.captureScreenshot", json!({ "format": "png" }));
+        let png = base64(shot["data"].as_str().expect("screenshot data"));
+        image::load_from_memory(&png).expect("a PNG").to_rgba8()
+    }
+
+    /// Moves the pointer to (x, y) and clicks there; egui takes a press as a click only
+    /// where the pointer already is, so it moves first.
+    pub fn click(&mut self, x: f32, y: f32) {
+        self.call("Input.dispatchMouseEvent", json!({ "type": "mouseMoved", "x": x, "y": y }));
+        std::thread::sleep(Duration::from_millis(100));
+        for kind in ["mousePressed", "mouseReleased"] {
+            self.call(
+                "Input.dispatchMouseEvent",
+                json!({ "type": kind, "x": x, "y": y, "button": "left", "buttons": 1, "clickCount": 1 }),
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// Presses `key` (a DOM key name such as "a"; `code` "KeyA", Windows key code 65) with
+    /// `modifiers` (2: Ctrl).
+    pub fn press(&mut self, key: &str, code: &str, key_code: u32, modifiers: u32) {
+        for kind in ["rawKeyDown", "keyUp"] {
+            self.call(
+                "Input.dispatchKeyEvent",
+                json!({ "type": kind, "key": key, "code": code, "windowsVirtualKeyCode": key_code, "modifiers": modifiers }),
+            );
+        }
+    }
+
+    /// Pastes `text` where the page's focus is, as the browser delivers a paste (a typed
+    /// text goes through egui's one-line text agent, which drops line breaks).
+    pub fn paste(&mut self, text: &str) {
+        let text = serde_json::to_string(text).expect("JSON");
+        self.evaluate(&format!(
+            "(() => {{ const data = new DataTransfer(); data.setData('text/plain', {text}); \
+             document.dispatchEvent(new ClipboardEvent('paste', {{ clipboardData: data, bubbles: true }})); }})()"
+        ));
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn base64(text: &str) -> Vec<u8> {
+    let value = |c: u8| match c {
+        b'A'..=b'Z' => Some(c - b'A'),
+        b'a'..=b'z' => Some(c - b'a' + 26),
+        b'0'..=b'9' => Some(c - b'0' + 52),
+        b'+' => Some(62),
+        b'/' => Some(63),
+        _ => None,
+    };
+    let digits: Vec<u8> = text.bytes().filter_map(value).collect();
+    let mut out = Vec::with_capacity(digits.len() * 3 / 4);
+    for chunk in digits.chunks(4) {
+        let n = chunk.iter().enumerate().fold(0u32, |n, (i, &d)| n | u32::from(d) << (18 - 6 * i));
+        out.extend_from_slice(&n.to_be_bytes()[1..chunk.len()]);
+    }
+    out
+}

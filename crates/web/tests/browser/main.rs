@@ -1,0 +1,201 @@
+//! The web build in a real browser: Chromium headless on SwiftShader's WebGPU, driven through
+//! the DevTools protocol. The site is built first (`./dev site`), so the page under test is the
+//! code under test.
+
+mod cdp;
+mod serve;
+
+use cdp::Browser;
+use serde_json::Value;
+use shadelab_grade::manifest::Output;
+use shadelab_grade::metric::flip_pictures;
+use shadelab_render::{Gpu, RenderRequest, Renderer, Scene, View};
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// The page's time at start and its pictures' size (see the app).
+const START_TIME: f64 = 2.0;
+const PICTURE: [u32; 2] = [480, 360];
+
+fn root() -> PathBuf {
+    shadelab_render::workspace_root()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-browser-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a temp folder");
+    dir
+}
+
+/// The page's status once `ready` holds of it.
+fn wait_for(browser: &mut Browser, what: &str, ready: impl Fn(&Value) -> bool) -> Value {
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let status = browser.evaluate("window.shadelabStatus || null");
+        let status: Value = status.as_str().and_then(|s| serde_json::from_str(s).ok()).unwrap_or(Value::Null);
+        if ready(&status) {
+            return status;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the page never showed {what}; last status {status}; console:\n{}",
+            browser.console.join("\n")
+        );
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
+fn rect(status: &Value, list: &str, name: &str) -> [f32; 4] {
+    let entry = status[list].as_array().and_then(|l| l.iter().find(|e| e[0] == name));
+    let r = entry.unwrap_or_else(|| panic!("the page shows no {name} in {list}: {status}"));
+    [0, 1, 2, 3].map(|i| r[1][i].as_f64().expect("a number") as f32)
+}
+
+/// The picture at `r` in `shot`, moved by `offset` pixels.
+fn crop(shot: &image::RgbaImage, r: [f32; 4], offset: [i32; 2]) -> image::RgbaImage {
+    let at = |v: f32, d: i32| (v.round() as i32 + d).max(0) as u32;
+    image::imageops::crop_imm(shot, at(r[0], offset[0]), at(r[1], offset[1]), PICTURE[0], PICTURE[1]).to_image()
+}
+
+/// Where in `shot` near `r` the picture `like` lies: the page's layout may place an image a
+/// pixel from where its rectangle says (rounding to the canvas's pixels), which is not what
+/// the test is about, so the offset within 2 pixels that matches best is used.
+fn alignment(shot: &image::RgbaImage, r: [f32; 4], like: &image::RgbaImage) -> [i32; 2] {
+    let mut best = ([0, 0], u64::MAX);
+    for dy in -2..=2 {
+        for dx in -2..=2 {
+            let candidate = crop(shot, r, [dx, dy]);
+            let distance: u64 = candidate
+                .pixels()
+                .zip(like.pixels())
+                .step_by(7)
+                .map(|(a, b)| (0..3).map(|c| u64::from(a[c].abs_diff(b[c]))).sum::<u64>())
+                .sum();
+            if distance < best.1 {
+                best = ([dx, dy], distance);
+            }
+        }
+    }
+    best.0
+}
+
+/// The lab's reference shadow term as the native renderer draws it: the view where the
+/// handout's always-lit placeholder differs everywhere a shadow falls (in the lit picture the
+/// missing shadow is dark on a dark floor, too faint to tell by the picture alone).
+fn native_reference() -> image::RgbaImage {
+    let root = root();
+    let scene = Scene::load(&root.join("tasks/scenes/shadow.json")).expect("the shadow scene");
+    let gpu = Gpu::headless().expect("a GPU adapter (lavapipe)");
+    let mut renderer = Renderer::new(&gpu, scene.clone(), &root.join("assets")).expect("a renderer");
+    renderer.load_shaders(&root.join("solutions")).expect("the reference compiles");
+    let mut request = RenderRequest::new(&scene, PICTURE[0], PICTURE[1], START_TIME);
+    request.view = View::ShadowTerm;
+    renderer.render(&request).expect("a frame").image.to_rgba8()
+}
+
+/// Whether the page's picture `shown` passes for `native` by the grader's own test of a final
+/// picture (FLIP per pixel, the share of pixels over the limit and the mean), with what it
+/// measured.
+fn same_picture(native: &image::RgbaImage, shown: &image::RgbaImage) -> (bool, String) {
+    let tolerance = Output::Final.default_tolerance();
+    let difference = flip_pictures(native, shown);
+    let over = difference.errors.iter().filter(|&&e| e > tolerance.pixel).count() as f32;
+    let fraction = over / difference.errors.len() as f32;
+    let mean = difference.mean();
+    let same = fraction <= tolerance.fraction && mean <= tolerance.mean;
+    (same, format!("mean FLIP {mean:.5}, {:.3}% of pixels over {}", fraction * 100.0, tolerance.pixel))
+}
+
+fn click_centre(browser: &mut Browser, r: [f32; 4]) {
+    browser.click(r[0] + r[2] / 2.0, r[1] + r[3] / 2.0);
+}
+
+/// Replaces the open file's whole text with `text`, as a student pasting it would.
+fn replace_text(browser: &mut Browser, status: &Value, text: &str) {
+    let editor =
+        status["editor"].as_array().expect("an editor").iter().map(|v| v.as_f64().unwrap() as f32).collect::<Vec<_>>();
+    browser.click(editor[0] + 60.0, editor[1] + 10.0);
+    browser.press("a", "KeyA", 65, 2);
+    browser.paste(text);
+}
+
+fn number(status: &Value, key: &str) -> u64 {
+    status[key].as_u64().unwrap_or(0)
+}
+
+#[test]
+fn the_page_draws_the_lab_marks_errors_at_their_line_and_keeps_edits_over_a_reload() {
+    let root = root();
+    let work = temp_dir("site");
+    let site = work.join("site");
+    let built = Command::new("bash").arg(root.join("dev")).arg("site").arg(&site).status().expect("bash runs");
+    assert!(built.success(), "./dev site failed");
+    let base = serve::serve(&site);
+    let mut browser = Browser::start(&work.join("profile"));
+    browser.navigate(&base);
+
+    // The reference draws the lab's picture.
+    let status = wait_for(&mut browser, "the lab drawn", |s| s["state"] == "ready" && number(s, "draws") >= 1);
+    assert_eq!(status["lab"], "shadow", "the page opens on the shadow lab");
+    let draws = number(&status, "draws");
+    click_centre(&mut browser, rect(&status, "views", View::ShadowTerm.label()));
+    let status = wait_for(&mut browser, "the shadow term", |s| number(s, "draws") > draws);
+    let native = native_reference();
+    let shot = browser.screenshot();
+    let offset = alignment(&shot, rect(&status, "pictures", "reference"), &native);
+    let reference = crop(&shot, rect(&status, "pictures", "reference"), offset);
+    let handout = crop(&shot, rect(&status, "pictures", "yours"), offset);
+    let (same, measured) = same_picture(&native, &reference);
+    assert!(same, "the page's reference is not the lab's picture: {measured}");
+    let (same, measured) = same_picture(&native, &handout);
+    assert!(!same, "the handout's picture should differ from the reference's: {measured}");
+
+    // A broken edit is marked at its line, and the last good shader keeps drawing.
+    let light = std::fs::read_to_string(root.join("shaders/shadow/light.wgsl")).unwrap();
+    let broken = format!("{light}\nfn broken() -> f32 {{ return undefined_name; }}\n");
+    let broken_line = broken.lines().position(|l| l.starts_with("fn broken")).unwrap() as u64 + 1;
+    let compiles = number(&status, "compiles");
+    click_centre(&mut browser, rect(&status, "tabs", "light.wgsl"));
+    replace_text(&mut browser, &status, &broken);
+    let status = wait_for(&mut browser, "the error", |s| number(s, "compiles") > compiles);
+    let diagnostics = status["diagnostics"].as_array().cloned().unwrap_or_default();
+    assert!(!diagnostics.is_empty(), "the broken edit compiled: {status}");
+    assert!(diagnostics[0]["path"].as_str().unwrap().ends_with("light.wgsl"), "{status}");
+    assert_eq!(diagnostics[0]["line"].as_u64(), Some(broken_line), "{status}");
+    assert!(diagnostics[0]["message"].as_str().unwrap().contains("undefined_name"), "{status}");
+    let still = crop(&browser.screenshot(), rect(&status, "pictures", "yours"), offset);
+    let (same, measured) = same_picture(&handout, &still);
+    assert!(same, "the last good shader stopped drawing: {measured}");
+
+    // The fix (the reference's code, typed in) compiles and the picture becomes the reference's.
+    for file in ["light.wgsl", "shadow.wgsl"] {
+        let status = wait_for(&mut browser, "the editor", |s| s["editor"].is_array());
+        click_centre(&mut browser, rect(&status, "tabs", file));
+        let text = std::fs::read_to_string(root.join("solutions/shadow").join(file)).unwrap();
+        replace_text(&mut browser, &status, &text);
+    }
+    let fixed = wait_for(&mut browser, "the fix compiled and drawn", |s| {
+        number(s, "compiles") > compiles + 1 && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
+    });
+    std::thread::sleep(Duration::from_millis(500));
+    let yours = crop(&browser.screenshot(), rect(&fixed, "pictures", "yours"), offset);
+    let (same, measured) = same_picture(&native, &yours);
+    assert!(same, "the fixed picture is not the reference's: {measured}");
+
+    // The edits are kept over a reload.
+    browser.call("Page.reload", serde_json::json!({}));
+    std::thread::sleep(Duration::from_millis(500));
+    let reloaded = wait_for(&mut browser, "the lab after a reload", |s| {
+        s["state"] == "ready" && number(s, "draws") >= 1 && number(s, "compiles") == 1
+    });
+    assert!(reloaded["diagnostics"].as_array().is_some_and(Vec::is_empty), "{reloaded}");
+    let draws = number(&reloaded, "draws");
+    click_centre(&mut browser, rect(&reloaded, "views", View::ShadowTerm.label()));
+    let reloaded = wait_for(&mut browser, "the shadow term after a reload", |s| number(s, "draws") > draws);
+    let yours = crop(&browser.screenshot(), rect(&reloaded, "pictures", "yours"), offset);
+    let (same, measured) = same_picture(&native, &yours);
+    assert!(same, "after a reload the student's edit is gone: {measured}");
+    let _ = std::fs::remove_dir_all(&work);
+}
