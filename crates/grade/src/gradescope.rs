@@ -8,6 +8,7 @@
 
 use crate::FileError;
 use crate::batch::{self, BatchOptions, Scoring};
+use crate::zip::Zip;
 use shadelab_render::Lab;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -156,82 +157,4 @@ fn add_tree(zip: &mut Zip, root: &Path, path: &Path) -> Result<(), FileError> {
         zip.add(&name.to_string_lossy().replace('\\', "/"), &bytes, false);
     }
     Ok(())
-}
-
-/// A zip archive with stored (uncompressed) entries: what Gradescope's upload takes, without a
-/// compression library.
-#[derive(Default)]
-struct Zip {
-    data: Vec<u8>,
-    central: Vec<u8>,
-    entries: u16,
-}
-
-impl Zip {
-    fn add(&mut self, name: &str, bytes: &[u8], executable: bool) {
-        let crc = crc32(bytes);
-        let offset = self.data.len() as u32;
-        let (size, name_len) = (bytes.len() as u32, name.len() as u16);
-        // Local file header: version 2.0, no flags, stored, no time.
-        for field in [&0x0403_4b50u32.to_le_bytes()[..], &20u16.to_le_bytes(), &[0; 2], &[0; 2], &[0; 4]] {
-            self.data.extend_from_slice(field);
-        }
-        for field in [crc, size, size] {
-            self.data.extend_from_slice(&field.to_le_bytes());
-        }
-        self.data.extend_from_slice(&name_len.to_le_bytes());
-        self.data.extend_from_slice(&[0; 2]);
-        self.data.extend_from_slice(name.as_bytes());
-        self.data.extend_from_slice(bytes);
-        // Central directory entry, made by Unix (3) so the mode in the external attributes counts.
-        let mode: u32 = if executable { 0o100755 } else { 0o100644 };
-        self.central.extend_from_slice(&0x0201_4b50u32.to_le_bytes());
-        self.central.extend_from_slice(&(0x0300u16 | 20).to_le_bytes());
-        for field in [20u16, 0, 0, 0, 0] {
-            self.central.extend_from_slice(&field.to_le_bytes());
-        }
-        for field in [crc, size, size] {
-            self.central.extend_from_slice(&field.to_le_bytes());
-        }
-        for field in [name_len, 0, 0, 0, 0] {
-            self.central.extend_from_slice(&field.to_le_bytes());
-        }
-        self.central.extend_from_slice(&(mode << 16).to_le_bytes());
-        self.central.extend_from_slice(&offset.to_le_bytes());
-        self.central.extend_from_slice(name.as_bytes());
-        self.entries += 1;
-    }
-
-    fn finish(mut self) -> Vec<u8> {
-        let (offset, size) = (self.data.len() as u32, self.central.len() as u32);
-        self.data.append(&mut self.central);
-        self.data.extend_from_slice(&0x0605_4b50u32.to_le_bytes());
-        for field in [0u16, 0, self.entries, self.entries] {
-            self.data.extend_from_slice(&field.to_le_bytes());
-        }
-        self.data.extend_from_slice(&size.to_le_bytes());
-        self.data.extend_from_slice(&offset.to_le_bytes());
-        self.data.extend_from_slice(&[0; 2]);
-        self.data
-    }
-}
-
-/// CRC-32 (IEEE), as zip wants it.
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &b in bytes {
-        crc ^= u32::from(b);
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
-        }
-    }
-    !crc
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn crc32_of_the_check_string() {
-        assert_eq!(super::crc32(b"123456789"), 0xCBF4_3926);
-    }
 }

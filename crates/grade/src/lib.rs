@@ -15,6 +15,7 @@ pub mod mutation;
 pub mod reference;
 pub mod report;
 pub mod submission;
+pub mod zip;
 
 pub use grader::{GradeOptions, Grader};
 

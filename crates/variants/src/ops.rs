@@ -607,7 +607,7 @@ fn normalise_direction(ctx: &Ctx, f: &Function, n: usize) -> Option<Edited> {
     nth_stmt(f, n / 2, &mut |body, i| match &body[i] {
         Stmt::Return(Some(e)) => Some((
             1,
-            vec![Stmt::Return(Some(if n % 2 == 0 {
+            vec![Stmt::Return(Some(if n.is_multiple_of(2) {
                 Expr::Call("normalize".into(), vec![e.clone()])
             } else {
                 Expr::Binary(BinOp::Mul, b(e.clone()), b(lit("2.5")))
@@ -717,7 +717,7 @@ fn drop_term(ctx: &Ctx, f: &Function, n: usize) -> Option<Edited> {
     nth_expr(f, n / 2, &mut |e| match e {
         Expr::Binary(BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div, l, r) => {
             let whole = ctx.env.of(e);
-            let keep = if n % 2 == 0 { l } else { r };
+            let keep = if n.is_multiple_of(2) { l } else { r };
             (ctx.env.of(keep) == whole && whole != Ty::Unknown).then(|| (**keep).clone())
         }
         _ => None,
@@ -904,7 +904,7 @@ fn off_by_one(_: &Ctx, f: &Function, n: usize) -> Option<Edited> {
         else {
             return None;
         };
-        let cond = if n % 2 == 0 {
+        let cond = if n.is_multiple_of(2) {
             // One more (or one fewer) iteration at the end.
             Expr::Binary(if *op == BinOp::Le { BinOp::Lt } else { BinOp::Le }, v.clone(), limit.clone())
         } else {
@@ -923,7 +923,7 @@ fn drop_uniform(ctx: &Ctx, f: &Function, n: usize) -> Option<Edited> {
         Expr::Member(base, _)
             if matches!(&**base, Expr::Ident(g) if !own.contains(g)) && ctx.env.of(e) == Ty::Scalar(Scalar::F32) =>
         {
-            Some(if n % 2 == 0 { lit("0.0") } else { Expr::Binary(BinOp::Mul, b(e.clone()), b(lit("10.0"))) })
+            Some(if n.is_multiple_of(2) { lit("0.0") } else { Expr::Binary(BinOp::Mul, b(e.clone()), b(lit("10.0"))) })
         }
         _ => None,
     })

@@ -6,10 +6,12 @@
 //! compiled once the text has rested for [`SETTLE`], pictures are drawn only when something
 //! they show changed, and nothing waits on the GPU.
 
+use crate::bench::{self, Bench};
 use crate::bundle::Bundle;
 use crate::editor::{self, Mark};
 use crate::status::{self, Status};
 use crate::storage;
+use crate::transfer;
 use eframe::egui_wgpu::{self, wgpu};
 use shadelab_grade::manifest::Task;
 use shadelab_grade::reference::Reference;
@@ -59,6 +61,12 @@ struct Session {
     tasks: Vec<Task>,
     lab: LabSession,
     compare: Compare,
+    /// Files picked for upload, as they arrive.
+    picked: transfer::Picked,
+    /// What the last download or upload did.
+    notice: Option<String>,
+    /// The frame benchmark, when the page was opened with `?bench`.
+    bench: Option<Bench>,
 }
 
 /// One lab open in the page.
@@ -157,10 +165,22 @@ impl Session {
     fn new(bundle: Bundle, render_state: &egui_wgpu::RenderState) -> Result<Self, String> {
         let reference = bundle.reference().map_err(|e| e.to_string())?;
         let labs = bundle.labs();
-        let first = *labs.first().ok_or("the bundle has no lab with a handout")?;
+        let query = bench::query();
+        let asked = bench::param(&query, "lab").and_then(|name| labs.iter().copied().find(|l| l.name() == name));
+        let first = asked.or(labs.first().copied()).ok_or("the bundle has no lab with a handout")?;
         let tasks = tasks(&bundle);
         let lab = LabSession::new(&bundle, &reference, first, render_state)?;
-        Ok(Self { bundle, reference, labs, tasks, lab, compare: Compare::SideBySide })
+        Ok(Self {
+            bundle,
+            reference,
+            labs,
+            tasks,
+            lab,
+            compare: Compare::SideBySide,
+            picked: transfer::Picked::default(),
+            notice: None,
+            bench: bench::param(&query, "bench").map(|_| Bench::default()),
+        })
     }
 
     /// The whole page; what it shows goes into `status` too.
@@ -178,6 +198,29 @@ impl Session {
                 ui.selectable_value(&mut self.compare, Compare::SideBySide, "side by side");
                 ui.selectable_value(&mut self.compare, Compare::Student, "yours");
                 ui.selectable_value(&mut self.compare, Compare::Reference, "reference");
+                ui.separator();
+                if ui
+                    .button("Download")
+                    .on_hover_text("your files of every lab, as a zip laid out like shaders/")
+                    .clicked()
+                {
+                    let name = "shadelab-submission.zip";
+                    self.notice =
+                        Some(match transfer::download(name, &transfer::submission(&self.submission_files())) {
+                            Ok(()) => format!("downloaded {name}"),
+                            Err(e) => e,
+                        });
+                }
+                if ui
+                    .button("Upload")
+                    .on_hover_text("WGSL files or a submission zip: they replace your files")
+                    .clicked()
+                {
+                    transfer::pick(self.picked.clone(), ui.ctx().clone());
+                }
+                if let Some(notice) = &self.notice {
+                    ui.label(notice);
+                }
                 ui.separator();
                 if ui.checkbox(&mut self.lab.animate, "animate").changed() {
                     self.lab.stale = true;
@@ -198,6 +241,21 @@ impl Session {
                 }
             });
         });
+        if let Some(bench) = &mut self.bench {
+            let lab = &mut self.lab;
+            bench.step(&mut lab.reference, &lab.scene, lab.time, &render_state.queue);
+            status.bench = Some((bench.results.clone(), bench.error.clone(), bench.done()));
+            if !bench.done() {
+                ui.ctx().request_repaint();
+            }
+        }
+        let picked: Vec<_> = self.picked.borrow_mut().drain(..).collect();
+        for (name, bytes) in picked {
+            self.notice = Some(match transfer::unpack(&name, &bytes) {
+                Ok(unpacked) => self.take_upload(&name, unpacked),
+                Err(e) => e,
+            });
+        }
         if let Some(lab) = switch_to {
             match LabSession::new(&self.bundle, &self.reference, lab, render_state) {
                 Ok(session) => self.lab = session,
@@ -224,6 +282,52 @@ impl Session {
             .map(|d| status::Mark { path: d.path.display().to_string(), line: d.line, message: d.message.clone() })
             .collect();
         status.frame_error = lab.frame_error.clone();
+    }
+}
+
+impl Session {
+    /// Every lab's files as the student has them: the open lab's from the editor, the others'
+    /// as the browser keeps them, or the handout's.
+    fn submission_files(&self) -> Vec<(Lab, String, String)> {
+        let mut files = Vec::new();
+        for &lab in &self.labs {
+            for name in lab.files() {
+                let open = (lab == self.lab.lab).then(|| self.lab.files.iter().find(|(n, _)| n == name)).flatten();
+                let text = match open {
+                    Some((_, text)) => Some(text.clone()),
+                    None => {
+                        storage::load(&storage::key(lab.name(), name)).or_else(|| self.bundle.handout(lab, name).ok())
+                    }
+                };
+                if let Some(text) = text {
+                    files.push((lab, (*name).to_owned(), text));
+                }
+            }
+        }
+        files
+    }
+
+    /// Takes uploaded files as the student's: kept in the browser, and the open lab's put in
+    /// the editor and compiled.
+    fn take_upload(&mut self, name: &str, unpacked: transfer::Unpacked) -> String {
+        let mut refused = false;
+        for (lab, file, text) in &unpacked.files {
+            refused |= !storage::save(&storage::key(lab.name(), file), text);
+            if *lab == self.lab.lab
+                && let Some((_, open)) = self.lab.files.iter_mut().find(|(n, _)| n == file)
+            {
+                *open = text.clone();
+            }
+        }
+        self.lab.compile();
+        let mut notice = format!("{name}: {} file(s) taken", unpacked.files.len());
+        if !unpacked.skipped.is_empty() {
+            notice += &format!("; not lab files: {}", unpacked.skipped.join(", "));
+        }
+        if refused {
+            notice += "; the browser would not keep them (its storage is full or off)";
+        }
+        notice
     }
 }
 

@@ -7,10 +7,12 @@
 //! pictures, shown from the renderer's own targets with no readback).
 
 mod app;
+mod bench;
 pub mod bundle;
 mod editor;
 mod status;
 mod storage;
+mod transfer;
 
 pub use app::{SETTLE, WebWorkbench};
 pub use bundle::Bundle;

@@ -25,6 +25,8 @@ pub struct Status {
     pub tabs: Vec<(String, [f32; 4])>,
     /// The open file's name and its text's length in bytes.
     pub open_file: Option<(String, usize)>,
+    /// The frame benchmark's timings so far, its failure, and whether it has finished.
+    pub bench: Option<(Vec<crate::bench::Timing>, Option<String>, bool)>,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,
 }

@@ -70,10 +70,10 @@ impl Browser {
             let mut message = Vec::new();
             while reader.read_until(0, &mut message).is_ok_and(|n| n > 0) {
                 message.pop();
-                if let Ok(value) = serde_json::from_slice(&message) {
-                    if sink.send(value).is_err() {
-                        break;
-                    }
+                if let Ok(value) = serde_json::from_slice(&message)
+                    && sink.send(value).is_err()
+                {
+                    break;
                 }
                 message.clear();
             }

@@ -165,7 +165,13 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_and_keeps_edits_over_a_relo
     assert!(diagnostics[0]["path"].as_str().unwrap().ends_with("light.wgsl"), "{status}");
     assert_eq!(diagnostics[0]["line"].as_u64(), Some(broken_line), "{status}");
     assert!(diagnostics[0]["message"].as_str().unwrap().contains("undefined_name"), "{status}");
-    let still = crop(&browser.screenshot(), rect(&status, "pictures", "yours"), offset);
+    std::thread::sleep(Duration::from_millis(300));
+    let shot = browser.screenshot();
+    // The README's picture of the page: `SHADELAB_WEB_SCREENSHOT=docs/images/web-error.png`.
+    if let Some(path) = std::env::var_os("SHADELAB_WEB_SCREENSHOT") {
+        shot.save(&path).expect("the screenshot is written");
+    }
+    let still = crop(&shot, rect(&status, "pictures", "yours"), offset);
     let (same, measured) = same_picture(&handout, &still);
     assert!(same, "the last good shader stopped drawing: {measured}");
 

@@ -1,0 +1,71 @@
+//! Frame time of the web build in headless Chromium on SwiftShader (`?bench`), beside the
+//! original WebGL lab's in the same browser on this kind of machine (its own code, render up
+//! to `gl.finish`, median; measured as ../shared/PLATFORM_NOTES.md records). Builds the site
+//! first, as the browser test does.
+//!
+//! `cargo bench -p shadelab-web --bench page_frame`
+
+// The browser test's driver; the bench uses part of it.
+#[allow(dead_code)]
+#[path = "../tests/browser/cdp.rs"]
+mod cdp;
+#[path = "../tests/browser/serve.rs"]
+mod serve;
+
+use serde_json::Value;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// The original lab's frame in this browser: (lab, size, MSAA, ms).
+const ORIGINAL: [(&str, u32, bool, f64); 8] = [
+    ("shadow", 512, true, 49.3),
+    ("shadow", 512, false, 38.3),
+    ("shadow", 1024, true, 103.8),
+    ("shadow", 1024, false, 80.0),
+    ("envmap", 512, true, 22.6),
+    ("envmap", 512, false, 11.6),
+    ("envmap", 1024, true, 53.7),
+    ("envmap", 1024, false, 30.4),
+];
+
+fn main() {
+    let root = shadelab_render::workspace_root();
+    let work = std::env::temp_dir().join(format!("shadelab-page-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&work);
+    let site = work.join("site");
+    let built = Command::new("bash").arg(root.join("dev")).arg("site").arg(&site).status().expect("bash runs");
+    assert!(built.success(), "./dev site failed");
+    let base = serve::serve(&site);
+    let mut browser = cdp::Browser::start(&work.join("profile"));
+    println!("| lab | size | MSAA | shadelab in the page, a frame | batch of 2 | batch of 12 | the original | ratio |");
+    println!("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: |");
+    for lab in ["shadow", "envmap"] {
+        browser.navigate(&format!("{base}?bench&lab={lab}"));
+        let deadline = Instant::now() + Duration::from_secs(600);
+        let bench = loop {
+            let status = browser.evaluate("window.shadelabStatus || null");
+            let status: Value = status.as_str().and_then(|s| serde_json::from_str(s).ok()).unwrap_or(Value::Null);
+            if status["bench"][2] == true && status["lab"] == lab {
+                break status["bench"].clone();
+            }
+            assert!(Instant::now() < deadline, "the {lab} bench did not finish: {status}");
+            std::thread::sleep(Duration::from_millis(500));
+        };
+        assert!(bench[1].is_null(), "the {lab} bench failed: {}", bench[1]);
+        for timing in bench[0].as_array().expect("timings") {
+            let (size, msaa) = (timing["size"].as_u64().unwrap() as u32, timing["msaa"].as_bool().unwrap());
+            let median = timing["frame_ms"].as_f64().unwrap();
+            let original = ORIGINAL.iter().find(|o| o.0 == lab && o.1 == size && o.2 == msaa).map(|o| o.3);
+            println!(
+                "| {lab} | {size}² | {} | {median:.1} ms | {:.0} ms | {:.0} ms | {} | {} |",
+                if msaa { "4x" } else { "off" },
+                timing["short_batch_ms"].as_f64().unwrap(),
+                timing["long_batch_ms"].as_f64().unwrap(),
+                original.map_or("-".into(), |o| format!("{o:.1} ms")),
+                original.map_or("-".into(), |o| format!("{:.2}", median / o)),
+            );
+        }
+    }
+    drop(browser);
+    let _ = std::fs::remove_dir_all(&work);
+}
