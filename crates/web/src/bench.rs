@@ -1,5 +1,6 @@
 //! The page's frame benchmark (`?bench`, with `&lab=envmap` for another lab): the reference
-//! drawn at the sizes and sample counts the original WebGL lab was timed at, up to the
+//! drawn at the sizes and sample counts the original WebGL lab was timed at (the shadow lab
+//! with 3x3 PCF, as it was), up to the
 //! browser's word that the GPU has finished (`onSubmittedWorkDone`), as the original's frames
 //! were timed up to `gl.finish`.
 //!
@@ -12,7 +13,7 @@
 use eframe::egui_wgpu::wgpu;
 use serde::Serialize;
 use shadelab_render::scene::Msaa;
-use shadelab_render::{RenderRequest, Renderer, Scene};
+use shadelab_render::{Control, RenderRequest, Renderer, Scene};
 use std::sync::{Arc, Mutex};
 use web_time::Instant;
 
@@ -88,6 +89,8 @@ impl Bench {
         let (size, msaa) = CASES[self.case];
         let mut request = RenderRequest::new(scene, size, size, time);
         request.msaa = msaa;
+        // The original's shadow lab was timed with its 3x3 PCF on.
+        request.pcf = renderer.lab().has_control(Control::Pcf).then_some(true);
         let started = Instant::now();
         for frame in 0..self.next_length() {
             // Each frame of a batch is its own picture, as an animation's are.
