@@ -182,7 +182,7 @@ impl Workbench {
                 ui.label("view:");
                 for view in views {
                     let shows = self.lab().shows(view).unwrap_or("the lab's picture");
-                    if ui.selectable_label(self.view == view, view.label()).on_hover_text(shows).clicked() {
+                    if ui.selectable_label(self.switches.view == view, view.label()).on_hover_text(shows).clicked() {
                         self.show_view(view);
                     }
                 }
@@ -213,7 +213,7 @@ impl Workbench {
             }
             ui.label(format!("shaders: {}", self.options.shaders.join(self.lab().name()).display()));
         });
-        if self.view == View::ShadowTerm {
+        if self.switches.view == View::ShadowTerm {
             let [r, g, b] = SHADOW_TERM_DONT_CARE.map(|c| (c * 255.0) as u8);
             ui.horizontal_wrapped(|ui| {
                 ui.label("shadow term: white lit, black in shadow, grey a PCF edge;");

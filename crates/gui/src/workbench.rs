@@ -9,9 +9,8 @@ use egui::{TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_grade::report::{TaskReport, Verdict};
 use shadelab_render::inspect::Comparison;
-use shadelab_render::scene::{InvalidSampling, Sampling};
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Control, Lab, Msaa, RenderRequest, View};
+use shadelab_render::{Control, Lab, Msaa, RenderRequest, Switches, View};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -107,12 +106,9 @@ pub struct Workbench {
     pub(crate) wipe: f32,
     pub time: f64,
     pub playing: bool,
-    pub pcf: bool,
-    /// What the picture shows: the final image or one of the lab's views.
-    pub view: View,
-    pub sampling: Sampling,
+    /// The lab's switches, and what the picture shows (the final image or a lab's view).
+    pub switches: Switches,
     pub msaa: bool,
-    pub mip_debug: bool,
     /// Frame, reload and difference figures in the toolbar (off for reproducible snapshots).
     pub readouts: bool,
     pub(crate) camera: FlyCamera,
@@ -200,11 +196,8 @@ impl Workbench {
             wipe: 0.5,
             time: 2.0,
             playing: false,
-            pcf: false,
-            view: View::Final,
-            sampling: Sampling::default(),
+            switches: Switches::default(),
             msaa: true,
-            mip_debug: false,
             readouts: true,
             camera,
             status: ShaderStatus::Loading,
@@ -300,10 +293,10 @@ impl Workbench {
         self.instructions = format!("{text}\n\n{}", self.task().judging());
         self.view_scene = None;
         self.camera = FlyCamera::from_scene(&self.task().scene.camera);
-        self.sampling = self.task().scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
-        self.pcf = self.task().task.pcf;
+        self.switches.sampling = self.task().scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
+        self.switches.pcf = self.task().task.pcf;
         let depth_map_task = self.task().task.outputs.iter().all(|o| *o == shadelab_grade::manifest::Output::DepthMap);
-        self.view = if depth_map_task { View::DepthMap } else { View::Final };
+        self.switches.view = if depth_map_task { View::DepthMap } else { View::Final };
         self.check = None;
         self.dirty = true;
         if lab_changed {
@@ -346,8 +339,8 @@ impl Workbench {
         self.camera = FlyCamera::from_scene(&camera);
         self.time = spec.time.rem_euclid(TIME_RANGE);
         self.playing = false;
-        self.sampling = spec.sampling.or(scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default();
-        self.view = output.map(|o| o.view()).filter(|v| self.lab().draw(*v).is_some()).unwrap_or(View::Final);
+        self.switches.sampling = spec.sampling.or(scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default();
+        self.switches.view = output.map(|o| o.view()).filter(|v| self.lab().draw(*v).is_some()).unwrap_or(View::Final);
         self.set_compare(CompareMode::SideBySide);
         self.dirty = true;
         true
@@ -359,18 +352,12 @@ impl Workbench {
 
     /// Whether `control` is on now.
     pub(crate) fn is_on(&self, control: Control) -> bool {
-        match control {
-            Control::Pcf => self.pcf,
-            Control::DepthMap => self.view == View::DepthMap,
-            Control::Mipmaps => self.sampling.mipmaps,
-            Control::Anisotropy => self.sampling.anisotropy > 1,
-            Control::MipLevelColours => self.mip_debug,
-        }
+        self.switches.is_on(control)
     }
 
     /// Shows `view` (the final image or one of the lab's views).
     pub fn show_view(&mut self, view: View) {
-        self.view = view;
+        self.switches.view = view;
         self.dirty = true;
     }
 
@@ -382,14 +369,9 @@ impl Workbench {
 
     /// Flips `control` (its checkbox or its key).
     pub(crate) fn toggle(&mut self, control: Control) {
-        match control {
-            Control::Pcf => self.pcf = !self.pcf,
-            Control::DepthMap => {
-                return self.show_view(if self.view == View::DepthMap { View::Final } else { View::DepthMap });
-            }
-            Control::Mipmaps => return self.toggle_mipmaps(),
-            Control::Anisotropy => return self.toggle_anisotropy(),
-            Control::MipLevelColours => self.mip_debug = !self.mip_debug,
+        let notice = self.switches.toggle(control);
+        if matches!(control, Control::Mipmaps | Control::Anisotropy) {
+            self.notice = notice;
         }
         self.dirty = true;
     }
@@ -402,16 +384,7 @@ impl Workbench {
         r.msaa = if self.msaa { Msaa::X4 } else { Msaa::Off };
         r.camera = Some(self.camera.to_camera(&scene.camera));
         let lab = self.lab();
-        if lab.has_control(Control::Pcf) {
-            r.pcf = Some(self.pcf);
-        }
-        if lab.draw(self.view).is_some() {
-            r.view = self.view;
-        }
-        if lab.has_control(Control::Mipmaps) || lab.has_control(Control::Anisotropy) {
-            r.sampling = Some(self.sampling);
-        }
-        r.mip_debug = self.mip_debug && lab.has_control(Control::MipLevelColours);
+        self.switches.apply(lab, &mut r);
         r
     }
 
@@ -446,7 +419,7 @@ impl Workbench {
     /// Asks the worker about the pinned pixel in the current picture.
     fn ask_inspector(&mut self) {
         let (job, size) = (self.job(), self.render_size);
-        let depth_map = self.view == View::DepthMap;
+        let depth_map = self.switches.view == View::DepthMap;
         let Some(inspector) = &mut self.inspector else { return };
         inspector.pixel = [inspector.pixel[0].min(size[0] - 1), inspector.pixel[1].min(size[1] - 1)];
         if depth_map {
@@ -599,36 +572,6 @@ impl Workbench {
             for status in self.task_status.values_mut().filter(|s| **s == TaskStatus::Checking) {
                 *status = TaskStatus::TooSlow;
             }
-        }
-    }
-
-    /// The lab's M key: trilinear mipmapping or level 0 only.
-    pub fn toggle_mipmaps(&mut self) {
-        let next = Sampling { mipmaps: !self.sampling.mipmaps, ..self.sampling };
-        self.set_sampling(next);
-    }
-
-    /// The lab's I key: anisotropy 16 or 1.
-    pub fn toggle_anisotropy(&mut self) {
-        let next = Sampling { anisotropy: if self.sampling.anisotropy > 1 { 1 } else { 16 }, ..self.sampling };
-        self.set_sampling(next);
-    }
-
-    pub(crate) fn set_sampling(&mut self, next: Sampling) {
-        match next.validate() {
-            Ok(()) => {
-                self.sampling = next;
-                self.notice = None;
-                self.dirty = true;
-            }
-            // Anisotropy off first when mipmaps go off; otherwise say why not.
-            Err(InvalidSampling::AnisotropyWithoutMipmaps(_)) if !next.mipmaps => {
-                self.sampling = Sampling { mipmaps: false, anisotropy: 1 };
-                self.notice =
-                    Some("mipmapping off: anisotropic filtering switched off too (it needs all filters linear)".into());
-                self.dirty = true;
-            }
-            Err(e) => self.notice = Some(e.to_string()),
         }
     }
 }

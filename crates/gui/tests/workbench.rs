@@ -104,19 +104,19 @@ fn student_session(root: PathBuf, name: &str, snapshot: bool) {
     step_until(&mut harness, "the environment lab", |a| a.task().task.id == "envmap-3.3");
     harness.key_press(egui::Key::I);
     harness.step();
-    assert_eq!(harness.state().sampling.anisotropy, 1, "anisotropy is refused without mipmaps");
+    assert_eq!(harness.state().switches.sampling.anisotropy, 1, "anisotropy is refused without mipmaps");
     assert!(harness.state().notice.as_deref().is_some_and(|n| n.contains("mipmapping")));
     harness.key_press(egui::Key::M);
     harness.step();
     harness.key_press(egui::Key::I);
     harness.step();
-    assert!(harness.state().sampling.mipmaps && harness.state().sampling.anisotropy == 16);
+    assert!(harness.state().switches.sampling.mipmaps && harness.state().switches.sampling.anisotropy == 16);
     let id = harness.state().frame_id();
     step_until(&mut harness, "a frame with mipmaps and anisotropy", |a| a.frame_id() != id && a.frame_id().is_some());
     harness.key_press(egui::Key::M);
     harness.step();
     assert_eq!(
-        (harness.state().sampling.mipmaps, harness.state().sampling.anisotropy),
+        (harness.state().switches.sampling.mipmaps, harness.state().switches.sampling.anisotropy),
         (false, 1),
         "M off takes anisotropy with it"
     );
@@ -177,7 +177,7 @@ fn the_normal_mapping_lab_in_the_workbench() {
 
     harness.key_press(egui::Key::M);
     harness.step();
-    assert!(harness.state().sampling.mipmaps, "M switches the normal map's mipmaps");
+    assert!(harness.state().switches.sampling.mipmaps, "M switches the normal map's mipmaps");
 
     // The green channel read the other way up: Task 4.2 fails, the others still pass.
     let file = shaders.join("normalmap/normalmap.wgsl");
@@ -218,7 +218,7 @@ fn the_pixel_inspector_and_the_jump_to_a_failing_view() {
     // The shadow-term view, with its colours explained.
     harness.get_by_label("shadow term").click();
     harness.step();
-    assert_eq!(harness.state().view, View::ShadowTerm);
+    assert_eq!(harness.state().switches.view, View::ShadowTerm);
     assert!(harness.query_by_label_contains("where the surface faces away from the light: not judged").is_some());
     step_until(&mut harness, "the shadow term", Workbench::settled);
 
@@ -254,7 +254,7 @@ fn the_pixel_inspector_and_the_jump_to_a_failing_view() {
     assert_eq!(harness.state().time, spec.time);
     assert_eq!(harness.state().compare(), CompareMode::SideBySide);
     let output = spec.outputs.as_ref().unwrap_or(&task.outputs)[0];
-    assert_eq!(harness.state().view, output.view());
+    assert_eq!(harness.state().switches.view, output.view());
     if let Some(pose) = &spec.camera {
         assert_ne!(harness.state().camera_position(), before);
         let at = harness.state().camera_position();

@@ -23,6 +23,7 @@ mod renderers;
 mod request;
 pub mod scene;
 pub mod shader;
+mod switches;
 pub mod target;
 pub mod texture;
 mod timer;
@@ -35,6 +36,7 @@ pub use renderer::{RenderError, Renderer};
 pub use renderers::Renderers;
 pub use request::RenderRequest;
 pub use scene::{Msaa, Scene};
+pub use switches::Switches;
 pub use view::View;
 /// A hash of the renderer's sources (Rust and WGSL) and of the dependency versions it was built
 /// with: two builds that may draw differently have different fingerprints.

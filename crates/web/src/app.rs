@@ -16,7 +16,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use shadelab_grade::manifest::Task;
 use shadelab_grade::reference::Reference;
 use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile};
-use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene, View};
+use shadelab_render::{Control, Gpu, Lab, RenderRequest, Renderer, Scene, Switches, View};
 use std::cell::RefCell;
 use std::path::Path;
 use std::rc::Rc;
@@ -94,7 +94,7 @@ struct LabSession {
     last_tick: Instant,
     animate: bool,
     time: f64,
-    view: View,
+    switches: Switches,
 }
 
 impl WebWorkbench {
@@ -187,7 +187,7 @@ impl Session {
     fn ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState, status: &mut Status) {
         let mut switch_to = None;
         egui::Panel::top("toolbar").show(ui, |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.strong("shadelab");
                 for &lab in &self.labs {
                     if ui.selectable_label(self.lab.lab == lab, lab.name()).clicked() && self.lab.lab != lab {
@@ -232,12 +232,20 @@ impl Session {
                 status.views.clear();
                 let views = std::iter::once(View::Final).chain(self.lab.lab.spec().views.iter().map(|v| v.view));
                 for view in views {
-                    let button = ui.selectable_label(self.lab.view == view, view.label());
-                    if button.clicked() && self.lab.view != view {
-                        self.lab.view = view;
+                    let button = ui.selectable_label(self.lab.switches.view == view, view.label());
+                    if button.clicked() && self.lab.switches.view != view {
+                        self.lab.switches.view = view;
                         self.lab.stale = true;
                     }
                     status.views.push((view.label().to_owned(), status::rect(button.rect)));
+                }
+                // The lab's other switches (the depth map is a view above).
+                for &control in self.lab.lab.spec().controls.iter().filter(|&&c| c != Control::DepthMap) {
+                    let mut on = self.lab.switches.is_on(control);
+                    if ui.checkbox(&mut on, control.label()).changed() {
+                        self.notice = self.lab.switches.toggle(control);
+                        self.lab.stale = true;
+                    }
                 }
             });
         });
@@ -366,6 +374,10 @@ impl LabSession {
                 Ok(((*name).to_owned(), text))
             })
             .collect::<Result<Vec<_>, String>>()?;
+        let switches = Switches {
+            sampling: scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default(),
+            ..Switches::default()
+        };
         let mut session = Self {
             lab,
             scene,
@@ -386,7 +398,7 @@ impl LabSession {
             last_tick: Instant::now(),
             animate: false,
             time: START_TIME,
-            view: View::Final,
+            switches,
         };
         session.compile();
         Ok(session)
@@ -546,7 +558,7 @@ impl LabSession {
     /// made anew (a new size) is registered anew.
     fn draw(&mut self, render_state: &egui_wgpu::RenderState) {
         let mut request = RenderRequest::new(&self.scene, PICTURE[0], PICTURE[1], self.time);
-        request.view = self.view;
+        self.switches.apply(self.lab, &mut request);
         self.frame_error = None;
         for (side, renderer) in [&mut self.student, &mut self.reference].into_iter().enumerate() {
             let picture = match renderer.draw(&request) {
