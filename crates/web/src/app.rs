@@ -95,6 +95,8 @@ struct LabSession {
     animate: bool,
     time: f64,
     switches: Switches,
+    /// The instructions' rendered markdown.
+    markdown: egui_commonmark::CommonMarkCache,
 }
 
 impl WebWorkbench {
@@ -399,6 +401,7 @@ impl LabSession {
             animate: false,
             time: START_TIME,
             switches,
+            markdown: Default::default(),
         };
         session.compile();
         Ok(session)
@@ -465,7 +468,7 @@ impl LabSession {
         }
         ui.separator();
         if let Ok(instructions) = bundle.text(&format!("tasks/{}", task.instructions)) {
-            ui.label(instructions);
+            egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &instructions);
         }
     }
 
