@@ -3,18 +3,17 @@
 //! reference's renders in the unit of what the task computes (see [`crate::metric`]).
 
 use crate::cache::{self, ContentKey, KeyHasher, RenderCache, RenderResult, Rendered};
-use crate::manifest::{LoadedTask, Output, ViewSpec, load_tasks};
-use crate::metric::{self, Background, Comparison, ShadowRegions};
+use crate::check::{self, ViewCheck};
+use crate::manifest::{LoadedTask, Output, load_tasks};
+use crate::metric;
 use crate::mutation::{Expect, Mutation};
 use crate::reference::Reference;
 use crate::report::{Diagnosis, Report, TaskReport, ViewReport};
 use crate::submission::Submission;
-use shadelab_render::scene::Camera;
-use shadelab_render::shader::{Diagnostic, NamedText, ShaderSet, SourceFile, SpliceError, splice_files};
-use shadelab_render::{FloatImage, Gpu, Lab, Msaa, RenderError, RenderRequest, Renderers, Scene};
+use shadelab_render::shader::{Diagnostic, NamedText, ShaderSet, SpliceError};
+use shadelab_render::{FloatImage, Gpu, Lab, RenderError, RenderRequest, Renderers, Scene};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SetupError {
@@ -95,15 +94,12 @@ impl Lane {
     }
 }
 
-/// One render a view needs: a scene (perhaps with a parameter changed), the view's camera,
-/// time and filtering, the task's image size and PCF switch, and the output.
-struct Shot<'a> {
+/// One render a view needs: a scene of [`ViewCheck::scenes`] with its content key, and the
+/// request.
+struct Shot {
     scene: Scene,
     scene_key: ContentKey,
-    view: &'a ViewSpec,
-    output: Output,
-    size: [u32; 2],
-    pcf: bool,
+    request: RenderRequest,
 }
 
 pub struct Grader {
@@ -253,19 +249,7 @@ impl Grader {
         options: &GradeOptions,
     ) -> TaskReport {
         let t = &task.task;
-        let mut report = TaskReport {
-            id: t.id.clone(),
-            title: t.title.clone(),
-            points: t.points,
-            extra_credit: t.extra_credit,
-            partial_credit: t.partial_credit,
-            passed: false,
-            score: 0.0,
-            views: Vec::new(),
-            error: None,
-            diagnostics: Vec::new(),
-            diagnosis: None,
-        };
+        let mut report = TaskReport::new(t);
         let lab = task.lab();
         let student = match submission.shader_set(lab) {
             Ok(set) => set,
@@ -294,90 +278,67 @@ impl Grader {
 
         let reference_variant = self.references[&lab].clone();
         let mut student_renders = Vec::new();
-        for (view, hidden) in task.views(options.hidden) {
-            let (_, scene) = task.scene_of(view);
-            let background = Background { clear: scene.clear_color.map(|c| c as f32) };
-            for &output in task.outputs_of(view) {
-                let envelope = self.envelope(task, view, output);
-                let mut references = Vec::new();
-                for shot in &envelope {
-                    match self.reference_render(&reference_variant, shot) {
-                        Ok(r) => references.push(r),
-                        Err(e) => {
-                            report.error = Some(format!("the reference does not render: {}", e.join("; ")));
-                            return report;
-                        }
-                    }
-                }
-                let nominal = &envelope[0];
-                let student = match self.render(Lane::Isolated, &isolated, nominal) {
-                    Ok(r) => r,
+        for check in task.checks(options.hidden) {
+            let shots = self.shots(&check);
+            let mut references = Vec::new();
+            for shot in &shots {
+                match self.reference_render(&reference_variant, shot) {
+                    Ok(r) => references.push(r),
                     Err(e) => {
-                        report.error = Some("the task's functions do not compile together with the reference".into());
-                        if report.diagnostics.is_empty() {
-                            report.diagnostics = e;
-                        }
+                        report.error = Some(format!("the reference does not render: {}", e.join("; ")));
                         return report;
                     }
-                };
-                let tolerance = t.tolerance(output);
-                let reference_images: Vec<&FloatImage> = references.iter().map(|r| &r.image).collect();
-                let comparison = metric::compare(output, &reference_images, &student.image, &tolerance, background);
-                let feedback = (!comparison.scores.passed)
-                    .then(|| feedback(output, &references[0], &student, &comparison, &tolerance, background))
-                    .flatten();
-                let combined_scores = combined.as_ref().and_then(|c| {
-                    let r = self.combined_render(c, nominal).ok()?;
-                    Some(metric::compare(output, &reference_images, &r.image, &tolerance, background).scores)
-                });
-                let images = options.out.as_ref().and_then(|dir| {
-                    let pictures = [&student.image, &references[0].image].map(|i| display(output, i));
-                    write_images(dir, &t.id, &view.name, output, &pictures, &comparison.heat_map)
-                        .map_err(|e| log::error!("cannot write images: {e}"))
-                        .ok()
-                });
-                report.views.push(ViewReport {
-                    view: view.name.clone(),
-                    hidden,
-                    output: output.name().to_owned(),
-                    isolated: comparison.scores,
-                    combined: combined_scores,
-                    student_ms: student.millis,
-                    reference_ms: references[0].millis,
-                    feedback,
-                    images,
-                });
-                student_renders.push((view.clone(), output, background, student));
+                }
             }
+            let nominal = &shots[0];
+            let student = match self.render(Lane::Isolated, &isolated, nominal) {
+                Ok(r) => r,
+                Err(e) => {
+                    report.error = Some("the task's functions do not compile together with the reference".into());
+                    if report.diagnostics.is_empty() {
+                        report.diagnostics = e;
+                    }
+                    return report;
+                }
+            };
+            let reference_images: Vec<&FloatImage> = references.iter().map(|r| &r.image).collect();
+            let judged = check.judge(&reference_images, &student.image);
+            let combined_scores = combined.as_ref().and_then(|c| {
+                let r = self.combined_render(c, nominal).ok()?;
+                Some(check.judge(&reference_images, &r.image).comparison.scores)
+            });
+            let images = options.out.as_ref().and_then(|dir| {
+                let pictures = [&student.image, &references[0].image].map(|i| display(check.output, i));
+                write_images(dir, &t.id, &check.view.name, check.output, &pictures, &judged.comparison.heat_map)
+                    .map_err(|e| log::error!("cannot write images: {e}"))
+                    .ok()
+            });
+            report.views.push(ViewReport {
+                view: check.view.name.clone(),
+                hidden: check.hidden,
+                output: check.output.name().to_owned(),
+                isolated: judged.comparison.scores,
+                combined: combined_scores,
+                student_ms: student.millis,
+                reference_ms: references[0].millis,
+                feedback: judged.feedback,
+                images,
+            });
+            student_renders.push((check, student));
         }
-        let (passed, views) = report.views_passing(None);
-        report.score = passed as f64 / views.max(1) as f64;
-        report.passed = passed == views;
+        report.tally();
         if !report.passed && !options.skip_hints {
             report.diagnosis = self.diagnose(lab, task, &student_renders);
         }
         report
     }
 
-    /// The renders a view's verdict is judged against: the reference in the view's scene,
-    /// then at the ends of every range the task accepts (every corner, for several).
-    fn envelope<'a>(&mut self, task: &'a LoadedTask, view: &'a ViewSpec, output: Output) -> Vec<Shot<'a>> {
-        let (_, scene) = task.scene_of(view);
-        let mut scenes = vec![scene.clone()];
-        for accepted in &task.task.accepts {
-            let ends: Vec<Scene> = scenes
-                .iter()
-                .flat_map(|s| [accepted.from, accepted.to].map(|v| accepted.parameter.apply(s, v)))
-                .flatten()
-                .collect();
-            scenes.extend(ends);
-        }
-        scenes
-            .into_iter()
-            .map(|scene| {
-                let scene_key = self.scene_key(&scene);
-                Shot { scene, scene_key, view, output, size: task.task.size, pcf: task.task.pcf }
-            })
+    /// The renders of `check`'s scenes, each with its content key.
+    fn shots(&mut self, check: &ViewCheck) -> Vec<Shot> {
+        check
+            .scenes
+            .iter()
+            .map(|scene| Shot { scene: scene.clone(), scene_key: self.scene_key(scene), request: check.request(scene) })
             .collect()
     }
 
@@ -396,63 +357,16 @@ impl Grader {
         h.finish()
     }
 
-    /// The reference with the task's functions taken from the student's files, with the
-    /// student's own items they use.
+    /// The reference with the task's functions taken from the student's files.
     fn isolate(&self, lab: Lab, student: &ShaderSet, task: &LoadedTask) -> Result<Variant, SpliceError> {
-        let files: Vec<(String, &Arc<SourceFile>)> = student.files().iter().map(|f| (file_name(&f.path), f)).collect();
-        let named: Vec<NamedText> = files.iter().map(|(name, f)| NamedText { name, text: &f.text }).collect();
-        let shown = student.get(&task.task.file).map(|f| f.path.clone());
-        self.splice_into_reference(lab, task, &named, shown.as_deref())
-    }
-
-    /// The reference with `task`'s functions taken from `student`; the task's file is shown as
-    /// `path` (the student's file), or keeps the reference's path when `path` is `None`.
-    fn splice_into_reference(
-        &self,
-        lab: Lab,
-        task: &LoadedTask,
-        student: &[NamedText],
-        path: Option<&Path>,
-    ) -> Result<Variant, SpliceError> {
-        let reference = &self.references[&lab].set;
-        let functions: Vec<&str> = task.task.functions.iter().map(String::as_str).collect();
-        let names: Vec<String> = reference.files().iter().map(|f| file_name(&f.path)).collect();
-        let ours: Vec<NamedText> =
-            reference.files().iter().zip(&names).map(|(f, name)| NamedText { name, text: &f.text }).collect();
-        let framework = lab.framework_files();
-        let framework_names: Vec<String> = framework.iter().map(|f| f.path.display().to_string()).collect();
-        let framework: Vec<NamedText> =
-            framework.iter().zip(&framework_names).map(|(f, name)| NamedText { name, text: &f.text }).collect();
-        let texts = splice_files(&ours, student, &framework, &task.task.file, &functions)?;
-        let files = reference
-            .files()
-            .iter()
-            .zip(texts)
-            .zip(&names)
-            .map(|((f, text), name)| {
-                if text == f.text {
-                    return Arc::clone(f);
-                }
-                let path = match path {
-                    Some(p) if *name == task.task.file => p.to_owned(),
-                    _ => f.path.clone(),
-                };
-                Arc::new(SourceFile { path, text, kind: f.kind })
-            })
-            .collect();
-        Ok(Variant::new(ShaderSet::from_files(&reference.root, &reference.lab, files), lab))
+        Ok(Variant::new(check::isolate(&self.references[&lab].set, task, student)?, lab))
     }
 
     /// What the student's renders say about the mistake. A cause is named only when exactly
     /// one known mistake gives the same pictures in every view and the pictures are not ones
     /// that many mistakes give (an empty depth map, nothing in shadow, one flat colour): then
     /// the picture is described and the known mistakes that give it are listed.
-    fn diagnose(
-        &mut self,
-        lab: Lab,
-        task: &LoadedTask,
-        student: &[(ViewSpec, Output, Background, Rendered)],
-    ) -> Option<Diagnosis> {
+    fn diagnose(&mut self, lab: Lab, task: &LoadedTask, student: &[(ViewCheck, Rendered)]) -> Option<Diagnosis> {
         let wrong: Vec<(String, String)> = self
             .mutations(&task.task.id)
             .iter()
@@ -464,19 +378,26 @@ impl Grader {
         let mut candidates = Vec::new();
         for (hint, text) in wrong {
             let file = [NamedText { name: &task.task.file, text: &text }];
-            let Ok(variant) = self.splice_into_reference(lab, task, &file, None) else {
+            let Ok(set) = check::splice(&self.references[&lab].set, lab, task, &file, None) else {
                 continue;
             };
+            let variant = Variant::new(set, lab);
             // Stops at the first view the mistake does not reproduce, trying the quantities
             // before the pictures (FLIP costs the most to compare).
-            let (quantities, pictures): (Vec<_>, Vec<_>) = student.iter().partition(|(_, o, ..)| *o != Output::Final);
-            let matches = quantities.into_iter().chain(pictures).all(|(view, output, background, rendered)| {
-                let shot = self.envelope(task, view, *output).swap_remove(0);
+            let (quantities, pictures): (Vec<_>, Vec<_>) =
+                student.iter().partition(|(check, _)| check.output != Output::Final);
+            let matches = quantities.into_iter().chain(pictures).all(|(check, rendered)| {
+                let shot = self.shots(check).swap_remove(0);
                 self.reference_render(&variant, &shot).is_ok_and(|m| {
-                    let tolerance = task.task.tolerance(*output);
-                    let scores = metric::compare(*output, &[&m.image], &rendered.image, &tolerance, *background).scores;
+                    let scores =
+                        metric::compare(check.output, &[&m.image], &rendered.image, &check.tolerance, check.background)
+                            .scores;
                     if !scores.passed {
-                        log::debug!("`{hint}` does not give view `{}` ({}): {scores:?}", view.name, output.name());
+                        log::debug!(
+                            "`{hint}` does not give view `{}` ({}): {scores:?}",
+                            check.view.name,
+                            check.output.name()
+                        );
                     }
                     scores.passed
                 })
@@ -486,14 +407,11 @@ impl Grader {
             }
         }
         // Each view's first output is what the task is mainly judged on.
-        let mut firsts = student.iter().filter(|(view, output, ..)| task.outputs_of(view).first() == Some(output));
-        let observation = firsts
-            .clone()
-            .next()
-            .and_then(|(_, output, background, r)| metric::degenerate(*output, &r.image, *background))
-            .filter(|_| {
-                firsts.all(|(_, output, background, r)| metric::degenerate(*output, &r.image, *background).is_some())
-            });
+        let mut firsts = student.iter().filter(|(check, _)| task.outputs_of(check.view).first() == Some(&check.output));
+        let degenerate =
+            |(check, r): &(ViewCheck, Rendered)| metric::degenerate(check.output, &r.image, check.background);
+        let observation =
+            firsts.clone().next().and_then(degenerate).filter(|_| firsts.all(|c| degenerate(c).is_some()));
         match (observation, candidates.len()) {
             (None, 0) => None,
             (None, 1) => Some(Diagnosis::Cause { hint: candidates.remove(0) }),
@@ -544,25 +462,9 @@ impl Grader {
             .get((shot.scene_key, lane), || Ok::<_, RenderError>(shot.scene.clone()))
             .map_err(|e| vec![e.to_string()])?;
         renderer.set_shaders(&variant.set).map_err(|d| d.iter().map(ToString::to_string).collect::<Vec<_>>())?;
-        let frame = renderer.render(&request(shot)).map_err(|e| vec![e.to_string()])?;
+        let frame = renderer.render(&shot.request).map_err(|e| vec![e.to_string()])?;
         Ok(Rendered { image: frame.image, millis: frame.timings.frame().as_secs_f64() * 1e3 })
     }
-}
-
-/// The render request of a shot. Quantities render with one sample per pixel.
-fn request(shot: &Shot) -> RenderRequest {
-    let Shot { scene, view, output, size, pcf, .. } = shot;
-    let mut request = RenderRequest::new(scene, size[0], size[1], view.time);
-    request.view = output.view();
-    request.mip_debug = *output == Output::MipLevel;
-    request.pcf = Some(*pcf);
-    request.sampling = view.sampling;
-    if output.is_quantity() {
-        request.msaa = Msaa::Off;
-    }
-    request.camera =
-        view.camera.as_ref().map(|p| Camera { position: p.position, target: p.target, ..scene.camera.clone() });
-    request
 }
 
 /// What identifies a render: the renderer, the adapter, the shaders' text, the scene's content,
@@ -573,24 +475,8 @@ fn render_key(gpu: &Gpu, variant: &Variant, shot: &Shot) -> ContentKey {
     h.str(&gpu.summary().to_string());
     h.key(variant.key);
     h.key(shot.scene_key);
-    h.str(&format!("{:?}", request(shot)));
+    h.str(&format!("{:?}", shot.request));
     h.finish()
-}
-
-fn feedback(
-    output: Output,
-    reference: &Rendered,
-    student: &Rendered,
-    comparison: &Comparison,
-    tolerance: &crate::manifest::Tolerance,
-    background: Background,
-) -> Option<String> {
-    if output == Output::ShadowTerm
-        && let Some(text) = ShadowRegions::new(&reference.image, &student.image, background).describe()
-    {
-        return Some(text);
-    }
-    metric::describe_difference(comparison, reference.image.width, tolerance)
 }
 
 /// A render as a picture for people: directions as colours (x, y, z from -1..1 to 0..1).
@@ -634,10 +520,6 @@ fn write_images(
     reference.save(&paths[1])?;
     diff.save(&paths[2])?;
     Ok(paths.map(|p| p.display().to_string()))
-}
-
-fn file_name(path: &Path) -> String {
-    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
 fn join(diagnostics: &[Diagnostic]) -> String {

@@ -1,12 +1,14 @@
 //! shadelab's grader: renders each task with a submission's shaders and with the reference,
 //! compares the images, and reports a verdict per task with figures, feedback and hints.
 //!
-//! [`manifest`] (tasks/*.json) → [`submission`] (safe reading) → [`grader`] (isolation,
-//! rendering, caching) → [`metric`] (FLIP) → [`report`] (table, JSON, images).
+//! [`manifest`] (tasks/*.json) → [`submission`] (safe reading) → [`check`] (what a view is
+//! judged from, and how) → [`grader`] (rendering, caching, hints) → [`metric`] (FLIP) →
+//! [`report`] (table, JSON, images).
 
 pub mod batch;
 pub mod bundle;
 pub mod cache;
+pub mod check;
 pub mod grader;
 pub mod gradescope;
 pub mod manifest;

@@ -1,6 +1,7 @@
 //! Task manifests: `tasks/*.json`, one per task the grader judges.
 
 use serde::{Deserialize, Serialize};
+use shadelab_render::assets::Assets;
 use shadelab_render::{Lab, Scene};
 use std::path::{Path, PathBuf};
 
@@ -291,12 +292,16 @@ impl LoadedTask {
                 }
             }
         }
+        // A student bundle holds no hidden views, which does not mean the grader has none.
+        let more = match t.views.hidden.len() {
+            0 => "the grader may add views of its own".to_owned(),
+            n => format!("{n} more the grader adds"),
+        };
         let mut text = format!(
             "### How this task is judged\n\nYour task's functions are put into the reference (so that other tasks \
-             cannot fail this one) and rendered from {} views that Check runs and {} more the grader adds \
+             cannot fail this one) and rendered from {} views that Check runs; {more} \
              (other cameras, light angles and scenes). Every view must pass:\n\n",
             t.views.public.len(),
-            t.views.hidden.len()
         );
         for output in outputs {
             let tol = t.tolerance(output);
@@ -386,18 +391,39 @@ pub fn load_tasks(tasks_dir: &Path) -> Result<Vec<LoadedTask>, ManifestError> {
         if path.extension().is_none_or(|e| e != "json") {
             continue;
         }
-        let text = std::fs::read_to_string(&path).map_err(|e| read_err(&path, &e))?;
-        let invalid = |message: String| ManifestError::Invalid { path: path.display().to_string(), message };
-        let task: Task = shadelab_render::json::parse(&text).map_err(|e| invalid(e.to_string()))?;
+        let name = path.strip_prefix(tasks_dir).unwrap_or(&path);
+        tasks.push(LoadedTask::load(tasks_dir, name)?);
+    }
+    tasks.sort_by(|a, b| a.task.id.cmp(&b.task.id));
+    Ok(tasks)
+}
+
+impl LoadedTask {
+    /// The manifest `name` of a `tasks/` folder (on disk or in memory, as the browser has a
+    /// bundle) with the scenes it names, checked: a task needs functions, outputs and a public
+    /// view, every scene must be of one lab, and every output a view that lab draws.
+    pub fn load(tasks: &(impl Assets + ?Sized), name: &Path) -> Result<Self, ManifestError> {
+        let shown = tasks.show(name);
+        let read = |path: &Path| {
+            let bytes =
+                tasks.read(path).map_err(|e| ManifestError::Read { path: tasks.show(path), message: e.to_string() })?;
+            Ok::<_, ManifestError>(String::from_utf8_lossy(&bytes).into_owned())
+        };
+        let invalid = |message: String| ManifestError::Invalid { path: shown.clone(), message };
+        let task: Task = shadelab_render::json::parse(&read(name)?).map_err(|e| invalid(e.to_string()))?;
         if task.functions.is_empty() || task.outputs.is_empty() || task.views.public.is_empty() {
             return Err(invalid("a task needs functions, outputs and at least one public view".into()));
         }
-        let scene = Scene::load(&tasks_dir.join(&task.scene)).map_err(|e| invalid(e.to_string()))?;
+        let scene_at = |relative: &str| -> Result<Scene, String> {
+            let path = Path::new(relative);
+            let text = read(path).map_err(|e| e.to_string())?;
+            Scene::from_json(tasks.show(path), &text).map_err(|e| e.to_string())
+        };
+        let scene = scene_at(&task.scene).map_err(invalid)?;
         let mut view_scenes = std::collections::HashMap::new();
         for view in task.views.public.iter().chain(&task.views.hidden) {
             if let Some(other) = &view.scene {
-                let s =
-                    Scene::load(&tasks_dir.join(other)).map_err(|e| invalid(format!("view `{}`: {e}", view.name)))?;
+                let s = scene_at(other).map_err(|e| invalid(format!("view `{}`: {e}", view.name)))?;
                 if s.lab != scene.lab {
                     return Err(invalid(format!(
                         "view `{}`: its scene is of the {} lab, not {}",
@@ -418,8 +444,6 @@ pub fn load_tasks(tasks_dir: &Path) -> Result<Vec<LoadedTask>, ManifestError> {
                 )));
             }
         }
-        tasks.push(LoadedTask { task, scene, view_scenes, manifest_path: path });
+        Ok(LoadedTask { task, scene, view_scenes, manifest_path: PathBuf::from(shown) })
     }
-    tasks.sort_by(|a, b| a.task.id.cmp(&b.task.id));
-    Ok(tasks)
 }

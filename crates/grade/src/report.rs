@@ -93,6 +93,31 @@ impl Verdict {
 }
 
 impl TaskReport {
+    /// The report of `task` before anything is judged: failed, with no views.
+    pub fn new(task: &crate::manifest::Task) -> Self {
+        Self {
+            id: task.id.clone(),
+            title: task.title.clone(),
+            points: task.points,
+            extra_credit: task.extra_credit,
+            partial_credit: task.partial_credit,
+            passed: false,
+            score: 0.0,
+            views: Vec::new(),
+            error: None,
+            diagnostics: Vec::new(),
+            diagnosis: None,
+        }
+    }
+
+    /// Sets the score and the verdict from the views: the share of views that pass, and
+    /// whether all do.
+    pub fn tally(&mut self) {
+        let (passed, views) = self.views_passing(None);
+        self.score = passed as f64 / views.max(1) as f64;
+        self.passed = passed == views;
+    }
+
     /// The points earned: the task's points times the share of its views that pass, or all or
     /// nothing without partial credit.
     pub fn earned(&self) -> f64 {

@@ -10,7 +10,8 @@
 //! `cargo bench -p shadelab --bench edit_latency`.
 
 use shadelab::watcher;
-use shadelab::worker::{Command, Event, Job, Shown, Worker};
+use shadelab::worker::{Command, Event, Job, Worker};
+use shadelab_render::Shown;
 use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
 use std::path::Path;
 use std::time::{Duration, Instant};

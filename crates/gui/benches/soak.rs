@@ -8,7 +8,8 @@
 //! `cargo bench -p shadelab --bench soak`.
 
 use shadelab::watcher;
-use shadelab::worker::{Command, Event, Job, Shown, Worker};
+use shadelab::worker::{Command, Event, Job, Worker};
+use shadelab_render::Shown;
 use shadelab_render::{RenderRequest, Scene, workspace_root};
 use shadelab_rng::Rng;
 use std::time::{Duration, Instant};

@@ -8,4 +8,5 @@ pub mod watcher;
 mod workbench;
 pub mod worker;
 
-pub use workbench::{CompareMode, Options, ShaderStatus, TaskStatus, WATCHDOG, Workbench};
+pub use shadelab_render::CompareMode;
+pub use workbench::{Options, ShaderStatus, TaskStatus, WATCHDOG, Workbench};

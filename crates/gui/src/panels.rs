@@ -2,10 +2,12 @@
 //! controls, the viewport in the chosen compare mode, the diagnostics and the check result;
 //! and the keys of the original lab (fly camera, the lab's switches).
 
-use crate::workbench::{CompareMode, FLY_SPEED, MAX_RENDER_SIZE, ShaderStatus, TIME_RANGE, TaskStatus, Workbench};
+use crate::workbench::{FLY_SPEED, MAX_RENDER_SIZE, ShaderStatus, TIME_RANGE, TaskStatus, Workbench};
 use egui::{Color32, Key, RichText};
+use shadelab_render::CompareMode;
 use shadelab_render::shader::Diagnostic;
 use shadelab_render::{Control, SHADOW_TERM_DONT_CARE, View};
+use shadelab_widgets as widgets;
 use std::time::Duration;
 
 impl TaskStatus {
@@ -276,7 +278,6 @@ impl Workbench {
         let [student, reference, diff] = textures.clone();
         let size = egui::vec2(wanted[0] as f32, wanted[1] as f32) / ppp;
         let sense = egui::Sense::click_and_drag();
-        let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         // Each area shows a whole picture of the render's size: where a click maps to a pixel.
         let mut areas: Vec<egui::Rect> = Vec::new();
         let response = match self.compare {
@@ -287,53 +288,28 @@ impl Workbench {
                     CompareMode::Reference => &reference,
                     _ => &diff,
                 };
-                ui.painter().image(texture.id(), rect, full, Color32::WHITE);
+                widgets::picture(ui, rect, texture.id());
                 areas.push(rect);
                 if self.compare == CompareMode::Difference {
-                    flip_legend(ui, rect);
+                    widgets::flip_legend(ui, rect);
                 }
                 response
             }
             CompareMode::SideBySide => {
                 let (rect, response) = ui.allocate_exact_size(egui::vec2(size.x * 2.0, size.y), sense);
-                let left = egui::Rect::from_min_size(rect.min, size);
-                let right = egui::Rect::from_min_size(left.right_top(), size);
-                ui.painter().image(student.id(), left, full, Color32::WHITE);
-                ui.painter().image(reference.id(), right, full, Color32::WHITE);
-                ui.painter().vline(left.right(), rect.y_range(), egui::Stroke::new(2.0, Color32::YELLOW));
-                label_corner(ui, left, "yours");
-                label_corner(ui, right, "reference");
-                areas.extend([left, right]);
+                areas.extend(widgets::side_by_side(ui, rect, student.id(), reference.id()));
                 response
             }
             CompareMode::Wipe => {
                 let (rect, response) = ui.allocate_exact_size(size, sense);
-                let split = rect.left() + rect.width() * self.wipe;
-                let uv_split = self.wipe;
-                let painter = ui.painter().clone();
-                let left = egui::Rect::from_min_max(rect.min, egui::pos2(split, rect.bottom()));
-                let right = egui::Rect::from_min_max(egui::pos2(split, rect.top()), rect.max);
-                painter.image(
-                    student.id(),
-                    left,
-                    egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(uv_split, 1.0)),
-                    Color32::WHITE,
-                );
-                painter.image(
-                    reference.id(),
-                    right,
-                    egui::Rect::from_min_max(egui::pos2(uv_split, 0.0), egui::pos2(1.0, 1.0)),
-                    Color32::WHITE,
-                );
-                painter.vline(split, rect.y_range(), egui::Stroke::new(2.0, Color32::YELLOW));
-                label_corner(ui, rect, "yours | reference");
+                widgets::wipe(ui, rect, student.id(), reference.id(), self.wipe);
                 areas.push(rect);
                 // Dragging near the line moves it; elsewhere it turns the camera.
-                if let Some(pos) = response.interact_pointer_pos()
-                    && (pos.x - split).abs() < 12.0
-                    && response.dragged()
+                if response.dragged()
+                    && let Some(split) =
+                        response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, self.wipe, p))
                 {
-                    self.wipe = ((pos.x - rect.left()) / rect.width()).clamp(0.0, 1.0);
+                    self.wipe = split;
                     return;
                 }
                 response
@@ -431,46 +407,6 @@ impl Workbench {
             self.close_inspector();
         }
     }
-}
-
-/// A caption in the top-left corner of a picture (a label, so tests and screen readers find it).
-fn label_corner(ui: &mut egui::Ui, rect: egui::Rect, text: &str) {
-    let caption = RichText::new(text).color(Color32::WHITE).background_color(Color32::from_black_alpha(170));
-    let at = egui::Rect::from_min_size(rect.left_top() + egui::vec2(6.0, 4.0), egui::vec2(rect.width() - 12.0, 18.0));
-    ui.put(at, egui::Label::new(caption).selectable(false));
-}
-
-/// FLIP's colour scale under the difference picture: black no visible difference, yellow
-/// the largest.
-fn flip_legend(ui: &egui::Ui, rect: egui::Rect) {
-    let painter = ui.painter();
-    let bar = egui::Rect::from_min_size(rect.left_bottom() + egui::vec2(8.0, -26.0), egui::vec2(160.0, 10.0));
-    const STEPS: usize = 32;
-    for i in 0..STEPS {
-        let t = i as f32 / (STEPS - 1) as f32;
-        let [r, g, b] = shadelab_grade::metric::flip_colour(t);
-        let x = bar.left() + bar.width() * i as f32 / STEPS as f32;
-        let cell = egui::Rect::from_min_size(
-            egui::pos2(x, bar.top()),
-            egui::vec2(bar.width() / STEPS as f32 + 0.5, bar.height()),
-        );
-        painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, b));
-    }
-    let font = egui::FontId::proportional(11.0);
-    painter.text(
-        bar.left_bottom() + egui::vec2(0.0, 2.0),
-        egui::Align2::LEFT_TOP,
-        "FLIP 0",
-        font.clone(),
-        Color32::WHITE,
-    );
-    painter.text(
-        bar.right_bottom() + egui::vec2(0.0, 2.0),
-        egui::Align2::RIGHT_TOP,
-        "1 (most visible)",
-        font,
-        Color32::WHITE,
-    );
 }
 
 /// Opens the file at the line in `$VISUAL`/`$EDITOR` (`vim +12 file`, `code -g file:12:3`), or

@@ -4,13 +4,13 @@
 
 use crate::camera::FlyCamera;
 use crate::watcher::{self, Watcher};
-use crate::worker::{Activity, Command, Event, Images, Job, Shown, Worker};
+use crate::worker::{Activity, Command, Event, Images, Job, Worker};
 use egui::{TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_grade::report::{TaskReport, Verdict};
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Control, Lab, Msaa, RenderRequest, Switches, View};
+use shadelab_render::{CompareMode, Control, Lab, Msaa, RenderRequest, Switches, View};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -24,46 +24,6 @@ pub(crate) const MAX_RENDER_SIZE: [u32; 2] = [720, 540];
 /// 10–60 ms here and a first compile up to a second, so 5 s means a shader that loops for
 /// very long. Grading takes longer, so checks get ten times as much.
 pub const WATCHDOG: Duration = Duration::from_secs(5);
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CompareMode {
-    Student,
-    Reference,
-    SideBySide,
-    /// The student's picture left of a draggable line, the reference's right of it.
-    Wipe,
-    /// FLIP heat map of the two.
-    Difference,
-}
-
-impl CompareMode {
-    pub const ALL: [CompareMode; 5] = [
-        CompareMode::Student,
-        CompareMode::Reference,
-        CompareMode::SideBySide,
-        CompareMode::Wipe,
-        CompareMode::Difference,
-    ];
-
-    /// The pictures this mode puts on screen.
-    pub fn shown(self) -> Shown {
-        match self {
-            CompareMode::Student => Shown::Student,
-            CompareMode::Reference => Shown::Reference,
-            CompareMode::SideBySide | CompareMode::Wipe | CompareMode::Difference => Shown::Both,
-        }
-    }
-
-    pub fn label(self) -> &'static str {
-        match self {
-            CompareMode::Student => "Yours",
-            CompareMode::Reference => "Reference",
-            CompareMode::SideBySide => "Side by side",
-            CompareMode::Wipe => "Wipe",
-            CompareMode::Difference => "Difference",
-        }
-    }
-}
 
 /// Where the student's shaders stand.
 #[derive(Clone, Debug, PartialEq)]

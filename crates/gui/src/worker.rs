@@ -13,7 +13,7 @@ use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Gpu, Lab, RenderError, RenderRequest, Renderer, Renderers, Scene};
+use shadelab_render::{Gpu, Lab, RenderError, RenderRequest, Renderer, Renderers, Scene, Shown};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
@@ -29,26 +29,6 @@ pub struct Job {
     /// The pictures the view shows: rendered first. The rest of the pair follows once no
     /// newer job comes (the camera rests), so a moving camera pays only for what is on screen.
     pub shown: Shown,
-}
-
-/// Which of a job's pictures the compare mode shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shown {
-    Student,
-    Reference,
-    Both,
-}
-
-impl Shown {
-    /// Whether the student's picture is among them.
-    pub fn student(self) -> bool {
-        self != Shown::Reference
-    }
-
-    /// Whether the reference's picture is among them.
-    pub fn reference(self) -> bool {
-        self != Shown::Student
-    }
 }
 
 pub enum Command {

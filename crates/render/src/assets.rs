@@ -35,13 +35,26 @@ impl Assets for PathBuf {
     }
 }
 
-/// Asset files held in memory, by their path under `assets/`.
-#[derive(Clone, Debug, Default)]
+/// Files held in memory, by their path under a bundle's folder (`assets/` unless made with
+/// [`MemoryAssets::under`]).
+#[derive(Clone, Debug)]
 pub struct MemoryAssets {
+    folder: PathBuf,
     files: HashMap<PathBuf, Vec<u8>>,
 }
 
+impl Default for MemoryAssets {
+    fn default() -> Self {
+        Self::under("assets")
+    }
+}
+
 impl MemoryAssets {
+    /// Files of the bundle's folder `folder` (`tasks`, say), which errors name them under.
+    pub fn under(folder: impl Into<PathBuf>) -> Self {
+        Self { folder: folder.into(), files: HashMap::new() }
+    }
+
     pub fn insert(&mut self, path: impl Into<PathBuf>, bytes: Vec<u8>) {
         self.files.insert(path.into(), bytes);
     }
@@ -53,7 +66,7 @@ impl Assets for MemoryAssets {
     }
 
     fn show(&self, path: &Path) -> String {
-        Path::new("assets").join(path).display().to_string()
+        self.folder.join(path).display().to_string()
     }
 }
 

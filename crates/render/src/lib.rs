@@ -9,6 +9,7 @@
 //! re-exported here are private; the rest are the API of their step.
 
 pub mod assets;
+mod compare;
 mod frame;
 mod gpu;
 pub mod inspect;
@@ -29,6 +30,7 @@ pub mod texture;
 mod timer;
 mod view;
 
+pub use compare::{CompareMode, Shown};
 pub use frame::{DepthImage, FloatImage, Frame, Timings};
 pub use gpu::{AdapterSummary, Gpu, GpuError};
 pub use labs::{CheckedLab, Control, Draw, Lab, LabSpec, LabView, SHADOW_TERM_DONT_CARE, TextureKind, UnknownLab};

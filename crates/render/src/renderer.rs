@@ -18,7 +18,7 @@ use crate::plan::{Pass, Plan};
 use crate::request::RenderRequest;
 use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sampling, Scene};
 use crate::shader::{Diagnostic, Resource, ShaderSet, SourceFile};
-use crate::target::{self, Targets};
+use crate::target::{self, PendingImage, Targets};
 use crate::texture::{SampledTexture, TextureData, TextureError};
 use crate::timer::{GpuTimer, Stamp};
 use crate::view::View;
@@ -364,6 +364,14 @@ impl Renderer {
         let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
         self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
         Ok(&self.targets.as_ref().expect("targets were just created").color)
+    }
+
+    /// Draws `request` and starts copying the picture back, without waiting for either: for a
+    /// caller that must not block, such as a browser's event loop (the page's Check). Later
+    /// frames may be drawn before the picture is taken; the copy was queued first.
+    pub fn render_later(&mut self, request: &RenderRequest) -> Result<PendingImage, RenderError> {
+        let picture = self.draw(request)?.clone();
+        Ok(PendingImage::new(&self.gpu, &picture))
     }
 
     pub fn render(&mut self, request: &RenderRequest) -> Result<Frame, RenderError> {

@@ -1,7 +1,9 @@
 //! Offscreen render targets and their readback to the CPU.
 
+use crate::FloatImage;
 use crate::gpu::Gpu;
 use crate::passes::{COLOR_FORMAT, DEPTH_FORMAT};
+use std::sync::{Arc, Mutex};
 
 /// The main pass's attachments for one viewport size and sample count.
 pub struct Targets {
@@ -113,70 +115,169 @@ pub struct Subresource {
     pub layer: u32,
 }
 
-/// Copies one level of one layer of a single-sampled texture (or its depth aspect) to the
-/// CPU and hands `row` each row of texels, top first, straight from the mapped buffer.
-fn read_texture_rows(
-    gpu: &Gpu,
-    texture: &wgpu::Texture,
-    at: Subresource,
-    aspect: wgpu::TextureAspect,
-    bytes_per_texel: u32,
-    mut row_texels: impl FnMut(u32, &[u8]),
-) -> Result<(), ReadbackError> {
-    let (width, height) = ((texture.width() >> at.level).max(1), (texture.height() >> at.level).max(1));
-    let row = width * bytes_per_texel;
-    let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: u64::from(padded) * u64::from(height),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture,
-            mip_level: at.level,
-            origin: wgpu::Origin3d { x: 0, y: 0, z: at.layer },
-            aspect,
-        },
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: Some(height),
+/// A copy of one level of one layer of a single-sampled texture (or its depth aspect) on its
+/// way to the CPU. Made in one call and read in another, so a caller that must not block (a
+/// browser's event loop, where a map completes only once control returns to it) can ask
+/// [`Readback::is_ready`] each frame, and one that may block calls [`Readback::wait`].
+pub struct Readback {
+    buffer: wgpu::Buffer,
+    width: u32,
+    height: u32,
+    /// Bytes of a row in the buffer, padded to wgpu's copy alignment.
+    padded: u32,
+    /// Bytes of a row of texels.
+    row: u32,
+    mapped: Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>,
+}
+
+impl Readback {
+    /// Queues the copy of `texture`'s subresource `at` after the work already submitted, and
+    /// asks for the buffer to be mapped once it is done.
+    pub fn start(
+        gpu: &Gpu,
+        texture: &wgpu::Texture,
+        at: Subresource,
+        aspect: wgpu::TextureAspect,
+        bytes_per_texel: u32,
+    ) -> Self {
+        let (width, height) = ((texture.width() >> at.level).max(1), (texture.height() >> at.level).max(1));
+        let row = width * bytes_per_texel;
+        let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: u64::from(padded) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: at.level,
+                origin: wgpu::Origin3d { x: 0, y: 0, z: at.layer },
+                aspect,
             },
-        },
-        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-    );
-    gpu.queue.submit([encoder.finish()]);
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+        gpu.queue.submit([encoder.finish()]);
+        Self::map(buffer, width, height, padded, row)
+    }
 
-    map_and_read(gpu, &buffer, |data| {
-        for r in 0..height {
-            let start = (r * padded) as usize;
-            row_texels(r, &data[start..start + row as usize]);
+    /// Asks for `buffer` (filled by work already submitted) to be mapped.
+    fn map(buffer: wgpu::Buffer, width: u32, height: u32, padded: u32, row: u32) -> Self {
+        let mapped = Arc::new(Mutex::new(None));
+        let sink = Arc::clone(&mapped);
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
+            *sink.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(result);
+        });
+        Self { buffer, width, height, padded, row, mapped }
+    }
+
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Whether the copy has arrived (or failed), without waiting: natively the device is
+    /// polled once; in a browser the map completes in the event loop.
+    pub fn is_ready(&self, gpu: &Gpu) -> bool {
+        if !self.arrived() {
+            #[cfg(not(target_arch = "wasm32"))]
+            let _ = gpu.device.poll(wgpu::PollType::Poll);
+            #[cfg(target_arch = "wasm32")]
+            let _ = gpu;
         }
-    })
+        self.arrived()
+    }
+
+    fn arrived(&self) -> bool {
+        self.mapped.lock().unwrap_or_else(std::sync::PoisonError::into_inner).is_some()
+    }
+
+    /// Blocks until the copy has arrived, then hands `row_texels` each row, top first, straight
+    /// from the mapped buffer. Not for a browser, where it would wait forever.
+    pub fn wait(self, gpu: &Gpu, row_texels: impl FnMut(u32, &[u8])) -> Result<(), ReadbackError> {
+        if !self.arrived() {
+            gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| ReadbackError::Map(e.to_string()))?;
+        }
+        self.rows(row_texels)
+    }
+
+    /// Hands `row_texels` each row once [`Readback::is_ready`] said so; fails if the map failed
+    /// or has not completed.
+    pub fn rows(self, mut row_texels: impl FnMut(u32, &[u8])) -> Result<(), ReadbackError> {
+        let result = self.mapped.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take();
+        result
+            .ok_or_else(|| ReadbackError::Map("the copy has not arrived yet".into()))?
+            .map_err(|e| ReadbackError::Map(e.to_string()))?;
+        let slice = self.buffer.slice(..);
+        let data = slice.get_mapped_range().map_err(|e| ReadbackError::Map(e.to_string()))?;
+        for r in 0..self.height {
+            let start = (r * self.padded) as usize;
+            row_texels(r, &data[start..start + self.row as usize]);
+        }
+        drop(data);
+        self.buffer.unmap();
+        Ok(())
+    }
+
+    /// The texels as f32 RGBA, for a copy of an `Rgba16Float` texture. Converted a row at a
+    /// time (with the CPU's half-float instructions where it has them): per value, the
+    /// conversion cost as much as the copy from the GPU.
+    fn rgba16f(self, wait: Option<&Gpu>) -> Result<Vec<[f32; 4]>, ReadbackError> {
+        use half::slice::{HalfBitsSliceExt as _, HalfFloatSliceExt as _};
+        let width = self.width as usize;
+        let mut pixels = vec![[0.0f32; 4]; width * self.height as usize];
+        let mut bits = vec![0u16; width * 4];
+        let convert = |r: u32, row: &[u8]| {
+            // Little-endian half floats; copied out, since a mapped row need not be 2-aligned.
+            for (b, pair) in bits.iter_mut().zip(row.chunks_exact(2)) {
+                *b = u16::from_le_bytes([pair[0], pair[1]]);
+            }
+            let out = &mut pixels[r as usize * width..(r as usize + 1) * width];
+            bits.reinterpret_cast::<half::f16>().convert_to_f32_slice(bytemuck::cast_slice_mut(out));
+        };
+        match wait {
+            Some(gpu) => self.wait(gpu, convert)?,
+            None => self.rows(convert)?,
+        }
+        Ok(pixels)
+    }
 }
 
-/// Maps a `MAP_READ` buffer once the queue's work is done and hands `read` its bytes.
-fn map_and_read<T>(gpu: &Gpu, buffer: &wgpu::Buffer, read: impl FnOnce(&[u8]) -> T) -> Result<T, ReadbackError> {
-    let slice = buffer.slice(..);
-    let (sender, receiver) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |result| {
-        let _ = sender.send(result);
-    });
-    gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| ReadbackError::Map(e.to_string()))?;
-    receiver.recv().map_err(|e| ReadbackError::Map(e.to_string()))?.map_err(|e| ReadbackError::Map(e.to_string()))?;
-    let data = slice.get_mapped_range().map_err(|e| ReadbackError::Map(e.to_string()))?;
-    let out = read(&data);
-    drop(data);
-    buffer.unmap();
-    Ok(out)
+/// An `Rgba16Float` picture on its way back (see [`Readback`]): what
+/// [`crate::Renderer::render_later`] returns.
+pub struct PendingImage(Readback);
+
+impl PendingImage {
+    pub fn new(gpu: &Gpu, texture: &wgpu::Texture) -> Self {
+        Self(Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8))
+    }
+
+    /// Whether the picture has arrived, without waiting.
+    pub fn is_ready(&self, gpu: &Gpu) -> bool {
+        self.0.is_ready(gpu)
+    }
+
+    /// The picture, once [`PendingImage::is_ready`] said so.
+    pub fn take(self) -> Result<FloatImage, ReadbackError> {
+        let (width, height) = (self.0.width, self.0.height);
+        Ok(FloatImage { width, height, pixels: self.0.rgba16f(None)? })
+    }
 }
 
-/// [`read_texture_rows`] into one buffer, rows unpadded.
+/// [`Readback`] into one buffer, rows unpadded, waiting for it.
 fn read_texture(
     gpu: &Gpu,
     texture: &wgpu::Texture,
@@ -185,27 +286,13 @@ fn read_texture(
     bytes_per_texel: u32,
 ) -> Result<Vec<u8>, ReadbackError> {
     let mut out = Vec::new();
-    read_texture_rows(gpu, texture, at, aspect, bytes_per_texel, |_, row| out.extend_from_slice(row))?;
+    Readback::start(gpu, texture, at, aspect, bytes_per_texel).wait(gpu, |_, row| out.extend_from_slice(row))?;
     Ok(out)
 }
 
-/// RGBA as f32 from an `Rgba16Float` texture. Converted a slice at a time (with the CPU's
-/// half-float instructions where it has them): per value, the conversion cost as much as the
-/// copy from the GPU.
+/// RGBA as f32 from an `Rgba16Float` texture, waiting for it.
 pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<[f32; 4]>, ReadbackError> {
-    use half::slice::{HalfBitsSliceExt as _, HalfFloatSliceExt as _};
-    let width = texture.width() as usize;
-    let mut pixels = vec![[0.0f32; 4]; width * texture.height() as usize];
-    let mut bits = vec![0u16; width * 4];
-    read_texture_rows(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8, |r, row| {
-        // Little-endian half floats; copied out, since a mapped row need not be 2-aligned.
-        for (b, pair) in bits.iter_mut().zip(row.chunks_exact(2)) {
-            *b = u16::from_le_bytes([pair[0], pair[1]]);
-        }
-        let out = &mut pixels[r as usize * width..(r as usize + 1) * width];
-        bits.reinterpret_cast::<half::f16>().convert_to_f32_slice(bytemuck::cast_slice_mut(out));
-    })?;
-    Ok(pixels)
+    Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8).rgba16f(Some(gpu))
 }
 
 /// Depth values from a `Depth32Float` texture.
@@ -221,14 +308,19 @@ pub fn read_rgba8(gpu: &Gpu, texture: &wgpu::Texture, at: Subresource) -> Result
 
 /// The bytes of a buffer (made with `COPY_SRC`), once the work queued before has run.
 pub fn read_buffer(gpu: &Gpu, source: &wgpu::Buffer) -> Result<Vec<u8>, ReadbackError> {
+    let size = source.size();
     let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
-        size: source.size(),
+        size,
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, source.size());
+    encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, size);
     gpu.queue.submit([encoder.finish()]);
-    map_and_read(gpu, &buffer, |data| data.to_vec())
+    // One row of the whole buffer.
+    let row = u32::try_from(size).map_err(|_| ReadbackError::Map(format!("a {size}-byte buffer")))?;
+    let mut out = Vec::new();
+    Readback::map(buffer, row, 1, row, row).wait(gpu, |_, bytes| out.extend_from_slice(bytes))?;
+    Ok(out)
 }

@@ -342,3 +342,25 @@ fn viewports_are_refused_exactly_outside_what_the_device_can_draw() {
         assert_eq!(frame.image.non_finite_count(), 0);
     }
 }
+
+/// The page's readback: pictures drawn one after another into the renderer's one target are
+/// each read back as drawn, without waiting at the draw, and match the waiting readback.
+#[test]
+fn pictures_read_back_later_are_the_ones_drawn_then() {
+    let scene = shadow_scene();
+    let mut renderer = renderer(scene.clone(), "solutions");
+    let times = [0.5, 2.0, 4.0];
+    let pending: Vec<_> = times.iter().map(|&t| renderer.render_later(&request(&scene, t)).unwrap()).collect();
+    let waited: Vec<_> = times.iter().map(|&t| renderer.render(&request(&scene, t)).unwrap().image).collect();
+    for (later, now) in pending.into_iter().zip(&waited) {
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+        while !later.is_ready(gpu()) {
+            assert!(std::time::Instant::now() < deadline, "the copy never arrived");
+            std::thread::yield_now();
+        }
+        let later = later.take().unwrap();
+        assert_eq!((later.width, later.height), (WIDTH, HEIGHT));
+        assert!(later.pixels == now.pixels, "a picture read back later is not the one drawn then");
+    }
+    assert!(waited[0].pixels != waited[1].pixels, "the light moved, so the pictures differ");
+}

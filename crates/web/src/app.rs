@@ -8,15 +8,19 @@
 
 use crate::bench::{self, Bench};
 use crate::bundle::Bundle;
+use crate::check::{self, Checker};
 use crate::editor::{self, Mark};
 use crate::status::{self, Status};
 use crate::storage;
 use crate::transfer;
 use eframe::egui_wgpu::{self, wgpu};
-use shadelab_grade::manifest::Task;
+use shadelab_grade::manifest::LoadedTask;
 use shadelab_grade::reference::Reference;
+use shadelab_grade::report::TaskReport;
 use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile};
-use shadelab_render::{Control, Gpu, Lab, RenderRequest, Renderer, Scene, Switches, View};
+use shadelab_render::target::PendingImage;
+use shadelab_render::{CompareMode, Control, Gpu, Lab, RenderRequest, Renderer, Scene, Switches, View};
+use shadelab_widgets as widgets;
 use std::cell::RefCell;
 use std::path::Path;
 use std::rc::Rc;
@@ -46,21 +50,13 @@ enum State {
     Ready(Box<Session>),
 }
 
-/// Which pictures are shown.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Compare {
-    SideBySide,
-    Student,
-    Reference,
-}
-
 struct Session {
     bundle: Bundle,
     reference: Reference,
     labs: Vec<Lab>,
-    tasks: Vec<Task>,
+    tasks: Vec<LoadedTask>,
     lab: LabSession,
-    compare: Compare,
+    compare: CompareMode,
     /// Files picked for upload, as they arrive.
     picked: transfer::Picked,
     /// What the last download or upload did.
@@ -72,6 +68,8 @@ struct Session {
 /// One lab open in the page.
 struct LabSession {
     lab: Lab,
+    /// The page's device (eframe's), which both renderers and the checker draw on.
+    gpu: Gpu,
     scene: Scene,
     /// The lab's files as the student has them, by name.
     files: Vec<(String, String)>,
@@ -81,6 +79,10 @@ struct LabSession {
     reference: Renderer,
     /// The pictures egui shows: each renderer's own colour target, with its id in egui.
     shown: [Option<(wgpu::Texture, egui::TextureId)>; 2],
+    /// Where the wipe's line is, 0 to 1 of the width.
+    wipe: f32,
+    /// The difference of the pictures: being read back, and the last one computed.
+    difference: Difference,
     /// Errors of the last compile, or of the last frame.
     diagnostics: Vec<Diagnostic>,
     /// A frame's failure that is not the student's text (the device's, say).
@@ -97,6 +99,11 @@ struct LabSession {
     switches: Switches,
     /// The instructions' rendered markdown.
     markdown: egui_commonmark::CommonMarkCache,
+    checker: Checker,
+    /// The check under way.
+    checking: Option<check::Run>,
+    /// The last check's reports, until the student's files change.
+    reports: Vec<TaskReport>,
 }
 
 impl WebWorkbench {
@@ -170,15 +177,15 @@ impl Session {
         let query = bench::query();
         let asked = bench::param(&query, "lab").and_then(|name| labs.iter().copied().find(|l| l.name() == name));
         let first = asked.or(labs.first().copied()).ok_or("the bundle has no lab with a handout")?;
-        let tasks = tasks(&bundle);
-        let lab = LabSession::new(&bundle, &reference, first, render_state)?;
+        let tasks = bundle.tasks().map_err(|e| e.to_string())?;
+        let lab = LabSession::new(&bundle, &reference, &tasks, first, render_state)?;
         Ok(Self {
             bundle,
             reference,
             labs,
             tasks,
             lab,
-            compare: Compare::SideBySide,
+            compare: CompareMode::SideBySide,
             picked: transfer::Picked::default(),
             notice: None,
             bench: bench::param(&query, "bench").map(|_| Bench::default()),
@@ -197,9 +204,11 @@ impl Session {
                     }
                 }
                 ui.separator();
-                ui.selectable_value(&mut self.compare, Compare::SideBySide, "side by side");
-                ui.selectable_value(&mut self.compare, Compare::Student, "yours");
-                ui.selectable_value(&mut self.compare, Compare::Reference, "reference");
+                status.compare.clear();
+                for mode in CompareMode::ALL {
+                    let button = ui.selectable_value(&mut self.compare, mode, mode.label());
+                    status.compare.push((mode.label().to_owned(), status::rect(button.rect)));
+                }
                 ui.separator();
                 if ui
                     .button("Download")
@@ -267,16 +276,15 @@ impl Session {
             });
         }
         if let Some(lab) = switch_to {
-            match LabSession::new(&self.bundle, &self.reference, lab, render_state) {
+            match LabSession::new(&self.bundle, &self.reference, &self.tasks, lab, render_state) {
                 Ok(session) => self.lab = session,
                 Err(e) => self.lab.frame_error = Some(e),
             }
         }
         let lab = &mut self.lab;
-        let lab_tasks: Vec<&Task> =
-            self.tasks.iter().filter(|t| t.id.starts_with(&format!("{}-", lab.lab.name()))).collect();
+        lab.poll_check(ui.ctx());
         egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| lab.tasks_ui(ui, &self.bundle, &lab_tasks));
+            egui::ScrollArea::vertical().show(ui, |ui| lab.tasks_ui(ui, &self.bundle, status));
         });
         status.pictures.clear();
         egui::Panel::right("pictures").resizable(true).default_size(PICTURE[0] as f32 + 16.0).show(ui, |ui| {
@@ -341,21 +349,11 @@ impl Session {
     }
 }
 
-/// Every task manifest in the bundle, in id order.
-fn tasks(bundle: &Bundle) -> Vec<Task> {
-    let mut tasks: Vec<Task> = bundle
-        .paths()
-        .filter(|p| p.parent() == Some(Path::new("tasks")) && p.extension().is_some_and(|e| e == "json"))
-        .filter_map(|p| serde_json::from_str(&bundle.text(&p.to_string_lossy()).ok()?).ok())
-        .collect();
-    tasks.sort_by(|a: &Task, b| a.id.cmp(&b.id));
-    tasks
-}
-
 impl LabSession {
     fn new(
         bundle: &Bundle,
         reference: &Reference,
+        tasks: &[LoadedTask],
         lab: Lab,
         render_state: &egui_wgpu::RenderState,
     ) -> Result<Self, String> {
@@ -367,6 +365,8 @@ impl LabSession {
         let mut reference_renderer = Renderer::new(&gpu, scene.clone(), &assets).map_err(|e| e.to_string())?;
         let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
         reference_renderer.set_shaders(&reference_set).map_err(|d| join(&d))?;
+        let lab_tasks = tasks.iter().filter(|t| t.lab() == lab).cloned().collect();
+        let checker = Checker::new(&gpu, assets, lab_tasks, reference_set);
         let files = lab
             .files()
             .iter()
@@ -382,6 +382,7 @@ impl LabSession {
         };
         let mut session = Self {
             lab,
+            gpu: gpu.clone(),
             scene,
             files,
             open_file: 0,
@@ -389,6 +390,8 @@ impl LabSession {
             student,
             reference: reference_renderer,
             shown: [None, None],
+            wipe: 0.5,
+            difference: Difference::default(),
             diagnostics: Vec::new(),
             frame_error: None,
             edited_at: None,
@@ -402,6 +405,9 @@ impl LabSession {
             time: START_TIME,
             switches,
             markdown: Default::default(),
+            checker,
+            checking: None,
+            reports: Vec::new(),
         };
         session.compile();
         Ok(session)
@@ -428,6 +434,28 @@ impl LabSession {
         self.diagnostics = result.err().unwrap_or_default();
         self.compiles += 1;
         self.stale = true;
+        self.reports.clear();
+    }
+
+    /// Checks the lab's tasks on their public views with the student's files as they are.
+    fn start_check(&mut self) {
+        match self.shader_set() {
+            Ok(set) => self.checking = Some(self.checker.start(&set)),
+            Err(d) => self.frame_error = Some(format!("your files cannot be read: {}", join(&d))),
+        }
+    }
+
+    /// Takes the check's reports once every picture has arrived; until then the page keeps
+    /// drawing frames, so that the browser's callbacks run.
+    fn poll_check(&mut self, ctx: &egui::Context) {
+        let Some(run) = &mut self.checking else { return };
+        match self.checker.poll(run) {
+            Some(reports) => {
+                self.reports = reports;
+                self.checking = None;
+            }
+            None => ctx.request_repaint_after(Duration::from_millis(16)),
+        }
     }
 
     /// Compiles an edit once the text has rested.
@@ -447,29 +475,61 @@ impl LabSession {
         }
     }
 
-    fn tasks_ui(&mut self, ui: &mut egui::Ui, bundle: &Bundle, tasks: &[&Task]) {
+    fn tasks_ui(&mut self, ui: &mut egui::Ui, bundle: &Bundle, status: &mut Status) {
         ui.heading("Tasks");
-        for task in tasks {
-            let open = self.task.as_deref() == Some(task.id.as_str());
-            if ui.selectable_label(open, format!("{}  {}", task.id, task.title)).clicked() {
-                self.task = Some(task.id.clone());
-                if let Some(i) = self.files.iter().position(|(name, _)| *name == task.file) {
-                    self.open_file = i;
+        let tasks: Vec<LoadedTask> = self.checker.tasks().to_vec();
+        status.tasks.clear();
+        for task in &tasks {
+            let id = &task.task.id;
+            let open = self.task.as_deref() == Some(id.as_str());
+            ui.horizontal(|ui| {
+                let row = ui.selectable_label(open, format!("{id}  {}", task.task.title));
+                status.tasks.push((id.clone(), status::rect(row.rect)));
+                if row.clicked() {
+                    self.task = Some(id.clone());
+                    if let Some(i) = self.files.iter().position(|(name, _)| *name == task.task.file) {
+                        self.open_file = i;
+                    }
                 }
-            }
+                if let Some(report) = self.reports.iter().find(|r| r.id == *id) {
+                    verdict_label(ui, report);
+                }
+            });
         }
-        let Some(task) = tasks.iter().find(|t| Some(t.id.as_str()) == self.task.as_deref()) else { return };
+        ui.separator();
+        let checking = self.checking.as_ref().map(|run| self.checker.progress(run));
+        ui.horizontal(|ui| {
+            // Never disabled: egui's focus stays on a clicked button that is disabled, and the
+            // editor then takes none.
+            let button = ui
+                .button("Check (public views)")
+                .on_hover_text("every task of this lab, judged as the grader judges it on the views you can see");
+            if button.clicked() && checking.is_none() {
+                self.start_check();
+            }
+            status.check_button = Some(status::rect(button.rect));
+            if let Some((arrived, all)) = checking {
+                ui.label(format!("checking: {arrived} of {all} tasks"));
+            }
+        });
+        status.checking = checking.is_some();
+        status.reports = self.reports.iter().map(|r| (r.id.clone(), r.verdict().as_str().to_owned())).collect();
+        let Some(task) = tasks.iter().find(|t| Some(t.task.id.as_str()) == self.task.as_deref()) else { return };
+        if let Some(report) = self.reports.iter().find(|r| r.id == task.task.id) {
+            report_ui(ui, report);
+        }
         ui.separator();
         let text = &self.files[self.open_file].1;
-        for (function, line) in editor::function_lines(text, &task.functions) {
+        for (function, line) in editor::function_lines(text, &task.task.functions) {
             if ui.link(format!("fn {function}  (line {line})")).clicked() {
                 self.scroll_to = Some(line);
             }
         }
         ui.separator();
-        if let Ok(instructions) = bundle.text(&format!("tasks/{}", task.instructions)) {
-            egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &instructions);
-        }
+        let mut markdown = bundle.text(&format!("tasks/{}", task.task.instructions)).unwrap_or_default();
+        markdown.push_str("\n\n");
+        markdown.push_str(&task.judging());
+        egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &markdown);
     }
 
     fn editor_ui(&mut self, ui: &mut egui::Ui, status: &mut Status) {
@@ -507,7 +567,7 @@ impl LabSession {
             });
         });
         let (name, text) = &mut self.files[self.open_file];
-        let edited = editor::show(ui, text, &marks, self.scroll_to.take());
+        let edited = editor::show(ui, name, text, &marks, self.scroll_to.take());
         status.editor = Some(status::rect(edited.rect));
         status.open_file = Some((name.clone(), text.len()));
         if edited.changed {
@@ -522,7 +582,7 @@ impl LabSession {
         &mut self,
         ui: &mut egui::Ui,
         render_state: &egui_wgpu::RenderState,
-        compare: Compare,
+        compare: CompareMode,
         status: &mut Status,
     ) {
         if self.animate {
@@ -540,20 +600,89 @@ impl LabSession {
         status.draws = self.draws;
         status.draw_ms = self.draw_ms;
         let size = egui::vec2(PICTURE[0] as f32, PICTURE[1] as f32);
-        let sides: &[(usize, &str)] = match compare {
-            Compare::SideBySide => &[(0, "yours"), (1, "reference")],
-            Compare::Student => &[(0, "yours")],
-            Compare::Reference => &[(1, "reference")],
-        };
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            for &(side, label) in sides {
+        let [student, reference] = [0, 1].map(|side| self.shown[side].as_ref().map(|(_, id)| *id));
+        // Captions above the pictures, not on them: a script compares the pictures as shown.
+        let mut labelled = |ui: &mut egui::Ui, texture: Option<egui::TextureId>, label: &str| match texture {
+            Some(texture) => {
                 ui.label(label);
-                if let Some((_, id)) = &self.shown[side] {
-                    let shown = ui.image((*id, size));
-                    status.pictures.push((label.to_owned(), status::rect(shown.rect)));
+                let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+                widgets::picture(ui, rect, texture);
+                status.pictures.push((label.to_owned(), status::rect(rect)));
+            }
+            None => {
+                ui.label(format!("{label}: nothing drawn yet"));
+            }
+        };
+        egui::ScrollArea::vertical().show(ui, |ui| match (compare, student, reference) {
+            (CompareMode::Student, ..) => labelled(ui, student, "yours"),
+            (CompareMode::Reference, ..) => labelled(ui, reference, "reference"),
+            // The panel is narrow: one picture above the other.
+            (CompareMode::SideBySide, ..) => {
+                labelled(ui, student, "yours");
+                labelled(ui, reference, "reference");
+            }
+            (CompareMode::Wipe | CompareMode::Difference, None, _) | (_, _, None) => {
+                ui.label("This view needs both pictures, and one has not been drawn yet.");
+            }
+            (CompareMode::Wipe, Some(student), Some(reference)) => {
+                let (rect, response) = ui.allocate_exact_size(size, egui::Sense::drag());
+                widgets::wipe(ui, rect, student, reference, self.wipe);
+                if response.dragged()
+                    && let Some(split) =
+                        response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, self.wipe, p))
+                {
+                    self.wipe = split;
+                }
+                response.on_hover_text("drag the line");
+            }
+            (CompareMode::Difference, Some(_), Some(_)) => {
+                let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+                match &self.difference.shown {
+                    Some((texture, mean, _)) => {
+                        widgets::picture(ui, rect, texture.id());
+                        widgets::flip_legend(ui, rect);
+                        widgets::corner_label(ui, rect, &format!("FLIP difference, mean {mean:.4}"));
+                    }
+                    None => widgets::corner_label(ui, rect, "computing the difference..."),
                 }
             }
         });
+        if compare == CompareMode::Difference {
+            self.update_difference(ui.ctx());
+        }
+        status.difference = self.difference.shown.as_ref().map(|(_, mean, draw)| (*mean, *draw));
+    }
+
+    /// Keeps the difference picture up to date: once both pictures have come back (the copy
+    /// started when they were drawn anew), FLIP of the two as FLIP's heat map. One copy is
+    /// under way at a time, so a moving picture is caught up with, not queued behind.
+    fn update_difference(&mut self, ctx: &egui::Context) {
+        let gpu = &self.gpu;
+        let difference = &mut self.difference;
+        if let Some((pending, _)) = &difference.pending {
+            if !pending.iter().all(|p| p.is_ready(gpu)) {
+                ctx.request_repaint_after(Duration::from_millis(16));
+                return;
+            }
+            let (pending, draw) = difference.pending.take().expect("checked above");
+            let [student, reference] = pending.map(PendingImage::take);
+            match (student, reference) {
+                (Ok(student), Ok(reference)) => {
+                    let d = shadelab_grade::metric::flip_pictures(&reference.to_rgba8(), &student.to_rgba8());
+                    let [w, h] = [d.heat_map.width() as usize, d.heat_map.height() as usize];
+                    let image = egui::ColorImage::from_rgb([w, h], d.heat_map.as_raw());
+                    let texture = ctx.load_texture("difference", image, egui::TextureOptions::LINEAR);
+                    difference.shown = Some((texture, d.mean(), draw));
+                }
+                (Err(e), _) | (_, Err(e)) => self.frame_error = Some(e.to_string()),
+            }
+        }
+        if difference.shown.as_ref().is_none_or(|(.., draw)| *draw != self.draws)
+            && let [Some((student, _)), Some((reference, _))] = &self.shown
+        {
+            difference.pending = Some(([student, reference].map(|t| PendingImage::new(gpu, t)), self.draws));
+            ctx.request_repaint_after(Duration::from_millis(16));
+        }
     }
 
     /// Draws both pictures where egui samples them. The targets hold display values, which is
@@ -591,6 +720,41 @@ impl LabSession {
             self.shown[side] = Some((picture.clone(), id));
         }
     }
+}
+
+/// A task's verdict as a coloured word.
+fn verdict_label(ui: &mut egui::Ui, report: &TaskReport) {
+    let verdict = report.verdict();
+    let colour = match verdict {
+        shadelab_grade::report::Verdict::Pass => egui::Color32::from_rgb(40, 160, 60),
+        _ => egui::Color32::from_rgb(220, 70, 60),
+    };
+    ui.label(egui::RichText::new(verdict.as_str().to_uppercase()).color(colour).strong());
+}
+
+/// A checked task: its verdict and score, why it could not be judged, and each failing view
+/// with where it differs.
+fn report_ui(ui: &mut egui::Ui, report: &TaskReport) {
+    ui.horizontal(|ui| {
+        verdict_label(ui, report);
+        let (passed, views) = report.views_passing(None);
+        ui.label(format!("{passed} of {views} views pass"));
+    });
+    for e in report.error.iter().chain(&report.diagnostics) {
+        ui.label(egui::RichText::new(e).monospace());
+    }
+    for v in report.views.iter().filter(|v| !v.isolated.passed) {
+        ui.label(format!("{} ({}): {}", v.view, v.output, v.feedback.as_deref().unwrap_or("differs")));
+    }
+}
+
+/// The FLIP difference of the two pictures, which needs them back on the CPU.
+#[derive(Default)]
+struct Difference {
+    /// Both pictures on their way back, and the draw they are of (`LabSession::draws`).
+    pending: Option<([PendingImage; 2], u64)>,
+    /// The heat map, its mean FLIP error and the draw it is of.
+    shown: Option<(egui::TextureHandle, f32, u64)>,
 }
 
 fn join(diagnostics: &[Diagnostic]) -> String {

@@ -2,6 +2,7 @@
 //! fetched over HTTP once at start (there is no file system to read in a browser), by the
 //! list the site build writes beside them.
 
+use shadelab_grade::manifest::{LoadedTask, ManifestError};
 use shadelab_grade::reference::{Reference, ReferenceError};
 use shadelab_render::assets::MemoryAssets;
 use shadelab_render::scene::SceneError;
@@ -26,6 +27,8 @@ pub enum BundleError {
     Reference(#[from] ReferenceError),
     #[error(transparent)]
     Scene(#[from] SceneError),
+    #[error(transparent)]
+    Manifest(#[from] ManifestError),
 }
 
 impl Bundle {
@@ -46,13 +49,33 @@ impl Bundle {
 
     /// The files under `assets/`, for the renderer.
     pub fn assets(&self) -> MemoryAssets {
-        let mut assets = MemoryAssets::default();
+        self.folder("assets")
+    }
+
+    /// The files under `folder`, by their path in it.
+    fn folder(&self, folder: &str) -> MemoryAssets {
+        let mut files = MemoryAssets::under(folder);
         for (path, bytes) in &self.files {
-            if let Ok(relative) = path.strip_prefix("assets") {
-                assets.insert(relative, bytes.clone());
+            if let Ok(relative) = path.strip_prefix(folder) {
+                files.insert(relative, bytes.clone());
             }
         }
-        assets
+        files
+    }
+
+    /// Every task manifest (`tasks/*.json`) with its scenes, in id order, as the grader
+    /// loads them.
+    pub fn tasks(&self) -> Result<Vec<LoadedTask>, BundleError> {
+        let folder = self.folder("tasks");
+        let mut tasks = Vec::new();
+        for path in self.paths() {
+            if path.parent() == Some(Path::new("tasks")) && path.extension().is_some_and(|e| e == "json") {
+                let name = path.strip_prefix("tasks").unwrap_or(path);
+                tasks.push(LoadedTask::load(&folder, name)?);
+            }
+        }
+        tasks.sort_by(|a, b| a.task.id.cmp(&b.task.id));
+        Ok(tasks)
     }
 
     /// The reference, from the bundle's scrambled pack.

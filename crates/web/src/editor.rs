@@ -33,14 +33,18 @@ pub fn function_lines(text: &str, functions: &[String]) -> Vec<(String, usize)> 
     found
 }
 
-/// Shows `text` for editing, with `marks` on their lines; `scroll_to` (a 1-based line) is
-/// brought into view this frame.
-pub fn show(ui: &mut egui::Ui, text: &mut String, marks: &[Mark], scroll_to: Option<usize>) -> Edited {
+/// Shows `text`, the file `name`, for editing, with `marks` on their lines; `scroll_to` (a
+/// 1-based line) is brought into view this frame.
+///
+/// Each file has its own editor state (cursor, selection, scroll): one state shared by all
+/// kept the longer file's cursor past the shorter one's end, and the shorter file's editor then
+/// took no focus.
+pub fn show(ui: &mut egui::Ui, name: &str, text: &mut String, marks: &[Mark], scroll_to: Option<usize>) -> Edited {
     let font = FontId::monospace(13.0);
     let row = ui.fonts_mut(|f| f.row_height(&font));
     let marked: std::collections::BTreeSet<usize> = marks.iter().map(|m| m.line).collect();
     let mut edited = Edited { changed: false, rect: egui::Rect::NOTHING };
-    let mut scroll = egui::ScrollArea::both().id_salt("editor").auto_shrink([false; 2]);
+    let mut scroll = egui::ScrollArea::both().id_salt(("editor", name)).auto_shrink([false; 2]);
     if let Some(line) = scroll_to {
         scroll = scroll.vertical_scroll_offset(row * line.saturating_sub(4) as f32);
     }
@@ -70,7 +74,7 @@ pub fn show(ui: &mut egui::Ui, text: &mut String, marks: &[Mark], scroll_to: Opt
             };
             let response = ui.add(
                 egui::TextEdit::multiline(text)
-                    .id_salt("wgsl")
+                    .id_salt(("wgsl", name))
                     .code_editor()
                     .desired_rows(40)
                     .lock_focus(true)

@@ -9,6 +9,7 @@
 mod app;
 mod bench;
 pub mod bundle;
+mod check;
 mod editor;
 mod status;
 mod storage;

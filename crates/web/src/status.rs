@@ -19,6 +19,11 @@ pub struct Status {
     /// `[x, y, width, height]` of each picture shown, by "yours" and "reference".
     pub pictures: Vec<(String, [f32; 4])>,
     pub editor: Option<[f32; 4]>,
+    /// The compare modes' buttons, by label.
+    pub compare: Vec<(String, [f32; 4])>,
+    /// The mean FLIP error of the difference picture last computed, and the draw (see
+    /// `draws`) of the pictures it compares.
+    pub difference: Option<(f32, u64)>,
     /// The view buttons, by label.
     pub views: Vec<(String, [f32; 4])>,
     /// The lab's files' tabs above the editor, by file name.
@@ -27,6 +32,14 @@ pub struct Status {
     pub open_file: Option<(String, usize)>,
     /// The frame benchmark's timings so far, its failure, and whether it has finished.
     pub bench: Option<(Vec<crate::bench::Timing>, Option<String>, bool)>,
+    /// The task list's rows, by task id.
+    pub tasks: Vec<(String, [f32; 4])>,
+    /// The Check button.
+    pub check_button: Option<[f32; 4]>,
+    /// A check is under way.
+    pub checking: bool,
+    /// The last check's verdict per task ("pass", "fail", "error"), by task id.
+    pub reports: Vec<(String, String)>,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,
 }

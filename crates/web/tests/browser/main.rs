@@ -31,12 +31,21 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// The page's status once `ready` holds of it.
 fn wait_for(browser: &mut Browser, what: &str, ready: impl Fn(&Value) -> bool) -> Value {
-    let deadline = Instant::now() + Duration::from_secs(60);
+    wait_within(browser, what, Duration::from_secs(60), ready)
+}
+
+fn wait_within(browser: &mut Browser, what: &str, within: Duration, ready: impl Fn(&Value) -> bool) -> Value {
+    let deadline = Instant::now() + within;
     loop {
         let status = browser.evaluate("window.shadelabStatus || null");
         let status: Value = status.as_str().and_then(|s| serde_json::from_str(s).ok()).unwrap_or(Value::Null);
         if ready(&status) {
             return status;
+        }
+        if Instant::now() >= deadline {
+            let shot = std::env::temp_dir().join("shadelab-browser-failure.png");
+            let _ = browser.screenshot().save(&shot);
+            eprintln!("the page as it was: {}", shot.display());
         }
         assert!(
             Instant::now() < deadline,
@@ -50,7 +59,7 @@ fn wait_for(browser: &mut Browser, what: &str, ready: impl Fn(&Value) -> bool) -
 fn rect(status: &Value, list: &str, name: &str) -> [f32; 4] {
     let entry = status[list].as_array().and_then(|l| l.iter().find(|e| e[0] == name));
     let r = entry.unwrap_or_else(|| panic!("the page shows no {name} in {list}: {status}"));
-    [0, 1, 2, 3].map(|i| r[1][i].as_f64().expect("a number") as f32)
+    rect_of(r[1].as_array().expect("a rectangle"))
 }
 
 /// The picture at `r` in `shot`, moved by `offset` pixels.
@@ -108,17 +117,91 @@ fn same_picture(native: &image::RgbaImage, shown: &image::RgbaImage) -> (bool, S
     (same, format!("mean FLIP {mean:.5}, {:.3}% of pixels over {}", fraction * 100.0, tolerance.pixel))
 }
 
+/// The shadow lab's files as the test types them: the reference's, with the first known
+/// mistake of `task` (a task of shadow.wgsl) in place of the task's functions.
+fn with_mistake(task: &str) -> Vec<(String, String)> {
+    use shadelab_grade::manifest::load_tasks;
+    use shadelab_grade::mutation::Expect;
+    use shadelab_grade::reference::Reference;
+    use shadelab_render::shader::NamedText;
+    let root = root();
+    let reference = Reference::open(&root).expect("the reference");
+    let tasks = load_tasks(&root.join("tasks")).expect("the tasks");
+    let loaded = tasks.iter().find(|t| t.task.id == task).expect("the task");
+    let set = reference.lab(loaded.lab()).expect("the reference loads");
+    let mistakes = reference.mutations(task).expect("the mutations");
+    let mistake = mistakes.iter().find(|m| matches!(m.expect, Expect::Wrong { .. })).expect("a known mistake");
+    let file = [NamedText { name: &loaded.task.file, text: &mistake.text }];
+    let spliced = shadelab_grade::check::splice(&set, loaded.lab(), loaded, &file, None).expect("the mistake splices");
+    let text = |name: &str| spliced.get(name).expect("the lab's file").text.clone();
+    let light = std::fs::read_to_string(root.join("solutions/shadow/light.wgsl")).unwrap();
+    vec![("light.wgsl".to_owned(), light), ("shadow.wgsl".to_owned(), text("shadow.wgsl"))]
+}
+
+/// The native grader's verdict on each shadow task's public views for `files`.
+fn native_verdicts(files: &[(String, String)]) -> Vec<(String, String)> {
+    let root = root();
+    let submission = temp_dir("submission");
+    std::fs::create_dir_all(submission.join("shadow")).unwrap();
+    for (name, text) in files {
+        std::fs::write(submission.join("shadow").join(name), text).unwrap();
+    }
+    let gpu = Gpu::headless().expect("a GPU adapter (lavapipe)");
+    let mut grader = shadelab_grade::Grader::new(&gpu, &root).expect("the grader");
+    let only = grader.tasks().iter().filter(|t| t.task.id.starts_with("shadow-")).map(|t| t.task.id.clone()).collect();
+    let options = shadelab_grade::GradeOptions { only, skip_hints: true, skip_combined: true, ..Default::default() };
+    let report = grader.grade(&shadelab_grade::Submission::open(&submission).unwrap(), &options);
+    let _ = std::fs::remove_dir_all(&submission);
+    report.tasks.iter().map(|t| (t.id.clone(), t.verdict().as_str().to_owned())).collect()
+}
+
+/// The mean FLIP error the page's difference view shows for the pictures drawn now; the page is
+/// left side by side again.
+fn difference(browser: &mut Browser, status: &Value) -> f64 {
+    click_centre(browser, rect(status, "compare", "Difference"));
+    let shown = wait_for(browser, "the difference", |s| s["difference"][1] == s["draws"]);
+    click_centre(browser, rect(&shown, "compare", "Side by side"));
+    wait_for(browser, "side by side", |s| s["pictures"].as_array().is_some_and(|p| p.len() == 2));
+    shown["difference"][0].as_f64().expect("a number")
+}
+
+/// Reloads the page and waits for the lab, compiled once from the kept files without errors.
+fn reload(browser: &mut Browser) -> Value {
+    browser.call("Page.reload", serde_json::json!({}));
+    std::thread::sleep(Duration::from_millis(500));
+    let reloaded = wait_for(browser, "the lab after a reload", |s| {
+        s["state"] == "ready" && number(s, "draws") >= 1 && number(s, "compiles") == 1
+    });
+    assert!(reloaded["diagnostics"].as_array().is_some_and(Vec::is_empty), "{reloaded}");
+    reloaded
+}
+
+/// The docs' pictures of the page: `SHADELAB_WEB_SCREENSHOTS=docs/images` writes them there.
+fn save_screenshot(shot: &image::RgbaImage, name: &str) {
+    if let Some(folder) = std::env::var_os("SHADELAB_WEB_SCREENSHOTS") {
+        // Relative to the workspace (tests run in the crate's folder).
+        shot.save(root().join(folder).join(name)).expect("the screenshot is written");
+    }
+}
+
+fn rect_of(r: &[Value]) -> [f32; 4] {
+    [0, 1, 2, 3].map(|i| r[i].as_f64().expect("a number") as f32)
+}
+
 fn click_centre(browser: &mut Browser, r: [f32; 4]) {
     browser.click(r[0] + r[2] / 2.0, r[1] + r[3] / 2.0);
 }
 
-/// Replaces the open file's whole text with `text`, as a student pasting it would.
+/// Replaces the open file's whole text with `text`, as a student pasting it would, and waits
+/// until the editor holds it.
 fn replace_text(browser: &mut Browser, status: &Value, text: &str) {
     let editor =
         status["editor"].as_array().expect("an editor").iter().map(|v| v.as_f64().unwrap() as f32).collect::<Vec<_>>();
     browser.click(editor[0] + 60.0, editor[1] + 10.0);
+    std::thread::sleep(Duration::from_millis(100));
     browser.press("a", "KeyA", 65, 2);
     browser.paste(text);
+    wait_for(browser, "the pasted text in the editor", |s| s["open_file"][1] == text.len());
 }
 
 fn number(status: &Value, key: &str) -> u64 {
@@ -126,12 +209,16 @@ fn number(status: &Value, key: &str) -> u64 {
 }
 
 #[test]
-fn the_page_draws_the_lab_marks_errors_at_their_line_and_keeps_edits_over_a_reload() {
+fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_and_keeps_edits() {
     let root = root();
     let work = temp_dir("site");
     let site = work.join("site");
     let built = Command::new("bash").arg(root.join("dev")).arg("site").arg(&site).status().expect("bash runs");
     assert!(built.success(), "./dev site failed");
+    // What the native grader says of the shadow lab with one known mistake, for the page's
+    // Check to agree with.
+    let mistaken = with_mistake("shadow-2.3");
+    let grader = native_verdicts(&mistaken);
     let base = serve::serve(&site);
     let mut browser = Browser::start(&work.join("profile"));
     browser.navigate(&base);
@@ -151,6 +238,8 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_and_keeps_edits_over_a_relo
     assert!(same, "the page's reference is not the lab's picture: {measured}");
     let (same, measured) = same_picture(&native, &handout);
     assert!(!same, "the handout's picture should differ from the reference's: {measured}");
+    let handout_difference = difference(&mut browser, &status);
+    assert!(handout_difference > 0.01, "the difference view shows no difference: mean FLIP {handout_difference}");
 
     // A broken edit is marked at its line, and the last good shader keeps drawing.
     let light = std::fs::read_to_string(root.join("shaders/shadow/light.wgsl")).unwrap();
@@ -167,36 +256,66 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_and_keeps_edits_over_a_relo
     assert!(diagnostics[0]["message"].as_str().unwrap().contains("undefined_name"), "{status}");
     std::thread::sleep(Duration::from_millis(300));
     let shot = browser.screenshot();
-    // The README's picture of the page: `SHADELAB_WEB_SCREENSHOT=docs/images/web-error.png`.
-    if let Some(path) = std::env::var_os("SHADELAB_WEB_SCREENSHOT") {
-        shot.save(&path).expect("the screenshot is written");
-    }
+    save_screenshot(&shot, "web-error.png");
     let still = crop(&shot, rect(&status, "pictures", "yours"), offset);
     let (same, measured) = same_picture(&handout, &still);
     assert!(same, "the last good shader stopped drawing: {measured}");
 
-    // The fix (the reference's code, typed in) compiles and the picture becomes the reference's.
-    for file in ["light.wgsl", "shadow.wgsl"] {
-        let status = wait_for(&mut browser, "the editor", |s| s["editor"].is_array());
-        click_centre(&mut browser, rect(&status, "tabs", file));
-        let text = std::fs::read_to_string(root.join("solutions/shadow").join(file)).unwrap();
-        replace_text(&mut browser, &status, &text);
-    }
-    let fixed = wait_for(&mut browser, "the fix compiled and drawn", |s| {
+    // The fix of light.wgsl (the reference's code, typed in) compiles.
+    let solution = |file: &str| std::fs::read_to_string(root.join("solutions/shadow").join(file)).unwrap();
+    replace_text(&mut browser, &status, &solution("light.wgsl"));
+    let status = wait_for(&mut browser, "the fix of light.wgsl compiled", |s| {
         number(s, "compiles") > compiles + 1 && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
+    });
+
+    // Check judges the lab's tasks as the native grader does on their public views: here with
+    // one known mistake in Task 2.3 (shadow.wgsl).
+    // Picking the task opens its file.
+    let compiles = number(&status, "compiles");
+    click_centre(&mut browser, rect(&status, "tasks", "shadow-2.3"));
+    let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
+    replace_text(&mut browser, &status, &mistaken[1].1);
+    let status = wait_for(&mut browser, "the mistake compiled", |s| {
+        number(s, "compiles") > compiles && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
+    });
+    let started = Instant::now();
+    click_centre(&mut browser, status["check_button"].as_array().map(|r| rect_of(r)).expect("a Check button"));
+    let checked = wait_within(&mut browser, "Check's verdicts", Duration::from_secs(300), |s| {
+        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
+    });
+    eprintln!("Check of the shadow lab in the page: {:.1} s", started.elapsed().as_secs_f64());
+    std::thread::sleep(Duration::from_millis(300));
+    save_screenshot(&browser.screenshot(), "web-check.png");
+    let page: Vec<(String, String)> = serde_json::from_value(checked["reports"].clone()).expect("verdicts");
+    assert_eq!(page, grader, "the page's verdicts (left) differ from the grader's (right)");
+    assert!(page.iter().any(|(id, v)| id == "shadow-2.3" && v == "fail"), "{page:?}");
+    assert!(page.iter().filter(|(_, v)| v == "pass").count() >= 5, "{page:?}");
+
+    // The edits are kept over a reload. (Reloading here also gives the next edit a page that
+    // takes keys: in headless Chromium the page took no input after a Check.)
+    let reloaded = reload(&mut browser);
+    let draws = number(&reloaded, "draws");
+    click_centre(&mut browser, rect(&reloaded, "views", View::ShadowTerm.label()));
+    let reloaded = wait_for(&mut browser, "the shadow term after a reload", |s| number(s, "draws") > draws);
+    click_centre(&mut browser, rect(&reloaded, "tabs", "shadow.wgsl"));
+    let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
+    assert_eq!(status["open_file"][1], mistaken[1].1.len(), "the edit of shadow.wgsl is gone after a reload");
+
+    // The fix of shadow.wgsl compiles and the picture becomes the reference's.
+    let compiles = number(&status, "compiles");
+    replace_text(&mut browser, &status, &solution("shadow.wgsl"));
+    let fixed = wait_for(&mut browser, "the fix compiled and drawn", |s| {
+        number(s, "compiles") > compiles && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
     });
     std::thread::sleep(Duration::from_millis(500));
     let yours = crop(&browser.screenshot(), rect(&fixed, "pictures", "yours"), offset);
     let (same, measured) = same_picture(&native, &yours);
     assert!(same, "the fixed picture is not the reference's: {measured}");
+    let fixed_difference = difference(&mut browser, &fixed);
+    assert!(fixed_difference < 1e-4, "the reference's code differs from the reference: mean FLIP {fixed_difference}");
 
-    // The edits are kept over a reload.
-    browser.call("Page.reload", serde_json::json!({}));
-    std::thread::sleep(Duration::from_millis(500));
-    let reloaded = wait_for(&mut browser, "the lab after a reload", |s| {
-        s["state"] == "ready" && number(s, "draws") >= 1 && number(s, "compiles") == 1
-    });
-    assert!(reloaded["diagnostics"].as_array().is_some_and(Vec::is_empty), "{reloaded}");
+    // And the fix is kept over a reload.
+    let reloaded = reload(&mut browser);
     let draws = number(&reloaded, "draws");
     click_centre(&mut browser, rect(&reloaded, "views", View::ShadowTerm.label()));
     let reloaded = wait_for(&mut browser, "the shadow term after a reload", |s| number(s, "draws") > draws);

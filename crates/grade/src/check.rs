@@ -1,0 +1,166 @@
+//! What a view of a task is judged from, and the verdict: the renders it needs, each render's
+//! request, the splice of the student's functions into the reference, and the comparison with
+//! the task's tolerance. Nothing here renders or waits, so the grader (which renders and
+//! waits) and the browser's Check (which renders and is called back when a picture arrives)
+//! judge by the same rules.
+
+use crate::manifest::{LoadedTask, Output, Tolerance, ViewSpec};
+use crate::metric::{self, Background, Comparison, ShadowRegions};
+use shadelab_render::scene::Camera;
+use shadelab_render::shader::{NamedText, ShaderSet, SourceFile, SpliceError, splice_files};
+use shadelab_render::{FloatImage, Lab, Msaa, RenderRequest, Scene};
+use std::path::Path;
+use std::sync::Arc;
+
+/// One output of one view of a task: rendered from the reference in every scene of
+/// [`ViewCheck::scenes`] and from the student's functions in the first, then compared.
+#[derive(Clone, Debug)]
+pub struct ViewCheck<'a> {
+    pub view: &'a ViewSpec,
+    /// An instructor-only view.
+    pub hidden: bool,
+    pub output: Output,
+    /// The view's scene, then the same scene at the ends of every range the task accepts
+    /// (every corner, for several): a render between the reference's at the ends passes.
+    pub scenes: Vec<Scene>,
+    pub tolerance: Tolerance,
+    /// The colours that carry no quantity in this view's pictures.
+    pub background: Background,
+    size: [u32; 2],
+    pcf: bool,
+}
+
+/// A view's verdict: the comparison in the output's unit, and what a student reads about a
+/// failure.
+pub struct Judged {
+    pub comparison: Comparison,
+    pub feedback: Option<String>,
+}
+
+impl LoadedTask {
+    /// What the task is judged on: every output of every public view, and of the hidden ones
+    /// when `hidden` is set, in the manifest's order.
+    pub fn checks(&self, hidden: bool) -> Vec<ViewCheck<'_>> {
+        let mut checks = Vec::new();
+        for (view, is_hidden) in self.views(hidden) {
+            let (_, scene) = self.scene_of(view);
+            let mut scenes = vec![scene.clone()];
+            for accepted in &self.task.accepts {
+                let ends: Vec<Scene> = scenes
+                    .iter()
+                    .flat_map(|s| [accepted.from, accepted.to].map(|v| accepted.parameter.apply(s, v)))
+                    .flatten()
+                    .collect();
+                scenes.extend(ends);
+            }
+            let background = Background { clear: scene.clear_color.map(|c| c as f32) };
+            for &output in self.outputs_of(view) {
+                checks.push(ViewCheck {
+                    view,
+                    hidden: is_hidden,
+                    output,
+                    scenes: scenes.clone(),
+                    tolerance: self.task.tolerance(output),
+                    background,
+                    size: self.task.size,
+                    pcf: self.task.pcf,
+                });
+            }
+        }
+        checks
+    }
+}
+
+impl ViewCheck<'_> {
+    /// The scene the student's functions are rendered in (the reference's first).
+    pub fn scene(&self) -> &Scene {
+        &self.scenes[0]
+    }
+
+    /// The render request of this view in `scene` (one of [`ViewCheck::scenes`]): the view's
+    /// camera, time and filtering at the task's size and PCF switch. Quantities render with
+    /// one sample per pixel.
+    pub fn request(&self, scene: &Scene) -> RenderRequest {
+        let view = self.view;
+        let mut request = RenderRequest::new(scene, self.size[0], self.size[1], view.time);
+        request.view = self.output.view();
+        request.mip_debug = self.output == Output::MipLevel;
+        request.pcf = Some(self.pcf);
+        request.sampling = view.sampling;
+        if self.output.is_quantity() {
+            request.msaa = Msaa::Off;
+        }
+        request.camera =
+            view.camera.as_ref().map(|p| Camera { position: p.position, target: p.target, ..scene.camera.clone() });
+        request
+    }
+
+    /// Whether `student` passes against the reference's renders (in [`ViewCheck::scenes`]'
+    /// order), and what a student reads when it does not.
+    pub fn judge(&self, references: &[&FloatImage], student: &FloatImage) -> Judged {
+        let comparison = metric::compare(self.output, references, student, &self.tolerance, self.background);
+        let feedback =
+            (!comparison.scores.passed).then(|| self.feedback(references[0], student, &comparison)).flatten();
+        Judged { comparison, feedback }
+    }
+
+    fn feedback(&self, reference: &FloatImage, student: &FloatImage, comparison: &Comparison) -> Option<String> {
+        if self.output == Output::ShadowTerm
+            && let Some(text) = ShadowRegions::new(reference, student, self.background).describe()
+        {
+            return Some(text);
+        }
+        metric::describe_difference(comparison, reference.width, &self.tolerance)
+    }
+}
+
+/// The reference with `task`'s functions taken from `student` (files by name), with the
+/// student's own items they use. The task's file is shown as `path` (the student's file, so
+/// that errors point into it), or keeps the reference's path when `path` is `None`.
+pub fn splice(
+    reference: &ShaderSet,
+    lab: Lab,
+    task: &LoadedTask,
+    student: &[NamedText],
+    path: Option<&Path>,
+) -> Result<ShaderSet, SpliceError> {
+    let functions: Vec<&str> = task.task.functions.iter().map(String::as_str).collect();
+    let names: Vec<String> = reference.files().iter().map(|f| file_name(&f.path)).collect();
+    let ours: Vec<NamedText> =
+        reference.files().iter().zip(&names).map(|(f, name)| NamedText { name, text: &f.text }).collect();
+    let framework = lab.framework_files();
+    let framework_names: Vec<String> = framework.iter().map(|f| f.path.display().to_string()).collect();
+    let framework: Vec<NamedText> =
+        framework.iter().zip(&framework_names).map(|(f, name)| NamedText { name, text: &f.text }).collect();
+    let texts = splice_files(&ours, student, &framework, &task.task.file, &functions)?;
+    let files = reference
+        .files()
+        .iter()
+        .zip(texts)
+        .zip(&names)
+        .map(|((f, text), name)| {
+            if text == f.text {
+                return Arc::clone(f);
+            }
+            let path = match path {
+                Some(p) if *name == task.task.file => p.to_owned(),
+                _ => f.path.clone(),
+            };
+            Arc::new(SourceFile { path, text, kind: f.kind })
+        })
+        .collect();
+    Ok(ShaderSet::from_files(&reference.root, &reference.lab, files))
+}
+
+/// The reference with the task's functions taken from the student's whole lab: what a task's
+/// verdict is rendered from, so that other tasks' mistakes cannot fail it.
+pub fn isolate(reference: &ShaderSet, task: &LoadedTask, student: &ShaderSet) -> Result<ShaderSet, SpliceError> {
+    let files: Vec<(String, &Arc<SourceFile>)> = student.files().iter().map(|f| (file_name(&f.path), f)).collect();
+    let named: Vec<NamedText> = files.iter().map(|(name, f)| NamedText { name, text: &f.text }).collect();
+    let shown = student.get(&task.task.file).map(|f| f.path.clone());
+    splice(reference, task.lab(), task, &named, shown.as_deref())
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}
