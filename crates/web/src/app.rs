@@ -87,6 +87,12 @@ struct LabSession {
     diagnostics: Vec<Diagnostic>,
     /// A frame's failure that is not the student's text (the device's, say).
     frame_error: Option<String>,
+    /// The student's code last compiled has not been drawn yet: its first frame is watched
+    /// (see [`storage::DRAWING`]).
+    first_frame: bool,
+    /// The kept code's first frame never finished when the page last ran it, so it is not
+    /// drawn until the student changes it.
+    abandoned: bool,
     edited_at: Option<Instant>,
     compiles: u64,
     draws: u64,
@@ -300,6 +306,9 @@ impl Session {
             .map(|d| status::Mark { path: d.path.display().to_string(), line: d.line, message: d.message.clone() })
             .collect();
         status.frame_error = lab.frame_error.clone();
+        status.abandoned = lab.abandoned;
+        status.files_key = Some(lab.files_key());
+        status.device_lost = lab.gpu.lost();
     }
 }
 
@@ -394,6 +403,8 @@ impl LabSession {
             difference: Difference::default(),
             diagnostics: Vec::new(),
             frame_error: None,
+            first_frame: false,
+            abandoned: false,
             edited_at: None,
             compiles: 0,
             draws: 0,
@@ -409,7 +420,12 @@ impl LabSession {
             checking: None,
             reports: Vec::new(),
         };
-        session.compile();
+        if storage::load(storage::DRAWING).is_some_and(|noted| noted == session.files_key()) {
+            session.abandoned = true;
+            session.stale = true;
+        } else {
+            session.compile();
+        }
         Ok(session)
     }
 
@@ -428,9 +444,20 @@ impl LabSession {
         if errors.is_empty() { Ok(ShaderSet::from_files(root, self.lab.name(), files)) } else { Err(errors) }
     }
 
+    /// What names the lab's files as they are now: the lab and a hash of the text (the same
+    /// from one load of the page to the next, the page's code being the same).
+    fn files_key(&self) -> String {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::hash::DefaultHasher::new();
+        self.files.hash(&mut h);
+        format!("{}:{:016x}", self.lab.name(), h.finish())
+    }
+
     /// Compiles the student's files; on failure the last good shaders keep drawing.
     fn compile(&mut self) {
         let result = self.shader_set().and_then(|set| self.student.set_shaders(&set));
+        self.first_frame |= result.is_ok();
+        self.abandoned = false;
         self.diagnostics = result.err().unwrap_or_default();
         self.compiles += 1;
         self.stale = true;
@@ -552,7 +579,22 @@ impl LabSession {
             .collect();
         egui::Panel::bottom("diagnostics").resizable(true).show(ui, |ui| {
             egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
-                if self.diagnostics.is_empty() && self.frame_error.is_none() {
+                if let Some(why) = self.gpu.lost() {
+                    ui.colored_label(
+                        egui::Color32::from_rgb(230, 90, 80),
+                        format!("The browser lost the graphics device ({why}). Your files are kept."),
+                    );
+                    if ui.button("Reload the page").clicked() {
+                        reload_page();
+                    }
+                }
+                if self.abandoned {
+                    ui.colored_label(
+                        egui::Color32::from_rgb(230, 90, 80),
+                        "This code did not finish drawing when the page last ran it (a loop that never ends \
+                         stalls the browser's GPU). It is kept here but not drawn: change it to draw it again.",
+                    );
+                } else if self.diagnostics.is_empty() && self.frame_error.is_none() {
                     ui.label("Compiled: no errors.");
                 }
                 for d in &self.diagnostics {
@@ -692,7 +734,16 @@ impl LabSession {
         let mut request = RenderRequest::new(&self.scene, PICTURE[0], PICTURE[1], self.time);
         self.switches.apply(self.lab, &mut request);
         self.frame_error = None;
+        // The first frame of newly compiled code is noted until the GPU has done it (see
+        // `storage::DRAWING`).
+        let watched = std::mem::take(&mut self.first_frame);
+        if watched {
+            storage::save(storage::DRAWING, &self.files_key());
+        }
         for (side, renderer) in [&mut self.student, &mut self.reference].into_iter().enumerate() {
+            if side == 0 && self.abandoned {
+                continue;
+            }
             let picture = match renderer.draw(&request) {
                 Ok(picture) => picture,
                 Err(e) => {
@@ -719,6 +770,23 @@ impl LabSession {
             };
             self.shown[side] = Some((picture.clone(), id));
         }
+        if watched {
+            // A lost device may also answer that its work is done: the note stays then.
+            let gpu = self.gpu.clone();
+            render_state.queue.on_submitted_work_done(move || {
+                if gpu.lost().is_none() {
+                    storage::remove(storage::DRAWING);
+                }
+            });
+        }
+    }
+}
+
+/// Loads the page again: what a lost device needs, since egui's canvas was on it.
+fn reload_page() {
+    #[cfg(target_arch = "wasm32")]
+    if let Some(window) = web_sys::window() {
+        let _ = window.location().reload();
     }
 }
 

@@ -32,6 +32,13 @@ pub struct Status {
     pub open_file: Option<(String, usize)>,
     /// The frame benchmark's timings so far, its failure, and whether it has finished.
     pub bench: Option<(Vec<crate::bench::Timing>, Option<String>, bool)>,
+    /// The kept code did not finish its first frame when the page last ran it, and is not
+    /// drawn.
+    pub abandoned: bool,
+    /// What the page notes the open lab's code by while its first frame is on the GPU.
+    pub files_key: Option<String>,
+    /// Why the device was lost, once it is.
+    pub device_lost: Option<String>,
     /// The task list's rows, by task id.
     pub tasks: Vec<(String, [f32; 4])>,
     /// The Check button.

@@ -32,3 +32,19 @@ pub fn save(key: &str, text: &str) -> bool {
         true
     }
 }
+
+/// Removes what is kept under `key`.
+pub fn remove(key: &str) {
+    #[cfg(target_arch = "wasm32")]
+    if let Some(storage) = local() {
+        let _ = storage.remove_item(key);
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    let _ = key;
+}
+
+/// Where the page notes the student's code whose first frame is on the GPU, until the GPU
+/// says it has finished: a note still there when the page starts again means that frame
+/// never finished (a shader that does not end stalls the browser's GPU, which loses the device
+/// or the tab), and the page then does not draw that code again by itself.
+pub const DRAWING: &str = "shadelab/drawing";

@@ -322,5 +322,26 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let yours = crop(&browser.screenshot(), rect(&reloaded, "pictures", "yours"), offset);
     let (same, measured) = same_picture(&native, &yours);
     assert!(same, "after a reload the student's edit is gone: {measured}");
+
+    // Code whose first frame never finished (a shader that does not end stalls the browser's
+    // GPU, and the tab or the device goes) is not drawn again by a reload. The page notes the
+    // code while its first frame is on the GPU; the note is left here as such a page leaves it.
+    let key = serde_json::to_string(reloaded["files_key"].as_str().expect("the files' key")).unwrap();
+    browser.evaluate(&format!("localStorage.setItem('shadelab/drawing', {key})"));
+    browser.call("Page.reload", serde_json::json!({}));
+    std::thread::sleep(Duration::from_millis(500));
+    let abandoned = wait_for(&mut browser, "the stalled code left undrawn", |s| {
+        s["state"] == "ready" && number(s, "draws") >= 1 && s["abandoned"] == true
+    });
+    assert_eq!(number(&abandoned, "compiles"), 0, "the stalled code was compiled again: {abandoned}");
+    let shown: Vec<&str> = abandoned["pictures"].as_array().unwrap().iter().map(|p| p[0].as_str().unwrap()).collect();
+    assert_eq!(shown, ["reference"], "only the reference is drawn: {abandoned}");
+    // Changing the code draws it again.
+    let status = wait_for(&mut browser, "the editor", |s| s["editor"].is_array());
+    let text = format!("{}\n", solution(status["open_file"][0].as_str().unwrap()));
+    replace_text(&mut browser, &status, &text);
+    wait_for(&mut browser, "the changed code drawn", |s| {
+        number(s, "compiles") == 1 && s["abandoned"] == false && s["pictures"].as_array().is_some_and(|p| p.len() == 2)
+    });
     let _ = std::fs::remove_dir_all(&work);
 }
