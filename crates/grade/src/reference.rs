@@ -11,7 +11,7 @@
 use crate::FileError;
 use crate::mutation::{self, Mutation, MutationError};
 use shadelab_render::Lab;
-use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile, Stage};
+use shadelab_render::shader::{Diagnostic, ShaderSet, Stage};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -63,20 +63,25 @@ impl Reference {
     pub fn lab(&self, lab: Lab) -> Result<ShaderSet, Vec<Diagnostic>> {
         let solutions = self.root.join("solutions");
         let Some(pack) = &self.pack else { return lab.load(&solutions) };
+        let mut missing = Vec::new();
         let mut files = Vec::new();
-        let mut errors = Vec::new();
         for name in lab.files() {
             let relative = Path::new("solutions").join(lab.name()).join(name);
             let path = self.root.join(&relative);
             match pack.get(&relative) {
-                Some(bytes) => match SourceFile::from_bytes(&path, bytes.clone()) {
-                    Ok(file) => files.push(file),
-                    Err(d) => errors.push(d),
-                },
-                None => errors.push(Diagnostic::whole_file(&path, Stage::Load, format!("{PACK} has no {name}"))),
+                Some(bytes) => files.push((path, bytes.clone())),
+                None => missing.push(Diagnostic::whole_file(&path, Stage::Load, format!("{PACK} has no {name}"))),
             }
         }
-        if errors.is_empty() { Ok(ShaderSet::from_files(&solutions, lab.name(), files)) } else { Err(errors) }
+        let set = ShaderSet::from_bytes(&solutions, lab.name(), files);
+        match (set, missing.is_empty()) {
+            (Ok(set), true) => Ok(set),
+            (Ok(_), false) => Err(missing),
+            (Err(mut errors), _) => {
+                errors.extend(missing);
+                Err(errors)
+            }
+        }
     }
 
     /// The known mistakes and valid alternatives of `task`, sorted by name.

@@ -336,15 +336,7 @@ impl Workbench {
         }
         if let Some(inspector) = &self.inspector {
             for area in &areas {
-                let at = egui::vec2(
-                    (inspector.pixel[0] as f32 + 0.5) / wanted[0] as f32,
-                    (inspector.pixel[1] as f32 + 0.5) / wanted[1] as f32,
-                );
-                let centre = area.min + at * area.size();
-                let stroke = egui::Stroke::new(1.5, Color32::from_rgb(0, 220, 255));
-                ui.painter().circle_stroke(centre, 6.0, stroke);
-                ui.painter().hline(centre.x - 10.0..=centre.x - 4.0, centre.y, stroke);
-                ui.painter().hline(centre.x + 4.0..=centre.x + 10.0, centre.y, stroke);
+                widgets::pixel_marker(ui, *area, inspector.pixel, wanted);
             }
         }
     }
@@ -353,57 +345,7 @@ impl Workbench {
     /// those that differ marked, the first named.
     pub(crate) fn inspector_panel(&mut self, ui: &mut egui::Ui) {
         let Some(inspector) = &self.inspector else { return };
-        let mut close = false;
-        ui.horizontal(|ui| {
-            ui.heading("Pixel inspector");
-            close = ui.button("close").clicked();
-        });
-        ui.label(format!("pixel ({}, {}); click another to move it", inspector.pixel[0], inspector.pixel[1]));
-        match &inspector.comparison {
-            None => {
-                ui.label("reading the values…");
-            }
-            Some(Err(e)) => {
-                ui.colored_label(Color32::from_rgb(220, 60, 60), e);
-            }
-            Some(Ok(comparison)) => {
-                let colour = if comparison.first_difference().is_some() || comparison.coverage_differs {
-                    Color32::from_rgb(220, 60, 60)
-                } else {
-                    Color32::from_rgb(40, 160, 60)
-                };
-                ui.add(egui::Label::new(RichText::new(comparison.summary()).color(colour).strong()).wrap());
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    // A value per block: its name, then both sides' values under it, so the
-                    // panel stays narrow beside the picture.
-                    for row in &comparison.rows {
-                        let name = match row.value.task {
-                            Some(task) => format!("{} ({task})", row.value.name),
-                            None => row.value.name.to_owned(),
-                        };
-                        let hover = format!(
-                            "{}; compared within {}",
-                            row.value.components.join(", "),
-                            row.value.quantity.tolerance()
-                        );
-                        let name = if row.differs { RichText::new(name).strong() } else { RichText::new(name) };
-                        ui.add(egui::Label::new(name).wrap()).on_hover_text(hover);
-                        let red = Color32::from_rgb(230, 80, 80);
-                        for (side, values, marked) in
-                            [("yours", row.student, row.differs), ("reference", row.reference, false)]
-                        {
-                            ui.horizontal(|ui| {
-                                ui.add_sized([70.0, 14.0], egui::Label::new(RichText::new(side).small()));
-                                let text = RichText::new(row.show(values)).monospace();
-                                ui.label(if marked { text.color(red) } else { text });
-                            });
-                        }
-                        ui.add_space(4.0);
-                    }
-                });
-            }
-        }
-        if close {
+        if widgets::inspection(ui, inspector.pixel, inspector.comparison.as_ref()).clicked() {
             self.close_inspector();
         }
     }

@@ -34,7 +34,7 @@ pub use compare::{CompareMode, Shown};
 pub use frame::{DepthImage, FloatImage, Frame, Timings};
 pub use gpu::{AdapterSummary, Gpu, GpuError};
 pub use labs::{CheckedLab, Control, Draw, Lab, LabSpec, LabView, SHADOW_TERM_DONT_CARE, TextureKind, UnknownLab};
-pub use renderer::{RenderError, Renderer};
+pub use renderer::{PendingReading, RenderError, Renderer};
 pub use renderers::Renderers;
 pub use request::RenderRequest;
 pub use scene::{Msaa, Scene};

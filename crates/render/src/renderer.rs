@@ -9,6 +9,7 @@ use crate::math::NonFiniteMatrix;
 use crate::mesh::{GpuMesh, MeshData, MeshError};
 use crate::passes::bindings::{self, Layouts};
 use crate::passes::depth_view::DepthViewPass;
+use crate::passes::inspect as probe;
 use crate::passes::mesh_pass::MeshPass;
 use crate::passes::shadow_map::ShadowMap;
 use crate::passes::uniforms::{
@@ -411,12 +412,20 @@ impl Renderer {
     /// at that pixel alone with the lab's inspector module, which calls the loaded shaders'
     /// functions on the fragment the picture shows there.
     pub fn inspect(&mut self, request: &RenderRequest, pixel: [u32; 2]) -> Result<Reading, RenderError> {
+        let PendingReading { readback, lab, pixel } = self.inspect_later(request, pixel)?;
+        let bytes = readback.bytes(Some(&self.gpu))?;
+        Ok(reading(lab, pixel, &bytes))
+    }
+
+    /// [`Renderer::inspect`] without waiting: the reading comes once
+    /// [`PendingReading::is_ready`] says so (the page's inspector, in a browser's event loop).
+    pub fn inspect_later(&mut self, request: &RenderRequest, pixel: [u32; 2]) -> Result<PendingReading, RenderError> {
         let (width, height) = (request.width, request.height);
         if pixel[0] >= width || pixel[1] >= height {
             return Err(RenderError::PixelOutside { pixel, width, height });
         }
         let Prepared { plan, redraw_shadow_map, .. } = self.prepare(request)?;
-        self.encode_checked(|s, device| {
+        let readback = self.encode_checked(|s, device| {
             let programs = s.programs.as_ref().ok_or(RenderError::NoShaders)?;
             let pass = programs.inspector(&s.gpu, &s.layouts, s.lab.spec().entry_points.0)?;
             let mut encoder =
@@ -427,15 +436,9 @@ impl Renderer {
             let objects: Vec<_> = s.objects.iter().map(|o| (&s.meshes[&o.mesh], &o.bind_group)).collect();
             pass.encode(&s.gpu, &mut encoder, &targets.color_view, pixel, frame, &objects);
             s.gpu.queue.submit([encoder.finish()]);
-            Ok(())
+            Ok(pass.read_later(&s.gpu)?)
         })?;
-        let programs = self.programs.as_ref().ok_or(RenderError::NoShaders)?;
-        let pass = programs.inspector(&self.gpu, &self.layouts, self.lab.spec().entry_points.0)?;
-        let mut values = pass.read(&self.gpu)?;
-        if let Some(values) = &mut values {
-            values.truncate(self.lab.inspector_values().len());
-        }
-        Ok(Reading { lab: self.lab, pixel, values })
+        Ok(PendingReading { readback, lab: self.lab, pixel })
     }
 
     /// Runs `encode` in an error scope. Any GPU error fails the call, and a shadow map drawn by
@@ -632,4 +635,33 @@ impl ShadowResources {
             compare: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual), compare_filter),
         })
     }
+}
+
+/// An inspection on its way back from the GPU (see [`Renderer::inspect_later`]).
+pub struct PendingReading {
+    readback: target::Readback,
+    lab: Lab,
+    pixel: [u32; 2],
+}
+
+impl PendingReading {
+    /// Whether the values have arrived, without waiting.
+    pub fn is_ready(&self, gpu: &Gpu) -> bool {
+        self.readback.is_ready(gpu)
+    }
+
+    /// The reading, once [`PendingReading::is_ready`] said so.
+    pub fn take(self) -> Result<Reading, RenderError> {
+        let bytes = self.readback.bytes(None)?;
+        Ok(reading(self.lab, self.pixel, &bytes))
+    }
+}
+
+/// The lab's values in a copy of the inspector's probe buffer.
+fn reading(lab: Lab, pixel: [u32; 2], bytes: &[u8]) -> Reading {
+    let mut values = probe::values(bytes);
+    if let Some(values) = &mut values {
+        values.truncate(lab.inspector_values().len());
+    }
+    Reading { lab, pixel, values }
 }

@@ -285,9 +285,7 @@ fn read_texture(
     aspect: wgpu::TextureAspect,
     bytes_per_texel: u32,
 ) -> Result<Vec<u8>, ReadbackError> {
-    let mut out = Vec::new();
-    Readback::start(gpu, texture, at, aspect, bytes_per_texel).wait(gpu, |_, row| out.extend_from_slice(row))?;
-    Ok(out)
+    Readback::start(gpu, texture, at, aspect, bytes_per_texel).bytes(Some(gpu))
 }
 
 /// RGBA as f32 from an `Rgba16Float` texture, waiting for it.
@@ -308,19 +306,37 @@ pub fn read_rgba8(gpu: &Gpu, texture: &wgpu::Texture, at: Subresource) -> Result
 
 /// The bytes of a buffer (made with `COPY_SRC`), once the work queued before has run.
 pub fn read_buffer(gpu: &Gpu, source: &wgpu::Buffer) -> Result<Vec<u8>, ReadbackError> {
-    let size = source.size();
-    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, size);
-    gpu.queue.submit([encoder.finish()]);
-    // One row of the whole buffer.
-    let row = u32::try_from(size).map_err(|_| ReadbackError::Map(format!("a {size}-byte buffer")))?;
-    let mut out = Vec::new();
-    Readback::map(buffer, row, 1, row, row).wait(gpu, |_, bytes| out.extend_from_slice(bytes))?;
-    Ok(out)
+    Readback::of_buffer(gpu, source)?.bytes(Some(gpu))
+}
+
+impl Readback {
+    /// Queues the copy of a buffer (made with `COPY_SRC`) after the work already submitted,
+    /// and asks for it to be mapped once it is done.
+    pub fn of_buffer(gpu: &Gpu, source: &wgpu::Buffer) -> Result<Self, ReadbackError> {
+        let size = source.size();
+        // The whole buffer as one row.
+        let row = u32::try_from(size).map_err(|_| ReadbackError::Map(format!("a {size}-byte buffer")))?;
+        let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, size);
+        gpu.queue.submit([encoder.finish()]);
+        Ok(Self::map(buffer, row, 1, row, row))
+    }
+
+    /// The copy's bytes, rows unpadded: waiting for them with `wait`, else once
+    /// [`Readback::is_ready`] said so.
+    pub fn bytes(self, wait: Option<&Gpu>) -> Result<Vec<u8>, ReadbackError> {
+        let mut out = Vec::new();
+        let append = |_: u32, row: &[u8]| out.extend_from_slice(row);
+        match wait {
+            Some(gpu) => self.wait(gpu, append)?,
+            None => self.rows(append)?,
+        }
+        Ok(out)
+    }
 }

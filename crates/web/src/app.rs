@@ -6,20 +6,22 @@
 //! compiled once the text has rested for [`SETTLE`], pictures are drawn only when something
 //! they show changed, and nothing waits on the GPU.
 
-use crate::bench::{self, Bench};
+use crate::bench::Bench;
 use crate::bundle::Bundle;
 use crate::check::{self, Checker};
 use crate::editor::{self, Mark};
 use crate::status::{self, Status};
 use crate::storage;
 use crate::transfer;
+use crate::url;
 use eframe::egui_wgpu::{self, wgpu};
 use shadelab_grade::manifest::LoadedTask;
 use shadelab_grade::reference::Reference;
 use shadelab_grade::report::TaskReport;
-use shadelab_render::shader::{Diagnostic, ShaderSet, SourceFile};
+use shadelab_render::inspect::Comparison;
+use shadelab_render::shader::{Diagnostic, ShaderSet};
 use shadelab_render::target::PendingImage;
-use shadelab_render::{CompareMode, Control, Gpu, Lab, RenderRequest, Renderer, Scene, Switches, View};
+use shadelab_render::{CompareMode, Control, Gpu, Lab, PendingReading, RenderRequest, Renderer, Scene, Switches, View};
 use shadelab_widgets as widgets;
 use std::cell::RefCell;
 use std::path::Path;
@@ -83,6 +85,8 @@ struct LabSession {
     wipe: f32,
     /// The difference of the pictures: being read back, and the last one computed.
     difference: Difference,
+    /// The pixel inspector, once a picture was clicked.
+    inspector: Option<Inspection>,
     /// Errors of the last compile, or of the last frame.
     diagnostics: Vec<Diagnostic>,
     /// A frame's failure that is not the student's text (the device's, say).
@@ -180,8 +184,8 @@ impl Session {
     fn new(bundle: Bundle, render_state: &egui_wgpu::RenderState) -> Result<Self, String> {
         let reference = bundle.reference().map_err(|e| e.to_string())?;
         let labs = bundle.labs();
-        let query = bench::query();
-        let asked = bench::param(&query, "lab").and_then(|name| labs.iter().copied().find(|l| l.name() == name));
+        let query = url::query();
+        let asked = url::param(&query, "lab").and_then(|name| labs.iter().copied().find(|l| l.name() == name));
         let first = asked.or(labs.first().copied()).ok_or("the bundle has no lab with a handout")?;
         let tasks = bundle.tasks().map_err(|e| e.to_string())?;
         let lab = LabSession::new(&bundle, &reference, &tasks, first, render_state)?;
@@ -194,7 +198,7 @@ impl Session {
             compare: CompareMode::SideBySide,
             picked: transfer::Picked::default(),
             notice: None,
-            bench: bench::param(&query, "bench").map(|_| Bench::default()),
+            bench: url::param(&query, "bench").map(|_| Bench::default()),
         })
     }
 
@@ -293,6 +297,7 @@ impl Session {
             egui::ScrollArea::vertical().show(ui, |ui| lab.tasks_ui(ui, &self.bundle, status));
         });
         status.pictures.clear();
+        status.inspector_close = None;
         egui::Panel::right("pictures").resizable(true).default_size(PICTURE[0] as f32 + 16.0).show(ui, |ui| {
             lab.pictures_ui(ui, render_state, self.compare, status);
         });
@@ -401,6 +406,7 @@ impl LabSession {
             shown: [None, None],
             wipe: 0.5,
             difference: Difference::default(),
+            inspector: None,
             diagnostics: Vec::new(),
             frame_error: None,
             first_frame: false,
@@ -432,16 +438,9 @@ impl LabSession {
     /// The student's files as a shader set, named as the handout's files are.
     fn shader_set(&self) -> Result<ShaderSet, Vec<Diagnostic>> {
         let root = Path::new("shaders");
-        let mut files = Vec::new();
-        let mut errors = Vec::new();
-        for (name, text) in &self.files {
-            let path = root.join(self.lab.name()).join(name);
-            match SourceFile::from_bytes(&path, text.as_bytes().to_vec()) {
-                Ok(file) => files.push(file),
-                Err(d) => errors.push(d),
-            }
-        }
-        if errors.is_empty() { Ok(ShaderSet::from_files(root, self.lab.name(), files)) } else { Err(errors) }
+        let folder = root.join(self.lab.name());
+        let files = self.files.iter().map(|(name, text)| (folder.join(name), text.as_bytes().to_vec()));
+        ShaderSet::from_bytes(root, self.lab.name(), files)
     }
 
     /// What names the lab's files as they are now: the lab and a hash of the text (the same
@@ -643,56 +642,151 @@ impl LabSession {
         status.draw_ms = self.draw_ms;
         let size = egui::vec2(PICTURE[0] as f32, PICTURE[1] as f32);
         let [student, reference] = [0, 1].map(|side| self.shown[side].as_ref().map(|(_, id)| *id));
-        // Captions above the pictures, not on them: a script compares the pictures as shown.
-        let mut labelled = |ui: &mut egui::Ui, texture: Option<egui::TextureId>, label: &str| match texture {
-            Some(texture) => {
-                ui.label(label);
-                let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
-                widgets::picture(ui, rect, texture);
-                status.pictures.push((label.to_owned(), status::rect(rect)));
-            }
-            None => {
-                ui.label(format!("{label}: nothing drawn yet"));
-            }
-        };
-        egui::ScrollArea::vertical().show(ui, |ui| match (compare, student, reference) {
-            (CompareMode::Student, ..) => labelled(ui, student, "yours"),
-            (CompareMode::Reference, ..) => labelled(ui, reference, "reference"),
-            // The panel is narrow: one picture above the other.
-            (CompareMode::SideBySide, ..) => {
-                labelled(ui, student, "yours");
-                labelled(ui, reference, "reference");
-            }
-            (CompareMode::Wipe | CompareMode::Difference, None, _) | (_, _, None) => {
-                ui.label("This view needs both pictures, and one has not been drawn yet.");
-            }
-            (CompareMode::Wipe, Some(student), Some(reference)) => {
-                let (rect, response) = ui.allocate_exact_size(size, egui::Sense::drag());
-                widgets::wipe(ui, rect, student, reference, self.wipe);
-                if response.dragged()
-                    && let Some(split) =
-                        response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, self.wipe, p))
-                {
-                    self.wipe = split;
+        // Each area shows a whole picture: where a click maps to a pixel.
+        let mut areas: Vec<egui::Rect> = Vec::new();
+        let mut clicked = None;
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            // The inspector above the pictures, in a band of its own, so that its close button
+            // stays in sight.
+            if let Some(inspector) = &self.inspector {
+                let band = egui::vec2(ui.available_width(), 260.0);
+                let close = ui
+                    .allocate_ui(band, |ui| widgets::inspection(ui, inspector.pixel, inspector.comparison.as_ref()))
+                    .inner;
+                status.inspector_close = Some(status::rect(close.rect));
+                if close.clicked() {
+                    self.inspector = None;
                 }
-                response.on_hover_text("drag the line");
+                ui.separator();
             }
-            (CompareMode::Difference, Some(_), Some(_)) => {
-                let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
-                match &self.difference.shown {
-                    Some((texture, mean, _)) => {
-                        widgets::picture(ui, rect, texture.id());
-                        widgets::flip_legend(ui, rect);
-                        widgets::corner_label(ui, rect, &format!("FLIP difference, mean {mean:.4}"));
+            // A picture shown: where it is (for the script and for clicks), and whether it
+            // was clicked.
+            let mut take = |label: Option<&str>, response: &egui::Response| {
+                if let Some(label) = label {
+                    status.pictures.push((label.to_owned(), status::rect(response.rect)));
+                }
+                areas.push(response.rect);
+                if response.clicked() {
+                    clicked = response.interact_pointer_pos();
+                }
+            };
+            // Captions above the pictures, not on them: a script compares the pictures as shown.
+            let mut labelled = |ui: &mut egui::Ui, texture: Option<egui::TextureId>, label: &str| match texture {
+                Some(texture) => {
+                    ui.label(label);
+                    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click());
+                    widgets::picture(ui, rect, texture);
+                    take(Some(label), &response);
+                }
+                None => {
+                    ui.label(format!("{label}: nothing drawn yet"));
+                }
+            };
+            match (compare, student, reference) {
+                (CompareMode::Student, ..) => labelled(ui, student, "yours"),
+                (CompareMode::Reference, ..) => labelled(ui, reference, "reference"),
+                // The panel is narrow: one picture above the other.
+                (CompareMode::SideBySide, ..) => {
+                    labelled(ui, student, "yours");
+                    labelled(ui, reference, "reference");
+                }
+                (CompareMode::Wipe | CompareMode::Difference, None, _) | (_, _, None) => {
+                    ui.label("This view needs both pictures, and one has not been drawn yet.");
+                }
+                (CompareMode::Wipe, Some(student), Some(reference)) => {
+                    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+                    widgets::wipe(ui, rect, student, reference, self.wipe);
+                    if response.dragged()
+                        && let Some(split) =
+                            response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, self.wipe, p))
+                    {
+                        self.wipe = split;
                     }
-                    None => widgets::corner_label(ui, rect, "computing the difference..."),
+                    take(None, &response);
+                    response.on_hover_text("drag the line; click to inspect a pixel");
+                }
+                (CompareMode::Difference, Some(_), Some(_)) => {
+                    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click());
+                    take(None, &response);
+                    match &self.difference.shown {
+                        Some((texture, mean, _)) => {
+                            widgets::picture(ui, rect, texture.id());
+                            widgets::flip_legend(ui, rect);
+                            widgets::corner_label(ui, rect, &format!("FLIP difference, mean {mean:.4}"));
+                        }
+                        None => widgets::corner_label(ui, rect, "computing the difference..."),
+                    }
                 }
             }
+            if let Some(inspector) = &self.inspector {
+                for area in &areas {
+                    widgets::pixel_marker(ui, *area, inspector.pixel, PICTURE);
+                }
+            }
+        });
+        if let Some(pos) = clicked
+            && let Some(area) = areas.iter().find(|a| a.contains(pos))
+        {
+            let at = (pos - area.min) / area.size();
+            let pixel = [0, 1].map(|i| ((at[i] * PICTURE[i] as f32) as u32).min(PICTURE[i] - 1));
+            self.inspector = Some(Inspection { pixel, pending: None, comparison: None, of_draw: None });
+        }
+        self.update_inspection(ui.ctx());
+        status.inspection = self.inspector.as_ref().map(|i| match &i.comparison {
+            Some(Ok(comparison)) => comparison.summary(),
+            Some(Err(e)) => e.clone(),
+            None => String::new(),
         });
         if compare == CompareMode::Difference {
             self.update_difference(ui.ctx());
         }
         status.difference = self.difference.shown.as_ref().map(|(_, mean, draw)| (*mean, *draw));
+    }
+
+    /// Keeps the inspector's values those of the pictures shown: read again (without waiting)
+    /// once the pictures were drawn anew, one reading under way at a time.
+    fn update_inspection(&mut self, ctx: &egui::Context) {
+        let request = self.request();
+        let draws = self.draws;
+        let Some(inspector) = &mut self.inspector else { return };
+        if self.switches.view == View::DepthMap {
+            inspector.comparison = Some(Err("the depth map is the light's picture, not a fragment of the scene: \
+                                             inspect the final image or the shadow term"
+                .into()));
+            return;
+        }
+        if let Some((pending, draw)) = &inspector.pending {
+            if !pending.iter().all(|p| p.is_ready(&self.gpu)) {
+                ctx.request_repaint_after(Duration::from_millis(16));
+                return;
+            }
+            let draw = *draw;
+            let [student, reference] = inspector.pending.take().expect("checked above").0.map(PendingReading::take);
+            inspector.comparison = Some(match (student, reference) {
+                (Ok(student), Ok(reference)) => Ok(Comparison::new(&student, &reference)),
+                (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
+            });
+            inspector.of_draw = Some(draw);
+        }
+        if inspector.of_draw != Some(draws) {
+            let pixel = inspector.pixel;
+            let started = self.student.inspect_later(&request, pixel).and_then(|student| {
+                let reference = self.reference.inspect_later(&request, pixel)?;
+                Ok([student, reference])
+            });
+            match started {
+                Ok(pending) => inspector.pending = Some((pending, draws)),
+                Err(e) => {
+                    let why = match e {
+                        shadelab_render::RenderError::NoShaders => "your shaders have not compiled yet".to_owned(),
+                        e => e.to_string(),
+                    };
+                    inspector.comparison = Some(Err(why));
+                    inspector.of_draw = Some(draws);
+                }
+            }
+            ctx.request_repaint_after(Duration::from_millis(16));
+        }
     }
 
     /// Keeps the difference picture up to date: once both pictures have come back (the copy
@@ -730,9 +824,15 @@ impl LabSession {
     /// Draws both pictures where egui samples them. The targets hold display values, which is
     /// what egui takes a texture's texels to be, so nothing is copied or converted; a target
     /// made anew (a new size) is registered anew.
-    fn draw(&mut self, render_state: &egui_wgpu::RenderState) {
+    /// What the pictures show now.
+    fn request(&self) -> RenderRequest {
         let mut request = RenderRequest::new(&self.scene, PICTURE[0], PICTURE[1], self.time);
         self.switches.apply(self.lab, &mut request);
+        request
+    }
+
+    fn draw(&mut self, render_state: &egui_wgpu::RenderState) {
+        let request = self.request();
         self.frame_error = None;
         // The first frame of newly compiled code is noted until the GPU has done it (see
         // `storage::DRAWING`).
@@ -814,6 +914,15 @@ fn report_ui(ui: &mut egui::Ui, report: &TaskReport) {
     for v in report.views.iter().filter(|v| !v.isolated.passed) {
         ui.label(format!("{} ({}): {}", v.view, v.output, v.feedback.as_deref().unwrap_or("differs")));
     }
+}
+
+/// The pixel inspector: the pinned pixel, both sides' readings on their way (and the draw they
+/// are of), and the last comparison (and its draw).
+struct Inspection {
+    pixel: [u32; 2],
+    pending: Option<([PendingReading; 2], u64)>,
+    comparison: Option<Result<Comparison, String>>,
+    of_draw: Option<u64>,
 }
 
 /// The FLIP difference of the two pictures, which needs them back on the CPU.

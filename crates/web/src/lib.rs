@@ -14,6 +14,7 @@ mod editor;
 mod status;
 mod storage;
 mod transfer;
+mod url;
 
 pub use app::{SETTLE, WebWorkbench};
 pub use bundle::Bundle;

@@ -39,6 +39,10 @@ pub struct Status {
     pub files_key: Option<String>,
     /// Why the device was lost, once it is.
     pub device_lost: Option<String>,
+    /// The pixel inspector's summary, once it has read the pinned pixel (empty while it reads).
+    pub inspection: Option<String>,
+    /// The inspector's close button.
+    pub inspector_close: Option<[f32; 4]>,
     /// The task list's rows, by task id.
     pub tasks: Vec<(String, [f32; 4])>,
     /// The Check button.

@@ -1,9 +1,10 @@
 //! egui pieces the native workbench (`crates/gui`) and the page (`crates/web`) both draw, so
 //! that a compare mode looks and reads the same in either: a caption in a picture's corner,
-//! the wipe between the student's picture and the reference's, and FLIP's colour bar under a
-//! difference picture.
+//! the wipe between the student's picture and the reference's, FLIP's colour bar under a
+//! difference picture, and the pixel inspector's marker and panel.
 
 use egui::{Color32, RichText};
+use shadelab_render::inspect::Comparison;
 
 /// The whole of a texture, as a painter's UV rectangle.
 const WHOLE: egui::Rect = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
@@ -101,4 +102,76 @@ pub fn flip_legend(ui: &egui::Ui, rect: egui::Rect) {
         font,
         Color32::WHITE,
     );
+}
+
+/// Marks `pixel` of a picture of `size` pixels shown in `area`: a ring with ticks either side.
+pub fn pixel_marker(ui: &egui::Ui, area: egui::Rect, pixel: [u32; 2], size: [u32; 2]) {
+    let at = egui::vec2((pixel[0] as f32 + 0.5) / size[0] as f32, (pixel[1] as f32 + 0.5) / size[1] as f32);
+    let centre = area.min + at * area.size();
+    let stroke = egui::Stroke::new(1.5, Color32::from_rgb(0, 220, 255));
+    ui.painter().circle_stroke(centre, 6.0, stroke);
+    ui.painter().hline(centre.x - 10.0..=centre.x - 4.0, centre.y, stroke);
+    ui.painter().hline(centre.x + 4.0..=centre.x + 10.0, centre.y, stroke);
+}
+
+/// The pixel inspector's panel: both sides' values at `pixel` in task order (`comparison`,
+/// or why there is none, or `None` while they are read), those that differ marked, the
+/// first named. Returns its close button.
+pub fn inspection(
+    ui: &mut egui::Ui,
+    pixel: [u32; 2],
+    comparison: Option<&Result<Comparison, String>>,
+) -> egui::Response {
+    let close = ui
+        .horizontal(|ui| {
+            ui.heading("Pixel inspector");
+            ui.button("close")
+        })
+        .inner;
+    ui.label(format!("pixel ({}, {}); click another to move it", pixel[0], pixel[1]));
+    match comparison {
+        None => {
+            ui.label("reading the values…");
+        }
+        Some(Err(e)) => {
+            ui.colored_label(Color32::from_rgb(220, 60, 60), e);
+        }
+        Some(Ok(comparison)) => {
+            let colour = if comparison.first_difference().is_some() || comparison.coverage_differs {
+                Color32::from_rgb(220, 60, 60)
+            } else {
+                Color32::from_rgb(40, 160, 60)
+            };
+            ui.add(egui::Label::new(RichText::new(comparison.summary()).color(colour).strong()).wrap());
+            egui::ScrollArea::vertical().id_salt("inspection").show(ui, |ui| {
+                // A value per block: its name, then both sides' values under it, so the panel
+                // stays narrow beside the picture.
+                for row in &comparison.rows {
+                    let name = match row.value.task {
+                        Some(task) => format!("{} ({task})", row.value.name),
+                        None => row.value.name.to_owned(),
+                    };
+                    let hover = format!(
+                        "{}; compared within {}",
+                        row.value.components.join(", "),
+                        row.value.quantity.tolerance()
+                    );
+                    let name = if row.differs { RichText::new(name).strong() } else { RichText::new(name) };
+                    ui.add(egui::Label::new(name).wrap()).on_hover_text(hover);
+                    let red = Color32::from_rgb(230, 80, 80);
+                    for (side, values, marked) in
+                        [("yours", row.student, row.differs), ("reference", row.reference, false)]
+                    {
+                        ui.horizontal(|ui| {
+                            ui.add_sized([70.0, 14.0], egui::Label::new(RichText::new(side).small()));
+                            let text = RichText::new(row.show(values)).monospace();
+                            ui.label(if marked { text.color(red) } else { text });
+                        });
+                    }
+                    ui.add_space(4.0);
+                }
+            });
+        }
+    }
+    close
 }

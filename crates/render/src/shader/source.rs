@@ -105,6 +105,24 @@ impl ShaderSet {
         Self { root: root.to_owned(), lab: lab.to_owned(), files }
     }
 
+    /// A set from files' bytes (a pack's, a browser's storage), each decoded as a file on disk
+    /// is ([`SourceFile::from_bytes`]); a file that cannot be decoded is a diagnostic.
+    pub fn from_bytes(
+        root: &Path,
+        lab: &str,
+        files: impl IntoIterator<Item = (PathBuf, Vec<u8>)>,
+    ) -> Result<Self, Vec<Diagnostic>> {
+        let mut decoded = Vec::new();
+        let mut errors = Vec::new();
+        for (path, bytes) in files {
+            match SourceFile::from_bytes(&path, bytes) {
+                Ok(file) => decoded.push(file),
+                Err(d) => errors.push(d),
+            }
+        }
+        if errors.is_empty() { Ok(Self::from_files(root, lab, decoded)) } else { Err(errors) }
+    }
+
     /// The file called `name` (e.g. `shadow.wgsl`).
     pub fn get(&self, name: &str) -> Option<&Arc<SourceFile>> {
         self.files.iter().find(|f| f.path.file_name().is_some_and(|n| n == name))

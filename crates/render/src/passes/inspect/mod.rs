@@ -10,7 +10,7 @@ use super::bindings::{self, Layouts};
 use crate::gpu::Gpu;
 use crate::mesh::{GpuMesh, Vertex};
 use crate::shader::{CheckedModule, Diagnostic, Source};
-use crate::target::{self, ReadbackError};
+use crate::target::{Readback, ReadbackError};
 
 /// The buffer's framework file, composed after a lab's main-pass sources and before the lab's
 /// own inspector file.
@@ -129,15 +129,18 @@ impl InspectPass {
         }
     }
 
-    /// The values written by the last [`InspectPass::encode`] once it ran: `None` when no
-    /// surface covers the pixel.
-    pub fn read(&self, gpu: &Gpu) -> Result<Option<Vec<[f32; 4]>>, ReadbackError> {
-        let bytes = target::read_buffer(gpu, &self.buffer)?;
-        let words: Vec<u32> = bytemuck::pod_collect_to_vec(&bytes);
-        if words[3] == 0 {
-            return Ok(None);
-        }
-        let values: &[f32] = bytemuck::cast_slice(&words[4..]);
-        Ok(Some(values.chunks_exact(4).map(|v| [v[0], v[1], v[2], v[3]]).collect()))
+    /// Starts copying back the values written by the last [`InspectPass::encode`].
+    pub fn read_later(&self, gpu: &Gpu) -> Result<Readback, ReadbackError> {
+        Readback::of_buffer(gpu, &self.buffer)
     }
+}
+
+/// The values in a copy of the probe buffer: `None` when no surface covers the pixel.
+pub fn values(bytes: &[u8]) -> Option<Vec<[f32; 4]>> {
+    let words: Vec<u32> = bytemuck::pod_collect_to_vec(bytes);
+    if words[3] == 0 {
+        return None;
+    }
+    let values: &[f32] = bytemuck::cast_slice(&words[4..]);
+    Some(values.chunks_exact(4).map(|v| [v[0], v[1], v[2], v[3]]).collect())
 }
