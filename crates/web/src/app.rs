@@ -460,7 +460,10 @@ impl LabSession {
         self.diagnostics = result.err().unwrap_or_default();
         self.compiles += 1;
         self.stale = true;
+        // Verdicts of code the student has since changed would mislead: a check under way is
+        // dropped with the last one's verdicts.
         self.reports.clear();
+        self.checking = None;
     }
 
     /// Checks the lab's tasks on their public views with the student's files as they are.
