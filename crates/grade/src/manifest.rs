@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use shadelab_render::assets::Assets;
+use shadelab_render::scene::SceneError;
 use shadelab_render::{Lab, Scene};
 use std::path::{Path, PathBuf};
 
@@ -416,8 +417,10 @@ impl LoadedTask {
         }
         let scene_at = |relative: &str| -> Result<Scene, String> {
             let path = Path::new(relative);
-            let text = read(path).map_err(|e| e.to_string())?;
-            Scene::from_json(tasks.show(path), &text).map_err(|e| e.to_string())
+            let shown = tasks.show(path);
+            let bytes =
+                tasks.read(path).map_err(|source| SceneError::Read { path: shown.clone(), source }.to_string())?;
+            Scene::from_json(shown, &String::from_utf8_lossy(&bytes)).map_err(|e| e.to_string())
         };
         let scene = scene_at(&task.scene).map_err(invalid)?;
         let mut view_scenes = std::collections::HashMap::new();
