@@ -54,6 +54,25 @@ pub fn face_coords(dir: Vec3) -> (usize, f32, f32) {
     (face, s, t)
 }
 
+/// Side of the faces of [`direction_faces`]: 0.7° per texel, finer than the half-degree-per-pixel
+/// the grader resolves only where the texel blend is linear anyway.
+pub const DIRECTION_FACE_SIZE: u32 = 128;
+
+/// A cube map whose colour is its direction, `normalize(d) * 0.5 + 0.5`, faces in WebGPU
+/// order: what a lookup returns is readable as the direction it was made with. Continuous
+/// across every edge, so it also shows seams.
+pub fn direction_faces(size: u32) -> Vec<image::RgbImage> {
+    let texel = |i: u32| 2.0 * (i as f32 + 0.5) / size as f32 - 1.0;
+    (0..6)
+        .map(|face| {
+            image::RgbImage::from_fn(size, size, |x, y| {
+                let d = direction(face, texel(x), texel(y)).normalize() * 0.5 + Vec3::splat(0.5);
+                image::Rgb([d.x, d.y, d.z].map(|c| (c * 255.0).round() as u8))
+            })
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,23 +101,4 @@ mod tests {
         let b = direction(2, 0.3, 1.0).normalize();
         assert!((a - b).length() < 1e-6);
     }
-}
-
-/// Side of the faces of [`direction_faces`]: 0.7° per texel, finer than the half-degree-per-pixel
-/// the grader resolves only where the texel blend is linear anyway.
-pub const DIRECTION_FACE_SIZE: u32 = 128;
-
-/// A cube map whose colour is its direction, `normalize(d) * 0.5 + 0.5`, faces in WebGPU
-/// order: what a lookup returns is readable as the direction it was made with. Continuous
-/// across every edge, so it also shows seams.
-pub fn direction_faces(size: u32) -> Vec<image::RgbImage> {
-    let texel = |i: u32| 2.0 * (i as f32 + 0.5) / size as f32 - 1.0;
-    (0..6)
-        .map(|face| {
-            image::RgbImage::from_fn(size, size, |x, y| {
-                let d = direction(face, texel(x), texel(y)).normalize() * 0.5 + Vec3::splat(0.5);
-                image::Rgb([d.x, d.y, d.z].map(|c| (c * 255.0).round() as u8))
-            })
-        })
-        .collect()
 }

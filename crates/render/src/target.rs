@@ -3,7 +3,8 @@
 use crate::FloatImage;
 use crate::gpu::Gpu;
 use crate::passes::{COLOR_FORMAT, DEPTH_FORMAT};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
+use std::time::Duration;
 
 /// The main pass's attachments for one viewport size and sample count.
 pub struct Targets {
@@ -127,7 +128,21 @@ pub struct Readback {
     padded: u32,
     /// Bytes of a row of texels.
     row: u32,
-    mapped: Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>,
+    mapped: Arc<Mapped>,
+}
+
+/// The map's outcome, set by its callback, which runs in whichever thread's poll of the
+/// device saw the copy finish: not necessarily the one waiting for it.
+#[derive(Default)]
+struct Mapped {
+    result: Mutex<Option<Result<(), wgpu::BufferAsyncError>>>,
+    arrived: Condvar,
+}
+
+impl Mapped {
+    fn lock(&self) -> MutexGuard<'_, Option<Result<(), wgpu::BufferAsyncError>>> {
+        self.result.lock().unwrap_or_else(PoisonError::into_inner)
+    }
 }
 
 impl Readback {
@@ -173,20 +188,13 @@ impl Readback {
 
     /// Asks for `buffer` (filled by work already submitted) to be mapped.
     fn map(buffer: wgpu::Buffer, width: u32, height: u32, padded: u32, row: u32) -> Self {
-        let mapped = Arc::new(Mutex::new(None));
+        let mapped = Arc::new(Mapped::default());
         let sink = Arc::clone(&mapped);
         buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
-            *sink.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(result);
+            *sink.lock() = Some(result);
+            sink.arrived.notify_all();
         });
         Self { buffer, width, height, padded, row, mapped }
-    }
-
-    pub fn width(&self) -> u32 {
-        self.width
-    }
-
-    pub fn height(&self) -> u32 {
-        self.height
     }
 
     /// Whether the copy has arrived (or failed), without waiting: natively the device is
@@ -202,22 +210,41 @@ impl Readback {
     }
 
     fn arrived(&self) -> bool {
-        self.mapped.lock().unwrap_or_else(std::sync::PoisonError::into_inner).is_some()
+        self.mapped.lock().is_some()
     }
 
     /// Blocks until the copy has arrived, then hands `row_texels` each row, top first, straight
     /// from the mapped buffer. Not for a browser, where it would wait forever.
+    ///
+    /// The device being idle is not enough: when threads share a device, another thread's
+    /// poll may have seen this copy finish and not yet run its callback, so this also waits
+    /// for the callback, polling again now and then in case nobody else is.
     pub fn wait(self, gpu: &Gpu, row_texels: impl FnMut(u32, &[u8])) -> Result<(), ReadbackError> {
+        let poll = |kind| gpu.device.poll(kind).map(drop).map_err(|e| ReadbackError::Map(e.to_string()));
         if !self.arrived() {
-            gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| ReadbackError::Map(e.to_string()))?;
+            poll(wgpu::PollType::wait_indefinitely())?;
         }
+        let mut result = self.mapped.lock();
+        while result.is_none() {
+            (result, _) = self
+                .mapped
+                .arrived
+                .wait_timeout(result, Duration::from_millis(20))
+                .unwrap_or_else(PoisonError::into_inner);
+            if result.is_none() {
+                drop(result);
+                poll(wgpu::PollType::Poll)?;
+                result = self.mapped.lock();
+            }
+        }
+        drop(result);
         self.rows(row_texels)
     }
 
     /// Hands `row_texels` each row once [`Readback::is_ready`] said so; fails if the map failed
     /// or has not completed.
     pub fn rows(self, mut row_texels: impl FnMut(u32, &[u8])) -> Result<(), ReadbackError> {
-        let result = self.mapped.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take();
+        let result = self.mapped.lock().take();
         result
             .ok_or_else(|| ReadbackError::Map("the copy has not arrived yet".into()))?
             .map_err(|e| ReadbackError::Map(e.to_string()))?;

@@ -217,7 +217,8 @@ fn a_statement_too_long_for_the_parser_is_refused_before_it_overflows_the_stack(
 /// compiles.
 #[test]
 fn every_editor_encoding_reads_and_reports_alike() {
-    let encodings: [(&str, fn(&str) -> Vec<u8>); 4] = [
+    type Save = fn(&str) -> Vec<u8>;
+    let encodings: [(&str, Save); 4] = [
         ("lf", |t| t.as_bytes().to_vec()),
         ("crlf", |t| t.replace('\n', "\r\n").into_bytes()),
         ("bom", |t| [&[0xef, 0xbb, 0xbf][..], t.as_bytes()].concat()),

@@ -364,3 +364,31 @@ fn pictures_read_back_later_are_the_ones_drawn_then() {
     }
     assert!(waited[0].pixels != waited[1].pixels, "the light moved, so the pictures differ");
 }
+
+/// The grader and the tests read back from several threads sharing one device: a thread
+/// whose wait finds the device idle must still get its copy, even when another thread's poll
+/// saw the copy finish and has not yet handed it over.
+#[test]
+fn readbacks_from_threads_sharing_a_device_each_get_their_bytes() {
+    use shadelab_render::wgpu::util::DeviceExt as _;
+    let threads: Vec<_> = (0..8u8)
+        .map(|t| {
+            std::thread::spawn(move || {
+                for round in 0..40u8 {
+                    let bytes: Vec<u8> = (0..256u32).map(|i| (i as u8) ^ t ^ round).collect();
+                    let source = gpu().device.create_buffer_init(&shadelab_render::wgpu::util::BufferInitDescriptor {
+                        label: Some("source"),
+                        contents: &bytes,
+                        usage: shadelab_render::wgpu::BufferUsages::COPY_SRC,
+                    });
+                    let read = shadelab_render::target::read_buffer(gpu(), &source)
+                        .unwrap_or_else(|e| panic!("thread {t}, round {round}: {e}"));
+                    assert_eq!(read, bytes, "thread {t}, round {round}");
+                }
+            })
+        })
+        .collect();
+    for thread in threads {
+        thread.join().unwrap();
+    }
+}

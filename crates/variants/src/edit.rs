@@ -141,25 +141,19 @@ fn expr_nth(e: &mut Expr, n: usize, count: &mut usize, edit: &mut dyn FnMut(&Exp
     children_mut(e).into_iter().any(|c| expr_nth(c, n, count, edit))
 }
 
+/// An edit of a body at an index: how many statements from there it replaces, and with what.
+pub type StmtEdit<'a> = dyn FnMut(&[Stmt], usize) -> Option<(usize, Vec<Stmt>)> + 'a;
+
 /// `f` with the `n`-th body position for which `edit` returns replacements changed: `edit`
 /// sees a body and an index into it and returns how many statements from there it replaces
 /// and with what.
-pub fn nth_stmt(
-    f: &Function,
-    n: usize,
-    edit: &mut dyn FnMut(&[Stmt], usize) -> Option<(usize, Vec<Stmt>)>,
-) -> Option<Function> {
+pub fn nth_stmt(f: &Function, n: usize, edit: &mut StmtEdit<'_>) -> Option<Function> {
     let mut g = f.clone();
     let mut count = 0;
     stmts_in_body(&mut g.body, n, &mut count, edit).then_some(g)
 }
 
-fn stmts_in_body(
-    body: &mut Vec<Stmt>,
-    n: usize,
-    count: &mut usize,
-    edit: &mut dyn FnMut(&[Stmt], usize) -> Option<(usize, Vec<Stmt>)>,
-) -> bool {
+fn stmts_in_body(body: &mut Vec<Stmt>, n: usize, count: &mut usize, edit: &mut StmtEdit<'_>) -> bool {
     let mut i = 0;
     while i < body.len() {
         if let Some((len, with)) = edit(body, i) {
