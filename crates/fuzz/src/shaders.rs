@@ -336,7 +336,7 @@ impl Harness {
     /// rather than as a case's outcome.
     pub fn new(gpu: &Gpu) -> Result<Self, String> {
         let root = workspace_root();
-        let mut renderers = Renderers::new(gpu, &root.join("assets"));
+        let mut renderers = Renderers::new(gpu, root.join("assets"));
         for lab in Lab::ALL.iter().copied().filter(|lab| !lab.files().is_empty()) {
             renderers.get(lab, || lab_scene(&root, lab)).map_err(|e| e.to_string())?;
         }

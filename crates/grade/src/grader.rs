@@ -141,7 +141,7 @@ impl Grader {
             }
         }
         Ok(Self {
-            renderers: Renderers::new(gpu, &root.join("assets")),
+            renderers: Renderers::new(gpu, root.join("assets")),
             reference_renderers: None,
             root: root.to_owned(),
             tasks,
@@ -162,7 +162,7 @@ impl Grader {
     /// Renders the reference and the known mistakes on `gpu`, the student's code on the
     /// grader's own adapter.
     pub fn with_reference_gpu(mut self, gpu: &Gpu) -> Self {
-        self.reference_renderers = Some(Renderers::new(gpu, &self.root.join("assets")));
+        self.reference_renderers = Some(Renderers::new(gpu, self.root.join("assets")));
         self
     }
 
@@ -178,7 +178,7 @@ impl Grader {
                 log::error!("cannot re-create the lost device: {e}");
                 renderers.gpu().clone()
             });
-            *renderers = Renderers::new(&gpu, &assets);
+            *renderers = Renderers::new(&gpu, assets.clone());
             why = Some(reason);
         }
         if why.is_some() {

@@ -224,7 +224,7 @@ struct State {
 
 impl State {
     fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
-        let renderers = Renderers::new(&gpu, &root.join("assets"));
+        let renderers = Renderers::new(&gpu, root.join("assets"));
         Self { root, shaders: None, renderers, reference_picture: None, grader: None, busy }
     }
 
@@ -296,7 +296,7 @@ impl State {
         {
             match self.renderers.gpu().recreate() {
                 Ok(gpu) => {
-                    self.renderers = Renderers::new(&gpu, &self.root.join("assets"));
+                    self.renderers = Renderers::new(&gpu, self.root.join("assets"));
                     self.reference_picture = None;
                     self.grader = None;
                     send(Event::DeviceLost(why));

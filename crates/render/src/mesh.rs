@@ -1,5 +1,6 @@
 //! Meshes from `assets/meshes/*.obj`, uploaded as vertex and index buffers.
 
+use crate::assets::Assets;
 use bytemuck::{Pod, Zeroable};
 use std::path::Path;
 
@@ -40,17 +41,17 @@ pub struct MeshData {
 }
 
 impl MeshData {
-    /// Reads an OBJ file (all its models merged). Missing normals are an error rather than a
-    /// silent default, since lighting would be meaningless.
-    pub fn load_obj(path: &Path) -> Result<Self, MeshError> {
-        let bytes =
-            std::fs::read(path).map_err(|e| MeshError { path: path.display().to_string(), message: e.to_string() })?;
-        Self::from_obj(&path.display().to_string(), &bytes)
+    /// Reads the OBJ file `meshes/<name>` of `assets` (all its models merged). Missing normals
+    /// are an error rather than a silent default, since lighting would be meaningless.
+    pub fn load(assets: &(impl Assets + ?Sized), name: &str) -> Result<Self, MeshError> {
+        let path = Path::new("meshes").join(name);
+        let bytes = assets.read(&path).map_err(|e| MeshError { path: assets.show(&path), message: e.to_string() })?;
+        Self::from_obj(&assets.show(&path), &bytes)
     }
 
     /// Parses the OBJ text `bytes` (all its models merged), named `shown` in errors. Materials
     /// are not read: the labs shade every surface themselves.
-    pub fn from_obj(shown: &str, bytes: &[u8]) -> Result<Self, MeshError> {
+    fn from_obj(shown: &str, bytes: &[u8]) -> Result<Self, MeshError> {
         let err = |message: String| MeshError { path: shown.to_owned(), message };
         let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
         let no_materials = |_: &Path| Err(tobj::LoadError::OpenFileFailed);

@@ -164,10 +164,7 @@ impl Renderer {
         let mut meshes = HashMap::new();
         for object in &state.objects {
             if !meshes.contains_key(&object.mesh) {
-                let path = Path::new("meshes").join(&object.mesh);
-                let bytes =
-                    assets.read(&path).map_err(|e| MeshError { path: assets.show(&path), message: e.to_string() })?;
-                let data = MeshData::from_obj(&assets.show(&path), &bytes)?;
+                let data = MeshData::load(assets, &object.mesh)?;
                 meshes.insert(object.mesh.clone(), GpuMesh::upload(device, &gpu.queue, &object.mesh, &data));
             }
         }

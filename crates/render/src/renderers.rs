@@ -4,8 +4,9 @@
 
 use std::collections::HashMap;
 use std::hash::Hash;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
+use crate::assets::Assets;
 use crate::{Gpu, RenderError, Renderer, Scene};
 
 /// Renderers on one device, one per key (a scene file, a scene's content and a role), each made
@@ -13,17 +14,20 @@ use crate::{Gpu, RenderError, Renderer, Scene};
 /// [`Renderer::set_shaders`] compiles only when the text changed, so a caller hands every
 /// renderer the set it should draw with and pays for compiling once.
 ///
+/// The scenes' meshes and textures come from `A`: a folder on disk, or the files a page
+/// downloaded ([`crate::assets::MemoryAssets`]).
+///
 /// A lost device takes every renderer with it: make a new `Renderers` on the new device.
-pub struct Renderers<K> {
+pub struct Renderers<K, A = PathBuf> {
     gpu: Gpu,
-    assets: PathBuf,
+    assets: A,
     by_key: HashMap<K, Renderer>,
 }
 
-impl<K: Eq + Hash> Renderers<K> {
-    /// Renderers on `gpu` whose scenes name meshes and textures under `assets`.
-    pub fn new(gpu: &Gpu, assets: &Path) -> Self {
-        Self { gpu: gpu.clone(), assets: assets.to_owned(), by_key: HashMap::new() }
+impl<K: Eq + Hash, A: Assets> Renderers<K, A> {
+    /// Renderers on `gpu` whose scenes name meshes and textures in `assets`.
+    pub fn new(gpu: &Gpu, assets: A) -> Self {
+        Self { gpu: gpu.clone(), assets, by_key: HashMap::new() }
     }
 
     pub fn gpu(&self) -> &Gpu {
@@ -40,7 +44,7 @@ impl<K: Eq + Hash> Renderers<K> {
         use std::collections::hash_map::Entry;
         match self.by_key.entry(key) {
             Entry::Occupied(e) => Ok(e.into_mut()),
-            Entry::Vacant(slot) => Ok(slot.insert(Renderer::new(&self.gpu, scene()?, self.assets.as_path())?)),
+            Entry::Vacant(slot) => Ok(slot.insert(Renderer::new(&self.gpu, scene()?, &self.assets)?)),
         }
     }
 

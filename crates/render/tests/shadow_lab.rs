@@ -292,7 +292,7 @@ fn depth_map_agrees_with_the_host_light_camera() {
     req.read_shadow_map = true;
     let map = r.render(&req).unwrap().shadow_map.unwrap();
 
-    let figure = shadelab_render::mesh::MeshData::load_obj(&root().join("assets/meshes/figure.obj")).unwrap();
+    let figure = shadelab_render::mesh::MeshData::load(&root().join("assets"), "figure.obj").unwrap();
     let model = state.objects.iter().find(|o| o.mesh == "figure.obj").unwrap().model;
     let vp = light_view_projection(&state);
     let mut checked = 0;

@@ -193,7 +193,7 @@ fn render(r: &mut Renderer, request: &RenderRequest) -> Result<shadelab_render::
 fn casters(scene_state: &FrameState, root: &Path) -> Result<Vec<[DVec3; 3]>, String> {
     let mut triangles = Vec::new();
     for object in scene_state.objects.iter().filter(|o| o.casts_shadow) {
-        let mesh = MeshData::load_obj(&root.join("assets/meshes").join(&object.mesh)).map_err(|e| e.to_string())?;
+        let mesh = MeshData::load(&root.join("assets"), &object.mesh).map_err(|e| e.to_string())?;
         let world =
             |i: u32| object.model.transform_point3(DVec3::from(mesh.vertices[i as usize].position.map(f64::from)));
         for t in mesh.indices.chunks_exact(3) {

@@ -12,7 +12,7 @@ use shadelab_grade::report::{TaskReport, ViewReport};
 use shadelab_render::assets::MemoryAssets;
 use shadelab_render::shader::ShaderSet;
 use shadelab_render::target::PendingImage;
-use shadelab_render::{FloatImage, Gpu, RenderRequest, Renderer, Scene};
+use shadelab_render::{FloatImage, Gpu, RenderError, RenderRequest, Renderers, Scene};
 use std::collections::HashMap;
 
 /// Whose code a renderer draws: the reference's, or one task's functions in it (a renderer
@@ -27,33 +27,29 @@ enum Role {
 /// pictures kept between checks.
 pub struct Checker {
     gpu: Gpu,
-    assets: MemoryAssets,
     tasks: Vec<LoadedTask>,
     reference: ShaderSet,
     /// By the scene's JSON and the role.
-    renderers: HashMap<(String, Role), Renderer>,
-    /// The reference's pictures: by task, check and scene (see [`ViewCheck::scenes`]).
-    references: HashMap<(String, usize, usize), FloatImage>,
+    renderers: Renderers<(String, Role), MemoryAssets>,
+    /// The reference's pictures: by [`PictureKey`].
+    references: HashMap<PictureKey, FloatImage>,
 }
 
-/// A picture a check waits for.
-enum Picture {
+/// A reference picture's place: the task, the check's index in [`LoadedTask::checks`] and
+/// the scene's in [`ViewCheck::scenes`].
+type PictureKey = (String, usize, usize);
+
+/// A reference picture a check waits for, or one kept from an earlier check.
+enum Reference {
     Pending(PendingImage),
-    Arrived(FloatImage),
+    Kept,
 }
 
-impl Picture {
+impl Reference {
     fn ready(&self, gpu: &Gpu) -> bool {
         match self {
-            Picture::Pending(p) => p.is_ready(gpu),
-            Picture::Arrived(_) => true,
-        }
-    }
-
-    fn take(self) -> Result<FloatImage, String> {
-        match self {
-            Picture::Pending(p) => p.take().map_err(|e| e.to_string()),
-            Picture::Arrived(image) => Ok(image),
+            Reference::Pending(p) => p.is_ready(gpu),
+            Reference::Kept => true,
         }
     }
 }
@@ -62,7 +58,7 @@ impl Picture {
 /// of [`LoadedTask::checks`] the reference's pictures and the student's.
 struct TaskRun {
     report: TaskReport,
-    views: Vec<(usize, Vec<Picture>, Picture)>,
+    views: Vec<(usize, Vec<Reference>, PendingImage)>,
 }
 
 /// A check under way: the tasks started, and the student's files for those still to start.
@@ -78,7 +74,7 @@ const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(40);
 
 impl Checker {
     pub fn new(gpu: &Gpu, assets: MemoryAssets, tasks: Vec<LoadedTask>, reference: ShaderSet) -> Self {
-        Self { gpu: gpu.clone(), assets, tasks, reference, renderers: HashMap::new(), references: HashMap::new() }
+        Self { gpu: gpu.clone(), tasks, reference, renderers: Renderers::new(gpu, assets), references: HashMap::new() }
     }
 
     /// The lab's tasks, in id order.
@@ -123,9 +119,11 @@ impl Checker {
         for (i, view) in task.checks(false).iter().enumerate() {
             let mut references = Vec::new();
             for (s, scene) in view.scenes.iter().enumerate() {
-                let picture = match self.references.get(&(id.clone(), i, s)) {
-                    Some(image) => Ok(Picture::Arrived(image.clone())),
-                    None => self.render(scene, Role::Reference, &reference, &view.request(scene)),
+                let picture = match self.references.contains_key(&(id.clone(), i, s)) {
+                    true => Ok(Reference::Kept),
+                    false => {
+                        self.render(scene, Role::Reference, &reference, &view.request(scene)).map(Reference::Pending)
+                    }
                 };
                 match picture {
                     Ok(p) => references.push(p),
@@ -155,16 +153,11 @@ impl Checker {
         role: Role,
         shaders: &ShaderSet,
         request: &RenderRequest,
-    ) -> Result<Picture, String> {
+    ) -> Result<PendingImage, String> {
         let key = (serde_json::to_string(scene).map_err(|e| e.to_string())?, role);
-        let renderer = match self.renderers.entry(key) {
-            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-            std::collections::hash_map::Entry::Vacant(slot) => {
-                slot.insert(Renderer::new(&self.gpu, scene.clone(), &self.assets).map_err(|e| e.to_string())?)
-            }
-        };
+        let renderer = self.renderers.get(key, || Ok::<_, RenderError>(scene.clone())).map_err(|e| e.to_string())?;
         renderer.set_shaders(shaders).map_err(|d| d.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n"))?;
-        Ok(Picture::Pending(renderer.render_later(request).map_err(|e| e.to_string())?))
+        renderer.render_later(request).map_err(|e| e.to_string())
     }
 
     /// The check's reports once every picture has arrived (the reference's are kept for the
@@ -173,10 +166,7 @@ impl Checker {
         if !self.start_tasks(run) {
             return None;
         }
-        let waiting = run.tasks.iter().flat_map(|t| &t.views).any(|(_, references, student)| {
-            references.iter().chain(std::iter::once(student)).any(|p| !p.ready(&self.gpu))
-        });
-        if waiting {
+        if !run.tasks.iter().all(|t| t.arrived(&self.gpu)) {
             return None;
         }
         let runs = std::mem::take(&mut run.tasks);
@@ -190,20 +180,25 @@ impl Checker {
         let TaskRun { mut report, views } = run;
         let checks: Vec<ViewCheck> = task.checks(false);
         for (i, references, student) in views {
-            let pictures: Result<Vec<FloatImage>, String> = references.into_iter().map(Picture::take).collect();
-            let (references, student) = match pictures.and_then(|r| Ok((r, student.take()?))) {
-                Ok(pair) => pair,
+            let key = |s| (task.task.id.clone(), i, s);
+            let arrived = references.into_iter().enumerate().try_for_each(|(s, picture)| {
+                if let Reference::Pending(p) = picture {
+                    self.references.insert(key(s), p.take()?);
+                }
+                Ok(())
+            });
+            let student = match arrived.and_then(|()| student.take()) {
+                Ok(image) => image,
                 Err(e) => {
                     report.error = Some(format!("a picture did not come back from the device: {e}"));
                     report.views.clear();
                     return report;
                 }
             };
-            for (s, image) in references.iter().enumerate() {
-                self.references.insert((task.task.id.clone(), i, s), image.clone());
-            }
             let check = &checks[i];
-            let judged = check.judge(&references.iter().collect::<Vec<_>>(), &student);
+            // Every one is there: kept from before, or inserted just now; none is ever removed.
+            let references: Vec<&FloatImage> = (0..check.scenes.len()).map(|s| &self.references[&key(s)]).collect();
+            let judged = check.judge(&references, &student);
             report.views.push(ViewReport {
                 view: check.view.name.clone(),
                 hidden: false,
@@ -224,11 +219,15 @@ impl Checker {
 
     /// Tasks whose pictures have all arrived, and tasks.
     pub fn progress(&self, run: &Run) -> (usize, usize) {
-        let arrived = run
-            .tasks
+        (run.tasks.iter().filter(|t| t.arrived(&self.gpu)).count(), self.tasks.len())
+    }
+}
+
+impl TaskRun {
+    /// Whether every picture the task waits for has arrived.
+    fn arrived(&self, gpu: &Gpu) -> bool {
+        self.views
             .iter()
-            .filter(|t| t.views.iter().all(|(_, r, s)| r.iter().chain(Some(s)).all(|p| p.ready(&self.gpu))))
-            .count();
-        (arrived, self.tasks.len())
+            .all(|(_, references, student)| student.is_ready(gpu) && references.iter().all(|r| r.ready(gpu)))
     }
 }
