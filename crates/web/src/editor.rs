@@ -15,7 +15,7 @@ pub struct Mark {
 /// What the editor did this frame.
 pub struct Edited {
     pub changed: bool,
-    /// Where the text is on screen.
+    /// Where the text shows on screen (the part of it inside the scroll area).
     pub rect: egui::Rect,
 }
 
@@ -81,7 +81,8 @@ pub fn show(ui: &mut egui::Ui, name: &str, text: &mut String, marks: &[Mark], sc
                     .layouter(&mut layouter),
             );
             edited.changed = response.changed();
-            edited.rect = response.rect;
+            // What shows of it: scrolled, the text's rectangle reaches past the scroll area.
+            edited.rect = response.rect.intersect(ui.clip_rect());
         });
     });
     edited

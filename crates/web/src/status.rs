@@ -18,6 +18,7 @@ pub struct Status {
     pub frame_error: Option<String>,
     /// `[x, y, width, height]` of each picture shown, by "yours" and "reference".
     pub pictures: Vec<(String, [f32; 4])>,
+    /// `[x, y, width, height]` of the part of the open file's text that shows.
     pub editor: Option<[f32; 4]>,
     /// The compare modes' buttons, by label.
     pub compare: Vec<(String, [f32; 4])>,

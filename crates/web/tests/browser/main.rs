@@ -291,17 +291,10 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     assert!(page.iter().any(|(id, v)| id == "shadow-2.3" && v == "fail"), "{page:?}");
     assert!(page.iter().filter(|(_, v)| v == "pass").count() >= 5, "{page:?}");
 
-    // The edits are kept over a reload. (Reloading here also gives the next edit a page that
-    // takes keys: in headless Chromium the page took no input after a Check.)
-    let reloaded = reload(&mut browser);
-    let draws = number(&reloaded, "draws");
-    click_centre(&mut browser, rect(&reloaded, "views", View::ShadowTerm.label()));
-    let reloaded = wait_for(&mut browser, "the shadow term after a reload", |s| number(s, "draws") > draws);
-
     // The pixel inspector, clicked where the pictures differ, names the mistaken task's value
     // first.
     let shot = browser.screenshot();
-    let [yours, theirs] = ["yours", "reference"].map(|p| crop(&shot, rect(&reloaded, "pictures", p), offset));
+    let [yours, theirs] = ["yours", "reference"].map(|p| crop(&shot, rect(&checked, "pictures", p), offset));
     let differs = |x: u32, y: u32| {
         let (a, b) = (yours.get_pixel(x, y), theirs.get_pixel(x, y));
         (0..3).map(|c| u32::from(a[c].abs_diff(b[c]))).sum::<u32>() > 200
@@ -310,7 +303,7 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
         .flat_map(|y| (0..PICTURE[0]).map(move |x| (x, y)))
         .find(|&(x, y)| (x % 4, y % 4) == (2, 2) && differs(x, y))
         .expect("a pixel where the mistake shows");
-    let picture = rect(&reloaded, "pictures", "yours");
+    let picture = rect(&checked, "pictures", "yours");
     browser.click(picture[0] + x as f32 + 0.5, picture[1] + y as f32 + 0.5);
     let inspected =
         wait_for(&mut browser, "the inspector's values", |s| s["inspection"].as_str().is_some_and(|t| !t.is_empty()));
@@ -320,11 +313,9 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     click_centre(&mut browser, inspected["inspector_close"].as_array().map(|r| rect_of(r)).expect("a close button"));
     wait_for(&mut browser, "the inspector closed", |s| s["inspection"].is_null());
 
-    click_centre(&mut browser, rect(&reloaded, "tabs", "shadow.wgsl"));
-    let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
-    assert_eq!(status["open_file"][1], mistaken[1].1.len(), "the edit of shadow.wgsl is gone after a reload");
-
-    // The fix of shadow.wgsl compiles and the picture becomes the reference's.
+    // The page takes the next edit after a Check: the fix of shadow.wgsl compiles and the
+    // picture becomes the reference's.
+    let status = wait_for(&mut browser, "shadow.wgsl still open", |s| s["open_file"][0] == "shadow.wgsl");
     let compiles = number(&status, "compiles");
     replace_text(&mut browser, &status, &solution("shadow.wgsl"));
     let fixed = wait_for(&mut browser, "the fix compiled and drawn", |s| {
@@ -337,7 +328,7 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let fixed_difference = difference(&mut browser, &fixed);
     assert!(fixed_difference < 1e-4, "the reference's code differs from the reference: mean FLIP {fixed_difference}");
 
-    // And the fix is kept over a reload.
+    // The edits are kept over a reload.
     let reloaded = reload(&mut browser);
     let draws = number(&reloaded, "draws");
     click_centre(&mut browser, rect(&reloaded, "views", View::ShadowTerm.label()));
