@@ -1,11 +1,14 @@
 //! What a view of a task is judged from, and the verdict: the renders it needs, each render's
-//! request, the splice of the student's functions into the reference, and the comparison with
-//! the task's tolerance. Nothing here renders or waits, so the grader (which renders and
+//! request, the splice of the student's functions into the reference, the comparison with
+//! the task's tolerance, and the hint a failing task's pictures earn. Nothing here renders or
+//! waits, so the grader (which renders and
 //! waits) and the browser's Check (which renders and is called back when a picture arrives)
 //! judge by the same rules.
 
 use crate::manifest::{LoadedTask, Output, Tolerance, ViewSpec};
 use crate::metric::{self, Background, Comparison, ShadowRegions};
+use crate::mutation::{Expect, Mutation};
+use crate::report::Diagnosis;
 use shadelab_render::scene::Camera;
 use shadelab_render::shader::{NamedText, ShaderSet, SourceFile, SpliceError, splice_files};
 use shadelab_render::{FloatImage, Lab, Msaa, RenderRequest, Scene};
@@ -104,6 +107,16 @@ impl ViewCheck<'_> {
         Judged { comparison, feedback }
     }
 
+    /// Whether a known mistake's render of this view (in its own scene, [`ViewCheck::scene`])
+    /// is the student's, within the task's tolerance: the test of a hint.
+    pub fn reproduces(&self, mistake: &FloatImage, student: &FloatImage) -> bool {
+        let scores = metric::compare(self.output, &[mistake], student, &self.tolerance, self.background).scores;
+        if !scores.passed {
+            log::debug!("a known mistake does not give view `{}` ({}): {scores:?}", self.view.name, self.output.name());
+        }
+        scores.passed
+    }
+
     fn feedback(&self, reference: &FloatImage, student: &FloatImage, comparison: &Comparison) -> Option<String> {
         if self.output == Output::ShadowTerm
             && let Some(text) = ShadowRegions::new(reference, student, self.background).describe()
@@ -159,6 +172,57 @@ pub fn isolate(reference: &ShaderSet, task: &LoadedTask, student: &ShaderSet) ->
     let named: Vec<NamedText> = files.iter().map(|(name, f)| NamedText { name, text: &f.text }).collect();
     let shown = student.get(&task.task.file).map(|f| f.path.clone());
     splice(reference, task.lab(), task, &named, shown.as_deref())
+}
+
+/// A task's known mistakes, as (hint, text of the task's file), in the suite's order.
+pub fn mistakes(mutations: &[Mutation]) -> Vec<(&str, &str)> {
+    mutations
+        .iter()
+        .filter_map(|m| match &m.expect {
+            Expect::Wrong { hint } => Some((hint.as_str(), m.text.as_str())),
+            Expect::Valid { .. } => None,
+        })
+        .collect()
+}
+
+/// The order to try a known mistake on the student's views, stopping at the first it does
+/// not reproduce, as indices into `outputs` (each view's output): the quantities before the
+/// pictures, since FLIP costs the most to compare.
+pub fn trial_order(outputs: impl IntoIterator<Item = Output>) -> Vec<usize> {
+    let (quantities, pictures): (Vec<_>, Vec<_>) =
+        outputs.into_iter().enumerate().partition(|(_, output)| *output != Output::Final);
+    quantities.into_iter().chain(pictures).map(|(i, _)| i).collect()
+}
+
+/// What a failing task's pictures say: `student` is each check with the student's picture,
+/// `candidates` the hints of the known mistakes that reproduce every one (a hint given twice
+/// counts once). A cause is named only
+/// when exactly one mistake does and the pictures are not ones that many mistakes give (an
+/// empty depth map, nothing in shadow, one flat colour): then the picture is described and
+/// the mistakes that give it are listed.
+pub fn diagnosis(
+    task: &LoadedTask,
+    student: &[(&ViewCheck, &FloatImage)],
+    candidates: Vec<String>,
+) -> Option<Diagnosis> {
+    // Each view's first output is what the task is mainly judged on.
+    let firsts: Vec<_> =
+        student.iter().filter(|(check, _)| task.outputs_of(check.view).first() == Some(&check.output)).collect();
+    let degenerate =
+        |(check, image): &&(&ViewCheck, &FloatImage)| metric::degenerate(check.output, image, check.background);
+    let observation = firsts.first().and_then(degenerate).filter(|_| firsts.iter().all(|c| degenerate(c).is_some()));
+    let mut seen = std::collections::HashSet::new();
+    let mut candidates = candidates;
+    candidates.retain(|hint| seen.insert(hint.clone()));
+    match (observation, candidates.len()) {
+        (None, 0) => None,
+        (None, 1) => Some(Diagnosis::Cause { hint: candidates.remove(0) }),
+        (None, _) => Some(Diagnosis::Observation {
+            observation: "the pictures match several known mistakes, which give the same pictures".into(),
+            candidates,
+        }),
+        (Some(observation), _) => Some(Diagnosis::Observation { observation: observation.to_owned(), candidates }),
+    }
 }
 
 fn file_name(path: &Path) -> String {

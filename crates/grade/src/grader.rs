@@ -5,8 +5,7 @@
 use crate::cache::{self, ContentKey, KeyHasher, RenderCache, RenderResult, Rendered};
 use crate::check::{self, ViewCheck};
 use crate::manifest::{LoadedTask, Output, load_tasks};
-use crate::metric;
-use crate::mutation::{Expect, Mutation};
+use crate::mutation::Mutation;
 use crate::reference::Reference;
 use crate::report::{Diagnosis, Report, TaskReport, ViewReport};
 use crate::submission::Submission;
@@ -362,65 +361,29 @@ impl Grader {
         Ok(Variant::new(check::isolate(&self.references[&lab].set, task, student)?, lab))
     }
 
-    /// What the student's renders say about the mistake. A cause is named only when exactly
-    /// one known mistake gives the same pictures in every view and the pictures are not ones
-    /// that many mistakes give (an empty depth map, nothing in shadow, one flat colour): then
-    /// the picture is described and the known mistakes that give it are listed.
+    /// What the student's renders say about the mistake ([`check::diagnosis`]), from the
+    /// known mistakes that give the same renders in every view.
     fn diagnose(&mut self, lab: Lab, task: &LoadedTask, student: &[(ViewCheck, Rendered)]) -> Option<Diagnosis> {
-        let wrong: Vec<(String, String)> = self
-            .mutations(&task.task.id)
-            .iter()
-            .filter_map(|m| match &m.expect {
-                Expect::Wrong { hint } => Some((hint.clone(), m.text.clone())),
-                Expect::Valid { .. } => None,
-            })
-            .collect();
+        let mutations = self.mutations(&task.task.id).to_vec();
         let mut candidates = Vec::new();
-        for (hint, text) in wrong {
-            let file = [NamedText { name: &task.task.file, text: &text }];
+        for (hint, text) in check::mistakes(&mutations) {
+            let file = [NamedText { name: &task.task.file, text }];
             let Ok(set) = check::splice(&self.references[&lab].set, lab, task, &file, None) else {
                 continue;
             };
             let variant = Variant::new(set, lab);
-            // Stops at the first view the mistake does not reproduce, trying the quantities
-            // before the pictures (FLIP costs the most to compare).
-            let (quantities, pictures): (Vec<_>, Vec<_>) =
-                student.iter().partition(|(check, _)| check.output != Output::Final);
-            let matches = quantities.into_iter().chain(pictures).all(|(check, rendered)| {
+            let order = check::trial_order(student.iter().map(|(check, _)| check.output));
+            let matches = order.into_iter().all(|i| {
+                let (check, rendered) = &student[i];
                 let shot = self.shots(check).swap_remove(0);
-                self.reference_render(&variant, &shot).is_ok_and(|m| {
-                    let scores =
-                        metric::compare(check.output, &[&m.image], &rendered.image, &check.tolerance, check.background)
-                            .scores;
-                    if !scores.passed {
-                        log::debug!(
-                            "`{hint}` does not give view `{}` ({}): {scores:?}",
-                            check.view.name,
-                            check.output.name()
-                        );
-                    }
-                    scores.passed
-                })
+                self.reference_render(&variant, &shot).is_ok_and(|m| check.reproduces(&m.image, &rendered.image))
             });
-            if matches && !candidates.contains(&hint) {
-                candidates.push(hint);
+            if matches {
+                candidates.push(hint.to_owned());
             }
         }
-        // Each view's first output is what the task is mainly judged on.
-        let mut firsts = student.iter().filter(|(check, _)| task.outputs_of(check.view).first() == Some(&check.output));
-        let degenerate =
-            |(check, r): &(ViewCheck, Rendered)| metric::degenerate(check.output, &r.image, check.background);
-        let observation =
-            firsts.clone().next().and_then(degenerate).filter(|_| firsts.all(|c| degenerate(c).is_some()));
-        match (observation, candidates.len()) {
-            (None, 0) => None,
-            (None, 1) => Some(Diagnosis::Cause { hint: candidates.remove(0) }),
-            (None, _) => Some(Diagnosis::Observation {
-                observation: "the pictures match several known mistakes, which give the same pictures".into(),
-                candidates,
-            }),
-            (Some(observation), _) => Some(Diagnosis::Observation { observation: observation.to_owned(), candidates }),
-        }
+        let pictures: Vec<(&ViewCheck, &FloatImage)> = student.iter().map(|(c, r)| (c, &r.image)).collect();
+        check::diagnosis(task, &pictures, candidates)
     }
 
     /// A render of the reference or of a known mistake, which every submission of a class

@@ -114,6 +114,8 @@ struct LabSession {
     checking: Option<check::Run>,
     /// The last check's reports, until the student's files change.
     reports: Vec<TaskReport>,
+    /// The selected task's hint being looked for, after it failed a check.
+    diagnosing: Option<check::Diagnosing>,
 }
 
 impl WebWorkbench {
@@ -380,7 +382,7 @@ impl LabSession {
         let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
         reference_renderer.set_shaders(&reference_set).map_err(|d| join(&d))?;
         let lab_tasks = tasks.iter().filter(|t| t.lab() == lab).cloned().collect();
-        let checker = Checker::new(&gpu, assets, lab_tasks, reference_set);
+        let checker = Checker::new(&gpu, assets, lab_tasks, reference_set, reference);
         let files = lab
             .files()
             .iter()
@@ -425,6 +427,7 @@ impl LabSession {
             checker,
             checking: None,
             reports: Vec::new(),
+            diagnosing: None,
         };
         if storage::load(storage::DRAWING).is_some_and(|noted| noted == session.files_key()) {
             session.abandoned = true;
@@ -464,10 +467,12 @@ impl LabSession {
         // dropped with the last one's verdicts.
         self.reports.clear();
         self.checking = None;
+        self.diagnosing = None;
     }
 
     /// Checks the lab's tasks on their public views with the student's files as they are.
     fn start_check(&mut self) {
+        self.diagnosing = None;
         match self.shader_set() {
             Ok(set) => self.checking = Some(self.checker.start(&set)),
             Err(d) => self.frame_error = Some(format!("your files cannot be read: {}", join(&d))),
@@ -477,13 +482,38 @@ impl LabSession {
     /// Takes the check's reports once every picture has arrived; until then the page keeps
     /// drawing frames, so that the browser's callbacks run.
     fn poll_check(&mut self, ctx: &egui::Context) {
-        let Some(run) = &mut self.checking else { return };
-        match self.checker.poll(run) {
-            Some(reports) => {
-                self.reports = reports;
-                self.checking = None;
+        if let Some(run) = &mut self.checking {
+            match self.checker.poll(run) {
+                Some(reports) => {
+                    self.reports = reports;
+                    self.checking = None;
+                    self.diagnose_selected();
+                }
+                None => ctx.request_repaint_after(Duration::from_millis(16)),
             }
-            None => ctx.request_repaint_after(Duration::from_millis(16)),
+        }
+        if let Some(diagnosing) = &mut self.diagnosing {
+            match self.checker.poll_diagnosis(diagnosing) {
+                Some(diagnosis) => {
+                    let task = diagnosing.task().to_owned();
+                    if let Some(report) = self.reports.iter_mut().find(|r| r.id == task) {
+                        report.diagnosis = diagnosis;
+                    }
+                    self.diagnosing = None;
+                }
+                None => ctx.request_repaint_after(Duration::from_millis(16)),
+            }
+        }
+    }
+
+    /// Starts looking for the selected task's hint, when it failed the last check (once per
+    /// check: the checker forgets a task's pictures when it has looked).
+    fn diagnose_selected(&mut self) {
+        if self.diagnosing.is_some() {
+            return;
+        }
+        if let Some(task) = &self.task {
+            self.diagnosing = self.checker.diagnose(task);
         }
     }
 
@@ -516,6 +546,7 @@ impl LabSession {
                 status.tasks.push((id.clone(), status::rect(row.rect)));
                 if row.clicked() {
                     self.task = Some(id.clone());
+                    self.diagnose_selected();
                     if let Some(i) = self.files.iter().position(|(name, _)| *name == task.task.file) {
                         self.open_file = i;
                     }
@@ -543,10 +574,18 @@ impl LabSession {
         });
         status.checking = checking.is_some();
         status.reports = self.reports.iter().map(|r| (r.id.clone(), r.verdict().as_str().to_owned())).collect();
+        status.hints.clear();
+        status.diagnosing = false;
         let Some(task) = tasks.iter().find(|t| Some(t.task.id.as_str()) == self.task.as_deref()) else { return };
         if let Some(report) = self.reports.iter().find(|r| r.id == task.task.id) {
             report_ui(ui, report);
+            status.hints = report.hint_lines();
         }
+        let diagnosing = self.diagnosing.as_ref().is_some_and(|d| d.task() == task.task.id);
+        if diagnosing {
+            ui.label("looking for a known mistake that gives these pictures…");
+        }
+        status.diagnosing = diagnosing;
         ui.separator();
         let text = &self.files[self.open_file].1;
         for (function, line) in editor::function_lines(text, &task.task.functions) {
@@ -916,6 +955,9 @@ fn report_ui(ui: &mut egui::Ui, report: &TaskReport) {
     }
     for v in report.views.iter().filter(|v| !v.isolated.passed) {
         ui.label(format!("{} ({}): {}", v.view, v.output, v.feedback.as_deref().unwrap_or("differs")));
+    }
+    for line in report.hint_lines() {
+        ui.label(egui::RichText::new(line).strong());
     }
 }
 

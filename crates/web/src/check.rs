@@ -5,12 +5,17 @@
 //! A browser cannot wait for the GPU, so a check is queued whole (every picture drawn and its
 //! copy back started at once) and judged once every copy has arrived, asked each frame. The
 //! reference's pictures never change, so each is read back once per page.
+//!
+//! A failing task then gets the grader's hint ([`Checker::diagnose`]): the task's known
+//! mistakes, from the bundle's pack, are rendered from the same views and the one that gives
+//! the student's pictures is named. Their pictures never change either, and are kept too.
 
 use shadelab_grade::check::{self, ViewCheck};
 use shadelab_grade::manifest::LoadedTask;
-use shadelab_grade::report::{TaskReport, ViewReport};
+use shadelab_grade::reference::Reference as Pack;
+use shadelab_grade::report::{Diagnosis, TaskReport, ViewReport};
 use shadelab_render::assets::MemoryAssets;
-use shadelab_render::shader::ShaderSet;
+use shadelab_render::shader::{NamedText, ShaderSet};
 use shadelab_render::target::PendingImage;
 use shadelab_render::{FloatImage, Gpu, RenderError, RenderRequest, Renderers, Scene};
 use std::collections::HashMap;
@@ -21,6 +26,8 @@ use std::collections::HashMap;
 enum Role {
     Reference,
     Task(String),
+    /// One task's known mistakes, one after another.
+    Mistakes(String),
 }
 
 /// What checks the open lab: its tasks, the reference, and the renderers and reference
@@ -33,24 +40,40 @@ pub struct Checker {
     renderers: Renderers<(String, Role), MemoryAssets>,
     /// The reference's pictures: by [`PictureKey`].
     references: HashMap<PictureKey, FloatImage>,
+    /// Each task's known mistakes: the hint, and the text of the task's file.
+    mistakes: HashMap<String, Vec<(String, String)>>,
+    /// The known mistakes' pictures: by task, check and mistake.
+    mistake_pictures: HashMap<PictureKey, FloatImage>,
+    /// The student's pictures of the tasks that failed the last check, by task and check, until
+    /// the task's hint is looked for.
+    failed: HashMap<String, Vec<(usize, FloatImage)>>,
 }
 
-/// A reference picture's place: the task, the check's index in [`LoadedTask::checks`] and
-/// the scene's in [`ViewCheck::scenes`].
+/// A kept picture's place: the task, the check's index in [`LoadedTask::checks`], and the
+/// scene's in [`ViewCheck::scenes`] (for the reference) or the mistake's (for a mistake).
 type PictureKey = (String, usize, usize);
 
-/// A reference picture a check waits for, or one kept from an earlier check.
-enum Reference {
+/// A picture of the reference or of a known mistake that a check waits for, or one kept from
+/// an earlier check.
+enum Picture {
     Pending(PendingImage),
     Kept,
 }
 
-impl Reference {
+impl Picture {
     fn ready(&self, gpu: &Gpu) -> bool {
         match self {
-            Reference::Pending(p) => p.is_ready(gpu),
-            Reference::Kept => true,
+            Picture::Pending(p) => p.is_ready(gpu),
+            Picture::Kept => true,
         }
+    }
+
+    /// Keeps an arrived picture under `key`.
+    fn keep(self, kept: &mut HashMap<PictureKey, FloatImage>, key: PictureKey) -> Result<(), String> {
+        if let Picture::Pending(p) = self {
+            kept.insert(key, p.take().map_err(|e| e.to_string())?);
+        }
+        Ok(())
     }
 }
 
@@ -58,7 +81,7 @@ impl Reference {
 /// of [`LoadedTask::checks`] the reference's pictures and the student's.
 struct TaskRun {
     report: TaskReport,
-    views: Vec<(usize, Vec<Reference>, PendingImage)>,
+    views: Vec<(usize, Vec<Picture>, PendingImage)>,
 }
 
 /// A check under way: the tasks started, and the student's files for those still to start.
@@ -73,8 +96,31 @@ pub struct Run {
 const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(40);
 
 impl Checker {
-    pub fn new(gpu: &Gpu, assets: MemoryAssets, tasks: Vec<LoadedTask>, reference: ShaderSet) -> Self {
-        Self { gpu: gpu.clone(), tasks, reference, renderers: Renderers::new(gpu, assets), references: HashMap::new() }
+    /// The checker of `tasks` (one lab's), whose reference is `reference` and whose known
+    /// mistakes are in `pack`'s.
+    pub fn new(gpu: &Gpu, assets: MemoryAssets, tasks: Vec<LoadedTask>, reference: ShaderSet, pack: &Pack) -> Self {
+        let mistakes = tasks
+            .iter()
+            .map(|t| {
+                let mutations = pack.mutations(&t.task.id).unwrap_or_else(|e| {
+                    log::warn!("the known mistakes of {} cannot be read: {e}", t.task.id);
+                    Vec::new()
+                });
+                let wrong =
+                    check::mistakes(&mutations).into_iter().map(|(h, t)| (h.to_owned(), t.to_owned())).collect();
+                (t.task.id.clone(), wrong)
+            })
+            .collect();
+        Self {
+            gpu: gpu.clone(),
+            tasks,
+            reference,
+            renderers: Renderers::new(gpu, assets),
+            references: HashMap::new(),
+            mistakes,
+            mistake_pictures: HashMap::new(),
+            failed: HashMap::new(),
+        }
     }
 
     /// The lab's tasks, in id order.
@@ -84,7 +130,8 @@ impl Checker {
 
     /// A check of `student` (the lab's files as the student has them): [`Checker::poll`]
     /// queues its pictures a few tasks a frame, then judges them once they have arrived.
-    pub fn start(&self, student: &ShaderSet) -> Run {
+    pub fn start(&mut self, student: &ShaderSet) -> Run {
+        self.failed.clear();
         Run { student: student.clone(), tasks: Vec::new() }
     }
 
@@ -120,9 +167,9 @@ impl Checker {
             let mut references = Vec::new();
             for (s, scene) in view.scenes.iter().enumerate() {
                 let picture = match self.references.contains_key(&(id.clone(), i, s)) {
-                    true => Ok(Reference::Kept),
+                    true => Ok(Picture::Kept),
                     false => {
-                        self.render(scene, Role::Reference, &reference, &view.request(scene)).map(Reference::Pending)
+                        self.render(scene, Role::Reference, &reference, &view.request(scene)).map(Picture::Pending)
                     }
                 };
                 match picture {
@@ -179,15 +226,14 @@ impl Checker {
     fn judge(&mut self, task: &LoadedTask, run: TaskRun) -> TaskReport {
         let TaskRun { mut report, views } = run;
         let checks: Vec<ViewCheck> = task.checks(false);
+        let mut pictures = Vec::new();
         for (i, references, student) in views {
             let key = |s| (task.task.id.clone(), i, s);
-            let arrived = references.into_iter().enumerate().try_for_each(|(s, picture)| {
-                if let Reference::Pending(p) = picture {
-                    self.references.insert(key(s), p.take()?);
-                }
-                Ok(())
-            });
-            let student = match arrived.and_then(|()| student.take()) {
+            let arrived = references
+                .into_iter()
+                .enumerate()
+                .try_for_each(|(s, picture)| picture.keep(&mut self.references, key(s)));
+            let student = match arrived.and_then(|()| student.take().map_err(|e| e.to_string())) {
                 Ok(image) => image,
                 Err(e) => {
                     report.error = Some(format!("a picture did not come back from the device: {e}"));
@@ -210,9 +256,13 @@ impl Checker {
                 feedback: judged.feedback,
                 images: None,
             });
+            pictures.push((i, student));
         }
         if report.error.is_none() {
             report.tally();
+            if !report.passed {
+                self.failed.insert(task.task.id.clone(), pictures);
+            }
         }
         report
     }
@@ -220,6 +270,100 @@ impl Checker {
     /// Tasks whose pictures have all arrived, and tasks.
     pub fn progress(&self, run: &Run) -> (usize, usize) {
         (run.tasks.iter().filter(|t| t.arrived(&self.gpu)).count(), self.tasks.len())
+    }
+}
+
+/// The hint of a task that failed the last check, being looked for: per known mistake, its
+/// pictures of the task's checks, or `None` when it does not build with the reference.
+pub struct Diagnosing {
+    task: String,
+    mistakes: Vec<Option<Vec<(usize, Picture)>>>,
+}
+
+impl Diagnosing {
+    /// The task whose hint this is.
+    pub fn task(&self) -> &str {
+        &self.task
+    }
+}
+
+impl Checker {
+    /// Starts looking for the hint of `task`, when it failed the last check and has not been
+    /// looked for since; [`Checker::poll_diagnosis`] renders its known mistakes a few a frame
+    /// and compares them with the student's pictures.
+    pub fn diagnose(&self, task: &str) -> Option<Diagnosing> {
+        self.failed.contains_key(task).then(|| Diagnosing { task: task.to_owned(), mistakes: Vec::new() })
+    }
+
+    /// The task's hint once every mistake's picture has arrived (`Some(None)` when nothing
+    /// can be said); `None` while some are on their way.
+    pub fn poll_diagnosis(&mut self, d: &mut Diagnosing) -> Option<Option<Diagnosis>> {
+        let Some(task) = self.tasks.iter().find(|t| t.task.id == d.task).cloned() else { return Some(None) };
+        let mistakes = self.mistakes.get(&d.task).cloned().unwrap_or_default();
+        let started = web_time::Instant::now();
+        while let Some((_, text)) = mistakes.get(d.mistakes.len()) {
+            let pictures = self.start_mistake(&task, d.mistakes.len(), text);
+            d.mistakes.push(pictures);
+            if started.elapsed() >= FRAME_BUDGET {
+                return None;
+            }
+        }
+        let arrived = d.mistakes.iter().flatten().flatten().all(|(_, p)| p.ready(&self.gpu));
+        if !arrived {
+            return None;
+        }
+        let Some(student) = self.failed.remove(&d.task) else { return Some(None) };
+        let checks = task.checks(false);
+        let mut candidates = Vec::new();
+        for (m, pictures) in std::mem::take(&mut d.mistakes).into_iter().enumerate() {
+            let Some(pictures) = pictures else { continue };
+            let key = |i| (d.task.clone(), i, m);
+            let kept = pictures.into_iter().try_for_each(|(i, p)| p.keep(&mut self.mistake_pictures, key(i)));
+            if let Err(e) = kept {
+                log::warn!("a known mistake's picture did not come back from the device: {e}");
+                continue;
+            }
+            let order = check::trial_order(student.iter().map(|(i, _)| checks[*i].output));
+            let reproduced = order.into_iter().all(|k| {
+                let (i, picture) = &student[k];
+                // Kept above, or from an earlier look; none is ever removed.
+                checks[*i].reproduces(&self.mistake_pictures[&key(*i)], picture)
+            });
+            if reproduced {
+                candidates.push(mistakes[m].0.clone());
+            }
+        }
+        let pairs: Vec<(&ViewCheck, &FloatImage)> = student.iter().map(|(i, image)| (&checks[*i], image)).collect();
+        Some(check::diagnosis(&task, &pairs, candidates))
+    }
+
+    /// Draws mistake `m` of `task` (its text of the task's file) from each view the task
+    /// failed on; `None` when it does not build with the reference.
+    fn start_mistake(&mut self, task: &LoadedTask, m: usize, text: &str) -> Option<Vec<(usize, Picture)>> {
+        let file = [NamedText { name: &task.task.file, text }];
+        let set = check::splice(&self.reference, task.lab(), task, &file, None).ok()?;
+        let checks = task.checks(false);
+        let student: Vec<usize> = self.failed.get(&task.task.id)?.iter().map(|(i, _)| *i).collect();
+        let mut pictures = Vec::new();
+        for i in student {
+            let key = (task.task.id.clone(), i, m);
+            let picture = match self.mistake_pictures.contains_key(&key) {
+                true => Picture::Kept,
+                false => {
+                    let check = &checks[i];
+                    let role = Role::Mistakes(task.task.id.clone());
+                    match self.render(check.scene(), role, &set, &check.request(check.scene())) {
+                        Ok(p) => Picture::Pending(p),
+                        Err(e) => {
+                            log::warn!("a known mistake of {} does not render: {e}", task.task.id);
+                            return None;
+                        }
+                    }
+                }
+            };
+            pictures.push((i, picture));
+        }
+        Some(pictures)
     }
 }
 

@@ -52,6 +52,10 @@ pub struct Status {
     pub checking: bool,
     /// The last check's verdict per task ("pass", "fail", "error"), by task id.
     pub reports: Vec<(String, String)>,
+    /// The selected task's hint lines, once looked for.
+    pub hints: Vec<String>,
+    /// Whether the selected task's hint is being looked for.
+    pub diagnosing: bool,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,
 }

@@ -138,8 +138,9 @@ fn with_mistake(task: &str) -> Vec<(String, String)> {
     vec![("light.wgsl".to_owned(), light), ("shadow.wgsl".to_owned(), text("shadow.wgsl"))]
 }
 
-/// The native grader's verdict on each shadow task's public views for `files`.
-fn native_verdicts(files: &[(String, String)]) -> Vec<(String, String)> {
+/// The native grader's verdict on each shadow task's public views for `files`, and its hint
+/// for `task`.
+fn native_verdicts(files: &[(String, String)], task: &str) -> (Vec<(String, String)>, Vec<String>) {
     let root = root();
     let submission = temp_dir("submission");
     std::fs::create_dir_all(submission.join("shadow")).unwrap();
@@ -149,10 +150,12 @@ fn native_verdicts(files: &[(String, String)]) -> Vec<(String, String)> {
     let gpu = Gpu::headless().expect("a GPU adapter (lavapipe)");
     let mut grader = shadelab_grade::Grader::new(&gpu, &root).expect("the grader");
     let only = grader.tasks().iter().filter(|t| t.task.id.starts_with("shadow-")).map(|t| t.task.id.clone()).collect();
-    let options = shadelab_grade::GradeOptions { only, skip_hints: true, skip_combined: true, ..Default::default() };
+    let options = shadelab_grade::GradeOptions { only, skip_hints: false, skip_combined: true, ..Default::default() };
     let report = grader.grade(&shadelab_grade::Submission::open(&submission).unwrap(), &options);
     let _ = std::fs::remove_dir_all(&submission);
-    report.tasks.iter().map(|t| (t.id.clone(), t.verdict().as_str().to_owned())).collect()
+    let verdicts = report.tasks.iter().map(|t| (t.id.clone(), t.verdict().as_str().to_owned())).collect();
+    let hints = report.tasks.iter().find(|t| t.id == task).map(|t| t.hint_lines()).unwrap_or_default();
+    (verdicts, hints)
 }
 
 /// The mean FLIP error the page's difference view shows for the pictures drawn now; the page is
@@ -218,7 +221,8 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     // What the native grader says of the shadow lab with one known mistake, for the page's
     // Check to agree with.
     let mistaken = with_mistake("shadow-2.3");
-    let grader = native_verdicts(&mistaken);
+    let (grader, grader_hints) = native_verdicts(&mistaken, "shadow-2.3");
+    assert!(!grader_hints.is_empty(), "the grader has a hint for the suite's known mistake");
     let base = serve::serve(&site);
     let mut browser = Browser::start(&work.join("profile"));
     browser.navigate(&base);
@@ -284,12 +288,20 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
         s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
     });
     eprintln!("Check of the shadow lab in the page: {:.1} s", started.elapsed().as_secs_f64());
-    std::thread::sleep(Duration::from_millis(300));
-    save_screenshot(&browser.screenshot(), "web-check.png");
     let page: Vec<(String, String)> = serde_json::from_value(checked["reports"].clone()).expect("verdicts");
     assert_eq!(page, grader, "the page's verdicts (left) differ from the grader's (right)");
     assert!(page.iter().any(|(id, v)| id == "shadow-2.3" && v == "fail"), "{page:?}");
     assert!(page.iter().filter(|(_, v)| v == "pass").count() >= 5, "{page:?}");
+    // The selected task failed: the page looks for its hint among the known mistakes, and
+    // finds the grader's.
+    let hinted = wait_within(&mut browser, "the failing task's hint", Duration::from_secs(120), |s| {
+        s["diagnosing"] == false && s["hints"].as_array().is_some_and(|h| !h.is_empty())
+    });
+    eprintln!("Check and the hint of shadow-2.3 in the page: {:.1} s", started.elapsed().as_secs_f64());
+    let hints: Vec<String> = serde_json::from_value(hinted["hints"].clone()).expect("hint lines");
+    assert_eq!(hints, grader_hints, "the page's hint (left) differs from the grader's (right)");
+    std::thread::sleep(Duration::from_millis(300));
+    save_screenshot(&browser.screenshot(), "web-check.png");
 
     // The pixel inspector, clicked where the pictures differ, names the mistaken task's value
     // first.
