@@ -210,8 +210,11 @@ impl Session {
         egui::Panel::top("toolbar").show(ui, |ui| {
             ui.horizontal_wrapped(|ui| {
                 ui.strong("shadelab");
+                status.labs.clear();
                 for &lab in &self.labs {
-                    if ui.selectable_label(self.lab.lab == lab, lab.name()).clicked() && self.lab.lab != lab {
+                    let button = ui.selectable_label(self.lab.lab == lab, lab.name());
+                    status.labs.push((lab.name().to_owned(), status::rect(button.rect)));
+                    if button.clicked() && self.lab.lab != lab {
                         switch_to = Some(lab);
                     }
                 }

@@ -10,6 +10,8 @@ pub struct Status {
     pub state: &'static str,
     pub failure: Option<String>,
     pub lab: Option<String>,
+    /// `[x, y, width, height]` of each lab's button, by the lab's name.
+    pub labs: Vec<(String, [f32; 4])>,
     /// Compiles of the student's files so far (each settled edit is one).
     pub compiles: u64,
     /// Frames in which the pictures were drawn.

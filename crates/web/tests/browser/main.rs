@@ -133,23 +133,26 @@ fn with_mistake(task: &str) -> Vec<(String, String)> {
     let mistake = mistakes.iter().find(|m| matches!(m.expect, Expect::Wrong { .. })).expect("a known mistake");
     let file = [NamedText { name: &loaded.task.file, text: &mistake.text }];
     let spliced = shadelab_grade::check::splice(&set, loaded.lab(), loaded, &file, None).expect("the mistake splices");
-    let text = |name: &str| spliced.get(name).expect("the lab's file").text.clone();
-    let light = std::fs::read_to_string(root.join("solutions/shadow/light.wgsl")).unwrap();
-    vec![("light.wgsl".to_owned(), light), ("shadow.wgsl".to_owned(), text("shadow.wgsl"))]
+    loaded
+        .lab()
+        .files()
+        .iter()
+        .map(|&name| (name.to_owned(), spliced.get(name).expect("the lab's file").text.clone()))
+        .collect()
 }
 
-/// The native grader's verdict on each shadow task's public views for `files`, and its hint
-/// for `task`.
-fn native_verdicts(files: &[(String, String)], task: &str) -> (Vec<(String, String)>, Vec<String>) {
+/// The native grader's verdict on each task of `lab` on its public views for `files` (the lab's),
+/// and its hint for `task`.
+fn native_verdicts(lab: &str, files: &[(String, String)], task: &str) -> (Vec<(String, String)>, Vec<String>) {
     let root = root();
     let submission = temp_dir("submission");
-    std::fs::create_dir_all(submission.join("shadow")).unwrap();
+    std::fs::create_dir_all(submission.join(lab)).unwrap();
     for (name, text) in files {
-        std::fs::write(submission.join("shadow").join(name), text).unwrap();
+        std::fs::write(submission.join(lab).join(name), text).unwrap();
     }
     let gpu = Gpu::headless().expect("a GPU adapter (lavapipe)");
     let mut grader = shadelab_grade::Grader::new(&gpu, &root).expect("the grader");
-    let only = grader.tasks().iter().filter(|t| t.task.id.starts_with("shadow-")).map(|t| t.task.id.clone()).collect();
+    let only = grader.tasks().iter().filter(|t| t.lab().name() == lab).map(|t| t.task.id.clone()).collect();
     let options = shadelab_grade::GradeOptions { only, skip_hints: false, skip_combined: true, ..Default::default() };
     let report = grader.grade(&shadelab_grade::Submission::open(&submission).unwrap(), &options);
     let _ = std::fs::remove_dir_all(&submission);
@@ -221,7 +224,9 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     // What the native grader says of the shadow lab with one known mistake, for the page's
     // Check to agree with.
     let mistaken = with_mistake("shadow-2.3");
-    let (grader, grader_hints) = native_verdicts(&mistaken, "shadow-2.3");
+    let (grader, grader_hints) = native_verdicts("shadow", &mistaken, "shadow-2.3");
+    let envmap_mistaken = with_mistake("envmap-3.2");
+    let (envmap_grader, envmap_hints) = native_verdicts("envmap", &envmap_mistaken, "envmap-3.2");
     assert!(!grader_hints.is_empty(), "the grader has a hint for the suite's known mistake");
     let base = serve::serve(&site);
     let mut browser = Browser::start(&work.join("profile"));
@@ -369,5 +374,32 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     wait_for(&mut browser, "the changed code drawn", |s| {
         number(s, "compiles") == 1 && s["abandoned"] == false && s["pictures"].as_array().is_some_and(|p| p.len() == 2)
     });
+
+    // Another lab's Check (the environment lab's cube map, its own views and tolerances) agrees
+    // with the grader too: the reference with a known mistake in Task 3.2, and its hint.
+    click_centre(&mut browser, rect(&status, "labs", "envmap"));
+    let status = wait_for(&mut browser, "the environment lab", |s| {
+        s["lab"] == "envmap" && s["state"] == "ready" && number(s, "draws") >= 1
+    });
+    click_centre(&mut browser, rect(&status, "tasks", "envmap-3.2"));
+    let status = wait_for(&mut browser, "envmap.wgsl open", |s| s["open_file"][0] == "envmap.wgsl");
+    let compiles = number(&status, "compiles");
+    replace_text(&mut browser, &status, &envmap_mistaken[0].1);
+    let status = wait_for(&mut browser, "the mistake compiled", |s| {
+        number(s, "compiles") > compiles && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
+    });
+    click_centre(&mut browser, status["check_button"].as_array().map(|r| rect_of(r)).expect("a Check button"));
+    let checked = wait_within(&mut browser, "the environment lab's verdicts", Duration::from_secs(300), |s| {
+        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
+    });
+    let page: Vec<(String, String)> = serde_json::from_value(checked["reports"].clone()).expect("verdicts");
+    assert_eq!(page, envmap_grader, "the page's verdicts (left) differ from the grader's (right)");
+    assert!(page.iter().any(|(id, v)| id == "envmap-3.2" && v == "fail"), "{page:?}");
+    let hinted = wait_within(&mut browser, "Task 3.2's hint", Duration::from_secs(120), |s| {
+        s["diagnosing"] == false && s["hints"].as_array().is_some_and(|h| !h.is_empty())
+    });
+    let hints: Vec<String> = serde_json::from_value(hinted["hints"].clone()).expect("hint lines");
+    assert_eq!(hints, envmap_hints, "the page's hint (left) differs from the grader's (right)");
+    eprintln!("envmap: {page:?}, {hints:?}");
     let _ = std::fs::remove_dir_all(&work);
 }
