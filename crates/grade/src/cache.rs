@@ -1,5 +1,5 @@
-//! Keys of renders by the content of everything that determines them, and renders kept on
-//! disk under those keys.
+//! Keys of renders by the content of everything that determines them, renders kept on disk
+//! under those keys, and the student's most recent renders kept in memory.
 //!
 //! A key hashes (with xxh3-128, stable across toolchains and machines) the renderer's
 //! fingerprint, the adapter, all shader text the modules are composed of, the scene's
@@ -8,7 +8,7 @@
 //! never serves a render of something else.
 
 use shadelab_render::FloatImage;
-use std::collections::HashMap;
+use std::collections::{HashMap, VecDeque};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -98,6 +98,58 @@ pub struct Rendered {
     pub millis: f64,
 }
 
+/// The student's renders most recently asked for, by content key. The workbench grades the
+/// lab after every save and a save changes one task's functions, so the other tasks' renders
+/// are asked for again, unchanged; in a class, students who wrote the same function share its
+/// renders. Only renders that succeeded are kept (a failure may be the device's), and only a
+/// few, since a session never stops asking: the least recently used goes first.
+pub struct RecentRenders {
+    capacity: usize,
+    kept: HashMap<ContentKey, Rendered>,
+    /// Least recently used first.
+    order: VecDeque<ContentKey>,
+}
+
+impl RecentRenders {
+    pub fn new(capacity: usize) -> Self {
+        Self { capacity, kept: HashMap::new(), order: VecDeque::new() }
+    }
+
+    pub fn get(&mut self, key: ContentKey) -> Option<Rendered> {
+        let hit = self.kept.get(&key)?.clone();
+        self.touch(key);
+        Some(hit)
+    }
+
+    pub fn insert(&mut self, key: ContentKey, rendered: Rendered) {
+        if self.kept.insert(key, rendered).is_some() {
+            self.touch(key);
+            return;
+        }
+        self.order.push_back(key);
+        while self.order.len() > self.capacity {
+            if let Some(oldest) = self.order.pop_front() {
+                self.kept.remove(&oldest);
+            }
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.kept.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.kept.is_empty()
+    }
+
+    fn touch(&mut self, key: ContentKey) {
+        if let Some(i) = self.order.iter().position(|k| *k == key) {
+            self.order.remove(i);
+        }
+        self.order.push_back(key);
+    }
+}
+
 /// A render or the diagnostics of why it failed (a failure is kept too: it would fail again).
 pub type RenderResult = Result<Rendered, Vec<String>>;
 
@@ -157,6 +209,28 @@ pub fn load(file: &Path) -> Option<(FloatImage, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn rendered(value: f32) -> Rendered {
+        Rendered { image: FloatImage { width: 1, height: 1, pixels: vec![[value; 4]] }, millis: 0.0 }
+    }
+
+    #[test]
+    fn recent_renders_keep_the_most_recently_used() {
+        let mut recent = RecentRenders::new(2);
+        let [a, b, c] = [1, 2, 3].map(ContentKey);
+        recent.insert(a, rendered(1.0));
+        recent.insert(b, rendered(2.0));
+        // Asking for `a` makes `b` the least recently used, which `c` then pushes out.
+        assert_eq!(recent.get(a).map(|r| r.image.pixels[0][0]), Some(1.0));
+        recent.insert(c, rendered(3.0));
+        assert_eq!(recent.len(), 2);
+        assert!(recent.get(b).is_none());
+        assert_eq!(recent.get(a).map(|r| r.image.pixels[0][0]), Some(1.0));
+        assert_eq!(recent.get(c).map(|r| r.image.pixels[0][0]), Some(3.0));
+        // Inserting a kept key again replaces it without growing.
+        recent.insert(c, rendered(4.0));
+        assert_eq!((recent.len(), recent.get(c).map(|r| r.image.pixels[0][0])), (2, Some(4.0)));
+    }
 
     #[test]
     fn keys_separate_fields_and_renders_survive_the_disk() {

@@ -2,7 +2,7 @@
 //! mistakes cannot fail it), rendered from each of the task's views, and compared with the
 //! reference's renders in the unit of what the task computes (see [`crate::metric`]).
 
-use crate::cache::{self, ContentKey, KeyHasher, RenderCache, RenderResult, Rendered};
+use crate::cache::{self, ContentKey, KeyHasher, RecentRenders, RenderCache, RenderResult, Rendered};
 use crate::check::{self, ViewCheck};
 use crate::manifest::{LoadedTask, Output, load_tasks};
 use crate::mutation::Mutation;
@@ -117,11 +117,16 @@ pub struct Grader {
     cache: RenderCache,
     /// Content keys of asset files, read once.
     assets: HashMap<PathBuf, ContentKey>,
-    /// The student's whole-lab renders of the submission being graded: the tasks of a lab
-    /// share many views, and the whole lab draws the same picture for each. Cleared for every
-    /// submission (and kept small), unlike the reference's renders.
-    combined: HashMap<ContentKey, Rendered>,
+    /// The student's renders (each task's functions in the reference, and the whole lab) most
+    /// recently asked for: the tasks of a lab share many views, for which the whole lab draws
+    /// the same picture; the workbench grades again after every save, which changes one task.
+    students: RecentRenders,
 }
+
+/// How many of the student's renders a grader keeps: more than a lab's check asks for (the
+/// shadow lab's public views: 35), so a check after a save finds every unchanged task's.
+/// About 50 MB at the tasks' size.
+const STUDENT_RENDERS_KEPT: usize = 64;
 
 impl Grader {
     /// Loads the tasks under `root/tasks`, the reference (a checkout's `solutions/` or a
@@ -148,7 +153,7 @@ impl Grader {
             references,
             cache: RenderCache::default(),
             assets: HashMap::new(),
-            combined: HashMap::new(),
+            students: RecentRenders::new(STUDENT_RENDERS_KEPT),
         })
     }
 
@@ -209,7 +214,6 @@ impl Grader {
     }
 
     pub fn grade(&mut self, submission: &Submission, options: &GradeOptions) -> Report {
-        self.combined.clear();
         let tasks: Vec<LoadedTask> = self
             .tasks
             .iter()
@@ -290,7 +294,7 @@ impl Grader {
                 }
             }
             let nominal = &shots[0];
-            let student = match self.render(Lane::Isolated, &isolated, nominal) {
+            let student = match self.student_render(Lane::Isolated, &isolated, nominal) {
                 Ok(r) => r,
                 Err(e) => {
                     report.error = Some("the task's functions do not compile together with the reference".into());
@@ -303,7 +307,7 @@ impl Grader {
             let reference_images: Vec<&FloatImage> = references.iter().map(|r| &r.image).collect();
             let judged = check.judge(&reference_images, &student.image);
             let combined_scores = combined.as_ref().and_then(|c| {
-                let r = self.combined_render(c, nominal).ok()?;
+                let r = self.student_render(Lane::Combined, c, nominal).ok()?;
                 Some(check.judge(&reference_images, &r.image).comparison.scores)
             });
             let images = options.out.as_ref().and_then(|dir| {
@@ -400,18 +404,15 @@ impl Grader {
         result
     }
 
-    /// The student's whole lab rendered for one shot, once per submission.
-    fn combined_render(&mut self, variant: &Variant, shot: &Shot) -> RenderResult {
-        const KEPT: usize = 512;
+    /// A render of the student's code (`lane` is the isolated or the combined one), drawn
+    /// unless it is among the [`RecentRenders`].
+    fn student_render(&mut self, lane: Lane, variant: &Variant, shot: &Shot) -> RenderResult {
         let key = render_key(self.adapter(Side::Student), variant, shot);
-        if let Some(hit) = self.combined.get(&key) {
-            return Ok(hit.clone());
+        if let Some(hit) = self.students.get(key) {
+            return Ok(hit);
         }
-        let rendered = self.render(Lane::Combined, variant, shot)?;
-        if self.combined.len() >= KEPT {
-            self.combined.clear();
-        }
-        self.combined.insert(key, rendered.clone());
+        let rendered = self.render(lane, variant, shot)?;
+        self.students.insert(key, rendered.clone());
         Ok(rendered)
     }
 

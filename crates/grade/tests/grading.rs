@@ -187,12 +187,16 @@ fn a_lost_device_fails_the_task_it_happened_in_and_grading_carries_on() {
     copy_solutions(&first);
     assert!(grader.grade(&Submission::open(&first).unwrap(), &options).all_passed());
 
-    // Another submission (so nothing comes from the render cache), graded after the loss.
+    // Another submission whose task functions read differently (so no render of them is
+    // kept), graded after the loss.
     let second = scratch("lost-second");
     copy_solutions(&second);
-    for file in ["shadow/shadow.wgsl", "envmap/envmap.wgsl"] {
+    for (file, function) in [("shadow/shadow.wgsl", "fn shade("), ("envmap/envmap.wgsl", "fn environment_colour(")] {
         let text = std::fs::read_to_string(second.join(file)).unwrap();
-        std::fs::write(second.join(file), format!("// a student's copy\n{text}")).unwrap();
+        let at = text.find(function).unwrap();
+        let body = at + text[at..].find('{').unwrap() + 1;
+        std::fs::write(second.join(file), format!("{}\n    // a student's copy{}", &text[..body], &text[body..]))
+            .unwrap();
     }
     gpu.device.destroy();
     let report = grader.grade(&Submission::open(&second).unwrap(), &options);
