@@ -1,9 +1,8 @@
 //! What a view of a task is judged from, and the verdict: the renders it needs, each render's
 //! request, the splice of the student's functions into the reference, the comparison with
 //! the task's tolerance, and the hint a failing task's pictures earn. Nothing here renders or
-//! waits, so the grader (which renders and
-//! waits) and the browser's Check (which renders and is called back when a picture arrives)
-//! judge by the same rules.
+//! waits, so the grader (which renders and waits) and the browser's Check (which renders and
+//! is called back when a picture arrives) judge by the same rules.
 
 use crate::manifest::{LoadedTask, Output, Tolerance, ViewSpec};
 use crate::metric::{self, Background, Comparison, ShadowRegions};
@@ -196,10 +195,9 @@ pub fn trial_order(outputs: impl IntoIterator<Item = Output>) -> Vec<usize> {
 
 /// What a failing task's pictures say: `student` is each check with the student's picture,
 /// `candidates` the hints of the known mistakes that reproduce every one (a hint given twice
-/// counts once). A cause is named only
-/// when exactly one mistake does and the pictures are not ones that many mistakes give (an
-/// empty depth map, nothing in shadow, one flat colour): then the picture is described and
-/// the mistakes that give it are listed.
+/// counts once). A cause is named only when exactly one mistake does and the pictures are not
+/// ones that many mistakes give (an empty depth map, nothing in shadow, one flat colour): then
+/// the picture is described and the mistakes that give it are listed.
 pub fn diagnosis(
     task: &LoadedTask,
     student: &[(&ViewCheck, &FloatImage)],

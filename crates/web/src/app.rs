@@ -503,6 +503,8 @@ impl LabSession {
                         report.diagnosis = diagnosis;
                     }
                     self.diagnosing = None;
+                    // The student may have picked another failing task meanwhile.
+                    self.diagnose_selected();
                 }
                 None => ctx.request_repaint_after(Duration::from_millis(16)),
             }
@@ -510,7 +512,8 @@ impl LabSession {
     }
 
     /// Starts looking for the selected task's hint, when it failed the last check (once per
-    /// check: the checker forgets a task's pictures when it has looked).
+    /// check: the checker forgets a task's pictures when it has looked), unless another
+    /// task's is being looked for (then it follows that one).
     fn diagnose_selected(&mut self) {
         if self.diagnosing.is_some() {
             return;

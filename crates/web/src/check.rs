@@ -298,14 +298,18 @@ impl Checker {
     /// The task's hint once every mistake's picture has arrived (`Some(None)` when nothing
     /// can be said); `None` while some are on their way.
     pub fn poll_diagnosis(&mut self, d: &mut Diagnosing) -> Option<Option<Diagnosis>> {
-        let Some(task) = self.tasks.iter().find(|t| t.task.id == d.task).cloned() else { return Some(None) };
-        let mistakes = self.mistakes.get(&d.task).cloned().unwrap_or_default();
-        let started = web_time::Instant::now();
-        while let Some((_, text)) = mistakes.get(d.mistakes.len()) {
-            let pictures = self.start_mistake(&task, d.mistakes.len(), text);
-            d.mistakes.push(pictures);
-            if started.elapsed() >= FRAME_BUDGET {
-                return None;
+        let Some(task) = self.tasks.iter().position(|t| t.task.id == d.task) else { return Some(None) };
+        let count = self.mistakes.get(&d.task).map_or(0, Vec::len);
+        if d.mistakes.len() < count {
+            let task = self.tasks[task].clone();
+            let started = web_time::Instant::now();
+            while d.mistakes.len() < count {
+                let text = self.mistakes[&d.task][d.mistakes.len()].1.clone();
+                let pictures = self.start_mistake(&task, d.mistakes.len(), &text);
+                d.mistakes.push(pictures);
+                if started.elapsed() >= FRAME_BUDGET {
+                    return None;
+                }
             }
         }
         let arrived = d.mistakes.iter().flatten().flatten().all(|(_, p)| p.ready(&self.gpu));
@@ -313,6 +317,7 @@ impl Checker {
             return None;
         }
         let Some(student) = self.failed.remove(&d.task) else { return Some(None) };
+        let task = &self.tasks[task];
         let checks = task.checks(false);
         let mut candidates = Vec::new();
         for (m, pictures) in std::mem::take(&mut d.mistakes).into_iter().enumerate() {
@@ -330,11 +335,11 @@ impl Checker {
                 checks[*i].reproduces(&self.mistake_pictures[&key(*i)], picture)
             });
             if reproduced {
-                candidates.push(mistakes[m].0.clone());
+                candidates.push(self.mistakes[&d.task][m].0.clone());
             }
         }
         let pairs: Vec<(&ViewCheck, &FloatImage)> = student.iter().map(|(i, image)| (&checks[*i], image)).collect();
-        Some(check::diagnosis(&task, &pairs, candidates))
+        Some(check::diagnosis(task, &pairs, candidates))
     }
 
     /// Draws mistake `m` of `task` (its text of the task's file) from each view the task
