@@ -1,5 +1,10 @@
 //! The watchdog, in a test binary of its own: the shader it gives up on keeps a CPU busy until
 //! the process ends, which must not slow other tests down.
+//!
+//! The binary has its own `main` rather than the test harness's: the frame the watchdog gave up
+//! on is still running in the driver when the test ends, and the C library's exit handlers
+//! (Mesa's and LLVM's) tear the driver down under it, which now and then crashed the process
+//! after the test had passed. So it ends without them.
 
 mod common;
 
@@ -9,7 +14,36 @@ use shadelab::ShaderStatus;
 use shadelab_render::workspace_root;
 use std::time::{Duration, Instant};
 
-#[test]
+const NAME: &str = "a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes";
+
+/// Runs the test unless the command line's filters leave it out (`cargo test FILTER`), as
+/// the harness would, and ends the process at once with its verdict.
+fn main() {
+    use std::io::Write as _;
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--list") {
+        println!("{NAME}: test");
+        return;
+    }
+    let filters: Vec<&String> = args.iter().filter(|a| !a.starts_with('-')).collect();
+    if !filters.is_empty() && !filters.iter().any(|f| NAME.contains(f.as_str())) {
+        println!("running 0 tests ({NAME} filtered out)");
+        return;
+    }
+    println!("running 1 test");
+    let passed = std::panic::catch_unwind(a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes).is_ok();
+    println!("test {NAME} ... {}", if passed { "ok" } else { "FAILED" });
+    let _ = std::io::stdout().flush();
+    let code = if passed { 0 } else { 101 };
+    #[cfg(unix)]
+    // SAFETY: `_exit` ends the process; nothing after it runs.
+    unsafe {
+        libc::_exit(code)
+    }
+    #[cfg(not(unix))]
+    std::process::exit(code)
+}
+
 fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     let shaders = std::env::temp_dir().join(format!("shadelab-workbench-watchdog-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&shaders);
