@@ -99,11 +99,14 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     step_until(&mut harness, "the fix", |a| a.stalled.is_none() && matches!(a.status, ShaderStatus::Good { .. }));
     let id = harness.state().frame_id();
     harness.state_mut().set_time(1.0);
-    step_until(&mut harness, "a frame after the fix", |a| a.frame_id() != id && a.settled());
+    // The new worker draws the placeholder grey until it has the student's shaders, and a frame
+    // of it asked for before the reload may still arrive after it: wait for the student's own.
+    let drawn = |a: &shadelab::Workbench| {
+        a.student_image().is_some_and(|student| student.pixels().any(|p| p.0 != [60, 60, 60, 255]))
+    };
+    step_until(&mut harness, "the student's picture after the fix", |a| a.frame_id() != id && a.settled() && drawn(a));
     let recovered = fixed.elapsed();
     println!("the fixed shader rendered {:.1} s after its save", recovered.as_secs_f64());
     assert!(recovered < Duration::from_secs(20), "{recovered:?}");
-    let student = harness.state().student_image().unwrap();
-    assert!(student.pixels().any(|p| p.0 != [60, 60, 60, 255]), "the student's shaders render again");
     let _ = std::fs::remove_dir_all(&shaders);
 }
