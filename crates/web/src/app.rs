@@ -518,7 +518,10 @@ impl LabSession {
         if self.diagnosing.is_some() {
             return;
         }
-        if let Some(task) = &self.task {
+        // The reports are dropped with an edit, and with them the hints the last check's
+        // pictures could give: those pictures are of code the student has since changed.
+        let Some(task) = &self.task else { return };
+        if self.reports.iter().any(|r| r.id == *task && !r.passed) {
             self.diagnosing = self.checker.diagnose(task);
         }
     }
