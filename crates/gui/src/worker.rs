@@ -429,10 +429,15 @@ impl State {
             Ok(frame) => Ok((frame.image.to_rgba8(), frame.timings.render)),
             // The device is gone: `on_device` replaces it and renders again.
             Err(e) if self.renderers.gpu().lost().is_some() => Err(e.to_string()),
-            Err(_) => Ok((
-                image::RgbaImage::from_pixel(job.request.width, job.request.height, image::Rgba([60, 60, 60, 255])),
-                Duration::ZERO,
-            )),
+            Err(e) => {
+                // Until the student's shaders first compile there is nothing of theirs to draw;
+                // any other failure is worth a line in the log, since the grey picture hides it.
+                if !matches!(e, RenderError::NoShaders) {
+                    log::warn!("the student's picture did not render: {e}");
+                }
+                let grey = image::Rgba([60, 60, 60, 255]);
+                Ok((image::RgbaImage::from_pixel(job.request.width, job.request.height, grey), Duration::ZERO))
+            }
         }
     }
 

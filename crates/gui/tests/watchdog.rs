@@ -30,6 +30,9 @@ fn main() {
         println!("running 0 tests ({NAME} filtered out)");
         return;
     }
+    // The worker's warnings (a picture that did not render) go to the test's output.
+    let _ =
+        env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).is_test(true).try_init();
     println!("running 1 test");
     let passed = std::panic::catch_unwind(a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes).is_ok();
     println!("test {NAME} ... {}", if passed { "ok" } else { "FAILED" });
