@@ -98,31 +98,32 @@ pub struct Rendered {
     pub millis: f64,
 }
 
-/// The student's renders most recently asked for, by content key. The workbench grades the
-/// lab after every save and a save changes one task's functions, so the other tasks' renders
-/// are asked for again, unchanged; in a class, students who wrote the same function share its
-/// renders. Only renders that succeeded are kept (a failure may be the device's), and only a
-/// few, since a session never stops asking: the least recently used goes first.
-pub struct RecentRenders {
+/// What was most recently asked for by content key: the student's renders (the workbench
+/// grades the lab after every save and a save changes one task's functions, so the other
+/// tasks' renders are asked for again, unchanged; in a class, students who wrote the same
+/// function share its renders) and comparisons. Only renders that succeeded are kept (a
+/// failure may be the device's), and only a few, since a session never stops asking: the
+/// least recently used goes first.
+pub struct Recent<V> {
     capacity: usize,
-    kept: HashMap<ContentKey, Rendered>,
+    kept: HashMap<ContentKey, V>,
     /// Least recently used first.
     order: VecDeque<ContentKey>,
 }
 
-impl RecentRenders {
+impl<V: Clone> Recent<V> {
     pub fn new(capacity: usize) -> Self {
         Self { capacity, kept: HashMap::new(), order: VecDeque::new() }
     }
 
-    pub fn get(&mut self, key: ContentKey) -> Option<Rendered> {
+    pub fn get(&mut self, key: ContentKey) -> Option<V> {
         let hit = self.kept.get(&key)?.clone();
         self.touch(key);
         Some(hit)
     }
 
-    pub fn insert(&mut self, key: ContentKey, rendered: Rendered) {
-        if self.kept.insert(key, rendered).is_some() {
+    pub fn insert(&mut self, key: ContentKey, value: V) {
+        if self.kept.insert(key, value).is_some() {
             self.touch(key);
             return;
         }
@@ -216,7 +217,7 @@ mod tests {
 
     #[test]
     fn recent_renders_keep_the_most_recently_used() {
-        let mut recent = RecentRenders::new(2);
+        let mut recent = Recent::new(2);
         let [a, b, c] = [1, 2, 3].map(ContentKey);
         recent.insert(a, rendered(1.0));
         recent.insert(b, rendered(2.0));

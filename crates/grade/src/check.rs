@@ -55,7 +55,7 @@ impl LoadedTask {
                     .collect();
                 scenes.extend(ends);
             }
-            let background = Background { clear: scene.clear_color.map(|c| c as f32) };
+            let background = Background::new(scene.clear_color.map(|c| c as f32));
             for &output in self.outputs_of(view) {
                 checks.push(ViewCheck {
                     view,

@@ -2,9 +2,10 @@
 //! mistakes cannot fail it), rendered from each of the task's views, and compared with the
 //! reference's renders in the unit of what the task computes (see [`crate::metric`]).
 
-use crate::cache::{self, ContentKey, KeyHasher, RecentRenders, RenderCache, RenderResult, Rendered};
+use crate::cache::{self, ContentKey, KeyHasher, Recent, RenderCache, RenderResult, Rendered};
 use crate::check::{self, ViewCheck};
 use crate::manifest::{LoadedTask, Output, load_tasks};
+use crate::metric::Scores;
 use crate::mutation::Mutation;
 use crate::reference::Reference;
 use crate::report::{Diagnosis, Report, TaskReport, ViewReport};
@@ -101,6 +102,24 @@ struct Shot {
     request: RenderRequest,
 }
 
+/// A view's renders, before they are compared.
+struct Drawn<'a> {
+    check: ViewCheck<'a>,
+    /// The reference's, in the order of [`ViewCheck::scenes`].
+    references: Vec<Rendered>,
+    /// The task's functions in the reference.
+    student: Rendered,
+    /// The student's whole lab, unless the grader skips it or it does not render.
+    combined: Option<Combined>,
+}
+
+/// The whole lab's render of a view, to be compared (with the key its scores are kept under),
+/// or its scores, kept from another task's view of the same picture.
+enum Combined {
+    Drawn(ContentKey, Rendered),
+    Judged(Scores),
+}
+
 pub struct Grader {
     /// The student's renders, and every other one without a reference adapter. Keyed by scene
     /// content and lane; each renderer keeps the variant it last drew loaded.
@@ -120,13 +139,20 @@ pub struct Grader {
     /// The student's renders (each task's functions in the reference, and the whole lab) most
     /// recently asked for: the tasks of a lab share many views, for which the whole lab draws
     /// the same picture; the workbench grades again after every save, which changes one task.
-    students: RecentRenders,
+    students: Recent<Rendered>,
+    /// The whole lab's scores against a view's references, recently compared: a lab's tasks
+    /// share views, and the whole lab's picture of a view is the same for each.
+    combined_scores: Recent<Scores>,
 }
 
 /// How many of the student's renders a grader keeps: more than a lab's check asks for (the
 /// shadow lab's public views: 35), so a check after a save finds every unchanged task's.
 /// About 50 MB at the tasks' size.
 const STUDENT_RENDERS_KEPT: usize = 64;
+
+/// How many of the whole lab's comparisons a grader keeps: a submission's (at most one per
+/// view of every task), a few bytes each.
+const COMBINED_SCORES_KEPT: usize = 512;
 
 impl Grader {
     /// Loads the tasks under `root/tasks`, the reference (a checkout's `solutions/` or a
@@ -153,7 +179,8 @@ impl Grader {
             references,
             cache: RenderCache::default(),
             assets: HashMap::new(),
-            students: RecentRenders::new(STUDENT_RENDERS_KEPT),
+            students: Recent::new(STUDENT_RENDERS_KEPT),
+            combined_scores: Recent::new(COMBINED_SCORES_KEPT),
         })
     }
 
@@ -280,7 +307,9 @@ impl Grader {
         };
 
         let reference_variant = self.references[&lab].clone();
-        let mut student_renders = Vec::new();
+        // First every render the task's views need, then their comparisons, which are the
+        // CPU's alone and run on every core at once.
+        let mut drawn = Vec::new();
         for check in task.checks(options.hidden) {
             let shots = self.shots(&check);
             let mut references = Vec::new();
@@ -304,30 +333,57 @@ impl Grader {
                     return report;
                 }
             };
-            let reference_images: Vec<&FloatImage> = references.iter().map(|r| &r.image).collect();
-            let judged = check.judge(&reference_images, &student.image);
-            let combined_scores = combined.as_ref().and_then(|c| {
-                let r = self.student_render(Lane::Combined, c, nominal).ok()?;
-                Some(check.judge(&reference_images, &r.image).comparison.scores)
+            // The whole lab draws one picture for the views several tasks share, and its
+            // comparison with a view's references is made once too.
+            let combined = combined.as_ref().and_then(|c| {
+                let mut h = KeyHasher::new("combined comparison");
+                h.key(render_key(self.adapter(Side::Student), c, nominal));
+                for shot in &shots {
+                    h.key(render_key(self.adapter(Side::Reference), &reference_variant, shot));
+                }
+                h.str(&format!("{:?} {:?} {:?}", check.output, check.tolerance, check.background));
+                let key = h.finish();
+                match self.combined_scores.get(key) {
+                    Some(scores) => Some(Combined::Judged(scores)),
+                    None => self.student_render(Lane::Combined, c, nominal).ok().map(|r| Combined::Drawn(key, r)),
+                }
             });
+            drawn.push(Drawn { check, references, student, combined });
+        }
+        let judged = on_every_core(&drawn, |d| {
+            let references: Vec<&FloatImage> = d.references.iter().map(|r| &r.image).collect();
+            let judged = d.check.judge(&references, &d.student.image);
+            let combined = match &d.combined {
+                Some(Combined::Drawn(_, r)) => Some(d.check.judge(&references, &r.image).comparison.scores),
+                Some(Combined::Judged(scores)) => Some(scores.clone()),
+                None => None,
+            };
             let images = options.out.as_ref().and_then(|dir| {
-                let pictures = [&student.image, &references[0].image].map(|i| display(check.output, i));
-                write_images(dir, &t.id, &check.view.name, check.output, &pictures, &judged.comparison.heat_map)
+                let pictures = [&d.student.image, references[0]].map(|i| display(d.check.output, i));
+                let heat_map = judged.comparison.heat_map();
+                write_images(dir, &t.id, &d.check.view.name, d.check.output, &pictures, &heat_map)
                     .map_err(|e| log::error!("cannot write images: {e}"))
                     .ok()
             });
+            (judged, combined, images)
+        });
+        let mut student_renders = Vec::new();
+        for (d, (judged, combined, images)) in drawn.into_iter().zip(judged) {
+            if let (Some(Combined::Drawn(key, _)), Some(scores)) = (&d.combined, &combined) {
+                self.combined_scores.insert(*key, scores.clone());
+            }
             report.views.push(ViewReport {
-                view: check.view.name.clone(),
-                hidden: check.hidden,
-                output: check.output.name().to_owned(),
+                view: d.check.view.name.clone(),
+                hidden: d.check.hidden,
+                output: d.check.output.name().to_owned(),
                 isolated: judged.comparison.scores,
-                combined: combined_scores,
-                student_ms: student.millis,
-                reference_ms: references[0].millis,
+                combined,
+                student_ms: d.student.millis,
+                reference_ms: d.references[0].millis,
                 feedback: judged.feedback,
                 images,
             });
-            student_renders.push((check, student));
+            student_renders.push((d.check, d.student));
         }
         report.tally();
         if !report.passed && !options.skip_hints {
@@ -405,7 +461,7 @@ impl Grader {
     }
 
     /// A render of the student's code (`lane` is the isolated or the combined one), drawn
-    /// unless it is among the [`RecentRenders`].
+    /// unless it is among the recent ones kept.
     fn student_render(&mut self, lane: Lane, variant: &Variant, shot: &Shot) -> RenderResult {
         let key = render_key(self.adapter(Side::Student), variant, shot);
         if let Some(hit) = self.students.get(key) {
@@ -441,6 +497,38 @@ fn render_key(gpu: &Gpu, variant: &Variant, shot: &Shot) -> ContentKey {
     h.key(shot.scene_key);
     h.str(&format!("{:?}", shot.request));
     h.finish()
+}
+
+/// `f` of every item, the items shared out among the machine's cores.
+fn on_every_core<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(items.len());
+    if threads <= 1 {
+        return items.iter().map(f).collect();
+    }
+    let next = AtomicUsize::new(0);
+    let mut results: Vec<Option<R>> = items.iter().map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut done = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, Ordering::Relaxed);
+                        let Some(item) = items.get(i) else { return done };
+                        done.push((i, f(item)));
+                    }
+                })
+            })
+            .collect();
+        for worker in workers {
+            match worker.join() {
+                Ok(done) => done.into_iter().for_each(|(i, r)| results[i] = Some(r)),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        }
+    });
+    results.into_iter().map(|r| r.expect("every item was taken by a worker")).collect()
 }
 
 /// A render as a picture for people: directions as colours (x, y, z from -1..1 to 0..1).
@@ -488,4 +576,21 @@ fn write_images(
 
 fn join(diagnostics: &[Diagnostic]) -> String {
     diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::on_every_core;
+
+    #[test]
+    fn work_shared_among_cores_comes_back_in_the_items_order() {
+        let items: Vec<u64> = (0..1000).collect();
+        // Uneven work, so that workers finish out of order.
+        let squares = on_every_core(&items, |&i| {
+            std::thread::sleep(std::time::Duration::from_micros(i % 7 * 50));
+            i * i
+        });
+        assert_eq!(squares, items.iter().map(|i| i * i).collect::<Vec<_>>());
+        assert!(on_every_core(&[] as &[u64], |&i| i).is_empty());
+    }
 }

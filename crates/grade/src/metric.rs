@@ -89,11 +89,21 @@ pub struct Scores {
 
 pub struct Comparison {
     pub scores: Scores,
-    /// Error per pixel, magma-coloured (black = same, yellow = twice the per-pixel limit or
-    /// more; FLIP's own scale for FLIP).
-    pub heat_map: image::RgbImage,
     /// Per-pixel errors in the output's unit; `None` where a pixel is not judged.
     pub errors: Vec<Option<f32>>,
+    width: u32,
+    height: u32,
+    /// The error the heat map shows at full heat.
+    full_heat: f32,
+}
+
+impl Comparison {
+    /// Error per pixel, magma-coloured (black = same, yellow = twice the per-pixel limit or
+    /// more; FLIP's own scale for FLIP). Made when asked for: most comparisons are never shown.
+    pub fn heat_map(&self) -> image::RgbImage {
+        let levels: Vec<f32> = self.errors.iter().map(|e| e.map_or(0.0, |e| e / self.full_heat)).collect();
+        heat(self.width, self.height, &levels)
+    }
 }
 
 /// What a shadow-term pixel shows.
@@ -110,15 +120,20 @@ enum TermPixel {
 /// shadow-term view writes where the coefficient cannot matter.
 #[derive(Clone, Copy, Debug)]
 pub struct Background {
-    pub clear: [f32; 3],
+    /// Both as the half-float target holds them, the form a render's pixels are in.
+    clear: [f32; 3],
+    dont_care: [f32; 3],
 }
 
 impl Background {
-    fn term(&self, p: [f32; 4]) -> TermPixel {
-        let dont_care = shadelab_render::SHADOW_TERM_DONT_CARE;
+    pub fn new(clear: [f32; 3]) -> Self {
         let as_target = |c: [f32; 3]| c.map(|v| half::f16::from_f64(f64::from(v)).to_f32());
+        Self { clear: as_target(clear), dont_care: as_target(shadelab_render::SHADOW_TERM_DONT_CARE) }
+    }
+
+    fn term(&self, p: [f32; 4]) -> TermPixel {
         let rgb = [p[0], p[1], p[2]];
-        if rgb == as_target(self.clear) || rgb == as_target(dont_care) {
+        if rgb == self.clear || rgb == self.dont_care {
             TermPixel::Ignored
         } else if p[0] == p[1] && p[1] == p[2] && (0.0..=1.0).contains(&p[0]) {
             TermPixel::Coefficient(p[0])
@@ -153,36 +168,33 @@ pub fn compare(
         "compared images differ in size"
     );
     let unit = output.unit();
-    let (errors, flip_heat) = match output {
-        Output::Final => {
-            let (errors, heat) = flip_errors(references, student);
-            (errors.into_iter().map(Some).collect(), Some(heat))
-        }
-        Output::ShadowTerm => (shadow_term_errors(references, student, background), None),
-        Output::DepthMap => (scalar_errors(references, student), None),
-        Output::Colour => (colour_errors(references, student), None),
-        Output::MipLevel => (level_errors(references, student), None),
-        Output::Direction => (direction_errors(references, student, |p| [p[0], p[1], p[2]]), None),
+    let errors = match output {
+        Output::Final => flip_errors(references, student).into_iter().map(Some).collect(),
+        Output::ShadowTerm => shadow_term_errors(references, student, background),
+        Output::DepthMap => scalar_errors(references, student),
+        Output::Colour => colour_errors(references, student),
+        Output::MipLevel => level_errors(references, student),
+        Output::Direction => direction_errors(references, student, |p| [p[0], p[1], p[2]]),
         Output::SampledDirection => {
-            (direction_errors(references, student, |p| [2.0 * p[0] - 1.0, 2.0 * p[1] - 1.0, 2.0 * p[2] - 1.0]), None)
+            direction_errors(references, student, |p| [2.0 * p[0] - 1.0, 2.0 * p[1] - 1.0, 2.0 * p[2] - 1.0])
         }
     };
     let mut judged: Vec<f32> = errors.iter().flatten().copied().collect();
-    judged.sort_by(f32::total_cmp);
     let n = judged.len();
     let mean_error = if n == 0 { 0.0 } else { (judged.iter().map(|&e| f64::from(e)).sum::<f64>() / n as f64) as f32 };
-    let p95_error = if n == 0 { 0.0 } else { judged[((n - 1) as f64 * 0.95).round() as usize] };
-    let max_error = judged.last().copied().unwrap_or(0.0);
+    let max_error = judged.iter().copied().max_by(f32::total_cmp).unwrap_or(0.0);
     let differing = judged.iter().filter(|&&e| e > tolerance.pixel).count();
+    // The 95th percentile is the one order statistic needed: selected, not sorted for.
+    let p95_error = if n == 0 {
+        0.0
+    } else {
+        *judged.select_nth_unstable_by(((n - 1) as f64 * 0.95).round() as usize, f32::total_cmp).1
+    };
     let differing_fraction = if n == 0 { 0.0 } else { differing as f32 / n as f32 };
     let passed = mean_error <= tolerance.mean && differing_fraction <= tolerance.fraction;
-    let heat_map = flip_heat.unwrap_or_else(|| {
-        let levels: Vec<f32> =
-            errors.iter().map(|e| e.map_or(0.0, |e| (e / (2.0 * tolerance.pixel)).clamp(0.0, 1.0))).collect();
-        heat(student.width, student.height, &levels)
-    });
     let scores = Scores { unit, mean_error, p95_error, max_error, differing_fraction, judged_pixels: n, passed };
-    Comparison { scores, heat_map, errors }
+    let full_heat = if output == Output::Final { 1.0 } else { 2.0 * tolerance.pixel };
+    Comparison { scores, errors, width: student.width, height: student.height, full_heat }
 }
 
 /// Per channel, the smallest and largest value the references give a pixel.
@@ -218,7 +230,7 @@ fn rgb8(image: &image::RgbaImage) -> flip_rs::RgbImage<u8> {
 
 /// FLIP of the student's picture against the envelope's picture nearest to it: per channel,
 /// the student's value clamped to the references' range, then one rounding step forgiven.
-fn flip_errors(references: &[&FloatImage], student: &FloatImage) -> (Vec<f32>, image::RgbImage) {
+fn flip_errors(references: &[&FloatImage], student: &FloatImage) -> Vec<f32> {
     let refs: Vec<image::RgbaImage> = references.iter().map(|r| r.to_rgba8()).collect();
     let test = student.to_rgba8();
     let mut nearest = refs[0].clone();
@@ -231,8 +243,7 @@ fn flip_errors(references: &[&FloatImage], student: &FloatImage) -> (Vec<f32>, i
             n[c] = t[c].clamp(lo, hi);
         }
     }
-    let d = flip_pictures(&nearest, &test);
-    (d.errors, d.heat_map)
+    flip_values(&nearest, &test)
 }
 
 /// FLIP between two pictures, per pixel, with its heat map.
@@ -250,6 +261,13 @@ impl PictureDifference {
 /// FLIP between two pictures of one size, channel differences of up to `ROUNDING_STEPS`
 /// forgiven.
 pub fn flip_pictures(reference: &image::RgbaImage, test: &image::RgbaImage) -> PictureDifference {
+    let errors = flip_values(reference, test);
+    let heat_map = heat(reference.width(), reference.height(), &errors);
+    PictureDifference { errors, heat_map }
+}
+
+/// [`flip_pictures`]' values, without the heat map.
+fn flip_values(reference: &image::RgbaImage, test: &image::RgbaImage) -> Vec<f32> {
     assert_eq!(reference.dimensions(), test.dimensions(), "compared images differ in size");
     let mut snapped = test.clone();
     for (t, r) in snapped.pixels_mut().zip(reference.pixels()) {
@@ -263,15 +281,13 @@ pub fn flip_pictures(reference: &image::RgbaImage, test: &image::RgbaImage) -> P
     // answer, and the costliest part of comparing it.
     let same = snapped.pixels().zip(reference.pixels()).all(|(t, r)| t.0[..3] == r.0[..3]);
     let (width, height) = reference.dimensions();
-    let errors = if same || width == 0 || height == 0 {
+    if same || width == 0 || height == 0 {
         vec![0.0; (width * height) as usize]
     } else {
         flip_rs::ldr_flip(&rgb8(reference), &rgb8(&snapped), PIXELS_PER_DEGREE)
             .expect("FLIP takes two 8-bit pictures of one size at its default viewing distance")
             .into_pixels()
-    };
-    let heat_map = heat(width, height, &errors);
-    PictureDifference { errors, heat_map }
+    }
 }
 
 /// The mean FLIP between two pictures (see [`flip_pictures`]).
@@ -281,8 +297,10 @@ pub fn flip_mean(reference: &image::RgbaImage, test: &image::RgbaImage) -> f32 {
 
 /// The heat map's colour of a FLIP value in [0, 1], for a legend beside it.
 pub fn flip_colour(value: f32) -> [u8; 3] {
-    let [r, g, b] = flip_rs::MAGMA[(value.clamp(0.0, 1.0) * 255.0 + 0.5) as usize];
-    [r, g, b].map(|c| (c * 255.0).round() as u8)
+    /// FLIP's magma colour map in 8 bits, made once: a heat map looks up a colour per pixel.
+    static MAGMA8: std::sync::LazyLock<[[u8; 3]; 256]> =
+        std::sync::LazyLock::new(|| flip_rs::MAGMA.map(|c| c.map(|v| (v * 255.0).round() as u8)));
+    MAGMA8[(value.clamp(0.0, 1.0) * 255.0 + 0.5) as usize]
 }
 
 /// Values in [0, 1] through FLIP's magma colour map, as FLIP's own tool shows its error maps.
@@ -494,8 +512,8 @@ pub fn degenerate(output: Output, image: &FloatImage, background: Background) ->
     let flat = image.pixels.iter().all(|p| (0..3).all(|c| (p[c] - first[c]).abs() <= 1.0 / 255.0));
     let specific = match output {
         Output::DepthMap => {
-            let clear = background.clear.map(|c| half::f16::from_f64(f64::from(c)).to_f32());
-            let drawn: Vec<f32> = image.pixels.iter().filter(|p| [p[0], p[1], p[2]] != clear).map(|p| p[0]).collect();
+            let drawn: Vec<f32> =
+                image.pixels.iter().filter(|p| [p[0], p[1], p[2]] != background.clear).map(|p| p[0]).collect();
             (drawn.iter().all(|&d| d >= 0.999))
                 .then_some("the light's depth map is empty: the light sees nothing between its near and far planes")
         }
@@ -538,7 +556,9 @@ mod tests {
         FloatImage { width: w, height: h, pixels }
     }
 
-    const BG: Background = Background { clear: [0.9, 0.9, 0.9] };
+    fn bg() -> Background {
+        Background::new([0.9, 0.9, 0.9])
+    }
 
     #[test]
     fn pictures_alike_to_a_rounding_step_skip_flip_with_its_own_answer() {
@@ -565,13 +585,13 @@ mod tests {
     fn identical_pictures_pass_and_inverted_fail() {
         let a = image(32, 32, |x, y| [x as f32 / 32.0, y as f32 / 32.0, 0.4, 1.0]);
         let tolerance = Output::Final.default_tolerance();
-        let same = compare(Output::Final, &[&a], &a, &tolerance, BG);
+        let same = compare(Output::Final, &[&a], &a, &tolerance, bg());
         assert!(same.scores.passed && same.scores.mean_error == 0.0);
         let inverted = image(32, 32, |x, y| {
             let p = a.pixel(x, y);
             [1.0 - p[0], 1.0 - p[1], 1.0 - p[2], 1.0]
         });
-        let c = compare(Output::Final, &[&a], &inverted, &tolerance, BG);
+        let c = compare(Output::Final, &[&a], &inverted, &tolerance, bg());
         assert!(!c.scores.passed && c.scores.differing_fraction > 0.5);
     }
 
@@ -579,8 +599,8 @@ mod tests {
     fn one_rounding_step_is_no_difference_and_two_are() {
         let step = |k: f32| image(64, 64, move |_, _| [(42.0 + k) / 255.0, 47.0 / 255.0, (69.0 + k) / 255.0, 1.0]);
         let tolerance = Output::Final.default_tolerance();
-        assert_eq!(compare(Output::Final, &[&step(0.0)], &step(1.0), &tolerance, BG).scores.mean_error, 0.0);
-        assert!(compare(Output::Final, &[&step(0.0)], &step(2.0), &tolerance, BG).scores.mean_error > 0.0);
+        assert_eq!(compare(Output::Final, &[&step(0.0)], &step(1.0), &tolerance, bg()).scores.mean_error, 0.0);
+        assert!(compare(Output::Final, &[&step(0.0)], &step(2.0), &tolerance, bg()).scores.mean_error > 0.0);
     }
 
     #[test]
@@ -590,10 +610,10 @@ mod tests {
         let hi = image(4, 1, |x, _| if x < 1 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
         // Shadowed where both ends are, lit where both are, either where they disagree.
         let between = image(4, 1, |x, _| if x == 0 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
-        let c = compare(Output::ShadowTerm, &[&lo, &hi], &between, &tolerance, BG);
+        let c = compare(Output::ShadowTerm, &[&lo, &hi], &between, &tolerance, bg());
         assert_eq!(c.scores.max_error, 0.0);
         let outside = image(4, 1, |_, _| [1.0; 4]);
-        let c = compare(Output::ShadowTerm, &[&lo, &hi], &outside, &tolerance, BG);
+        let c = compare(Output::ShadowTerm, &[&lo, &hi], &outside, &tolerance, bg());
         assert_eq!((c.scores.max_error, c.scores.differing_fraction), (1.0, 0.25));
     }
 
@@ -606,7 +626,7 @@ mod tests {
             _ => [1.0; 4],
         });
         let student = image(3, 1, |_, _| [0.0, 0.0, 0.0, 1.0]);
-        let c = compare(Output::ShadowTerm, &[&reference], &student, &Output::ShadowTerm.default_tolerance(), BG);
+        let c = compare(Output::ShadowTerm, &[&reference], &student, &Output::ShadowTerm.default_tolerance(), bg());
         assert_eq!(c.scores.judged_pixels, 1);
         assert_eq!(c.errors[..2], [None, None]);
     }
@@ -616,11 +636,11 @@ mod tests {
         let reference = image(2, 1, |_, _| [0.0, 0.0, 1.0, 1.0]);
         let a = 1f32.to_radians();
         let student = image(2, 1, |x, _| if x == 0 { [a.sin(), 0.0, a.cos(), 1.0] } else { [0.0, 0.0, -1.0, 1.0] });
-        let c = compare(Output::Direction, &[&reference], &student, &Output::Direction.default_tolerance(), BG);
+        let c = compare(Output::Direction, &[&reference], &student, &Output::Direction.default_tolerance(), bg());
         assert!((c.errors[0].unwrap() - 1.0).abs() < 1e-3, "{:?}", c.errors);
         assert!((c.errors[1].unwrap() - 180.0).abs() < 1e-3);
         let nan = image(2, 1, |_, _| [f32::NAN, 0.0, 0.0, 1.0]);
-        let c = compare(Output::Direction, &[&reference], &nan, &Output::Direction.default_tolerance(), BG);
+        let c = compare(Output::Direction, &[&reference], &nan, &Output::Direction.default_tolerance(), bg());
         assert_eq!(c.scores.max_error, 180.0);
     }
 
@@ -641,7 +661,7 @@ mod tests {
     fn shadow_regions_count_both_ways() {
         let reference = image(4, 1, |x, _| if x < 2 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
         let test = image(4, 1, |x, _| if x == 0 || x == 3 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
-        let r = ShadowRegions::new(&reference, &test, BG);
+        let r = ShadowRegions::new(&reference, &test, bg());
         assert_eq!(r.reference_shadow, 2);
         assert_eq!((r.missing_shadow, r.false_shadow), (0.5, 0.5));
         assert!(r.describe().unwrap().contains("50% of the reference's shadow pixels are lit"));
@@ -650,10 +670,10 @@ mod tests {
     #[test]
     fn degenerate_pictures_are_told_apart_from_informative_ones() {
         let lit = image(4, 1, |x, _| if x == 0 { [0.9, 0.9, 0.9, 1.0] } else { [1.0; 4] });
-        assert!(degenerate(Output::ShadowTerm, &lit, BG).unwrap().starts_with("nothing is in shadow"));
+        assert!(degenerate(Output::ShadowTerm, &lit, bg()).unwrap().starts_with("nothing is in shadow"));
         let some = image(4, 1, |x, _| if x == 1 { [0.0, 0.0, 0.0, 1.0] } else { [1.0; 4] });
-        assert_eq!(degenerate(Output::ShadowTerm, &some, BG), None);
+        assert_eq!(degenerate(Output::ShadowTerm, &some, bg()), None);
         let empty_map = image(4, 1, |x, _| if x == 0 { [0.9, 0.9, 0.9, 1.0] } else { [1.0; 4] });
-        assert!(degenerate(Output::DepthMap, &empty_map, BG).unwrap().contains("depth map is empty"));
+        assert!(degenerate(Output::DepthMap, &empty_map, bg()).unwrap().contains("depth map is empty"));
     }
 }
