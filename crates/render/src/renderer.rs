@@ -11,7 +11,7 @@ use crate::passes::bindings::{self, Layouts};
 use crate::passes::depth_view::DepthViewPass;
 use crate::passes::inspect as probe;
 use crate::passes::mesh_pass::MeshPass;
-use crate::passes::shadow_map::ShadowMap;
+use crate::passes::shadow_map::{ShadowMap, ShadowMapPass};
 use crate::passes::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
@@ -135,8 +135,6 @@ pub struct Renderer {
     /// The files `programs` were compiled from, when they came through
     /// [`Renderer::set_shaders`]: the same text again needs no compiling.
     loaded: Vec<Arc<SourceFile>>,
-    /// Counts shader loads, so that a shadow map drawn with old shaders is not reused.
-    generation: u64,
     /// Frame times from the GPU's timestamps, where the device has them.
     timer: Option<GpuTimer>,
     targets: Option<Targets>,
@@ -229,7 +227,6 @@ impl Renderer {
             frame: None,
             programs: None,
             loaded: Vec::new(),
-            generation: 0,
             timer: GpuTimer::new(gpu),
             targets: None,
         })
@@ -275,7 +272,6 @@ impl Renderer {
         let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples())?;
         self.programs = Some(programs);
         self.loaded.clear();
-        self.generation += 1;
         Ok(())
     }
 
@@ -330,10 +326,12 @@ impl Renderer {
                     shadow.map = ShadowMap::new(&self.gpu.device, size);
                     shadow.drawn_from = None;
                 }
-                // The map depends on the light, the casters' placement and the shaders, not on
-                // the camera: moving the camera alone reuses it.
+                // The map depends on the light, the casters' placement and the shadow pass's
+                // shaders, not on the camera or the main pass's shaders: moving the camera, or
+                // an edit to a function the shadow pass does not call, reuses it.
+                let pass = self.programs.as_ref().and_then(|p| p.shadow_map.as_ref()).map(ShadowMapPass::source);
                 let mut h = std::collections::hash_map::DefaultHasher::new();
-                std::hash::Hash::hash(&(bytemuck::bytes_of(&light), self.generation), &mut h);
+                std::hash::Hash::hash(&(bytemuck::bytes_of(&light), pass), &mut h);
                 for o in state.objects.iter().filter(|o| o.casts_shadow) {
                     std::hash::Hash::hash(&o.model.to_cols_array().map(f64::to_bits), &mut h);
                 }

@@ -87,7 +87,7 @@ fn shadows_nobody_receives_cost_no_pass_and_no_map_and_change_no_pixel() {
 }
 
 #[test]
-fn the_shadow_map_is_drawn_again_only_when_the_light_or_a_caster_moves() {
+fn the_shadow_map_is_drawn_again_only_when_the_light_a_caster_or_the_shadow_pass_changes() {
     let scene = shadow_scene();
     let mut r = renderer(scene.clone(), "solutions");
     let at = |time: f64, position: [f64; 3]| {
@@ -108,14 +108,29 @@ fn the_shadow_map_is_drawn_again_only_when_the_light_or_a_caster_moves() {
     // The same files saved again are not new shaders (nothing is compiled): reused.
     r.load_shaders(&root().join("solutions")).unwrap();
     assert!(!drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
-    // Changed text is: drawn again.
+    // Changed text the shadow pass does not read (the main pass's file): reused, and the
+    // picture is a fresh renderer's with those shaders...
     let set = r.lab().load(&root().join("solutions")).unwrap();
-    let files = set
-        .files()
-        .iter()
-        .map(|f| SourceFile::from_bytes(&f.path, format!("{}\n// saved again\n", f.text).into_bytes()).unwrap())
-        .collect();
-    r.set_shaders(&ShaderSet::from_files(&set.root, &set.lab, files)).unwrap();
+    let edited = |name: &str| {
+        let files = set
+            .files()
+            .iter()
+            .map(|f| {
+                let text =
+                    if f.path.ends_with(name) { format!("{}\n// saved again\n", f.text) } else { f.text.clone() };
+                SourceFile::from_bytes(&f.path, text.into_bytes()).unwrap()
+            })
+            .collect();
+        ShaderSet::from_files(&set.root, &set.lab, files)
+    };
+    r.set_shaders(&edited("shadow.wgsl")).unwrap();
+    let kept = r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap();
+    assert!(!drew(&kept));
+    let mut fresh = renderer(scene.clone(), "solutions");
+    fresh.set_shaders(&edited("shadow.wgsl")).unwrap();
+    assert_eq!(kept.image.pixels, fresh.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap().image.pixels);
+    // ...while changed text in the shadow pass's own file is drawn again.
+    r.set_shaders(&edited("light.wgsl")).unwrap();
     assert!(drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
 }
 

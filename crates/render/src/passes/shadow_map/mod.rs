@@ -66,6 +66,10 @@ impl ShadowMap {
 
 pub struct ShadowMapPass {
     pipeline: wgpu::RenderPipeline,
+    /// A hash of the module's text: what the map drawn with this pass depends on besides the
+    /// light and the casters. Edits elsewhere (most of a lab's tasks) leave it, and the map
+    /// already drawn, as they were.
+    source: u64,
 }
 
 impl ShadowMapPass {
@@ -101,9 +105,19 @@ impl ShadowMapPass {
             })
         });
         match error {
-            None => Ok(Self { pipeline }),
+            None => {
+                use std::hash::{Hash, Hasher};
+                let mut h = std::collections::hash_map::DefaultHasher::new();
+                checked.composed.source.hash(&mut h);
+                Ok(Self { pipeline, source: h.finish() })
+            }
             Some(e) => Err(checked.pipeline_error(&e, "vs_depth")),
         }
+    }
+
+    /// What, besides the light and the casters, the maps this pass draws depend on.
+    pub fn source(&self) -> u64 {
+        self.source
     }
 
     /// Clears `map` to the far plane and draws the casters into it.
