@@ -99,7 +99,10 @@ fn find(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
 
 /// The `setup.sh` Gradescope runs once when it builds the image (Ubuntu): Mesa's lavapipe, a
 /// Rust toolchain, the grader built from the checkout in the zip, and the reference's renders
-/// made once on this image's adapter, so that each submission renders only its own.
+/// made once on this image's adapter, so that each submission renders only its own. Grading
+/// the handout there too, which fails every task, makes the known mistakes' renders that a
+/// hint is looked for among (each container starts from the image, so renders made while
+/// grading an upload are not there for the next).
 const SETUP: &str = r#"#!/usr/bin/env bash
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
@@ -112,6 +115,7 @@ cd /autograder/source/shadelab
 cargo build --release -p shadelab-grade
 install -m 755 target/release/shadelab-grade /usr/local/bin/shadelab-grade
 shadelab-grade --root . --cache /autograder/source/cache solutions > /autograder/source/reference.log || true
+shadelab-grade --root . --cache /autograder/source/cache shaders > /autograder/source/handout.log || true
 "#;
 
 /// The `run_autograder` Gradescope runs per submission. `SHADELAB_AUTOGRADER` and
