@@ -326,9 +326,9 @@ impl Renderer {
                     shadow.map = ShadowMap::new(&self.gpu.device, size);
                     shadow.drawn_from = None;
                 }
-                // The map depends on the light, the casters' placement and the shadow pass's
-                // shaders, not on the camera or the main pass's shaders: moving the camera, or
-                // an edit to a function the shadow pass does not call, reuses it.
+                // The map depends on the light, the casters' placement and the text of the
+                // shadow pass's module, not on the camera or the main pass's shaders: moving
+                // the camera, or an edit to a file that module does not include, reuses it.
                 let pass = self.programs.as_ref().and_then(|p| p.shadow_map.as_ref()).map(ShadowMapPass::source);
                 let mut h = std::collections::hash_map::DefaultHasher::new();
                 std::hash::Hash::hash(&(bytemuck::bytes_of(&light), pass), &mut h);
