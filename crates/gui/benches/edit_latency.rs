@@ -11,7 +11,7 @@
 
 use shadelab::watcher;
 use shadelab::worker::{Command, Event, Job, Worker};
-use shadelab_render::Shown;
+use shadelab_render::{CompareMode, Shown};
 use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -40,9 +40,9 @@ fn main() {
         }
     }
     println!("\ncamera moving (the next frame asked for as each arrives, as the workbench does while dragging):");
-    for size in [[480, 360], [800, 600]] {
-        for shown in [Shown::Both, Shown::Student] {
-            drag(&root, size, shown);
+    for viewport in [[480, 360], [800, 600]] {
+        for mode in CompareMode::ALL {
+            drag(&root, viewport, mode);
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -150,15 +150,19 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
     );
 }
 
-/// Frames per second through the worker while the camera moves, 4x MSAA: the pictures a
-/// compare mode shows rendered each frame (both: side by side, wipe and difference; the
-/// student's: "yours"), the rest of the pair and the difference left while frames follow.
-fn drag(root: &Path, size: [u32; 2], shown: Shown) {
+/// Frames per second through the worker while the camera moves, 4x MSAA, in a compare mode
+/// as the workbench asks for it in a `viewport` of that size: side by side two pictures of
+/// half its width, the wipe (its line in the middle) the part of each on screen, the others
+/// whole pictures, the student's alone, the reference's alone or both (the difference: its
+/// heat map follows once the camera rests). The rest of the pair and the difference are left
+/// while frames follow.
+fn drag(root: &Path, viewport: [u32; 2], mode: CompareMode) {
     const FRAMES: u64 = 60;
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
     let worker = Worker::spawn(root.to_owned(), || {});
     worker.send(Command::Load(root.join("solutions")));
+    let size = [viewport[0] / mode.pictures_across(), viewport[1]];
     let job = |id: u64| {
         let mut request = RenderRequest::new(&scene, size[0], size[1], 2.0);
         let mut camera = scene.camera.clone();
@@ -166,7 +170,7 @@ fn drag(root: &Path, size: [u32; 2], shown: Shown) {
         let [x, y, z] = camera.position;
         camera.position = [x * angle.cos() - z * angle.sin(), y, x * angle.sin() + z * angle.cos()];
         request.camera = Some(camera);
-        Job { id, scene_path: scene_path.clone(), request, shown }
+        Job { id, scene_path: scene_path.clone(), request, shown: mode.shown(0.5, size[0]) }
     };
     let frame = |id: u64| {
         worker.send(Command::Render(job(id)));
@@ -187,9 +191,9 @@ fn drag(root: &Path, size: [u32; 2], shown: Shown) {
     let seconds = started.elapsed().as_secs_f64();
     println!(
         "  {}x{}, 4x MSAA, {:<13} {:.1} frames per second ({:.1} ms a frame)",
-        size[0],
-        size[1],
-        format!("{shown:?}:"),
+        viewport[0],
+        viewport[1],
+        format!("{}:", mode.label()),
         FRAMES as f64 / seconds,
         seconds * 1e3 / FRAMES as f64
     );

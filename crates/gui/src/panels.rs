@@ -262,7 +262,7 @@ impl Workbench {
     fn viewport(&mut self, ui: &mut egui::Ui) {
         let available = ui.available_size();
         let ppp = ui.ctx().pixels_per_point();
-        let halves = if self.compare == CompareMode::SideBySide { 2.0 } else { 1.0 };
+        let halves = self.compare.pictures_across() as f32;
         let wanted = [
             ((available.x / halves * ppp) as u32).clamp(16, MAX_RENDER_SIZE[0]),
             ((available.y * ppp) as u32).clamp(16, MAX_RENDER_SIZE[1]),

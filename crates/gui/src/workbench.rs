@@ -212,16 +212,16 @@ impl Workbench {
         self.last_frame.as_ref().map(|f| f.job)
     }
 
-    /// The student's picture of the last frame (none while the camera moves in the
-    /// reference's view).
+    /// The student's picture of the last frame, whole (none while the camera moves in the
+    /// reference's view or the wipe).
     pub fn student_image(&self) -> Option<&image::RgbaImage> {
-        self.last_frame.as_ref().and_then(|f| f.student.as_ref())
+        self.last_frame.as_ref().filter(|f| f.parts.is_none()).and_then(|f| f.student.as_ref())
     }
 
-    /// The reference's picture of the last frame (none while the camera moves in the
-    /// student's view).
+    /// The reference's picture of the last frame, whole (none while the camera moves in the
+    /// student's view or the wipe).
     pub fn reference_image(&self) -> Option<&image::RgbaImage> {
-        self.last_frame.as_ref().and_then(|f| f.reference.as_ref())
+        self.last_frame.as_ref().filter(|f| f.parts.is_none()).and_then(|f| f.reference.as_ref())
     }
 
     pub fn compare(&self) -> CompareMode {
@@ -231,7 +231,7 @@ impl Workbench {
     /// Shows `mode`; renders again when the last frame lacks a picture it shows.
     pub fn set_compare(&mut self, mode: CompareMode) {
         self.compare = mode;
-        let shown = mode.shown();
+        let shown = mode.shown(self.wipe, self.render_size[0]);
         let lacking = (shown.student() && self.student_image().is_none())
             || (shown.reference() && self.reference_image().is_none());
         self.dirty |= lacking;
@@ -350,7 +350,8 @@ impl Workbench {
 
     /// The current settings as job `self.job_id`.
     fn job(&self) -> Job {
-        Job { id: self.job_id, scene_path: self.scene_path(), request: self.request(), shown: self.compare.shown() }
+        let shown = self.compare.shown(self.wipe, self.render_size[0]);
+        Job { id: self.job_id, scene_path: self.scene_path(), request: self.request(), shown }
     }
 
     pub(crate) fn request_frame(&mut self) {
@@ -454,9 +455,23 @@ impl Workbench {
                         ["student", "reference", "diff"]
                             .map(|name| ctx.load_texture(name, blank.clone(), TextureOptions::LINEAR))
                     });
-                    for (texture, picture) in textures.iter_mut().zip([student, reference]) {
-                        if let Some(picture) = picture {
-                            texture.set(picture, TextureOptions::LINEAR);
+                    let columns = images.parts.map_or([None; 2], |columns| columns.map(Some));
+                    let whole = [self.render_size[0] as usize, self.render_size[1] as usize];
+                    for ((texture, picture), column) in textures.iter_mut().zip([student, reference]).zip(columns) {
+                        match (picture, column) {
+                            (Some(picture), None) => texture.set(picture, TextureOptions::LINEAR),
+                            // A part goes where it lies in the whole picture, which the whole
+                            // pair replaces once the camera rests.
+                            (Some(picture), Some(column)) => {
+                                if texture.size() != whole {
+                                    let blank = egui::ColorImage::filled(whole, egui::Color32::BLACK);
+                                    texture.set(blank, TextureOptions::LINEAR);
+                                }
+                                if column as usize + picture.size[0] <= whole[0] && picture.size[1] == whole[1] {
+                                    texture.set_partial([column as usize, 0], picture, TextureOptions::LINEAR);
+                                }
+                            }
+                            (None, _) => {}
                         }
                     }
                     self.last_frame = Some(*images);

@@ -13,7 +13,7 @@ use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Gpu, Lab, RenderError, RenderRequest, Renderer, Renderers, Scene, Shown};
+use shadelab_render::{Crop, Gpu, Lab, RenderError, RenderRequest, Renderer, Renderers, Scene, Shown};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
@@ -67,6 +67,17 @@ pub struct Images {
     pub student: Option<image::RgbaImage>,
     pub reference: Option<image::RgbaImage>,
     pub student_time: Duration,
+    /// Set when the pictures are only the parts on screen (a wipe's, see [`Shown::parts`]):
+    /// the column of the whole picture at which each begins, the student's and the
+    /// reference's. The whole pair follows once the camera rests.
+    pub parts: Option<[u32; 2]>,
+}
+
+impl Images {
+    /// Both pictures, whole.
+    pub fn pair(&self) -> Option<(&image::RgbaImage, &image::RgbaImage)> {
+        self.student.as_ref().zip(self.reference.as_ref()).filter(|_| self.parts.is_none())
+    }
 }
 
 /// How a job's student picture differs from the reference's. Sent after the whole pair; the
@@ -360,56 +371,71 @@ impl State {
         Ok(renderer)
     }
 
-    /// The reference's picture for `job`: the last one when it was of the same scene and request.
-    fn reference_picture(&mut self, job: &Job) -> Result<image::RgbaImage, String> {
-        if let Some((scene, request, picture)) = &self.reference_picture
-            && *scene == job.scene_path
-            && *request == job.request
+    /// The reference's picture for `request` of `scene`: the last one when it was of the same
+    /// scene and request.
+    fn reference_picture(&mut self, scene: &Path, request: &RenderRequest) -> Result<image::RgbaImage, String> {
+        if let Some((last_scene, last_request, picture)) = &self.reference_picture
+            && last_scene == scene
+            && last_request == request
         {
             return Ok(picture.clone());
         }
-        let reference = self.renderer(&job.scene_path, Role::Reference)?;
-        let picture = reference.render(&job.request).map_err(|e| e.to_string())?.image.to_rgba8();
-        self.reference_picture = Some((job.scene_path.clone(), job.request.clone(), picture.clone()));
+        let reference = self.renderer(scene, Role::Reference)?;
+        let (picture, _) = reference.render_rgba8(request).map_err(|e| e.to_string())?;
+        self.reference_picture = Some((scene.to_owned(), request.clone(), picture.clone()));
         Ok(picture)
     }
 
-    /// The pictures of `job` that `which` names.
+    /// The pictures of `job` that `which` names, or their parts on screen.
     fn render(&mut self, job: &Job, which: Shown) -> Result<Images, String> {
-        let reference = if which.reference() { Some(self.reference_picture(job)?) } else { None };
-        let (student, student_time) = if which.student() {
-            let (picture, time) = self.student_picture(job)?;
-            (Some(picture), time)
-        } else {
-            (None, Duration::ZERO)
+        let (width, height) = (job.request.width, job.request.height);
+        let split = matches!(which, Shown::Split { .. });
+        let part =
+            |crop: Option<Crop>| crop.map(|crop| RenderRequest { crop: split.then_some(crop), ..job.request.clone() });
+        let [student_part, reference_part] = which.parts(width, height).map(part);
+        let reference = reference_part.as_ref().map(|r| self.reference_picture(&job.scene_path, r)).transpose()?;
+        let (student, student_time) = match &student_part {
+            Some(request) => {
+                let (picture, time) = self.student_picture(&job.scene_path, request)?;
+                (Some(picture), time)
+            }
+            None => (None, Duration::ZERO),
         };
-        Ok(Images { job: job.id, student, reference, student_time })
+        let column = |r: &Option<RenderRequest>| r.as_ref().and_then(|r| r.crop).map_or(0, |c| c.x);
+        let parts = split.then(|| [column(&student_part), column(&reference_part)]);
+        Ok(Images { job: job.id, student, reference, student_time, parts })
     }
 
-    /// Renders what `shown` lacks of the pair, sends the pair when it was not whole, then
-    /// the pair's difference.
+    /// Renders what `shown` lacks of the whole pair, sends the pair when it was not whole,
+    /// then the pair's difference.
     fn finish_pair(&mut self, job: &Job, shown: Images, send: &dyn Fn(Event)) {
-        let pair = match (shown.student, shown.reference) {
-            (Some(student), Some(reference)) => Some((student, reference)),
-            (student, reference) => {
-                let missing = if student.is_none() { Shown::Student } else { Shown::Reference };
-                match self.on_device(Activity::Rendering, send, |s| s.render(job, missing)) {
-                    Ok(rest) => {
-                        let pair = Images {
-                            job: job.id,
-                            student: student.or(rest.student),
-                            reference: reference.or(rest.reference),
-                            student_time: shown.student_time.max(rest.student_time),
-                        };
-                        send(Event::Frame(Box::new(pair.clone())));
-                        pair.student.zip(pair.reference)
-                    }
-                    Err(e) => {
-                        send(Event::Failed(e));
-                        None
-                    }
+        let missing = match (&shown.student, &shown.reference, shown.parts) {
+            (_, _, Some(_)) => Some(Shown::Both),
+            (Some(_), Some(_), None) => None,
+            (None, _, None) => Some(Shown::Student),
+            (Some(_), None, None) => Some(Shown::Reference),
+        };
+        let pair = match missing {
+            None => shown.student.zip(shown.reference),
+            Some(missing) => match self.on_device(Activity::Rendering, send, |s| s.render(job, missing)) {
+                Ok(rest) => {
+                    // Parts are replaced; a whole picture already sent is kept.
+                    let kept = |picture: Option<image::RgbaImage>| picture.filter(|_| shown.parts.is_none());
+                    let pair = Images {
+                        job: job.id,
+                        student: kept(shown.student).or(rest.student),
+                        reference: kept(shown.reference).or(rest.reference),
+                        student_time: shown.student_time.max(rest.student_time),
+                        parts: None,
+                    };
+                    send(Event::Frame(Box::new(pair.clone())));
+                    pair.student.zip(pair.reference)
                 }
-            }
+                Err(e) => {
+                    send(Event::Failed(e));
+                    None
+                }
+            },
         };
         if let Some((student, reference)) = pair {
             let difference = shadelab_grade::metric::flip_pictures(&reference, &student);
@@ -421,12 +447,16 @@ impl State {
         }
     }
 
-    /// The student's picture for `job` and its render time; a neutral grey of the job's size
+    /// The student's picture for `request` of `scene` and its render time; a neutral grey of its size
     /// while no good shaders have loaded, so the compare views still line up.
-    fn student_picture(&mut self, job: &Job) -> Result<(image::RgbaImage, Duration), String> {
-        let student = self.renderer(&job.scene_path, Role::Student)?;
-        match student.render(&job.request) {
-            Ok(frame) => Ok((frame.image.to_rgba8(), frame.timings.render)),
+    fn student_picture(
+        &mut self,
+        scene: &Path,
+        request: &RenderRequest,
+    ) -> Result<(image::RgbaImage, Duration), String> {
+        let student = self.renderer(scene, Role::Student)?;
+        match student.render_rgba8(request) {
+            Ok(picture) => Ok(picture),
             // The device is gone: `on_device` replaces it and renders again.
             Err(e) if self.renderers.gpu().lost().is_some() => Err(e.to_string()),
             Err(e) => {
@@ -436,7 +466,8 @@ impl State {
                     log::warn!("the student's picture did not render: {e}");
                 }
                 let grey = image::Rgba([60, 60, 60, 255]);
-                Ok((image::RgbaImage::from_pixel(job.request.width, job.request.height, grey), Duration::ZERO))
+                let [width, height] = request.target_size();
+                Ok((image::RgbaImage::from_pixel(width, height, grey), Duration::ZERO))
             }
         }
     }
@@ -551,5 +582,28 @@ mod tests {
         let Event::Frame(both) = next() else { panic!("a frame") };
         assert!(both.student.is_some() && both.reference.is_some());
         assert!(matches!(next(), Event::Difference(d) if d.job == 3));
+
+        // The wipe: first the part of each picture on screen, at its place in the whole
+        // picture, then the whole pair, which the parts match (the same shaders on both sides).
+        worker.send(Command::Render(job(4, Shown::Split { at: 25 })));
+        let Event::Frame(parts) = next() else { panic!("the parts") };
+        let (student, reference) = (parts.student.clone().unwrap(), parts.reference.clone().unwrap());
+        assert_eq!(parts.parts, Some([0, 24]));
+        assert_eq!([student.dimensions(), reference.dimensions()], [(25, 48), (40, 48)]);
+        assert!(parts.pair().is_none(), "parts are not a pair to compare");
+        let Event::Frame(pair) = next() else { panic!("then the whole pair") };
+        let (whole, _) = pair.pair().expect("whole pictures");
+        let visibly_different = |part: &image::RgbaImage, column: u32| {
+            part.enumerate_pixels()
+                .filter(|(x, y, p)| {
+                    let q = whole.get_pixel(column + x, *y);
+                    p.0.iter().zip(q.0).any(|(a, b)| a.abs_diff(b) > 1)
+                })
+                .count()
+        };
+        // As the renderer's own test of a crop allows: at most 1 pixel in 200 at an edge.
+        assert!(visibly_different(&student, 0) <= 25 * 48 / 200, "the student's part is its whole's left");
+        assert!(visibly_different(&reference, 24) <= 40 * 48 / 200, "the reference's part is its whole's right");
+        assert!(matches!(next(), Event::Difference(d) if d.job == 4));
     }
 }

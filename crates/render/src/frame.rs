@@ -28,7 +28,7 @@ impl FloatImage {
         let bytes = self
             .pixels
             .iter()
-            .flat_map(|p| if p.iter().any(|c| c.is_nan()) { [255, 0, 255, 255] } else { p.map(unorm8) })
+            .flat_map(|p| if p.iter().any(|c| c.is_nan()) { [255, 0, 255, 255] } else { p.map(crate::encode::unorm8) })
             .collect();
         image::RgbaImage::from_raw(self.width, self.height, bytes).expect("four bytes per pixel")
     }
@@ -36,17 +36,6 @@ impl FloatImage {
     pub fn save_png(&self, path: &Path) -> Result<(), image::ImageError> {
         self.to_rgba8().save(path)
     }
-}
-
-/// `c` clamped to [0, 1] as an 8-bit value, rounded half away from zero: `(c * 255).round()`
-/// without a call into the C library's `roundf` (x86-64 has no rounding instruction in its
-/// baseline), which was the costliest step of turning a grader's render into a picture.
-fn unorm8(c: f32) -> u8 {
-    let x = c.clamp(0.0, 1.0) * 255.0;
-    let whole = x as u8;
-    // `x - whole` is exact: `whole` is `x` truncated, and for x >= 1 the two are within a
-    // factor of two of each other (Sterbenz), so a midpoint is seen as one.
-    whole + u8::from(x - f32::from(whole) >= 0.5)
 }
 
 /// A depth texture read back: `size` x `size` values in [0, 1], top row first.
@@ -90,35 +79,4 @@ pub struct Frame {
     /// The camera's depth buffer ([0, 1], row-major), when the request asked for it.
     pub depth: Option<Vec<f32>>,
     pub timings: Timings,
-}
-
-#[cfg(test)]
-mod tests {
-    use super::unorm8;
-
-    fn rounded(c: f32) -> u8 {
-        (c.clamp(0.0, 1.0) * 255.0).round() as u8
-    }
-
-    #[test]
-    fn eight_bit_values_round_as_f32_round_does() {
-        // Every float near each rounding midpoint k + 1/2 (the values where a shortcut such
-        // as `+ 0.5` then truncation goes wrong), and a spread of the others.
-        for k in 0..255u32 {
-            let mid = (k as f32 + 0.5) / 255.0;
-            let mut c = f32::from_bits(mid.to_bits() - 64);
-            for _ in 0..128 {
-                assert_eq!(unorm8(c), rounded(c), "{c:e} (bits {:#x})", c.to_bits());
-                c = f32::from_bits(c.to_bits() + 1);
-            }
-        }
-        let ends = (-1.0f32).to_bits();
-        for bits in (0..1.5f32.to_bits()).step_by(9973).chain((0x8000_0000..ends).step_by(99991)) {
-            let c = f32::from_bits(bits);
-            assert_eq!(unorm8(c), rounded(c), "{c:e}");
-        }
-        for c in [f32::INFINITY, f32::NEG_INFINITY, 0.0, -0.0, 1.0, 2.0] {
-            assert_eq!(unorm8(c), rounded(c), "{c:e}");
-        }
-    }
 }

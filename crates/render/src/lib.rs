@@ -10,6 +10,7 @@
 
 pub mod assets;
 mod compare;
+mod encode;
 mod frame;
 mod gpu;
 pub mod inspect;
@@ -36,7 +37,7 @@ pub use gpu::{AdapterSummary, Gpu, GpuError};
 pub use labs::{CheckedLab, Control, Draw, Lab, LabSpec, LabView, SHADOW_TERM_DONT_CARE, TextureKind, UnknownLab};
 pub use renderer::{PendingReading, RenderError, Renderer};
 pub use renderers::Renderers;
-pub use request::RenderRequest;
+pub use request::{Crop, RenderRequest};
 pub use scene::{Msaa, Scene};
 pub use switches::Switches;
 pub use view::View;

@@ -151,7 +151,7 @@ impl Plan {
             Some(Draw::Fragment(_)) | None => Pass::Main { objects: scene.objects.len() },
         });
 
-        let (width, height, samples) = (request.width, request.height, request.msaa.samples());
+        let ([width, height], samples) = (request.target_size(), request.msaa.samples());
         let target = |name, format, samples| Texture { name, format, width, height, layers: 1, levels: 1, samples };
         textures.push(target("colour", crate::passes::COLOR_FORMAT, 1));
         if samples > 1 {

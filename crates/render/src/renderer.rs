@@ -26,6 +26,7 @@ use crate::view::View;
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
+use std::time::Duration;
 use web_time::Instant;
 
 #[derive(Debug, thiserror::Error)]
@@ -65,6 +66,8 @@ pub enum RenderError {
     Readback(#[from] target::ReadbackError),
     #[error(transparent)]
     Inspector(#[from] InspectorError),
+    #[error("the crop {crop:?} of the {width}x{height} picture is empty, reaches outside it or starts at an odd pixel")]
+    Crop { crop: crate::request::Crop, width: u32, height: u32 },
     #[error("pixel ({}, {}) is outside the {width}x{height} picture", .pixel[0], .pixel[1])]
     PixelOutside { pixel: [u32; 2], width: u32, height: u32 },
 }
@@ -297,12 +300,19 @@ impl Renderer {
         if !(1..=max).contains(&width) || !(1..=max).contains(&height) {
             return Err(RenderError::Viewport { width, height, max });
         }
+        if let Some(crop) = request.crop.filter(|c| !c.fits(width, height)) {
+            return Err(RenderError::Crop { crop, width, height });
+        }
         let sampling = self.sampling(request);
         sampling.validate()?;
         let samples = request.msaa.samples();
         let camera = request.camera.as_ref().unwrap_or(&self.scene.camera);
         camera.validate()?;
-        let state = FrameState::with_camera(&self.scene, camera, request.time, f64::from(width) / f64::from(height))?;
+        let mut state =
+            FrameState::with_camera(&self.scene, camera, request.time, f64::from(width) / f64::from(height))?;
+        if let Some(crop) = request.crop {
+            state.projection = crop.clip_transform(width, height) * state.projection;
+        }
         let plan = self.plan(request);
 
         let queue = &self.gpu.queue;
@@ -346,6 +356,7 @@ impl Renderer {
         }
         self.prepare_frame_bind_group(FrameKey { sampling, mip_debug: request.mip_debug, shadow_map_size })?;
 
+        let [width, height] = request.target_size();
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height, t.samples) != (width, height, samples)) {
             self.targets = Some(Targets::new(&self.gpu.device, width, height, samples));
         }
@@ -370,9 +381,23 @@ impl Renderer {
         Ok(PendingImage::new(&self.gpu, &picture))
     }
 
+    /// [`Renderer::render`]'s picture in 8 bits for display, and its render time: the bytes
+    /// `render(request)?.image.to_rgba8()` gives, made straight from the GPU's half floats
+    /// (the workbench's view, where a frame's conversion to f32 and back cost as much as a
+    /// fifth of it).
+    pub fn render_rgba8(&mut self, request: &RenderRequest) -> Result<(image::RgbaImage, Duration), RenderError> {
+        let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
+        let started = Instant::now();
+        self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
+        self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
+        let render = started.elapsed();
+        let targets = self.targets.as_ref().expect("targets were just created");
+        Ok((target::read_rgba16f_as_rgba8(&self.gpu, &targets.color)?, render))
+    }
+
     pub fn render(&mut self, request: &RenderRequest) -> Result<Frame, RenderError> {
         let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
-        let (width, height) = (request.width, request.height);
+        let [width, height] = request.target_size();
         let started = Instant::now();
         let passes = self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
         self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
@@ -406,6 +431,7 @@ impl Renderer {
     /// What the lab's task functions compute at `pixel` of `request`'s picture: the scene drawn
     /// at that pixel alone with the lab's inspector module, which calls the loaded shaders'
     /// functions on the fragment the picture shows there.
+    /// `pixel` counts in the picture made: a cropped request's part.
     pub fn inspect(&mut self, request: &RenderRequest, pixel: [u32; 2]) -> Result<Reading, RenderError> {
         let PendingReading { readback, lab, pixel } = self.inspect_later(request, pixel)?;
         let bytes = readback.bytes(Some(&self.gpu))?;
@@ -415,7 +441,7 @@ impl Renderer {
     /// [`Renderer::inspect`] without waiting: the reading comes once
     /// [`PendingReading::is_ready`] says so (the page's inspector, in a browser's event loop).
     pub fn inspect_later(&mut self, request: &RenderRequest, pixel: [u32; 2]) -> Result<PendingReading, RenderError> {
-        let (width, height) = (request.width, request.height);
+        let [width, height] = request.target_size();
         if pixel[0] >= width || pixel[1] >= height {
             return Err(RenderError::PixelOutside { pixel, width, height });
         }
@@ -563,8 +589,9 @@ impl Renderer {
                 (None, None) => return Err(RenderError::Unbound { lab, resource: Resource::ShadowMap }),
                 (None, Some(shadow)) => {
                     let (near, far) = self.scene.shadow().map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
-                    let aspect = targets.width as f32 / targets.height as f32;
-                    let params = DepthViewUniform { near, far, aspect, _pad: 0.0 };
+                    let size = [request.width as f32, request.height as f32];
+                    let origin = request.crop.map_or([0.0; 2], |c| [c.x as f32, c.y as f32]);
+                    let params = DepthViewUniform { near, far, aspect: size[0] / size[1], _pad: 0.0, origin, size };
                     if self.depth_view.is_none() {
                         self.depth_view = Some(DepthViewPass::new(&self.gpu).map_err(RenderError::Shaders)?);
                     }

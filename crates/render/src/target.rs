@@ -320,6 +320,16 @@ pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<[f32; 4]>,
     Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8).rgba16f(Some(gpu))
 }
 
+/// 8-bit RGBA from an `Rgba16Float` texture, waiting for it: for display, the bytes
+/// [`crate::FloatImage::to_rgba8`] gives of [`read_rgba16f`]'s picture.
+pub fn read_rgba16f_as_rgba8(gpu: &Gpu, texture: &wgpu::Texture) -> Result<image::RgbaImage, ReadbackError> {
+    let (width, height) = (texture.width(), texture.height());
+    let mut bytes = Vec::with_capacity(width as usize * height as usize * 4);
+    Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8)
+        .wait(gpu, |_, row| crate::encode::rgba16f_to_rgba8(row, &mut bytes))?;
+    Ok(image::RgbaImage::from_raw(width, height, bytes).expect("four bytes per pixel"))
+}
+
 /// Depth values from a `Depth32Float` texture.
 pub fn read_depth32(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<f32>, ReadbackError> {
     let bytes = read_texture(gpu, texture, Subresource::default(), wgpu::TextureAspect::DepthOnly, 4)?;

@@ -8,7 +8,7 @@ mod common;
 
 use common::{gpu, renderer, root};
 use shadelab_render::scene::Sampling;
-use shadelab_render::{Control, Lab, Msaa, RenderRequest, Scene};
+use shadelab_render::{Control, Crop, Lab, Msaa, RenderError, RenderRequest, Scene};
 
 /// FNV-1a over the bits of every channel: stable across toolchains and machines.
 fn hash(pixels: &[[f32; 4]]) -> u64 {
@@ -77,4 +77,39 @@ fn the_reference_renders_the_golden_pixels() {
         changed.join("\n")
     );
     assert_eq!(golden.lines().count(), text.lines().count(), "the golden file lists other pictures");
+}
+
+/// A cropped request draws the part of the whole picture it names: every lab, view and switch,
+/// a part off every edge. Moving the projection to the part's pixels changes vertex positions
+/// by rounding alone, so a pixel may differ visibly (by more than one step of an 8-bit
+/// display) only where an edge runs through it, at most 1 in 200; and in the star field under
+/// 16x anisotropic filtering, whose footprint follows the derivatives' last bits, 1 in 20.
+#[test]
+fn a_cropped_picture_is_the_part_of_the_whole_it_names() {
+    let crop = Crop { x: 38, y: 20, width: 91, height: 71 };
+    let area = (crop.width * crop.height) as usize;
+    for &lab in Lab::ALL {
+        let scene = Scene::load(&root().join("tasks/scenes").join(format!("{}.json", lab.spec().scene))).unwrap();
+        let mut renderer = renderer(scene.clone(), "solutions");
+        for (name, request) in cases(lab, &scene) {
+            let whole = renderer.render(&request).unwrap().image;
+            let part = renderer.render(&RenderRequest { crop: Some(crop), ..request.clone() }).unwrap().image;
+            assert_eq!([part.width, part.height], [crop.width, crop.height], "{lab} {name}");
+            let visible = (0..crop.height)
+                .flat_map(|y| (0..crop.width).map(move |x| (x, y)))
+                .filter(|&(x, y)| {
+                    let (a, b) = (whole.pixel(crop.x + x, crop.y + y), part.pixel(x, y));
+                    a.iter().zip(b).any(|(a, b)| (a - b).abs() > 1.0 / 255.0)
+                })
+                .count();
+            let allowed = if lab.name() == "envmap" && name == "Anisotropy" { area / 20 } else { area / 200 };
+            assert!(visible <= allowed, "{lab} {name}: {visible} of {area} pixels differ visibly from the whole's");
+        }
+        // A part must start at even pixels and lie within the picture.
+        let request = RenderRequest::new(&scene, 160, 120, 1.5);
+        for bad in [Crop { x: 1, ..crop }, Crop { y: 3, ..crop }, Crop { width: 0, ..crop }, Crop { x: 100, ..crop }] {
+            let result = renderer.render(&RenderRequest { crop: Some(bad), ..request.clone() });
+            assert!(matches!(result, Err(RenderError::Crop { .. })), "{lab} {bad:?}");
+        }
+    }
 }

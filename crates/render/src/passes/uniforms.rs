@@ -84,6 +84,10 @@ pub struct DepthViewUniform {
     pub far: f32,
     pub aspect: f32,
     pub _pad: f32,
+    /// Where the target's top-left pixel lies in the whole picture (a cropped request), and
+    /// the whole picture's size, in pixels.
+    pub origin: [f32; 2],
+    pub size: [f32; 2],
 }
 
 /// Byte size of a uniform struct, for bind group layouts and interface checks.
