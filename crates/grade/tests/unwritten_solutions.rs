@@ -152,6 +152,89 @@ fn a_camera_ray_normalised_per_vertex_passes() {
     }
 }
 
+/// The same computation through other means than the reference's: the depth compare by the
+/// comparison sampler (another texture type and sampler), PCF's taps through it too, the
+/// texture-space step as one bias matrix before the division, and the tangent frame's B by
+/// Gram-Schmidt rather than a cross product with a sign. Each passes its task.
+#[test]
+fn the_same_computation_by_other_means_passes() {
+    let inside = "if any(coords.xy < vec2<f32>(0.0)) || any(coords.xy > vec2<f32>(1.0)) || coords.z > 1.0 {
+        return 1.0;
+    }";
+    let cases = [
+        (
+            "compare-sampler",
+            "shadow/shadow.wgsl",
+            "shadow_coefficient",
+            "shadow-2.4",
+            format!(
+                "fn shadow_coefficient(coords: vec3<f32>) -> f32 {{
+    {inside}
+    return textureSampleCompareLevel(shadow_map_depth, shadow_compare, coords.xy, coords.z - shadow.bias);
+}}"
+            ),
+        ),
+        (
+            "compare-sampler-pcf",
+            "shadow/shadow.wgsl",
+            "shadow_coefficient_pcf",
+            "shadow-pcf",
+            format!(
+                "fn shadow_coefficient_pcf(coords: vec3<f32>) -> f32 {{
+    {inside}
+    let texel = 1.0 / vec2<f32>(textureDimensions(shadow_map_depth));
+    var sum = 0.0;
+    for (var dy = -1.0; dy <= 1.0; dy += 1.0) {{
+        for (var dx = -1.0; dx <= 1.0; dx += 1.0) {{
+            let uv = coords.xy + vec2<f32>(dx, dy) * texel;
+            sum += textureSampleCompareLevel(shadow_map_depth, shadow_compare, uv, coords.z - shadow.bias);
+        }}
+    }}
+    return sum / 9.0;
+}}"
+            ),
+        ),
+        (
+            "bias-matrix",
+            "shadow/shadow.wgsl",
+            "shadow_map_coords",
+            "shadow-2.3",
+            "fn shadow_map_coords(light_clip: vec4<f32>) -> vec3<f32> {
+    let to_texture = mat4x4<f32>(
+        vec4<f32>(0.5, 0.0, 0.0, 0.0),
+        vec4<f32>(0.0, -0.5, 0.0, 0.0),
+        vec4<f32>(0.0, 0.0, 1.0, 0.0),
+        vec4<f32>(0.5, 0.5, 0.0, 1.0),
+    );
+    let t = to_texture * light_clip;
+    return t.xyz / t.w;
+}"
+            .to_owned(),
+        ),
+        (
+            "gram-schmidt-b",
+            "normalmap/normalmap.wgsl",
+            "tangent_frame",
+            "normalmap-4.1",
+            "fn tangent_frame(dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>, normal: vec3<f32>) -> mat3x3<f32> {
+    let det = duv_dx.x * duv_dy.y - duv_dx.y * duv_dy.x;
+    let t = (dp_dx * duv_dy.y - dp_dy * duv_dx.y) / det;
+    let b = (dp_dy * duv_dx.x - dp_dx * duv_dy.x) / det;
+    let n = normalize(normal);
+    let t_unit = normalize(t - n * dot(n, t));
+    let b_unit = normalize(b - n * dot(n, b) - t_unit * dot(t_unit, b));
+    return mat3x3<f32>(t_unit, b_unit, n);
+}"
+            .to_owned(),
+        ),
+    ];
+    for (name, file, function, task, code) in cases {
+        let dir = submission(name, file, function, &code);
+        let report = grade(&dir, task, &[]);
+        assert!(passed(&report), "{name}: {report:#}");
+    }
+}
+
 /// Reading level 0 explicitly ignores the lab's M key; views with mipmaps on catch it.
 #[test]
 fn a_lookup_that_ignores_mipmapping_fails() {
