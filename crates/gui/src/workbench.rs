@@ -215,13 +215,13 @@ impl Workbench {
     /// The student's picture of the last frame, whole (none while the camera moves in the
     /// reference's view or the wipe).
     pub fn student_image(&self) -> Option<&image::RgbaImage> {
-        self.last_frame.as_ref().filter(|f| f.parts.is_none()).and_then(|f| f.student.as_ref())
+        self.last_frame.as_ref().and_then(Images::whole_student)
     }
 
     /// The reference's picture of the last frame, whole (none while the camera moves in the
     /// student's view or the wipe).
     pub fn reference_image(&self) -> Option<&image::RgbaImage> {
-        self.last_frame.as_ref().filter(|f| f.parts.is_none()).and_then(|f| f.reference.as_ref())
+        self.last_frame.as_ref().and_then(Images::whole_reference)
     }
 
     pub fn compare(&self) -> CompareMode {

@@ -74,9 +74,14 @@ pub struct Images {
 }
 
 impl Images {
-    /// Both pictures, whole.
-    pub fn pair(&self) -> Option<(&image::RgbaImage, &image::RgbaImage)> {
-        self.student.as_ref().zip(self.reference.as_ref()).filter(|_| self.parts.is_none())
+    /// The student's picture when it is whole, not a part.
+    pub fn whole_student(&self) -> Option<&image::RgbaImage> {
+        self.student.as_ref().filter(|_| self.parts.is_none())
+    }
+
+    /// The reference's picture when it is whole, not a part.
+    pub fn whole_reference(&self) -> Option<&image::RgbaImage> {
+        self.reference.as_ref().filter(|_| self.parts.is_none())
     }
 }
 
@@ -409,22 +414,25 @@ impl State {
     /// Renders what `shown` lacks of the whole pair, sends the pair when it was not whole,
     /// then the pair's difference.
     fn finish_pair(&mut self, job: &Job, shown: Images, send: &dyn Fn(Event)) {
-        let missing = match (&shown.student, &shown.reference, shown.parts) {
-            (_, _, Some(_)) => Some(Shown::Both),
-            (Some(_), Some(_), None) => None,
-            (None, _, None) => Some(Shown::Student),
-            (Some(_), None, None) => Some(Shown::Reference),
+        // Whole pictures already sent are kept; parts are drawn again whole.
+        let (student, reference) = match shown.parts {
+            None => (shown.student, shown.reference),
+            Some(_) => (None, None),
+        };
+        let missing = match (&student, &reference) {
+            (Some(_), Some(_)) => None,
+            (None, None) => Some(Shown::Both),
+            (None, Some(_)) => Some(Shown::Student),
+            (Some(_), None) => Some(Shown::Reference),
         };
         let pair = match missing {
-            None => shown.student.zip(shown.reference),
+            None => student.zip(reference),
             Some(missing) => match self.on_device(Activity::Rendering, send, |s| s.render(job, missing)) {
                 Ok(rest) => {
-                    // Parts are replaced; a whole picture already sent is kept.
-                    let kept = |picture: Option<image::RgbaImage>| picture.filter(|_| shown.parts.is_none());
                     let pair = Images {
                         job: job.id,
-                        student: kept(shown.student).or(rest.student),
-                        reference: kept(shown.reference).or(rest.reference),
+                        student: student.or(rest.student),
+                        reference: reference.or(rest.reference),
                         student_time: shown.student_time.max(rest.student_time),
                         parts: None,
                     };
@@ -590,9 +598,10 @@ mod tests {
         let (student, reference) = (parts.student.clone().unwrap(), parts.reference.clone().unwrap());
         assert_eq!(parts.parts, Some([0, 24]));
         assert_eq!([student.dimensions(), reference.dimensions()], [(25, 48), (40, 48)]);
-        assert!(parts.pair().is_none(), "parts are not a pair to compare");
+        assert!(parts.whole_student().is_none() && parts.whole_reference().is_none(), "parts are not whole");
         let Event::Frame(pair) = next() else { panic!("then the whole pair") };
-        let (whole, _) = pair.pair().expect("whole pictures");
+        assert!(pair.whole_reference().is_some());
+        let whole = pair.whole_student().expect("whole pictures");
         let visibly_different = |part: &image::RgbaImage, column: u32| {
             part.enumerate_pixels()
                 .filter(|(x, y, p)| {
