@@ -4,7 +4,8 @@
 //! turn), some that do not compile, and one that stalls past the time limit (20 s). Graded
 //! twice: with no reference renders cached (the first run) and with them cached on disk (every
 //! later run, or after `shadelab-grade solutions --cache`). Prints the wall time, the cost per
-//! submission and what a class of 100 takes at that rate.
+//! submission besides the stalling one and what a class of 100 (one of which stalls) takes at
+//! that rate.
 //!
 //! `cargo bench -p shadelab-grade --bench class_time`.
 
@@ -104,10 +105,15 @@ fn main() {
             .status()
             .unwrap();
         let seconds = started.elapsed().as_secs_f64();
+        // A class has one stalling submission whatever its size: it holds one of the two jobs
+        // for the time limit, about half of that in wall time, which does not grow with it.
+        let stalling = usize::from(size > 1);
+        let stall = 20.0 / 2.0 * stalling as f64;
+        let per_submission = (seconds - stall).max(0.0) / (size - stalling).max(1) as f64;
         println!(
-            "  {run}: {seconds:.1} s, {:.2} s per submission, a class of 100 in {:.1} min (exit {:?})",
-            seconds / size as f64,
-            seconds / size as f64 * 100.0 / 60.0,
+            "  {run}: {seconds:.1} s, {per_submission:.2} s per submission besides the stalling one, \
+             a class of 100 in {:.1} min (exit {:?})",
+            (per_submission * 99.0 + stall) / 60.0,
             status.code()
         );
     }
