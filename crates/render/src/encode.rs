@@ -1,8 +1,8 @@
 //! Display values in 8 bits: what a picture for the screen or a PNG file holds.
 
-/// The 8-bit RGBA picture of `Rgba16Float` texels (little-endian, four channels a pixel),
-/// the bytes [`crate::FloatImage::to_rgba8`] gives for the same texels taken to f32 first: by a table
-/// of every half float's 8-bit value, so a picture for display skips the float picture.
+/// The 8-bit RGBA picture of `Rgba16Float` texels (little-endian, four channels a pixel):
+/// the bytes [`crate::FloatImage::to_rgba8`] gives for the same texels taken to f32 first, by
+/// a table of every half float's 8-bit value, so a picture for display skips the float one.
 pub fn rgba16f_to_rgba8(texels: &[u8], out: &mut Vec<u8>) {
     /// Each half float's 8-bit value; `NAN` where it is a NaN.
     const NAN: u16 = 256;

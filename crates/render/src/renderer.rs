@@ -109,6 +109,15 @@ struct Prepared {
     redraw_shadow_map: bool,
 }
 
+/// A frame drawn and waited for: its plan and sample count, the passes that ran and how long
+/// encoding, submitting and waiting took.
+struct Drawn {
+    plan: Plan,
+    samples: u32,
+    passes: Vec<Pass>,
+    render: Duration,
+}
+
 /// Group 0 depends on the sampler settings, the debug mode and which shadow map is bound; it
 /// is rebuilt when they change.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -386,22 +395,14 @@ impl Renderer {
     /// (the workbench's view, where a frame's conversion to f32 and back cost as much as a
     /// fifth of it).
     pub fn render_rgba8(&mut self, request: &RenderRequest) -> Result<(image::RgbaImage, Duration), RenderError> {
-        let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
-        let started = Instant::now();
-        self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
-        self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
-        let render = started.elapsed();
+        let Drawn { render, .. } = self.draw_and_wait(request)?;
         let targets = self.targets.as_ref().expect("targets were just created");
         Ok((target::read_rgba16f_as_rgba8(&self.gpu, &targets.color)?, render))
     }
 
     pub fn render(&mut self, request: &RenderRequest) -> Result<Frame, RenderError> {
-        let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
+        let Drawn { plan, samples, passes, render } = self.draw_and_wait(request)?;
         let [width, height] = request.target_size();
-        let started = Instant::now();
-        let passes = self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
-        self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
-        let render = started.elapsed();
         let gpu_time = self.timer.as_ref().and_then(|t| t.read(&self.gpu));
 
         let started = Instant::now();
@@ -428,10 +429,20 @@ impl Renderer {
         })
     }
 
+    /// Draws `request` and waits for the GPU: what [`Renderer::render`] and
+    /// [`Renderer::render_rgba8`] read back from.
+    fn draw_and_wait(&mut self, request: &RenderRequest) -> Result<Drawn, RenderError> {
+        let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
+        let started = Instant::now();
+        let passes = self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
+        self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
+        Ok(Drawn { plan, samples, passes, render: started.elapsed() })
+    }
+
     /// What the lab's task functions compute at `pixel` of `request`'s picture: the scene drawn
     /// at that pixel alone with the lab's inspector module, which calls the loaded shaders'
     /// functions on the fragment the picture shows there.
-    /// `pixel` counts in the picture made: a cropped request's part.
+    /// `pixel` counts in the picture made, a cropped request's part.
     pub fn inspect(&mut self, request: &RenderRequest, pixel: [u32; 2]) -> Result<Reading, RenderError> {
         let PendingReading { readback, lab, pixel } = self.inspect_later(request, pixel)?;
         let bytes = readback.bytes(Some(&self.gpu))?;
