@@ -243,7 +243,7 @@ fn flip_errors(references: &[&FloatImage], student: &FloatImage) -> Vec<f32> {
             n[c] = t[c].clamp(lo, hi);
         }
     }
-    flip_values(&nearest, &test)
+    flip_values(&nearest, &test, 1)
 }
 
 /// FLIP between two pictures, per pixel, with its heat map.
@@ -261,33 +261,138 @@ impl PictureDifference {
 /// FLIP between two pictures of one size, channel differences of up to `ROUNDING_STEPS`
 /// forgiven.
 pub fn flip_pictures(reference: &image::RgbaImage, test: &image::RgbaImage) -> PictureDifference {
-    let errors = flip_values(reference, test);
+    flip_pictures_in_bands(reference, test, 1)
+}
+
+/// [`flip_pictures`], the part of the pictures that differs cut into up to `bands` bands of
+/// rows, each measured on a thread of its own: the same values, sooner where cores are free
+/// (the workbench's difference view; the grader already runs one submission per core).
+pub fn flip_pictures_in_bands(
+    reference: &image::RgbaImage,
+    test: &image::RgbaImage,
+    bands: usize,
+) -> PictureDifference {
+    let errors = flip_values(reference, test, bands);
     let heat_map = heat(reference.width(), reference.height(), &errors);
     PictureDifference { errors, heat_map }
 }
 
+/// How many pixels away FLIP looks from a pixel: the wider of its two filters at our viewing
+/// distance, sized as FLIP sizes them (Andersson et al. 2020): the colour filter reaches
+/// 3 sqrt(0.04 / 2 pi^2) degrees, the edge and point filters 3 x 0.5 x 0.082 degrees.
+fn flip_reach() -> u32 {
+    let ppd = PIXELS_PER_DEGREE;
+    let colour = (3.0 * (0.04 / (2.0 * std::f32::consts::PI.powi(2))).sqrt() * ppd).ceil();
+    let feature = (3.0 * 0.5 * 0.082 * ppd).ceil();
+    colour.max(feature) as u32
+}
+
+/// Rows `top..bottom` and columns `left..right` of a picture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Window {
+    left: u32,
+    top: u32,
+    right: u32,
+    bottom: u32,
+}
+
+impl Window {
+    /// The window `by` pixels wider on every side, within a `width` x `height` picture.
+    fn grown(self, by: u32, width: u32, height: u32) -> Window {
+        Window {
+            left: self.left.saturating_sub(by),
+            top: self.top.saturating_sub(by),
+            right: self.right.saturating_add(by).min(width),
+            bottom: self.bottom.saturating_add(by).min(height),
+        }
+    }
+
+    fn cut(self, picture: &image::RgbaImage) -> image::RgbaImage {
+        image::imageops::crop_imm(picture, self.left, self.top, self.right - self.left, self.bottom - self.top)
+            .to_image()
+    }
+}
+
 /// [`flip_pictures`]' values, without the heat map.
-fn flip_values(reference: &image::RgbaImage, test: &image::RgbaImage) -> Vec<f32> {
+///
+/// FLIP's value at a pixel depends on the two pictures only within [`flip_reach`] of it and
+/// is exactly 0 where they agree there, so only the window around the pixels that differ is
+/// measured: a picture `reach` beyond them on every side (clipped to the whole, where FLIP
+/// repeats the edge as it does for the whole), of which the values within `reach` of them
+/// are kept. Bands are cut the same way. The values are FLIP's of the whole pictures, bit
+/// for bit (a test checks it on renders).
+fn flip_values(reference: &image::RgbaImage, test: &image::RgbaImage, bands: usize) -> Vec<f32> {
     assert_eq!(reference.dimensions(), test.dimensions(), "compared images differ in size");
+    let (width, height) = reference.dimensions();
     let mut snapped = test.clone();
-    for (t, r) in snapped.pixels_mut().zip(reference.pixels()) {
+    let mut differing: Option<Window> = None;
+    for (x, y, t) in snapped.enumerate_pixels_mut() {
+        let r = reference.get_pixel(x, y);
         for (tc, rc) in t.0.iter_mut().zip(r.0) {
             if tc.abs_diff(rc) <= ROUNDING_STEPS {
                 *tc = rc;
             }
         }
+        if t.0[..3] != r.0[..3] {
+            let w = differing.get_or_insert(Window { left: x, top: y, right: x + 1, bottom: y + 1 });
+            *w = Window {
+                left: w.left.min(x),
+                top: w.top.min(y),
+                right: w.right.max(x + 1),
+                bottom: w.bottom.max(y + 1),
+            };
+        }
     }
+    let mut errors = vec![0.0; (width * height) as usize];
     // FLIP of a picture against itself is 0 at every pixel: the common case of a right
     // answer, and the costliest part of comparing it.
-    let same = snapped.pixels().zip(reference.pixels()).all(|(t, r)| t.0[..3] == r.0[..3]);
-    let (width, height) = reference.dimensions();
-    if same || width == 0 || height == 0 {
-        vec![0.0; (width * height) as usize]
+    let Some(differing) = differing else { return errors };
+    let reach = flip_reach();
+    let kept = differing.grown(reach, width, height);
+    let rows = kept.bottom - kept.top;
+    let bands = (bands.max(1) as u32).min(rows.div_ceil(reach.max(1))).max(1);
+    let band_rows = rows.div_ceil(bands);
+    let keeps: Vec<Window> = (0..bands)
+        .map(|band| kept.top + band * band_rows)
+        .filter(|&top| top < kept.bottom)
+        .map(|top| Window { top, bottom: (top + band_rows).min(kept.bottom), ..kept })
+        .collect();
+    let (last, others) = keeps.split_last().expect("at least one row differs");
+    let measure = |keep: Window| (keep, flip_window(reference, &snapped, keep, reach));
+    // One band is measured here: a browser's page has no threads to spawn.
+    let measured: Vec<(Window, Vec<f32>)> = if others.is_empty() {
+        vec![measure(*last)]
     } else {
-        flip_rs::ldr_flip(&rgb8(reference), &rgb8(&snapped), PIXELS_PER_DEGREE)
-            .expect("FLIP takes two 8-bit pictures of one size at its default viewing distance")
-            .into_pixels()
+        std::thread::scope(|scope| {
+            let spawned: Vec<_> = others.iter().map(|&keep| scope.spawn(move || measure(keep))).collect();
+            let mine = measure(*last);
+            spawned.into_iter().map(|h| h.join().expect("FLIP of a band of rows")).chain([mine]).collect()
+        })
+    };
+    for (keep, values) in measured {
+        let span = (keep.right - keep.left) as usize;
+        for (y, row) in (keep.top..keep.bottom).zip(values.chunks_exact(span)) {
+            let from = (y * width + keep.left) as usize;
+            errors[from..from + span].copy_from_slice(row);
+        }
     }
+    errors
+}
+
+/// FLIP's values at the pixels of `keep`, row by row, measured on the window `reach` beyond it.
+fn flip_window(reference: &image::RgbaImage, test: &image::RgbaImage, keep: Window, reach: u32) -> Vec<f32> {
+    let window = keep.grown(reach, reference.width(), reference.height());
+    let values = flip_rs::ldr_flip(&rgb8(&window.cut(reference)), &rgb8(&window.cut(test)), PIXELS_PER_DEGREE)
+        .expect("FLIP takes two 8-bit pictures of one size at its default viewing distance")
+        .into_pixels();
+    let stride = (window.right - window.left) as usize;
+    let span = (keep.right - keep.left) as usize;
+    (keep.top..keep.bottom)
+        .flat_map(|y| {
+            let from = (y - window.top) as usize * stride + (keep.left - window.left) as usize;
+            values[from..from + span].iter().copied()
+        })
+        .collect()
 }
 
 /// The mean FLIP between two pictures (see [`flip_pictures`]).
@@ -579,6 +684,43 @@ mod tests {
         // Two steps off is a difference, measured by FLIP.
         b.pixels_mut().next().unwrap().0[0] = a.pixels().next().unwrap().0[0].wrapping_add(40);
         assert!(flip_pictures(&a, &b).errors[0] > 0.0);
+    }
+
+    #[test]
+    fn flip_of_the_part_that_differs_and_of_bands_is_flip_of_the_whole() {
+        // A picture with gradients, hard edges and noise, and copies of it changed in spots:
+        // one pixel inside, one at each corner, a block on the right edge, two far apart, all.
+        let (w, h) = (97, 83);
+        let noise = |x: u32, y: u32| ((x.wrapping_mul(73_856_093) ^ y.wrapping_mul(19_349_663)) % 256) as f32 / 255.0;
+        let a = image(w, h, |x, y| {
+            let edge = if (x / 13 + y / 11) % 2 == 0 { 0.2 } else { 0.0 };
+            [x as f32 / w as f32 * 0.6 + edge, 0.3 + 0.4 * noise(x, y), y as f32 / h as f32, 1.0]
+        })
+        .to_rgba8();
+        let spots: [&[(u32, u32)]; 6] = [
+            &[(48, 40)],
+            &[(0, 0), (w - 1, 0), (0, h - 1), (w - 1, h - 1)],
+            &[(w - 1, 30), (w - 2, 31), (w - 3, 32), (w - 1, 33)],
+            &[(5, 70), (90, 8)],
+            &[(30, 0), (31, 1)],
+            &[],
+        ];
+        for (case, spots) in spots.iter().enumerate() {
+            let mut b = a.clone();
+            for p in b.pixels_mut().filter(|_| spots.is_empty()) {
+                p.0[1] = p.0[1].wrapping_add(100);
+            }
+            for &(x, y) in spots.iter() {
+                b.get_pixel_mut(x, y).0 = [250, 10, 128, 255];
+            }
+            let whole = flip_rs::ldr_flip(&rgb8(&a), &rgb8(&b), PIXELS_PER_DEGREE).unwrap().into_pixels();
+            for bands in [1, 2, 3, 7] {
+                let errors = flip_pictures_in_bands(&a, &b, bands).errors;
+                let bits = |v: &[f32]| v.iter().map(|e| e.to_bits()).collect::<Vec<_>>();
+                assert!(bits(&errors) == bits(&whole), "case {case}, {bands} bands: not FLIP's values of the whole");
+            }
+            assert!(whole.iter().any(|&e| e > 0.0), "case {case}: the change is measured");
+        }
     }
 
     #[test]

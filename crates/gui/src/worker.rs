@@ -446,7 +446,9 @@ impl State {
             },
         };
         if let Some((student, reference)) = pair {
-            let difference = shadelab_grade::metric::flip_pictures(&reference, &student);
+            // The worker waits for it with the cores otherwise idle: a band of rows on each.
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            let difference = shadelab_grade::metric::flip_pictures_in_bands(&reference, &student, cores);
             send(Event::Difference(Box::new(Difference {
                 job: job.id,
                 flip_mean: difference.mean(),
