@@ -320,7 +320,7 @@ impl Window {
 /// measured: a picture `reach` beyond them on every side (clipped to the whole, where FLIP
 /// repeats the edge as it does for the whole), of which the values within `reach` of them
 /// are kept. Bands are cut the same way. The values are FLIP's of the whole pictures, bit
-/// for bit (a test checks it on renders).
+/// for bit (a unit test checks it).
 fn flip_values(reference: &image::RgbaImage, test: &image::RgbaImage, bands: usize) -> Vec<f32> {
     assert_eq!(reference.dimensions(), test.dimensions(), "compared images differ in size");
     let (width, height) = reference.dimensions();
