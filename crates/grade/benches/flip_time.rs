@@ -1,10 +1,12 @@
 //! How long FLIP of two renders takes: the whole pictures as FLIP's own function measures
 //! them, against [`flip_pictures_in_bands`] (only the part that differs, in one band and in a
-//! band per core), for pairs of the shadow lab that differ in more or fewer places.
+//! band per core), for pairs of the shadow lab that differ in more or fewer places; and the
+//! colour difference the workbench's difference view shows while the camera moves
+//! ([`colour_difference_heat_map`]).
 //!
 //! `cargo bench -p shadelab-grade --bench flip_time`.
 
-use shadelab_grade::metric::flip_pictures_in_bands;
+use shadelab_grade::metric::{colour_difference_heat_map, flip_pictures_in_bands};
 use shadelab_render::{Gpu, RenderRequest, Renderer, Scene, workspace_root};
 use std::time::{Duration, Instant};
 
@@ -37,8 +39,8 @@ fn main() {
     let (mut reference, mut handout) = (renderer("solutions"), renderer("shaders"));
     println!("shadow lab, t = 2 s, median of {RUNS}; {cores} cores");
     println!(
-        "{:>9} {:<38} {:>9} {:>9} {:>9} {:>9} {:>9}",
-        "size", "against the reference", "differing", "their box", "whole ms", "part ms", "bands ms"
+        "{:>9} {:<38} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "size", "against the reference", "differing", "their box", "whole ms", "part ms", "bands ms", "colour ms"
     );
     for [width, height] in [[480, 360], [800, 600]] {
         let request = RenderRequest::new(&scene, width, height, 2.0);
@@ -60,6 +62,7 @@ fn main() {
             let whole = median_ms(|| drop(flip_rs::ldr_flip(&a, &b, flip_rs::DEFAULT_PPD).unwrap()));
             let part = median_ms(|| drop(flip_pictures_in_bands(&truth, test, 1)));
             let bands = median_ms(|| drop(flip_pictures_in_bands(&truth, test, cores)));
+            let colour = median_ms(|| drop(colour_difference_heat_map(&truth, test)));
             let differing: Vec<(u32, u32)> = truth
                 .enumerate_pixels()
                 .filter(|&(x, y, r)| r.0[..3] != test.get_pixel(x, y).0[..3])
@@ -71,7 +74,7 @@ fn main() {
             };
             let boxed = f64::from(span(&|p| p.0) * span(&|p| p.1)) / f64::from(width * height);
             println!(
-                "{:>9} {name:<38} {:>8.1}% {:>8.1}% {whole:>9.1} {part:>9.1} {bands:>9.1}",
+                "{:>9} {name:<38} {:>8.1}% {:>8.1}% {whole:>9.1} {part:>9.1} {bands:>9.1} {colour:>9.2}",
                 format!("{width}x{height}"),
                 share * 100.0,
                 boxed * 100.0

@@ -65,7 +65,7 @@ impl LoadedTask {
                     tolerance: self.task.tolerance(output),
                     background,
                     size: self.task.size,
-                    pcf: self.task.pcf,
+                    pcf: view.pcf.unwrap_or(self.task.pcf),
                 });
             }
         }
@@ -80,7 +80,7 @@ impl ViewCheck<'_> {
     }
 
     /// The render request of this view in `scene` (one of [`ViewCheck::scenes`]): the view's
-    /// camera, time and filtering at the task's size and PCF switch. Quantities render with
+    /// camera, time, filtering and PCF switch (the task's unless the view sets it) at the task's size. Quantities render with
     /// one sample per pixel.
     pub fn request(&self, scene: &Scene) -> RenderRequest {
         let view = self.view;

@@ -209,6 +209,11 @@ pub struct ViewSpec {
     /// Texture filtering for this view instead of the scene's: the lab's M and I keys.
     #[serde(default)]
     pub sampling: Option<shadelab_render::scene::Sampling>,
+    /// The extra task's PCF switch for this view instead of the task's: with it on, the
+    /// shadow coefficient lies between 0 and 1 in the penumbra, which shows whether Task 2.5
+    /// scales the light by it or only switches it on and off.
+    #[serde(default)]
+    pub pcf: Option<bool>,
     /// What this view is judged on, instead of the task's outputs.
     #[serde(default)]
     pub outputs: Option<Vec<Output>>,
@@ -352,6 +357,11 @@ impl LoadedTask {
                 (true, n) => format!("mipmapping and {n}x anisotropic filtering on (M, I)"),
                 (false, _) => "mipmapping off".to_owned(),
             })
+            .chain(
+                t.views.public.iter().chain(&t.views.hidden).filter_map(|v| v.pcf).filter(|&on| on != t.pcf).map(
+                    |on| if on { "soft shadows (PCF) on".to_owned() } else { "soft shadows (PCF) off".to_owned() },
+                ),
+            )
             .collect::<std::collections::BTreeSet<_>>()
             .into_iter()
             .collect();

@@ -408,6 +408,29 @@ pub fn flip_colour(value: f32) -> [u8; 3] {
     MAGMA8[(value.clamp(0.0, 1.0) * 255.0 + 0.5) as usize]
 }
 
+/// How far apart two pictures of one size are at each pixel, cheaply: the largest of the three
+/// channels' differences in display values, through FLIP's colour map by its square root (a
+/// tenth of the range shows as a third of the scale, where FLIP would see it plainly). It
+/// stands in for FLIP's heat map while the camera moves, in a millisecond where FLIP takes
+/// tens; it says where the pictures differ, not how visibly.
+pub fn colour_difference_heat_map(reference: &image::RgbaImage, test: &image::RgbaImage) -> image::RgbaImage {
+    assert_eq!(reference.dimensions(), test.dimensions(), "two pictures of one size");
+    // The colour of every difference of two 8-bit values, made once.
+    static COLOURS: std::sync::LazyLock<[[u8; 4]; 256]> = std::sync::LazyLock::new(|| {
+        std::array::from_fn(|d| {
+            let [r, g, b] = flip_colour((d as f32 / 255.0).sqrt());
+            [r, g, b, 255]
+        })
+    });
+    let mut pixels = vec![0; reference.as_raw().len()];
+    let pairs = reference.as_raw().chunks_exact(4).zip(test.as_raw().chunks_exact(4));
+    for (out, (a, b)) in pixels.chunks_exact_mut(4).zip(pairs) {
+        let d = a[0].abs_diff(b[0]).max(a[1].abs_diff(b[1])).max(a[2].abs_diff(b[2]));
+        out.copy_from_slice(&COLOURS[usize::from(d)]);
+    }
+    image::RgbaImage::from_raw(reference.width(), reference.height(), pixels).expect("one colour per pixel")
+}
+
 /// Values in [0, 1] through FLIP's magma colour map, as FLIP's own tool shows its error maps.
 fn heat(width: u32, height: u32, levels: &[f32]) -> image::RgbImage {
     let rgb = levels.iter().flat_map(|&v| flip_colour(v)).collect();

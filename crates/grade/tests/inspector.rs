@@ -1,6 +1,7 @@
 //! The pixel inspector on the mutation suite: at pixels where a known mistake's picture
-//! differs from the reference's, in each of the task's views, the first value that differs in
-//! task order is one its own task computes; the reference against itself differs nowhere.
+//! differs from the reference's, in each of the task's views in its own scene (in the views of
+//! other scenes when none there differs), the first value that differs in task order is one
+//! its own task computes; the reference against itself differs nowhere.
 
 mod common;
 
@@ -10,14 +11,18 @@ use shadelab_grade::mutation::{self, Expect};
 use shadelab_render::inspect::Comparison;
 use shadelab_render::scene::Camera;
 use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, View, workspace_root};
+use std::collections::HashMap;
+use std::path::Path;
 
 const SIZE: [u32; 2] = [96, 72];
 
-/// The requests of a task's views in its own scene (the final picture and each output's
-/// view), one sample per pixel.
-fn requests(task: &LoadedTask) -> Vec<RenderRequest> {
+/// The requests of a task's views (the final picture and each output's view), one sample
+/// per pixel, each with the path of its scene: those in the task's own scene when `own_scene`,
+/// the others' otherwise.
+fn requests(task: &LoadedTask, own_scene: bool) -> Vec<(&str, RenderRequest)> {
     let mut requests = Vec::new();
-    for (view, _) in task.views(true).into_iter().filter(|(v, _)| v.scene.is_none()) {
+    for (view, _) in task.views(true).into_iter().filter(|(v, _)| v.scene.is_none() == own_scene) {
+        let (path, scene) = task.scene_of(view);
         let outputs = view.outputs.as_deref().unwrap_or(&task.task.outputs);
         let mut shown: Vec<View> = outputs.iter().map(|o| o.view()).collect();
         shown.push(View::Final);
@@ -25,20 +30,36 @@ fn requests(task: &LoadedTask) -> Vec<RenderRequest> {
         // The depth map is the light's picture, not the camera's: its pixels are no fragment of the scene.
         shown.retain(|v| *v != View::DepthMap);
         for shown in shown {
-            let mut request = RenderRequest::new(&task.scene, SIZE[0], SIZE[1], view.time);
+            let mut request = RenderRequest::new(scene, SIZE[0], SIZE[1], view.time);
             request.view = shown;
             request.msaa = Msaa::Off;
-            request.pcf = Some(task.task.pcf);
+            request.pcf = Some(view.pcf.unwrap_or(task.task.pcf));
             request.sampling = view.sampling;
-            request.camera = view.camera.as_ref().map(|p| Camera {
-                position: p.position,
-                target: p.target,
-                ..task.scene.camera.clone()
-            });
-            requests.push(request);
+            request.camera =
+                view.camera.as_ref().map(|p| Camera { position: p.position, target: p.target, ..scene.camera.clone() });
+            requests.push((path, request));
         }
     }
     requests
+}
+
+/// The renderer of the scene at `path` (relative to `tasks/`) with `shaders`, the reference's
+/// when `reference`: made when first asked for, kept in `renderers`.
+fn renderer<'a>(
+    renderers: &'a mut HashMap<(String, bool), Renderer>,
+    gpu: &Gpu,
+    task: &LoadedTask,
+    path: &str,
+    reference: bool,
+    shaders: &Path,
+) -> &'a mut Renderer {
+    renderers.entry((path.to_owned(), reference)).or_insert_with(|| {
+        let views = task.views(true).into_iter().map(|(v, _)| task.scene_of(v));
+        let (_, scene) = views.chain([(task.task.scene.as_str(), &task.scene)]).find(|(p, _)| *p == path).unwrap();
+        let mut r = Renderer::new(gpu, scene.clone(), &workspace_root().join("assets")).unwrap();
+        r.load_shaders(shaders).unwrap();
+        r
+    })
 }
 
 /// Pixels inspected per view where the pictures differ, spread over them: where a student
@@ -65,38 +86,52 @@ fn the_inspector_names_the_value_each_mistake_changes_first() {
             task.lab().inspector_values().iter().any(|v| v.task == Some(id.as_str())),
             "{id}: the inspector shows no value of this task"
         );
-        let mut reference = Renderer::new(&gpu, task.scene.clone(), &root.join("assets")).unwrap();
-        reference.load_shaders(&root.join("solutions")).unwrap();
-        let requests = requests(task);
-        assert!(!requests.is_empty(), "{id}: a view in the task's own scene");
+        let own = requests(task, true);
+        assert!(!own.is_empty(), "{id}: a view in the task's own scene");
+        let others = requests(task, false);
+        // A renderer per scene and side (the reference's: true), made when a view first needs it.
+        let mut renderers: HashMap<(String, bool), Renderer> = HashMap::new();
+        let solutions = root.join("solutions");
 
         for m in mutation::load(&root.join("tasks"), id).unwrap() {
             let Expect::Wrong { .. } = m.expect else { continue };
             let dir = mutation_submission(&scratch, task, &m);
-            let mut student = Renderer::new(&gpu, task.scene.clone(), &root.join("assets")).unwrap();
-            student.load_shaders(&dir).unwrap();
+            renderers.retain(|(_, reference), _| *reference);
             let mut inspected = 0;
-            for request in &requests {
-                let (ours, theirs) = (student.render(request).unwrap().image, reference.render(request).unwrap().image);
-                let differing: Vec<usize> = (0..ours.pixels.len())
-                    .filter(|&i| (0..3).any(|c| differ(ours.pixels[i][c], theirs.pixels[i][c])))
-                    .collect();
-                // A few, spread over the differing pixels.
-                for &i in differing.iter().step_by(differing.len().div_ceil(PIXELS_PER_VIEW).max(1)) {
-                    let pixel = [i as u32 % SIZE[0], i as u32 / SIZE[0]];
-                    let (s, r) = (student.inspect(request, pixel).unwrap(), reference.inspect(request, pixel).unwrap());
-                    assert!(Comparison::new(&r, &r).first_difference().is_none(), "the reference is like itself");
-                    let comparison = Comparison::new(&s, &r);
-                    match comparison.first_difference() {
-                        Some(row) if row.value.task == Some(id.as_str()) => {}
-                        _ => problems.push(format!(
-                            "{id}/{}: at {pixel:?} of {:?}: {}",
-                            m.name,
-                            request.view,
-                            comparison.summary()
-                        )),
+            // The views of other scenes (extreme cases, a glowing floor) only for a mistake
+            // that the task's own scene does not show.
+            for requests in [&own, &others] {
+                if inspected > 0 {
+                    break;
+                }
+                for (path, request) in requests {
+                    let theirs =
+                        renderer(&mut renderers, &gpu, task, path, true, &solutions).render(request).unwrap().image;
+                    let ours = renderer(&mut renderers, &gpu, task, path, false, &dir).render(request).unwrap().image;
+                    let differing: Vec<usize> = (0..ours.pixels.len())
+                        .filter(|&i| (0..3).any(|c| differ(ours.pixels[i][c], theirs.pixels[i][c])))
+                        .collect();
+                    // A few, spread over the differing pixels.
+                    for &i in differing.iter().step_by(differing.len().div_ceil(PIXELS_PER_VIEW).max(1)) {
+                        let pixel = [i as u32 % SIZE[0], i as u32 / SIZE[0]];
+                        let r = renderer(&mut renderers, &gpu, task, path, true, &solutions)
+                            .inspect(request, pixel)
+                            .unwrap();
+                        let s =
+                            renderer(&mut renderers, &gpu, task, path, false, &dir).inspect(request, pixel).unwrap();
+                        assert!(Comparison::new(&r, &r).first_difference().is_none(), "the reference is like itself");
+                        let comparison = Comparison::new(&s, &r);
+                        match comparison.first_difference() {
+                            Some(row) if row.value.task == Some(id.as_str()) => {}
+                            _ => problems.push(format!(
+                                "{id}/{}: at {pixel:?} of {:?} in {path}: {}",
+                                m.name,
+                                request.view,
+                                comparison.summary()
+                            )),
+                        }
+                        inspected += 1;
                     }
-                    inspected += 1;
                 }
             }
             if inspected == 0 {

@@ -426,3 +426,48 @@ fn a_known_mistake_in_other_words_gets_exactly_its_hint() {
         }
     }
 }
+
+/// Task 2.5 scales the light by the coefficient and leaves emission alone. Two views show what
+/// the lab's scene hides (its coefficients are 0 or 1, and no emissive surface is shadowed):
+/// soft shadows, where PCF's coefficients lie between 0 and 1, and a glowing floor under the
+/// figure's shadow. Mistakes only they show fail there and nowhere else; the formula
+/// regrouped passes both.
+#[test]
+fn only_the_soft_shadow_and_glowing_floor_views_show_a_coefficient_misused() {
+    let shade = |name: &str, body: &str| {
+        submission(
+            name,
+            "shadow/shadow.wgsl",
+            "shade",
+            &format!(
+                "fn shade(ambient: vec3<f32>, diffuse: vec3<f32>, specular: vec3<f32>, emission: vec3<f32>, shadow_coeff: f32) -> vec3<f32> {{
+    {body}
+}}"
+            ),
+        )
+    };
+    let failing_views = |task: &serde_json::Value| -> Vec<String> {
+        let views = task["views"].as_array().unwrap();
+        views.iter().filter(|v| v["passed"] == false).map(|v| v["view"].as_str().unwrap().to_owned()).collect()
+    };
+    let soft = "soft shadows (PCF on), light at 100 degrees";
+    let glowing = "a glowing floor under the shadow, light at 100 degrees";
+    let cases = [
+        ("regrouped", "return fma(vec3<f32>(shadow_coeff), diffuse + specular, ambient + emission);", vec![]),
+        (
+            "switch",
+            "if shadow_coeff == 0.0 {
+        return ambient + emission;
+    }
+    return ambient + diffuse + specular + emission;",
+            vec![soft],
+        ),
+        ("squared", "return ambient + shadow_coeff * shadow_coeff * (diffuse + specular) + emission;", vec![soft]),
+        ("emission-shadowed", "return ambient + shadow_coeff * (diffuse + specular + emission);", vec![glowing]),
+    ];
+    for (name, body, expected) in cases {
+        let task = grade(&shade(&format!("shade-{name}"), body), "shadow-2.5", &[]);
+        assert_eq!(failing_views(&task), expected, "{name}: {task:#}");
+        assert_eq!(passed(&task), expected.is_empty(), "{name}");
+    }
+}

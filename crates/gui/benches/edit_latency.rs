@@ -153,9 +153,9 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
 /// Frames per second through the worker while the camera moves, 4x MSAA, in a compare mode
 /// as the workbench asks for it in a `viewport` of that size: side by side two pictures of
 /// half its width, the wipe (its line in the middle) the part of each on screen, the others
-/// whole pictures, the student's alone, the reference's alone or both (the difference: its
-/// heat map follows once the camera rests). The rest of the pair and the difference are left
-/// while frames follow.
+/// whole pictures, the student's alone, the reference's alone or both (the difference: the
+/// colour difference of each pair follows its frame, FLIP's heat map once the camera rests).
+/// The rest of the pair and FLIP are left while frames follow.
 fn drag(root: &Path, viewport: [u32; 2], mode: CompareMode) {
     const FRAMES: u64 = 60;
     let scene_path = root.join("tasks/scenes/shadow.json");

@@ -3,6 +3,7 @@
 //! and the keys of the original lab (fly camera, the lab's switches).
 
 use crate::workbench::{FLY_SPEED, MAX_RENDER_SIZE, ShaderStatus, TIME_RANGE, TaskStatus, Workbench};
+use crate::worker::Measure;
 use egui::{Color32, Key, RichText};
 use shadelab_render::CompareMode;
 use shadelab_render::shader::Diagnostic;
@@ -291,7 +292,10 @@ impl Workbench {
                 widgets::picture(ui, rect, texture.id());
                 areas.push(rect);
                 if self.compare == CompareMode::Difference {
-                    widgets::flip_legend(ui, rect);
+                    match self.heat_map {
+                        Some(Measure::Colour) => widgets::colour_difference_legend(ui, rect),
+                        _ => widgets::flip_legend(ui, rect),
+                    }
                 }
                 response
             }

@@ -4,7 +4,7 @@
 
 use crate::camera::FlyCamera;
 use crate::watcher::{self, Watcher};
-use crate::worker::{Activity, Command, Event, Images, Job, Worker};
+use crate::worker::{Activity, Command, Event, Images, Job, Measure, Worker};
 use egui::{TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_grade::report::{TaskReport, Verdict};
@@ -90,8 +90,11 @@ pub struct Workbench {
     pub(crate) _watcher: Option<Watcher>,
     pub(crate) textures: Option<[TextureHandle; 3]>,
     pub(crate) last_frame: Option<Images>,
-    /// The job and FLIP mean of the difference image shown, which arrives after its frame.
+    /// The job and FLIP mean of the last FLIP difference, which arrives after its frame.
     pub(crate) difference: Option<(u64, f32)>,
+    /// What the heat map on screen measures: FLIP, or while the camera moves the colour
+    /// difference of each pair.
+    pub(crate) heat_map: Option<Measure>,
     /// A reload is waiting for its frame before the lab's live status is graded: the checker
     /// shares the CPU with the render worker, and the picture comes first.
     pub(crate) check_after_frame: bool,
@@ -173,6 +176,7 @@ impl Workbench {
             textures: None,
             last_frame: None,
             difference: None,
+            heat_map: None,
             check_after_frame: false,
             job_id: 0,
             render_size: [480, 360],
@@ -288,6 +292,7 @@ impl Workbench {
         let views = task.task.views.public.iter().chain(&task.task.views.hidden);
         let Some(spec) = views.into_iter().find(|v| v.name == name).cloned() else { return false };
         let output = spec.outputs.as_ref().unwrap_or(&task.task.outputs).first().copied();
+        let pcf = spec.pcf.unwrap_or(task.task.pcf);
         self.view_scene = spec.scene.clone().filter(|path| task.view_scenes.contains_key(path));
         let scene = self.scene().clone();
         let camera = match &spec.camera {
@@ -300,6 +305,7 @@ impl Workbench {
         self.time = spec.time.rem_euclid(TIME_RANGE);
         self.playing = false;
         self.switches.sampling = spec.sampling.or(scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default();
+        self.switches.pcf = pcf;
         self.switches.view = output.map(|o| o.view()).filter(|v| self.lab().draw(*v).is_some()).unwrap_or(View::Final);
         self.set_compare(CompareMode::SideBySide);
         self.dirty = true;
@@ -489,7 +495,9 @@ impl Workbench {
                             TextureOptions::LINEAR,
                         );
                     }
-                    self.difference = Some((difference.job, difference.flip_mean));
+                    self.heat_map = Some(difference.measure);
+                    let Measure::Flip { mean } = difference.measure else { continue };
+                    self.difference = Some((difference.job, mean));
                     // The camera rests on a new picture: the pinned pixel's values follow it.
                     if self.inspector.as_ref().is_some_and(|i| i.asked != difference.job) {
                         self.ask_inspector();

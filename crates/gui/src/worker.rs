@@ -85,13 +85,24 @@ impl Images {
     }
 }
 
-/// How a job's student picture differs from the reference's. Sent after the whole pair; the
-/// pictures are what a student waits for after a save, and FLIP takes about as long as a render.
+/// How a job's student picture differs from the reference's. Sent after the pictures: they
+/// are what a student waits for after a save, and FLIP takes about as long as a render.
 pub struct Difference {
     pub job: u64,
-    /// FLIP heat map of student vs reference.
+    /// The heat map of student vs reference, in `measure`.
     pub heat_map: image::RgbaImage,
-    pub flip_mean: f32,
+    pub measure: Measure,
+}
+
+/// What a difference's heat map measures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Measure {
+    /// FLIP, with its mean: sent once the camera rests on the pair.
+    Flip { mean: f32 },
+    /// The largest channel difference per pixel (`metric::colour_difference_heat_map`):
+    /// sent for each pair of the difference view while the camera moves, in a millisecond
+    /// where FLIP takes tens, so the view follows the camera.
+    Colour,
 }
 
 pub enum Event {
@@ -236,12 +247,14 @@ struct State {
     reference_picture: Option<(PathBuf, RenderRequest, image::RgbaImage)>,
     grader: Option<Grader>,
     busy: Busy,
+    /// How long after a frame a next request means the camera moves on ([`FOLLOW_UP`]).
+    follow_up: Duration,
 }
 
 impl State {
     fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
         let renderers = Renderers::new(&gpu, root.join("assets"));
-        Self { root, shaders: None, renderers, reference_picture: None, grader: None, busy }
+        Self { root, shaders: None, renderers, reference_picture: None, grader: None, busy, follow_up: FOLLOW_UP }
     }
 
     fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
@@ -277,8 +290,21 @@ impl State {
                         // While the camera moves, the next frame's request follows at once:
                         // the rest of the pair and the difference would be stale before they
                         // were done, so they wait, and the frames come as fast as they render.
-                        match inbox.recv_timeout(FOLLOW_UP) {
-                            Ok(Command::Render(newer)) => next = Some(Command::Render(newer)),
+                        match inbox.recv_timeout(self.follow_up) {
+                            Ok(Command::Render(newer)) => {
+                                if let (Shown::Difference, Some(student), Some(reference)) =
+                                    (job.shown, &shown.student, &shown.reference)
+                                {
+                                    send(Event::Difference(Box::new(Difference {
+                                        job: job.id,
+                                        heat_map: shadelab_grade::metric::colour_difference_heat_map(
+                                            reference, student,
+                                        ),
+                                        measure: Measure::Colour,
+                                    })));
+                                }
+                                next = Some(Command::Render(newer));
+                            }
                             other => {
                                 next = other.ok();
                                 self.finish_pair(&job, shown, send);
@@ -449,10 +475,11 @@ impl State {
             // The worker waits for it with the cores otherwise idle: a band of rows on each.
             let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
             let difference = shadelab_grade::metric::flip_pictures_in_bands(&reference, &student, cores);
+            let measure = Measure::Flip { mean: difference.mean() };
             send(Event::Difference(Box::new(Difference {
                 job: job.id,
-                flip_mean: difference.mean(),
                 heat_map: image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8(),
+                measure,
             })));
         }
     }
@@ -585,7 +612,7 @@ mod tests {
         assert_eq!(pair.student, shown.student, "the shown picture is not rendered again");
         assert_eq!(pair.reference, pair.student, "the reference's own shaders draw the same");
         let Event::Difference(difference) = next() else { panic!("then the difference") };
-        assert_eq!((difference.job, difference.flip_mean), (2, 0.0));
+        assert_eq!((difference.job, difference.measure), (2, Measure::Flip { mean: 0.0 }));
 
         // A job that shows both sends one frame, then its difference.
         worker.send(Command::Render(job(3, Shown::Both)));
@@ -616,5 +643,63 @@ mod tests {
         assert!(visibly_different(&student, 0) <= 25 * 48 / 200, "the student's part is its whole's left");
         assert!(visibly_different(&reference, 24) <= 40 * 48 / 200, "the reference's part is its whole's right");
         assert!(matches!(next(), Event::Difference(d) if d.job == 4));
+    }
+
+    /// In the difference view, while the camera moves, each pair's colour difference follows
+    /// its frame, so the view follows the camera; FLIP's heat map comes once it rests.
+    #[test]
+    fn a_moving_difference_view_gets_each_pairs_colour_difference() {
+        let root = workspace_root();
+        let (commands, inbox) = channel();
+        let (outbox, events) = channel();
+        let worker_root = root.clone();
+        let worker = std::thread::spawn(move || {
+            let mut state = State::new(Gpu::headless().unwrap(), worker_root, Busy::default());
+            // Long enough that the test's next request always comes while the camera "moves";
+            // closing the channel is the camera coming to rest.
+            state.follow_up = Duration::from_secs(600);
+            state.run(inbox, &|e| {
+                let _ = outbox.send(e);
+            });
+        });
+        // The handout: no shadows, so its pictures differ from the reference's.
+        commands.send(Command::Load(root.join("shaders"))).unwrap();
+        let scene_path = root.join("tasks/scenes/shadow.json");
+        let scene = Scene::load(&scene_path).unwrap();
+        let job = |id: u64| Job {
+            id,
+            scene_path: scene_path.clone(),
+            request: RenderRequest::new(&scene, 64, 48, 2.0 + id as f64),
+            shown: Shown::Difference,
+        };
+        let next = || loop {
+            match events.recv_timeout(Duration::from_secs(120)).expect("an event") {
+                Event::Loaded(_) => continue,
+                e => break e,
+            }
+        };
+
+        commands.send(Command::Render(job(1))).unwrap();
+        let Event::Frame(frame) = next() else { panic!("the frame first") };
+        let (student, reference) = (frame.whole_student().unwrap(), frame.whole_reference().unwrap());
+        commands.send(Command::Render(job(2))).unwrap();
+        let Event::Difference(moving) = next() else { panic!("then its colour difference") };
+        assert_eq!((moving.job, moving.measure), (1, Measure::Colour));
+        let same = shadelab_grade::metric::flip_colour(0.0);
+        let mut differing = 0;
+        for ((s, r), heat) in student.pixels().zip(reference.pixels()).zip(moving.heat_map.pixels()) {
+            let equal = s.0[..3] == r.0[..3];
+            assert_eq!(heat.0[..3] == same, equal, "black exactly where the pictures agree");
+            differing += usize::from(!equal);
+        }
+        assert!(differing > 0, "the handout's pictures differ from the reference's");
+
+        let Event::Frame(last) = next() else { panic!("the next frame") };
+        assert_eq!(last.job, 2);
+        drop(commands);
+        let Event::Difference(resting) = next() else { panic!("FLIP once the camera rests") };
+        assert!(matches!(resting.measure, Measure::Flip { mean } if mean > 0.0), "{:?}", resting.measure);
+        assert_eq!(resting.job, 2);
+        worker.join().unwrap();
     }
 }

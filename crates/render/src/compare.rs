@@ -11,7 +11,8 @@ pub enum CompareMode {
     SideBySide,
     /// The student's picture left of a draggable line, the reference's right of it.
     Wipe,
-    /// FLIP heat map of the two.
+    /// FLIP heat map of the two (the native workbench shows their colour difference while the
+    /// camera moves, see [`Shown::Difference`]).
     Difference,
 }
 
@@ -22,6 +23,9 @@ pub enum Shown {
     Student,
     Reference,
     Both,
+    /// Both pictures, on screen as their difference: while the camera moves, the cheap colour
+    /// difference of each pair, since FLIP takes as long as a render; FLIP once it rests.
+    Difference,
     /// The student's picture left of column `at` (the wipe's line, rounded up), the
     /// reference's right of it: of each, only that part is on screen.
     Split {
@@ -44,7 +48,8 @@ impl CompareMode {
         match self {
             CompareMode::Student => Shown::Student,
             CompareMode::Reference => Shown::Reference,
-            CompareMode::SideBySide | CompareMode::Difference => Shown::Both,
+            CompareMode::SideBySide => Shown::Both,
+            CompareMode::Difference => Shown::Difference,
             CompareMode::Wipe => Shown::Split { at: ((wipe.clamp(0.0, 1.0) * width as f32).ceil() as u32).min(width) },
         }
     }
@@ -85,7 +90,7 @@ impl Shown {
         match self {
             Shown::Student => [Some(whole), None],
             Shown::Reference => [None, Some(whole)],
-            Shown::Both => [Some(whole), Some(whole)],
+            Shown::Both | Shown::Difference => [Some(whole), Some(whole)],
             Shown::Split { at } => {
                 let at = at.min(width);
                 let from = at.saturating_sub(1) & !1;

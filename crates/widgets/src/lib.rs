@@ -74,6 +74,17 @@ pub fn picture(ui: &egui::Ui, rect: egui::Rect, texture: egui::TextureId) {
 /// FLIP's colour scale at the bottom left of the difference picture in `rect`: black no
 /// visible difference, yellow the largest.
 pub fn flip_legend(ui: &egui::Ui, rect: egui::Rect) {
+    heat_legend(ui, rect, "FLIP 0", "1 (most visible)");
+}
+
+/// The colour difference's scale, the same colours as FLIP's, for the heat map shown while
+/// the camera moves (`metric::colour_difference_heat_map`): black the same colour, yellow
+/// black against white.
+pub fn colour_difference_legend(ui: &egui::Ui, rect: egui::Rect) {
+    heat_legend(ui, rect, "colour difference 0", "1 · FLIP when the camera rests");
+}
+
+fn heat_legend(ui: &egui::Ui, rect: egui::Rect, low: &str, high: &str) {
     let painter = ui.painter();
     let bar = egui::Rect::from_min_size(rect.left_bottom() + egui::vec2(8.0, -26.0), egui::vec2(160.0, 10.0));
     const STEPS: usize = 32;
@@ -88,20 +99,8 @@ pub fn flip_legend(ui: &egui::Ui, rect: egui::Rect) {
         painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, b));
     }
     let font = egui::FontId::proportional(11.0);
-    painter.text(
-        bar.left_bottom() + egui::vec2(0.0, 2.0),
-        egui::Align2::LEFT_TOP,
-        "FLIP 0",
-        font.clone(),
-        Color32::WHITE,
-    );
-    painter.text(
-        bar.right_bottom() + egui::vec2(0.0, 2.0),
-        egui::Align2::RIGHT_TOP,
-        "1 (most visible)",
-        font,
-        Color32::WHITE,
-    );
+    painter.text(bar.left_bottom() + egui::vec2(0.0, 2.0), egui::Align2::LEFT_TOP, low, font.clone(), Color32::WHITE);
+    painter.text(bar.right_bottom() + egui::vec2(0.0, 2.0), egui::Align2::RIGHT_TOP, high, font, Color32::WHITE);
 }
 
 /// Marks `pixel` of a picture of `size` pixels shown in `area`: a ring with ticks either side.
