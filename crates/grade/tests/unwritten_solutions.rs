@@ -471,3 +471,42 @@ fn only_the_soft_shadow_and_glowing_floor_views_show_a_coefficient_misused() {
         assert_eq!(passed(&task), expected.is_empty(), "{name}");
     }
 }
+
+/// PCF's texel size written for the lab's 1024 x 1024 map passes every view of that map; the
+/// view with a 512 x 512 map shows the kernel half as wide, and only it fails. Snapping the
+/// kernel's centre to its texel's centre reads the same texels, and passes.
+#[test]
+fn a_texel_size_written_for_the_labs_map_fails_only_with_another_map_size() {
+    let pcf = |name: &str, texel: &str, centre: &str| {
+        submission(
+            name,
+            "shadow/shadow.wgsl",
+            "shadow_coefficient_pcf",
+            &format!(
+                "fn shadow_coefficient_pcf(coords: vec3<f32>) -> f32 {{
+    let size = vec2<f32>(textureDimensions(shadow_map));
+    let texel = {texel};
+    let centre = {centre};
+    var sum = 0.0;
+    for (var dy = -1; dy <= 1; dy++) {{
+        for (var dx = -1; dx <= 1; dx++) {{
+            sum += shadow_coefficient(vec3<f32>(centre + vec2<f32>(f32(dx), f32(dy)) * texel, coords.z));
+        }}
+    }}
+    return sum / 9.0;
+}}"
+            ),
+        )
+    };
+    let failing = |task: &serde_json::Value| -> Vec<String> {
+        let views = task["views"].as_array().unwrap();
+        let names = views.iter().filter(|v| v["passed"] == false).map(|v| v["view"].as_str().unwrap().to_owned());
+        let mut names: Vec<String> = names.collect();
+        names.dedup();
+        names
+    };
+    let snapped = grade(&pcf("pcf-snapped", "1.0 / size", "(floor(coords.xy * size) + 0.5) / size"), "shadow-pcf", &[]);
+    assert!(passed(&snapped), "{snapped:#}");
+    let fixed = grade(&pcf("pcf-fixed-texel", "vec2<f32>(1.0 / 1024.0)", "coords.xy"), "shadow-pcf", &[]);
+    assert_eq!(failing(&fixed), ["a 512 x 512 shadow map, above the shadow, light at 100 degrees"], "{fixed:#}");
+}
