@@ -80,8 +80,8 @@ impl ViewCheck<'_> {
     }
 
     /// The render request of this view in `scene` (one of [`ViewCheck::scenes`]): the view's
-    /// camera, time, filtering and PCF switch (the task's unless the view sets it) at the task's size. Quantities render with
-    /// one sample per pixel.
+    /// camera, time, filtering and PCF switch (the task's unless the view sets it) at the
+    /// task's size. Quantities render with one sample per pixel.
     pub fn request(&self, scene: &Scene) -> RenderRequest {
         let view = self.view;
         let mut request = RenderRequest::new(scene, self.size[0], self.size[1], view.time);

@@ -358,9 +358,12 @@ impl LoadedTask {
                 (false, _) => "mipmapping off".to_owned(),
             })
             .chain(
-                t.views.public.iter().chain(&t.views.hidden).filter_map(|v| v.pcf).filter(|&on| on != t.pcf).map(
-                    |on| if on { "soft shadows (PCF) on".to_owned() } else { "soft shadows (PCF) off".to_owned() },
-                ),
+                t.views
+                    .public
+                    .iter()
+                    .chain(&t.views.hidden)
+                    .filter_map(|v| v.pcf.filter(|&on| on != t.pcf))
+                    .map(|on| format!("soft shadows (PCF) {}", if on { "on" } else { "off" })),
             )
             .collect::<std::collections::BTreeSet<_>>()
             .into_iter()

@@ -321,6 +321,11 @@ fn every_task_states_how_it_is_judged() {
     assert!(bias.contains("`shadow.bias` may be any value from 0.0005 to 0.003 (the scene's is 0.001)"), "{bias}");
     let lookup = grader.tasks().iter().find(|t| t.task.id == "envmap-3.3").unwrap().judging();
     assert!(lookup.contains("mipmapping on (M)") && lookup.contains("16x anisotropic"), "{lookup}");
+    // A view that switches PCF on where the task has it off says so; the PCF task's own
+    // views, all with it on, say nothing of it.
+    let judging = |id: &str| grader.tasks().iter().find(|t| t.task.id == id).unwrap().judging();
+    assert!(judging("shadow-2.5").contains("Some views have soft shadows (PCF) on."), "{}", judging("shadow-2.5"));
+    assert!(!judging("shadow-pcf").contains("soft shadows"), "{}", judging("shadow-pcf"));
 }
 
 /// The reference rendered on another backend than the submission, a render cache shared by

@@ -83,6 +83,13 @@ impl Images {
     pub fn whole_reference(&self) -> Option<&image::RgbaImage> {
         self.reference.as_ref().filter(|_| self.parts.is_none())
     }
+
+    /// The whole pair's colour difference, the difference view's while the camera moves.
+    fn colour_difference(&self) -> Option<Difference> {
+        let (student, reference) = self.whole_student().zip(self.whole_reference())?;
+        let heat_map = shadelab_grade::metric::colour_difference_heat_map(reference, student);
+        Some(Difference { job: self.job, heat_map, measure: Measure::Colour })
+    }
 }
 
 /// How a job's student picture differs from the reference's. Sent after the pictures: they
@@ -292,16 +299,8 @@ impl State {
                         // were done, so they wait, and the frames come as fast as they render.
                         match inbox.recv_timeout(self.follow_up) {
                             Ok(Command::Render(newer)) => {
-                                if let (Shown::Difference, Some(student), Some(reference)) =
-                                    (job.shown, &shown.student, &shown.reference)
-                                {
-                                    send(Event::Difference(Box::new(Difference {
-                                        job: job.id,
-                                        heat_map: shadelab_grade::metric::colour_difference_heat_map(
-                                            reference, student,
-                                        ),
-                                        measure: Measure::Colour,
-                                    })));
+                                if let (Shown::Difference, Some(difference)) = (job.shown, shown.colour_difference()) {
+                                    send(Event::Difference(Box::new(difference)));
                                 }
                                 next = Some(Command::Render(newer));
                             }
