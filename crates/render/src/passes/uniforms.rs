@@ -82,10 +82,8 @@ pub struct TextureParamsUniform {
 pub struct DepthViewUniform {
     pub near: f32,
     pub far: f32,
-    pub aspect: f32,
-    pub _pad: f32,
     /// Where the target's top-left pixel lies in the whole picture (a cropped request), and
-    /// the whole picture's size, in pixels.
+    /// the whole picture's size, in pixels (its aspect ratio letterboxes the map).
     pub origin: [f32; 2],
     pub size: [f32; 2],
 }

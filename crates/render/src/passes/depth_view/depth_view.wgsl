@@ -5,9 +5,8 @@
 struct DepthView {
     near: f32,
     far: f32,
-    aspect: f32,  // the whole picture's width / height
     // Where the target's top-left pixel lies in the whole picture (0, 0 unless the request
-    // crops), and the whole picture's size, in pixels.
+    // crops), and the whole picture's size, in pixels (its aspect ratio letterboxes the map).
     origin: vec2<f32>,
     size: vec2<f32>,
 }
@@ -18,7 +17,8 @@ struct DepthView {
 @fragment
 fn fs_depth_view(in: FullscreenOutput) -> @location(0) vec4<f32> {
     // Letterbox: stretch the centred uv so that the map stays square.
-    let scale = max(vec2<f32>(params.aspect, 1.0 / params.aspect), vec2<f32>(1.0));
+    let aspect = params.size.x / params.size.y;
+    let scale = max(vec2<f32>(aspect, 1.0 / aspect), vec2<f32>(1.0));
     // From the pixel's centre, exact in floats, so a part of the picture shows its pixels.
     let uv = ((in.position.xy + params.origin) / params.size - 0.5) * scale + 0.5;
     if any(uv < vec2<f32>(0.0)) || any(uv >= vec2<f32>(1.0)) {
