@@ -235,6 +235,219 @@ fn the_same_computation_by_other_means_passes() {
     }
 }
 
+/// Each task written once more the way a student might, none of it the catalogue's: a
+/// general 4x4 inverse of the light's camera-to-world matrix, the eye-to-light product column
+/// by column, a row vector times the transpose, `fma` for the texture-space step, a clamped
+/// texel load with `step`, PCF's offsets from a constant array, the shade accumulated term by
+/// term, the camera ray as a world position minus the eye's, the reflection written out on an
+/// unnormalised ray, the tangent frame through the inverse of the 2x2 uv matrix, the decode
+/// by `fma` without a normalise, and the specular power through `exp2` and `log2`. Each passes.
+#[test]
+fn more_ways_of_writing_each_task_pass() {
+    let cases = [
+        (
+            "lookat-general-inverse",
+            "shadow/light.wgsl",
+            "light_view_matrix",
+            "shadow-1.1",
+            r#"fn light_view_matrix(eye: vec3<f32>, center: vec3<f32>, up: vec3<f32>) -> mat4x4<f32> {
+    let f = normalize(center - eye);
+    let s = normalize(cross(f, up));
+    let u = cross(s, f);
+    let c = mat4x4<f32>(vec4<f32>(s, 0.0), vec4<f32>(u, 0.0), vec4<f32>(-f, 0.0), vec4<f32>(eye, 1.0));
+    return inverse4(c);
+}
+
+fn inverse4(m: mat4x4<f32>) -> mat4x4<f32> {
+    let a00 = m[0][0]; let a01 = m[0][1]; let a02 = m[0][2]; let a03 = m[0][3];
+    let a10 = m[1][0]; let a11 = m[1][1]; let a12 = m[1][2]; let a13 = m[1][3];
+    let a20 = m[2][0]; let a21 = m[2][1]; let a22 = m[2][2]; let a23 = m[2][3];
+    let a30 = m[3][0]; let a31 = m[3][1]; let a32 = m[3][2]; let a33 = m[3][3];
+    let b00 = a00 * a11 - a01 * a10;
+    let b01 = a00 * a12 - a02 * a10;
+    let b02 = a00 * a13 - a03 * a10;
+    let b03 = a01 * a12 - a02 * a11;
+    let b04 = a01 * a13 - a03 * a11;
+    let b05 = a02 * a13 - a03 * a12;
+    let b06 = a20 * a31 - a21 * a30;
+    let b07 = a20 * a32 - a22 * a30;
+    let b08 = a20 * a33 - a23 * a30;
+    let b09 = a21 * a32 - a22 * a31;
+    let b10 = a21 * a33 - a23 * a31;
+    let b11 = a22 * a33 - a23 * a32;
+    let det = b00 * b11 - b01 * b10 + b02 * b09 + b03 * b08 - b04 * b07 + b05 * b06;
+    let inv = 1.0 / det;
+    return mat4x4<f32>(
+        vec4<f32>(a11 * b11 - a12 * b10 + a13 * b09, a02 * b10 - a01 * b11 - a03 * b09, a31 * b05 - a32 * b04 + a33 * b03, a22 * b04 - a21 * b05 - a23 * b03) * inv,
+        vec4<f32>(a12 * b08 - a10 * b11 - a13 * b07, a00 * b11 - a02 * b08 + a03 * b07, a32 * b02 - a30 * b05 - a33 * b01, a20 * b05 - a22 * b02 + a23 * b01) * inv,
+        vec4<f32>(a10 * b10 - a11 * b08 + a13 * b06, a01 * b08 - a00 * b10 - a03 * b06, a30 * b04 - a31 * b02 + a33 * b00, a21 * b02 - a20 * b04 - a23 * b00) * inv,
+        vec4<f32>(a11 * b07 - a10 * b09 - a12 * b06, a00 * b09 - a01 * b07 + a02 * b06, a31 * b01 - a30 * b03 - a32 * b00, a20 * b03 - a21 * b01 + a22 * b00) * inv,
+    );
+}"#,
+        ),
+        (
+            "eye-to-light-inverse-from-view",
+            "shadow/light.wgsl",
+            "eye_to_light_matrix",
+            "shadow-2.1",
+            r#"fn eye_to_light_matrix(light_view_projection: mat4x4<f32>, inv_camera_view: mat4x4<f32>) -> mat4x4<f32> {
+    let world_from_eye = inv_camera_view;
+    var result: mat4x4<f32>;
+    for (var c = 0; c < 4; c++) {
+        result[c] = light_view_projection * world_from_eye[c];
+    }
+    return result;
+}"#,
+        ),
+        (
+            "clip-row-vector",
+            "shadow/shadow.wgsl",
+            "light_clip_position",
+            "shadow-2.2",
+            r#"fn light_clip_position(eye_position: vec4<f32>, eye_to_light: mat4x4<f32>) -> vec4<f32> {
+    return eye_position * transpose(eye_to_light);
+}"#,
+        ),
+        (
+            "coords-fma",
+            "shadow/shadow.wgsl",
+            "shadow_map_coords",
+            "shadow-2.3",
+            r#"fn shadow_map_coords(light_clip: vec4<f32>) -> vec3<f32> {
+    let w = 1.0 / light_clip.w;
+    let u = fma(light_clip.x * w, 0.5, 0.5);
+    let v = fma(light_clip.y * w, -0.5, 0.5);
+    return vec3<f32>(u, v, light_clip.z * w);
+}"#,
+        ),
+        (
+            "coefficient-clamped-load",
+            "shadow/shadow.wgsl",
+            "shadow_coefficient",
+            "shadow-2.4",
+            r#"fn shadow_coefficient(coords: vec3<f32>) -> f32 {
+    if any(clamp(coords.xy, vec2<f32>(0.0), vec2<f32>(1.0)) != coords.xy) {
+        return 1.0;
+    }
+    let size = textureDimensions(shadow_map);
+    let texel = min(vec2<u32>(coords.xy * vec2<f32>(size)), size - vec2<u32>(1u));
+    let depth = textureLoad(shadow_map, texel, 0).x;
+    return 1.0 - step(depth, coords.z - shadow.bias);
+}"#,
+        ),
+        (
+            "pcf-calls-with-array",
+            "shadow/shadow.wgsl",
+            "shadow_coefficient_pcf",
+            "shadow-pcf",
+            r#"const OFFSETS = array<vec2<f32>, 9>(
+    vec2<f32>(-1.0, -1.0), vec2<f32>(0.0, -1.0), vec2<f32>(1.0, -1.0),
+    vec2<f32>(-1.0, 0.0), vec2<f32>(0.0, 0.0), vec2<f32>(1.0, 0.0),
+    vec2<f32>(-1.0, 1.0), vec2<f32>(0.0, 1.0), vec2<f32>(1.0, 1.0),
+);
+
+fn shadow_coefficient_pcf(coords: vec3<f32>) -> f32 {
+    let texel_size = vec2<f32>(1.0) / vec2<f32>(textureDimensions(shadow_map_depth));
+    var visibility = 0.0;
+    for (var i = 0; i < 9; i++) {
+        visibility += shadow_coefficient(vec3<f32>(coords.xy + OFFSETS[i] * texel_size, coords.z));
+    }
+    return visibility / 9.0;
+}"#,
+        ),
+        (
+            "shade-separate",
+            "shadow/shadow.wgsl",
+            "shade",
+            "shadow-2.5",
+            r#"fn shade(ambient: vec3<f32>, diffuse: vec3<f32>, specular: vec3<f32>, emission: vec3<f32>, shadow_coeff: f32) -> vec3<f32> {
+    var c = ambient;
+    c += diffuse * shadow_coeff;
+    c += specular * shadow_coeff;
+    c += emission;
+    return c;
+}"#,
+        ),
+        (
+            "ray-world-minus-eye",
+            "envmap/envmap.wgsl",
+            "camera_ray_world",
+            "envmap-3.1",
+            r#"fn camera_ray_world(eye_position: vec3<f32>, inv_view: mat4x4<f32>) -> vec3<f32> {
+    let world = inv_view * vec4<f32>(eye_position, 1.0);
+    let eye = inv_view * vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    return world.xyz - eye.xyz;
+}"#,
+        ),
+        (
+            "lookup-manual-formula-unnormalised-ray",
+            "envmap/envmap.wgsl",
+            "lookup_direction",
+            "envmap-3.2",
+            r#"fn lookup_direction(camera_ray: vec3<f32>, world_normal: vec3<f32>, reflective: bool) -> vec3<f32> {
+    if (reflective) {
+        let n = normalize(world_normal);
+        return camera_ray - 2.0 * dot(n, camera_ray) * n;
+    } else {
+        return camera_ray;
+    }
+}"#,
+        ),
+        (
+            "tbn-inverse-matrix",
+            "normalmap/normalmap.wgsl",
+            "tangent_frame",
+            "normalmap-4.1",
+            r#"fn tangent_frame(dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>, normal: vec3<f32>) -> mat3x3<f32> {
+    // [dp_dx dp_dy] = [T B] * [duv_dx duv_dy]  =>  [T B] = [dp_dx dp_dy] * inverse(UV)
+    let uv = mat2x2<f32>(duv_dx, duv_dy);
+    let d = determinant(uv);
+    let inv = mat2x2<f32>(vec2<f32>(uv[1][1], -uv[0][1]), vec2<f32>(-uv[1][0], uv[0][0])) * (1.0 / d);
+    let t = dp_dx * inv[0][0] + dp_dy * inv[0][1];
+    let b = dp_dx * inv[1][0] + dp_dy * inv[1][1];
+    let n = normalize(normal);
+    let tt = normalize(t - dot(t, n) * n);
+    let bb = cross(n, tt) * sign(dot(cross(n, tt), b));
+    return mat3x3<f32>(tt, bb, n);
+}"#,
+        ),
+        (
+            "normal-fma-decoded",
+            "normalmap/normalmap.wgsl",
+            "surface_normal",
+            "normalmap-4.2",
+            r#"fn surface_normal(tbn: mat3x3<f32>, texel: vec3<f32>) -> vec3<f32> {
+    let t = fma(texel, vec3<f32>(2.0), vec3<f32>(-1.0));
+    return tbn * t;
+}"#,
+        ),
+        (
+            "lit-exp2-log2",
+            "normalmap/normalmap.wgsl",
+            "lit_colour",
+            "normalmap-4.3",
+            r#"fn lit_colour(normal: vec3<f32>, to_light: vec3<f32>, to_eye: vec3<f32>) -> vec3<f32> {
+    let m = object.material;
+    let n = normalize(normal);
+    let l = normalize(to_light);
+    let e = normalize(to_eye);
+    let d = max(dot(n, l), 0.0);
+    let r = reflect(-l, n);
+    let rd = max(dot(r, e), 0.0);
+    let s = exp2(m.shininess * log2(rd));
+    var c = clamp(light.ambient * m.ambient, vec3(0.0), vec3(1.0));
+    c += clamp(d * light.diffuse * m.diffuse, vec3(0.0), vec3(1.0));
+    c += clamp(s * light.specular * m.specular, vec3(0.0), vec3(1.0));
+    return c + m.emission;
+}"#,
+        ),
+    ];
+    for (name, file, function, task, code) in cases {
+        let report = grade(&submission(name, file, function, code), task, &[]);
+        assert!(passed(&report), "{name}: {report:#}");
+    }
+}
+
 /// Reading level 0 explicitly ignores the lab's M key; views with mipmaps on catch it.
 #[test]
 fn a_lookup_that_ignores_mipmapping_fails() {
