@@ -9,7 +9,7 @@ use common::mutation_submission;
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_grade::mutation::{self, Expect};
 use shadelab_render::inspect::Comparison;
-use shadelab_render::scene::Camera;
+use shadelab_render::scene::{Camera, Scene};
 use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, View, workspace_root};
 use std::collections::HashMap;
 use std::path::Path;
@@ -17,9 +17,9 @@ use std::path::Path;
 const SIZE: [u32; 2] = [96, 72];
 
 /// The requests of a task's views (the final picture and each output's view), one sample
-/// per pixel, each with the path of its scene: those in the task's own scene when `own_scene`,
-/// the others' otherwise.
-fn requests(task: &LoadedTask, own_scene: bool) -> Vec<(&str, RenderRequest)> {
+/// per pixel, each with its scene and the scene's path: those in the task's own scene when
+/// `own_scene`, the others' otherwise.
+fn requests(task: &LoadedTask, own_scene: bool) -> Vec<(&str, &Scene, RenderRequest)> {
     let mut requests = Vec::new();
     for (view, _) in task.views(true).into_iter().filter(|(v, _)| v.scene.is_none() == own_scene) {
         let (path, scene) = task.scene_of(view);
@@ -37,25 +37,21 @@ fn requests(task: &LoadedTask, own_scene: bool) -> Vec<(&str, RenderRequest)> {
             request.sampling = view.sampling;
             request.camera =
                 view.camera.as_ref().map(|p| Camera { position: p.position, target: p.target, ..scene.camera.clone() });
-            requests.push((path, request));
+            requests.push((path, scene, request));
         }
     }
     requests
 }
 
-/// The renderer of the scene at `path` (relative to `tasks/`) with `shaders`, the reference's
-/// when `reference`: made when first asked for, kept in `renderers`.
+/// The renderer of `scene` (at `path`) with `shaders`: made when first asked for, kept in
+/// `renderers` by the scene's path.
 fn renderer<'a>(
-    renderers: &'a mut HashMap<(String, bool), Renderer>,
+    renderers: &'a mut HashMap<String, Renderer>,
     gpu: &Gpu,
-    task: &LoadedTask,
-    path: &str,
-    reference: bool,
+    (path, scene): (&str, &Scene),
     shaders: &Path,
 ) -> &'a mut Renderer {
-    renderers.entry((path.to_owned(), reference)).or_insert_with(|| {
-        let views = task.views(true).into_iter().map(|(v, _)| task.scene_of(v));
-        let (_, scene) = views.chain([(task.task.scene.as_str(), &task.scene)]).find(|(p, _)| *p == path).unwrap();
+    renderers.entry(path.to_owned()).or_insert_with(|| {
         let mut r = Renderer::new(gpu, scene.clone(), &workspace_root().join("assets")).unwrap();
         r.load_shaders(shaders).unwrap();
         r
@@ -89,14 +85,15 @@ fn the_inspector_names_the_value_each_mistake_changes_first() {
         let own = requests(task, true);
         assert!(!own.is_empty(), "{id}: a view in the task's own scene");
         let others = requests(task, false);
-        // A renderer per scene and side (the reference's: true), made when a view first needs it.
-        let mut renderers: HashMap<(String, bool), Renderer> = HashMap::new();
+        // A renderer per scene and side, made when a view first needs it; the reference's are
+        // kept across the task's mistakes.
+        let (mut references, mut students) = (HashMap::new(), HashMap::new());
         let solutions = root.join("solutions");
 
         for m in mutation::load(&root.join("tasks"), id).unwrap() {
             let Expect::Wrong { .. } = m.expect else { continue };
             let dir = mutation_submission(&scratch, task, &m);
-            renderers.retain(|(_, reference), _| *reference);
+            students.clear();
             let mut inspected = 0;
             // The views of other scenes (extreme cases, a glowing floor) only for a mistake
             // that the task's own scene does not show.
@@ -104,21 +101,19 @@ fn the_inspector_names_the_value_each_mistake_changes_first() {
                 if inspected > 0 {
                     break;
                 }
-                for (path, request) in requests {
-                    let theirs =
-                        renderer(&mut renderers, &gpu, task, path, true, &solutions).render(request).unwrap().image;
-                    let ours = renderer(&mut renderers, &gpu, task, path, false, &dir).render(request).unwrap().image;
+                for &(path, scene, ref request) in requests {
+                    let reference = renderer(&mut references, &gpu, (path, scene), &solutions);
+                    let student = renderer(&mut students, &gpu, (path, scene), &dir);
+                    let theirs = reference.render(request).unwrap().image;
+                    let ours = student.render(request).unwrap().image;
                     let differing: Vec<usize> = (0..ours.pixels.len())
                         .filter(|&i| (0..3).any(|c| differ(ours.pixels[i][c], theirs.pixels[i][c])))
                         .collect();
                     // A few, spread over the differing pixels.
                     for &i in differing.iter().step_by(differing.len().div_ceil(PIXELS_PER_VIEW).max(1)) {
                         let pixel = [i as u32 % SIZE[0], i as u32 / SIZE[0]];
-                        let r = renderer(&mut renderers, &gpu, task, path, true, &solutions)
-                            .inspect(request, pixel)
-                            .unwrap();
-                        let s =
-                            renderer(&mut renderers, &gpu, task, path, false, &dir).inspect(request, pixel).unwrap();
+                        let (r, s) =
+                            (reference.inspect(request, pixel).unwrap(), student.inspect(request, pixel).unwrap());
                         assert!(Comparison::new(&r, &r).first_difference().is_none(), "the reference is like itself");
                         let comparison = Comparison::new(&s, &r);
                         match comparison.first_difference() {

@@ -55,6 +55,16 @@ fn passed(task: &serde_json::Value) -> bool {
     task["passed"] == true
 }
 
+/// The views a report's task entry failed, in order, each once (a view judged on two outputs
+/// has an entry for each).
+fn failing_views(task: &serde_json::Value) -> Vec<String> {
+    let views = task["views"].as_array().unwrap();
+    let mut names: Vec<String> =
+        views.iter().filter(|v| v["passed"] == false).map(|v| v["view"].as_str().unwrap().to_owned()).collect();
+    names.dedup();
+    names
+}
+
 #[test]
 fn a_task_function_with_its_own_struct_alias_and_constants_is_graded() {
     let dir = submission(
@@ -462,13 +472,7 @@ fn a_lookup_that_ignores_mipmapping_fails() {
     );
     let task = grade(&dir, "envmap-3.3", &[]);
     assert!(!passed(&task), "{task:#}");
-    let failing: Vec<&str> = task["views"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|v| v["passed"] == false)
-        .map(|v| v["view"].as_str().unwrap())
-        .collect();
+    let failing = failing_views(&task);
     assert!(!failing.is_empty() && failing.iter().all(|v| v.contains("mipmaps")), "{failing:?}");
 }
 
@@ -659,10 +663,6 @@ fn only_the_soft_shadow_and_glowing_floor_views_show_a_coefficient_misused() {
             ),
         )
     };
-    let failing_views = |task: &serde_json::Value| -> Vec<String> {
-        let views = task["views"].as_array().unwrap();
-        views.iter().filter(|v| v["passed"] == false).map(|v| v["view"].as_str().unwrap().to_owned()).collect()
-    };
     let soft = "soft shadows (PCF on), light at 100 degrees";
     let glowing = "a glowing floor under the shadow, light at 100 degrees";
     let cases = [
@@ -711,15 +711,8 @@ fn a_texel_size_written_for_the_labs_map_fails_only_with_another_map_size() {
             ),
         )
     };
-    let failing = |task: &serde_json::Value| -> Vec<String> {
-        let views = task["views"].as_array().unwrap();
-        let names = views.iter().filter(|v| v["passed"] == false).map(|v| v["view"].as_str().unwrap().to_owned());
-        let mut names: Vec<String> = names.collect();
-        names.dedup();
-        names
-    };
     let snapped = grade(&pcf("pcf-snapped", "1.0 / size", "(floor(coords.xy * size) + 0.5) / size"), "shadow-pcf", &[]);
     assert!(passed(&snapped), "{snapped:#}");
     let fixed = grade(&pcf("pcf-fixed-texel", "vec2<f32>(1.0 / 1024.0)", "coords.xy"), "shadow-pcf", &[]);
-    assert_eq!(failing(&fixed), ["a 512 x 512 shadow map, above the shadow, light at 100 degrees"], "{fixed:#}");
+    assert_eq!(failing_views(&fixed), ["a 512 x 512 shadow map, above the shadow, light at 100 degrees"], "{fixed:#}");
 }
