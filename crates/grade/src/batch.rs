@@ -212,6 +212,19 @@ impl Server {
         Ok(Self { child, stdin, lines })
     }
 
+    /// How the child ended (`signal: 6 (SIGABRT)`, `exit status: 2`), once it has, waiting at
+    /// most `limit` for it; `None` while it still runs.
+    fn exit_status(&mut self, limit: Duration) -> Option<std::process::ExitStatus> {
+        let until = Instant::now() + limit;
+        loop {
+            match self.child.try_wait() {
+                Ok(Some(status)) => return Some(status),
+                Ok(None) if Instant::now() < until => std::thread::sleep(Duration::from_millis(10)),
+                _ => return None,
+            }
+        }
+    }
+
     fn send(&mut self, request: &Request) -> std::io::Result<()> {
         let line = serde_json::to_string(request).expect("a request serialises");
         writeln!(self.stdin, "{line}")?;
@@ -281,6 +294,8 @@ pub(crate) fn grade_one(
             return Err("cannot send the submission to the grader".to_owned());
         }
         let done = request.done_line();
+        // How the child ended, when it ended before it was done.
+        let mut ended = None;
         while let Some(running) = server.as_mut() {
             match running.lines.recv_timeout(options.timeout.saturating_sub(started.elapsed())) {
                 Ok(line) if line == done => break,
@@ -291,16 +306,25 @@ pub(crate) fn grade_one(
                     *server = None;
                     return Ok(Outcome::Timeout);
                 }
-                // The child ended (a crash): what it said is in the log.
-                Err(RecvTimeoutError::Disconnected) => *server = None,
+                // The child ended (a crash): how is its exit status; what it said is in the log.
+                Err(RecvTimeoutError::Disconnected) => {
+                    ended = running.exit_status(options.timeout.saturating_sub(started.elapsed()));
+                    *server = None;
+                }
             }
         }
         match std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<Report>(&t).ok()) {
             Some(report) => Ok(Outcome::Graded(Box::new(report))),
             None => {
                 let log = std::fs::read_to_string(&log_path).unwrap_or_default();
-                let last = log.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("no report written");
-                Ok(Outcome::Failed(last.to_owned()))
+                let last = log.lines().rev().find(|l| !l.trim().is_empty());
+                Ok(Outcome::Failed(match (ended, last) {
+                    (Some(status), Some(last)) => {
+                        format!("the grader ended without a report ({status}); its last words: {last}")
+                    }
+                    (Some(status), None) => format!("the grader ended without a report ({status})"),
+                    (None, last) => last.unwrap_or("no report written").to_owned(),
+                }))
             }
         }
     })()

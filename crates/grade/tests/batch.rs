@@ -1,5 +1,6 @@
-//! Batch mode over a small class: every submission gets a row, a hang becomes a timeout, the
-//! reports and the HTML pages (with working image links) are written.
+//! Batch mode over a small class: every submission gets a row, a hang is killed at the time
+//! limit and reported as a timeout, the reports and the HTML pages (with working image links)
+//! are written.
 
 mod common;
 
@@ -11,18 +12,20 @@ use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::Gpu;
 use shadelab_render::workspace_root;
-use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 /// The program each submission is graded by: the grader itself, with its requests passed
-/// through, except that the request for the folder named `loops-forever` is never passed on
-/// and the child sleeps for an hour, on any machine, so the time limit is what ends it.
-fn grader_that_hangs_on_loops_forever(dir: &std::path::Path) -> PathBuf {
+/// through, except that the request for the folder named `loops-forever` is never passed on:
+/// a process of the child's writes its id to `pid` and sleeps for an hour, on any machine, so
+/// the time limit is what ends it.
+fn grader_that_hangs_on_loops_forever(dir: &Path, pid: &Path) -> PathBuf {
     let script = dir.join("grade-or-hang");
     std::fs::write(
         &script,
         format!(
-            "#!/bin/sh\nwhile IFS= read -r line; do\n  case \"$line\" in *loops-forever*) exec sleep 3600;; esac\n  printf '%s\\n' \"$line\"\ndone | '{}' \"$@\"\n",
+            "#!/bin/sh\nwhile IFS= read -r line; do\n  case \"$line\" in *loops-forever*) exec sh -c 'echo $$ > \"$1\"; exec sleep 3600' sh '{}';; esac\n  printf '%s\\n' \"$line\"\ndone | '{}' \"$@\"\n",
+            pid.display(),
             env!("CARGO_BIN_EXE_shadelab-grade")
         ),
     )
@@ -32,66 +35,66 @@ fn grader_that_hangs_on_loops_forever(dir: &std::path::Path) -> PathBuf {
     script
 }
 
+/// Whether process `pid` still runs (a zombie, killed but not yet reaped, does not).
+fn running(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .is_ok_and(|stat| stat.rsplit_once(')').is_some_and(|(_, rest)| !rest.trim_start().starts_with('Z')))
+}
+
+fn options(class: &Path, out: &Path, timeout: Duration, tasks: &[&str]) -> BatchOptions {
+    BatchOptions {
+        root: class.to_owned(),
+        out: out.to_owned(),
+        jobs: 2,
+        timeout,
+        child_args: ["--tasks", &tasks.join(","), "--public"].map(String::from).to_vec(),
+        tasks: load_tasks(&workspace_root().join("tasks"))
+            .unwrap()
+            .iter()
+            .filter(|t| tasks.contains(&t.task.id.as_str()))
+            .map(|t| Scoring::of(t, false))
+            .collect(),
+        shard: None,
+    }
+}
+
+/// A class with a correct, a wrong and a hostile submission: a row per student, results by
+/// Gradescope's specification, pages whose images exist. The limit is far above what any of
+/// them takes, on any machine: the next test is the one about the limit.
 #[test]
-fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
-    let base = std::env::temp_dir().join(format!("shadelab-batch-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
-    let (class, out) = (base.join("class"), base.join("out"));
+fn a_class_is_graded_with_one_row_per_student() {
+    let base = common::scratch("batch");
+    let (class, out) = (base.path().join("class"), base.path().join("out"));
     let root = workspace_root();
     copy_dir(&root.join("solutions"), &class.join("ada"));
     copy_dir(&root.join("shaders"), &class.join("Grace Hopper"));
-    copy_dir(&root.join("solutions"), &class.join("loops-forever"));
     std::fs::create_dir_all(class.join("mallory/shadow")).unwrap();
     std::os::unix::fs::symlink("/etc/passwd", class.join("mallory/shadow/light.wgsl")).unwrap();
     std::fs::write(class.join("not-a-folder.txt"), "ignored").unwrap();
 
-    // An honest submission takes a few seconds here (see the printed times); the limit is
-    // well above that and the hanging one never ends by itself.
-    let timeout = Duration::from_secs(30);
-    let options = BatchOptions {
-        root: class.clone(),
-        out: out.clone(),
-        jobs: 2,
-        timeout,
-        child_args: ["--tasks", "shadow-2.5,envmap-3.3", "--public"].map(String::from).to_vec(),
-        tasks: load_tasks(&root.join("tasks"))
-            .unwrap()
-            .iter()
-            .filter(|t| ["shadow-2.5", "envmap-3.3"].contains(&t.task.id.as_str()))
-            .map(|t| Scoring::of(t, false))
-            .collect(),
-        shard: None,
-    };
-    let started = Instant::now();
-    let results = batch::run(&grader_that_hangs_on_loops_forever(&base), &options, &ProgressBar::hidden()).unwrap();
+    let options = options(&class, &out, Duration::from_secs(3600), &["shadow-2.5", "envmap-3.3"]);
+    let exe = PathBuf::from(env!("CARGO_BIN_EXE_shadelab-grade"));
+    let results = batch::run(&exe, &options, &ProgressBar::hidden()).unwrap();
     for r in &results {
         println!("{:<14} {:.1} s {:?}", r.name, r.seconds, std::mem::discriminant(&r.outcome));
+        assert!(matches!(r.outcome, Outcome::Graded(_)), "{}: {:?}", r.name, r.outcome);
     }
-    let hung = results.iter().find(|r| r.name == "loops-forever").unwrap();
-    assert!(matches!(hung.outcome, Outcome::Timeout), "{:?}", hung.outcome);
-    assert!(hung.seconds >= timeout.as_secs_f64() && hung.seconds < timeout.as_secs_f64() + 5.0, "{}", hung.seconds);
-    for r in results.iter().filter(|r| r.name != "loops-forever") {
-        assert!(r.seconds < timeout.as_secs_f64() / 2.0, "{} took {:.1} s, near the limit", r.name, r.seconds);
-    }
-    assert!(started.elapsed() < Duration::from_secs(120));
 
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     // A row per student with an id a gradebook import can match and the points per task.
     assert_eq!(rows[0], "student,id,status,tasks_passed,score,max_score,seconds,envmap-3.3,shadow-2.5");
-    assert_eq!(rows.len(), 5, "{csv}");
+    assert_eq!(rows.len(), 4, "{csv}");
     assert!(rows[1].starts_with("Grace Hopper,grace-hopper,graded,0,0.000,2,"), "{csv}");
     assert!(rows[1].ends_with(",0.000,0.000"), "{csv}");
     assert!(rows[2].starts_with("ada,ada,graded,2,2.000,2,") && rows[2].ends_with(",1.000,1.000"), "{csv}");
-    assert!(rows[3].starts_with("loops-forever,loops-forever,timeout,0,0.000,2,"), "{csv}");
-    assert!(rows[4].starts_with("mallory,mallory,graded,0,0.000,2,"), "{csv}");
+    assert!(rows[3].starts_with("mallory,mallory,graded,0,0.000,2,"), "{csv}");
 
-    // Gradescope's format: a test per task (public views only here), each valid by the spec,
-    // the timed-out submission's too.
+    // Gradescope's format: a test per task (public views only here), each valid by the spec.
     let read = |folder: &str| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(out.join(folder).join("results.json")).unwrap()).unwrap()
     };
-    for folder in ["ada", "grace-hopper", "loops-forever", "mallory"] {
+    for folder in ["ada", "grace-hopper", "mallory"] {
         conforms(&read(folder));
     }
     let report: serde_json::Value =
@@ -103,10 +106,6 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
     assert_eq!(results["score"], 2.0);
     assert_eq!(results["tests"].as_array().unwrap().len(), 2);
     assert!(results["tests"].as_array().unwrap().iter().all(|t| t["score"] == 1.0 && t["max_score"] == 1.0));
-    let hung = read("loops-forever");
-    assert_eq!(hung["score"], 0.0);
-    assert!(hung["output"].as_str().unwrap().contains("ran out of time"), "{hung}");
-    assert!(hung["tests"].as_array().unwrap().iter().all(|t| t["score"] == 0.0 && t["max_score"] == 1.0), "{hung}");
     let grace = read("grace-hopper");
     // The handout's black lookup: the picture is described, the placeholder named among the
     // mistakes that give it.
@@ -116,7 +115,7 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
 
     // Every image a page shows exists next to it.
     let index = std::fs::read_to_string(out.join("index.html")).unwrap();
-    for folder in ["ada", "grace-hopper", "loops-forever", "mallory"] {
+    for folder in ["ada", "grace-hopper", "mallory"] {
         assert!(index.contains(&format!("href=\"{folder}/index.html\"")), "{folder} missing from the index");
         let page_path: PathBuf = out.join(folder).join("index.html");
         let page = std::fs::read_to_string(&page_path).unwrap();
@@ -127,7 +126,40 @@ fn a_class_is_graded_with_one_row_per_student_and_hangs_time_out() {
             assert!(page.matches("<img").count() >= 3 * 2, "{folder}: student, reference and diff for each view");
         }
     }
-    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// What the time limit guarantees, whatever the machine's speed: a submission whose grading
+/// never ends is stopped once the configured limit has passed and not long after (the child
+/// sleeps for an hour), its processes are killed (not left running), and it is reported as
+/// timed out: a row, results with every test at 0 and the reason, a page.
+#[test]
+fn a_submission_that_never_finishes_is_killed_at_the_limit_and_reported() {
+    let base = common::scratch("batch-hang");
+    let (class, out) = (base.path().join("class"), base.path().join("out"));
+    copy_dir(&workspace_root().join("solutions"), &class.join("loops-forever"));
+    let pid_file = base.path().join("pid");
+    let timeout = Duration::from_secs(3);
+    let options = options(&class, &out, timeout, &["shadow-2.5", "envmap-3.3"]);
+    let exe = grader_that_hangs_on_loops_forever(base.path(), &pid_file);
+    let results = batch::run(&exe, &options, &ProgressBar::hidden()).unwrap();
+    let [hung] = &results[..] else { panic!("one student: {results:?}") };
+    println!("{} {:.1} s with a limit of {timeout:?}", hung.name, hung.seconds);
+    assert!(matches!(hung.outcome, Outcome::Timeout), "{:?}", hung.outcome);
+    let limit = timeout.as_secs_f64();
+    assert!(hung.seconds >= limit && hung.seconds < 2.0 * limit, "{} s for a limit of {limit} s", hung.seconds);
+    let pid: u32 = std::fs::read_to_string(&pid_file).expect("the hang began").trim().parse().unwrap();
+    assert!(!running(pid), "the hanging submission's process {pid} was killed with its child");
+
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert!(csv.lines().nth(1).unwrap().starts_with("loops-forever,loops-forever,timeout,0,0.000,2,"), "{csv}");
+    let hung: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("loops-forever/results.json")).unwrap()).unwrap();
+    conforms(&hung);
+    assert_eq!(hung["score"], 0.0);
+    assert!(hung["output"].as_str().unwrap().contains("ran out of time"), "{hung}");
+    let tests = hung["tests"].as_array().unwrap();
+    assert!(tests.len() == 2 && tests.iter().all(|t| t["score"] == 0.0 && t["max_score"] == 1.0), "{hung}");
+    assert!(std::fs::read_to_string(out.join("index.html")).unwrap().contains("href=\"loops-forever/index.html\""));
 }
 
 #[test]
@@ -175,8 +207,8 @@ fn hidden_views_show_after_publishing_and_extra_credit_counts_beyond_the_maximum
 /// same results, the same student folders.
 #[test]
 fn four_shards_merged_equal_one_batch() {
-    let base = std::env::temp_dir().join(format!("shadelab-shards-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
+    let base_folder = common::scratch("shards");
+    let base = base_folder.path();
     let root = workspace_root();
     let class = base.join("class");
     for (name, from) in [
@@ -253,5 +285,4 @@ fn four_shards_merged_equal_one_batch() {
         assert!(base.join("merged").join(&r.folder).join("report.json").is_file());
     }
     assert!("5/4".parse::<Shard>().is_err() && "0/4".parse::<Shard>().is_err() && "2/4".parse::<Shard>().is_ok());
-    let _ = std::fs::remove_dir_all(&base);
 }

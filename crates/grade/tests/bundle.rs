@@ -25,10 +25,10 @@ fn functions(text: &str) -> BTreeMap<String, String> {
         .collect()
 }
 
-fn bundle(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-bundle-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let written = shadelab_grade::bundle::write(&workspace_root(), &dir).unwrap();
+/// The bundle written into a fresh folder of the calling test's own.
+fn bundle(name: &str) -> tempfile::TempDir {
+    let dir = common::scratch(&format!("bundle-{name}"));
+    let written = shadelab_grade::bundle::write(&workspace_root(), dir.path()).unwrap();
     println!("bundle: {} tasks, {} files, {} bytes", written.tasks, written.files, written.bytes);
     dir
 }
@@ -36,7 +36,8 @@ fn bundle(name: &str) -> PathBuf {
 #[test]
 fn no_answer_is_in_the_bundle() {
     let root = workspace_root();
-    let dir = bundle("scan");
+    let folder = bundle("scan");
+    let dir = folder.path();
     assert!(!dir.join("solutions").exists() && !dir.join("tasks/mutations").exists());
     // The editor setup runs the installed commands (there is nothing to build in a bundle),
     // and the types the handout's comments point to are where they say.
@@ -67,7 +68,7 @@ fn no_answer_is_in_the_bundle() {
     assert!(answers.len() > 50, "the answers to look for: {}", answers.len());
 
     let mut shipped = Vec::new();
-    files_under(&dir, &mut shipped);
+    files_under(dir, &mut shipped);
     for file in &shipped {
         let bytes = std::fs::read(file).unwrap();
         let text: String = String::from_utf8_lossy(&bytes).chars().filter(|c| !c.is_whitespace()).collect();
@@ -79,16 +80,16 @@ fn no_answer_is_in_the_bundle() {
             assert!(manifest["views"].get("hidden").is_none(), "{} lists hidden views", file.display());
         }
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn check_in_the_bundle_gives_the_full_graders_public_verdicts() {
     let root = workspace_root();
-    let dir = bundle("grade");
+    let folder = bundle("grade");
+    let dir = folder.path();
     let gpu = Gpu::headless().unwrap();
     let options = GradeOptions { hidden: false, skip_combined: true, ..Default::default() };
-    let (mut full, mut student) = (Grader::new(&gpu, &root).unwrap(), Grader::new(&gpu, &dir).unwrap());
+    let (mut full, mut student) = (Grader::new(&gpu, &root).unwrap(), Grader::new(&gpu, dir).unwrap());
     assert_eq!(full.tasks().len(), student.tasks().len());
     for shaders in ["shaders", "solutions"] {
         let submission = Submission::open(&root.join(shaders)).unwrap();
@@ -99,5 +100,4 @@ fn check_in_the_bundle_gives_the_full_graders_public_verdicts() {
         }
         println!("{shaders}: {} of {} tasks pass in both", a.tasks.iter().filter(|t| t.passed).count(), a.tasks.len());
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }

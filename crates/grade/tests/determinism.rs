@@ -23,7 +23,8 @@ type Run = Vec<(String, String, String, String, Scores)>;
 
 fn grade_three_times(pick: impl Fn(&LoadedTask, &[Mutation]) -> Vec<Option<Mutation>>) -> usize {
     let root = workspace_root();
-    let scratch = std::env::temp_dir().join(format!("shadelab-determinism-{}", std::process::id()));
+    // One folder for the three runs, which grade the same submissions.
+    let scratch = common::scratch("determinism");
     let mut runs: Vec<Run> = Vec::new();
     for _ in 0..3 {
         let gpu = Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)");
@@ -32,7 +33,7 @@ fn grade_three_times(pick: impl Fn(&LoadedTask, &[Mutation]) -> Vec<Option<Mutat
         for task in grader.tasks().to_vec() {
             for m in pick(&task, grader.mutations(&task.task.id)) {
                 let (name, dir): (String, PathBuf) = match &m {
-                    Some(m) => (m.name.clone(), mutation_submission(&scratch, &task, m)),
+                    Some(m) => (m.name.clone(), mutation_submission(scratch.path(), &task, m)),
                     None => ("reference".into(), root.join("solutions")),
                 };
                 let options = GradeOptions {
@@ -51,7 +52,6 @@ fn grade_three_times(pick: impl Fn(&LoadedTask, &[Mutation]) -> Vec<Option<Mutat
         }
         runs.push(scores);
     }
-    let _ = std::fs::remove_dir_all(&scratch);
     for (i, run) in runs.iter().enumerate().skip(1) {
         assert_eq!(run.len(), runs[0].len());
         for (a, b) in runs[0].iter().zip(run) {

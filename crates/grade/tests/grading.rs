@@ -8,22 +8,15 @@ use shadelab_render::{Gpu, Lab, wgpu, workspace_root};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
     GPU.get_or_init(|| Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)"))
 }
 
-/// A fresh folder of this test process's own: named by the process, the caller's name and a
-/// counter, so tests running in parallel never share one.
-fn scratch(name: &str) -> PathBuf {
-    static COUNT: AtomicUsize = AtomicUsize::new(0);
-    let n = COUNT.fetch_add(1, Ordering::SeqCst);
-    let dir = std::env::temp_dir().join(format!("shadelab-grading-{}-{n}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh folder of the calling test's own (see [`common::scratch`]).
+fn scratch(name: &str) -> tempfile::TempDir {
+    common::scratch(&format!("grading-{name}"))
 }
 
 fn copy_solutions(to: &Path) {
@@ -37,7 +30,8 @@ fn copy_solutions(to: &Path) {
 }
 
 fn grade_cli(args: &[&str]) -> (Option<i32>, String, serde_json::Value) {
-    let json = scratch("json").join("report.json");
+    let folder = scratch("json");
+    let json = folder.path().join("report.json");
     let output =
         Command::new(env!("CARGO_BIN_EXE_shadelab-grade")).args(args).arg("--json").arg(&json).output().unwrap();
     let report = std::fs::read_to_string(&json).map(|t| serde_json::from_str(&t).unwrap()).unwrap_or_default();
@@ -83,7 +77,8 @@ fn the_untouched_handout_compiles_and_fails_every_task_with_a_reason() {
 /// A wrong Task 1.1 fails Task 1.1 only; the combined render shows its effect elsewhere.
 #[test]
 fn a_wrong_task_fails_only_itself() {
-    let dir = scratch("isolation");
+    let dir_folder = scratch("isolation");
+    let dir = dir_folder.path().to_owned();
     copy_solutions(&dir);
     let light = dir.join("shadow/light.wgsl");
     let text = std::fs::read_to_string(&light).unwrap().replacen(
@@ -112,7 +107,8 @@ fn a_wrong_task_fails_only_itself() {
 
 #[test]
 fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
-    let dir = scratch("hostile");
+    let dir_folder = scratch("hostile");
+    let dir = dir_folder.path().to_owned();
     std::fs::create_dir_all(dir.join("shadow")).unwrap();
     std::fs::create_dir_all(dir.join("elsewhere")).unwrap();
     std::os::unix::fs::symlink("/etc/passwd", dir.join("shadow/light.wgsl")).unwrap();
@@ -129,7 +125,8 @@ fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
     assert!(submission.file(shadow_lab(), "../../etc/passwd").unwrap_err().message.contains("plain relative path"));
 
     // Oversized, binary, missing.
-    let big = scratch("big");
+    let big_folder = scratch("big");
+    let big = big_folder.path().to_owned();
     copy_solutions(&big);
     let huge = "// padding\n".repeat(5_000_000);
     std::fs::write(big.join("shadow/shadow.wgsl"), huge).unwrap();
@@ -144,7 +141,8 @@ fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
 
     // Grading them reports every task as an error and carries on.
     let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
-    for submission in [&submission, &s, &Submission::open(&scratch("empty")).unwrap()] {
+    let empty = scratch("empty");
+    for submission in [&submission, &s, &Submission::open(empty.path()).unwrap()] {
         let report = grader.grade(submission, &GradeOptions::default());
         assert_eq!(report.tasks.len(), task_count());
         assert!(report.tasks.iter().all(|t| !t.passed && t.error.is_some() && !t.diagnostics.is_empty()));
@@ -153,7 +151,8 @@ fn hostile_submissions_get_per_file_errors_and_nothing_outside_is_read() {
 
 #[test]
 fn extra_files_are_ignored() {
-    let dir = scratch("extra");
+    let dir_folder = scratch("extra");
+    let dir = dir_folder.path().to_owned();
     copy_solutions(&dir);
     std::fs::write(dir.join("shadow/notes.txt"), "my notes").unwrap();
     std::fs::write(dir.join("shadow/extra.wgsl"), [0xff; 64]).unwrap();
@@ -183,13 +182,15 @@ fn a_lost_device_fails_the_task_it_happened_in_and_grading_carries_on() {
         skip_hints: true,
         skip_combined: true,
     };
-    let first = scratch("lost-first");
+    let first_folder = scratch("lost-first");
+    let first = first_folder.path().to_owned();
     copy_solutions(&first);
     assert!(grader.grade(&Submission::open(&first).unwrap(), &options).all_passed());
 
     // Another submission whose task functions read differently (so no render of them is
     // kept), graded after the loss.
-    let second = scratch("lost-second");
+    let second_folder = scratch("lost-second");
+    let second = second_folder.path().to_owned();
     copy_solutions(&second);
     for (file, function) in [("shadow/shadow.wgsl", "fn shade("), ("envmap/envmap.wgsl", "fn environment_colour(")] {
         let text = std::fs::read_to_string(second.join(file)).unwrap();
@@ -205,7 +206,8 @@ fn a_lost_device_fails_the_task_it_happened_in_and_grading_carries_on() {
     assert!(next.passed, "the next task runs on a new device: {next:?}");
 }
 
-/// Every file under `dir`, with its size and modification time.
+/// Every file and folder under `dir`: a file with its size and modification time, a folder
+/// with none (a folder's time changes when a temporary file comes and goes in it).
 fn tree(dir: &Path) -> std::collections::BTreeMap<PathBuf, (u64, std::time::SystemTime)> {
     let mut files = std::collections::BTreeMap::new();
     let mut stack = vec![dir.to_owned()];
@@ -213,6 +215,7 @@ fn tree(dir: &Path) -> std::collections::BTreeMap<PathBuf, (u64, std::time::Syst
         for entry in std::fs::read_dir(&d).into_iter().flatten().flatten() {
             let meta = std::fs::symlink_metadata(entry.path()).unwrap();
             if meta.is_dir() {
+                files.insert(entry.path(), (0, std::time::UNIX_EPOCH));
                 stack.push(entry.path());
             } else {
                 files.insert(entry.path(), (meta.len(), meta.modified().unwrap()));
@@ -224,12 +227,18 @@ fn tree(dir: &Path) -> std::collections::BTreeMap<PathBuf, (u64, std::time::Syst
 
 /// Images and reports go under `--out` and nowhere else, whatever the manifests and the class
 /// folders are called: task ids and view names with `..`, absolute paths and unicode, student
-/// folders with unicode and leading dashes. The submission, the checkout and the temporary
-/// folder are unchanged file for file.
+/// folders with unicode and leading dashes. Everything is under one fresh folder (the checkout,
+/// the class, the temporary folder, the working directory and `--out`, nested deep enough that
+/// the names' `../../..` from any folder the grader writes in lands inside it), which is the
+/// same file for file afterwards outside `--out`; the absolute name's folder, the real
+/// temporary one, gets nothing of that name.
 #[test]
 fn nothing_outside_out_is_written_whatever_the_names() {
-    let base = scratch("confined");
-    let root = base.join("checkout");
+    let base_folder = scratch("confined");
+    let base = base_folder.path().to_owned();
+    // Three levels between the base and every folder the grader is pointed at.
+    let deep = base.join("one/two/three");
+    let root = deep.join("checkout");
     for folder in ["tasks", "solutions", "assets", "shaders"] {
         common::copy_dir(&workspace_root().join(folder), &root.join(folder));
     }
@@ -237,27 +246,51 @@ fn nothing_outside_out_is_written_whatever_the_names() {
     let mut task: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
     task["id"] = "../../escape/2.5".into();
     task["title"] = "/etc/passwd".into();
-    let names = ["../../../outside", "/tmp/absolute view", "Ωμέγα ✓ view/..", ".."];
+    let absolute = Path::new("/tmp/absolute view");
+    let names = ["../../../outside", absolute.to_str().unwrap(), "Ωμέγα ✓ view/..", ".."];
     for (view, name) in task["views"]["public"].as_array_mut().unwrap().iter_mut().zip(names) {
         view["name"] = name.into();
     }
     std::fs::write(&manifest, serde_json::to_string_pretty(&task).unwrap()).unwrap();
-    let class = base.join("class");
+    let class = deep.join("class");
     for student in ["café ☕", "-rf", "..dots", "a/../b"] {
         let folder = class.join(student.replace('/', "∕"));
         common::copy_dir(&workspace_root().join("shaders"), &folder);
     }
     let submission = class.join("café ☕");
-    let tmp = base.join("tmp");
+    let (tmp, cwd) = (deep.join("tmp"), deep.join("cwd"));
     std::fs::create_dir_all(&tmp).unwrap();
-    let before = [tree(&root), tree(&class), tree(&tmp)];
+    std::fs::create_dir_all(&cwd).unwrap();
+    // Whatever the real temporary folder holds named like the absolute view, before and after.
+    let named_like_absolute = || -> Vec<PathBuf> {
+        let parent = absolute.parent().unwrap();
+        let stem = absolute.file_name().unwrap().to_string_lossy().into_owned();
+        let mut found: Vec<PathBuf> = std::fs::read_dir(parent)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().starts_with(&stem))
+            .map(|e| e.path())
+            .collect();
+        found.sort();
+        found
+    };
+    let absolute_before = named_like_absolute();
 
-    let out = base.join("out");
+    let out = deep.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let outside_out = || {
+        let mut files = tree(&base);
+        files.retain(|path, _| !path.starts_with(&out));
+        files
+    };
+    let before = outside_out();
+    assert!(before.len() > 100, "the snapshot holds the checkout and the class: {} files", before.len());
     let run = |args: &[&str]| {
         let status = Command::new(env!("CARGO_BIN_EXE_shadelab-grade"))
             .args(args)
             .args(["--root", root.to_str().unwrap(), "--tasks", "../../escape/2.5,envmap-3.3", "--public"])
             .env("TMPDIR", &tmp)
+            .current_dir(&cwd)
             .stdout(std::process::Stdio::null())
             .status()
             .unwrap();
@@ -272,10 +305,18 @@ fn nothing_outside_out_is_written_whatever_the_names() {
     ]);
     run(&["--batch", class.to_str().unwrap(), "--out", out.join("class").to_str().unwrap(), "--jobs", "2"]);
 
-    assert_eq!([tree(&root), tree(&class), tree(&tmp)], before, "something outside --out changed");
+    let after = outside_out();
+    let changed: Vec<_> = after
+        .iter()
+        .filter(|(path, meta)| before.get(*path) != Some(meta))
+        .map(|(path, _)| path.display().to_string())
+        .chain(before.keys().filter(|path| !after.contains_key(*path)).map(|p| format!("{} (removed)", p.display())))
+        .collect();
+    assert!(changed.is_empty(), "written outside --out: {changed:#?}");
+    assert_eq!(named_like_absolute(), absolute_before, "written at the absolute view name");
     let out_canonical = out.canonicalize().unwrap();
     let written = tree(&out);
-    assert!(written.len() > 20, "{} files", written.len());
+    assert!(written.values().filter(|(size, _)| *size > 0).count() > 20, "{} files", written.len());
     for path in written.keys() {
         let relative = path.strip_prefix(&out).unwrap();
         assert!(relative.components().all(|c| matches!(c, std::path::Component::Normal(_))), "{}", path.display());
@@ -347,7 +388,8 @@ fn backends_grade_alike_and_keep_their_own_cache_entries() {
 
     let vulkan = Gpu::on(wgpu::Backends::VULKAN).expect("a Vulkan adapter");
     let gl = Gpu::on(wgpu::Backends::GL).expect("a GL adapter (apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)");
-    let cache = scratch("shared-cache");
+    let cache_folder = scratch("shared-cache");
+    let cache = cache_folder.path().to_owned();
     let count = || std::fs::read_dir(&cache).map_or(0, |d| d.count());
     let options = GradeOptions {
         hidden: true,
@@ -365,7 +407,8 @@ fn backends_grade_alike_and_keep_their_own_cache_entries() {
     assert!(on_gl.grade(&solutions, &options).all_passed());
     assert_eq!(count(), 2 * after_vulkan, "the GL grader made and kept its own reference renders");
 
-    let dir = scratch("depth-sample-level");
+    let dir_folder = scratch("depth-sample-level");
+    let dir = dir_folder.path().to_owned();
     copy_solutions(&dir);
     let file = dir.join("shadow/shadow.wgsl");
     let text = std::fs::read_to_string(&file).unwrap().replace(
@@ -393,7 +436,8 @@ fn backends_grade_alike_and_keep_their_own_cache_entries() {
 #[test]
 fn the_file_size_limit_is_exact() {
     use shadelab_grade::submission::MAX_FILE_BYTES;
-    let dir = scratch("size-limit");
+    let dir_folder = scratch("size-limit");
+    let dir = dir_folder.path().to_owned();
     copy_solutions(&dir);
     let file = dir.join("shadow/light.wgsl");
     let text = std::fs::read_to_string(&file).unwrap();
@@ -426,7 +470,8 @@ fn task_count() -> usize {
 /// are refused when the tasks load, each naming the file and what is wrong.
 #[test]
 fn manifests_are_checked_against_their_lab() {
-    let tasks = scratch("tasks");
+    let tasks_folder = scratch("tasks");
+    let tasks = tasks_folder.path().to_owned();
     common::copy_dir(&workspace_root().join("tasks"), &tasks);
     let manifest = tasks.join("normalmap-4.1.json");
     let text = std::fs::read_to_string(&manifest).unwrap();

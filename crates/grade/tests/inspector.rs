@@ -1,7 +1,8 @@
 //! The pixel inspector on the mutation suite: at pixels where a known mistake's picture
 //! differs from the reference's, in each of the task's views in its own scene (in the views of
 //! other scenes when none there differs), the first value that differs in task order is one
-//! its own task computes; the reference against itself differs nowhere.
+//! its own task computes; the reference read by two renderers of its own differs nowhere.
+//! Every wrong variant of the catalogue on disk is inspected, lab by lab.
 
 mod common;
 
@@ -11,7 +12,7 @@ use shadelab_grade::mutation::{self, Expect};
 use shadelab_render::inspect::Comparison;
 use shadelab_render::scene::{Camera, Scene};
 use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, View, workspace_root};
-use std::collections::HashMap;
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::Path;
 
 const SIZE: [u32; 2] = [96, 72];
@@ -72,10 +73,14 @@ fn differ(a: f32, b: f32) -> bool {
 fn the_inspector_names_the_value_each_mistake_changes_first() {
     let root = workspace_root();
     let gpu = Gpu::headless().unwrap();
-    let scratch = std::env::temp_dir().join(format!("shadelab-inspector-{}", std::process::id()));
+    let scratch = common::scratch("inspector");
     let tasks = load_tasks(&root.join("tasks")).unwrap();
     let mut problems = Vec::new();
-    let mut checked = 0;
+    // The wrong variants inspected, by lab: (task, variant).
+    let mut inspected_by_lab: BTreeMap<String, BTreeSet<(String, String)>> = BTreeMap::new();
+    // A second renderer of the reference per scene, kept across tasks: its readings are
+    // compared with those of the task's own reference renderers.
+    let mut twins = HashMap::new();
     for task in tasks.iter().filter(|t| !t.lab().inspector_values().is_empty()) {
         let id = &task.task.id;
         assert!(
@@ -92,7 +97,7 @@ fn the_inspector_names_the_value_each_mistake_changes_first() {
 
         for m in mutation::load(&root.join("tasks"), id).unwrap() {
             let Expect::Wrong { .. } = m.expect else { continue };
-            let dir = mutation_submission(&scratch, task, &m);
+            let dir = mutation_submission(scratch.path(), task, &m);
             students.clear();
             let mut inspected = 0;
             // The views of other scenes (extreme cases, a glowing floor) only for a mistake
@@ -114,7 +119,16 @@ fn the_inspector_names_the_value_each_mistake_changes_first() {
                         let pixel = [i as u32 % SIZE[0], i as u32 / SIZE[0]];
                         let (r, s) =
                             (reference.inspect(request, pixel).unwrap(), student.inspect(request, pixel).unwrap());
-                        assert!(Comparison::new(&r, &r).first_difference().is_none(), "the reference is like itself");
+                        let twin = renderer(&mut twins, &gpu, (path, scene), &solutions);
+                        let twin = twin.inspect(request, pixel).unwrap();
+                        if let Some(row) = Comparison::new(&twin, &r).first_difference() {
+                            problems.push(format!(
+                                "the reference read by two renderers differs at {pixel:?} of {:?} in {path}: {}: {}",
+                                request.view,
+                                row.value.name,
+                                Comparison::new(&twin, &r).summary()
+                            ));
+                        }
                         let comparison = Comparison::new(&s, &r);
                         match comparison.first_difference() {
                             Some(row) if row.value.task == Some(id.as_str()) => {}
@@ -132,11 +146,30 @@ fn the_inspector_names_the_value_each_mistake_changes_first() {
             if inspected == 0 {
                 problems.push(format!("{id}/{}: no view's picture differs", m.name));
             }
-            checked += 1;
+            inspected_by_lab.entry(task.lab().name().to_owned()).or_default().insert((id.clone(), m.name.clone()));
         }
     }
-    let _ = std::fs::remove_dir_all(&scratch);
-    println!("{checked} wrong variants inspected");
-    assert!(checked >= 13, "at least one wrong variant per task");
+    let counts: Vec<String> = inspected_by_lab.iter().map(|(lab, v)| format!("{lab} {}", v.len())).collect();
+    println!("wrong variants inspected: {}", counts.join(", "));
+    assert_eq!(inspected_by_lab, catalogue_wrong_variants(&tasks), "every wrong variant on disk, lab by lab");
     assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// The wrong variants of the catalogue on disk, by lab: each `tasks/mutations/<task>/wrong-*.wgsl`
+/// of a task whose lab's inspector shows a value of its own.
+fn catalogue_wrong_variants(tasks: &[LoadedTask]) -> BTreeMap<String, BTreeSet<(String, String)>> {
+    let mut wrong: BTreeMap<String, BTreeSet<(String, String)>> = BTreeMap::new();
+    for task in tasks.iter().filter(|t| !t.lab().inspector_values().is_empty()) {
+        let folder = workspace_root().join("tasks/mutations").join(&task.task.id);
+        let entries = std::fs::read_dir(&folder).unwrap_or_else(|e| panic!("{}: {e}", folder.display()));
+        for entry in entries {
+            let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+            if let Some(stem) = name.strip_suffix(".wgsl").filter(|s| s.starts_with("wrong-")) {
+                let lab = wrong.entry(task.lab().name().to_owned()).or_default();
+                lab.insert((task.task.id.clone(), stem.to_owned()));
+            }
+        }
+    }
+    assert!(wrong.values().all(|v| !v.is_empty()), "a wrong variant in every lab: {wrong:?}");
+    wrong
 }

@@ -117,7 +117,7 @@ fn every_wrong_variant_fails_and_every_valid_one_passes_on_both_backends() {
     let root = workspace_root();
     let vulkan = Gpu::on(wgpu::Backends::VULKAN).expect("a Vulkan adapter (apt-get install mesa-vulkan-drivers)");
     let gl = Gpu::on(wgpu::Backends::GL).expect("a GL adapter (apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)");
-    let scratch = std::env::temp_dir().join(format!("shadelab-mutations-{}", std::process::id()));
+    let scratch = common::scratch("mutations");
 
     let mut on_vulkan = Grader::new(&vulkan, &root).unwrap();
     let all: Vec<(LoadedTask, Mutation)> = on_vulkan
@@ -132,7 +132,7 @@ fn every_wrong_variant_fails_and_every_valid_one_passes_on_both_backends() {
         let valid = ms.len() - wrong;
         assert!(wrong >= 5 && valid >= 2, "{}: {wrong} wrong and {valid} valid variants", task.task.id);
     }
-    let (vulkan_verdicts, mut problems) = run_suite("Vulkan", &mut on_vulkan, &scratch, &all);
+    let (vulkan_verdicts, mut problems) = run_suite("Vulkan", &mut on_vulkan, scratch.path(), &all);
     drop(on_vulkan);
 
     let seed: u64 = std::env::var("SHADELAB_GL_SAMPLE_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(3);
@@ -156,9 +156,8 @@ fn every_wrong_variant_fails_and_every_valid_one_passes_on_both_backends() {
         all.len()
     );
     let mut across = Grader::new(&gl, &root).unwrap().with_reference_gpu(&vulkan);
-    let (gl_verdicts, gl_problems) = run_suite("GL student, Vulkan reference", &mut across, &scratch, &subset);
+    let (gl_verdicts, gl_problems) = run_suite("GL student, Vulkan reference", &mut across, scratch.path(), &subset);
     problems.extend(gl_problems);
-    let _ = std::fs::remove_dir_all(&scratch);
 
     for (&i, (g, _)) in chosen.iter().zip(&gl_verdicts) {
         let v = &vulkan_verdicts[i].0;

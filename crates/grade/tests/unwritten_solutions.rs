@@ -9,22 +9,19 @@ mod common;
 
 use common::copy_dir;
 use shadelab_render::workspace_root;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-unwritten-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> tempfile::TempDir {
+    common::scratch(&format!("unwritten-{name}"))
 }
 
-/// A submission: the reference with `function` in `lab/file` replaced by `code` (which may
-/// declare more items after it).
-fn submission(name: &str, file: &str, function: &str, code: &str) -> PathBuf {
+/// A submission in a fresh folder: the reference with `function` in `lab/file` replaced by
+/// `code` (which may declare more items after it).
+fn submission(name: &str, file: &str, function: &str, code: &str) -> tempfile::TempDir {
     let dir = scratch(name);
-    copy_dir(&workspace_root().join("solutions"), &dir);
-    let path = dir.join(file);
+    copy_dir(&workspace_root().join("solutions"), dir.path());
+    let path = dir.path().join(file);
     let text = std::fs::read_to_string(&path).unwrap();
     let start = text.find(&format!("fn {function}(")).unwrap_or_else(|| panic!("no fn {function} in {file}"));
     // The function ends at the first line that is a lone `}` after its start.
@@ -34,7 +31,8 @@ fn submission(name: &str, file: &str, function: &str, code: &str) -> PathBuf {
 }
 
 /// Grades `dir` on `task` (hidden views too) with extra arguments; the report's task entry.
-fn grade(dir: &Path, task: &str, extra: &[&str]) -> serde_json::Value {
+fn grade(dir: impl AsRef<Path>, task: &str, extra: &[&str]) -> serde_json::Value {
+    let dir = dir.as_ref();
     let json = dir.join("report.json");
     let output = Command::new(env!("CARGO_BIN_EXE_shadelab-grade"))
         .arg(dir)
@@ -116,8 +114,9 @@ const DONT_CARE: vec3<f32> = vec3<f32>(0.0);",
     );
 }
 
-/// The instructions allow any bias from 5e-4 to 3e-3; both ends pass, as does the scene's,
-/// and values outside fail.
+/// The instructions allow any bias from 5e-4 to 3e-3; both ends pass, as does the scene's own
+/// 0.001 between them, and values outside fail. Every bias is graded before the verdicts are
+/// compared, so a failure names each one judged wrongly.
 #[test]
 fn any_bias_in_the_stated_range_passes_and_none_outside() {
     let with_bias = |name: &str, bias: &str| {
@@ -136,10 +135,15 @@ fn any_bias_in_the_stated_range_passes_and_none_outside() {
             ),
         )
     };
-    for (bias, expected) in [("0.0005", true), ("0.003", true), ("0.0002", false), ("0.008", false)] {
-        let task = grade(&with_bias(&format!("bias-{bias}"), bias), "shadow-2.4", &[]);
-        assert_eq!(passed(&task), expected, "bias {bias}: {task:#}");
-    }
+    let cases = [("0.0005", true), ("0.001", true), ("0.003", true), ("0.0002", false), ("0.008", false)];
+    let wrong: Vec<String> = cases
+        .iter()
+        .filter_map(|&(bias, expected)| {
+            let task = grade(&with_bias(&format!("bias-{bias}"), bias), "shadow-2.4", &[]);
+            (passed(&task) != expected).then(|| format!("bias {bias}: expected to pass: {expected}: {task:#}"))
+        })
+        .collect();
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
 /// Normalising the ray per vertex and interpolating the unit vectors is a valid order of
@@ -458,7 +462,8 @@ fn shadow_coefficient_pcf(coords: vec3<f32>) -> f32 {
     }
 }
 
-/// Reading level 0 explicitly ignores the lab's M key; views with mipmaps on catch it.
+/// Reading level 0 explicitly ignores the lab's M key; views with mipmaps on catch it. The
+/// task earns partial credit: the share of its views that pass, above 0 and below 1.
 #[test]
 fn a_lookup_that_ignores_mipmapping_fails() {
     let dir = submission(
@@ -474,6 +479,12 @@ fn a_lookup_that_ignores_mipmapping_fails() {
     assert!(!passed(&task), "{task:#}");
     let failing = failing_views(&task);
     assert!(!failing.is_empty() && failing.iter().all(|v| v.contains("mipmaps")), "{failing:?}");
+    let mut views: Vec<&str> = task["views"].as_array().unwrap().iter().map(|v| v["view"].as_str().unwrap()).collect();
+    views.dedup();
+    assert!(failing.len() < views.len(), "some views pass: {failing:?} of {views:?}");
+    let share = (views.len() - failing.len()) as f64 / views.len() as f64;
+    let score = task["score"].as_f64().unwrap();
+    assert!((score - share).abs() < 1e-9, "score {score}, the share of passing views {share}: {task:#}");
 }
 
 /// Two different mistakes that draw the same picture get a description of the picture, not
@@ -518,18 +529,26 @@ fn a_picture_many_mistakes_draw_names_no_single_cause() {
     assert!(candidates.len() >= 2 && candidates.iter().any(|c| c.contains("perspective divide")), "{candidates:?}");
 }
 
-/// Renders are cached by what determines them: a scene edited between two gradings into the
-/// same cache folder is rendered anew, and so is one whose mesh changed.
-#[test]
-fn an_edited_scene_or_asset_is_rendered_anew_not_served_from_the_cache() {
+/// A copy of the checkout's tasks, reference, assets and handout, to edit, and an empty cache
+/// folder; `grade` with them as the root and the cache.
+fn copied_root() -> (tempfile::TempDir, tempfile::TempDir) {
     let root = scratch("root");
     for folder in ["tasks", "solutions", "assets", "shaders"] {
-        copy_dir(&workspace_root().join(folder), &root.join(folder));
+        copy_dir(&workspace_root().join(folder), &root.path().join(folder));
     }
-    let cache = scratch("cache");
-    let files = || std::fs::read_dir(&cache).unwrap().count();
-    let run =
-        |sub: &Path| grade(sub, "shadow-2.4", &["--root", root.to_str().unwrap(), "--cache", cache.to_str().unwrap()]);
+    (root, scratch("cache"))
+}
+
+/// Renders are cached by what determines them: a scene edited between two gradings into the
+/// same cache folder is rendered anew, and so is one whose mesh changed. The scene edit moves
+/// the figure: a student whose own render shows the moved scene passes only if the reference
+/// is rendered anew too (a reference served from the cache would show the figure where it was).
+#[test]
+fn an_edited_scene_or_asset_is_rendered_anew_not_served_from_the_cache() {
+    let (root, cache) = copied_root();
+    let files = || std::fs::read_dir(cache.path()).unwrap().count();
+    let args = ["--root", root.path().to_str().unwrap(), "--cache", cache.path().to_str().unwrap()];
+    let run = |sub: &Path| grade(sub, "shadow-2.4", &args);
 
     // A student who hard-codes the scene's bias, 0.001.
     let student = submission(
@@ -544,34 +563,72 @@ fn an_edited_scene_or_asset_is_rendered_anew_not_served_from_the_cache() {
     return select(1.0, 0.0, coords.z - 0.001 > stored);
 }",
     );
-    assert!(passed(&run(&student)));
+    assert!(passed(&run(student.path())));
     let first = files();
     assert!(first > 0, "the reference renders are kept");
-    assert!(passed(&run(&student)));
+    assert!(passed(&run(student.path())));
     assert_eq!(files(), first, "the same scene is served from the cache");
 
-    // The instructor moves the task's range: hard-coding 0.001 is now outside it.
-    let manifest = root.join("tasks/shadow-2.4.json");
-    let text = std::fs::read_to_string(&manifest).unwrap();
-    std::fs::write(
-        &manifest,
-        text.replace("\"from\": 0.0005", "\"from\": 0.01").replace("\"to\": 0.003", "\"to\": 0.02"),
-    )
-    .unwrap();
-    let scene = root.join("tasks/scenes/shadow.json");
+    // The instructor moves the figure (the scene alone; the task's manifest is unchanged).
+    let scene = root.path().join("tasks/scenes/shadow.json");
     let text = std::fs::read_to_string(&scene).unwrap();
-    std::fs::write(&scene, text.replace("\"bias\": 0.001", "\"bias\": 0.015")).unwrap();
-    let task = run(&student);
-    assert!(!passed(&task), "the reference re-rendered with the new bias: {task:#}");
+    let moved = text.replacen("\"translation\": [0.0, -1.5, 0.0] },", "\"translation\": [0.8, -1.5, 0.4] },", 1);
+    assert_ne!(moved, text, "the figure's translation is in the scene");
+    std::fs::write(&scene, moved).unwrap();
+    let task = run(student.path());
+    assert!(passed(&task), "the reference rendered anew in the edited scene: {task:#}");
     let second = files();
     assert!(second > first, "new renders for the new scene");
 
     // Any change to a mesh file's bytes changes the key too.
-    let mesh = root.join("assets/meshes/plane.obj");
+    let mesh = root.path().join("assets/meshes/plane.obj");
     let text = std::fs::read_to_string(&mesh).unwrap();
     std::fs::write(&mesh, format!("{text}# edited\n")).unwrap();
-    run(&student);
+    run(student.path());
     assert!(files() > second, "new renders for the new mesh");
+}
+
+/// An edited reference (a function of `solutions/`) and an edited texture of `assets/`, in a
+/// copied checkout graded twice into one cache, are rendered anew. The checkout's own
+/// reference, graded as a student against the edited one, then fails (a render of the old
+/// reference served from the cache would pass it); against the edited texture it passes
+/// (its own renders read the new texture, and the reference's must too).
+#[test]
+fn an_edited_reference_or_texture_is_rendered_anew_not_served_from_the_cache() {
+    let (root, cache) = copied_root();
+    let files = || std::fs::read_dir(cache.path()).unwrap().count();
+    let args = ["--root", root.path().to_str().unwrap(), "--cache", cache.path().to_str().unwrap()];
+    let student = scratch("student");
+    copy_dir(&workspace_root().join("solutions"), student.path());
+
+    assert!(passed(&grade(student.path(), "envmap-3.1", &args)));
+    let first = files();
+    assert!(first > 0, "the reference renders are kept");
+    let reference = root.path().join("solutions/envmap/envmap.wgsl");
+    let text = std::fs::read_to_string(&reference).unwrap();
+    let mirrored = text.replacen(
+        "return rotation * eye_position;",
+        "return rotation * (eye_position * vec3<f32>(-1.0, 1.0, 1.0));",
+        1,
+    );
+    assert_ne!(mirrored, text, "the reference's camera ray is as the test expects");
+    std::fs::write(&reference, mirrored).unwrap();
+    let task = grade(student.path(), "envmap-3.1", &args);
+    assert!(!passed(&task) && task["error"].is_null(), "the edited reference rendered anew: {task:#}");
+    assert!(files() > first, "new renders for the edited reference");
+
+    assert!(passed(&grade(student.path(), "normalmap-4.2", &args)));
+    let second = files();
+    // The normal map's red channel inverted: every perturbed normal leans the other way in x.
+    let texture = root.path().join("assets/textures/bumps.png");
+    let mut image = image::open(&texture).unwrap().to_rgb8();
+    for pixel in image.pixels_mut() {
+        pixel[0] = 255 - pixel[0];
+    }
+    image.save(&texture).unwrap();
+    let task = grade(student.path(), "normalmap-4.2", &args);
+    assert!(passed(&task), "the reference rendered anew with the edited texture: {task:#}");
+    assert!(files() > second, "new renders for the edited texture");
 }
 
 /// Known mistakes written otherwise than the catalogue writes them are told their hint, and

@@ -211,8 +211,14 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
 /// graded says why on standard error; every request ends with its done line there.
 fn serve(args: &Args) -> Result<ExitCode, Failure> {
     let mut grader = grader(args)?;
+    // For the tests of batch mode and the autograder: a child that dies on every request, as
+    // one does when a driver's assertion fails, so that they can show what is reported then.
+    let abort = std::env::var_os("SHADELAB_GRADE_TEST_ABORT").is_some();
     for line in std::io::stdin().lines() {
         let request: batch::Request = serde_json::from_str(&line?)?;
+        if abort {
+            std::process::abort();
+        }
         let graded = (|| -> Result<(), Failure> {
             let submission = Submission::open(&request.submission)?;
             let options = GradeOptions {

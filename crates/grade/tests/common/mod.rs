@@ -6,13 +6,21 @@ use shadelab_render::shader::splice;
 use shadelab_render::workspace_root;
 use std::path::{Path, PathBuf};
 
+/// A fresh, empty folder of the calling test's own, removed when the handle drops: tests
+/// running at once, or one after another in the same process, never share or inherit one.
+#[allow(dead_code, reason = "not every test binary needs a scratch folder")]
+pub fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("shadelab-{name}-")).tempdir().expect("a temporary folder")
+}
+
 /// Copies a folder tree (a submission, a lab folder); a test fails when it cannot.
 pub fn copy_dir(from: &Path, to: &Path) {
     shadelab_grade::copy_dir(from, to).unwrap();
 }
 
-/// A submission under `scratch`: the reference with `mutation` swapped in for `task`'s
-/// functions. Made once; later calls find it.
+/// A submission under `scratch` (a test's own [`scratch`] folder): the reference with
+/// `mutation` swapped in for `task`'s functions. Made once per folder; later calls in the same
+/// test find it.
 #[allow(dead_code, reason = "not every test binary grades mutations")]
 pub fn mutation_submission(scratch: &Path, task: &LoadedTask, mutation: &Mutation) -> PathBuf {
     let t = &task.task;
