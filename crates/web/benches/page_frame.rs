@@ -5,16 +5,17 @@
 //!
 //! `cargo bench -p shadelab-web --bench page_frame`
 
-// The browser test's driver; the bench uses part of it.
-#[allow(dead_code)]
+// The browser test's driver, the page's status and the server (the test's input helpers are
+// its own).
 #[path = "../tests/browser/cdp.rs"]
 mod cdp;
+#[path = "../tests/browser/page.rs"]
+mod page;
 #[path = "../tests/browser/serve.rs"]
 mod serve;
 
-use serde_json::Value;
 use std::process::Command;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// The original lab's frame in this browser: (lab, size, MSAA, ms).
 const ORIGINAL: [(&str, u32, bool, f64); 8] = [
@@ -37,21 +38,18 @@ fn main() {
     assert!(built.success(), "./dev site failed");
     let base = serve::serve(&site);
     let mut browser = cdp::Browser::start(&work.join("profile"));
+    // The browser the figures are of.
+    println!("{}\n", browser.evaluate("navigator.userAgent").as_str().unwrap_or("an unknown browser"));
     println!("| lab | size | MSAA | shadelab in the page, a frame | batch of 2 | batch of 12 | the original | ratio |");
     println!("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: |");
     for lab in ["shadow", "envmap"] {
         browser.navigate(&format!("{base}?bench&lab={lab}"));
-        let deadline = Instant::now() + Duration::from_secs(600);
-        let bench = loop {
-            let status = browser.evaluate("window.shadelabStatus || null");
-            let status: Value = status.as_str().and_then(|s| serde_json::from_str(s).ok()).unwrap_or(Value::Null);
-            if status["bench"][2] == true && status["lab"] == lab {
-                break status["bench"].clone();
-            }
-            assert!(Instant::now() < deadline, "the {lab} bench did not finish: {status}");
-            std::thread::sleep(Duration::from_millis(500));
-        };
-        assert!(bench[1].is_null(), "the {lab} bench failed: {}", bench[1]);
+        let done =
+            page::wait_within(&mut browser, &format!("the {lab} bench finished"), Duration::from_secs(600), |s| {
+                s["bench"][2] == true && s["lab"] == lab
+            });
+        let bench = &done["bench"];
+        assert!(bench[1].is_null(), "the {lab} bench failed: {}; console:\n{}", bench[1], browser.console.join("\n"));
         for timing in bench[0].as_array().expect("timings") {
             let (size, msaa) = (timing["size"].as_u64().unwrap() as u32, timing["msaa"].as_bool().unwrap());
             let median = timing["frame_ms"].as_f64().unwrap();

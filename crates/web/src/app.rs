@@ -26,6 +26,8 @@ use shadelab_widgets as widgets;
 use std::cell::RefCell;
 use std::path::Path;
 use std::rc::Rc;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use web_time::{Duration, Instant};
 
 /// How long the text must rest after a keystroke before it is compiled and drawn.
@@ -100,6 +102,12 @@ struct LabSession {
     edited_at: Option<Instant>,
     compiles: u64,
     draws: u64,
+    /// The compile the pictures last drawn show.
+    drawn_compile: u64,
+    /// The last draw whose frame the GPU has finished, the page's painting of it included.
+    on_canvas: Arc<AtomicU64>,
+    /// A draw whose frame (painted after this frame's UI) is not watched yet.
+    unwatched: Option<u64>,
     draw_ms: f64,
     stale: bool,
     scroll_to: Option<usize>,
@@ -119,23 +127,26 @@ struct LabSession {
 }
 
 impl WebWorkbench {
-    /// The app on eframe's device, fetching the bundle from `base` (relative to the page).
-    #[cfg(target_arch = "wasm32")]
+    /// The app on eframe's device, fetching the bundle from `base` (relative to the page;
+    /// natively, where there is no page, the bundle folder at that path).
     pub fn fetching(cc: &eframe::CreationContext<'_>, base: &'static str) -> Self {
         let arrival: Arrival = Rc::default();
-        let sink = Rc::clone(&arrival);
-        let ctx = cc.egui_ctx.clone();
-        wasm_bindgen_futures::spawn_local(async move {
-            let fetched = Bundle::fetch(base).await;
-            *sink.borrow_mut() = Some(fetched);
-            ctx.request_repaint();
-        });
+        #[cfg(target_arch = "wasm32")]
+        {
+            let sink = Rc::clone(&arrival);
+            let ctx = cc.egui_ctx.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                let fetched = Bundle::fetch(base).await;
+                *sink.borrow_mut() = Some(fetched);
+                ctx.request_repaint();
+            });
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let read = Bundle::read(Path::new(base)).map_err(|e| format!("the bundle at {base}: {e}"));
+            *arrival.borrow_mut() = Some(read);
+        }
         Self { render_state: cc.wgpu_render_state.clone(), state: State::Loading(arrival), status: Status::default() }
-    }
-
-    /// The app on `render_state`'s device with a bundle already read.
-    pub fn with_bundle(render_state: Option<egui_wgpu::RenderState>, bundle: Bundle) -> Self {
-        Self { render_state, state: State::Loading(Rc::new(RefCell::new(Some(Ok(bundle))))), status: Status::default() }
     }
 
     fn start(&mut self) {
@@ -147,6 +158,7 @@ impl WebWorkbench {
         };
         self.state = match arrived.and_then(|bundle| Session::new(bundle, render_state)) {
             Ok(session) => {
+                page::on_device_lost(&render_state.device);
                 log::info!("the {} lab is ready", session.lab.lab);
                 State::Ready(Box::new(session))
             }
@@ -162,6 +174,7 @@ impl eframe::App for WebWorkbench {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.start();
         let status = &mut self.status;
+        status.frames += 1;
         match &mut self.state {
             State::Loading(_) => {
                 status.state = "loading";
@@ -225,11 +238,10 @@ impl Session {
                     status.compare.push((mode.label().to_owned(), status::rect(button.rect)));
                 }
                 ui.separator();
-                if ui
-                    .button("Download")
-                    .on_hover_text("your files of every lab, as a zip laid out like shaders/")
-                    .clicked()
-                {
+                let download =
+                    ui.button("Download").on_hover_text("your files of every lab, as a zip laid out like shaders/");
+                status.download_button = Some(status::rect(download.rect));
+                if download.clicked() {
                     let name = "shadelab-submission.zip";
                     self.notice =
                         Some(match transfer::download(name, &transfer::submission(&self.submission_files())) {
@@ -237,11 +249,10 @@ impl Session {
                             Err(e) => e,
                         });
                 }
-                if ui
-                    .button("Upload")
-                    .on_hover_text("WGSL files or a submission zip: they replace your files")
-                    .clicked()
-                {
+                let upload =
+                    ui.button("Upload").on_hover_text("WGSL files or a submission zip: they replace your files");
+                status.upload_button = Some(status::rect(upload.rect));
+                if upload.clicked() {
                     transfer::pick(self.picked.clone(), ui.ctx().clone());
                 }
                 if let Some(notice) = &self.notice {
@@ -302,6 +313,7 @@ impl Session {
             egui::ScrollArea::vertical().show(ui, |ui| lab.tasks_ui(ui, &self.bundle, status));
         });
         status.pictures.clear();
+        status.wipe = None;
         status.inspector_close = None;
         egui::Panel::right("pictures").resizable(true).default_size(PICTURE[0] as f32 + 16.0).show(ui, |ui| {
             lab.pictures_ui(ui, render_state, self.compare, status);
@@ -319,6 +331,7 @@ impl Session {
         status.abandoned = lab.abandoned;
         status.files_key = Some(lab.files_key());
         status.device_lost = lab.gpu.lost();
+        status.notice = self.notice.clone();
     }
 }
 
@@ -419,6 +432,9 @@ impl LabSession {
             edited_at: None,
             compiles: 0,
             draws: 0,
+            drawn_compile: 0,
+            on_canvas: Arc::default(),
+            unwatched: None,
             draw_ms: 0.0,
             stale: true,
             scroll_to: None,
@@ -629,14 +645,13 @@ impl LabSession {
             .collect();
         egui::Panel::bottom("diagnostics").resizable(true).show(ui, |ui| {
             egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
+                // The page's own notice, outside the canvas, offers the reload: a lost device
+                // draws nothing more here.
                 if let Some(why) = self.gpu.lost() {
                     ui.colored_label(
                         egui::Color32::from_rgb(230, 90, 80),
                         format!("The browser lost the graphics device ({why}). Your files are kept."),
                     );
-                    if ui.button("Reload the page").clicked() {
-                        reload_page();
-                    }
                 }
                 if self.abandoned {
                     ui.colored_label(
@@ -682,14 +697,28 @@ impl LabSession {
             self.stale = true;
         }
         self.last_tick = Instant::now();
+        // The last frame's painting was submitted before this frame's UI runs: once the GPU
+        // has done all that was submitted so far, that frame's draw is on the canvas.
+        if let Some(draw) = self.unwatched.take() {
+            let (shown, ctx) = (Arc::clone(&self.on_canvas), ui.ctx().clone());
+            render_state.queue.on_submitted_work_done(move || {
+                shown.fetch_max(draw, Ordering::Relaxed);
+                ctx.request_repaint();
+            });
+        }
         if self.stale {
             self.stale = false;
             let started = Instant::now();
             self.draw(render_state);
             self.draws += 1;
+            self.drawn_compile = self.compiles;
             self.draw_ms = started.elapsed().as_secs_f64() * 1e3;
+            self.unwatched = Some(self.draws);
+            ui.ctx().request_repaint();
         }
         status.draws = self.draws;
+        status.drawn_compile = self.drawn_compile;
+        status.shown = self.on_canvas.load(Ordering::Relaxed);
         status.draw_ms = self.draw_ms;
         let size = egui::vec2(PICTURE[0] as f32, PICTURE[1] as f32);
         let [student, reference] = [0, 1].map(|side| self.shown[side].as_ref().map(|(_, id)| *id));
@@ -754,6 +783,7 @@ impl LabSession {
                         self.wipe = split;
                     }
                     take(None, &response);
+                    status.wipe = Some((status::rect(rect), self.wipe));
                     response.on_hover_text("drag the line; click to inspect a pixel");
                 }
                 (CompareMode::Difference, Some(_), Some(_)) => {
@@ -933,11 +963,26 @@ impl LabSession {
     }
 }
 
-/// Loads the page again: what a lost device needs, since egui's canvas was on it.
-fn reload_page() {
-    #[cfg(target_arch = "wasm32")]
-    if let Some(window) = web_sys::window() {
-        let _ = window.location().reload();
+/// The page around the canvas.
+mod page {
+    use eframe::egui_wgpu::wgpu;
+
+    /// Shows the page's notice of a lost device (`#device-lost` in index.html, with its Reload
+    /// button) once `device` is lost: the canvas is drawn on that device, so nothing drawn in
+    /// it could say so.
+    pub fn on_device_lost(device: &wgpu::Device) {
+        #[cfg(target_arch = "wasm32")]
+        device.set_device_lost_callback(|reason, message| {
+            let notice = web_sys::window().and_then(|w| w.document()).and_then(|d| d.get_element_by_id("device-lost"));
+            if let Some(notice) = notice {
+                if let Some(why) = notice.query_selector(".why").ok().flatten() {
+                    why.set_text_content(Some(&format!("({reason:?}: {message})")));
+                }
+                let _ = notice.remove_attribute("hidden");
+            }
+        });
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = device;
     }
 }
 

@@ -16,6 +16,14 @@ pub struct Status {
     pub compiles: u64,
     /// Frames in which the pictures were drawn.
     pub draws: u64,
+    /// The compile (see `compiles`) whose code the pictures last drawn show: the pictures are
+    /// of the latest edit once this equals `compiles`.
+    pub drawn_compile: u64,
+    /// The last draw (see `draws`) whose frame the GPU has finished, the page's own painting
+    /// of it included: from then on the canvas shows it.
+    pub shown: u64,
+    /// Frames the page has run, this one included.
+    pub frames: u64,
     pub diagnostics: Vec<Mark>,
     pub frame_error: Option<String>,
     /// `[x, y, width, height]` of each picture shown, by "yours" and "reference".
@@ -29,6 +37,14 @@ pub struct Status {
     pub difference: Option<(f32, u64)>,
     /// The view buttons, by label.
     pub views: Vec<(String, [f32; 4])>,
+    /// The wipe's picture, `[x, y, width, height]`, and where its line is (0 to 1 of the
+    /// width), while the wipe is shown.
+    pub wipe: Option<([f32; 4], f32)>,
+    /// The Download and Upload buttons.
+    pub download_button: Option<[f32; 4]>,
+    pub upload_button: Option<[f32; 4]>,
+    /// What the last download or upload did.
+    pub notice: Option<String>,
     /// The lab's files' tabs above the editor, by file name.
     pub tabs: Vec<(String, [f32; 4])>,
     /// The open file's name and its text's length in bytes.
@@ -74,11 +90,15 @@ pub fn rect(r: egui::Rect) -> [f32; 4] {
 }
 
 impl Status {
-    /// Publishes the status to the page (natively, nowhere).
+    /// Publishes the status to the page (natively, nowhere), and tells a script waiting for
+    /// the next one by the window's event `shadelabstatus`.
     pub fn publish(&self) {
         #[cfg(target_arch = "wasm32")]
         if let (Some(window), Ok(json)) = (web_sys::window(), serde_json::to_string(self)) {
             let _ = js_sys::Reflect::set(&window, &"shadelabStatus".into(), &json.into());
+            if let Ok(event) = web_sys::Event::new("shadelabstatus") {
+                let _ = window.dispatch_event(&event);
+            }
         }
     }
 }

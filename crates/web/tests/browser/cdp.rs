@@ -1,8 +1,10 @@
 //! A headless Chromium driven through the DevTools protocol over a pipe
 //! (`--remote-debugging-pipe`: JSON messages ended by a NUL byte on file descriptors 3 and 4),
-//! so the test needs no WebSocket client and no Node.
+//! so the test needs no WebSocket client and no Node. What the browser test and the frame
+//! bench both use; the test's input and page helpers are in `input.rs`.
 
 use serde_json::{Value, json};
+use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Write};
 use std::os::fd::AsRawFd;
 use std::os::unix::process::CommandExt;
@@ -37,6 +39,8 @@ pub struct Browser {
     session: String,
     /// Console messages and exceptions seen so far, for a failing test's message.
     pub console: Vec<String>,
+    /// The browser's other events, in order, until waited for.
+    events: VecDeque<Value>,
 }
 
 impl Browser {
@@ -78,7 +82,15 @@ impl Browser {
                 message.clear();
             }
         });
-        let mut browser = Self { child, to, from: messages, next_id: 0, session: String::new(), console: Vec::new() };
+        let mut browser = Self {
+            child,
+            to,
+            from: messages,
+            next_id: 0,
+            session: String::new(),
+            console: Vec::new(),
+            events: VecDeque::new(),
+        };
         let target = browser.call_browser("Target.createTarget", json!({ "url": "about:blank" }));
         let target = target["targetId"].as_str().expect("a target id").to_owned();
         let attached = browser.call_browser("Target.attachToTarget", json!({ "targetId": target, "flatten": true }));
@@ -88,7 +100,7 @@ impl Browser {
         browser
     }
 
-    fn send(&mut self, method: &str, params: Value, session: Option<String>) -> Value {
+    fn send(&mut self, method: &str, params: Value, session: Option<String>) -> Result<Value, Value> {
         self.next_id += 1;
         let id = self.next_id;
         let mut message = json!({ "id": id, "method": method, "params": params });
@@ -103,17 +115,19 @@ impl Browser {
             let left = deadline.saturating_duration_since(Instant::now());
             match self.from.recv_timeout(left) {
                 Ok(m) if m["id"] == id => {
-                    assert!(m.get("error").is_none(), "{method} failed: {}", m["error"]);
-                    return m["result"].clone();
+                    return match m.get("error") {
+                        Some(error) => Err(error.clone()),
+                        None => Ok(m["result"].clone()),
+                    };
                 }
-                Ok(m) => self.note(&m),
+                Ok(m) => self.note(m),
                 Err(RecvTimeoutError::Timeout) => panic!("chromium did not answer {method}"),
                 Err(RecvTimeoutError::Disconnected) => panic!("chromium ended while asked {method}"),
             }
         }
     }
 
-    fn note(&mut self, m: &Value) {
+    fn note(&mut self, m: Value) {
         match m["method"].as_str() {
             Some("Runtime.consoleAPICalled") => {
                 let args = m["params"]["args"].as_array().cloned().unwrap_or_default();
@@ -124,18 +138,51 @@ impl Browser {
             Some("Runtime.exceptionThrown") => {
                 self.console.push(format!("exception: {}", m["params"]["exceptionDetails"]));
             }
-            _ => {}
+            Some(_) => self.events.push_back(m),
+            None => {}
         }
     }
 
-    fn call_browser(&mut self, method: &str, params: Value) -> Value {
-        self.send(method, params, None)
+    /// A command to the browser itself (not to the page).
+    pub fn call_browser(&mut self, method: &str, params: Value) -> Value {
+        self.send(method, params, None).unwrap_or_else(|e| panic!("{method} failed: {e}"))
     }
 
     /// A command to the page.
     pub fn call(&mut self, method: &str, params: Value) -> Value {
+        self.try_call(method, params).unwrap_or_else(|e| panic!("{method} failed: {e}"))
+    }
+
+    /// A command to the page, which may fail (an evaluation in a document being replaced).
+    pub fn try_call(&mut self, method: &str, params: Value) -> Result<Value, Value> {
         let session = self.session.clone();
         self.send(method, params, Some(session))
+    }
+
+    /// Forgets the events named `method` seen so far, so that a wait for the next one is not
+    /// answered by an earlier one.
+    pub fn forget_events(&mut self, method: &str) {
+        self.events.retain(|e| e["method"] != method);
+    }
+
+    /// The parameters of the first event named `method` for which `wanted` holds, waiting up
+    /// to `within` for it; earlier events of that name are dropped.
+    pub fn wait_event(&mut self, method: &str, within: Duration, wanted: impl Fn(&Value) -> bool) -> Value {
+        let deadline = Instant::now() + within;
+        loop {
+            while let Some(i) = self.events.iter().position(|e| e["method"] == method) {
+                let event = self.events.remove(i).expect("an event at its index");
+                if wanted(&event["params"]) {
+                    return event["params"].clone();
+                }
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.from.recv_timeout(left) {
+                Ok(m) => self.note(m),
+                Err(RecvTimeoutError::Timeout) => panic!("chromium sent no {method} within {within:?}"),
+                Err(RecvTimeoutError::Disconnected) => panic!("chromium ended while {method} was awaited"),
+            }
+        }
     }
 
     /// The value of the JavaScript expression `expression`.
@@ -144,8 +191,11 @@ impl Browser {
         r["result"]["value"].clone()
     }
 
+    /// Opens `url` and waits for its document's load event.
     pub fn navigate(&mut self, url: &str) {
+        self.forget_events("Page.loadEventFired");
         self.call("Page.navigate", json!({ "url": url }));
+        self.wait_event("Page.loadEventFired", Duration::from_secs(120), |_| true);
     }
 
     /// The page as a PNG, decoded.
@@ -153,41 +203,6 @@ impl Browser {
         let shot = self.call("Page.captureScreenshot", json!({ "format": "png" }));
         let png = base64(shot["data"].as_str().expect("screenshot data"));
         image::load_from_memory(&png).expect("a PNG").to_rgba8()
-    }
-
-    /// Moves the pointer to (x, y) and clicks there; egui takes a press as a click only
-    /// where the pointer already is, so it moves first.
-    pub fn click(&mut self, x: f32, y: f32) {
-        self.call("Input.dispatchMouseEvent", json!({ "type": "mouseMoved", "x": x, "y": y }));
-        std::thread::sleep(Duration::from_millis(100));
-        for kind in ["mousePressed", "mouseReleased"] {
-            self.call(
-                "Input.dispatchMouseEvent",
-                json!({ "type": kind, "x": x, "y": y, "button": "left", "buttons": 1, "clickCount": 1 }),
-            );
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-
-    /// Presses `key` (a DOM key name such as "a"; `code` "KeyA", Windows key code 65) with
-    /// `modifiers` (2: Ctrl).
-    pub fn press(&mut self, key: &str, code: &str, key_code: u32, modifiers: u32) {
-        for kind in ["rawKeyDown", "keyUp"] {
-            self.call(
-                "Input.dispatchKeyEvent",
-                json!({ "type": kind, "key": key, "code": code, "windowsVirtualKeyCode": key_code, "modifiers": modifiers }),
-            );
-        }
-    }
-
-    /// Pastes `text` where the page's focus is, as the browser delivers a paste (a typed
-    /// text goes through egui's one-line text agent, which drops line breaks).
-    pub fn paste(&mut self, text: &str) {
-        let text = serde_json::to_string(text).expect("JSON");
-        self.evaluate(&format!(
-            "(() => {{ const data = new DataTransfer(); data.setData('text/plain', {text}); \
-             document.dispatchEvent(new ClipboardEvent('paste', {{ clipboardData: data, bubbles: true }})); }})()"
-        ));
     }
 }
 

@@ -1,17 +1,21 @@
 //! The web build in a real browser: Chromium headless on SwiftShader's WebGPU, driven through
-//! the DevTools protocol. The site is built first (`./dev site`), so the page under test is the
-//! code under test.
+//! the DevTools protocol. The site is built first (`site.rs`, laid out as `./dev site` lays it
+//! out), so the page under test is the code under test. Everything is judged in one page
+//! session, reloaded only where a reload is the behaviour under test.
 
 mod cdp;
+mod input;
+mod page;
 mod serve;
+mod site;
 
 use cdp::Browser;
+use input::{click, next_frame, paste, press};
 use serde_json::Value;
-use shadelab_grade::manifest::Output;
+use shadelab_grade::manifest::{LoadedTask, Output, load_tasks};
 use shadelab_grade::metric::flip_pictures;
-use shadelab_render::{Gpu, RenderRequest, Renderer, Scene, View};
+use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene, View};
 use std::path::PathBuf;
-use std::process::Command;
 use std::time::{Duration, Instant};
 
 /// The page's time at start and its pictures' size (see the app).
@@ -31,35 +35,45 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// The page's status once `ready` holds of it.
 fn wait_for(browser: &mut Browser, what: &str, ready: impl Fn(&Value) -> bool) -> Value {
-    wait_within(browser, what, Duration::from_secs(60), ready)
+    page::wait_within(browser, what, Duration::from_secs(60), ready)
 }
 
-fn wait_within(browser: &mut Browser, what: &str, within: Duration, ready: impl Fn(&Value) -> bool) -> Value {
-    let deadline = Instant::now() + within;
-    loop {
-        let status = browser.evaluate("window.shadelabStatus || null");
-        let status: Value = status.as_str().and_then(|s| serde_json::from_str(s).ok()).unwrap_or(Value::Null);
-        if ready(&status) {
-            return status;
-        }
-        if Instant::now() >= deadline {
-            let shot = std::env::temp_dir().join("shadelab-browser-failure.png");
-            let _ = browser.screenshot().save(&shot);
-            eprintln!("the page as it was: {}", shot.display());
-        }
-        assert!(
-            Instant::now() < deadline,
-            "the page never showed {what}; last status {status}; console:\n{}",
-            browser.console.join("\n")
-        );
-        std::thread::sleep(Duration::from_millis(200));
-    }
+fn number(status: &Value, key: &str) -> u64 {
+    status[key].as_u64().unwrap_or(0)
+}
+
+/// The pictures on the canvas are of the latest compile: drawn after it, and that frame done
+/// by the GPU.
+fn on_screen(status: &Value) -> bool {
+    status["state"] == "ready"
+        && number(status, "draws") >= 1
+        && number(status, "drawn_compile") == number(status, "compiles")
+        && number(status, "shown") >= number(status, "draws")
+}
+
+fn compiled_clean(status: &Value) -> bool {
+    status["diagnostics"].as_array().is_some_and(Vec::is_empty)
+}
+
+/// Waits for the edit compiled after `compiles` compiles, without errors, and its pictures on
+/// the canvas.
+fn wait_drawn(browser: &mut Browser, what: &str, compiles: u64) -> Value {
+    wait_for(browser, what, |s| number(s, "compiles") > compiles && compiled_clean(s) && on_screen(s))
 }
 
 fn rect(status: &Value, list: &str, name: &str) -> [f32; 4] {
     let entry = status[list].as_array().and_then(|l| l.iter().find(|e| e[0] == name));
     let r = entry.unwrap_or_else(|| panic!("the page shows no {name} in {list}: {status}"));
-    rect_of(r[1].as_array().expect("a rectangle"))
+    rect_of(&r[1])
+}
+
+fn rect_of(r: &Value) -> [f32; 4] {
+    let r = r.as_array().unwrap_or_else(|| panic!("a rectangle, not {r}"));
+    [0, 1, 2, 3].map(|i| r[i].as_f64().expect("a number") as f32)
+}
+
+fn click_centre(browser: &mut Browser, r: [f32; 4]) {
+    click(browser, r[0] + r[2] / 2.0, r[1] + r[3] / 2.0);
 }
 
 /// The picture at `r` in `shot`, moved by `offset` pixels.
@@ -90,6 +104,10 @@ fn alignment(shot: &image::RgbaImage, r: [f32; 4], like: &image::RgbaImage) -> [
     best.0
 }
 
+fn pixel_distance(a: &image::Rgba<u8>, b: &image::Rgba<u8>) -> u32 {
+    (0..3).map(|c| u32::from(a[c].abs_diff(b[c]))).sum()
+}
+
 /// The lab's reference shadow term as the native renderer draws it: the view where the
 /// handout's always-lit placeholder differs everywhere a shadow falls (in the lit picture the
 /// missing shadow is dark on a dark floor, too faint to tell by the picture alone).
@@ -117,35 +135,33 @@ fn same_picture(native: &image::RgbaImage, shown: &image::RgbaImage) -> (bool, S
     (same, format!("mean FLIP {mean:.5}, {:.3}% of pixels over {}", fraction * 100.0, tolerance.pixel))
 }
 
-/// The shadow lab's files as the test types them: the reference's, with the first known
-/// mistake of `task` (a task of shadow.wgsl) in place of the task's functions.
-fn with_mistake(task: &str) -> Vec<(String, String)> {
-    use shadelab_grade::manifest::load_tasks;
+/// The files of the lab of `tasks` (all in one lab) as the test types them: the reference's,
+/// with the first known mistake of each of `tasks` in place of that task's functions.
+fn with_mistakes(tasks: &[&str]) -> Vec<(String, String)> {
     use shadelab_grade::mutation::Expect;
     use shadelab_grade::reference::Reference;
     use shadelab_render::shader::NamedText;
     let root = root();
     let reference = Reference::open(&root).expect("the reference");
-    let tasks = load_tasks(&root.join("tasks")).expect("the tasks");
-    let loaded = tasks.iter().find(|t| t.task.id == task).expect("the task");
-    let set = reference.lab(loaded.lab()).expect("the reference loads");
-    let mistakes = reference.mutations(task).expect("the mutations");
-    let mistake = mistakes.iter().find(|m| matches!(m.expect, Expect::Wrong { .. })).expect("a known mistake");
-    let file = [NamedText { name: &loaded.task.file, text: &mistake.text }];
-    let spliced = shadelab_grade::check::splice(&set, loaded.lab(), loaded, &file, None).expect("the mistake splices");
-    loaded
-        .lab()
-        .files()
-        .iter()
-        .map(|&name| (name.to_owned(), spliced.get(name).expect("the lab's file").text.clone()))
-        .collect()
+    let all = load_tasks(&root.join("tasks")).expect("the tasks");
+    let task = |id: &str| all.iter().find(|t| t.task.id == id).expect("the task");
+    let lab = task(tasks[0]).lab();
+    let mut set = reference.lab(lab).expect("the reference loads");
+    for &id in tasks {
+        let loaded = task(id);
+        let mistakes = reference.mutations(id).expect("the mutations");
+        let mistake = mistakes.iter().find(|m| matches!(m.expect, Expect::Wrong { .. })).expect("a known mistake");
+        let file = [NamedText { name: &loaded.task.file, text: &mistake.text }];
+        set = shadelab_grade::check::splice(&set, lab, loaded, &file, None).expect("the mistake splices");
+    }
+    lab.files().iter().map(|&name| (name.to_owned(), set.get(name).expect("the lab's file").text.clone())).collect()
 }
 
 /// The native grader's verdict on each task of `lab` on its public views for `files` (the lab's),
 /// and its hint for `task`.
-fn native_verdicts(lab: &str, files: &[(String, String)], task: &str) -> (Vec<(String, String)>, Vec<String>) {
+fn native_verdicts(lab: &str, files: &[(String, String)], task: &str) -> Verdicts {
     let root = root();
-    let submission = temp_dir("submission");
+    let submission = temp_dir(&format!("submission-{lab}-{task}"));
     std::fs::create_dir_all(submission.join(lab)).unwrap();
     for (name, text) in files {
         std::fs::write(submission.join(lab).join(name), text).unwrap();
@@ -161,6 +177,24 @@ fn native_verdicts(lab: &str, files: &[(String, String)], task: &str) -> (Vec<(S
     (verdicts, hints)
 }
 
+/// Verdicts by task id, and the hint lines of one task.
+type Verdicts = (Vec<(String, String)>, Vec<String>);
+
+/// What the docs promise for `lab`'s tasks: those in `failing` fail and the rest pass, in the
+/// page's order (by id).
+fn expected_verdicts(tasks: &[LoadedTask], lab: &str, failing: &[&str]) -> Vec<(String, String)> {
+    let mut expected: Vec<(String, String)> = tasks
+        .iter()
+        .filter(|t| t.lab().name() == lab)
+        .map(|t| {
+            let verdict = if failing.contains(&t.task.id.as_str()) { "fail" } else { "pass" };
+            (t.task.id.clone(), verdict.to_owned())
+        })
+        .collect();
+    expected.sort();
+    expected
+}
+
 /// The mean FLIP error the page's difference view shows for the pictures drawn now; the page is
 /// left side by side again.
 fn difference(browser: &mut Browser, status: &Value) -> f64 {
@@ -171,15 +205,11 @@ fn difference(browser: &mut Browser, status: &Value) -> f64 {
     shown["difference"][0].as_f64().expect("a number")
 }
 
-/// Reloads the page and waits for the lab, compiled once from the kept files without errors.
-fn reload(browser: &mut Browser) -> Value {
-    browser.call("Page.reload", serde_json::json!({}));
-    std::thread::sleep(Duration::from_millis(500));
-    let reloaded = wait_for(browser, "the lab after a reload", |s| {
-        s["state"] == "ready" && number(s, "draws") >= 1 && number(s, "compiles") == 1
-    });
-    assert!(reloaded["diagnostics"].as_array().is_some_and(Vec::is_empty), "{reloaded}");
-    reloaded
+/// Switches to the shadow-term view and waits for its pictures on the canvas.
+fn shadow_term(browser: &mut Browser, status: &Value) -> Value {
+    let draws = number(status, "draws");
+    click_centre(browser, rect(status, "views", View::ShadowTerm.label()));
+    wait_for(browser, "the shadow term", |s| number(s, "draws") > draws && on_screen(s))
 }
 
 /// The docs' pictures of the page: `SHADELAB_WEB_SCREENSHOTS=docs/images` writes them there.
@@ -190,144 +220,316 @@ fn save_screenshot(shot: &image::RgbaImage, name: &str) {
     }
 }
 
-fn rect_of(r: &[Value]) -> [f32; 4] {
-    [0, 1, 2, 3].map(|i| r[i].as_f64().expect("a number") as f32)
-}
-
-fn click_centre(browser: &mut Browser, r: [f32; 4]) {
-    browser.click(r[0] + r[2] / 2.0, r[1] + r[3] / 2.0);
-}
-
 /// Replaces the open file's whole text with `text`, as a student pasting it would, and waits
 /// until the editor holds it.
 fn replace_text(browser: &mut Browser, status: &Value, text: &str) {
-    let editor =
-        status["editor"].as_array().expect("an editor").iter().map(|v| v.as_f64().unwrap() as f32).collect::<Vec<_>>();
-    browser.click(editor[0] + 60.0, editor[1] + 10.0);
-    std::thread::sleep(Duration::from_millis(100));
-    browser.press("a", "KeyA", 65, 2);
-    browser.paste(text);
+    let editor = rect_of(&status["editor"]);
+    click(browser, editor[0] + 60.0, editor[1] + 10.0);
+    press(browser, "a", "KeyA", 65, 2);
+    paste(browser, text);
     wait_for(browser, "the pasted text in the editor", |s| s["open_file"][1] == text.len());
 }
 
-fn number(status: &Value, key: &str) -> u64 {
-    status[key].as_u64().unwrap_or(0)
+/// Which picture each column of the wipe shows, where the student's and the reference's
+/// differ: `Some(true)` the student's, `Some(false)` the reference's (each judged by the
+/// pixels of the column where the two differ, nine in ten of them closer to one), `None`
+/// neither or the pictures alike there.
+fn wipe_columns(wipe: &image::RgbaImage, yours: &image::RgbaImage, reference: &image::RgbaImage) -> Vec<Option<bool>> {
+    (0..PICTURE[0])
+        .map(|x| {
+            let (mut differing, mut as_yours, mut as_reference) = (0, 0, 0);
+            for y in 0..PICTURE[1] {
+                let [w, a, b] = [wipe, yours, reference].map(|p| p.get_pixel(x, y));
+                if pixel_distance(a, b) < 60 {
+                    continue;
+                }
+                differing += 1;
+                let (to_yours, to_reference) = (pixel_distance(w, a), pixel_distance(w, b));
+                if to_yours * 4 < to_reference {
+                    as_yours += 1;
+                } else if to_reference * 4 < to_yours {
+                    as_reference += 1;
+                }
+            }
+            if differing < 8 {
+                None
+            } else if as_yours * 10 >= differing * 9 {
+                Some(true)
+            } else if as_reference * 10 >= differing * 9 {
+                Some(false)
+            } else {
+                None
+            }
+        })
+        .collect()
+}
+
+/// Checks the wipe in `shot` against the student's and the reference's pictures: the
+/// student's left of the line at `split` (0 to 1 of the width), the reference's right of it;
+/// a column within 3 pixels of the line may show either, or the line. The columns that tell
+/// the pictures apart, by side.
+fn check_wipe(
+    shot: &image::RgbaImage,
+    status: &Value,
+    offset: [i32; 2],
+    yours: &image::RgbaImage,
+    reference: &image::RgbaImage,
+) -> (usize, usize) {
+    let wipe = &status["wipe"];
+    let split = wipe[1].as_f64().expect("the wipe's line") as f32;
+    let line = split * PICTURE[0] as f32;
+    let shown = crop(shot, rect_of(&wipe[0]), offset);
+    let columns = wipe_columns(&shown, yours, reference);
+    let (mut left, mut right) = (0, 0);
+    for (x, side) in columns.iter().enumerate() {
+        let x = x as f32 + 0.5;
+        if (x - line).abs() <= 3.0 {
+            continue;
+        }
+        let wanted = x < line;
+        let shows = match side {
+            Some(true) => "the student's picture",
+            Some(false) => "the reference's picture",
+            None if columns_differ(yours, reference, x as u32) => "neither picture",
+            None => continue,
+        };
+        assert!(
+            *side == Some(wanted),
+            "the wipe with its line at {line:.0} px shows {shows} at column {x:.0}, which is {} the line",
+            if wanted { "left of" } else { "right of" }
+        );
+        if wanted {
+            left += 1;
+        } else {
+            right += 1;
+        }
+    }
+    (left, right)
+}
+
+fn columns_differ(yours: &image::RgbaImage, reference: &image::RgbaImage, x: u32) -> bool {
+    (0..PICTURE[1]).filter(|&y| pixel_distance(yours.get_pixel(x, y), reference.get_pixel(x, y)) >= 60).count() >= 8
+}
+
+/// The page's local storage at `key`.
+fn stored(browser: &mut Browser, key: &str) -> Option<String> {
+    let key = serde_json::to_string(key).expect("JSON");
+    browser.evaluate(&format!("localStorage.getItem({key})")).as_str().map(str::to_owned)
+}
+
+/// Waits (a frame of the page's at a time) until `holds` holds of the page's storage at `key`.
+fn wait_stored(browser: &mut Browser, what: &str, key: &str, holds: impl Fn(Option<&str>) -> bool) -> Option<String> {
+    let deadline = Instant::now() + Duration::from_secs(30);
+    loop {
+        let value = stored(browser, key);
+        if holds(value.as_deref()) {
+            return value;
+        }
+        assert!(Instant::now() < deadline, "{what}: the page's storage holds {value:?} at {key}");
+        next_frame(browser);
+    }
+}
+
+/// Keeps the WebGPU devices the page asks for in `window.shadelabDevices`, so that the test can
+/// lose one as a browser does; set up before each document's own scripts run.
+const KEEP_DEVICES: &str = "if (window.GPUAdapter) {
+  window.shadelabDevices = [];
+  const request = GPUAdapter.prototype.requestDevice;
+  GPUAdapter.prototype.requestDevice = async function (...args) {
+    const device = await request.apply(this, args);
+    window.shadelabDevices.push(device);
+    return device;
+  };
+}";
+
+/// The page's notice of a lost device, once shown: its Reload button's rectangle, whether the
+/// button is what is on top at its centre (a user sees and can click it), and the notice's text.
+const DEVICE_LOST_NOTICE: &str = "(() => {
+  const notice = document.getElementById('device-lost');
+  const button = document.getElementById('reload');
+  if (!notice || notice.hidden || !button) return null;
+  const r = button.getBoundingClientRect();
+  const top = document.elementFromPoint(r.x + r.width / 2, r.y + r.height / 2);
+  return JSON.stringify([[r.x, r.y, r.width, r.height], top === button, notice.innerText]);
+})()";
+
+/// Types the environment lab's `files` into the open envmap.wgsl and runs Check: the status
+/// with its verdicts.
+fn envmap_check(browser: &mut Browser, status: &Value, files: &[(String, String)]) -> Value {
+    let compiles = number(status, "compiles");
+    replace_text(browser, status, &files[0].1);
+    let status = wait_drawn(browser, "the mistake compiled", compiles);
+    click_centre(browser, rect_of(&status["check_button"]));
+    page::wait_within(browser, "the environment lab's verdicts", Duration::from_secs(300), |s| {
+        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
+    })
+}
+
+fn lab_files(lab: &str) -> &'static [&'static str] {
+    Lab::from_name(lab).unwrap_or_else(|e| panic!("{e:?}")).files()
 }
 
 #[test]
 fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_and_keeps_edits() {
+    let started = Instant::now();
+    let phase = |what: &str| eprintln!("[{:6.1} s] {what}", started.elapsed().as_secs_f64());
     let root = root();
     let work = temp_dir("site");
     let site = work.join("site");
-    let built = Command::new("bash").arg(root.join("dev")).arg("site").arg(&site).status().expect("bash runs");
-    assert!(built.success(), "./dev site failed");
-    // What the native grader says of the shadow lab with one known mistake, for the page's
-    // Check to agree with.
-    let mistaken = with_mistake("shadow-2.3");
-    let (grader, grader_hints) = native_verdicts("shadow", &mistaken, "shadow-2.3");
-    let envmap_mistaken = with_mistake("envmap-3.2");
-    let (envmap_grader, envmap_hints) = native_verdicts("envmap", &envmap_mistaken, "envmap-3.2");
+    // What the native renderer and grader say, for the page to agree with, worked out while
+    // the site builds.
+    let native = std::thread::spawn(|| {
+        let shadow = native_verdicts("shadow", &with_mistakes(&["shadow-2.3"]), "shadow-2.3");
+        let envmap = native_verdicts("envmap", &with_mistakes(&["envmap-3.2"]), "envmap-3.2");
+        let envmap_others = native_verdicts("envmap", &with_mistakes(&["envmap-3.1", "envmap-3.3"]), "envmap-3.1");
+        (native_reference(), shadow, envmap, envmap_others)
+    });
+    site::build(&root, &site).unwrap_or_else(|e| panic!("the site was not built: {e}"));
+    phase("site built");
+    let (native, (grader, grader_hints), (envmap_grader, envmap_hints), (others_grader, _)) =
+        native.join().expect("the native renders and grades");
+    phase("native renders and grades");
     assert!(!grader_hints.is_empty(), "the grader has a hint for the suite's known mistake");
+    let tasks = load_tasks(&root.join("tasks")).expect("the tasks");
+    let mistaken = with_mistakes(&["shadow-2.3"]);
+    let envmap_mistaken = with_mistakes(&["envmap-3.2"]);
+    let envmap_others = with_mistakes(&["envmap-3.1", "envmap-3.3"]);
+    let solution = |file: &str| std::fs::read_to_string(root.join("solutions/shadow").join(file)).unwrap();
+    let handout = |lab: &str, file: &str| std::fs::read_to_string(root.join("shaders").join(lab).join(file)).unwrap();
+
     let base = serve::serve(&site);
     let mut browser = Browser::start(&work.join("profile"));
+    browser.call("Page.addScriptToEvaluateOnNewDocument", serde_json::json!({ "source": KEEP_DEVICES }));
+    let downloads = work.join("downloads");
+    input::save_downloads(&mut browser, &downloads);
     browser.navigate(&base);
 
     // The reference draws the lab's picture.
-    let status = wait_for(&mut browser, "the lab drawn", |s| s["state"] == "ready" && number(s, "draws") >= 1);
+    let status = wait_for(&mut browser, "the lab drawn", on_screen);
+    phase("the page drawn");
     assert_eq!(status["lab"], "shadow", "the page opens on the shadow lab");
-    let draws = number(&status, "draws");
-    click_centre(&mut browser, rect(&status, "views", View::ShadowTerm.label()));
-    let status = wait_for(&mut browser, "the shadow term", |s| number(s, "draws") > draws);
-    let native = native_reference();
+    let status = shadow_term(&mut browser, &status);
     let shot = browser.screenshot();
     let offset = alignment(&shot, rect(&status, "pictures", "reference"), &native);
     let reference = crop(&shot, rect(&status, "pictures", "reference"), offset);
-    let handout = crop(&shot, rect(&status, "pictures", "yours"), offset);
+    let handout_picture = crop(&shot, rect(&status, "pictures", "yours"), offset);
     let (same, measured) = same_picture(&native, &reference);
     assert!(same, "the page's reference is not the lab's picture: {measured}");
-    let (same, measured) = same_picture(&native, &handout);
+    let (same, measured) = same_picture(&native, &handout_picture);
     assert!(!same, "the handout's picture should differ from the reference's: {measured}");
-    let handout_difference = difference(&mut browser, &status);
+
+    // The wipe: the student's picture left of the line and the reference's right of it, and
+    // dragging the line moves where one gives way to the other.
+    click_centre(&mut browser, rect(&status, "compare", "Wipe"));
+    let wiped = wait_for(&mut browser, "the wipe", |s| s["wipe"].is_array());
+    next_frame(&mut browser);
+    let shot = browser.screenshot();
+    let wipe_offset = alignment(&shot, rect_of(&wiped["wipe"][0]), &reference);
+    let before = check_wipe(&shot, &wiped, wipe_offset, &handout_picture, &reference);
+    // The line goes to the differing column farthest from it (and 8 pixels past), so that the
+    // columns it passes change sides.
+    let wipe_rect = rect_of(&wiped["wipe"][0]);
+    let line = wiped["wipe"][1].as_f64().unwrap() as f32 * PICTURE[0] as f32;
+    let differing: Vec<u32> = (0..PICTURE[0]).filter(|&x| columns_differ(&handout_picture, &reference, x)).collect();
+    let farthest = *differing.iter().max_by_key(|&&x| (x as f32 - line).abs() as u32).expect("columns that differ");
+    let target = (farthest as f32 + 8.0f32.copysign(farthest as f32 - line)).clamp(4.0, PICTURE[0] as f32 - 4.0);
+    let passed = differing.iter().filter(|&&x| (x as f32 - line).abs() > 3.0 && (x as f32 - target).abs() > 3.0);
+    let passed = passed.filter(|&&x| (x as f32) < line.max(target) && (x as f32) > line.min(target)).count();
+    assert!(passed >= 10, "the line's move from {line} to {target} passes only {passed} columns that differ");
+    let y = wipe_rect[1] + wipe_rect[3] / 2.0;
+    input::drag(&mut browser, [wipe_rect[0] + line, y], [wipe_rect[0] + target, y], 4.0);
+    let moved = wait_for(&mut browser, "the wipe's line moved", |s| {
+        s["wipe"][1].as_f64().is_some_and(|split| (split as f32 * PICTURE[0] as f32 - target).abs() < 2.0)
+    });
+    next_frame(&mut browser);
+    let after = check_wipe(&browser.screenshot(), &moved, wipe_offset, &handout_picture, &reference);
+    eprintln!("the wipe: columns that tell the pictures apart, left and right of the line: {before:?}, then {after:?}");
+    assert!(
+        before.0 + after.0 > 0 && before.1 + after.1 > 0,
+        "the wipe's columns show the pictures apart on one side only: {before:?}, {after:?}"
+    );
+    let handout_difference = difference(&mut browser, &wiped);
     assert!(handout_difference > 0.01, "the difference view shows no difference: mean FLIP {handout_difference}");
+    phase("compare views");
 
     // A broken edit is marked at its line, and the last good shader keeps drawing.
-    let light = std::fs::read_to_string(root.join("shaders/shadow/light.wgsl")).unwrap();
+    let light = handout("shadow", "light.wgsl");
     let broken = format!("{light}\nfn broken() -> f32 {{ return undefined_name; }}\n");
     let broken_line = broken.lines().position(|l| l.starts_with("fn broken")).unwrap() as u64 + 1;
+    let status = wait_for(&mut browser, "side by side", on_screen);
     let compiles = number(&status, "compiles");
     click_centre(&mut browser, rect(&status, "tabs", "light.wgsl"));
     replace_text(&mut browser, &status, &broken);
-    let status = wait_for(&mut browser, "the error", |s| number(s, "compiles") > compiles);
+    let status = wait_for(&mut browser, "the error", |s| number(s, "compiles") > compiles && on_screen(s));
     let diagnostics = status["diagnostics"].as_array().cloned().unwrap_or_default();
     assert!(!diagnostics.is_empty(), "the broken edit compiled: {status}");
     assert!(diagnostics[0]["path"].as_str().unwrap().ends_with("light.wgsl"), "{status}");
     assert_eq!(diagnostics[0]["line"].as_u64(), Some(broken_line), "{status}");
     assert!(diagnostics[0]["message"].as_str().unwrap().contains("undefined_name"), "{status}");
-    std::thread::sleep(Duration::from_millis(300));
     let shot = browser.screenshot();
     save_screenshot(&shot, "web-error.png");
     let still = crop(&shot, rect(&status, "pictures", "yours"), offset);
-    let (same, measured) = same_picture(&handout, &still);
+    let (same, measured) = same_picture(&handout_picture, &still);
     assert!(same, "the last good shader stopped drawing: {measured}");
 
     // The fix of light.wgsl (the reference's code, typed in) compiles.
-    let solution = |file: &str| std::fs::read_to_string(root.join("solutions/shadow").join(file)).unwrap();
+    let compiles = number(&status, "compiles");
     replace_text(&mut browser, &status, &solution("light.wgsl"));
-    let status = wait_for(&mut browser, "the fix of light.wgsl compiled", |s| {
-        number(s, "compiles") > compiles + 1 && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
-    });
+    let status = wait_drawn(&mut browser, "the fix of light.wgsl compiled", compiles);
+    phase("edits");
 
     // Check judges the lab's tasks as the native grader does on their public views: here with
-    // one known mistake in Task 2.3 (shadow.wgsl).
+    // one known mistake in Task 2.3 (shadow.wgsl), which fails, and every other task passes.
     // Picking the task opens its file.
     let compiles = number(&status, "compiles");
     click_centre(&mut browser, rect(&status, "tasks", "shadow-2.3"));
     let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
     replace_text(&mut browser, &status, &mistaken[1].1);
-    let status = wait_for(&mut browser, "the mistake compiled", |s| {
-        number(s, "compiles") > compiles && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
-    });
-    let started = Instant::now();
-    click_centre(&mut browser, status["check_button"].as_array().map(|r| rect_of(r)).expect("a Check button"));
-    let checked = wait_within(&mut browser, "Check's verdicts", Duration::from_secs(300), |s| {
+    let status = wait_drawn(&mut browser, "the mistake compiled", compiles);
+    let checking = Instant::now();
+    click_centre(&mut browser, rect_of(&status["check_button"]));
+    let checked = page::wait_within(&mut browser, "Check's verdicts", Duration::from_secs(300), |s| {
         s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
     });
-    eprintln!("Check of the shadow lab in the page: {:.1} s", started.elapsed().as_secs_f64());
+    eprintln!("Check of the shadow lab in the page: {:.1} s", checking.elapsed().as_secs_f64());
     let page: Vec<(String, String)> = serde_json::from_value(checked["reports"].clone()).expect("verdicts");
+    let expected = expected_verdicts(&tasks, "shadow", &["shadow-2.3"]);
+    let sorted = |v: &[(String, String)]| {
+        let mut v = v.to_vec();
+        v.sort();
+        v
+    };
+    assert_eq!(sorted(&page), expected, "the page's verdicts (left) are not Task 2.3 failing and the rest passing");
+    assert_eq!(sorted(&grader), expected, "the grader's verdicts (left) are not Task 2.3 failing and the rest passing");
     assert_eq!(page, grader, "the page's verdicts (left) differ from the grader's (right)");
-    assert!(page.iter().any(|(id, v)| id == "shadow-2.3" && v == "fail"), "{page:?}");
-    assert!(page.iter().filter(|(_, v)| v == "pass").count() >= 5, "{page:?}");
     // The selected task failed: the page looks for its hint among the known mistakes, and
     // finds the grader's.
-    let hinted = wait_within(&mut browser, "the failing task's hint", Duration::from_secs(120), |s| {
+    let hinted = page::wait_within(&mut browser, "the failing task's hint", Duration::from_secs(120), |s| {
         s["diagnosing"] == false && s["hints"].as_array().is_some_and(|h| !h.is_empty())
     });
-    eprintln!("Check and the hint of shadow-2.3 in the page: {:.1} s", started.elapsed().as_secs_f64());
+    eprintln!("Check and the hint of shadow-2.3 in the page: {:.1} s", checking.elapsed().as_secs_f64());
     let hints: Vec<String> = serde_json::from_value(hinted["hints"].clone()).expect("hint lines");
     assert_eq!(hints, grader_hints, "the page's hint (left) differs from the grader's (right)");
-    std::thread::sleep(Duration::from_millis(300));
+    next_frame(&mut browser);
     save_screenshot(&browser.screenshot(), "web-check.png");
+    phase("Check of the shadow lab");
 
     // The pixel inspector, clicked where the pictures differ, names the mistaken task's value
     // first.
     let shot = browser.screenshot();
     let [yours, theirs] = ["yours", "reference"].map(|p| crop(&shot, rect(&checked, "pictures", p), offset));
-    let differs = |x: u32, y: u32| {
-        let (a, b) = (yours.get_pixel(x, y), theirs.get_pixel(x, y));
-        (0..3).map(|c| u32::from(a[c].abs_diff(b[c]))).sum::<u32>() > 200
-    };
     let (x, y) = (0..PICTURE[1])
         .flat_map(|y| (0..PICTURE[0]).map(move |x| (x, y)))
-        .find(|&(x, y)| (x % 4, y % 4) == (2, 2) && differs(x, y))
+        .find(|&(x, y)| (x % 4, y % 4) == (2, 2) && pixel_distance(yours.get_pixel(x, y), theirs.get_pixel(x, y)) > 200)
         .expect("a pixel where the mistake shows");
     let picture = rect(&checked, "pictures", "yours");
-    browser.click(picture[0] + x as f32 + 0.5, picture[1] + y as f32 + 0.5);
+    click(&mut browser, picture[0] + x as f32 + 0.5, picture[1] + y as f32 + 0.5);
     let inspected =
         wait_for(&mut browser, "the inspector's values", |s| s["inspection"].as_str().is_some_and(|t| !t.is_empty()));
     let summary = inspected["inspection"].as_str().unwrap();
     assert!(summary.contains("(shadow-2.3)"), "the inspector at ({x}, {y}) does not name Task 2.3 first: {summary}");
     eprintln!("the inspector at ({x}, {y}): {summary}");
-    click_centre(&mut browser, inspected["inspector_close"].as_array().map(|r| rect_of(r)).expect("a close button"));
+    click_centre(&mut browser, rect_of(&inspected["inspector_close"]));
     wait_for(&mut browser, "the inspector closed", |s| s["inspection"].is_null());
 
     // The page takes the next edit after a Check: the fix of shadow.wgsl compiles and the
@@ -335,71 +537,155 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let status = wait_for(&mut browser, "shadow.wgsl still open", |s| s["open_file"][0] == "shadow.wgsl");
     let compiles = number(&status, "compiles");
     replace_text(&mut browser, &status, &solution("shadow.wgsl"));
-    let fixed = wait_for(&mut browser, "the fix compiled and drawn", |s| {
-        number(s, "compiles") > compiles && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
-    });
-    std::thread::sleep(Duration::from_millis(500));
+    let fixed = wait_drawn(&mut browser, "the fix compiled and drawn", compiles);
     let yours = crop(&browser.screenshot(), rect(&fixed, "pictures", "yours"), offset);
     let (same, measured) = same_picture(&native, &yours);
     assert!(same, "the fixed picture is not the reference's: {measured}");
     let fixed_difference = difference(&mut browser, &fixed);
     assert!(fixed_difference < 1e-4, "the reference's code differs from the reference: mean FLIP {fixed_difference}");
+    phase("inspector and fix");
 
-    // The edits are kept over a reload.
-    let reloaded = reload(&mut browser);
-    let draws = number(&reloaded, "draws");
-    click_centre(&mut browser, rect(&reloaded, "views", View::ShadowTerm.label()));
-    let reloaded = wait_for(&mut browser, "the shadow term after a reload", |s| number(s, "draws") > draws);
-    let yours = crop(&browser.screenshot(), rect(&reloaded, "pictures", "yours"), offset);
+    // Download gives the submission: every lab's files laid out like shaders/, the open lab's
+    // as edited and the others' as handed out.
+    let status = wait_for(&mut browser, "side by side", on_screen);
+    let labs: Vec<String> = status["labs"].as_array().unwrap().iter().map(|l| l[0].as_str().unwrap().into()).collect();
+    let mut submitted: Vec<(String, String)> = labs
+        .iter()
+        .flat_map(|lab| {
+            lab_files(lab).iter().map(move |&file| {
+                let text = if lab == "shadow" { solution(file) } else { handout(lab, file) };
+                (format!("{lab}/{file}"), text)
+            })
+        })
+        .collect();
+    submitted.sort();
+    let download_button = rect_of(&status["download_button"]);
+    let (name, saved) = input::download(&mut browser, &downloads, |b| click_centre(b, download_button));
+    assert_eq!(name, "shadelab-submission.zip");
+    let zip = std::fs::read(&saved).expect("the downloaded file");
+    let mut entries: Vec<(String, String)> = shadelab_grade::zip::read(&zip)
+        .expect("the download is a zip")
+        .into_iter()
+        .map(|(path, bytes)| (path, String::from_utf8(bytes).expect("UTF-8 text")))
+        .collect();
+    entries.sort();
+    let names = |e: &[(String, String)]| e.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&entries), names(&submitted), "the download's files (left) are not every lab's (right)");
+    assert!(entries == submitted, "the downloaded files are not the student's as edited");
+    // Uploading it back, after another edit, restores those files: the editor's, the picture,
+    // and every lab's kept files.
+    let compiles = number(&status, "compiles");
+    replace_text(&mut browser, &status, &handout("shadow", "shadow.wgsl"));
+    let edited = wait_drawn(&mut browser, "another edit", compiles);
+    let zip_file = work.join("shadelab-submission.zip");
+    std::fs::copy(&saved, &zip_file).expect("the zip copied under its name");
+    let compiles = number(&edited, "compiles");
+    let upload_button = rect_of(&edited["upload_button"]);
+    input::pick_file(&mut browser, &zip_file, |b| click_centre(b, upload_button));
+    let notice = format!("shadelab-submission.zip: {} file(s) taken", entries.len());
+    let uploaded = wait_for(&mut browser, "the upload taken", |s| {
+        s["notice"] == notice.as_str() && number(s, "compiles") > compiles && on_screen(s)
+    });
+    assert!(compiled_clean(&uploaded), "the uploaded files do not compile: {uploaded}");
+    assert_eq!(uploaded["open_file"][1].as_u64(), Some(solution("shadow.wgsl").len() as u64), "{uploaded}");
+    let yours = crop(&browser.screenshot(), rect(&uploaded, "pictures", "yours"), offset);
     let (same, measured) = same_picture(&native, &yours);
-    assert!(same, "after a reload the student's edit is gone: {measured}");
+    assert!(same, "after the upload the picture is not the uploaded code's: {measured}");
+    for (path, text) in &entries {
+        let kept = stored(&mut browser, &format!("shadelab/shaders/{path}"));
+        assert!(kept.as_deref() == Some(text), "the page does not keep the uploaded {path}");
+    }
+    phase("download and upload");
 
     // Code whose first frame never finished (a shader that does not end stalls the browser's
-    // GPU, and the tab or the device goes) is not drawn again by a reload. The page notes the
-    // code while its first frame is on the GPU; the note is left here as such a page leaves it.
-    let key = serde_json::to_string(reloaded["files_key"].as_str().expect("the files' key")).unwrap();
-    browser.evaluate(&format!("localStorage.setItem('shadelab/drawing', {key})"));
-    browser.call("Page.reload", serde_json::json!({}));
-    std::thread::sleep(Duration::from_millis(500));
-    let abandoned = wait_for(&mut browser, "the stalled code left undrawn", |s| {
-        s["state"] == "ready" && number(s, "draws") >= 1 && s["abandoned"] == true
+    // GPU, and the device goes) is not drawn again by a reload. From here the GPU never says
+    // its work is done, as a stalled one does not: the page notes the changed code before its
+    // first frame, and the note stays.
+    let drawing = "shadelab/drawing";
+    wait_stored(&mut browser, "the note of a finished first frame is removed", drawing, |v| v.is_none());
+    browser.evaluate("GPUQueue.prototype.onSubmittedWorkDone = function () { return new Promise(() => {}); }");
+    let status = wait_for(&mut browser, "the fix", on_screen);
+    let (compiles, draws) = (number(&status, "compiles"), number(&status, "draws"));
+    let stalling = format!("{}\n// drawn while the GPU stalls\n", solution("shadow.wgsl"));
+    replace_text(&mut browser, &status, &stalling);
+    let stalled = wait_for(&mut browser, "the changed code drawn", |s| {
+        number(s, "compiles") > compiles && number(s, "draws") > draws && s["drawn_compile"] == s["compiles"]
     });
+    let key = stalled["files_key"].as_str().expect("the files' key").to_owned();
+    let noted = wait_stored(&mut browser, "the page notes the code on the GPU", drawing, |v| v.is_some());
+    assert_eq!(noted.as_deref(), Some(key.as_str()), "the note is not of the code drawn");
+    // The device goes as a stalled GPU's does; the page says so outside the canvas, with a
+    // Reload button a user can click, and the reload brings the picture back.
+    browser.evaluate("window.shadelabDevices.forEach(d => d.destroy())");
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let notice: Value = loop {
+        if let Some(notice) = browser.evaluate(DEVICE_LOST_NOTICE).as_str() {
+            break serde_json::from_str(notice).expect("JSON");
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the page never said the device was lost; console:\n{}",
+            browser.console.join("\n")
+        );
+        next_frame(&mut browser);
+    };
+    assert_eq!(notice[1], true, "the Reload button is hidden under something: {notice}");
+    assert!(notice[2].as_str().is_some_and(|t| t.contains("lost the graphics device")), "{notice}");
+    browser.forget_events("Page.loadEventFired");
+    click_centre(&mut browser, rect_of(&notice[0]));
+    browser.wait_event("Page.loadEventFired", Duration::from_secs(60), |_| true);
+    let abandoned = wait_for(&mut browser, "the stalled code left undrawn", |s| {
+        s["state"] == "ready" && number(s, "draws") >= 1 && number(s, "shown") >= number(s, "draws")
+    });
+    phase("stall, lost device and reload");
+    assert_eq!(abandoned["files_key"], key.as_str(), "the edits were not kept over the reload: {abandoned}");
+    assert_eq!(abandoned["abandoned"], true, "the stalled code was not noted as such: {abandoned}");
     assert_eq!(number(&abandoned, "compiles"), 0, "the stalled code was compiled again: {abandoned}");
     let shown: Vec<&str> = abandoned["pictures"].as_array().unwrap().iter().map(|p| p[0].as_str().unwrap()).collect();
     assert_eq!(shown, ["reference"], "only the reference is drawn: {abandoned}");
-    // Changing the code draws it again.
-    let status = wait_for(&mut browser, "the editor", |s| s["editor"].is_array());
-    let text = format!("{}\n", solution(status["open_file"][0].as_str().unwrap()));
-    replace_text(&mut browser, &status, &text);
-    wait_for(&mut browser, "the changed code drawn", |s| {
-        number(s, "compiles") == 1 && s["abandoned"] == false && s["pictures"].as_array().is_some_and(|p| p.len() == 2)
+    let status = shadow_term(&mut browser, &abandoned);
+    let again = crop(&browser.screenshot(), rect(&status, "pictures", "reference"), offset);
+    let (same, measured) = same_picture(&native, &again);
+    assert!(same, "after the reload the reference's picture is not back: {measured}");
+    // Changing the code draws it again: the kept edits, the reference's code.
+    assert_eq!(status["open_file"][0], "shadow.wgsl", "{status}");
+    replace_text(&mut browser, &status, &solution("shadow.wgsl"));
+    let redrawn = wait_for(&mut browser, "the changed code drawn", |s| {
+        number(s, "compiles") == 1
+            && s["abandoned"] == false
+            && on_screen(s)
+            && s["pictures"].as_array().is_some_and(|p| p.len() == 2)
     });
+    let yours = crop(&browser.screenshot(), rect(&redrawn, "pictures", "yours"), offset);
+    let (same, measured) = same_picture(&native, &yours);
+    assert!(same, "after the reload the student's kept edits do not draw the reference's picture: {measured}");
 
     // Another lab's Check (the environment lab's cube map, its own views and tolerances) agrees
     // with the grader too: the reference with a known mistake in Task 3.2, and its hint.
-    click_centre(&mut browser, rect(&status, "labs", "envmap"));
-    let status = wait_for(&mut browser, "the environment lab", |s| {
-        s["lab"] == "envmap" && s["state"] == "ready" && number(s, "draws") >= 1
-    });
+    click_centre(&mut browser, rect(&redrawn, "labs", "envmap"));
+    let status = wait_for(&mut browser, "the environment lab", |s| s["lab"] == "envmap" && on_screen(s));
     click_centre(&mut browser, rect(&status, "tasks", "envmap-3.2"));
     let status = wait_for(&mut browser, "envmap.wgsl open", |s| s["open_file"][0] == "envmap.wgsl");
-    let compiles = number(&status, "compiles");
-    replace_text(&mut browser, &status, &envmap_mistaken[0].1);
-    let status = wait_for(&mut browser, "the mistake compiled", |s| {
-        number(s, "compiles") > compiles && s["diagnostics"].as_array().is_some_and(Vec::is_empty)
-    });
-    click_centre(&mut browser, status["check_button"].as_array().map(|r| rect_of(r)).expect("a Check button"));
-    let checked = wait_within(&mut browser, "the environment lab's verdicts", Duration::from_secs(300), |s| {
-        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
-    });
+    let checked = envmap_check(&mut browser, &status, &envmap_mistaken);
     let page: Vec<(String, String)> = serde_json::from_value(checked["reports"].clone()).expect("verdicts");
+    let expected = expected_verdicts(&tasks, "envmap", &["envmap-3.2"]);
+    assert_eq!(sorted(&page), expected, "the page's verdicts (left) are not Task 3.2 failing, 3.1 and 3.3 passing");
+    assert_eq!(sorted(&envmap_grader), expected, "the grader's verdicts (left) are not those");
     assert_eq!(page, envmap_grader, "the page's verdicts (left) differ from the grader's (right)");
-    assert!(page.iter().any(|(id, v)| id == "envmap-3.2" && v == "fail"), "{page:?}");
-    let hinted = wait_within(&mut browser, "Task 3.2's hint", Duration::from_secs(120), |s| {
+    let hinted = page::wait_within(&mut browser, "Task 3.2's hint", Duration::from_secs(120), |s| {
         s["diagnosing"] == false && s["hints"].as_array().is_some_and(|h| !h.is_empty())
     });
     let hints: Vec<String> = serde_json::from_value(hinted["hints"].clone()).expect("hint lines");
     assert_eq!(hints, envmap_hints, "the page's hint (left) differs from the grader's (right)");
     eprintln!("envmap: {page:?}, {hints:?}");
+    // Known mistakes of Tasks 3.1 and 3.3 (Task 3.2 right) fail those two, as the grader says.
+    let checked = envmap_check(&mut browser, &hinted, &envmap_others);
+    let page: Vec<(String, String)> = serde_json::from_value(checked["reports"].clone()).expect("verdicts");
+    let expected = expected_verdicts(&tasks, "envmap", &["envmap-3.1", "envmap-3.3"]);
+    assert_eq!(sorted(&page), expected, "the page's verdicts (left) are not Tasks 3.1 and 3.3 failing, 3.2 passing");
+    assert_eq!(sorted(&others_grader), expected, "the grader's verdicts (left) are not those");
+    assert_eq!(page, others_grader, "the page's verdicts (left) differ from the grader's (right)");
+    phase("Checks of the environment lab");
+    drop(browser);
     let _ = std::fs::remove_dir_all(&work);
 }

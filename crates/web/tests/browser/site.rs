@@ -1,0 +1,113 @@
+//! The site as `./dev site` lays it out (the page, its wasm and JavaScript, the bundle and the
+//! list of its files), built for the test with a cheaper profile than the release build a
+//! course hosts: the test drives the page rather than timing it, and a cold optimised wasm
+//! build took most of the test's time. The profile is the dev profile without debug info, in a
+//! target folder of its own, so it neither waits for nor replaces a release build.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+/// The cargo profile the test's wasm is built with, defined on the command line.
+const PROFILE: &str = "browser-test";
+
+#[derive(Debug, thiserror::Error)]
+pub enum SiteError {
+    #[error("{0} could not run: {1}")]
+    Spawn(&'static str, std::io::Error),
+    #[error("{0} failed ({1})")]
+    Failed(String, std::process::ExitStatus),
+    #[error("the build named no shadelab_web.wasm")]
+    NoWasm,
+    #[error("the bundle: {0}")]
+    Bundle(#[from] shadelab_grade::bundle::BundleError),
+    #[error("{}: {source}", path.display())]
+    File { path: PathBuf, source: std::io::Error },
+}
+
+fn run(what: &'static str, command: &mut Command) -> Result<std::process::Output, SiteError> {
+    let output = command.stderr(Stdio::inherit()).output().map_err(|e| SiteError::Spawn(what, e))?;
+    if !output.status.success() {
+        return Err(SiteError::Failed(what.to_owned(), output.status));
+    }
+    Ok(output)
+}
+
+/// The version of the wasm-bindgen crate the build links (Cargo.lock's), which the CLI must be.
+fn bindgen_version(root: &Path) -> Result<String, SiteError> {
+    let lock = root.join("Cargo.lock");
+    let text = std::fs::read_to_string(&lock).map_err(|e| SiteError::File { path: lock.clone(), source: e })?;
+    let mut lines = text.lines();
+    while let Some(line) = lines.next() {
+        if line == "name = \"wasm-bindgen\""
+            && let Some(version) = lines.next().and_then(|l| l.strip_prefix("version = \""))
+        {
+            return Ok(version.trim_end_matches('"').to_owned());
+        }
+    }
+    Err(SiteError::File { path: lock, source: std::io::Error::other("no wasm-bindgen in it") })
+}
+
+/// Builds the site of the checkout at `root` into `out`: installs the wasm target and the
+/// matching wasm-bindgen CLI when missing, as `./dev site` does.
+pub fn build(root: &Path, out: &Path) -> Result<(), SiteError> {
+    // Already there on most machines; an offline one with the target installed goes on.
+    let _ = Command::new("rustup").args(["target", "add", "wasm32-unknown-unknown"]).output();
+    let version = bindgen_version(root)?;
+    let installed = Command::new("wasm-bindgen").arg("--version").output().ok();
+    if installed.is_none_or(|o| String::from_utf8_lossy(&o.stdout).trim() != format!("wasm-bindgen {version}")) {
+        run(
+            "cargo install wasm-bindgen-cli",
+            Command::new("cargo").args(["install", "-q", "--force", "wasm-bindgen-cli", "--version", &version]),
+        )?;
+    }
+    let built = run(
+        "the wasm build",
+        Command::new("cargo")
+            .current_dir(root)
+            .args(["build", "--target", "wasm32-unknown-unknown", "-p", "shadelab-web", "--message-format=json"])
+            .args(["--profile", PROFILE])
+            .args(["--config", &format!("profile.{PROFILE}.inherits=\"dev\"")])
+            .args(["--config", &format!("profile.{PROFILE}.debug=false")]),
+    )?;
+    let wasm = String::from_utf8_lossy(&built.stdout)
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == "shadelab_web")
+        .flat_map(|m| m["filenames"].as_array().cloned().unwrap_or_default())
+        .filter_map(|f| f.as_str().map(PathBuf::from))
+        .find(|f| f.extension().is_some_and(|e| e == "wasm"))
+        .ok_or(SiteError::NoWasm)?;
+    let _ = std::fs::remove_dir_all(out);
+    std::fs::create_dir_all(out).map_err(|e| SiteError::File { path: out.to_owned(), source: e })?;
+    run(
+        "wasm-bindgen",
+        Command::new("wasm-bindgen").args(["--target", "web", "--no-typescript", "--out-dir"]).arg(out).arg(&wasm),
+    )?;
+    let page = root.join("crates/web/index.html");
+    std::fs::copy(&page, out.join("index.html")).map_err(|e| SiteError::File { path: page, source: e })?;
+    let bundle = out.join("bundle");
+    shadelab_grade::bundle::write(root, &bundle)?;
+    // The page fetches what this lists: the handout, the tasks, the assets and the pack.
+    let mut files = Vec::new();
+    for top in ["tasks", "shaders", "assets", "reference.pack"] {
+        list(&bundle, &bundle.join(top), &mut files)?;
+    }
+    files.sort();
+    let index = bundle.join("files.txt");
+    std::fs::write(&index, files.iter().map(|f| format!("{f}\n")).collect::<String>())
+        .map_err(|e| SiteError::File { path: index, source: e })
+}
+
+/// Every file at or under `path`, relative to `base` with `/` between names.
+fn list(base: &Path, path: &Path, files: &mut Vec<String>) -> Result<(), SiteError> {
+    if path.is_dir() {
+        for entry in std::fs::read_dir(path).map_err(|e| SiteError::File { path: path.to_owned(), source: e })? {
+            let entry = entry.map_err(|e| SiteError::File { path: path.to_owned(), source: e })?;
+            list(base, &entry.path(), files)?;
+        }
+    } else if path.is_file() {
+        let relative = path.strip_prefix(base).expect("under the bundle");
+        files.push(relative.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/"));
+    }
+    Ok(())
+}
