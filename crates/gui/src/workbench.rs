@@ -216,6 +216,20 @@ impl Workbench {
         self.last_frame.as_ref().map(|f| f.job)
     }
 
+    /// How many times the watchdog replaced the render worker (0 before the first time).
+    /// Read-only, for the watchdog's test: on a fast machine an abandoned frame may end by
+    /// itself within any bound, so only the generation tells whether a new worker took over.
+    pub fn worker_generation(&self) -> u64 {
+        self.worker.generation()
+    }
+
+    /// The [`Self::worker_generation`] of the worker that drew the frame on screen: the
+    /// watchdog's test checks that the fix was drawn by the new worker, not by the abandoned
+    /// one finishing late.
+    pub fn frame_worker(&self) -> Option<u64> {
+        self.last_frame.as_ref().map(|f| f.worker)
+    }
+
     /// The student's picture of the last frame, whole (none while the camera moves in the
     /// reference's view or the wipe).
     pub fn student_image(&self) -> Option<&image::RgbaImage> {

@@ -71,6 +71,8 @@ pub struct Images {
     /// the column of the whole picture at which each begins, the student's and the
     /// reference's. The whole pair follows once the camera rests.
     pub parts: Option<[u32; 2]>,
+    /// The [`Worker::generation`] of the thread that drew them.
+    pub worker: u64,
 }
 
 impl Images {
@@ -158,14 +160,15 @@ pub struct Worker {
     busy: Busy,
     root: PathBuf,
     wake: Arc<dyn Fn() + Send + Sync>,
+    generation: u64,
 }
 
 impl Worker {
     /// Starts the thread; `wake` is called after every event (the UI's repaint request).
     pub fn spawn(root: PathBuf, wake: impl Fn() + Send + Sync + 'static) -> Self {
         let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(wake);
-        let (commands, events, busy) = start(root.clone(), Arc::clone(&wake));
-        Self { commands: Arc::new(Mutex::new(commands)), events, busy, root, wake }
+        let (commands, events, busy) = start(root.clone(), Arc::clone(&wake), 0);
+        Self { commands: Arc::new(Mutex::new(commands)), events, busy, root, wake, generation: 0 }
     }
 
     pub fn send(&self, command: Command) {
@@ -184,10 +187,19 @@ impl Worker {
         self.busy.lock().ok().and_then(|b| b.map(|(since, what)| (since.elapsed(), what)))
     }
 
+    /// How many times [`Worker::restart`] replaced the thread: 0 for the first. Each thread
+    /// stamps its pictures with its generation ([`Images::worker`]), so a picture that an
+    /// abandoned thread finished late is told apart from its replacement's: on a fast machine
+    /// the stalled frame may end within any time bound, and the watchdog's test reads this.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
     /// Abandons the thread (stuck in a command) for a new one with a new device. The new
     /// one starts with no student shaders: the next `Load` brings them.
     pub fn restart(&mut self) {
-        let (commands, events, busy) = start(self.root.clone(), Arc::clone(&self.wake));
+        self.generation += 1;
+        let (commands, events, busy) = start(self.root.clone(), Arc::clone(&self.wake), self.generation);
         if let Ok(mut current) = self.commands.lock() {
             *current = commands;
         }
@@ -197,7 +209,11 @@ impl Worker {
 }
 
 /// The worker thread and its channels.
-fn start(root: PathBuf, wake: Arc<dyn Fn() + Send + Sync>) -> (Sender<Command>, Receiver<Event>, Busy) {
+fn start(
+    root: PathBuf,
+    wake: Arc<dyn Fn() + Send + Sync>,
+    generation: u64,
+) -> (Sender<Command>, Receiver<Event>, Busy) {
     let (commands, inbox) = channel();
     let (outbox, events) = channel();
     let busy: Busy = Arc::new(Mutex::new(None));
@@ -213,7 +229,7 @@ fn start(root: PathBuf, wake: Arc<dyn Fn() + Send + Sync>) -> (Sender<Command>, 
                 wake();
             };
             match Gpu::headless() {
-                Ok(gpu) => State::new(gpu, root, state_busy).run(inbox, &send),
+                Ok(gpu) => State { generation, ..State::new(gpu, root, state_busy) }.run(inbox, &send),
                 Err(e) => send(Event::Failed(e.to_string())),
             }
         })
@@ -256,12 +272,23 @@ struct State {
     busy: Busy,
     /// How long after a frame a next request means the camera moves on ([`FOLLOW_UP`]).
     follow_up: Duration,
+    /// The worker's [`Worker::generation`], stamped on its pictures.
+    generation: u64,
 }
 
 impl State {
     fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
         let renderers = Renderers::new(&gpu, root.join("assets"));
-        Self { root, shaders: None, renderers, reference_picture: None, grader: None, busy, follow_up: FOLLOW_UP }
+        Self {
+            root,
+            shaders: None,
+            renderers,
+            reference_picture: None,
+            grader: None,
+            busy,
+            follow_up: FOLLOW_UP,
+            generation: 0,
+        }
     }
 
     fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
@@ -433,7 +460,7 @@ impl State {
         };
         let column = |r: &Option<RenderRequest>| r.as_ref().and_then(|r| r.crop).map_or(0, |c| c.x);
         let parts = split.then(|| [column(&student_part), column(&reference_part)]);
-        Ok(Images { job: job.id, student, reference, student_time, parts })
+        Ok(Images { job: job.id, student, reference, student_time, parts, worker: self.generation })
     }
 
     /// Renders what `shown` lacks of the whole pair, sends the pair when it was not whole,
@@ -460,6 +487,7 @@ impl State {
                         reference: reference.or(rest.reference),
                         student_time: shown.student_time.max(rest.student_time),
                         parts: None,
+                        worker: self.generation,
                     };
                     send(Event::Frame(Box::new(pair.clone())));
                     pair.student.zip(pair.reference)
