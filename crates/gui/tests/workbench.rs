@@ -1,42 +1,156 @@
 //! The workbench driven as a student would, headless through egui_kittest's wgpu renderer on
-//! lavapipe: tasks, compare modes, the lab's keys, a broken save and its fix.
+//! lavapipe: tasks, compare modes, the lab's keys, a broken save, "open" in the editor, and
+//! its fix.
+//!
+//! The binary has its own `main` (libtest-mimic's harness, which reads libtest's arguments):
+//! the window's snapshot was made on llvmpipe and its tolerance measured there, so on another
+//! rasterizer, which antialiases text and edges otherwise, the harness reports that trial as
+//! ignored, with the reason; it compares the window the checkout's session ends with, which
+//! that session hands over rather than the snapshot trial running a session of its own. And
+//! `main` sets `VISUAL` and `EDITOR` to scripts that record their arguments before any thread
+//! starts, which a test function could not do soundly.
 
 mod common;
 
 use common::{copy_dir, step_until, workbench, workbench_in};
+use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use glam::DVec3;
+use libtest_mimic::{Arguments, Failed, Trial};
 use shadelab::{CompareMode, ShaderStatus, TaskStatus, Workbench};
 use shadelab_render::{View, workspace_root};
-use std::path::PathBuf;
-use std::time::Duration;
+use std::path::Path;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
 
 /// The watchdog of these sessions. The watchdog has its own test (watchdog.rs); here a loaded
 /// machine, whose first frame of the 1024² sky in a debug build can outlast the workbench's
 /// 5 s, must not trip it and leave a paused picture in the snapshot.
 const PATIENT: Duration = Duration::from_secs(60);
 
-#[test]
-fn a_student_session() {
-    student_session(workspace_root(), "checkout", true);
+const SESSION: &str = "a_student_session";
+const SNAPSHOT: &str = "the_student_sessions_window_matches_its_snapshot";
+
+fn main() -> std::process::ExitCode {
+    let args = Arguments::from_args();
+    let editors = Editors::install();
+    let adapter =
+        shadelab_render::Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)").summary();
+    println!("adapter: {adapter}");
+    let llvmpipe = adapter.is_llvmpipe();
+    if !llvmpipe && !args.list {
+        eprintln!("{SNAPSHOT}: ignored: the snapshot and its tolerance are llvmpipe's, not {adapter}'s");
+    }
+    // Whether a trial of this name runs under these arguments.
+    let runs = |name: &str, ignored: bool| {
+        let trial = Trial::test(name, || Ok(())).with_ignored_flag(ignored);
+        !args.is_filtered_out(&trial) && !args.is_ignored(&trial)
+    };
+    let (compare, session_runs) = (runs(SNAPSHOT, !llvmpipe), runs(SESSION, false));
+    // The checkout's session hands its last window to the snapshot's trial; when the session is
+    // filtered out, that trial runs the session itself.
+    let (window, windows) = mpsc::channel();
+    let session_window = (compare && session_runs).then(|| window.clone());
+    let snapshot_editors = editors.dir.path().to_owned();
+    let session_editors = snapshot_editors.clone();
+    let trials = vec![
+        Trial::test(SESSION, move || {
+            student_session(Session::Checkout(&session_editors), session_window);
+            Ok(())
+        }),
+        trial("a_student_session_in_a_bundle", a_student_session_in_a_bundle),
+        trial("the_normal_mapping_lab_in_the_workbench", the_normal_mapping_lab_in_the_workbench),
+        trial("the_pixel_inspector_the_lab_keys_and_the_jump_to_a_failing_view", the_inspector_keys_and_jump),
+        // Last, so that while it waits for the session's window the other trials have a thread.
+        Trial::test(SNAPSHOT, move || {
+            // Its own sender goes, so that a session that fails ends the wait.
+            if session_runs {
+                drop(window);
+            } else {
+                student_session(Session::Checkout(&snapshot_editors), Some(window));
+            }
+            let image = windows.recv().map_err(|_| Failed::from("the session ended before its last window"))?;
+            egui_kittest::try_image_snapshot_options(
+                &image,
+                "envmap_side_by_side",
+                &egui_kittest::SnapshotOptions::new().threshold(1.5).max_failed_pixels(2000),
+            )
+            .map_err(Failed::from)
+        })
+        .with_ignored_flag(!llvmpipe),
+    ];
+    let conclusion = libtest_mimic::run(&args, trials);
+    drop(editors);
+    conclusion.exit_code()
+}
+
+fn trial(name: &str, test: fn()) -> Trial {
+    Trial::test(name, move || {
+        test();
+        Ok(())
+    })
+}
+
+/// Scripts standing in for the student's editors, set as `VISUAL` and `EDITOR`: each writes
+/// the arguments it was started with, one a line, to `<name>.args` beside itself.
+struct Editors {
+    dir: tempfile::TempDir,
+}
+
+impl Editors {
+    const NAMES: [&str; 2] = ["visual", "editor"];
+
+    fn install() -> Self {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        for (name, var) in Self::NAMES.into_iter().zip(["VISUAL", "EDITOR"]) {
+            let script = dir.path().join(name);
+            // Written whole, then renamed, so a reader never sees half of it.
+            std::fs::write(&script, "#!/bin/sh\nprintf '%s\\n' \"$@\" > \"$0.part\" && mv \"$0.part\" \"$0.args\"\n")
+                .unwrap();
+            std::fs::set_permissions(&script, std::fs::Permissions::from_mode(0o755)).unwrap();
+            // SAFETY: `main` calls this first, before any thread of the process starts (no
+            // device, no trial yet), so nothing reads the environment meanwhile.
+            unsafe { std::env::set_var(var, &script) };
+        }
+        Self { dir }
+    }
+
+    /// The arguments `name`'s script was started with, once it wrote them.
+    fn arguments(dir: &Path, name: &str) -> Option<Vec<String>> {
+        let text = std::fs::read_to_string(dir.join(format!("{name}.args"))).ok()?;
+        Some(text.lines().map(str::to_owned).collect())
+    }
+}
+
+/// Where a student session runs.
+#[derive(Clone, Copy)]
+enum Session<'a> {
+    /// In the checkout, with the fake editors' folder: its window is the snapshot's (the
+    /// checkout's instructions list hidden views a bundle's do not).
+    Checkout(&'a Path),
+    /// In a student bundle.
+    Bundle(&'a Path),
 }
 
 /// The same session in the bundle a course hands out, which has no solutions/ and no
 /// mutation files: the reference comes from its pack, and Check still grades.
-#[test]
 fn a_student_session_in_a_bundle() {
-    let bundle = std::env::temp_dir().join(format!("shadelab-workbench-bundle-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&bundle);
+    let scratch = tempfile::tempdir().unwrap();
+    let bundle = scratch.path().join("bundle");
     shadelab_grade::bundle::write(&workspace_root(), &bundle).unwrap();
     assert!(!bundle.join("solutions").exists() && !bundle.join("tasks/mutations").exists());
-    student_session(bundle.clone(), "bundle", false);
-    let _ = std::fs::remove_dir_all(&bundle);
+    student_session(Session::Bundle(&bundle), None);
 }
 
-/// `snapshot`: compare the window with the committed snapshot at the end (the checkout's
-/// instructions list hidden views a bundle's do not, so only the checkout's window is it).
-fn student_session(root: PathBuf, name: &str, snapshot: bool) {
-    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-session-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&shaders);
+/// `window`: where to send the window at the end, for the snapshot's trial.
+fn student_session(session: Session<'_>, window: Option<mpsc::Sender<image::RgbaImage>>) {
+    let root = match session {
+        Session::Checkout(_) => workspace_root(),
+        Session::Bundle(bundle) => bundle.to_owned(),
+    };
+    let scratch = tempfile::tempdir().unwrap();
+    let shaders = scratch.path().join("shaders");
     copy_dir(&root.join("shaders"), &shaders);
     let mut harness = workbench_in(root, shaders.clone(), "shadow-2.4", PATIENT);
 
@@ -80,10 +194,31 @@ fn student_session(root: PathBuf, name: &str, snapshot: bool) {
     let line = broken.lines().position(|l| l.contains("return 1.0 +;")).unwrap() as u32 + 1;
     std::fs::write(&file, &broken).unwrap();
     step_until(&mut harness, "the diagnostics", |a| matches!(a.status, ShaderStatus::Broken(_)));
-    let ShaderStatus::Broken(diagnostics) = &harness.state().status else { unreachable!() };
-    assert_eq!((diagnostics[0].path.as_path(), diagnostics[0].line), (file.as_path(), line));
+    let diagnostic = match &harness.state().status {
+        ShaderStatus::Broken(diagnostics) => diagnostics[0].clone(),
+        other => panic!("the diagnostics went away: {other:?}"),
+    };
+    assert_eq!((diagnostic.path.as_path(), diagnostic.line), (file.as_path(), line));
     assert!(harness.query_by_label_contains("showing the last good shader").is_some());
     assert!(shadow_tasks(harness.state()).iter().all(|s| *s == Some(TaskStatus::CompileError)));
+
+    // "open" starts $VISUAL (set, like $EDITOR, to a script that records its arguments) at the
+    // error's line; $VISUAL comes first.
+    if let Session::Checkout(editors) = session {
+        harness.query_all_by_label("open").next().expect("an `open` button beside the error").click();
+        harness.step();
+        let started = Instant::now();
+        let arguments = loop {
+            if let Some(arguments) = Editors::arguments(editors, "visual") {
+                break arguments;
+            }
+            assert!(started.elapsed() < Duration::from_secs(20), "$VISUAL was not started");
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        assert_eq!(arguments, [format!("+{line}"), file.display().to_string()], "the file at the error's line");
+        assert_eq!(Editors::arguments(editors, "editor"), None, "$VISUAL before $EDITOR");
+    }
+
     let id = harness.state().frame_id();
     harness.state_mut().set_time(2.5); // a new frame still renders, with the last good shader
     step_until(&mut harness, "a frame with the last good shader", |a| a.frame_id() != id);
@@ -121,7 +256,7 @@ fn student_session(root: PathBuf, name: &str, snapshot: bool) {
         "M off takes anisotropy with it"
     );
 
-    // The whole window, checked against the committed snapshot (UPDATE_SNAPSHOTS=1 remakes it).
+    // The window as the snapshot shows it: no timings, the statuses in, the final frame.
     harness.state_mut().readouts = false;
     step_until(&mut harness, "the environment lab's statuses", |a| {
         a.tasks()
@@ -133,30 +268,17 @@ fn student_session(root: PathBuf, name: &str, snapshot: bool) {
     step_until(&mut harness, "the final frame", Workbench::settled);
     harness.state_mut().notice = None;
     harness.step();
-    // The snapshot was made on llvmpipe; another rasterizer antialiases text and edges
-    // otherwise, so the comparison (its tolerance measured there) only holds on it.
-    let adapter = shadelab_render::Gpu::headless().unwrap().summary();
-    println!("adapter: {adapter}");
-    if !snapshot {
-        println!("no snapshot for the {name}'s window");
-    } else if adapter.is_llvmpipe() {
-        harness.snapshot_options(
-            "envmap_side_by_side",
-            &egui_kittest::SnapshotOptions::new().threshold(1.5).max_failed_pixels(2000),
-        );
-    } else {
-        println!("snapshot comparison skipped: the snapshot and its tolerance are llvmpipe's, not {adapter}'s");
+    if let Some(window) = window {
+        // The snapshot's trial compares it (UPDATE_SNAPSHOTS=1 remakes the snapshot).
+        let _ = window.send(harness.render().expect("the window renders"));
     }
-
-    let _ = std::fs::remove_dir_all(&shaders);
 }
 
 /// The normal-mapping lab, which only its description and its data add, in the workbench: its
 /// switches, the student's render beside the reference's, the live statuses and a mistake.
-#[test]
 fn the_normal_mapping_lab_in_the_workbench() {
-    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-normalmap-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&shaders);
+    let scratch = tempfile::tempdir().unwrap();
+    let shaders = scratch.path().join("shaders");
     copy_dir(&workspace_root().join("solutions"), &shaders);
     let mut harness = workbench(shaders.clone(), "normalmap-4.2", PATIENT);
     step_until(&mut harness, "the first frame", |a| {
@@ -192,17 +314,53 @@ fn the_normal_mapping_lab_in_the_workbench() {
     step_until(&mut harness, "Task 4.2 failing", |a| statuses(a, TaskStatus::Failing));
     step_until(&mut harness, "the frame of the mistake", Workbench::settled);
     assert_ne!(harness.state().student_image(), harness.state().reference_image());
-    let _ = std::fs::remove_dir_all(&shaders);
 }
 
-/// The pixel inspector and Check's jump to a failing view, on a known mistake of Task 2.3
-/// (v not flipped): a click on the picture lists both sides' values and names the shadow-map
-/// coordinates; a failing view in Check's result moves the camera there, side by side.
-#[test]
-fn the_pixel_inspector_and_the_jump_to_a_failing_view() {
+/// The directions the fly camera moves in, relative to a view from `position` to `target`:
+/// forward, right (of the picture) and up (of the picture).
+fn view_axes(position: [f64; 3], target: [f64; 3]) -> [DVec3; 3] {
+    let forward = (DVec3::from(target) - DVec3::from(position)).normalize();
+    let right = forward.cross(DVec3::Y).normalize();
+    [forward, right, right.cross(forward)]
+}
+
+/// Holds `key` for one frame; how far the camera moved.
+fn fly(harness: &mut Harness<'_, Workbench>, key: egui::Key) -> DVec3 {
+    let before = DVec3::from(harness.state().camera_position());
+    harness.key_down(key);
+    harness.step();
+    harness.key_up(key);
+    harness.step();
+    DVec3::from(harness.state().camera_position()) - before
+}
+
+/// Whether `moved` is a step along `direction`.
+fn along(moved: DVec3, direction: DVec3) -> bool {
+    moved.length() > 1e-3 && moved.normalize().dot(direction) > 0.9999
+}
+
+/// Each of W/S, D/A and E/Q, held for a frame, moves the camera forward/back, right/left and
+/// up/down of the view from `position` to `target`.
+fn keys_fly_relative_to_the_view(harness: &mut Harness<'_, Workbench>, position: [f64; 3], target: [f64; 3]) {
+    use egui::Key;
+    let [forward, right, up] = view_axes(position, target);
+    for (key, direction) in
+        [(Key::W, forward), (Key::S, -forward), (Key::D, right), (Key::A, -right), (Key::E, up), (Key::Q, -up)]
+    {
+        let moved = fly(harness, key);
+        assert!(along(moved, direction), "{key:?} moved the camera by {moved:?}, not along {direction:?}");
+    }
+}
+
+/// The pixel inspector, the lab's keys and Check's jump to a failing view, on a known mistake
+/// of Task 2.3 (v not flipped): a click on the picture lists both sides' values and names the
+/// shadow-map coordinates; the keys turn and move the camera relative to the view, reset it,
+/// play and pause the light and switch PCF and the depth map; a failing view in Check's result
+/// moves the camera, time and view there from elsewhere, side by side.
+fn the_inspector_keys_and_jump() {
     let root = workspace_root();
-    let shaders = std::env::temp_dir().join(format!("shadelab-workbench-inspector-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&shaders);
+    let scratch = tempfile::tempdir().unwrap();
+    let shaders = scratch.path().join("shaders");
     copy_dir(&root.join("solutions"), &shaders);
     let file = shaders.join("shadow/shadow.wgsl");
     let mistake = std::fs::read_to_string(root.join("tasks/mutations/shadow-2.3/wrong-v-not-flipped.wgsl")).unwrap();
@@ -240,27 +398,89 @@ fn the_pixel_inspector_and_the_jump_to_a_failing_view() {
         assert!(harness.query_all_by_label(label).next().is_some(), "the panel shows `{label}`");
     }
     assert!(harness.query_by_label_contains("The first value that differs").is_some());
+    harness.state_mut().close_inspector();
+    harness.step();
 
-    // Check, then its failing view: the camera, time and output move there.
+    // The lab's keys. W moves along the lab camera's view; a drag turns it, so W then moves
+    // elsewhere; R puts it back where the lab's camera stands, looking where it looks.
+    let task = harness.state().task().task.clone();
+    let lens = harness.state().task().scene.camera.clone();
+    let [forward, ..] = view_axes(lens.position, lens.target);
+    assert!(along(fly(&mut harness, egui::Key::W), forward), "W moves along the lab camera's view");
+    let picture = harness.get_by_label("the picture").rect();
+    let from = picture.center();
+    let (button, modifiers) = (egui::PointerButton::Primary, egui::Modifiers::default());
+    harness.hover_at(from);
+    harness.event(egui::Event::PointerButton { pos: from, button, pressed: true, modifiers });
+    harness.hover_at(from + egui::vec2(80.0, 30.0));
+    harness.event(egui::Event::PointerButton { pos: from + egui::vec2(80.0, 30.0), button, pressed: false, modifiers });
+    harness.step();
+    let turned = fly(&mut harness, egui::Key::W);
+    assert!(turned.length() > 1e-3 && !along(turned, forward), "a drag turned the camera: W moved by {turned:?}");
+    harness.key_press(egui::Key::R);
+    harness.step();
+    assert_eq!(harness.state().camera_position(), lens.position, "R: back where the lab's camera stands");
+    assert!(along(fly(&mut harness, egui::Key::W), forward), "R: looking where the lab's camera looks");
+
+    // Space plays the light: time runs while it plays, and stands while it is paused.
+    let still = harness.state().time;
+    harness.key_press(egui::Key::Space);
+    harness.step();
+    assert!(harness.state().playing, "Space plays");
+    harness.run_steps(3);
+    let played = harness.state().time;
+    assert!(played > still + 0.1, "the time ran from {still} to {played} while playing");
+    harness.key_press(egui::Key::Space);
+    harness.step();
+    assert!(!harness.state().playing, "Space pauses");
+    let paused = harness.state().time;
+    harness.run_steps(3);
+    assert_eq!(harness.state().time, paused, "the time stands while paused");
+
+    // P switches PCF, T the depth map, and back.
+    let pcf = harness.state().switches.pcf;
+    harness.key_press(egui::Key::P);
+    harness.step();
+    assert_eq!(harness.state().switches.pcf, !pcf, "P switches PCF");
+    harness.key_press(egui::Key::T);
+    harness.step();
+    assert_eq!(harness.state().switches.view, View::DepthMap, "T shows the depth map");
+    harness.key_press(egui::Key::T);
+    harness.step();
+    assert_eq!(harness.state().switches.view, View::Final, "T again, the final image");
+    harness.key_press(egui::Key::T);
+    harness.step();
+
+    // Check, then a failing view with a camera of its own. The workbench stands elsewhere
+    // (the camera moved, the light played, the depth map and PCF on): the jump moves each.
     harness.get_by_label("Check (public views)").click();
     step_until(&mut harness, "the check", |a| a.check.is_some());
     let report = harness.state().check.clone().unwrap().expect("the check runs");
-    let failing = report.views.iter().find(|v| !v.isolated.passed).expect("a failing view").clone();
-    let before = harness.state().camera_position();
+    let spec = |name: &str| task.views.public.iter().find(|v| v.name == name).unwrap().clone();
+    let failing = report
+        .views
+        .iter()
+        .find(|v| !v.isolated.passed && spec(&v.view).camera.is_some())
+        .expect("a failing view with a camera of its own")
+        .clone();
+    let spec = spec(&failing.view);
+    let pose = spec.camera.clone().unwrap();
+    let output = spec.outputs.as_ref().unwrap_or(&task.outputs)[0];
+    let pcf = spec.pcf.unwrap_or(task.pcf);
+    let away = harness.state();
+    assert!(away.time != spec.time && away.switches.view != output.view() && away.switches.pcf != pcf);
+    assert_ne!(away.camera_position(), pose.position);
     harness.get_by_label_contains(&format!("{} ({}):", failing.view, failing.output)).click();
     harness.step();
-    let task = harness.state().task().task.clone();
-    let spec = task.views.public.iter().find(|v| v.name == failing.view).unwrap();
-    assert_eq!(harness.state().time, spec.time);
-    assert_eq!(harness.state().compare(), CompareMode::SideBySide);
-    let output = spec.outputs.as_ref().unwrap_or(&task.outputs)[0];
-    assert_eq!(harness.state().switches.view, output.view());
-    if let Some(pose) = &spec.camera {
-        assert_ne!(harness.state().camera_position(), before);
-        let at = harness.state().camera_position();
-        assert!((0..3).all(|i| (at[i] - pose.position[i]).abs() < 1e-6), "{at:?} is {:?}", pose.position);
-    }
+    let there = harness.state();
+    assert_eq!(there.time, spec.time, "the jump sets the view's time");
+    assert_eq!(there.compare(), CompareMode::SideBySide);
+    assert_eq!(there.switches.view, output.view(), "the jump shows the view's output");
+    assert_eq!(there.switches.pcf, pcf, "the jump sets the view's PCF");
+    let at = there.camera_position();
+    assert!((0..3).all(|i| (at[i] - pose.position[i]).abs() < 1e-6), "the camera at {at:?}, not {:?}", pose.position);
     step_until(&mut harness, "the failing view's frame", Workbench::settled);
     assert_ne!(harness.state().student_image(), harness.state().reference_image());
-    let _ = std::fs::remove_dir_all(&shaders);
+    // Looking at the view's target: the keys move relative to that view.
+    keys_fly_relative_to_the_view(&mut harness, pose.position, pose.target);
 }
