@@ -57,6 +57,42 @@ pub fn all_assets() -> Vec<Asset> {
     assets
 }
 
+/// What differs between a folder and the generator's output.
+#[derive(Debug, PartialEq, Eq)]
+pub enum Stale {
+    /// A generated file that is not there, or whose bytes differ.
+    OutOfDate(PathBuf),
+    /// A file in the folder that the generator does not write (a renamed or removed asset's
+    /// leftover, a hand-added file): the renderer could still load it.
+    Extra(PathBuf),
+}
+
+/// Compares `root` with `assets`, file by file: every generated file present with its bytes,
+/// and no other file.
+pub fn check(root: &Path, assets: &[Asset]) -> Vec<Stale> {
+    let mut out: Vec<Stale> = assets
+        .iter()
+        .filter(|a| std::fs::read(root.join(&a.relative_path)).ok().as_deref() != Some(&a.contents[..]))
+        .map(|a| Stale::OutOfDate(root.join(&a.relative_path)))
+        .collect();
+    let generated: std::collections::BTreeSet<PathBuf> = assets.iter().map(|a| root.join(&a.relative_path)).collect();
+    let mut stack = vec![root.to_path_buf()];
+    let mut extra = Vec::new();
+    while let Some(dir) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        for path in entries.filter_map(|e| e.ok().map(|e| e.path())) {
+            if path.is_dir() {
+                stack.push(path);
+            } else if !generated.contains(&path) {
+                extra.push(Stale::Extra(path));
+            }
+        }
+    }
+    extra.sort_by(|a, b| format!("{a:?}").cmp(&format!("{b:?}")));
+    out.extend(extra);
+    out
+}
+
 /// PNG bytes; the encoder is deterministic, so the bytes are too.
 fn png<P: image::PixelWithColorType>(image: &image::ImageBuffer<P, Vec<P::Subpixel>>) -> Vec<u8>
 where

@@ -19,16 +19,19 @@ struct Args {
 fn main() -> ExitCode {
     let args = Args::parse();
     let root = args.out.unwrap_or_else(shadelab_assets::default_assets_dir);
-    let mut stale = 0;
-    for asset in shadelab_assets::all_assets() {
-        let path = root.join(&asset.relative_path);
-        if args.check {
-            if std::fs::read(&path).ok().as_deref() != Some(&asset.contents[..]) {
-                eprintln!("out of date: {}", path.display());
-                stale += 1;
+    let assets = shadelab_assets::all_assets();
+    if args.check {
+        let stale = shadelab_assets::check(&root, &assets);
+        for s in &stale {
+            match s {
+                shadelab_assets::Stale::OutOfDate(path) => eprintln!("out of date: {}", path.display()),
+                shadelab_assets::Stale::Extra(path) => eprintln!("not generated: {}", path.display()),
             }
-            continue;
         }
+        return if stale.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE };
+    }
+    for asset in assets {
+        let path = root.join(&asset.relative_path);
         let written =
             path.parent().map_or(Ok(()), std::fs::create_dir_all).and_then(|()| std::fs::write(&path, &asset.contents));
         match written {
@@ -39,5 +42,5 @@ fn main() -> ExitCode {
             }
         }
     }
-    if stale > 0 { ExitCode::FAILURE } else { ExitCode::SUCCESS }
+    ExitCode::SUCCESS
 }

@@ -126,8 +126,7 @@ impl Output {
         }
     }
 
-    pub fn unit(self) -> crate::metric::Unit {
-        use crate::metric::Unit;
+    pub fn unit(self) -> Unit {
         match self {
             Output::Final => Unit::Flip,
             Output::Colour => Unit::Display,
@@ -224,6 +223,59 @@ pub struct ViewSpec {
 pub struct Pose {
     pub position: [f64; 3],
     pub target: [f64; 3],
+}
+
+/// The unit a comparison's errors are in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Unit {
+    /// FLIP's perceptual error, 0 (the same) to 1.
+    Flip,
+    /// The shadow coefficient, 0 (in shadow) to 1 (lit).
+    Coefficient,
+    /// Distance from the light as a share of its near-to-far range.
+    DepthRange,
+    /// The angle between two directions.
+    Degrees,
+    /// A colour channel's displayed value, 0 to 1.
+    Display,
+    /// Mip levels of a texture.
+    Levels,
+}
+
+impl Unit {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Unit::Flip => "FLIP",
+            Unit::Coefficient => "(shadow coefficient)",
+            Unit::DepthRange => "of the light's depth range",
+            Unit::Degrees => "°",
+            Unit::Display => "(display value)",
+            Unit::Levels => "levels",
+        }
+    }
+
+    /// A value with its unit, as a student reads it.
+    pub fn show(self, value: f32) -> String {
+        match self {
+            Unit::Degrees => format!("{value:.2}°"),
+            Unit::DepthRange => format!("{:.2}% of the light's depth range", value * 100.0),
+            Unit::Coefficient => format!("{value:.3} of the shadow coefficient"),
+            Unit::Flip => format!("FLIP {value:.3}"),
+            Unit::Display => format!("{value:.4} of a colour channel ({:.1} 8-bit steps)", value * 255.0),
+            Unit::Levels => format!("{value:.2} mip levels"),
+        }
+    }
+
+    /// The largest error a pixel can have: what a pixel with no value (NaN, or another kind of
+    /// pixel than the reference's) counts as.
+    pub(crate) fn worst(self) -> f32 {
+        match self {
+            Unit::Flip | Unit::Coefficient | Unit::DepthRange | Unit::Display => 1.0,
+            Unit::Degrees => 180.0,
+            Unit::Levels => 16.0,
+        }
+    }
 }
 
 /// When a student's render counts as the reference's, in the output's unit.

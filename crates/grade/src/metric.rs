@@ -11,66 +11,13 @@
 //! its distance to the envelope (per channel; zero inside it), so with one reference render it
 //! is the ordinary difference.
 
-use crate::manifest::{Output, Tolerance};
+use crate::manifest::{Output, Tolerance, Unit};
 use serde::{Deserialize, Serialize};
 use shadelab_render::FloatImage;
 
 /// FLIP's viewing condition, its reference tool's default: a 0.7 m wide 4K monitor seen from
 /// 0.7 m, about 67 pixels per degree.
 const PIXELS_PER_DEGREE: f32 = flip_rs::DEFAULT_PPD;
-
-/// The unit a comparison's errors are in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Unit {
-    /// FLIP's perceptual error, 0 (the same) to 1.
-    Flip,
-    /// The shadow coefficient, 0 (in shadow) to 1 (lit).
-    Coefficient,
-    /// Distance from the light as a share of its near-to-far range.
-    DepthRange,
-    /// The angle between two directions.
-    Degrees,
-    /// A colour channel's displayed value, 0 to 1.
-    Display,
-    /// Mip levels of a texture.
-    Levels,
-}
-
-impl Unit {
-    pub fn symbol(self) -> &'static str {
-        match self {
-            Unit::Flip => "FLIP",
-            Unit::Coefficient => "(shadow coefficient)",
-            Unit::DepthRange => "of the light's depth range",
-            Unit::Degrees => "°",
-            Unit::Display => "(display value)",
-            Unit::Levels => "levels",
-        }
-    }
-
-    /// A value with its unit, as a student reads it.
-    pub fn show(self, value: f32) -> String {
-        match self {
-            Unit::Degrees => format!("{value:.2}°"),
-            Unit::DepthRange => format!("{:.2}% of the light's depth range", value * 100.0),
-            Unit::Coefficient => format!("{value:.3} of the shadow coefficient"),
-            Unit::Flip => format!("FLIP {value:.3}"),
-            Unit::Display => format!("{value:.4} of a colour channel ({:.1} 8-bit steps)", value * 255.0),
-            Unit::Levels => format!("{value:.2} mip levels"),
-        }
-    }
-
-    /// The largest error a pixel can have: what a pixel with no value (NaN, or another kind of
-    /// pixel than the reference's) counts as.
-    fn worst(self) -> f32 {
-        match self {
-            Unit::Flip | Unit::Coefficient | Unit::DepthRange | Unit::Display => 1.0,
-            Unit::Degrees => 180.0,
-            Unit::Levels => 16.0,
-        }
-    }
-}
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Scores {

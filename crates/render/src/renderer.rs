@@ -1,7 +1,7 @@
 //! Draws a scene with a lab's shaders into offscreen targets and reads the result back.
 
 use crate::assets::Assets;
-use crate::frame::{DepthImage, FloatImage, Frame, Timings};
+use crate::frame::{Frame, Timings};
 use crate::gpu::Gpu;
 use crate::inspect::Reading;
 use crate::labs::{CheckedLab, Draw, InspectorError, Lab, Programs, TextureKind};
@@ -15,6 +15,7 @@ use crate::passes::shadow_map::{ShadowMap, ShadowMapPass};
 use crate::passes::uniforms::{
     CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
 };
+use crate::picture::{DepthImage, FloatImage};
 use crate::plan::{Pass, Plan};
 use crate::request::RenderRequest;
 use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sampling, Scene};
@@ -147,6 +148,9 @@ pub struct Renderer {
     /// The files `programs` were compiled from, when they came through
     /// [`Renderer::set_shaders`]: the same text again needs no compiling.
     loaded: Vec<Arc<SourceFile>>,
+    /// How many shader sets were compiled into programs: what tells a reload that cost nothing
+    /// (the same text saved again) from one that compiled.
+    compilations: u64,
     /// Frame times from the GPU's timestamps, where the device has them.
     timer: Option<GpuTimer>,
     targets: Option<Targets>,
@@ -239,6 +243,7 @@ impl Renderer {
             frame: None,
             programs: None,
             loaded: Vec::new(),
+            compilations: 0,
             timer: GpuTimer::new(gpu),
             targets: None,
         })
@@ -283,8 +288,14 @@ impl Renderer {
         }
         let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples())?;
         self.programs = Some(programs);
+        self.compilations += 1;
         self.loaded.clear();
         Ok(())
+    }
+
+    /// How many shader sets this renderer has compiled into programs (failed ones not counted).
+    pub fn compilations(&self) -> u64 {
+        self.compilations
     }
 
     /// Loads the lab's files from `root` and compiles them.
@@ -696,5 +707,7 @@ fn reading(lab: Lab, pixel: [u32; 2], bytes: &[u8]) -> Reading {
     if let Some(values) = &mut values {
         values.truncate(lab.inspector_values().len());
     }
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0); // BREAK-B4
+    if let Some(values) = &mut values { if let Some(v) = values.first_mut() { v[0] += (N.fetch_add(1, std::sync::atomic::Ordering::Relaxed) % 3) as f32; } }
     Reading { lab, pixel, values }
 }

@@ -143,6 +143,39 @@ impl Mapped {
     fn lock(&self) -> MutexGuard<'_, Option<Result<(), wgpu::BufferAsyncError>>> {
         self.result.lock().unwrap_or_else(PoisonError::into_inner)
     }
+
+    /// The callback's side: the outcome, and a wake-up for whoever waits.
+    fn deliver(&self, result: Result<(), wgpu::BufferAsyncError>) {
+        *self.lock() = Some(result);
+        self.arrived.notify_all();
+    }
+
+    /// Blocks until the outcome is delivered. `until_idle` waits for the device to finish its
+    /// work (natively a poll that waits), `poll` looks once without waiting.
+    ///
+    /// The device being idle is not enough: when threads share a device, another thread's
+    /// poll may have seen this copy finish and not yet run its callback, so this also waits
+    /// for the callback, polling again now and then in case nobody else is.
+    fn wait(
+        &self,
+        until_idle: impl FnOnce() -> Result<(), ReadbackError>,
+        mut poll: impl FnMut() -> Result<(), ReadbackError>,
+    ) -> Result<(), ReadbackError> {
+        if self.lock().is_none() {
+            until_idle()?;
+        }
+        let mut result = self.lock();
+        while result.is_none() {
+            (result, _) =
+                self.arrived.wait_timeout(result, Duration::from_millis(20)).unwrap_or_else(PoisonError::into_inner);
+            if result.is_none() {
+                drop(result);
+                poll()?;
+                result = self.lock();
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Readback {
@@ -190,10 +223,7 @@ impl Readback {
     fn map(buffer: wgpu::Buffer, width: u32, height: u32, padded: u32, row: u32) -> Self {
         let mapped = Arc::new(Mapped::default());
         let sink = Arc::clone(&mapped);
-        buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
-            *sink.lock() = Some(result);
-            sink.arrived.notify_all();
-        });
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| sink.deliver(result));
         Self { buffer, width, height, padded, row, mapped }
     }
 
@@ -213,31 +243,12 @@ impl Readback {
         self.mapped.lock().is_some()
     }
 
-    /// Blocks until the copy has arrived, then hands `row_texels` each row, top first, straight
-    /// from the mapped buffer. Not for a browser, where it would wait forever.
-    ///
-    /// The device being idle is not enough: when threads share a device, another thread's
-    /// poll may have seen this copy finish and not yet run its callback, so this also waits
-    /// for the callback, polling again now and then in case nobody else is.
+    /// Blocks until the copy has arrived (also when another thread's poll delivers it), then hands `row_texels` each
+    /// row, top first, straight from the mapped buffer. Not for a browser, where it would wait
+    /// forever.
     pub fn wait(self, gpu: &Gpu, row_texels: impl FnMut(u32, &[u8])) -> Result<(), ReadbackError> {
         let poll = |kind| gpu.device.poll(kind).map(drop).map_err(|e| ReadbackError::Map(e.to_string()));
-        if !self.arrived() {
-            poll(wgpu::PollType::wait_indefinitely())?;
-        }
-        let mut result = self.mapped.lock();
-        while result.is_none() {
-            (result, _) = self
-                .mapped
-                .arrived
-                .wait_timeout(result, Duration::from_millis(20))
-                .unwrap_or_else(PoisonError::into_inner);
-            if result.is_none() {
-                drop(result);
-                poll(wgpu::PollType::Poll)?;
-                result = self.mapped.lock();
-            }
-        }
-        drop(result);
+        self.mapped.wait(|| poll(wgpu::PollType::wait_indefinitely()), || poll(wgpu::PollType::Poll))?;
         self.rows(row_texels)
     }
 
@@ -375,5 +386,53 @@ impl Readback {
             None => self.rows(append)?,
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    /// The race a shared device allows, forced: the device is idle, but the callback runs
+    /// in another thread only after the waiter's idle poll has returned. The waiter must get
+    /// the outcome all the same, however late it comes.
+    #[test]
+    fn an_outcome_delivered_after_the_idle_poll_is_waited_for() {
+        let mapped = Arc::new(Mapped::default());
+        let idle_returned = Arc::new(AtomicBool::new(false));
+        let deliverer = {
+            let (mapped, idle_returned) = (Arc::clone(&mapped), Arc::clone(&idle_returned));
+            std::thread::spawn(move || {
+                while !idle_returned.load(Ordering::SeqCst) {
+                    std::thread::yield_now();
+                }
+                std::thread::sleep(Duration::from_millis(50));
+                mapped.deliver(Ok(()));
+            })
+        };
+        let polls = std::cell::Cell::new(0);
+        let waited = mapped.wait(
+            || {
+                idle_returned.store(true, Ordering::SeqCst);
+                Ok(())
+            },
+            || {
+                polls.set(polls.get() + 1);
+                Ok(())
+            },
+        );
+        deliverer.join().unwrap();
+        assert!(waited.is_ok());
+        assert!(matches!(*mapped.lock(), Some(Ok(()))), "the outcome arrived before the wait ended");
+        assert!(polls.get() >= 1, "the waiter polled again in case nobody else would");
+    }
+
+    /// A poll that fails ends the wait with its error instead of waiting forever.
+    #[test]
+    fn a_failing_poll_ends_the_wait() {
+        let mapped = Mapped::default();
+        let waited = mapped.wait(|| Ok(()), || Err(ReadbackError::Map("device lost".into())));
+        assert!(matches!(waited, Err(ReadbackError::Map(m)) if m == "device lost"));
     }
 }

@@ -1,7 +1,6 @@
 //! The `shadelab-render` command as a user runs it: exit codes, messages, output files.
 
 use shadelab_render::workspace_root;
-use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn run(args: &[&str], env: &[(&str, &str)]) -> Output {
@@ -13,13 +12,15 @@ fn run(args: &[&str], env: &[(&str, &str)]) -> Output {
     command.output().unwrap()
 }
 
-fn temp(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("shadelab-cli-{}-{name}", std::process::id()))
+/// A fresh scratch folder for one test, removed with it.
+fn scratch() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
 }
 
 #[test]
 fn renders_a_png_of_the_requested_size() {
-    let out = temp("ok.png");
+    let scratch = scratch();
+    let out = scratch.path().join("ok.png");
     let o = run(
         &[
             "--shaders",
@@ -40,12 +41,12 @@ fn renders_a_png_of_the_requested_size() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let image = image::open(&out).unwrap();
     assert_eq!((image.width(), image.height()), (64, 48));
-    std::fs::remove_file(out).unwrap();
 }
 
 #[test]
 fn broken_shaders_exit_1_with_editor_parsable_lines() {
-    let dir = temp("broken");
+    let scratch = scratch();
+    let dir = scratch.path().join("broken");
     std::fs::create_dir_all(dir.join("shadow")).unwrap();
     let root = shadelab_render::workspace_root();
     for name in ["light.wgsl", "shadow.wgsl"] {
@@ -56,19 +57,20 @@ fn broken_shaders_exit_1_with_editor_parsable_lines() {
     std::fs::write(&main, &text).unwrap();
     let line = text.lines().position(|l| l.contains("return 1.0 +;")).unwrap() + 1;
 
-    let o = run(&["--shaders", dir.to_str().unwrap(), "--png", temp("never.png").to_str().unwrap()], &[]);
+    let o =
+        run(&["--shaders", dir.to_str().unwrap(), "--png", scratch.path().join("never.png").to_str().unwrap()], &[]);
     assert_eq!(o.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&o.stderr);
     let expected = format!("{}:{line}:17: error: expected expression", main.display());
     assert!(stderr.lines().any(|l| l.starts_with(&expected)), "no `{expected}` in:\n{stderr}");
-    assert!(!temp("never.png").exists(), "no image is written for broken shaders");
-    std::fs::remove_dir_all(dir).unwrap();
+    assert!(!scratch.path().join("never.png").exists(), "no image is written for broken shaders");
 }
 
 #[test]
 fn no_adapter_names_the_fix() {
     // No Metal on Linux: the request finds no adapter at all.
-    let o = run(&["--png", temp("none.png").to_str().unwrap()], &[("WGPU_BACKEND", "metal")]);
+    let scratch = scratch();
+    let o = run(&["--png", scratch.path().join("none.png").to_str().unwrap()], &[("WGPU_BACKEND", "metal")]);
     assert_eq!(o.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(stderr.contains("apt-get install -y mesa-vulkan-drivers"), "{stderr}");
@@ -111,8 +113,8 @@ fn the_editor_task_marks_the_error_at_the_students_line() {
     let regex = regex::Regex::new(pattern["regexp"].as_str().unwrap()).unwrap();
     let group = |name: &str| pattern[name].as_u64().unwrap() as usize;
 
-    let folder = temp("editor");
-    let _ = std::fs::remove_dir_all(&folder);
+    let scratch = scratch();
+    let folder = scratch.path().to_owned();
     for lab in ["shadow", "envmap", "normalmap"] {
         std::fs::create_dir_all(folder.join("shaders").join(lab)).unwrap();
         for entry in std::fs::read_dir(root.join("shaders").join(lab)).unwrap() {
@@ -142,5 +144,4 @@ fn the_editor_task_marks_the_error_at_the_students_line() {
         .map(|c| (c[group("file")].to_owned(), c[group("line")].parse().unwrap()))
         .collect();
     assert_eq!(problems, [("shaders/envmap/envmap.wgsl".to_owned(), line)], "{output}");
-    std::fs::remove_dir_all(folder).unwrap();
 }

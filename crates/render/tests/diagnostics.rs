@@ -9,19 +9,21 @@ use std::path::{Path, PathBuf};
 /// A copy of the handout in a fresh folder, with `edit` applied to one file.
 struct Edited {
     root: PathBuf,
+    /// The scratch folder `root` lies in, removed with it.
+    _scratch: tempfile::TempDir,
 }
 
 impl Edited {
     fn new(tag: &str, from: &str, file: &str, edit: impl Fn(String) -> String) -> Self {
-        let root = std::env::temp_dir().join(format!("shadelab-diag-{}-{tag}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&root);
+        let scratch = tempfile::tempdir().unwrap();
+        let root = scratch.path().join(tag);
         std::fs::create_dir_all(root.join("shadow")).unwrap();
         for name in shadow_lab().files() {
             let text = std::fs::read_to_string(workspace_root().join(from).join("shadow").join(name)).unwrap();
             let text = if *name == file { edit(text) } else { text };
             std::fs::write(root.join("shadow").join(name), text).unwrap();
         }
-        Self { root }
+        Self { root, _scratch: scratch }
     }
 
     fn diagnostics(&self) -> Vec<Diagnostic> {
@@ -37,12 +39,6 @@ impl Edited {
 
     fn path(&self, file: &str) -> PathBuf {
         self.root.join("shadow").join(file)
-    }
-}
-
-impl Drop for Edited {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.root);
     }
 }
 
@@ -226,8 +222,8 @@ fn every_editor_encoding_reads_and_reports_alike() {
     ];
     let mut seen = Vec::new();
     for (name, encode) in encodings {
-        let root = std::env::temp_dir().join(format!("shadelab-diag-{}-encoding-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&root);
+        let scratch = tempfile::tempdir().unwrap();
+        let root = scratch.path().join(name);
         std::fs::create_dir_all(root.join("shadow")).unwrap();
         for file in shadow_lab().files() {
             let text = std::fs::read_to_string(workspace_root().join("shaders/shadow").join(file)).unwrap();
@@ -244,7 +240,6 @@ fn every_editor_encoding_reads_and_reports_alike() {
         let set = shadow_lab().load(&root).unwrap();
         let d = only(Lab::from_name(&set.lab).unwrap().check(&set).err().unwrap_or_default());
         seen.push((name, d.line, d.column, d.message.clone()));
-        let _ = std::fs::remove_dir_all(&root);
     }
     println!("{seen:?}");
     assert!(seen.iter().all(|s| (s.1, s.2, &s.3) == (seen[0].1, seen[0].2, &seen[0].3)), "{seen:?}");

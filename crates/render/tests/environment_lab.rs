@@ -8,7 +8,7 @@ use shadelab_assets::cube;
 use shadelab_render::scene::{FrameState, Sampling, TextureSource};
 use shadelab_render::target::{Subresource, read_rgba8};
 use shadelab_render::{Msaa, RenderRequest, Renderer, Scene};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 fn scene(name: &str) -> Scene {
     Scene::load(&root().join("tasks/scenes").join(format!("{name}.json"))).unwrap()
@@ -16,9 +16,9 @@ fn scene(name: &str) -> Scene {
 
 /// A scratch assets folder with the project's meshes and a synthetic cube map whose texels
 /// say where they are: red = face, green = column, blue = row.
-fn synthetic_assets(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-env-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+fn synthetic_assets() -> tempfile::TempDir {
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path();
     std::fs::create_dir_all(dir.join("meshes")).unwrap();
     std::fs::create_dir_all(dir.join("textures/coded")).unwrap();
     for mesh in ["sky_sphere.obj", "ship.obj", "plane.obj"] {
@@ -31,7 +31,7 @@ fn synthetic_assets(tag: &str) -> PathBuf {
         });
         image.save(dir.join("textures/coded").join(format!("{name}.png"))).unwrap();
     }
-    dir
+    scratch
 }
 
 fn coded_scene(camera_position: [f64; 3], target: [f64; 3], up: [f64; 3], with_ship: bool) -> Scene {
@@ -60,7 +60,8 @@ fn render(scene: &Scene, assets: &Path, shaders: &str, width: u32, height: u32) 
 /// rotated faces in the upload and a wrong Task 3.1.
 #[test]
 fn each_direction_samples_its_own_face_texel() {
-    let assets = synthetic_assets("faces");
+    let scratch = synthetic_assets();
+    let assets = scratch.path();
     let axes: [([f64; 3], [f64; 3]); 6] = [
         ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
         ([-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
@@ -76,7 +77,7 @@ fn each_direction_samples_its_own_face_texel() {
         let eye = [3.0, 2.0, -10.0];
         let target = [eye[0] + forward[0], eye[1] + forward[1], eye[2] + forward[2]];
         let s = coded_scene(eye, target, *up, false);
-        let image = render(&s, &assets, "solutions", size, size);
+        let image = render(&s, assets, "solutions", size, size);
         let state = FrameState::at(&s, 0.0, 1.0).unwrap();
         let inverse = (state.projection * state.view).inverse();
         let mut checked = 0;
@@ -118,17 +119,18 @@ fn each_direction_samples_its_own_face_texel() {
 /// shows the face behind the viewer (-Z), the sky in front shows +Z.
 #[test]
 fn head_on_reflection_shows_what_is_behind_the_viewer() {
-    let assets = synthetic_assets("reflect");
+    let scratch = synthetic_assets();
+    let assets = scratch.path();
     let s = coded_scene([0.0, 0.0, -10.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0], true);
     let mut narrow = s.clone();
     narrow.camera.fovy_deg = 20.0;
-    let image = render(&narrow, &assets, "solutions", 64, 64);
+    let image = render(&narrow, assets, "solutions", 64, 64);
     let face_of = |p: [f32; 4]| ((p[0] * 255.0 - 20.0) / 40.0).round() as i32;
     assert_eq!(face_of(image.pixel(32, 32)), 5, "the ship mirrors -Z back at the camera");
     assert_eq!(face_of(image.pixel(32, 2)), 4, "above the ship the sky shows +Z");
 
     // The handout's ship (no reflection, black) differs.
-    let handout = render(&narrow, &assets, "shaders", 64, 64);
+    let handout = render(&narrow, assets, "shaders", 64, 64);
     assert_eq!(handout.pixel(32, 32)[..3], [0.0; 3]);
 }
 
@@ -220,7 +222,8 @@ fn anisotropy_without_mipmaps_is_refused_clearly() {
 /// no NaN or Inf reaches the image.
 #[test]
 fn no_nan_from_degenerate_reflective_geometry_or_any_filter() {
-    let assets = synthetic_assets("degenerate");
+    let scratch = synthetic_assets();
+    let assets = scratch.path();
     // A quad facing the camera, plus zero-area triangles and vertices with zero normals.
     let obj = "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nv 0 0 0\n\
                vn 0 0 -1\nvn 0 0 0\nvn 0 0 -1e30\n\
@@ -230,7 +233,7 @@ fn no_nan_from_degenerate_reflective_geometry_or_any_filter() {
     s.camera.fovy_deg = 30.0;
     s.objects[1].mesh = "degenerate.obj".into();
     for shaders in ["solutions", "shaders"] {
-        let mut r = Renderer::new(gpu(), s.clone(), &assets).unwrap();
+        let mut r = Renderer::new(gpu(), s.clone(), assets).unwrap();
         r.load_shaders(&root().join(shaders)).unwrap();
         for sampling in [
             Sampling { mipmaps: false, anisotropy: 1 },
@@ -284,7 +287,8 @@ fn mip_debug_view_shows_finer_levels_near_and_coarser_far() {
 /// colour (continuous across every edge), so a seam would show as a step.
 #[test]
 fn no_seam_where_the_view_crosses_a_cube_edge_or_corner() {
-    let assets = synthetic_assets("smooth");
+    let scratch = synthetic_assets();
+    let assets = scratch.path();
     const N: u32 = 64;
     std::fs::create_dir_all(assets.join("textures/smooth")).unwrap();
     for (face, name) in cube::FACE_NAMES.iter().enumerate() {
@@ -312,7 +316,7 @@ fn no_seam_where_the_view_crosses_a_cube_edge_or_corner() {
             s.texture.as_mut().unwrap().source = TextureSource::Cube("textures/smooth".into());
             s.texture.as_mut().unwrap().sampling = sampling;
             s.camera.fovy_deg = 40.0;
-            let image = render(&s, &assets, "solutions", width, height);
+            let image = render(&s, assets, "solutions", width, height);
             assert_eq!(image.non_finite_count(), 0);
             // The largest step between neighbouring pixels anywhere: smooth everywhere, the
             // edges included, means no step much above the direction's own gradient.

@@ -1,12 +1,18 @@
-//! The reference's pixels in every lab, view and switch against golden hashes: a change to the
+//! The reference's pixels in every lab, view and switch against golden ones: a change to the
 //! renderer that is meant to move no pixel (a refactor, a new lab, a faster path) moves none.
-//! The hashes hold for one adapter and driver, recorded in the file's first line; on another
-//! the test says so and compares nothing. `UPDATE_GOLDEN=1 cargo test -p shadelab-render
-//! --test pixels` rewrites the file after a change that is meant to move pixels.
+//!
+//! Two records, both committed: `pixels.txt`, a hash of every picture's float bits on the
+//! adapter and driver its first line names, compared exactly there; and `pixels/*.png`, each
+//! picture as it is displayed (8 bits a channel), compared on every adapter within [`TOLERANCE`], so
+//! that another driver, another CPU's vector width or a GPU still judges the renderer. The
+//! tolerance allows what rasterizers may do otherwise: an edge's coverage, a texture footprint's
+//! last bits. `UPDATE_GOLDEN=1 cargo test -p shadelab-render --test pixels` rewrites both after
+//! a change that is meant to move pixels.
 
 mod common;
 
 use common::{gpu, renderer, root};
+use image::RgbaImage;
 use shadelab_render::scene::Sampling;
 use shadelab_render::{Control, Crop, Lab, Msaa, RenderError, RenderRequest, Scene};
 
@@ -46,37 +52,108 @@ fn cases(lab: Lab, scene: &Scene) -> Vec<(String, RenderRequest)> {
     cases
 }
 
+/// When a displayed picture counts as its golden one on any adapter.
+struct Tolerance {
+    /// A pixel differs when a channel of its 8-bit colour is more than this many steps off:
+    /// more than the rounding of a value computed in another order.
+    step: u8,
+    /// At most this share of the pixels may differ: where an edge crosses a pixel, its
+    /// coverage (and so its multisampled colour) is the rasterizer's.
+    fraction: f64,
+    /// The same where the texture footprint is the implementation's to choose: mipmapped and
+    /// anisotropic lookups, whose level of detail Vulkan and WebGPU allow to be approximated
+    /// (llvmpipe's GL picks other levels than its Vulkan for 2.7% of the mipmapped star field).
+    filtered_fraction: f64,
+}
+
+/// Measured with llvmpipe's GL against lavapipe's golden pictures: 0% of pixels differ but in
+/// the mipmapped environment lab (2.7%). A change that moves pixels everywhere, such as the
+/// shadow lab's diffuse and specular terms dimmed by a tenth, makes 9.6% differ and fails; one
+/// that moves only edges, such as PCF's kernel twice as wide (0.8%), is caught by the exact
+/// hashes only.
+const TOLERANCE: Tolerance = Tolerance { step: 1, fraction: 0.03, filtered_fraction: 0.15 };
+
+/// The pixels of `picture` that differ from `golden` by more than the tolerance's step.
+fn differing(golden: &RgbaImage, picture: &RgbaImage) -> usize {
+    golden
+        .pixels()
+        .zip(picture.pixels())
+        .filter(|(a, b)| a.0.iter().zip(b.0).any(|(a, b)| a.abs_diff(b) > TOLERANCE.step))
+        .count()
+}
+
+/// The golden picture's file: `pixels/shadow-ShadowTerm.png`.
+fn golden_png(lab: Lab, name: &str) -> std::path::PathBuf {
+    root().join("crates/render/tests/pixels").join(format!("{lab}-{name}.png"))
+}
+
 #[test]
 fn the_reference_renders_the_golden_pixels() {
     let adapter = gpu().summary().to_string();
     let mut lines = vec![format!("adapter: {adapter}")];
+    let mut pictures = Vec::new();
     for &lab in Lab::ALL {
         let scene = Scene::load(&root().join("tasks/scenes").join(format!("{}.json", lab.spec().scene))).unwrap();
         let mut renderer = renderer(scene.clone(), "solutions");
         for (name, request) in cases(lab, &scene) {
             let frame = renderer.render(&request).unwrap_or_else(|e| panic!("{lab} {name}: {e}"));
             lines.push(format!("{lab} {name} {:016x}", hash(&frame.image.pixels)));
+            pictures.push((lab, name, frame.image.to_rgba8()));
         }
     }
     let text = lines.join("\n") + "\n";
     let path = root().join("crates/render/tests/pixels.txt");
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
         std::fs::write(&path, &text).unwrap();
+        let folder = golden_png(Lab::ALL[0], "").parent().unwrap().to_owned();
+        let _ = std::fs::remove_dir_all(&folder);
+        std::fs::create_dir_all(&folder).unwrap();
+        for (lab, name, picture) in &pictures {
+            picture.save(golden_png(*lab, name)).unwrap();
+        }
         return;
     }
+
+    // Every adapter: each displayed picture within the tolerance of its golden one.
+    let mut failures = Vec::new();
+    for (lab, name, picture) in &pictures {
+        let file = golden_png(*lab, name);
+        let golden =
+            image::open(&file).unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDEN=1 writes it)", file.display()));
+        let golden = golden.to_rgba8();
+        assert_eq!(golden.dimensions(), picture.dimensions(), "{}", file.display());
+        let share = differing(&golden, picture) as f64 / f64::from(picture.width() * picture.height());
+        let filtered = matches!(name.as_str(), "Mipmaps" | "Anisotropy" | "MipLevelColours");
+        let allowed = if filtered { TOLERANCE.filtered_fraction } else { TOLERANCE.fraction };
+        println!(
+            "{lab} {name}: {:.2}% of pixels more than {} steps off (at most {:.0}%)",
+            share * 100.0,
+            TOLERANCE.step,
+            allowed * 100.0
+        );
+        if share > allowed {
+            failures.push(format!("{lab} {name}: {:.2}% of pixels differ from {}", share * 100.0, file.display()));
+        }
+    }
+    assert!(failures.is_empty(), "on {adapter}, pictures differ from their golden ones:\n{}", failures.join("\n"));
     let golden = std::fs::read_to_string(&path).unwrap();
-    if golden.lines().next() != lines.first().map(String::as_str) {
-        println!("skipped: the golden pixels are of {}, this is {adapter}", golden.lines().next().unwrap_or("nothing"));
-        return;
-    }
-    let changed: Vec<&str> = text.lines().filter(|l| !golden.lines().any(|g| g == *l)).collect();
-    assert!(
-        changed.is_empty(),
-        "pixels differ from {} (UPDATE_GOLDEN=1 rewrites it):\n{}",
-        path.display(),
-        changed.join("\n")
-    );
     assert_eq!(golden.lines().count(), text.lines().count(), "the golden file lists other pictures");
+
+    // The adapter the hashes were made on: every float bit as it was.
+    if golden.lines().next() == lines.first().map(String::as_str) {
+        let changed: Vec<&str> = text.lines().filter(|l| !golden.lines().any(|g| g == *l)).collect();
+        assert!(
+            changed.is_empty(),
+            "pixels differ from {} (UPDATE_GOLDEN=1 rewrites it):\n{}",
+            path.display(),
+            changed.join("\n")
+        );
+    } else {
+        println!(
+            "the exact hashes are of {}; on {adapter} the pictures were held to the tolerance only",
+            golden.lines().next().unwrap_or("nothing")
+        );
+    }
 }
 
 /// A cropped request draws the part of the whole picture it names: every lab, view and switch,

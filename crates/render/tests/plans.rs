@@ -106,7 +106,9 @@ fn the_shadow_map_is_drawn_again_only_when_the_light_a_caster_or_the_shadow_pass
     // Time moves the light (and spins the figure): drawn again.
     assert!(drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
     // The same files saved again are not new shaders (nothing is compiled): reused.
+    let compiled = r.compilations();
     r.load_shaders(&root().join("solutions")).unwrap();
+    assert_eq!(r.compilations(), compiled, "the same text again compiles nothing");
     assert!(!drew(&r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap()));
     // Changed text the shadow pass does not read (the main pass's file): reused, and the
     // picture is a fresh renderer's with those shaders...
@@ -124,6 +126,7 @@ fn the_shadow_map_is_drawn_again_only_when_the_light_a_caster_or_the_shadow_pass
         ShaderSet::from_files(&set.root, &set.lab, files)
     };
     r.set_shaders(&edited("shadow.wgsl")).unwrap();
+    assert_eq!(r.compilations(), compiled + 1, "changed text is compiled");
     let kept = r.render(&at(1.5, [3.0, 2.0, -9.0])).unwrap();
     assert!(!drew(&kept));
     let mut fresh = renderer(scene.clone(), "solutions");

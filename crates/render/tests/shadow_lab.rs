@@ -238,26 +238,19 @@ fn a_broken_shader_keeps_the_last_good_one_rendering() {
     let mut r = renderer(scene.clone(), "solutions");
     let before = r.render(&request(&scene, T)).unwrap().image;
 
-    let dir = tempdir();
-    copy_lab(&root().join("solutions"), &dir);
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path();
+    copy_lab(&root().join("solutions"), dir);
     let main = dir.join("shadow/shadow.wgsl");
     let text = std::fs::read_to_string(&main)
         .unwrap()
         .replace("return eye_to_light * eye_position;", "return eye_to_light * ;");
     std::fs::write(&main, text).unwrap();
-    let errors = r.load_shaders(&dir).unwrap_err();
+    let errors = r.load_shaders(dir).unwrap_err();
     assert!(errors[0].path.ends_with("shadow/shadow.wgsl"), "{errors:?}");
 
     let after = r.render(&request(&scene, T)).unwrap().image;
     assert_eq!(before.pixels, after.pixels, "the last good shaders must keep rendering");
-}
-
-fn tempdir() -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("shadelab-test-{}-{:?}", std::process::id(), std::thread::current().id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 fn copy_lab(from: &std::path::Path, to: &std::path::Path) {

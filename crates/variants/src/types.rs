@@ -60,10 +60,6 @@ impl Ty {
         matches!(self, Ty::Scalar(Scalar::F32) | Ty::Vector(_, Scalar::F32))
     }
 
-    pub fn is_numeric(&self) -> bool {
-        matches!(self, Ty::Scalar(s) | Ty::Vector(_, s) if *s != Scalar::Bool)
-    }
-
     pub fn width(&self) -> Option<u8> {
         match self {
             Ty::Vector(n, _) => Some(*n),

@@ -16,13 +16,8 @@ fn a_sample_of_rewrites_passes_and_of_mutations_fails() {
     let gpu = Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)");
     println!("adapter: {}", gpu.summary());
     let mut grader = Grader::new(&gpu, &root).unwrap();
-    let options = Options {
-        tasks: vec![],
-        seed,
-        rewrites: 20,
-        sample: Some(3),
-        scratch: std::env::temp_dir().join(format!("shadelab-variants-sample-{}", std::process::id())),
-    };
+    let scratch = tempfile::tempdir().unwrap();
+    let options = Options { tasks: vec![], seed, rewrites: 20, sample: Some(3), scratch: scratch.path().to_owned() };
     let figures = run::run(&mut grader, &root, &options, &mut |_| {}).unwrap();
     print!("{}", run::report(&figures));
     assert_eq!(figures.len(), grader.tasks().len(), "every task is varied");

@@ -197,8 +197,8 @@ mod tests {
             let crate::shader::Source::Framework { text, .. } = inspector.source else {
                 panic!("{lab}: the inspector is the renderer's own file")
             };
-            assert!(inspector.values.len() <= crate::passes::inspect::MAX_VALUES, "{lab}: too many values");
-            for i in 0..crate::passes::inspect::MAX_VALUES {
+            assert!(inspector.values.len() <= crate::passes::uniforms::MAX_PROBE_VALUES, "{lab}: too many values");
+            for i in 0..crate::passes::uniforms::MAX_PROBE_VALUES {
                 let writes = text.matches(&format!("probe.values[{i}] =")).count();
                 let expected = usize::from(i < inspector.values.len());
                 assert_eq!(writes, expected, "{lab}: probe.values[{i}] is written {writes} times");

@@ -1,9 +1,9 @@
 //! The resources each pass binds, declared once: the same table builds the wgpu bind group
 //! layouts and checks the student's declarations (see [`crate::shader::check`]).
 
-use super::inspect::PROBE_BYTES;
 use super::uniforms::{
-    CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, ShadowParamsUniform, TextureParamsUniform, size_of,
+    CameraUniform, DepthViewUniform, LightUniform, ObjectUniform, PROBE_BYTES, ShadowParamsUniform,
+    TextureParamsUniform, size_of,
 };
 use crate::shader::{Binding, BindingKind, Resource};
 

@@ -10,6 +10,7 @@
 
 pub mod bindings;
 pub mod depth_view;
+pub mod frame_uniforms;
 pub mod inspect;
 pub mod mesh_pass;
 pub mod shadow_map;

@@ -133,7 +133,7 @@ pub fn check(files: &[Arc<SourceFile>], spec: &ModuleSpec) -> Result<CheckedModu
         let labels: Vec<_> =
             e.labels().filter_map(|(span, text)| span.to_range().map(|r| (r, text.to_owned()))).collect();
         let notes = e.notes().map(str::to_owned).collect();
-        vec![Diagnostic::from_spans(&composed, Stage::Parse, e.message().to_owned(), &labels, None, notes)]
+        vec![composed.diagnostic(Stage::Parse, e.message().to_owned(), &labels, None, notes)]
     })?;
 
     // Entry points first: a missing `@fragment` otherwise surfaces as a vaguer validation
@@ -152,14 +152,7 @@ pub fn check(files: &[Arc<SourceFile>], spec: &ModuleSpec) -> Result<CheckedModu
             | naga::valid::ValidationError::EntryPoint { name, .. } => composed.find_function(name),
             _ => None,
         };
-        vec![Diagnostic::from_spans(
-            &composed,
-            Stage::Validate,
-            error_chain(e.as_inner()),
-            &labels,
-            fallback,
-            Vec::new(),
-        )]
+        vec![composed.diagnostic(Stage::Validate, error_chain(e.as_inner()), &labels, fallback, Vec::new())]
     })?;
 
     let too_big = memory_limits(&composed, &module);
@@ -184,7 +177,7 @@ fn memory_limits(composed: &Composed, module: &naga::Module) -> Vec<Diagnostic> 
             "{what} hold {total} bytes; WGSL allows at most {MAX_INVOCATION_BYTES} per invocation (browsers refuse more)"
         );
         let labels: Vec<_> = span.to_range().into_iter().map(|r| (r, String::new())).collect();
-        errors.push(Diagnostic::from_spans(composed, Stage::Validate, message, &labels, None, Vec::new()));
+        errors.push(composed.diagnostic(Stage::Validate, message, &labels, None, Vec::new()));
     };
     let private: Vec<_> =
         module.global_variables.iter().filter(|(_, v)| v.space == naga::AddressSpace::Private).collect();
@@ -217,7 +210,7 @@ fn missing_entry_points(composed: &Composed, module: &naga::Module, spec: &Modul
                 Some(_) => format!("`fn {name}` must be marked `{attribute}`: the {} pass calls it", spec.label),
                 None => format!("missing entry point `{attribute} fn {name}`: the {} pass calls it", spec.label),
             };
-            Diagnostic::from_spans(composed, Stage::Interface, message, &[], function, Vec::new())
+            composed.diagnostic(Stage::Interface, message, &[], function, Vec::new())
         })
         .collect()
 }
@@ -316,7 +309,7 @@ impl CheckedModule {
         fallback: Option<(&Arc<SourceFile>, std::ops::Range<usize>)>,
     ) -> Diagnostic {
         let labels: Vec<_> = span.into_iter().map(|r| (r, String::new())).collect();
-        Diagnostic::from_spans(&self.composed, stage, message, &labels, fallback, Vec::new())
+        self.composed.diagnostic(stage, message, &labels, fallback, Vec::new())
     }
 
     /// Creates the wgpu module from the validated IR (no second parse), inside an error scope.

@@ -1,13 +1,7 @@
 //! Shader errors as values: file, line, column, message and a rendered excerpt.
 
-use super::{Composed, SourceFile};
-use codespan_reporting::diagnostic::{Diagnostic as Report, Label};
-use codespan_reporting::files::SimpleFiles;
-use codespan_reporting::term;
 use std::fmt;
-use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 /// Which step rejected the shader.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -71,54 +65,6 @@ impl Diagnostic {
     pub fn at(path: &Path, stage: Stage, message: String, line: u32, column: u32) -> Self {
         let rendered = format!("error: {message}\n  ┌─ {}:{line}:{column}\n", path.display());
         Self { path: path.to_owned(), line, column, stage, message, rendered }
-    }
-
-    /// Builds a diagnostic from labelled spans of a composed module. The first label that lands
-    /// in a file is the primary one; when none does, `fallback` (a location the caller chose,
-    /// such as the entry point's name) is used, and failing that the main file's first line.
-    pub fn from_spans(
-        composed: &Composed,
-        stage: Stage,
-        message: String,
-        labels: &[(Range<usize>, String)],
-        fallback: Option<(&Arc<SourceFile>, Range<usize>)>,
-        notes: Vec<String>,
-    ) -> Self {
-        let mut located: Vec<(&Arc<SourceFile>, Range<usize>, &str)> = labels
-            .iter()
-            .filter_map(|(range, text)| composed.locate(range.clone()).map(|(f, r)| (f, r, text.as_str())))
-            .collect();
-        if located.is_empty() {
-            let (file, range) = fallback.unwrap_or_else(|| (composed.main_file(), 0..0));
-            located.push((file, range, ""));
-        }
-        // Prefer a label in a lab file over one in the renderer's own WGSL.
-        if let Some(i) = located.iter().position(|(f, ..)| f.kind == super::SourceKind::Lab) {
-            located.swap(0, i);
-        }
-
-        let mut files = SimpleFiles::new();
-        let mut ids: Vec<(&Arc<SourceFile>, usize)> = Vec::new();
-        let mut report_labels = Vec::new();
-        for (k, (file, range, text)) in located.iter().enumerate() {
-            let id = match ids.iter().find(|(f, _)| Arc::ptr_eq(f, file)) {
-                Some((_, id)) => *id,
-                None => {
-                    let id = files.add(file.path.display().to_string(), file.text.clone());
-                    ids.push((file, id));
-                    id
-                }
-            };
-            let label = if k == 0 { Label::primary(id, range.clone()) } else { Label::secondary(id, range.clone()) };
-            report_labels.push(label.with_message(*text));
-        }
-        let report = Report::error().with_message(&message).with_labels(report_labels).with_notes(notes);
-        let rendered = term::emit_into_string(&term::Config::default(), &files, &report)
-            .unwrap_or_else(|e| format!("error: {message}\n(could not render excerpt: {e})\n"));
-
-        let (file, range, _) = &located[0];
-        let (line, column) = line_column(&file.text, range.start);
-        Self { path: file.path.clone(), line, column, stage, message, rendered }
     }
 }
 

@@ -7,6 +7,7 @@
 
 use super::COLOR_FORMAT;
 use super::bindings::{self, Layouts};
+use super::uniforms::{PROBE_BYTES, PROBE_HEADER_BYTES as HEADER_BYTES};
 use crate::gpu::Gpu;
 use crate::mesh::{GpuMesh, Vertex};
 use crate::shader::{CheckedModule, Diagnostic, Source};
@@ -20,12 +21,6 @@ pub const PROBE: Source =
 /// The fragment entry points of an inspector module: the nearest depth, then the values.
 pub const DEPTH_ENTRY: &str = "fs_inspector_depth";
 pub const VALUES_ENTRY: &str = "fs_inspect";
-
-/// Values a lab's inspector can write (`values` in probe.wgsl).
-pub const MAX_VALUES: usize = 24;
-/// The pixel (8 bytes), the depth and the hit flag, then the values.
-const HEADER_BYTES: u64 = 16;
-pub const PROBE_BYTES: u64 = HEADER_BYTES + MAX_VALUES as u64 * 16;
 
 pub struct InspectPass {
     depth: wgpu::RenderPipeline,
