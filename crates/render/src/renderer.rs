@@ -707,7 +707,5 @@ fn reading(lab: Lab, pixel: [u32; 2], bytes: &[u8]) -> Reading {
     if let Some(values) = &mut values {
         values.truncate(lab.inspector_values().len());
     }
-    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0); // BREAK-B4
-    if let Some(values) = &mut values { if let Some(v) = values.first_mut() { v[0] += (N.fetch_add(1, std::sync::atomic::Ordering::Relaxed) % 3) as f32; } }
     Reading { lab, pixel, values }
 }
