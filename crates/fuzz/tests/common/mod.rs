@@ -11,6 +11,5 @@ pub fn fuzz(name: &str, args: &[&str]) -> serde_json::Value {
     let table = String::from_utf8_lossy(&output.stdout);
     println!("{table}");
     assert!(output.status.success(), "{table}\n{}", String::from_utf8_lossy(&output.stderr));
-    let report = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    report
+    serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap()
 }

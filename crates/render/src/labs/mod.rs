@@ -64,7 +64,7 @@ pub struct LabSpec {
 #[derive(Debug)]
 pub struct Inspector {
     pub source: Source,
-    /// The main pass's table and the probe buffer ([`bindings::with_probe`]).
+    /// The main pass's table and the probe buffer ([`crate::passes::bindings::with_probe`]).
     pub bindings: &'static [Binding],
     pub values: &'static [Value],
 }
