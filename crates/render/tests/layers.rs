@@ -12,10 +12,9 @@ use std::path::Path;
 /// and test modules removed.
 struct Module {
     code: String,
-    /// Names this module brings into scope by `use` → the absolute path they stand for
-    /// (without the leading `crate`), and the glob imports' paths.
+    /// Names this module brings into scope by `use` → the path they stand for. (A glob
+    /// import's module is an edge of its own; the names it brings are not followed.)
     imports: BTreeMap<String, Vec<String>>,
-    globs: Vec<Vec<String>>,
     /// What its `pub use` items re-export: name → absolute path; and its `pub use …::*`.
     exports: BTreeMap<String, Vec<String>>,
     export_globs: Vec<Vec<String>>,
@@ -193,10 +192,10 @@ fn use_trees(code: &str) -> Vec<(bool, Vec<UseLeaf>)> {
         }
         // `use` starts an item: after `;`, `{`, `}`, a line's start, an attribute or `pub(…)`.
         let before = code[..at].trim_end();
-        let public = before.ends_with("pub") || before.ends_with(')') && before.contains("pub(");
-        let starts_item = before.is_empty()
-            || before.ends_with([';', '{', '}', ']'])
-            || public && (before.ends_with("pub") || before.ends_with(')'));
+        let restricted =
+            before.ends_with(')') && before.rfind('(').is_some_and(|i| before[..i].trim_end().ends_with("pub"));
+        let public = before.ends_with("pub") || restricted;
+        let starts_item = before.is_empty() || before.ends_with([';', '{', '}', ']']) || public;
         if !starts_item {
             continue;
         }
@@ -367,7 +366,6 @@ fn graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
             let module = Module {
                 code,
                 imports: BTreeMap::new(),
-                globs: Vec::new(),
                 exports: BTreeMap::new(),
                 export_globs: Vec::new(),
                 used: Vec::new(),
@@ -389,12 +387,8 @@ fn graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
                             module.exports.insert(bound, path);
                         }
                     }
-                    None => {
-                        module.globs.push(path.clone());
-                        if public {
-                            module.export_globs.push(path);
-                        }
-                    }
+                    None if public => module.export_globs.push(path),
+                    None => {}
                 }
             }
         }
@@ -596,7 +590,7 @@ fn every_way_of_naming_a_module_is_an_import() {
     // An alias, then a path through it; a glob.
     write("d.rs", "use crate::e as other;\nfn f() { other::go(); }\nuse crate::g::*;\n");
     write("e.rs", "pub fn go() {}\n#[cfg(test)]\nmod tests { use crate::a::*; }\n");
-    write("f/mod.rs", "mod inner;\npub use inner::Exported;\n");
+    write("f/mod.rs", "mod inner;\npub(crate) use inner::Exported;\n");
     write("f/inner.rs", "pub struct Exported;\n");
     write("g.rs", "pub fn h() {}\n");
     let read = graph(src);
