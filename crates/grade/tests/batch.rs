@@ -148,7 +148,10 @@ fn a_submission_that_never_finishes_is_killed_at_the_limit_and_reported() {
     let limit = timeout.as_secs_f64();
     assert!(hung.seconds >= limit && hung.seconds < 2.0 * limit, "{} s for a limit of {limit} s", hung.seconds);
     let pid: u32 = std::fs::read_to_string(&pid_file).expect("the hang began").trim().parse().unwrap();
-    assert!(!running(pid), "the hanging submission's process {pid} was killed with its child");
+    assert!(
+        !running(pid),
+        "the hanging submission's process {pid} still runs: it should have been killed with its child"
+    );
 
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     assert!(csv.lines().nth(1).unwrap().starts_with("loops-forever,loops-forever,timeout,0,0.000,2,"), "{csv}");

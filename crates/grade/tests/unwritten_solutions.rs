@@ -139,7 +139,7 @@ fn any_bias_in_the_stated_range_passes_and_none_outside() {
     let wrong: Vec<String> = cases
         .iter()
         .filter_map(|&(bias, expected)| {
-            let task = grade(&with_bias(&format!("bias-{bias}"), bias), "shadow-2.4", &[]);
+            let task = grade(with_bias(&format!("bias-{bias}"), bias), "shadow-2.4", &[]);
             (passed(&task) != expected).then(|| format!("bias {bias}: expected to pass: {expected}: {task:#}"))
         })
         .collect();
@@ -457,7 +457,7 @@ fn shadow_coefficient_pcf(coords: vec3<f32>) -> f32 {
         ),
     ];
     for (name, file, function, task, code) in cases {
-        let report = grade(&submission(name, file, function, code), task, &[]);
+        let report = grade(submission(name, file, function, code), task, &[]);
         assert!(passed(&report), "{name}: {report:#}");
     }
 }
@@ -736,7 +736,7 @@ fn only_the_soft_shadow_and_glowing_floor_views_show_a_coefficient_misused() {
         ("emission-shadowed", "return ambient + shadow_coeff * (diffuse + specular + emission);", vec![glowing]),
     ];
     for (name, body, expected) in cases {
-        let task = grade(&shade(&format!("shade-{name}"), body), "shadow-2.5", &[]);
+        let task = grade(shade(&format!("shade-{name}"), body), "shadow-2.5", &[]);
         assert_eq!(failing_views(&task), expected, "{name}: {task:#}");
         assert_eq!(passed(&task), expected.is_empty(), "{name}");
     }
@@ -768,8 +768,8 @@ fn a_texel_size_written_for_the_labs_map_fails_only_with_another_map_size() {
             ),
         )
     };
-    let snapped = grade(&pcf("pcf-snapped", "1.0 / size", "(floor(coords.xy * size) + 0.5) / size"), "shadow-pcf", &[]);
+    let snapped = grade(pcf("pcf-snapped", "1.0 / size", "(floor(coords.xy * size) + 0.5) / size"), "shadow-pcf", &[]);
     assert!(passed(&snapped), "{snapped:#}");
-    let fixed = grade(&pcf("pcf-fixed-texel", "vec2<f32>(1.0 / 1024.0)", "coords.xy"), "shadow-pcf", &[]);
+    let fixed = grade(pcf("pcf-fixed-texel", "vec2<f32>(1.0 / 1024.0)", "coords.xy"), "shadow-pcf", &[]);
     assert_eq!(failing_views(&fixed), ["a 512 x 512 shadow map, above the shadow, light at 100 degrees"], "{fixed:#}");
 }
