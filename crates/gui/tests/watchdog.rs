@@ -35,7 +35,9 @@ fn main() {
     let adapter =
         shadelab_render::Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)").summary();
     let lavapipe = adapter.is_llvmpipe() && adapter.backend == shadelab_render::wgpu::Backend::Vulkan;
-    println!("adapter: {adapter}");
+    if !args.list {
+        println!("adapter: {adapter}");
+    }
     if !lavapipe && !args.list {
         eprintln!("{NAME}: ignored: the stalling shader's timings hold on lavapipe (Vulkan), not on {adapter}");
     }

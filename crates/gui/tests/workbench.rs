@@ -36,7 +36,9 @@ fn main() -> std::process::ExitCode {
     let editors = Editors::install();
     let adapter =
         shadelab_render::Gpu::headless().expect("a wgpu adapter (apt-get install mesa-vulkan-drivers)").summary();
-    println!("adapter: {adapter}");
+    if !args.list {
+        println!("adapter: {adapter}");
+    }
     let llvmpipe = adapter.is_llvmpipe();
     if !llvmpipe && !args.list {
         eprintln!("{SNAPSHOT}: ignored: the snapshot and its tolerance are llvmpipe's, not {adapter}'s");
