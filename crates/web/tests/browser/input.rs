@@ -20,7 +20,8 @@ pub fn next_frame(browser: &mut Browser) {
     );
 }
 
-fn mouse(browser: &mut Browser, kind: &str, [x, y]: [f32; 2], buttons: u32) {
+/// Sends one mouse event; the page's next frame is waited for unless `then_frame` is false.
+fn mouse_event(browser: &mut Browser, kind: &str, [x, y]: [f32; 2], buttons: u32, then_frame: bool) {
     let mut event = json!({ "type": kind, "x": x, "y": y, "buttons": buttons });
     if kind != "mouseMoved" {
         event["button"] = "left".into();
@@ -29,14 +30,27 @@ fn mouse(browser: &mut Browser, kind: &str, [x, y]: [f32; 2], buttons: u32) {
         event["button"] = "left".into();
     }
     browser.call("Input.dispatchMouseEvent", event);
-    next_frame(browser);
+    if then_frame {
+        next_frame(browser);
+    }
+}
+
+fn mouse(browser: &mut Browser, kind: &str, at: [f32; 2], buttons: u32) {
+    mouse_event(browser, kind, at, buttons, true);
+}
+
+/// Moves the pointer to `at` with no button down.
+pub fn hover(browser: &mut Browser, at: [f32; 2]) {
+    mouse(browser, "mouseMoved", at, 0);
 }
 
 /// Moves the pointer to (x, y) and clicks there; egui takes a press as a click only where the
-/// pointer already is, so it moves first, and each event gets a frame of the page's.
+/// pointer already is, so it moves first and the page gets a frame. The button goes down and
+/// up at once: a press held longer than egui's click time (0.8 s, two slow frames of a page
+/// on a busy CPU) is not a click.
 pub fn click(browser: &mut Browser, x: f32, y: f32) {
     mouse(browser, "mouseMoved", [x, y], 0);
-    mouse(browser, "mousePressed", [x, y], 1);
+    mouse_event(browser, "mousePressed", [x, y], 1, false);
     mouse(browser, "mouseReleased", [x, y], 0);
 }
 

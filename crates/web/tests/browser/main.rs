@@ -230,6 +230,17 @@ fn replace_text(browser: &mut Browser, status: &Value, text: &str) {
     wait_for(browser, "the pasted text in the editor", |s| s["open_file"][1] == text.len());
 }
 
+/// The wipe's caption is drawn over its top rows, which are left out of the comparisons.
+const CAPTION_ROWS: u32 = 26;
+
+/// The wipe as it should look with its line at `line` pixels: the student's picture left of
+/// it, the reference's right.
+fn wipe_model(yours: &image::RgbaImage, reference: &image::RgbaImage, line: f32) -> image::RgbaImage {
+    image::RgbaImage::from_fn(PICTURE[0], PICTURE[1], |x, y| {
+        *if (x as f32 + 0.5) < line { yours } else { reference }.get_pixel(x, y)
+    })
+}
+
 /// Which picture each column of the wipe shows, where the student's and the reference's
 /// differ: `Some(true)` the student's, `Some(false)` the reference's (each judged by the
 /// pixels of the column where the two differ, nine in ten of them closer to one), `None`
@@ -238,7 +249,7 @@ fn wipe_columns(wipe: &image::RgbaImage, yours: &image::RgbaImage, reference: &i
     (0..PICTURE[0])
         .map(|x| {
             let (mut differing, mut as_yours, mut as_reference) = (0, 0, 0);
-            for y in 0..PICTURE[1] {
+            for y in CAPTION_ROWS..PICTURE[1] {
                 let [w, a, b] = [wipe, yours, reference].map(|p| p.get_pixel(x, y));
                 if pixel_distance(a, b) < 60 {
                     continue;
@@ -308,7 +319,10 @@ fn check_wipe(
 }
 
 fn columns_differ(yours: &image::RgbaImage, reference: &image::RgbaImage, x: u32) -> bool {
-    (0..PICTURE[1]).filter(|&y| pixel_distance(yours.get_pixel(x, y), reference.get_pixel(x, y)) >= 60).count() >= 8
+    (CAPTION_ROWS..PICTURE[1])
+        .filter(|&y| pixel_distance(yours.get_pixel(x, y), reference.get_pixel(x, y)) >= 60)
+        .count()
+        >= 8
 }
 
 /// The page's local storage at `key`.
@@ -377,19 +391,17 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let work = temp_dir("site");
     let site = work.join("site");
     // What the native renderer and grader say, for the page to agree with, worked out while
-    // the site builds.
-    let native = std::thread::spawn(|| {
+    // the site builds and the page is driven; each is waited for where it is first needed.
+    let native = std::thread::spawn(native_reference);
+    let graded = std::thread::spawn(|| {
         let shadow = native_verdicts("shadow", &with_mistakes(&["shadow-2.3"]), "shadow-2.3");
         let envmap = native_verdicts("envmap", &with_mistakes(&["envmap-3.2"]), "envmap-3.2");
         let envmap_others = native_verdicts("envmap", &with_mistakes(&["envmap-3.1", "envmap-3.3"]), "envmap-3.1");
-        (native_reference(), shadow, envmap, envmap_others)
+        (shadow, envmap, envmap_others)
     });
     site::build(&root, &site).unwrap_or_else(|e| panic!("the site was not built: {e}"));
     phase("site built");
-    let (native, (grader, grader_hints), (envmap_grader, envmap_hints), (others_grader, _)) =
-        native.join().expect("the native renders and grades");
-    phase("native renders and grades");
-    assert!(!grader_hints.is_empty(), "the grader has a hint for the suite's known mistake");
+    let native = native.join().expect("the native render");
     let tasks = load_tasks(&root.join("tasks")).expect("the tasks");
     let mistaken = with_mistakes(&["shadow-2.3"]);
     let envmap_mistaken = with_mistakes(&["envmap-3.2"]);
@@ -424,20 +436,24 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let wiped = wait_for(&mut browser, "the wipe", |s| s["wipe"].is_array());
     next_frame(&mut browser);
     let shot = browser.screenshot();
-    let wipe_offset = alignment(&shot, rect_of(&wiped["wipe"][0]), &reference);
+    let model = wipe_model(&handout_picture, &reference, wiped["wipe"][1].as_f64().unwrap() as f32 * PICTURE[0] as f32);
+    let wipe_offset = alignment(&shot, rect_of(&wiped["wipe"][0]), &model);
     let before = check_wipe(&shot, &wiped, wipe_offset, &handout_picture, &reference);
-    // The line goes to the differing column farthest from it (and 8 pixels past), so that the
+    // The line moves 80 pixels towards the side with more columns that differ, so that the
     // columns it passes change sides.
     let wipe_rect = rect_of(&wiped["wipe"][0]);
     let line = wiped["wipe"][1].as_f64().unwrap() as f32 * PICTURE[0] as f32;
     let differing: Vec<u32> = (0..PICTURE[0]).filter(|&x| columns_differ(&handout_picture, &reference, x)).collect();
-    let farthest = *differing.iter().max_by_key(|&&x| (x as f32 - line).abs() as u32).expect("columns that differ");
-    let target = (farthest as f32 + 8.0f32.copysign(farthest as f32 - line)).clamp(4.0, PICTURE[0] as f32 - 4.0);
+    let right_of_line = differing.iter().filter(|&&x| x as f32 > line).count();
+    let towards = if right_of_line * 2 >= differing.len() { 1.0 } else { -1.0 };
+    let target = (line + 80.0 * towards).clamp(4.0, PICTURE[0] as f32 - 4.0);
     let passed = differing.iter().filter(|&&x| (x as f32 - line).abs() > 3.0 && (x as f32 - target).abs() > 3.0);
     let passed = passed.filter(|&&x| (x as f32) < line.max(target) && (x as f32) > line.min(target)).count();
     assert!(passed >= 10, "the line's move from {line} to {target} passes only {passed} columns that differ");
     let y = wipe_rect[1] + wipe_rect[3] / 2.0;
     input::drag(&mut browser, [wipe_rect[0] + line, y], [wipe_rect[0] + target, y], 4.0);
+    // The pointer leaves the picture, and with it the picture's tooltip.
+    input::hover(&mut browser, [wipe_rect[0] + wipe_rect[2] / 2.0, wipe_rect[1] + wipe_rect[3] + 40.0]);
     let moved = wait_for(&mut browser, "the wipe's line moved", |s| {
         s["wipe"][1].as_f64().is_some_and(|split| (split as f32 * PICTURE[0] as f32 - target).abs() < 2.0)
     });
@@ -492,6 +508,10 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
         s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
     });
     eprintln!("Check of the shadow lab in the page: {:.1} s", checking.elapsed().as_secs_f64());
+    let ((grader, grader_hints), (envmap_grader, envmap_hints), (others_grader, _)) =
+        graded.join().expect("the native grades");
+    phase("native grades");
+    assert!(!grader_hints.is_empty(), "the grader has a hint for the suite's known mistake");
     let page: Vec<(String, String)> = serde_json::from_value(checked["reports"].clone()).expect("verdicts");
     let expected = expected_verdicts(&tasks, "shadow", &["shadow-2.3"]);
     let sorted = |v: &[(String, String)]| {
@@ -648,7 +668,9 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let (same, measured) = same_picture(&native, &again);
     assert!(same, "after the reload the reference's picture is not back: {measured}");
     // Changing the code draws it again: the kept edits, the reference's code.
-    assert_eq!(status["open_file"][0], "shadow.wgsl", "{status}");
+    click_centre(&mut browser, rect(&status, "tabs", "shadow.wgsl"));
+    let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
+    assert_eq!(status["open_file"][1].as_u64(), Some(stalling.len() as u64), "the kept shadow.wgsl: {status}");
     replace_text(&mut browser, &status, &solution("shadow.wgsl"));
     let redrawn = wait_for(&mut browser, "the changed code drawn", |s| {
         number(s, "compiles") == 1
