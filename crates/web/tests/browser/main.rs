@@ -607,7 +607,11 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
         s["notice"] == notice.as_str() && number(s, "compiles") > compiles && on_screen(s)
     });
     assert!(compiled_clean(&uploaded), "the uploaded files do not compile: {uploaded}");
-    assert_eq!(uploaded["open_file"][1].as_u64(), Some(solution("shadow.wgsl").len() as u64), "{uploaded}");
+    assert_eq!(
+        uploaded["open_file"][1].as_u64(),
+        Some(solution("shadow.wgsl").len() as u64),
+        "the editor does not hold the uploaded shadow.wgsl (its length in bytes, left): {uploaded}"
+    );
     let yours = crop(&browser.screenshot(), rect(&uploaded, "pictures", "yours"), offset);
     let (same, measured) = same_picture(&native, &yours);
     assert!(same, "after the upload the picture is not the uploaded code's: {measured}");
