@@ -1,6 +1,6 @@
 //! Frame time of the web build in headless Chromium on SwiftShader (`?bench`), beside the
 //! original WebGL lab's in the same browser on this kind of machine (its own code, render up
-//! to `gl.finish`, median; measured as ../shared/PLATFORM_NOTES.md records). Builds the site
+//! to `gl.finish`, median, measured on this kind of machine before). Builds the site
 //! first, as the browser test does.
 //!
 //! `cargo bench -p shadelab-web --bench page_frame`
