@@ -82,9 +82,14 @@ fn differing(golden: &RgbaImage, picture: &RgbaImage) -> usize {
         .count()
 }
 
+/// The golden pictures' folder.
+fn golden_dir() -> std::path::PathBuf {
+    root().join("crates/render/tests/pixels")
+}
+
 /// The golden picture's file: `pixels/shadow-ShadowTerm.png`.
 fn golden_png(lab: Lab, name: &str) -> std::path::PathBuf {
-    root().join("crates/render/tests/pixels").join(format!("{lab}-{name}.png"))
+    golden_dir().join(format!("{lab}-{name}.png"))
 }
 
 #[test]
@@ -98,17 +103,18 @@ fn the_reference_renders_the_golden_pixels() {
         for (name, request) in cases(lab, &scene) {
             let frame = renderer.render(&request).unwrap_or_else(|e| panic!("{lab} {name}: {e}"));
             lines.push(format!("{lab} {name} {:016x}", hash(&frame.image.pixels)));
-            pictures.push((lab, name, frame.image.to_rgba8()));
+            // Mipmapped lookups (with or without anisotropy) leave the footprint to the adapter.
+            let filtered = request.sampling.is_some_and(|s| s.mipmaps);
+            pictures.push((lab, name, filtered, frame.image.to_rgba8()));
         }
     }
     let text = lines.join("\n") + "\n";
     let path = root().join("crates/render/tests/pixels.txt");
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
         std::fs::write(&path, &text).unwrap();
-        let folder = golden_png(Lab::ALL[0], "").parent().unwrap().to_owned();
-        let _ = std::fs::remove_dir_all(&folder);
-        std::fs::create_dir_all(&folder).unwrap();
-        for (lab, name, picture) in &pictures {
+        let _ = std::fs::remove_dir_all(golden_dir());
+        std::fs::create_dir_all(golden_dir()).unwrap();
+        for (lab, name, _, picture) in &pictures {
             picture.save(golden_png(*lab, name)).unwrap();
         }
         return;
@@ -116,15 +122,14 @@ fn the_reference_renders_the_golden_pixels() {
 
     // Every adapter: each displayed picture within the tolerance of its golden one.
     let mut failures = Vec::new();
-    for (lab, name, picture) in &pictures {
+    for (lab, name, filtered, picture) in &pictures {
         let file = golden_png(*lab, name);
         let golden =
             image::open(&file).unwrap_or_else(|e| panic!("{}: {e} (UPDATE_GOLDEN=1 writes it)", file.display()));
         let golden = golden.to_rgba8();
         assert_eq!(golden.dimensions(), picture.dimensions(), "{}", file.display());
         let share = differing(&golden, picture) as f64 / f64::from(picture.width() * picture.height());
-        let filtered = matches!(name.as_str(), "Mipmaps" | "Anisotropy" | "MipLevelColours");
-        let allowed = if filtered { TOLERANCE.filtered_fraction } else { TOLERANCE.fraction };
+        let allowed = if *filtered { TOLERANCE.filtered_fraction } else { TOLERANCE.fraction };
         println!(
             "{lab} {name}: {:.2}% of pixels more than {} steps off (at most {:.0}%)",
             share * 100.0,
