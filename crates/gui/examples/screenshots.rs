@@ -8,7 +8,7 @@
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use shadelab::{CompareMode, Options, Workbench};
+use shadelab::{CompareMode, Event, Options, Workbench};
 use shadelab_render::{View, workspace_root};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -27,9 +27,9 @@ fn main() {
 
     let mut harness = workbench(&root, &shaders, "shadow-2.3");
     harness.state_mut().readouts = false;
-    step_until(&mut harness, Workbench::settled);
-    harness.state_mut().show_view(View::ShadowTerm);
-    step_until(&mut harness, Workbench::settled);
+    step_until(&mut harness, |a: &Workbench| a.session().settled());
+    harness.state_mut().handle(Event::ShowView(View::ShadowTerm));
+    step_until(&mut harness, |a: &Workbench| a.session().settled());
     let picture = harness.get_by_label("the picture").rect();
     let at = picture.min + egui::vec2(picture.width() * 0.25, picture.height() * 0.6);
     harness.hover_at(at);
@@ -40,19 +40,19 @@ fn main() {
     step_until(&mut harness, |a| a.inspection().is_some());
     save(&mut harness, &out.join("workbench-inspector.png"));
 
-    harness.get_by_label("Check (public views)").click();
-    step_until(&mut harness, |a| a.check.is_some());
-    let report = harness.state().check.clone().unwrap().expect("the check runs");
+    harness.get_by_label("Check this task (public views)").click();
+    step_until(&mut harness, |a| a.session().report().is_some());
+    let report = harness.state().session().report().cloned().unwrap().expect("the check runs");
     if let Some(failing) = report.views.iter().rev().find(|v| !v.isolated.passed) {
         harness.get_by_label_contains(&format!("{} ({}):", failing.view, failing.output)).click();
-        step_until(&mut harness, Workbench::settled);
+        step_until(&mut harness, |a: &Workbench| a.session().settled());
         step_until(&mut harness, |a| a.inspection().is_some());
     }
     save(&mut harness, &out.join("workbench-check-jump.png"));
 
     let mut harness = workbench(&root, &shaders, "envmap-3.2");
     harness.state_mut().readouts = false;
-    step_until(&mut harness, Workbench::settled);
+    step_until(&mut harness, |a: &Workbench| a.session().settled());
     save(&mut harness, &out.join("workbench-environment.png"));
     let _ = std::fs::remove_dir_all(&shaders);
 }

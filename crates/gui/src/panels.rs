@@ -1,204 +1,68 @@
-//! What the workbench draws: the task panel with instructions and live statuses, the lab's
-//! controls, the viewport in the chosen compare mode, the diagnostics and the check result;
-//! and the keys of the original lab (fly camera, the lab's switches).
+//! The native window: the shared UI's panels (`shadelab-widgets`) around the viewport, the
+//! native readouts, and "open" beside each diagnostic, which starts the student's editor.
 
-use crate::workbench::{FLY_SPEED, MAX_RENDER_SIZE, ShaderStatus, TIME_RANGE, TaskStatus, Workbench};
+use crate::workbench::{MAX_RENDER_SIZE, Workbench};
 use crate::worker::Measure;
-use egui::{Color32, Key, RichText};
 use shadelab_render::CompareMode;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Control, SHADOW_TERM_DONT_CARE, View};
 use shadelab_widgets as widgets;
-use std::time::Duration;
-
-impl TaskStatus {
-    fn badge(self) -> (&'static str, Color32) {
-        match self {
-            TaskStatus::Checking => ("...", Color32::GRAY),
-            TaskStatus::CompileError => ("error", Color32::from_rgb(230, 140, 0)),
-            TaskStatus::Failing => ("fail", Color32::from_rgb(210, 60, 60)),
-            TaskStatus::Passing => ("pass", Color32::from_rgb(40, 170, 70)),
-            TaskStatus::TooSlow => ("slow", Color32::from_rgb(230, 140, 0)),
-        }
-    }
-}
+use shadelab_workbench::{Event, ShaderStatus};
 
 impl Workbench {
-    fn keyboard(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
-            return;
-        }
-        let controls = self.lab().spec().controls;
-        let (dt, keys, toggled) = ctx.input(|i| {
-            let held = |k| i.key_down(k);
-            let axis = |plus, minus| f64::from(u8::from(held(plus))) - f64::from(u8::from(held(minus)));
-            let pressed = [Key::R, Key::Space].map(|k| i.key_pressed(k));
-            let toggled: Vec<Control> = controls
-                .iter()
-                .copied()
-                .filter(|c| c.key().and_then(Key::from_name).is_some_and(|k| i.key_pressed(k)))
-                .collect();
-            (
-                f64::from(i.stable_dt).min(0.1),
-                (axis(Key::W, Key::S), axis(Key::D, Key::A), axis(Key::E, Key::Q), pressed),
-                toggled,
-            )
-        });
-        let (forward, right, up, [r, space]) = keys;
-        if forward != 0.0 || right != 0.0 || up != 0.0 {
-            self.camera.fly(forward * FLY_SPEED * dt, right * FLY_SPEED * dt, up * FLY_SPEED * dt);
-            self.dirty = true;
-            ctx.request_repaint();
-        }
-        for control in toggled {
-            self.toggle(control);
-        }
-        if r {
-            self.camera.reset();
-            self.dirty = true;
-        }
-        if space {
-            self.playing = !self.playing;
-        }
-    }
-
     /// The whole window.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        self.receive(&ctx);
-        self.watchdog();
-        self.keyboard(&ctx);
-        if self.playing {
-            self.time = (self.time + f64::from(ctx.input(|i| i.stable_dt).min(0.1))) % TIME_RANGE;
-            self.dirty = true;
-        }
+        self.update(&ctx);
+        let mut events = widgets::lab_keys(&ctx, &self.session);
+        events.push(Event::Tick(f64::from(ctx.input(|i| i.stable_dt))));
 
-        egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| self.task_panel(ui));
-        egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
-        egui::Panel::bottom("diagnostics").show(ui, |ui| self.diagnostics_panel(ui));
-        if self.inspector.is_some() {
-            egui::Panel::right("inspector")
-                .resizable(true)
-                .default_size(360.0)
-                .size_range(280.0..=560.0)
-                .show(ui, |ui| self.inspector_panel(ui));
-        }
-        egui::CentralPanel::default().show(ui, |ui| self.viewport(ui));
-
-        if self.dirty && !self.in_flight {
-            self.request_frame();
-        }
-        if self.playing || self.in_flight {
-            ctx.request_repaint();
-        }
-        if self.worker.busy().is_some() || self.checker.busy().is_some() {
-            // Keep the watchdog looking while a worker is busy.
-            ctx.request_repaint_after(Duration::from_millis(250));
-        }
-    }
-
-    fn task_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Tasks");
-        let mut clicked = None;
-        for (i, t) in self.tasks.iter().enumerate() {
-            ui.horizontal(|ui| {
-                let (text, colour) = self.task_status.get(&t.task.id).map_or(("", Color32::GRAY), |s| s.badge());
-                ui.label(RichText::new(format!("{text:>5}")).monospace().color(colour));
-                if ui.selectable_label(i == self.selected, format!("{} {}", t.task.id, t.task.title)).clicked() {
-                    clicked = Some(i);
+        egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
+            widgets::task_list(ui, &self.session, &mut events);
+            // Check above the instructions, so a long task list or long instructions never
+            // push it out of sight.
+            ui.separator();
+            widgets::check_section(ui, &self.session, &mut events);
+            ui.separator();
+            let instructions = self.instructions().to_owned();
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &instructions);
+            });
+        });
+        egui::Panel::top("controls").show(ui, |ui| {
+            widgets::toolbar(ui, &self.session, &mut events);
+            self.readouts(ui);
+        });
+        egui::Panel::bottom("diagnostics").show(ui, |ui| {
+            widgets::diagnostics(ui, &self.session, |ui, d| {
+                if ui.button("open").on_hover_text("open in $EDITOR (or copy file:line)").clicked() {
+                    open_in_editor(ui.ctx(), d);
                 }
             });
-        }
-        if let Some(i) = clicked
-            && i != self.selected
-        {
-            self.select(i);
-        }
-        // Check above the instructions, so a long task list or long instructions never push it
-        // out of sight.
-        ui.separator();
-        self.check_section(ui);
-        ui.separator();
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &self.instructions);
         });
+        if let Some(inspector) = self.session.inspector() {
+            egui::Panel::right("inspector").resizable(true).default_size(360.0).size_range(280.0..=560.0).show(
+                ui,
+                |ui| {
+                    if widgets::inspection(ui, inspector.pixel, inspector.comparison.as_ref()).clicked() {
+                        events.push(Event::CloseInspector);
+                    }
+                },
+            );
+        }
+        egui::CentralPanel::default().show(ui, |ui| self.viewport(ui, &mut events));
+
+        // What a click changed is drawn in the next frame, at once.
+        if events.iter().any(|e| !matches!(e, Event::Tick(_))) {
+            ctx.request_repaint();
+        }
+        for event in events {
+            self.session.handle(event);
+        }
+        self.carry_out(&ctx);
     }
 
-    fn check_section(&mut self, ui: &mut egui::Ui) {
-        let button = ui.add_enabled(!self.checking, egui::Button::new("Check (public views)"));
-        if button.clicked() {
-            self.start_check();
-        }
-        if self.checking {
-            ui.label("checking…");
-        }
-        let mut jump = None;
-        match &self.check {
-            Some(Ok(report)) => {
-                let (text, colour) = if report.passed {
-                    ("PASS", Color32::from_rgb(40, 160, 60))
-                } else {
-                    ("FAIL", Color32::from_rgb(200, 50, 50))
-                };
-                ui.label(RichText::new(format!("{text} — score {:.2}", report.score)).color(colour).strong());
-                for e in report.error.iter().chain(&report.diagnostics) {
-                    ui.label(RichText::new(e).monospace());
-                }
-                for v in report.views.iter().filter(|v| !v.isolated.passed) {
-                    let text = format!("{} ({}): {}", v.view, v.output, v.feedback.as_deref().unwrap_or("differs"));
-                    if ui.link(text).on_hover_text("show this view, yours beside the reference's").clicked() {
-                        jump = Some(v.view.clone());
-                    }
-                }
-
-                for line in report.hint_lines() {
-                    ui.label(RichText::new(line).italics());
-                }
-            }
-            Some(Err(e)) => {
-                ui.colored_label(Color32::RED, e);
-            }
-            None => {}
-        }
-        if let Some(view) = jump {
-            self.jump_to_view(&view);
-        }
-    }
-
-    fn controls(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
-            for mode in CompareMode::ALL {
-                if ui.selectable_label(self.compare == mode, mode.label()).clicked() {
-                    self.set_compare(mode);
-                }
-            }
-            ui.separator();
-            if ui.button(if self.playing { "Pause" } else { "Play" }).clicked() {
-                self.playing = !self.playing;
-            }
-            if ui.add(egui::Slider::new(&mut self.time, 0.0..=TIME_RANGE).text("t (s)")).changed() {
-                self.dirty = true;
-            }
-            ui.separator();
-            let views = self.views();
-            if views.len() > 1 {
-                ui.label("view:");
-                for view in views {
-                    let shows = self.lab().shows(view).unwrap_or("the lab's picture");
-                    if ui.selectable_label(self.switches.view == view, view.label()).on_hover_text(shows).clicked() {
-                        self.show_view(view);
-                    }
-                }
-                ui.separator();
-            }
-            self.dirty |= ui.checkbox(&mut self.msaa, "MSAA 4x").changed();
-            for &control in self.lab().spec().controls.iter().filter(|c| **c != Control::DepthMap) {
-                let mut on = self.is_on(control);
-                if ui.checkbox(&mut on, control.label()).changed() {
-                    self.toggle(control);
-                }
-            }
-        });
+    /// The frame's time, the FLIP mean, the last compile's time and the shaders' folder.
+    fn readouts(&self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             if !self.readouts {
                 return;
@@ -206,71 +70,30 @@ impl Workbench {
             if let Some(f) = &self.last_frame {
                 ui.label(format!("frame {:.1} ms", f.student_time.as_secs_f64() * 1e3));
             }
-            if let Some(mean) = self.flip_mean() {
+            if let Some(mean) = self.session.flip_mean() {
                 ui.label(format!("FLIP mean vs reference {mean:.4}"));
             }
-            if let ShaderStatus::Good { reload } = &self.status
+            if let ShaderStatus::Good { reload } = self.session.shaders()
                 && !reload.is_zero()
             {
                 ui.label(format!("reload {:.1} ms", reload.as_secs_f64() * 1e3));
             }
-            ui.label(format!("shaders: {}", self.options.shaders.join(self.lab().name()).display()));
+            ui.label(format!("shaders: {}", self.options.shaders.join(self.session.lab().name()).display()));
         });
-        if self.switches.view == View::ShadowTerm {
-            let [r, g, b] = SHADOW_TERM_DONT_CARE.map(|c| (c * 255.0) as u8);
-            ui.horizontal_wrapped(|ui| {
-                ui.label("shadow term: white lit, black in shadow, grey a PCF edge;");
-                ui.colored_label(Color32::from_rgb(r, g, b), "blue");
-                ui.label("where the surface faces away from the light: not judged, since the coefficient cannot change the picture there (nor is the background)");
-            });
-        }
-        if let Some(notice) = &self.notice {
-            ui.colored_label(Color32::from_rgb(200, 120, 0), notice);
-        }
     }
 
-    fn diagnostics_panel(&mut self, ui: &mut egui::Ui) {
-        for message in [&self.stalled, &self.recovered].into_iter().flatten() {
-            ui.colored_label(Color32::from_rgb(230, 140, 0), RichText::new(message).strong());
-        }
-        match &self.status {
-            ShaderStatus::Broken(diagnostics) => {
-                ui.colored_label(
-                    Color32::from_rgb(220, 60, 60),
-                    RichText::new("Your shader has errors: showing the last good shader").strong(),
-                );
-                egui::ScrollArea::vertical().max_height(220.0).show(ui, |ui| {
-                    for d in diagnostics.clone() {
-                        ui.horizontal(|ui| {
-                            if ui.button("open").on_hover_text("open in $EDITOR (or copy file:line)").clicked() {
-                                open_in_editor(ui.ctx(), &d);
-                            }
-                            ui.label(RichText::new(d.to_string()).monospace());
-                        });
-                        ui.label(RichText::new(&d.rendered).monospace());
-                    }
-                });
-            }
-            ShaderStatus::Loading => {
-                ui.label("compiling shaders…");
-            }
-            ShaderStatus::Good { .. } => {
-                ui.label(RichText::new("Shaders compile").color(Color32::from_rgb(40, 160, 60)));
-            }
-        }
-    }
-
-    fn viewport(&mut self, ui: &mut egui::Ui) {
+    fn viewport(&mut self, ui: &mut egui::Ui, events: &mut Vec<Event>) {
+        let session = &self.session;
         let available = ui.available_size();
         let ppp = ui.ctx().pixels_per_point();
-        let halves = self.compare.pictures_across() as f32;
+        let compare = session.compare();
+        let halves = compare.pictures_across() as f32;
         let wanted = [
             ((available.x / halves * ppp) as u32).clamp(16, MAX_RENDER_SIZE[0]),
             ((available.y * ppp) as u32).clamp(16, MAX_RENDER_SIZE[1]),
         ];
-        if self.render_size != wanted {
-            self.render_size = wanted;
-            self.dirty = true;
+        if session.size() != wanted {
+            events.push(Event::Resize(wanted));
         }
         let Some(textures) = &self.textures else {
             ui.centered_and_justified(|ui| ui.label("rendering…"));
@@ -281,17 +104,17 @@ impl Workbench {
         let sense = egui::Sense::click_and_drag();
         // Each area shows a whole picture of the render's size: where a click maps to a pixel.
         let mut areas: Vec<egui::Rect> = Vec::new();
-        let response = match self.compare {
+        let response = match compare {
             CompareMode::Student | CompareMode::Reference | CompareMode::Difference => {
                 let (rect, response) = ui.allocate_exact_size(size, sense);
-                let texture = match self.compare {
+                let texture = match compare {
                     CompareMode::Student => &student,
                     CompareMode::Reference => &reference,
                     _ => &diff,
                 };
                 widgets::picture(ui, rect, texture.id());
                 areas.push(rect);
-                if self.compare == CompareMode::Difference {
+                if compare == CompareMode::Difference {
                     match self.heat_map {
                         Some(Measure::Colour) => widgets::colour_difference_legend(ui, rect),
                         _ => widgets::flip_legend(ui, rect),
@@ -306,14 +129,14 @@ impl Workbench {
             }
             CompareMode::Wipe => {
                 let (rect, response) = ui.allocate_exact_size(size, sense);
-                widgets::wipe(ui, rect, student.id(), reference.id(), self.wipe);
+                widgets::wipe(ui, rect, student.id(), reference.id(), session.wipe());
                 areas.push(rect);
                 // Dragging near the line moves it; elsewhere it turns the camera.
                 if response.dragged()
                     && let Some(split) =
-                        response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, self.wipe, p))
+                        response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, session.wipe(), p))
                 {
-                    self.wipe = split;
+                    events.push(Event::Wipe(split));
                     return;
                 }
                 response
@@ -323,8 +146,7 @@ impl Workbench {
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "the picture"));
         if response.dragged() {
             let d = response.drag_delta() * ppp;
-            self.camera.drag(f64::from(d.x), f64::from(d.y));
-            self.dirty = true;
+            events.push(Event::Turn { dx: f64::from(d.x), dy: f64::from(d.y) });
         }
         // A click (no drag) inspects the pixel under the pointer.
         if response.clicked()
@@ -336,21 +158,12 @@ impl Workbench {
                 ((at.x * wanted[0] as f32) as u32).min(wanted[0] - 1),
                 ((at.y * wanted[1] as f32) as u32).min(wanted[1] - 1),
             ];
-            self.inspect(pixel);
+            events.push(Event::Inspect(pixel));
         }
-        if let Some(inspector) = &self.inspector {
+        if let Some(inspector) = session.inspector() {
             for area in &areas {
                 widgets::pixel_marker(ui, *area, inspector.pixel, wanted);
             }
-        }
-    }
-
-    /// The pixel inspector's panel: both sides' values at the pinned pixel, in task order,
-    /// those that differ marked, the first named.
-    pub(crate) fn inspector_panel(&mut self, ui: &mut egui::Ui) {
-        let Some(inspector) = &self.inspector else { return };
-        if widgets::inspection(ui, inspector.pixel, inspector.comparison.as_ref()).clicked() {
-            self.close_inspector();
         }
     }
 }

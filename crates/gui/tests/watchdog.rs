@@ -67,7 +67,7 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     let watchdog = Duration::from_secs(3);
     let mut harness = workbench(shaders.clone(), "envmap-3.3", watchdog);
     step_until(&mut harness, "the first frame", |a| {
-        a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
+        a.frame_id().is_some() && matches!(a.session().shaders(), ShaderStatus::Good { .. })
     });
     let first = harness.state().worker_generation();
     assert_eq!(harness.state().frame_worker(), Some(first), "the first worker drew the first frame");
@@ -90,7 +90,7 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     assert_ne!(slow, good);
     let saved = Instant::now();
     std::fs::write(&file, &slow).unwrap();
-    step_until(&mut harness, "the watchdog", |a| a.stalled.is_some());
+    step_until(&mut harness, "the watchdog", |a| a.session().stalled().is_some());
     let noticed = saved.elapsed();
     println!(
         "noticed a frame that runs too long {:.1} s after the save (watchdog {watchdog:?})",
@@ -104,7 +104,9 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     // the abandoned one could have finished its frame.
     let fixed = Instant::now();
     std::fs::write(&file, &good).unwrap();
-    step_until(&mut harness, "the fix", |a| a.stalled.is_none() && matches!(a.status, ShaderStatus::Good { .. }));
+    step_until(&mut harness, "the fix", |a| {
+        a.session().stalled().is_none() && matches!(a.session().shaders(), ShaderStatus::Good { .. })
+    });
     let id = harness.state().frame_id();
     harness.state_mut().set_time(1.0);
     // The new worker draws the placeholder grey until it has the student's shaders, and a frame
@@ -112,7 +114,9 @@ fn a_shader_that_runs_too_long_is_given_up_on_and_the_next_save_resumes() {
     let drawn = |a: &shadelab::Workbench| {
         a.student_image().is_some_and(|student| student.pixels().any(|p| p.0 != [60, 60, 60, 255]))
     };
-    step_until(&mut harness, "the student's picture after the fix", |a| a.frame_id() != id && a.settled() && drawn(a));
+    step_until(&mut harness, "the student's picture after the fix", |a| {
+        a.frame_id() != id && a.session().settled() && drawn(a)
+    });
     let recovered = fixed.elapsed();
     println!("the fixed shader rendered {:.1} s after its save", recovered.as_secs_f64());
     assert_eq!(

@@ -17,7 +17,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::DVec3;
 use libtest_mimic::{Arguments, Failed, Trial};
-use shadelab::{CompareMode, ShaderStatus, TaskStatus, Workbench};
+use shadelab::{CompareMode, Event, ShaderStatus, TaskStatus, Workbench};
 use shadelab_render::{View, workspace_root};
 use std::path::Path;
 use std::sync::mpsc;
@@ -157,14 +157,15 @@ fn student_session(session: Session<'_>, window: Option<mpsc::Sender<image::Rgba
     let mut harness = workbench_in(root, shaders.clone(), "shadow-2.4", PATIENT);
 
     step_until(&mut harness, "the first frame", |a| {
-        a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
+        a.frame_id().is_some() && matches!(a.session().shaders(), ShaderStatus::Good { .. })
     });
     // The task panel's live status: the handout fails every shadow task's public views.
     let shadow_tasks = |a: &Workbench| {
-        a.tasks()
+        a.session()
+            .tasks()
             .iter()
             .filter(|t| t.lab().name() == "shadow")
-            .map(|t| a.task_status.get(&t.task.id).copied())
+            .map(|t| a.session().live(&t.task.id))
             .collect::<Vec<_>>()
     };
     step_until(&mut harness, "the task statuses", |a| shadow_tasks(a).iter().all(|s| *s == Some(TaskStatus::Failing)));
@@ -179,13 +180,13 @@ fn student_session(session: Session<'_>, window: Option<mpsc::Sender<image::Rgba
     ] {
         harness.get_by_label(label).click();
         harness.step();
-        assert_eq!(harness.state().compare(), mode);
+        assert_eq!(harness.state().session().compare(), mode);
     }
 
     // Check: the selected task on its public views, with the known mistake's hint.
-    harness.get_by_label("Check (public views)").click();
-    step_until(&mut harness, "the check", |a| a.check.is_some());
-    let report = harness.state().check.clone().unwrap().expect("the check runs");
+    harness.get_by_label("Check this task (public views)").click();
+    step_until(&mut harness, "the check", |a| a.session().report().is_some());
+    let report = harness.state().session().report().cloned().unwrap().expect("the check runs");
     assert!(!report.passed && report.diagnosis.is_some(), "the handout fails Task 2.4 with a diagnosis");
 
     // A broken save: the error panel lists it at the right line, the last good picture stays.
@@ -195,8 +196,8 @@ fn student_session(session: Session<'_>, window: Option<mpsc::Sender<image::Rgba
     let broken = good.replacen("    return 1.0;\n}", "    return 1.0 +;\n}", 1);
     let line = broken.lines().position(|l| l.contains("return 1.0 +;")).unwrap() as u32 + 1;
     std::fs::write(&file, &broken).unwrap();
-    step_until(&mut harness, "the diagnostics", |a| matches!(a.status, ShaderStatus::Broken(_)));
-    let diagnostic = match &harness.state().status {
+    step_until(&mut harness, "the diagnostics", |a| matches!(a.session().shaders(), ShaderStatus::Broken(_)));
+    let diagnostic = match harness.state().session().shaders() {
         ShaderStatus::Broken(diagnostics) => diagnostics[0].clone(),
         other => panic!("the diagnostics went away: {other:?}"),
     };
@@ -230,7 +231,7 @@ fn student_session(session: Session<'_>, window: Option<mpsc::Sender<image::Rgba
 
     // The fix clears it.
     std::fs::write(&file, &good).unwrap();
-    step_until(&mut harness, "the fix to compile", |a| matches!(a.status, ShaderStatus::Good { .. }));
+    step_until(&mut harness, "the fix to compile", |a| matches!(a.session().shaders(), ShaderStatus::Good { .. }));
     assert!(harness.query_by_label_contains("showing the last good shader").is_none());
     step_until(&mut harness, "the statuses after the fix", |a| {
         shadow_tasks(a).iter().all(|s| *s == Some(TaskStatus::Failing))
@@ -241,19 +242,25 @@ fn student_session(session: Session<'_>, window: Option<mpsc::Sender<image::Rgba
     step_until(&mut harness, "the environment lab", |a| a.task().task.id == "envmap-3.3");
     harness.key_press(egui::Key::I);
     harness.step();
-    assert_eq!(harness.state().switches.sampling.anisotropy, 1, "anisotropy is refused without mipmaps");
-    assert!(harness.state().notice.as_deref().is_some_and(|n| n.contains("mipmapping")));
+    assert_eq!(harness.state().session().switches().sampling.anisotropy, 1, "anisotropy is refused without mipmaps");
+    assert!(harness.state().session().notice().is_some_and(|n| n.contains("mipmapping")));
     harness.key_press(egui::Key::M);
     harness.step();
     harness.key_press(egui::Key::I);
     harness.step();
-    assert!(harness.state().switches.sampling.mipmaps && harness.state().switches.sampling.anisotropy == 16);
+    assert!(
+        harness.state().session().switches().sampling.mipmaps
+            && harness.state().session().switches().sampling.anisotropy == 16
+    );
     let id = harness.state().frame_id();
     step_until(&mut harness, "a frame with mipmaps and anisotropy", |a| a.frame_id() != id && a.frame_id().is_some());
     harness.key_press(egui::Key::M);
     harness.step();
     assert_eq!(
-        (harness.state().switches.sampling.mipmaps, harness.state().switches.sampling.anisotropy),
+        (
+            harness.state().session().switches().sampling.mipmaps,
+            harness.state().session().switches().sampling.anisotropy
+        ),
         (false, 1),
         "M off takes anisotropy with it"
     );
@@ -261,14 +268,14 @@ fn student_session(session: Session<'_>, window: Option<mpsc::Sender<image::Rgba
     // The window as the snapshot shows it: no timings, the statuses in, the final frame.
     harness.state_mut().readouts = false;
     step_until(&mut harness, "the environment lab's statuses", |a| {
-        a.tasks()
+        a.session()
+            .tasks()
             .iter()
             .filter(|t| t.lab().name() == "envmap")
-            .all(|t| a.task_status.get(&t.task.id) == Some(&TaskStatus::Failing))
+            .all(|t| a.session().live(&t.task.id) == Some(TaskStatus::Failing))
     });
     harness.state_mut().set_time(0.0);
-    step_until(&mut harness, "the final frame", Workbench::settled);
-    harness.state_mut().notice = None;
+    step_until(&mut harness, "the final frame", |a: &Workbench| a.session().settled());
     harness.step();
     if let Some(window) = window {
         // The snapshot's trial compares it (UPDATE_SNAPSHOTS=1 remakes the snapshot).
@@ -284,24 +291,24 @@ fn the_normal_mapping_lab_in_the_workbench() {
     copy_dir(&workspace_root().join("solutions"), &shaders);
     let mut harness = workbench(shaders.clone(), "normalmap-4.2", PATIENT);
     step_until(&mut harness, "the first frame", |a| {
-        a.frame_id().is_some() && matches!(a.status, ShaderStatus::Good { .. })
+        a.frame_id().is_some() && matches!(a.session().shaders(), ShaderStatus::Good { .. })
     });
     assert!(harness.query_by_label("Mipmaps (M)").is_some() && harness.query_by_label("Anisotropic 16x (I)").is_some());
     assert!(harness.query_by_label("PCF (P)").is_none(), "the shadow lab's switches are not this lab's");
-    step_until(&mut harness, "the final frame", Workbench::settled);
+    step_until(&mut harness, "the final frame", |a: &Workbench| a.session().settled());
     assert_eq!(harness.state().student_image(), harness.state().reference_image(), "the reference's own code");
 
     let statuses = |a: &Workbench, want: TaskStatus| {
-        a.tasks().iter().filter(|t| t.lab().name() == "normalmap").all(|t| {
+        a.session().tasks().iter().filter(|t| t.lab().name() == "normalmap").all(|t| {
             let expected = if t.task.id == "normalmap-4.2" { want } else { TaskStatus::Passing };
-            a.task_status.get(&t.task.id) == Some(&expected)
+            a.session().live(&t.task.id) == Some(expected)
         })
     };
     step_until(&mut harness, "every task passing", |a| statuses(a, TaskStatus::Passing));
 
     harness.key_press(egui::Key::M);
     harness.step();
-    assert!(harness.state().switches.sampling.mipmaps, "M switches the normal map's mipmaps");
+    assert!(harness.state().session().switches().sampling.mipmaps, "M switches the normal map's mipmaps");
 
     // The green channel read the other way up: Task 4.2 fails, the others still pass.
     let file = shaders.join("normalmap/normalmap.wgsl");
@@ -314,7 +321,7 @@ fn the_normal_mapping_lab_in_the_workbench() {
     assert_ne!(flipped, good);
     std::fs::write(&file, &flipped).unwrap();
     step_until(&mut harness, "Task 4.2 failing", |a| statuses(a, TaskStatus::Failing));
-    step_until(&mut harness, "the frame of the mistake", Workbench::settled);
+    step_until(&mut harness, "the frame of the mistake", |a: &Workbench| a.session().settled());
     assert_ne!(harness.state().student_image(), harness.state().reference_image());
 }
 
@@ -370,17 +377,18 @@ fn the_inspector_keys_and_jump() {
         shadelab_render::shader::splice(&std::fs::read_to_string(&file).unwrap(), &mistake, &["shadow_map_coords"]);
     std::fs::write(&file, spliced.unwrap()).unwrap();
     let mut harness = workbench(shaders.clone(), "shadow-2.3", PATIENT);
-    step_until(&mut harness, "the first frame", Workbench::settled);
+    step_until(&mut harness, "the first frame", |a: &Workbench| a.session().settled());
     for label in ["yours", "reference", "final image", "shadow term", "depth map (T)"] {
         assert!(harness.query_by_label(label).is_some(), "`{label}` is shown");
     }
 
     // The shadow-term view, with its colours explained.
     harness.get_by_label("shadow term").click();
-    harness.step();
-    assert_eq!(harness.state().switches.view, View::ShadowTerm);
+    // The click is taken at the end of its frame; the next one draws what it changed.
+    harness.run_steps(2);
+    assert_eq!(harness.state().session().switches().view, View::ShadowTerm);
     assert!(harness.query_by_label_contains("where the surface faces away from the light: not judged").is_some());
-    step_until(&mut harness, "the shadow term", Workbench::settled);
+    step_until(&mut harness, "the shadow term", |a: &Workbench| a.session().settled());
 
     // A click on the picture: both sides' values, the first difference named.
     // At the middle of the student's half, a little below the centre: the floor beside the figure.
@@ -400,7 +408,7 @@ fn the_inspector_keys_and_jump() {
         assert!(harness.query_all_by_label(label).next().is_some(), "the panel shows `{label}`");
     }
     assert!(harness.query_by_label_contains("The first value that differs").is_some());
-    harness.state_mut().close_inspector();
+    harness.state_mut().handle(Event::CloseInspector);
     harness.step();
 
     // The lab's keys. W moves along the lab camera's view; a drag turns it, so W then moves
@@ -425,39 +433,39 @@ fn the_inspector_keys_and_jump() {
     assert!(along(fly(&mut harness, egui::Key::W), forward), "R: looking where the lab's camera looks");
 
     // Space plays the light: time runs while it plays, and stands while it is paused.
-    let still = harness.state().time;
+    let still = harness.state().session().time();
     harness.key_press(egui::Key::Space);
     harness.step();
-    assert!(harness.state().playing, "Space plays");
+    assert!(harness.state().session().playing(), "Space plays");
     harness.run_steps(3);
-    let played = harness.state().time;
+    let played = harness.state().session().time();
     assert!(played > still + 0.1, "the time ran from {still} to {played} while playing");
     harness.key_press(egui::Key::Space);
     harness.step();
-    assert!(!harness.state().playing, "Space pauses");
-    let paused = harness.state().time;
+    assert!(!harness.state().session().playing(), "Space pauses");
+    let paused = harness.state().session().time();
     harness.run_steps(3);
-    assert_eq!(harness.state().time, paused, "the time stands while paused");
+    assert_eq!(harness.state().session().time(), paused, "the time stands while paused");
 
     // P switches PCF, T the depth map, and back.
-    let pcf = harness.state().switches.pcf;
+    let pcf = harness.state().session().switches().pcf;
     harness.key_press(egui::Key::P);
     harness.step();
-    assert_eq!(harness.state().switches.pcf, !pcf, "P switches PCF");
+    assert_eq!(harness.state().session().switches().pcf, !pcf, "P switches PCF");
     harness.key_press(egui::Key::T);
     harness.step();
-    assert_eq!(harness.state().switches.view, View::DepthMap, "T shows the depth map");
+    assert_eq!(harness.state().session().switches().view, View::DepthMap, "T shows the depth map");
     harness.key_press(egui::Key::T);
     harness.step();
-    assert_eq!(harness.state().switches.view, View::Final, "T again, the final image");
+    assert_eq!(harness.state().session().switches().view, View::Final, "T again, the final image");
     harness.key_press(egui::Key::T);
     harness.step();
 
     // Check, then a failing view with a camera of its own. The workbench stands elsewhere
     // (the camera moved, the light played, the depth map and PCF on): the jump moves each.
-    harness.get_by_label("Check (public views)").click();
-    step_until(&mut harness, "the check", |a| a.check.is_some());
-    let report = harness.state().check.clone().unwrap().expect("the check runs");
+    harness.get_by_label("Check this task (public views)").click();
+    step_until(&mut harness, "the check", |a| a.session().report().is_some());
+    let report = harness.state().session().report().cloned().unwrap().expect("the check runs");
     let spec = |name: &str| task.views.public.iter().find(|v| v.name == name).unwrap().clone();
     let failing = report
         .views
@@ -470,18 +478,22 @@ fn the_inspector_keys_and_jump() {
     let output = spec.outputs.as_ref().unwrap_or(&task.outputs)[0];
     let pcf = spec.pcf.unwrap_or(task.pcf);
     let away = harness.state();
-    assert!(away.time != spec.time && away.switches.view != output.view() && away.switches.pcf != pcf);
+    assert!(
+        away.session().time() != spec.time
+            && away.session().switches().view != output.view()
+            && away.session().switches().pcf != pcf
+    );
     assert_ne!(away.camera_position(), pose.position);
     harness.get_by_label_contains(&format!("{} ({}):", failing.view, failing.output)).click();
     harness.step();
     let there = harness.state();
-    assert_eq!(there.time, spec.time, "the jump sets the view's time");
-    assert_eq!(there.compare(), CompareMode::SideBySide);
-    assert_eq!(there.switches.view, output.view(), "the jump shows the view's output");
-    assert_eq!(there.switches.pcf, pcf, "the jump sets the view's PCF");
+    assert_eq!(there.session().time(), spec.time, "the jump sets the view's time");
+    assert_eq!(there.session().compare(), CompareMode::SideBySide);
+    assert_eq!(there.session().switches().view, output.view(), "the jump shows the view's output");
+    assert_eq!(there.session().switches().pcf, pcf, "the jump sets the view's PCF");
     let at = there.camera_position();
     assert!((0..3).all(|i| (at[i] - pose.position[i]).abs() < 1e-6), "the camera at {at:?}, not {:?}", pose.position);
-    step_until(&mut harness, "the failing view's frame", Workbench::settled);
+    step_until(&mut harness, "the failing view's frame", |a: &Workbench| a.session().settled());
     assert_ne!(harness.state().student_image(), harness.state().reference_image());
     // Looking at the view's target: the keys move relative to that view.
     keys_fly_relative_to_the_view(&mut harness, pose.position, pose.target);

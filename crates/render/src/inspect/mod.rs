@@ -21,7 +21,7 @@ pub struct Reading {
 }
 
 /// One value of both sides.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Row {
     pub value: &'static Value,
     pub student: [f32; 4],
@@ -85,7 +85,7 @@ impl Row {
 }
 
 /// Both sides' values at one pixel, row by row in task order.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Comparison {
     pub pixel: [u32; 2],
     /// Empty where neither side has a surface at the pixel.
