@@ -1,14 +1,25 @@
 //! The site as `./dev site` lays it out (the page, its wasm and JavaScript, the bundle and the
 //! list of its files), built for the test with a cheaper profile than the release build a
 //! course hosts: the test drives the page rather than timing it, and a cold optimised wasm
-//! build took most of the test's time. The profile is the dev profile without debug info, in a
-//! target folder of its own, so it neither waits for nor replaces a release build.
+//! build took most of the test's time. The profile (`browser-test` in the workspace's
+//! `Cargo.toml`) is the dev profile without debug info, so it neither waits for nor replaces
+//! a release build.
+//!
+//! The build is also the wasm32 lint gate: the workspace's crates are compiled through
+//! clippy's driver with warnings denied, as `cargo clippy -- -D warnings` would check them. A
+//! separate `cargo clippy --target wasm32-unknown-unknown` checked every dependency once more
+//! without code generation, two minutes of CI for nothing this build does not see.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-/// The cargo profile the test's wasm is built with, defined on the command line.
+/// The cargo profile the test's wasm is built with.
 const PROFILE: &str = "browser-test";
+
+/// The arguments `cargo clippy -- -D warnings` hands its driver, in the form the driver reads
+/// them (`CLIPPY_ARGS`, separated as cargo-clippy separates them). The driver tells cargo it
+/// read the variable, so a change of it rebuilds rather than serving an unlinted artifact.
+const CLIPPY_ARGS: &str = "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__";
 
 #[derive(Debug, thiserror::Error)]
 pub enum SiteError {
@@ -18,6 +29,8 @@ pub enum SiteError {
     Failed(String, std::process::ExitStatus),
     #[error("the build named no shadelab_web.wasm")]
     NoWasm,
+    #[error("clippy's driver was not found beside {0}: install the clippy component (rust-toolchain.toml lists it)")]
+    NoClippy(String),
     #[error("the bundle: {0}")]
     Bundle(#[from] shadelab_grade::bundle::BundleError),
     #[error("{}: {source}", path.display())]
@@ -47,6 +60,19 @@ fn bindgen_version(root: &Path) -> Result<String, SiteError> {
     Err(SiteError::File { path: lock, source: std::io::Error::other("no wasm-bindgen in it") })
 }
 
+/// The cargo that runs the tests, so the site is built by the same toolchain.
+fn cargo() -> PathBuf {
+    PathBuf::from(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
+}
+
+/// Clippy's driver of that toolchain: beside its cargo, where rustup and the distributions'
+/// packages put it.
+fn clippy_driver() -> Result<PathBuf, SiteError> {
+    let cargo = cargo();
+    let driver = cargo.with_file_name(format!("clippy-driver{}", std::env::consts::EXE_SUFFIX));
+    if driver.is_file() { Ok(driver) } else { Err(SiteError::NoClippy(cargo.display().to_string())) }
+}
+
 /// Builds the site of the checkout at `root` into `out`: installs the wasm target and the
 /// matching wasm-bindgen CLI when missing, as `./dev site` does.
 pub fn build(root: &Path, out: &Path) -> Result<(), SiteError> {
@@ -61,13 +87,13 @@ pub fn build(root: &Path, out: &Path) -> Result<(), SiteError> {
         )?;
     }
     let built = run(
-        "the wasm build",
-        Command::new("cargo")
+        "the wasm build with clippy's lints",
+        Command::new(cargo())
             .current_dir(root)
             .args(["build", "--target", "wasm32-unknown-unknown", "-p", "shadelab-web", "--message-format=json"])
             .args(["--profile", PROFILE])
-            .args(["--config", &format!("profile.{PROFILE}.inherits=\"dev\"")])
-            .args(["--config", &format!("profile.{PROFILE}.debug=false")]),
+            .env("RUSTC_WORKSPACE_WRAPPER", clippy_driver()?)
+            .env("CLIPPY_ARGS", CLIPPY_ARGS),
     )?;
     let wasm = String::from_utf8_lossy(&built.stdout)
         .lines()
