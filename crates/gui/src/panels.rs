@@ -29,7 +29,8 @@ impl Workbench {
             });
         });
         egui::Panel::top("controls").show(ui, |ui| {
-            widgets::toolbar(ui, &self.session, &mut events);
+            widgets::toolbar(ui, &self.session, &mut events, |_, _| {});
+            widgets::view_legend(ui, &self.session);
             self.readouts(ui);
         });
         egui::Panel::bottom("diagnostics").show(ui, |ui| {

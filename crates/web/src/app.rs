@@ -1,10 +1,10 @@
-//! The page's app: the bundle's labs, each with its tasks and instructions, the student's files
-//! in the editor, and the student's picture beside the reference's, both drawn on the
-//! browser's device and shown where they were drawn.
+//! The page's driver of the workbench's [`Session`]: the session's effects carried out in the
+//! browser's event loop, on eframe's device, and the shared UI (`shadelab-widgets`) drawn
+//! around the page's own editor.
 //!
-//! What the native workbench does on threads happens here in the event loop: an edit is
-//! compiled once the text has rested for [`SETTLE`], pictures are drawn only when something
-//! they show changed, and nothing waits on the GPU.
+//! What the native workbench does on threads happens here without waiting: an edit is
+//! compiled once the text has rested for [`SETTLE`], pictures are drawn where egui samples
+//! them, and readbacks and checks are asked each frame whether they have arrived.
 
 use crate::bench::Bench;
 use crate::bundle::Bundle;
@@ -15,15 +15,17 @@ use crate::storage;
 use crate::transfer;
 use crate::url;
 use eframe::egui_wgpu::{self, wgpu};
-use shadelab_grade::manifest::LoadedTask;
 use shadelab_grade::reference::Reference;
 use shadelab_grade::report::TaskReport;
+use shadelab_render::assets::MemoryAssets;
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
 use shadelab_render::target::PendingImage;
-use shadelab_render::{CompareMode, Control, Gpu, Lab, PendingReading, RenderRequest, Renderer, Scene, Switches, View};
+use shadelab_render::{CompareMode, Gpu, Lab, PendingReading, RenderError, Renderer, Scene};
 use shadelab_widgets as widgets;
+use shadelab_workbench::{Check, Effect, Event, Frame, Session, ShaderStatus, TaskStatus};
 use std::cell::RefCell;
+use std::collections::HashMap;
 use std::path::Path;
 use std::rc::Rc;
 use std::sync::Arc;
@@ -32,12 +34,6 @@ use web_time::{Duration, Instant};
 
 /// How long the text must rest after a keystroke before it is compiled and drawn.
 pub const SETTLE: Duration = Duration::from_millis(300);
-/// The pictures' size: what SwiftShader, a CPU, draws at an interactive rate.
-const PICTURE: [u32; 2] = [480, 360];
-/// The animation's length and where it starts, as in the native workbench: at 2 s the light
-/// is in front of the figure and its shadow falls on the floor.
-const TIME_RANGE: f64 = 7.2;
-const START_TIME: f64 = 2.0;
 
 /// The bundle, once it has arrived.
 type Arrival = Rc<RefCell<Option<Result<Bundle, String>>>>;
@@ -51,47 +47,50 @@ pub struct WebWorkbench {
 enum State {
     Loading(Arrival),
     Failed(String),
-    Ready(Box<Session>),
+    Ready(Box<Page>),
 }
 
-struct Session {
+/// The session and what the page carries its effects out with.
+struct Page {
+    session: Session,
     bundle: Bundle,
     reference: Reference,
     labs: Vec<Lab>,
-    tasks: Vec<LoadedTask>,
-    lab: LabSession,
-    compare: CompareMode,
+    lab: LabDriver,
+    /// The task whose file the editor opened last: opening a task opens its file.
+    opened: String,
     /// Files picked for upload, as they arrive.
     picked: transfer::Picked,
     /// What the last download or upload did.
     notice: Option<String>,
     /// The frame benchmark, when the page was opened with `?bench`.
     bench: Option<Bench>,
+    /// The instructions' rendered markdown.
+    markdown: egui_commonmark::CommonMarkCache,
 }
 
-/// One lab open in the page.
-struct LabSession {
+/// The open lab: its renderers, the student's files in the editor, and its checker.
+struct LabDriver {
     lab: Lab,
-    /// The page's device (eframe's), which both renderers and the checker draw on.
+    /// The page's device (eframe's), which the renderers and the checker draw on.
     gpu: Gpu,
-    scene: Scene,
+    assets: MemoryAssets,
+    reference_set: ShaderSet,
+    /// The student's files as last compiled cleanly: a renderer made for another scene (a
+    /// task's, a view's) draws with them.
+    good: Option<ShaderSet>,
+    /// Per scene file (the manifest's path): the student's renderer and the reference's.
+    renderers: HashMap<String, [Renderer; 2]>,
     /// The lab's files as the student has them, by name.
     files: Vec<(String, String)>,
     open_file: usize,
-    task: Option<String>,
-    student: Renderer,
-    reference: Renderer,
     /// The pictures egui shows: each renderer's own colour target, with its id in egui.
     shown: [Option<(wgpu::Texture, egui::TextureId)>; 2],
-    /// Where the wipe's line is, 0 to 1 of the width.
-    wipe: f32,
     /// The difference of the pictures: being read back, and the last one computed.
     difference: Difference,
-    /// The pixel inspector, once a picture was clicked.
-    inspector: Option<Inspection>,
-    /// Errors of the last compile, or of the last frame.
-    diagnostics: Vec<Diagnostic>,
-    /// A frame's failure that is not the student's text (the device's, say).
+    /// Both sides' readings of the pinned pixel, on their way.
+    inspecting: Option<([PendingReading; 2], [u32; 2])>,
+    /// A draw's failure that is not the student's text (the device's, the storage's).
     frame_error: Option<String>,
     /// The student's code last compiled has not been drawn yet: its first frame is watched
     /// (see [`storage::DRAWING`]).
@@ -99,6 +98,8 @@ struct LabSession {
     /// The kept code's first frame never finished when the page last ran it, so it is not
     /// drawn until the student changes it.
     abandoned: bool,
+    /// The lab opened on such code: the session's first compile of it is not carried out.
+    skip_compile: bool,
     edited_at: Option<Instant>,
     compiles: u64,
     draws: u64,
@@ -109,21 +110,19 @@ struct LabSession {
     /// A draw whose frame (painted after this frame's UI) is not watched yet.
     unwatched: Option<u64>,
     draw_ms: f64,
-    stale: bool,
     scroll_to: Option<usize>,
     last_tick: Instant,
-    animate: bool,
-    time: f64,
-    switches: Switches,
-    /// The instructions' rendered markdown.
-    markdown: egui_commonmark::CommonMarkCache,
     checker: Checker,
-    /// The check under way.
-    checking: Option<check::Run>,
-    /// The last check's reports, until the student's files change.
-    reports: Vec<TaskReport>,
-    /// The selected task's hint being looked for, after it failed a check.
-    diagnosing: Option<check::Diagnosing>,
+    /// The live verdicts' check of the lab, under way.
+    live: Option<check::Run>,
+    /// Check of the open task under way: its id in the session and how far it is.
+    check: Option<(u64, Checking)>,
+}
+
+/// Check of one task: its pictures judged, then (when it failed) its hint looked for.
+enum Checking {
+    Judging(check::Run),
+    Diagnosing(Box<TaskReport>, check::Diagnosing),
 }
 
 impl WebWorkbench {
@@ -156,11 +155,11 @@ impl WebWorkbench {
             self.state = State::Failed("this browser gave the page no WebGPU device".into());
             return;
         };
-        self.state = match arrived.and_then(|bundle| Session::new(bundle, render_state)) {
-            Ok(session) => {
+        self.state = match arrived.and_then(|bundle| Page::new(bundle, render_state)) {
+            Ok(page) => {
                 page::on_device_lost(&render_state.device);
-                log::info!("the {} lab is ready", session.lab.lab);
-                State::Ready(Box::new(session))
+                log::info!("the {} lab is ready", page.lab.lab);
+                State::Ready(Box::new(page))
             }
             Err(e) => {
                 log::error!("the lab cannot start: {e}");
@@ -185,17 +184,17 @@ impl eframe::App for WebWorkbench {
                 status.failure = Some(why.clone());
                 ui.centered_and_justified(|ui| ui.label(format!("The lab cannot start: {why}")));
             }
-            State::Ready(session) => {
+            State::Ready(page) => {
                 status.state = "ready";
-                let render_state = self.render_state.as_ref().expect("a session has a device");
-                session.ui(ui, render_state, status);
+                let render_state = self.render_state.as_ref().expect("a page has a device");
+                page.ui(ui, render_state, status);
             }
         }
         status.publish();
     }
 }
 
-impl Session {
+impl Page {
     fn new(bundle: Bundle, render_state: &egui_wgpu::RenderState) -> Result<Self, String> {
         let reference = bundle.reference().map_err(|e| e.to_string())?;
         let labs = bundle.labs();
@@ -203,139 +202,270 @@ impl Session {
         let asked = url::param(&query, "lab").and_then(|name| labs.iter().copied().find(|l| l.name() == name));
         let first = asked.or(labs.first().copied()).ok_or("the bundle has no lab with a handout")?;
         let tasks = bundle.tasks().map_err(|e| e.to_string())?;
-        let lab = LabSession::new(&bundle, &reference, &tasks, first, render_state)?;
-        Ok(Self {
+        let first_task = tasks.iter().find(|t| t.lab() == first).map(|t| t.task.id.clone());
+        let session = Session::new(tasks, first_task.as_deref(), CompareMode::SideBySide).map_err(|e| e.to_string())?;
+        let lab = LabDriver::new(&bundle, &reference, &session, session.lab(), render_state)?;
+        let mut page = Self {
+            opened: String::new(),
+            session,
             bundle,
             reference,
             labs,
-            tasks,
             lab,
-            compare: CompareMode::SideBySide,
             picked: transfer::Picked::default(),
             notice: None,
             bench: url::param(&query, "bench").map(|_| Bench::default()),
-        })
+            markdown: Default::default(),
+        };
+        page.carry_out(render_state);
+        Ok(page)
     }
 
     /// The whole page; what it shows goes into `status` too.
     fn ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState, status: &mut Status) {
-        let mut switch_to = None;
-        egui::Panel::top("toolbar").show(ui, |ui| {
-            ui.horizontal_wrapped(|ui| {
-                ui.strong("shadelab");
-                status.labs.clear();
-                for &lab in &self.labs {
-                    let button = ui.selectable_label(self.lab.lab == lab, lab.name());
-                    status.labs.push((lab.name().to_owned(), status::rect(button.rect)));
-                    if button.clicked() && self.lab.lab != lab {
-                        switch_to = Some(lab);
-                    }
-                }
-                ui.separator();
-                status.compare.clear();
-                for mode in CompareMode::ALL {
-                    let button = ui.selectable_value(&mut self.compare, mode, mode.label());
-                    status.compare.push((mode.label().to_owned(), status::rect(button.rect)));
-                }
-                ui.separator();
-                let download =
-                    ui.button("Download").on_hover_text("your files of every lab, as a zip laid out like shaders/");
-                status.download_button = Some(status::rect(download.rect));
-                if download.clicked() {
-                    let name = "shadelab-submission.zip";
-                    self.notice =
-                        Some(match transfer::download(name, &transfer::submission(&self.submission_files())) {
-                            Ok(()) => format!("downloaded {name}"),
-                            Err(e) => e,
-                        });
-                }
-                let upload =
-                    ui.button("Upload").on_hover_text("WGSL files or a submission zip: they replace your files");
-                status.upload_button = Some(status::rect(upload.rect));
-                if upload.clicked() {
-                    transfer::pick(self.picked.clone(), ui.ctx().clone());
-                }
-                if let Some(notice) = &self.notice {
-                    ui.label(notice);
-                }
-                ui.separator();
-                if ui.checkbox(&mut self.lab.animate, "animate").changed() {
-                    self.lab.stale = true;
-                }
-                if ui.add(egui::Slider::new(&mut self.lab.time, 0.0..=TIME_RANGE).text("t (s)")).changed() {
-                    self.lab.stale = true;
-                }
-                ui.separator();
-                status.views.clear();
-                let views = std::iter::once(View::Final).chain(self.lab.lab.spec().views.iter().map(|v| v.view));
-                for view in views {
-                    let button = ui.selectable_label(self.lab.switches.view == view, view.label());
-                    if button.clicked() && self.lab.switches.view != view {
-                        self.lab.switches.view = view;
-                        self.lab.stale = true;
-                    }
-                    status.views.push((view.label().to_owned(), status::rect(button.rect)));
-                }
-                // The lab's other switches (the depth map is a view above).
-                for &control in self.lab.lab.spec().controls.iter().filter(|&&c| c != Control::DepthMap) {
-                    let mut on = self.lab.switches.is_on(control);
-                    if ui.checkbox(&mut on, control.label()).changed() {
-                        self.notice = self.lab.switches.toggle(control);
-                        self.lab.stale = true;
-                    }
-                }
-            });
-        });
-        if let Some(bench) = &mut self.bench {
-            let lab = &mut self.lab;
-            bench.step(&mut lab.reference, &lab.scene, lab.time, &render_state.queue);
-            status.bench = Some((bench.results.clone(), bench.error.clone(), bench.done()));
-            if !bench.done() {
-                ui.ctx().request_repaint();
-            }
-        }
+        let ctx = ui.ctx().clone();
+        let mut events = self.lab.poll(&ctx, render_state);
+        events.extend(widgets::lab_keys(&ctx, &self.session));
+        events.push(Event::Tick(std::mem::replace(&mut self.lab.last_tick, Instant::now()).elapsed().as_secs_f64()));
         let picked: Vec<_> = self.picked.borrow_mut().drain(..).collect();
         for (name, bytes) in picked {
             self.notice = Some(match transfer::unpack(&name, &bytes) {
-                Ok(unpacked) => self.take_upload(&name, unpacked),
+                Ok(unpacked) => {
+                    events.push(Event::FilesChanged);
+                    self.take_upload(&name, unpacked)
+                }
                 Err(e) => e,
             });
         }
-        if let Some(lab) = switch_to {
-            match LabSession::new(&self.bundle, &self.reference, &self.tasks, lab, render_state) {
-                Ok(session) => self.lab = session,
-                Err(e) => self.lab.frame_error = Some(e),
+
+        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui, status, &mut events));
+        if let Some(bench) = &mut self.bench {
+            let scene = self.session.scene().clone();
+            if let Some([_, reference]) = self.lab.renderers.get_mut(&self.session.task().task.scene) {
+                bench.step(reference, &scene, self.session.time(), &render_state.queue);
+            }
+            status.bench = Some((bench.results.clone(), bench.error.clone(), bench.done()));
+            if !bench.done() {
+                ctx.request_repaint();
             }
         }
-        let lab = &mut self.lab;
-        lab.poll_check(ui.ctx());
         egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| lab.tasks_ui(ui, &self.bundle, status));
+            egui::ScrollArea::vertical().show(ui, |ui| self.tasks_ui(ui, status, &mut events));
         });
         status.pictures.clear();
         status.wipe = None;
         status.inspector_close = None;
-        egui::Panel::right("pictures").resizable(true).default_size(PICTURE[0] as f32 + 16.0).show(ui, |ui| {
-            lab.pictures_ui(ui, render_state, self.compare, status);
+        let width = self.session.size()[0] as f32 + 16.0;
+        egui::Panel::right("pictures").resizable(true).default_size(width).show(ui, |ui| {
+            self.lab.pictures_ui(ui, &self.session, status, &mut events);
         });
-        egui::CentralPanel::default().show(ui, |ui| lab.editor_ui(ui, status));
-        lab.settle(ui.ctx());
+        egui::CentralPanel::default().show(ui, |ui| self.lab.editor_ui(ui, &self.session, status));
+
+        if events.iter().any(|e| !matches!(e, Event::Tick(_))) {
+            ctx.request_repaint();
+        }
+        for event in events {
+            self.session.handle(event);
+        }
+        self.carry_out(render_state);
+        self.follow_task();
+        if self.session.compare() == CompareMode::Difference {
+            self.lab.update_difference(&ctx);
+            if let Some((_, mean, draw)) = &self.lab.difference.shown
+                && *draw == self.lab.draws
+                && self.session.flip_mean() != Some(*mean)
+            {
+                self.session.handle(Event::Difference { frame: self.session.frame(), flip_mean: *mean });
+            }
+        }
+        if self.session.busy() {
+            ctx.request_repaint();
+        }
+        self.lab.settle(&ctx);
+        self.publish(status);
+    }
+
+    /// Carries out what the session asks for, and what its answers ask for in turn (a
+    /// compile asks for a frame, a frame for the live verdicts).
+    fn carry_out(&mut self, render_state: &egui_wgpu::RenderState) {
+        loop {
+            let effects = self.session.effects();
+            if effects.is_empty() {
+                return;
+            }
+            for effect in effects {
+                let scene = self.session.scene().clone();
+                match effect {
+                    Effect::Compile { lab } => {
+                        if lab != self.lab.lab {
+                            match LabDriver::new(&self.bundle, &self.reference, &self.session, lab, render_state) {
+                                Ok(driver) => self.lab = driver,
+                                Err(e) => {
+                                    self.lab.frame_error = Some(e);
+                                    continue;
+                                }
+                            }
+                        }
+                        let file = self.session.task().task.scene.clone();
+                        if let Some(result) = self.lab.compile(&file, &scene) {
+                            self.session.handle(Event::Compiled(result));
+                        }
+                    }
+                    Effect::Render(frame) => {
+                        let event = self.lab.draw(render_state, &scene, &frame);
+                        self.session.handle(event);
+                    }
+                    Effect::Inspect { pixel, frame } => {
+                        if let Err(e) = self.lab.inspect(&scene, &frame, pixel) {
+                            self.session.handle(Event::Inspected { pixel, comparison: Err(e) });
+                        }
+                    }
+                    Effect::Check { id, task } => {
+                        if let Err(e) = self.lab.start_check(id, &task) {
+                            self.session.handle(Event::Checked { id, result: Err(e) });
+                        }
+                    }
+                    Effect::CheckLab { .. } => self.lab.start_live(),
+                }
+            }
+        }
+    }
+
+    /// Opening a task opens its file in the editor.
+    fn follow_task(&mut self) {
+        let task = &self.session.task().task;
+        if self.opened != task.id {
+            self.opened = task.id.clone();
+            if let Some(i) = self.lab.files.iter().position(|(name, _)| *name == task.file) {
+                self.lab.open_file = i;
+            }
+        }
+    }
+
+    /// The labs, and Download and Upload of the student's files.
+    fn labs_ui(&mut self, ui: &mut egui::Ui, status: &mut Status, events: &mut Vec<Event>) {
+        ui.horizontal_wrapped(|ui| {
+            ui.strong("shadelab");
+            status.labs.clear();
+            for &lab in &self.labs {
+                let button = ui.selectable_label(self.session.lab() == lab, lab.name());
+                status.labs.push((lab.name().to_owned(), status::rect(button.rect)));
+                if button.clicked() {
+                    events.push(Event::SelectLab(lab));
+                }
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            let download =
+                ui.button("Download").on_hover_text("your files of every lab, as a zip laid out like shaders/");
+            status.download_button = Some(status::rect(download.rect));
+            if download.clicked() {
+                let name = "shadelab-submission.zip";
+                self.notice = Some(match transfer::download(name, &transfer::submission(&self.submission_files())) {
+                    Ok(()) => format!("downloaded {name}"),
+                    Err(e) => e,
+                });
+            }
+            let upload = ui.button("Upload").on_hover_text("WGSL files or a submission zip: they replace your files");
+            status.upload_button = Some(status::rect(upload.rect));
+            if upload.clicked() {
+                transfer::pick(self.picked.clone(), ui.ctx().clone());
+            }
+            if let Some(notice) = &self.notice {
+                ui.label(notice);
+            }
+        });
+    }
+
+    /// The shared toolbar, with where its buttons are.
+    fn toolbar(&mut self, ui: &mut egui::Ui, status: &mut Status, events: &mut Vec<Event>) {
+        let places = widgets::toolbar(ui, &self.session, events, |_, _| {});
+        status.compare = places.compare.iter().map(|(label, r)| (label.clone(), status::rect(*r))).collect();
+        status.views = places.views.iter().map(|(label, r)| (label.clone(), status::rect(*r))).collect();
+    }
+
+    /// The labs, the task list, Check, the open file's task functions, and the open task's
+    /// instructions.
+    fn tasks_ui(&mut self, ui: &mut egui::Ui, status: &mut Status, events: &mut Vec<Event>) {
+        self.labs_ui(ui, status, events);
+        ui.separator();
+        let rows = widgets::task_list(ui, &self.session, events);
+        status.tasks = rows.into_iter().map(|(id, r)| (id, status::rect(r))).collect();
+        ui.separator();
+        status.check_button = Some(status::rect(widgets::check_section(ui, &self.session, events)));
+        if let Some(run) = &self.lab.live {
+            let (arrived, all) = self.lab.checker.progress(run);
+            ui.label(format!("live verdicts: {arrived} of {all} tasks judged"));
+        }
+        if matches!(&self.lab.check, Some((_, Checking::Diagnosing(..)))) {
+            ui.label("looking for a known mistake that gives these pictures…");
+        }
+        ui.separator();
+        let task = self.session.task();
+        let text = &self.lab.files[self.lab.open_file].1;
+        for (function, line) in editor::function_lines(text, &task.task.functions) {
+            if ui.link(format!("fn {function}  (line {line})")).clicked() {
+                self.lab.scroll_to = Some(line);
+            }
+        }
+        ui.separator();
+        let mut markdown = self.bundle.text(&format!("tasks/{}", task.task.instructions)).unwrap_or_default();
+        markdown.push_str("\n\n");
+        markdown.push_str(&task.judging());
+        egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &markdown);
+    }
+
+    /// What the page shows, for scripts: the session's state and where its controls are.
+    fn publish(&self, status: &mut Status) {
+        let session = &self.session;
+        let lab = &self.lab;
         status.lab = Some(lab.lab.name().to_owned());
         status.compiles = lab.compiles;
-        status.diagnostics = lab
-            .diagnostics
-            .iter()
-            .map(|d| status::Mark { path: d.path.display().to_string(), line: d.line, message: d.message.clone() })
-            .collect();
+        status.draws = lab.draws;
+        status.drawn_compile = lab.drawn_compile;
+        status.shown = lab.on_canvas.load(Ordering::Relaxed);
+        status.draw_ms = lab.draw_ms;
+        status.diagnostics = match session.shaders() {
+            ShaderStatus::Broken(diagnostics) => diagnostics
+                .iter()
+                .map(|d| status::Mark { path: d.path.display().to_string(), line: d.line, message: d.message.clone() })
+                .collect(),
+            _ => Vec::new(),
+        };
         status.frame_error = lab.frame_error.clone();
         status.abandoned = lab.abandoned;
         status.files_key = Some(lab.files_key());
         status.device_lost = lab.gpu.lost();
         status.notice = self.notice.clone();
+        status.inspection = session.inspector().map(|i| match &i.comparison {
+            Some(Ok(comparison)) => comparison.summary(),
+            Some(Err(e)) => e.clone(),
+            None => String::new(),
+        });
+        status.difference = lab.difference.shown.as_ref().map(|(_, mean, draw)| (*mean, *draw));
+        let tasks = session.tasks().iter().filter(|t| t.lab() == lab.lab);
+        let live: Vec<_> = tasks.map(|t| (t.task.id.clone(), session.live(&t.task.id))).collect();
+        status.reports = live
+            .iter()
+            .filter_map(|(id, s)| {
+                let verdict = match s.as_ref()? {
+                    TaskStatus::Passing => "pass",
+                    TaskStatus::Failing => "fail",
+                    TaskStatus::CompileError => "error",
+                    TaskStatus::Checking | TaskStatus::TooSlow => return None,
+                };
+                Some((id.clone(), verdict.to_owned()))
+            })
+            .collect();
+        let check_running = matches!(session.check(), Check::Running { .. });
+        status.checking = check_running || live.iter().any(|(_, s)| *s == Some(TaskStatus::Checking));
+        status.diagnosing = check_running;
+        status.hints = match session.report() {
+            Some(Ok(report)) => report.hint_lines(),
+            _ => Vec::new(),
+        };
     }
-}
 
-impl Session {
     /// Every lab's files as the student has them: the open lab's from the editor, the others'
     /// as the browser keeps them, or the handout's.
     fn submission_files(&self) -> Vec<(Lab, String, String)> {
@@ -358,7 +488,7 @@ impl Session {
     }
 
     /// Takes uploaded files as the student's: kept in the browser, and the open lab's put in
-    /// the editor and compiled.
+    /// the editor (the caller hands the session the change).
     fn take_upload(&mut self, name: &str, unpacked: transfer::Unpacked) -> String {
         let mut refused = false;
         for (lab, file, text) in &unpacked.files {
@@ -369,7 +499,6 @@ impl Session {
                 *open = text.clone();
             }
         }
-        self.lab.compile();
         let mut notice = format!("{name}: {} file(s) taken", unpacked.files.len());
         if !unpacked.skipped.is_empty() {
             notice += &format!("; not lab files: {}", unpacked.skipped.join(", "));
@@ -381,24 +510,20 @@ impl Session {
     }
 }
 
-impl LabSession {
+impl LabDriver {
     fn new(
         bundle: &Bundle,
         reference: &Reference,
-        tasks: &[LoadedTask],
+        session: &Session,
         lab: Lab,
         render_state: &egui_wgpu::RenderState,
     ) -> Result<Self, String> {
         let gpu =
             Gpu::from_parts(render_state.adapter.clone(), render_state.device.clone(), render_state.queue.clone());
-        let scene = bundle.scene(lab).map_err(|e| e.to_string())?;
         let assets = bundle.assets();
-        let student = Renderer::new(&gpu, scene.clone(), &assets).map_err(|e| e.to_string())?;
-        let mut reference_renderer = Renderer::new(&gpu, scene.clone(), &assets).map_err(|e| e.to_string())?;
         let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
-        reference_renderer.set_shaders(&reference_set).map_err(|d| join(&d))?;
-        let lab_tasks = tasks.iter().filter(|t| t.lab() == lab).cloned().collect();
-        let checker = Checker::new(&gpu, assets, lab_tasks, reference_set, reference);
+        let lab_tasks = session.tasks().iter().filter(|t| t.lab() == lab).cloned().collect();
+        let checker = Checker::new(&gpu, assets.clone(), lab_tasks, reference_set.clone(), reference);
         let files = lab
             .files()
             .iter()
@@ -408,27 +533,22 @@ impl LabSession {
                 Ok(((*name).to_owned(), text))
             })
             .collect::<Result<Vec<_>, String>>()?;
-        let switches = Switches {
-            sampling: scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default(),
-            ..Switches::default()
-        };
-        let mut session = Self {
+        let mut driver = Self {
             lab,
-            gpu: gpu.clone(),
-            scene,
+            gpu,
+            assets,
+            reference_set,
+            good: None,
+            renderers: HashMap::new(),
             files,
             open_file: 0,
-            task: None,
-            student,
-            reference: reference_renderer,
             shown: [None, None],
-            wipe: 0.5,
             difference: Difference::default(),
-            inspector: None,
-            diagnostics: Vec::new(),
+            inspecting: None,
             frame_error: None,
             first_frame: false,
             abandoned: false,
+            skip_compile: false,
             edited_at: None,
             compiles: 0,
             draws: 0,
@@ -436,25 +556,15 @@ impl LabSession {
             on_canvas: Arc::default(),
             unwatched: None,
             draw_ms: 0.0,
-            stale: true,
             scroll_to: None,
             last_tick: Instant::now(),
-            animate: false,
-            time: START_TIME,
-            switches,
-            markdown: Default::default(),
             checker,
-            checking: None,
-            reports: Vec::new(),
-            diagnosing: None,
+            live: None,
+            check: None,
         };
-        if storage::load(storage::DRAWING).is_some_and(|noted| noted == session.files_key()) {
-            session.abandoned = true;
-            session.stale = true;
-        } else {
-            session.compile();
-        }
-        Ok(session)
+        driver.abandoned = storage::load(storage::DRAWING).is_some_and(|noted| noted == driver.files_key());
+        driver.skip_compile = driver.abandoned;
+        Ok(driver)
     }
 
     /// The student's files as a shader set, named as the handout's files are.
@@ -474,158 +584,237 @@ impl LabSession {
         format!("{}:{:016x}", self.lab.name(), h.finish())
     }
 
-    /// Compiles the student's files; on failure the last good shaders keep drawing.
-    fn compile(&mut self) {
-        let result = self.shader_set().and_then(|set| self.student.set_shaders(&set));
-        self.first_frame |= result.is_ok();
-        self.abandoned = false;
-        self.diagnostics = result.err().unwrap_or_default();
-        self.compiles += 1;
-        self.stale = true;
-        // Verdicts of code the student has since changed would mislead: a check under way is
-        // dropped with the last one's verdicts.
-        self.reports.clear();
-        self.checking = None;
-        self.diagnosing = None;
+    /// The student's renderer and the reference's of the scene at `file`, made the first time
+    /// with the reference's code and the student's last good code.
+    fn renderers(&mut self, file: &str, scene: &Scene) -> Result<&mut [Renderer; 2], String> {
+        if !self.renderers.contains_key(file) {
+            let make = || Renderer::new(&self.gpu, scene.clone(), &self.assets).map_err(|e| e.to_string());
+            let (mut student, mut reference) = (make()?, make()?);
+            reference.set_shaders(&self.reference_set).map_err(|d| join(&d))?;
+            if let Some(good) = &self.good {
+                let _ = student.set_shaders(good);
+            }
+            self.renderers.insert(file.to_owned(), [student, reference]);
+        }
+        Ok(self.renderers.get_mut(file).expect("made above"))
     }
 
-    /// Checks the lab's tasks on their public views with the student's files as they are.
-    fn start_check(&mut self) {
-        self.diagnosing = None;
+    /// Compiles the student's files into every scene's renderer, the scene at `file` first
+    /// (made when missing): the result, or `None` when the code kept from a stalled first
+    /// frame is not to be compiled until the student changes it. On failure the last good
+    /// shaders keep drawing.
+    fn compile(&mut self, file: &str, scene: &Scene) -> Option<Result<Duration, Vec<Diagnostic>>> {
+        if std::mem::take(&mut self.skip_compile) {
+            return None;
+        }
+        let started = Instant::now();
+        if let Err(e) = self.renderers(file, scene) {
+            self.frame_error = Some(e);
+        }
+        let result = self.shader_set().and_then(|set| {
+            for [student, _] in self.renderers.values_mut() {
+                student.set_shaders(&set)?;
+            }
+            self.good = Some(set);
+            Ok(())
+        });
+        self.first_frame |= result.is_ok();
+        self.abandoned = false;
+        self.compiles += 1;
+        // Checks of code the student has since changed would mislead.
+        self.live = None;
+        self.check = None;
+        Some(result.map(|()| started.elapsed()))
+    }
+
+    /// Draws both pictures of `frame` where egui samples them. The targets hold display
+    /// values, which is what egui takes a texture's texels to be, so nothing is copied or
+    /// converted; a target made anew (another scene, a new size) is registered anew.
+    fn draw(&mut self, render_state: &egui_wgpu::RenderState, scene: &Scene, frame: &Frame) -> Event {
+        let started = Instant::now();
+        self.frame_error = None;
+        // The first frame of newly compiled code is noted until the GPU has done it (see
+        // `storage::DRAWING`).
+        let watched = std::mem::take(&mut self.first_frame);
+        if watched {
+            storage::save(storage::DRAWING, &self.files_key());
+        }
+        let abandoned = self.abandoned;
+        let mut failure = None;
+        let mut pictures: [Option<wgpu::Texture>; 2] = [None, None];
+        match self.renderers(&frame.scene, scene) {
+            Ok(renderers) => {
+                for (side, renderer) in renderers.iter_mut().enumerate() {
+                    if side == 0 && abandoned {
+                        continue;
+                    }
+                    match renderer.draw(&frame.request) {
+                        Ok(picture) => pictures[side] = Some(picture.clone()),
+                        Err(e) => failure = Some(e.to_string()),
+                    }
+                }
+            }
+            Err(e) => failure = Some(e),
+        }
+        for (side, picture) in pictures.into_iter().enumerate() {
+            let Some(picture) = picture else { continue };
+            if self.shown[side].as_ref().is_some_and(|(shown, _)| *shown == picture) {
+                continue;
+            }
+            let view = picture.create_view(&Default::default());
+            let mut egui_renderer = render_state.renderer.write();
+            let id = match self.shown[side].take() {
+                Some((_, id)) => {
+                    egui_renderer.update_egui_texture_from_wgpu_texture(
+                        &render_state.device,
+                        &view,
+                        wgpu::FilterMode::Linear,
+                        id,
+                    );
+                    id
+                }
+                None => egui_renderer.register_native_texture(&render_state.device, &view, wgpu::FilterMode::Linear),
+            };
+            self.shown[side] = Some((picture, id));
+        }
+        if watched {
+            // A lost device may also answer that its work is done: the note stays then.
+            let gpu = self.gpu.clone();
+            render_state.queue.on_submitted_work_done(move || {
+                if gpu.lost().is_none() {
+                    storage::remove(storage::DRAWING);
+                }
+            });
+        }
+        self.draws += 1;
+        self.drawn_compile = self.compiles;
+        self.draw_ms = started.elapsed().as_secs_f64() * 1e3;
+        self.unwatched = Some(self.draws);
+        match failure {
+            Some(e) => {
+                self.frame_error = Some(e.clone());
+                Event::DrawFailed(e)
+            }
+            None => Event::Drawn { frame: frame.id, student: !abandoned, reference: true, whole: true },
+        }
+    }
+
+    /// Starts reading both sides' values at `pixel` of `frame` (without waiting).
+    fn inspect(&mut self, scene: &Scene, frame: &Frame, pixel: [u32; 2]) -> Result<(), String> {
+        let [student, reference] = self.renderers(&frame.scene, scene)?;
+        let started = student.inspect_later(&frame.request, pixel).and_then(|student| {
+            let reference = reference.inspect_later(&frame.request, pixel)?;
+            Ok([student, reference])
+        });
+        match started {
+            Ok(pending) => {
+                self.inspecting = Some((pending, pixel));
+                Ok(())
+            }
+            Err(RenderError::NoShaders) => Err("your shaders have not compiled yet".to_owned()),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
+    /// Starts Check of `task` with the student's files as they are.
+    fn start_check(&mut self, id: u64, task: &str) -> Result<(), String> {
+        let set = self.shader_set().map_err(|d| format!("your files cannot be read: {}", join(&d)))?;
+        self.check = Some((id, Checking::Judging(self.checker.start(&set, Some(task)))));
+        Ok(())
+    }
+
+    /// Starts the lab's live verdicts with the student's files as they are.
+    fn start_live(&mut self) {
         match self.shader_set() {
-            Ok(set) => self.checking = Some(self.checker.start(&set)),
+            Ok(set) => self.live = Some(self.checker.start(&set, None)),
             Err(d) => self.frame_error = Some(format!("your files cannot be read: {}", join(&d))),
         }
     }
 
-    /// Takes the check's reports once every picture has arrived; until then the page keeps
-    /// drawing frames, so that the browser's callbacks run.
-    fn poll_check(&mut self, ctx: &egui::Context) {
-        if let Some(run) = &mut self.checking {
-            match self.checker.poll(run) {
-                Some(reports) => {
-                    self.reports = reports;
-                    self.checking = None;
-                    self.diagnose_selected();
-                }
-                None => ctx.request_repaint_after(Duration::from_millis(16)),
-            }
-        }
-        if let Some(diagnosing) = &mut self.diagnosing {
-            match self.checker.poll_diagnosis(diagnosing) {
-                Some(diagnosis) => {
-                    let task = diagnosing.task().to_owned();
-                    if let Some(report) = self.reports.iter_mut().find(|r| r.id == task) {
-                        report.diagnosis = diagnosis;
-                    }
-                    self.diagnosing = None;
-                    // The student may have picked another failing task meanwhile.
-                    self.diagnose_selected();
-                }
-                None => ctx.request_repaint_after(Duration::from_millis(16)),
-            }
-        }
-    }
-
-    /// Starts looking for the selected task's hint, when it failed the last check (once per
-    /// check: the checker forgets a task's pictures when it has looked), unless another
-    /// task's is being looked for (then it follows that one).
-    fn diagnose_selected(&mut self) {
-        if self.diagnosing.is_some() {
-            return;
-        }
-        // The reports are dropped with an edit, and with them the hints the last check's
-        // pictures could give: those pictures are of code the student has since changed.
-        let Some(task) = &self.task else { return };
-        if self.reports.iter().any(|r| r.id == *task && !r.passed) {
-            self.diagnosing = self.checker.diagnose(task);
-        }
-    }
-
-    /// Compiles an edit once the text has rested.
-    fn settle(&mut self, ctx: &egui::Context) {
-        if let Some(at) = self.edited_at {
-            let rested = at.elapsed();
-            if rested >= SETTLE {
-                self.edited_at = None;
-                self.compile();
+    /// The news of the work under way: the inspector's readings, the checks' verdicts, and a
+    /// rested edit. Until they arrive the page keeps drawing frames, so that the browser's
+    /// callbacks run.
+    fn poll(&mut self, ctx: &egui::Context, render_state: &egui_wgpu::RenderState) -> Vec<Event> {
+        let mut events = Vec::new();
+        let soon = Duration::from_millis(16);
+        // The last frame's painting was submitted before this frame's UI runs: once the GPU
+        // has done all that was submitted so far, that frame's draw is on the canvas.
+        if let Some(draw) = self.unwatched.take() {
+            let (shown, ctx) = (Arc::clone(&self.on_canvas), ctx.clone());
+            render_state.queue.on_submitted_work_done(move || {
+                shown.fetch_max(draw, Ordering::Relaxed);
                 ctx.request_repaint();
-            } else {
-                ctx.request_repaint_after(SETTLE - rested);
-            }
-        }
-        if self.animate {
-            ctx.request_repaint();
-        }
-    }
-
-    fn tasks_ui(&mut self, ui: &mut egui::Ui, bundle: &Bundle, status: &mut Status) {
-        ui.heading("Tasks");
-        let tasks: Vec<LoadedTask> = self.checker.tasks().to_vec();
-        status.tasks.clear();
-        for task in &tasks {
-            let id = &task.task.id;
-            let open = self.task.as_deref() == Some(id.as_str());
-            ui.horizontal(|ui| {
-                let row = ui.selectable_label(open, format!("{id}  {}", task.task.title));
-                status.tasks.push((id.clone(), status::rect(row.rect)));
-                if row.clicked() {
-                    self.task = Some(id.clone());
-                    self.diagnose_selected();
-                    if let Some(i) = self.files.iter().position(|(name, _)| *name == task.task.file) {
-                        self.open_file = i;
-                    }
-                }
-                if let Some(report) = self.reports.iter().find(|r| r.id == *id) {
-                    verdict_label(ui, report);
-                }
             });
         }
-        ui.separator();
-        let checking = self.checking.as_ref().map(|run| self.checker.progress(run));
-        ui.horizontal(|ui| {
-            // Never disabled: egui's focus stays on a clicked button that is disabled, and the
-            // editor then takes none.
-            let button = ui
-                .button("Check (public views)")
-                .on_hover_text("every task of this lab, judged as the grader judges it on the views you can see");
-            if button.clicked() && checking.is_none() {
-                self.start_check();
-            }
-            status.check_button = Some(status::rect(button.rect));
-            if let Some((arrived, all)) = checking {
-                ui.label(format!("checking: {arrived} of {all} tasks"));
-            }
-        });
-        status.checking = checking.is_some();
-        status.reports = self.reports.iter().map(|r| (r.id.clone(), r.verdict().as_str().to_owned())).collect();
-        status.hints.clear();
-        status.diagnosing = false;
-        let Some(task) = tasks.iter().find(|t| Some(t.task.id.as_str()) == self.task.as_deref()) else { return };
-        if let Some(report) = self.reports.iter().find(|r| r.id == task.task.id) {
-            report_ui(ui, report);
-            status.hints = report.hint_lines();
-        }
-        let diagnosing = self.diagnosing.as_ref().is_some_and(|d| d.task() == task.task.id);
-        if diagnosing {
-            ui.label("looking for a known mistake that gives these pictures…");
-        }
-        status.diagnosing = diagnosing;
-        ui.separator();
-        let text = &self.files[self.open_file].1;
-        for (function, line) in editor::function_lines(text, &task.task.functions) {
-            if ui.link(format!("fn {function}  (line {line})")).clicked() {
-                self.scroll_to = Some(line);
+        if let Some((pending, pixel)) = &self.inspecting {
+            if pending.iter().all(|p| p.is_ready(&self.gpu)) {
+                let pixel = *pixel;
+                let [student, reference] = self.inspecting.take().expect("checked above").0.map(PendingReading::take);
+                let comparison = match (student, reference) {
+                    (Ok(student), Ok(reference)) => Ok(Comparison::new(&student, &reference)),
+                    (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
+                };
+                events.push(Event::Inspected { pixel, comparison });
+            } else {
+                ctx.request_repaint_after(soon);
             }
         }
-        ui.separator();
-        let mut markdown = bundle.text(&format!("tasks/{}", task.task.instructions)).unwrap_or_default();
-        markdown.push_str("\n\n");
-        markdown.push_str(&task.judging());
-        egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &markdown);
+        if let Some(run) = &mut self.live {
+            match self.checker.poll(run) {
+                Some(reports) => {
+                    events.push(Event::LabChecked(reports));
+                    self.live = None;
+                }
+                None => ctx.request_repaint_after(soon),
+            }
+        }
+        if let Some((id, checking)) = &mut self.check {
+            let id = *id;
+            let mut answer = None;
+            match checking {
+                Checking::Judging(run) => {
+                    if let Some(reports) = self.checker.poll(run) {
+                        match reports.into_iter().next() {
+                            None => answer = Some(Err("the task is not one of this lab's".to_owned())),
+                            Some(report) => match self.checker.diagnose(&report.id) {
+                                Some(diagnosing) => *checking = Checking::Diagnosing(Box::new(report), diagnosing),
+                                None => answer = Some(Ok(Box::new(report))),
+                            },
+                        }
+                    }
+                }
+                Checking::Diagnosing(report, diagnosing) => {
+                    if let Some(diagnosis) = self.checker.poll_diagnosis(diagnosing) {
+                        report.diagnosis = diagnosis;
+                        answer = Some(Ok(report.clone()));
+                    }
+                }
+            }
+            match answer {
+                Some(result) => {
+                    events.push(Event::Checked { id, result });
+                    self.check = None;
+                }
+                None => ctx.request_repaint_after(soon),
+            }
+        }
+        if let Some(at) = self.edited_at
+            && at.elapsed() >= SETTLE
+        {
+            self.edited_at = None;
+            events.push(Event::FilesChanged);
+        }
+        events
     }
 
-    fn editor_ui(&mut self, ui: &mut egui::Ui, status: &mut Status) {
+    /// Wakes the page when an edit will have rested.
+    fn settle(&self, ctx: &egui::Context) {
+        if let Some(at) = self.edited_at {
+            ctx.request_repaint_after(SETTLE.saturating_sub(at.elapsed()));
+        }
+    }
+
+    fn editor_ui(&mut self, ui: &mut egui::Ui, session: &Session, status: &mut Status) {
         status.tabs.clear();
         ui.horizontal(|ui| {
             for (i, (name, _)) in self.files.iter().enumerate() {
@@ -637,39 +826,39 @@ impl LabSession {
             }
         });
         let path = Path::new("shaders").join(self.lab.name()).join(&self.files[self.open_file].0);
-        let marks: Vec<Mark> = self
-            .diagnostics
+        let diagnostics = match session.shaders() {
+            ShaderStatus::Broken(diagnostics) => diagnostics.as_slice(),
+            _ => &[],
+        };
+        let marks: Vec<Mark> = diagnostics
             .iter()
             .filter(|d| d.path == path)
             .map(|d| Mark { line: d.line as usize, message: d.message.clone() })
             .collect();
+        let red = egui::Color32::from_rgb(230, 90, 80);
         egui::Panel::bottom("diagnostics").resizable(true).show(ui, |ui| {
             egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
                 // The page's own notice, outside the canvas, offers the reload: a lost device
                 // draws nothing more here.
                 if let Some(why) = self.gpu.lost() {
                     ui.colored_label(
-                        egui::Color32::from_rgb(230, 90, 80),
+                        red,
                         format!("The browser lost the graphics device ({why}). Your files are kept."),
                     );
                 }
                 if self.abandoned {
                     ui.colored_label(
-                        egui::Color32::from_rgb(230, 90, 80),
+                        red,
                         "This code did not finish drawing when the page last ran it (a loop that never ends \
                          stalls the browser's GPU). It is kept here but not drawn: change it to draw it again.",
                     );
-                } else if self.diagnostics.is_empty() && self.frame_error.is_none() {
-                    ui.label("Compiled: no errors.");
+                } else {
+                    widgets::diagnostics(ui, session, |_, _| {});
                 }
-                for d in &self.diagnostics {
-                    ui.colored_label(egui::Color32::from_rgb(230, 90, 80), d.to_string());
-                }
+                // Below the pictures it would make their panel scroll, and its fade cover them.
+                widgets::view_legend(ui, session);
                 if let Some(e) = &self.frame_error {
-                    ui.colored_label(egui::Color32::from_rgb(230, 90, 80), e);
-                }
-                if !self.diagnostics.is_empty() {
-                    ui.label("The pictures show your last version that compiled.");
+                    ui.colored_label(red, e);
                 }
             });
         });
@@ -685,42 +874,10 @@ impl LabSession {
         }
     }
 
-    fn pictures_ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        render_state: &egui_wgpu::RenderState,
-        compare: CompareMode,
-        status: &mut Status,
-    ) {
-        if self.animate {
-            self.time = (self.time + self.last_tick.elapsed().as_secs_f64().min(0.1)) % TIME_RANGE;
-            self.stale = true;
-        }
-        self.last_tick = Instant::now();
-        // The last frame's painting was submitted before this frame's UI runs: once the GPU
-        // has done all that was submitted so far, that frame's draw is on the canvas.
-        if let Some(draw) = self.unwatched.take() {
-            let (shown, ctx) = (Arc::clone(&self.on_canvas), ui.ctx().clone());
-            render_state.queue.on_submitted_work_done(move || {
-                shown.fetch_max(draw, Ordering::Relaxed);
-                ctx.request_repaint();
-            });
-        }
-        if self.stale {
-            self.stale = false;
-            let started = Instant::now();
-            self.draw(render_state);
-            self.draws += 1;
-            self.drawn_compile = self.compiles;
-            self.draw_ms = started.elapsed().as_secs_f64() * 1e3;
-            self.unwatched = Some(self.draws);
-            ui.ctx().request_repaint();
-        }
-        status.draws = self.draws;
-        status.drawn_compile = self.drawn_compile;
-        status.shown = self.on_canvas.load(Ordering::Relaxed);
-        status.draw_ms = self.draw_ms;
-        let size = egui::vec2(PICTURE[0] as f32, PICTURE[1] as f32);
+    /// The inspector above the pictures, and the pictures in the session's compare mode.
+    fn pictures_ui(&mut self, ui: &mut egui::Ui, session: &Session, status: &mut Status, events: &mut Vec<Event>) {
+        let picture = session.size();
+        let size = egui::vec2(picture[0] as f32, picture[1] as f32);
         let [student, reference] = [0, 1].map(|side| self.shown[side].as_ref().map(|(_, id)| *id));
         // Each area shows a whole picture: where a click maps to a pixel.
         let mut areas: Vec<egui::Rect> = Vec::new();
@@ -728,14 +885,14 @@ impl LabSession {
         egui::ScrollArea::vertical().show(ui, |ui| {
             // The inspector above the pictures, in a band of its own, so that its close button
             // stays in sight.
-            if let Some(inspector) = &self.inspector {
+            if let Some(inspector) = session.inspector() {
                 let band = egui::vec2(ui.available_width(), 260.0);
                 let close = ui
                     .allocate_ui(band, |ui| widgets::inspection(ui, inspector.pixel, inspector.comparison.as_ref()))
                     .inner;
                 status.inspector_close = Some(status::rect(close.rect));
                 if close.clicked() {
-                    self.inspector = None;
+                    events.push(Event::CloseInspector);
                 }
                 ui.separator();
             }
@@ -762,7 +919,7 @@ impl LabSession {
                     ui.label(format!("{label}: nothing drawn yet"));
                 }
             };
-            match (compare, student, reference) {
+            match (session.compare(), student, reference) {
                 (CompareMode::Student, ..) => labelled(ui, student, "yours"),
                 (CompareMode::Reference, ..) => labelled(ui, reference, "reference"),
                 // The panel is narrow: one picture above the other.
@@ -775,15 +932,17 @@ impl LabSession {
                 }
                 (CompareMode::Wipe, Some(student), Some(reference)) => {
                     let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-                    widgets::wipe(ui, rect, student, reference, self.wipe);
+                    let mut split = session.wipe();
                     if response.dragged()
-                        && let Some(split) =
-                            response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, self.wipe, p))
+                        && let Some(to) =
+                            response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, split, p))
                     {
-                        self.wipe = split;
+                        split = to;
+                        events.push(Event::Wipe(to));
                     }
+                    widgets::wipe(ui, rect, student, reference, split);
                     take(None, &response);
-                    status.wipe = Some((status::rect(rect), self.wipe));
+                    status.wipe = Some((status::rect(rect), split));
                     response.on_hover_text("drag the line; click to inspect a pixel");
                 }
                 (CompareMode::Difference, Some(_), Some(_)) => {
@@ -799,9 +958,9 @@ impl LabSession {
                     }
                 }
             }
-            if let Some(inspector) = &self.inspector {
+            if let Some(inspector) = session.inspector() {
                 for area in &areas {
-                    widgets::pixel_marker(ui, *area, inspector.pixel, PICTURE);
+                    widgets::pixel_marker(ui, *area, inspector.pixel, picture);
                 }
             }
         });
@@ -809,64 +968,7 @@ impl LabSession {
             && let Some(area) = areas.iter().find(|a| a.contains(pos))
         {
             let at = (pos - area.min) / area.size();
-            let pixel = [0, 1].map(|i| ((at[i] * PICTURE[i] as f32) as u32).min(PICTURE[i] - 1));
-            self.inspector = Some(Inspection { pixel, pending: None, comparison: None, of_draw: None });
-        }
-        self.update_inspection(ui.ctx());
-        status.inspection = self.inspector.as_ref().map(|i| match &i.comparison {
-            Some(Ok(comparison)) => comparison.summary(),
-            Some(Err(e)) => e.clone(),
-            None => String::new(),
-        });
-        if compare == CompareMode::Difference {
-            self.update_difference(ui.ctx());
-        }
-        status.difference = self.difference.shown.as_ref().map(|(_, mean, draw)| (*mean, *draw));
-    }
-
-    /// Keeps the inspector's values those of the pictures shown: read again (without waiting)
-    /// once the pictures were drawn anew, one reading under way at a time.
-    fn update_inspection(&mut self, ctx: &egui::Context) {
-        let request = self.request();
-        let draws = self.draws;
-        let Some(inspector) = &mut self.inspector else { return };
-        if self.switches.view == View::DepthMap {
-            inspector.comparison = Some(Err("the depth map is the light's picture, not a fragment of the scene: \
-                                             inspect the final image or the shadow term"
-                .into()));
-            return;
-        }
-        if let Some((pending, draw)) = &inspector.pending {
-            if !pending.iter().all(|p| p.is_ready(&self.gpu)) {
-                ctx.request_repaint_after(Duration::from_millis(16));
-                return;
-            }
-            let draw = *draw;
-            let [student, reference] = inspector.pending.take().expect("checked above").0.map(PendingReading::take);
-            inspector.comparison = Some(match (student, reference) {
-                (Ok(student), Ok(reference)) => Ok(Comparison::new(&student, &reference)),
-                (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
-            });
-            inspector.of_draw = Some(draw);
-        }
-        if inspector.of_draw != Some(draws) {
-            let pixel = inspector.pixel;
-            let started = self.student.inspect_later(&request, pixel).and_then(|student| {
-                let reference = self.reference.inspect_later(&request, pixel)?;
-                Ok([student, reference])
-            });
-            match started {
-                Ok(pending) => inspector.pending = Some((pending, draws)),
-                Err(e) => {
-                    let why = match e {
-                        shadelab_render::RenderError::NoShaders => "your shaders have not compiled yet".to_owned(),
-                        e => e.to_string(),
-                    };
-                    inspector.comparison = Some(Err(why));
-                    inspector.of_draw = Some(draws);
-                }
-            }
-            ctx.request_repaint_after(Duration::from_millis(16));
+            events.push(Event::Inspect([0, 1].map(|i| ((at[i] * picture[i] as f32) as u32).min(picture[i] - 1))));
         }
     }
 
@@ -901,66 +1003,6 @@ impl LabSession {
             ctx.request_repaint_after(Duration::from_millis(16));
         }
     }
-
-    /// Draws both pictures where egui samples them. The targets hold display values, which is
-    /// what egui takes a texture's texels to be, so nothing is copied or converted; a target
-    /// made anew (a new size) is registered anew.
-    /// What the pictures show now.
-    fn request(&self) -> RenderRequest {
-        let mut request = RenderRequest::new(&self.scene, PICTURE[0], PICTURE[1], self.time);
-        self.switches.apply(self.lab, &mut request);
-        request
-    }
-
-    fn draw(&mut self, render_state: &egui_wgpu::RenderState) {
-        let request = self.request();
-        self.frame_error = None;
-        // The first frame of newly compiled code is noted until the GPU has done it (see
-        // `storage::DRAWING`).
-        let watched = std::mem::take(&mut self.first_frame);
-        if watched {
-            storage::save(storage::DRAWING, &self.files_key());
-        }
-        for (side, renderer) in [&mut self.student, &mut self.reference].into_iter().enumerate() {
-            if side == 0 && self.abandoned {
-                continue;
-            }
-            let picture = match renderer.draw(&request) {
-                Ok(picture) => picture,
-                Err(e) => {
-                    self.frame_error = Some(e.to_string());
-                    continue;
-                }
-            };
-            if self.shown[side].as_ref().is_some_and(|(shown, _)| shown == picture) {
-                continue;
-            }
-            let view = picture.create_view(&Default::default());
-            let mut egui_renderer = render_state.renderer.write();
-            let id = match self.shown[side].take() {
-                Some((_, id)) => {
-                    egui_renderer.update_egui_texture_from_wgpu_texture(
-                        &render_state.device,
-                        &view,
-                        wgpu::FilterMode::Linear,
-                        id,
-                    );
-                    id
-                }
-                None => egui_renderer.register_native_texture(&render_state.device, &view, wgpu::FilterMode::Linear),
-            };
-            self.shown[side] = Some((picture.clone(), id));
-        }
-        if watched {
-            // A lost device may also answer that its work is done: the note stays then.
-            let gpu = self.gpu.clone();
-            render_state.queue.on_submitted_work_done(move || {
-                if gpu.lost().is_none() {
-                    storage::remove(storage::DRAWING);
-                }
-            });
-        }
-    }
 }
 
 /// The page around the canvas.
@@ -986,48 +1028,10 @@ mod page {
     }
 }
 
-/// A task's verdict as a coloured word.
-fn verdict_label(ui: &mut egui::Ui, report: &TaskReport) {
-    let verdict = report.verdict();
-    let colour = match verdict {
-        shadelab_grade::report::Verdict::Pass => egui::Color32::from_rgb(40, 160, 60),
-        _ => egui::Color32::from_rgb(220, 70, 60),
-    };
-    ui.label(egui::RichText::new(verdict.as_str().to_uppercase()).color(colour).strong());
-}
-
-/// A checked task: its verdict and score, why it could not be judged, and each failing view
-/// with where it differs.
-fn report_ui(ui: &mut egui::Ui, report: &TaskReport) {
-    ui.horizontal(|ui| {
-        verdict_label(ui, report);
-        let (passed, views) = report.views_passing(None);
-        ui.label(format!("{passed} of {views} views pass"));
-    });
-    for e in report.error.iter().chain(&report.diagnostics) {
-        ui.label(egui::RichText::new(e).monospace());
-    }
-    for v in report.views.iter().filter(|v| !v.isolated.passed) {
-        ui.label(format!("{} ({}): {}", v.view, v.output, v.feedback.as_deref().unwrap_or("differs")));
-    }
-    for line in report.hint_lines() {
-        ui.label(egui::RichText::new(line).strong());
-    }
-}
-
-/// The pixel inspector: the pinned pixel, both sides' readings on their way (and the draw they
-/// are of), and the last comparison (and its draw).
-struct Inspection {
-    pixel: [u32; 2],
-    pending: Option<([PendingReading; 2], u64)>,
-    comparison: Option<Result<Comparison, String>>,
-    of_draw: Option<u64>,
-}
-
 /// The FLIP difference of the two pictures, which needs them back on the CPU.
 #[derive(Default)]
 struct Difference {
-    /// Both pictures on their way back, and the draw they are of (`LabSession::draws`).
+    /// Both pictures on their way back, and the draw they are of (`LabDriver::draws`).
     pending: Option<([PendingImage; 2], u64)>,
     /// The heat map, its mean FLIP error and the draw it is of.
     shown: Option<(egui::TextureHandle, f32, u64)>,

@@ -1,5 +1,5 @@
-//! The page's Check: the open lab's tasks judged on their public views by the grader's own
-//! rules ([`shadelab_grade::check`]): each task's functions put into the reference, rendered
+//! The page's checks: the open lab's tasks (the live verdicts after each compile) or the open
+//! task (Check) judged on their public views by the grader's own rules ([`shadelab_grade::check`]): each task's functions put into the reference, rendered
 //! from each view, and compared with the reference's renders in the task's unit and tolerance.
 //!
 //! A browser cannot wait for the GPU, so a check is queued whole (every picture drawn and its
@@ -87,6 +87,8 @@ struct TaskRun {
 /// A check under way: the tasks started, and the student's files for those still to start.
 pub struct Run {
     student: ShaderSet,
+    /// The task checked, or every task of the lab.
+    only: Option<String>,
     tasks: Vec<TaskRun>,
 }
 
@@ -123,16 +125,11 @@ impl Checker {
         }
     }
 
-    /// The lab's tasks, in id order.
-    pub fn tasks(&self) -> &[LoadedTask] {
-        &self.tasks
-    }
-
-    /// A check of `student` (the lab's files as the student has them): [`Checker::poll`]
-    /// queues its pictures a few tasks a frame, then judges them once they have arrived.
-    pub fn start(&mut self, student: &ShaderSet) -> Run {
-        self.failed.clear();
-        Run { student: student.clone(), tasks: Vec::new() }
+    /// A check of `student` (the lab's files as the student has them), of task `only` or of
+    /// every task: [`Checker::poll`] queues its pictures a few tasks a frame, then judges them
+    /// once they have arrived.
+    pub fn start(&mut self, student: &ShaderSet, only: Option<&str>) -> Run {
+        Run { student: student.clone(), only: only.map(str::to_owned), tasks: Vec::new() }
     }
 
     /// Starts the run's next tasks, for up to [`FRAME_BUDGET`] (one task at least); whether
@@ -140,14 +137,15 @@ impl Checker {
     fn start_tasks(&mut self, run: &mut Run) -> bool {
         let started = web_time::Instant::now();
         let tasks = std::mem::take(&mut self.tasks);
-        while let Some(task) = tasks.get(run.tasks.len()) {
+        let chosen: Vec<&LoadedTask> = tasks.iter().filter(|t| run.checks(t)).collect();
+        while let Some(task) = chosen.get(run.tasks.len()) {
             let next = self.start_task(task, &run.student);
             run.tasks.push(next);
             if started.elapsed() >= FRAME_BUDGET {
                 break;
             }
         }
-        let all = run.tasks.len() == tasks.len();
+        let all = run.tasks.len() == chosen.len();
         self.tasks = tasks;
         all
     }
@@ -218,7 +216,8 @@ impl Checker {
         }
         let runs = std::mem::take(&mut run.tasks);
         let tasks = std::mem::take(&mut self.tasks);
-        let reports = runs.into_iter().zip(&tasks).map(|(run, task)| self.judge(task, run)).collect();
+        let chosen = tasks.iter().filter(|t| run.checks(t));
+        let reports = runs.into_iter().zip(chosen).map(|(started, task)| self.judge(task, started)).collect();
         self.tasks = tasks;
         Some(reports)
     }
@@ -258,6 +257,7 @@ impl Checker {
             });
             pictures.push((i, student));
         }
+        self.failed.remove(&task.task.id);
         if report.error.is_none() {
             report.tally();
             if !report.passed {
@@ -269,7 +269,7 @@ impl Checker {
 
     /// Tasks whose pictures have all arrived, and tasks.
     pub fn progress(&self, run: &Run) -> (usize, usize) {
-        (run.tasks.iter().filter(|t| t.arrived(&self.gpu)).count(), self.tasks.len())
+        (run.tasks.iter().filter(|t| t.arrived(&self.gpu)).count(), self.tasks.iter().filter(|t| run.checks(t)).count())
     }
 }
 
@@ -278,13 +278,6 @@ impl Checker {
 pub struct Diagnosing {
     task: String,
     mistakes: Vec<Option<Vec<(usize, Picture)>>>,
-}
-
-impl Diagnosing {
-    /// The task whose hint this is.
-    pub fn task(&self) -> &str {
-        &self.task
-    }
 }
 
 impl Checker {
@@ -369,6 +362,13 @@ impl Checker {
             pictures.push((i, picture));
         }
         Some(pictures)
+    }
+}
+
+impl Run {
+    /// Whether the run checks `task`.
+    fn checks(&self, task: &LoadedTask) -> bool {
+        self.only.as_ref().is_none_or(|id| task.task.id == *id)
     }
 }
 

@@ -3,8 +3,10 @@
 //! the native workbench and the grader use; the reference comes from the student bundle's
 //! scrambled pack; the student's files are edited in the page and kept in the browser.
 //!
-//! [`bundle`] (the files, fetched) → [`WebWorkbench`] (the app: tasks, the editor, and the
-//! pictures, shown from the renderer's own targets with no readback).
+//! The workbench's state and UI are the native app's (`shadelab-workbench`,
+//! `shadelab-widgets`); this crate is their driver in the page: [`bundle`] (the files,
+//! fetched) → [`WebWorkbench`] (the session's effects carried out in the event loop, the
+//! editor, the pictures shown from the renderer's own targets with no readback).
 
 mod app;
 mod bench;

@@ -1,6 +1,7 @@
 //! What the page shows, published as JSON in `window.shadelabStatus` after every frame: for
-//! scripts that drive the page (the browser test), which cannot see inside the canvas. It
-//! names where each picture and the editor are, in CSS pixels, and what the last compile said.
+//! scripts that drive the page (the browser test), which cannot see inside the canvas. Its
+//! state is the session's (`shadelab-workbench`) and the page driver's counters; it names
+//! where each picture, control and the editor are, in CSS pixels, as the UI laid them out.
 
 use serde::Serialize;
 
@@ -66,13 +67,14 @@ pub struct Status {
     pub tasks: Vec<(String, [f32; 4])>,
     /// The Check button.
     pub check_button: Option<[f32; 4]>,
-    /// A check is under way.
+    /// The live verdicts are being graded, or Check is under way.
     pub checking: bool,
-    /// The last check's verdict per task ("pass", "fail", "error"), by task id.
+    /// The open lab's live verdicts ("pass", "fail", "error"), by task id, in the lab's order:
+    /// each task on its public views, graded after every compile (the session's).
     pub reports: Vec<(String, String)>,
-    /// The selected task's hint lines, once looked for.
+    /// The hint lines of Check's report of the open task, once it has come.
     pub hints: Vec<String>,
-    /// Whether the selected task's hint is being looked for.
+    /// Check of the open task (its verdict, then its hint) is under way.
     pub diagnosing: bool,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,

@@ -9,7 +9,7 @@ mod panels;
 mod pictures;
 
 pub use keys::lab_keys;
-pub use panels::{check_section, diagnostics, shader_status_line, task_list, toolbar};
+pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_list, toolbar, view_legend};
 pub use pictures::{
     colour_difference_legend, corner_label, flip_legend, inspection, picture, pixel_marker, side_by_side, wipe,
     wipe_drag,

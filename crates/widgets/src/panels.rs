@@ -21,10 +21,19 @@ fn badge(status: TaskStatus) -> (&'static str, Color32) {
     }
 }
 
+/// Where the toolbar's buttons are, by label: for scripts that drive the page, which cannot
+/// see into the canvas.
+#[derive(Default)]
+pub struct Toolbar {
+    pub compare: Vec<(String, egui::Rect)>,
+    pub views: Vec<(String, egui::Rect)>,
+}
+
 /// Every task, its live verdict (graded on its public views after each compile) before it;
-/// a click opens it.
-pub fn task_list(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
+/// a click opens it. Returns each task's row, by task id.
+pub fn task_list(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> Vec<(String, egui::Rect)> {
     ui.heading("Tasks");
+    let mut rows = Vec::new();
     for t in session.tasks() {
         let id = &t.task.id;
         ui.horizontal(|ui| {
@@ -32,18 +41,22 @@ pub fn task_list(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) 
             ui.label(RichText::new(format!("{text:>5}")).monospace().color(colour))
                 .on_hover_text("this task on its public views, after your last compile");
             let open = *id == session.task().task.id;
-            if ui.selectable_label(open, format!("{id} {}", t.task.title)).clicked() && !open {
+            let row = ui.selectable_label(open, format!("{id} {}", t.task.title));
+            if row.clicked() && !open {
                 events.push(Event::Select(id.clone()));
             }
+            rows.push((id.clone(), row.rect));
         });
     }
+    rows
 }
 
 /// Check: the open task on its public views, with the hint the pictures give; its report
-/// lists each failing view as a link that shows that view beside the reference's.
-pub fn check_section(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
+/// lists each failing view as a link that shows that view beside the reference's. Returns
+/// the button's place.
+pub fn check_section(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> egui::Rect {
     let running = matches!(session.check(), Check::Running { .. });
-    ui.horizontal(|ui| {
+    let button = ui.horizontal(|ui| {
         // Never disabled: egui's focus stays on a clicked button that is disabled, and a text
         // field then takes no keys.
         let button = ui
@@ -55,6 +68,7 @@ pub fn check_section(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Even
         if running {
             ui.label("checking…");
         }
+        button.rect
     });
     match session.report() {
         Some(Ok(report)) => {
@@ -83,16 +97,27 @@ pub fn check_section(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Even
         }
         None => {}
     }
+    button.inner
 }
 
-/// The compare modes, the animation, the lab's views, MSAA and the lab's switches; under
-/// them what the shadow term's colours mean, and the session's notice.
-pub fn toolbar(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
+/// The compare modes, the animation, the lab's views, MSAA and the lab's switches, after what
+/// the app puts first in the row (`leading`: the page's labs, Download and Upload); under
+/// them the session's notice.
+pub fn toolbar(
+    ui: &mut egui::Ui,
+    session: &Session,
+    events: &mut Vec<Event>,
+    leading: impl FnOnce(&mut egui::Ui, &mut Vec<Event>),
+) -> Toolbar {
+    let mut places = Toolbar::default();
     ui.horizontal_wrapped(|ui| {
+        leading(ui, events);
         for mode in CompareMode::ALL {
-            if ui.selectable_label(session.compare() == mode, mode.label()).clicked() {
+            let button = ui.selectable_label(session.compare() == mode, mode.label());
+            if button.clicked() {
                 events.push(Event::Compare(mode));
             }
+            places.compare.push((mode.label().to_owned(), button.rect));
         }
         ui.separator();
         if ui.button(if session.playing() { "Pause" } else { "Play" }).clicked() {
@@ -109,9 +134,11 @@ pub fn toolbar(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
             for view in views {
                 let shows = session.lab().shows(view).unwrap_or("the lab's picture");
                 let shown = session.switches().view == view;
-                if ui.selectable_label(shown, view.label()).on_hover_text(shows).clicked() && !shown {
+                let button = ui.selectable_label(shown, view.label()).on_hover_text(shows);
+                if button.clicked() && !shown {
                     events.push(Event::ShowView(view));
                 }
+                places.views.push((view.label().to_owned(), button.rect));
             }
             ui.separator();
         }
@@ -127,6 +154,14 @@ pub fn toolbar(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
             }
         }
     });
+    if let Some(notice) = session.notice() {
+        ui.colored_label(Color32::from_rgb(200, 120, 0), notice);
+    }
+    places
+}
+
+/// What the colours of the view shown mean, where that needs saying (the shadow term's).
+pub fn view_legend(ui: &mut egui::Ui, session: &Session) {
     if session.switches().view == View::ShadowTerm {
         let [r, g, b] = SHADOW_TERM_DONT_CARE.map(|c| (c * 255.0) as u8);
         ui.horizontal_wrapped(|ui| {
@@ -134,9 +169,6 @@ pub fn toolbar(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
             ui.colored_label(Color32::from_rgb(r, g, b), "blue");
             ui.label("where the surface faces away from the light: not judged, since the coefficient cannot change the picture there (nor is the background)");
         });
-    }
-    if let Some(notice) = session.notice() {
-        ui.colored_label(Color32::from_rgb(200, 120, 0), notice);
     }
 }
 

@@ -13,7 +13,7 @@ const WHOLE: egui::Rect = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::p
 pub fn corner_label(ui: &mut egui::Ui, rect: egui::Rect, text: &str) {
     let caption = RichText::new(text).color(Color32::WHITE).background_color(Color32::from_black_alpha(170));
     let at = egui::Rect::from_min_size(rect.left_top() + egui::vec2(6.0, 4.0), egui::vec2(rect.width() - 12.0, 18.0));
-    ui.put(at, egui::Label::new(caption).selectable(false));
+    ui.place(at, egui::Label::new(caption).selectable(false));
 }
 
 /// Two pictures side by side in `rect` (twice a picture's width), yours on the left, with a

@@ -289,6 +289,10 @@ impl Session {
             }
             Event::Compiled(Err(diagnostics)) => {
                 self.shaders = ShaderStatus::Broken(diagnostics);
+                // Drawn anew with the last good shaders: the pictures on screen are then those
+                // of the latest compile's outcome, which is what a script waiting on the page
+                // reads (its draw after the compile).
+                self.dirty = true;
                 let lab = self.lab();
                 for t in self.tasks.iter().filter(|t| t.lab() == lab) {
                     self.live.insert(t.task.id.clone(), TaskStatus::CompileError);
@@ -458,7 +462,10 @@ impl Session {
         let scene = self.scene();
         let mut request = RenderRequest::new(scene, self.size[0], self.size[1], self.time);
         request.msaa = if self.msaa { Msaa::X4 } else { Msaa::Off };
-        request.camera = Some(self.camera.to_camera(&scene.camera));
+        // The scene's own camera where the fly camera stands where it does: a picture of the
+        // scene as its file says, the grader's and the reference's.
+        request.camera =
+            (self.camera != FlyCamera::from_scene(&scene.camera)).then(|| self.camera.to_camera(&scene.camera));
         self.switches.apply(self.lab(), &mut request);
         let scene_file = self.view_scene.clone().unwrap_or_else(|| self.task().task.scene.clone());
         Frame { id: self.frame, scene: scene_file, request, shown: self.compare.shown(self.wipe, self.size[0]) }

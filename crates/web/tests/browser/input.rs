@@ -78,6 +78,17 @@ pub fn press(browser: &mut Browser, key: &str, code: &str, key_code: u32, modifi
     }
 }
 
+/// Holds a key down for `frames` of the page's frames, then lets it go: egui reads a held key
+/// in each frame between the two.
+pub fn hold(browser: &mut Browser, key: &str, code: &str, key_code: u32, frames: usize) {
+    let event = |kind: &str| json!({ "type": kind, "key": key, "code": code, "windowsVirtualKeyCode": key_code });
+    browser.call("Input.dispatchKeyEvent", event("rawKeyDown"));
+    for _ in 0..frames {
+        next_frame(browser);
+    }
+    browser.call("Input.dispatchKeyEvent", event("keyUp"));
+}
+
 /// Pastes `text` where the page's focus is, as the browser delivers a paste (a typed text goes
 /// through egui's one-line text agent, which drops line breaks).
 pub fn paste(browser: &mut Browser, text: &str) {

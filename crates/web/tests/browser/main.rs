@@ -468,6 +468,27 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     assert!(handout_difference > 0.01, "the difference view shows no difference: mean FLIP {handout_difference}");
     phase("compare views");
 
+    // The lab's keys outside the editor: W held for a few frames flies the camera forward (the
+    // picture changes), R puts it back where the scene's camera stands.
+    let status = wait_for(&mut browser, "side by side", on_screen);
+    input::press(&mut browser, "Escape", "Escape", 27, 0);
+    next_frame(&mut browser);
+    let draws = number(&status, "draws");
+    input::hold(&mut browser, "w", "KeyW", 87, 3);
+    let flown = wait_for(&mut browser, "the camera flown", |s| number(s, "draws") > draws && on_screen(s));
+    next_frame(&mut browser);
+    let moved = crop(&browser.screenshot(), rect(&flown, "pictures", "reference"), offset);
+    let (same, measured) = same_picture(&reference, &moved);
+    assert!(!same, "W did not move the camera: {measured}");
+    let draws = number(&flown, "draws");
+    input::press(&mut browser, "r", "KeyR", 82, 0);
+    let back = wait_for(&mut browser, "the camera back", |s| number(s, "draws") > draws && on_screen(s));
+    next_frame(&mut browser);
+    let again = crop(&browser.screenshot(), rect(&back, "pictures", "reference"), offset);
+    let (same, measured) = same_picture(&reference, &again);
+    assert!(same, "R did not put the camera back: {measured}");
+    phase("the fly camera");
+
     // A broken edit is marked at its line, and the last good shader keeps drawing.
     let light = handout("shadow", "light.wgsl");
     let broken = format!("{light}\nfn broken() -> f32 {{ return undefined_name; }}\n");
@@ -482,6 +503,12 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     assert!(diagnostics[0]["path"].as_str().unwrap().ends_with("light.wgsl"), "{status}");
     assert_eq!(diagnostics[0]["line"].as_u64(), Some(broken_line), "{status}");
     assert!(diagnostics[0]["message"].as_str().unwrap().contains("undefined_name"), "{status}");
+    // The live verdicts, without a Check: every task of the lab, now that its files do not
+    // compile.
+    let live: Vec<(String, String)> = serde_json::from_value(status["reports"].clone()).expect("verdicts");
+    let shadow_tasks: Vec<&LoadedTask> = tasks.iter().filter(|t| t.lab().name() == "shadow").collect();
+    assert_eq!(live.len(), shadow_tasks.len(), "a live verdict for every task of the lab: {live:?}");
+    assert!(live.iter().all(|(_, v)| v == "error"), "the live verdicts of a file that does not compile: {live:?}");
     let shot = browser.screenshot();
     save_screenshot(&shot, "web-error.png");
     let still = crop(&shot, rect(&status, "pictures", "yours"), offset);
@@ -492,6 +519,17 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let compiles = number(&status, "compiles");
     replace_text(&mut browser, &status, &solution("light.wgsl"));
     let status = wait_drawn(&mut browser, "the fix of light.wgsl compiled", compiles);
+    // The live verdicts of the fix, graded after its picture: the tasks of light.wgsl (the
+    // reference's code now) pass, those of the handout's shadow.wgsl fail.
+    let live = wait_for(&mut browser, "the live verdicts", |s| {
+        s["checking"] == false && s["reports"].as_array().is_some_and(|r| r.len() == shadow_tasks.len())
+    });
+    let live: Vec<(String, String)> = serde_json::from_value(live["reports"].clone()).expect("verdicts");
+    let wanted: Vec<(String, String)> = shadow_tasks
+        .iter()
+        .map(|t| (t.task.id.clone(), if t.task.file == "light.wgsl" { "pass" } else { "fail" }.to_owned()))
+        .collect();
+    assert_eq!(live, wanted, "the live verdicts (left) after the fix of light.wgsl");
     phase("edits");
 
     // Check judges the lab's tasks as the native grader does on their public views: here with
@@ -500,6 +538,8 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let compiles = number(&status, "compiles");
     click_centre(&mut browser, rect(&status, "tasks", "shadow-2.3"));
     let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
+    // Opening the task shows its output, the final image: back to the shadow term.
+    let status = shadow_term(&mut browser, &status);
     replace_text(&mut browser, &status, &mistaken[1].1);
     let status = wait_drawn(&mut browser, "the mistake compiled", compiles);
     let checking = Instant::now();

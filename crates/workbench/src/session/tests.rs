@@ -56,7 +56,12 @@ fn it_opens_the_first_shadow_task_compiles_its_lab_and_draws() {
     assert_eq!(frame.request.msaa, Msaa::X4);
     assert_eq!(frame.shown, Shown::Both);
     assert_eq!(frame.scene, s.task().task.scene);
+    assert_eq!(frame.request.camera, None, "the scene's own camera, as the grader draws it");
     assert!(s.effects().is_empty(), "nothing more until something changes");
+    s.handle(Event::Turn { dx: 10.0, dy: 0.0 });
+    let effects = drawn(&mut s);
+    let turned = renders(&effects)[0].request.camera.as_ref().expect("the fly camera once it moved");
+    assert_ne!(turned.target, s.scene().camera.target);
 }
 
 #[test]
