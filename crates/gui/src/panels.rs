@@ -3,7 +3,6 @@
 
 use crate::workbench::{MAX_RENDER_SIZE, Workbench};
 use crate::worker::Measure;
-use shadelab_render::CompareMode;
 use shadelab_render::shader::Diagnostic;
 use shadelab_widgets as widgets;
 use shadelab_workbench::{Event, ShaderStatus};
@@ -83,89 +82,33 @@ impl Workbench {
         });
     }
 
+    /// The pictures at the viewport's size (each half of it side by side), capped for a CPU
+    /// renderer.
     fn viewport(&mut self, ui: &mut egui::Ui, events: &mut Vec<Event>) {
-        let session = &self.session;
         let available = ui.available_size();
         let ppp = ui.ctx().pixels_per_point();
-        let compare = session.compare();
-        let halves = compare.pictures_across() as f32;
+        let halves = self.session.compare().pictures_across() as f32;
         let wanted = [
             ((available.x / halves * ppp) as u32).clamp(16, MAX_RENDER_SIZE[0]),
             ((available.y * ppp) as u32).clamp(16, MAX_RENDER_SIZE[1]),
         ];
-        if session.size() != wanted {
+        if self.session.size() != wanted {
             events.push(Event::Resize(wanted));
         }
-        let Some(textures) = &self.textures else {
+        let Some([student, reference, diff]) = &self.textures else {
             ui.centered_and_justified(|ui| ui.label("rendering…"));
             return;
         };
-        let [student, reference, diff] = textures.clone();
-        let size = egui::vec2(wanted[0] as f32, wanted[1] as f32) / ppp;
-        let sense = egui::Sense::click_and_drag();
-        // Each area shows a whole picture of the render's size: where a click maps to a pixel.
-        let mut areas: Vec<egui::Rect> = Vec::new();
-        let response = match compare {
-            CompareMode::Student | CompareMode::Reference | CompareMode::Difference => {
-                let (rect, response) = ui.allocate_exact_size(size, sense);
-                let texture = match compare {
-                    CompareMode::Student => &student,
-                    CompareMode::Reference => &reference,
-                    _ => &diff,
-                };
-                widgets::picture(ui, rect, texture.id());
-                areas.push(rect);
-                if compare == CompareMode::Difference {
-                    match self.heat_map {
-                        Some(Measure::Colour) => widgets::colour_difference_legend(ui, rect),
-                        _ => widgets::flip_legend(ui, rect),
-                    }
-                }
-                response
-            }
-            CompareMode::SideBySide => {
-                let (rect, response) = ui.allocate_exact_size(egui::vec2(size.x * 2.0, size.y), sense);
-                areas.extend(widgets::side_by_side(ui, rect, student.id(), reference.id()));
-                response
-            }
-            CompareMode::Wipe => {
-                let (rect, response) = ui.allocate_exact_size(size, sense);
-                widgets::wipe(ui, rect, student.id(), reference.id(), session.wipe());
-                areas.push(rect);
-                // Dragging near the line moves it; elsewhere it turns the camera.
-                if response.dragged()
-                    && let Some(split) =
-                        response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, session.wipe(), p))
-                {
-                    events.push(Event::Wipe(split));
-                    return;
-                }
-                response
-            }
+        let heat = self.heat_map.map(|measure| match measure {
+            Measure::Flip { mean } => widgets::Heat::Flip(mean),
+            Measure::Colour => widgets::Heat::Colour,
+        });
+        let textures = widgets::Textures {
+            student: Some(student.id()),
+            reference: Some(reference.id()),
+            difference: heat.map(|heat| (diff.id(), heat)),
         };
-        let response = response.on_hover_text("drag to turn the camera; click to inspect a pixel");
-        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "the picture"));
-        if response.dragged() {
-            let d = response.drag_delta() * ppp;
-            events.push(Event::Turn { dx: f64::from(d.x), dy: f64::from(d.y) });
-        }
-        // A click (no drag) inspects the pixel under the pointer.
-        if response.clicked()
-            && let Some(pos) = response.interact_pointer_pos()
-            && let Some(area) = areas.iter().find(|a| a.contains(pos))
-        {
-            let at = (pos - area.min) / area.size();
-            let pixel = [
-                ((at.x * wanted[0] as f32) as u32).min(wanted[0] - 1),
-                ((at.y * wanted[1] as f32) as u32).min(wanted[1] - 1),
-            ];
-            events.push(Event::Inspect(pixel));
-        }
-        if let Some(inspector) = session.inspector() {
-            for area in &areas {
-                widgets::pixel_marker(ui, *area, inspector.pixel, wanted);
-            }
-        }
+        widgets::pictures(ui, &self.session, &textures, widgets::Arrangement::Across, events);
     }
 }
 

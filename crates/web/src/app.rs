@@ -874,14 +874,12 @@ impl LabDriver {
         }
     }
 
-    /// The inspector above the pictures, and the pictures in the session's compare mode.
+    /// The inspector above the pictures, and the pictures in the session's compare mode, one
+    /// above the other (the panel is narrow).
     fn pictures_ui(&mut self, ui: &mut egui::Ui, session: &Session, status: &mut Status, events: &mut Vec<Event>) {
-        let picture = session.size();
-        let size = egui::vec2(picture[0] as f32, picture[1] as f32);
         let [student, reference] = [0, 1].map(|side| self.shown[side].as_ref().map(|(_, id)| *id));
-        // Each area shows a whole picture: where a click maps to a pixel.
-        let mut areas: Vec<egui::Rect> = Vec::new();
-        let mut clicked = None;
+        let difference = self.difference.shown.as_ref().map(|(t, mean, _)| (t.id(), widgets::Heat::Flip(*mean)));
+        let textures = widgets::Textures { student, reference, difference };
         egui::ScrollArea::vertical().show(ui, |ui| {
             // The inspector above the pictures, in a band of its own, so that its close button
             // stays in sight.
@@ -896,80 +894,11 @@ impl LabDriver {
                 }
                 ui.separator();
             }
-            // A picture shown: where it is (for the script and for clicks), and whether it
-            // was clicked.
-            let mut take = |label: Option<&str>, response: &egui::Response| {
-                if let Some(label) = label {
-                    status.pictures.push((label.to_owned(), status::rect(response.rect)));
-                }
-                areas.push(response.rect);
-                if response.clicked() {
-                    clicked = response.interact_pointer_pos();
-                }
-            };
-            // Captions above the pictures, not on them: a script compares the pictures as shown.
-            let mut labelled = |ui: &mut egui::Ui, texture: Option<egui::TextureId>, label: &str| match texture {
-                Some(texture) => {
-                    ui.label(label);
-                    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click());
-                    widgets::picture(ui, rect, texture);
-                    take(Some(label), &response);
-                }
-                None => {
-                    ui.label(format!("{label}: nothing drawn yet"));
-                }
-            };
-            match (session.compare(), student, reference) {
-                (CompareMode::Student, ..) => labelled(ui, student, "yours"),
-                (CompareMode::Reference, ..) => labelled(ui, reference, "reference"),
-                // The panel is narrow: one picture above the other.
-                (CompareMode::SideBySide, ..) => {
-                    labelled(ui, student, "yours");
-                    labelled(ui, reference, "reference");
-                }
-                (CompareMode::Wipe | CompareMode::Difference, None, _) | (_, _, None) => {
-                    ui.label("This view needs both pictures, and one has not been drawn yet.");
-                }
-                (CompareMode::Wipe, Some(student), Some(reference)) => {
-                    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-                    let mut split = session.wipe();
-                    if response.dragged()
-                        && let Some(to) =
-                            response.interact_pointer_pos().and_then(|p| widgets::wipe_drag(rect, split, p))
-                    {
-                        split = to;
-                        events.push(Event::Wipe(to));
-                    }
-                    widgets::wipe(ui, rect, student, reference, split);
-                    take(None, &response);
-                    status.wipe = Some((status::rect(rect), split));
-                    response.on_hover_text("drag the line; click to inspect a pixel");
-                }
-                (CompareMode::Difference, Some(_), Some(_)) => {
-                    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click());
-                    take(None, &response);
-                    match &self.difference.shown {
-                        Some((texture, mean, _)) => {
-                            widgets::picture(ui, rect, texture.id());
-                            widgets::flip_legend(ui, rect);
-                            widgets::corner_label(ui, rect, &format!("FLIP difference, mean {mean:.4}"));
-                        }
-                        None => widgets::corner_label(ui, rect, "computing the difference..."),
-                    }
-                }
-            }
-            if let Some(inspector) = session.inspector() {
-                for area in &areas {
-                    widgets::pixel_marker(ui, *area, inspector.pixel, picture);
-                }
-            }
+            let placed = widgets::pictures(ui, session, &textures, widgets::Arrangement::Stacked, events);
+            status.pictures =
+                placed.pictures.iter().map(|(caption, r)| ((*caption).to_owned(), status::rect(*r))).collect();
+            status.wipe = placed.wipe.map(|(r, split)| (status::rect(r), split));
         });
-        if let Some(pos) = clicked
-            && let Some(area) = areas.iter().find(|a| a.contains(pos))
-        {
-            let at = (pos - area.min) / area.size();
-            events.push(Event::Inspect([0, 1].map(|i| ((at[i] * picture[i] as f32) as u32).min(picture[i] - 1))));
-        }
     }
 
     /// Keeps the difference picture up to date: once both pictures have come back (the copy

@@ -4,14 +4,13 @@
 //! mode. Each piece reads the session and answers with [`Event`]s, which the app hands to the
 //! session; nothing here changes it, so both apps behave alike by construction.
 
+mod compare;
 mod keys;
 mod panels;
 mod pictures;
 
+pub use compare::{Arrangement, Heat, Placed, Textures, pictures};
 pub use keys::lab_keys;
 pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_list, toolbar, view_legend};
-pub use pictures::{
-    colour_difference_legend, corner_label, flip_legend, inspection, picture, pixel_marker, side_by_side, wipe,
-    wipe_drag,
-};
+pub use pictures::inspection;
 pub use shadelab_workbench::Event;

@@ -15,6 +15,10 @@ use std::process::{Command, Stdio};
 
 /// The cargo profile the test's wasm is built with.
 const PROFILE: &str = "browser-test";
+/// Its target folder, under the workspace's: a folder of its own, so that the build never
+/// waits for cargo's lock on the native one (`./dev test` starts this same build early, while
+/// the native tests run, and the test then finds it done).
+const TARGET: &str = "target/web-test";
 
 /// The arguments `cargo clippy -- -D warnings` hands its driver, in the form the driver reads
 /// them (`CLIPPY_ARGS`, separated as cargo-clippy separates them). The driver tells cargo it
@@ -91,7 +95,7 @@ pub fn build(root: &Path, out: &Path) -> Result<(), SiteError> {
         Command::new(cargo())
             .current_dir(root)
             .args(["build", "--target", "wasm32-unknown-unknown", "-p", "shadelab-web", "--message-format=json"])
-            .args(["--profile", PROFILE])
+            .args(["--profile", PROFILE, "--target-dir", TARGET])
             .env("RUSTC_WORKSPACE_WRAPPER", clippy_driver()?)
             .env("CLIPPY_ARGS", CLIPPY_ARGS),
     )?;
