@@ -51,12 +51,8 @@ impl Workbench {
         }
         egui::CentralPanel::default().show(ui, |ui| self.viewport(ui, &mut events));
 
-        // What a click changed is drawn in the next frame, at once.
-        if events.iter().any(|e| !matches!(e, Event::Tick(_))) {
+        if self.session.handle_all(events) {
             ctx.request_repaint();
-        }
-        for event in events {
-            self.session.handle(event);
         }
         self.carry_out(&ctx);
     }

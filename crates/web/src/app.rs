@@ -261,11 +261,8 @@ impl Page {
         });
         egui::CentralPanel::default().show(ui, |ui| self.lab.editor_ui(ui, &self.session, status));
 
-        if events.iter().any(|e| !matches!(e, Event::Tick(_))) {
+        if self.session.handle_all(events) {
             ctx.request_repaint();
-        }
-        for event in events {
-            self.session.handle(event);
         }
         self.carry_out(render_state);
         self.follow_task();

@@ -190,6 +190,17 @@ impl Session {
         std::mem::take(&mut self.effects)
     }
 
+    /// Hands the session a frame's events, in order; whether any was more than the clock's
+    /// tick (the app then draws the next frame at once, to show what the events changed).
+    pub fn handle_all(&mut self, events: impl IntoIterator<Item = Event>) -> bool {
+        let mut changed = false;
+        for event in events {
+            changed |= !matches!(event, Event::Tick(_));
+            self.handle(event);
+        }
+        changed
+    }
+
     pub fn handle(&mut self, event: Event) {
         match event {
             Event::Select(id) => {

@@ -248,10 +248,9 @@ fn the_lab_keys_fly_turn_reset_play_and_switch() {
     s.handle(Event::ResetCamera);
     assert_eq!(s.camera().position, start);
     let t = s.time();
-    s.handle(Event::Tick(0.05));
+    assert!(!s.handle_all([Event::Tick(0.05)]), "the clock alone asks for no frame at once");
     assert_eq!(s.time(), t, "paused");
-    s.handle(Event::TogglePlay);
-    s.handle(Event::Tick(0.05));
+    assert!(s.handle_all([Event::TogglePlay, Event::Tick(0.05)]));
     assert!((s.time() - t - 0.05).abs() < 1e-9);
     let pcf = s.switches().pcf;
     s.handle(Event::Toggle(Control::Pcf));
