@@ -291,7 +291,7 @@ impl Page {
                 return;
             }
             for effect in effects {
-                let scene = self.session.scene().clone();
+                // The session's scene is its frames' (the open task's, or the view's it jumped to).
                 match effect {
                     Effect::Compile { lab } => {
                         if lab != self.lab.lab {
@@ -304,16 +304,16 @@ impl Page {
                             }
                         }
                         let file = self.session.task().task.scene.clone();
-                        if let Some(result) = self.lab.compile(&file, &scene) {
+                        if let Some(result) = self.lab.compile(&file, self.session.scene()) {
                             self.session.handle(Event::Compiled(result));
                         }
                     }
                     Effect::Render(frame) => {
-                        let event = self.lab.draw(render_state, &scene, &frame);
+                        let event = self.lab.draw(render_state, self.session.scene(), &frame);
                         self.session.handle(event);
                     }
                     Effect::Inspect { pixel, frame } => {
-                        if let Err(e) = self.lab.inspect(&scene, &frame, pixel) {
+                        if let Err(e) = self.lab.inspect(self.session.scene(), &frame, pixel) {
                             self.session.handle(Event::Inspected { pixel, comparison: Err(e) });
                         }
                     }

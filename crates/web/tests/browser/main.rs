@@ -473,18 +473,20 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let status = wait_for(&mut browser, "side by side", on_screen);
     input::press(&mut browser, "Escape", "Escape", 27, 0);
     next_frame(&mut browser);
-    let draws = number(&status, "draws");
+    // The reference's picture of the next draw after `status`'s, once it is on the canvas.
+    let redrawn = |browser: &mut Browser, what: &str, status: &Value| {
+        let draws = number(status, "draws");
+        let drawn = wait_for(browser, what, |s| number(s, "draws") > draws && on_screen(s));
+        next_frame(browser);
+        let picture = crop(&browser.screenshot(), rect(&drawn, "pictures", "reference"), offset);
+        (drawn, picture)
+    };
     input::hold(&mut browser, "w", "KeyW", 87, 3);
-    let flown = wait_for(&mut browser, "the camera flown", |s| number(s, "draws") > draws && on_screen(s));
-    next_frame(&mut browser);
-    let moved = crop(&browser.screenshot(), rect(&flown, "pictures", "reference"), offset);
+    let (flown, moved) = redrawn(&mut browser, "the camera flown", &status);
     let (same, measured) = same_picture(&reference, &moved);
     assert!(!same, "W did not move the camera: {measured}");
-    let draws = number(&flown, "draws");
     input::press(&mut browser, "r", "KeyR", 82, 0);
-    let back = wait_for(&mut browser, "the camera back", |s| number(s, "draws") > draws && on_screen(s));
-    next_frame(&mut browser);
-    let again = crop(&browser.screenshot(), rect(&back, "pictures", "reference"), offset);
+    let (_, again) = redrawn(&mut browser, "the camera back", &flown);
     let (same, measured) = same_picture(&reference, &again);
     assert!(same, "R did not put the camera back: {measured}");
     phase("the fly camera");
