@@ -22,9 +22,10 @@ impl Workbench {
             ui.separator();
             widgets::check_section(ui, &self.session, &mut events);
             ui.separator();
-            let instructions = self.instructions().to_owned();
+            self.read_instructions();
+            let (markdown, instructions) = (&mut self.markdown, &self.instructions.1);
             egui::ScrollArea::vertical().show(ui, |ui| {
-                egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &instructions);
+                egui_commonmark::CommonMarkViewer::new().show(ui, markdown, instructions);
             });
         });
         egui::Panel::top("controls").show(ui, |ui| {

@@ -54,7 +54,7 @@ pub struct Workbench {
     pub(crate) heat_map: Option<Measure>,
     pub(crate) markdown: egui_commonmark::CommonMarkCache,
     /// The open task's id and instructions, read when it is opened.
-    instructions: (String, String),
+    pub(crate) instructions: (String, String),
 }
 
 impl Workbench {
@@ -157,8 +157,8 @@ impl Workbench {
         self.session.camera().position.into()
     }
 
-    /// The open task's instructions and how it is judged, read when it was opened.
-    pub(crate) fn instructions(&mut self) -> &str {
+    /// Reads the open task's instructions and how it is judged, once each time a task opens.
+    pub(crate) fn read_instructions(&mut self) {
         let task = self.session.task();
         if self.instructions.0 != task.task.id {
             let path = self.options.root.join("tasks").join(&task.task.instructions);
@@ -166,7 +166,6 @@ impl Workbench {
                 std::fs::read_to_string(&path).unwrap_or_else(|e| format!("cannot read {}: {e}", path.display()));
             self.instructions = (task.task.id.clone(), format!("{text}\n\n{}", task.judging()));
         }
-        &self.instructions.1
     }
 
     /// Takes the workers' news and the watcher's saves as the session's events, gives up on a

@@ -252,8 +252,6 @@ impl Page {
         egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| self.tasks_ui(ui, status, &mut events));
         });
-        status.pictures.clear();
-        status.wipe = None;
         status.inspector_close = None;
         let width = self.session.size()[0] as f32 + 16.0;
         egui::Panel::right("pictures").resizable(true).default_size(width).show(ui, |ui| {

@@ -429,7 +429,8 @@ impl Session {
         self.switches.sampling = spec.sampling.or(scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default();
         self.switches.pcf = pcf;
         self.switches.view = output.map(|o| o.view()).filter(|v| self.lab().draw(*v).is_some()).unwrap_or(View::Final);
-        self.set_compare(CompareMode::SideBySide);
+        // Yours beside the reference's; drawn anew anyway, for the view's own settings.
+        self.compare = CompareMode::SideBySide;
         self.dirty = true;
         self.reask_inspector_view();
     }
