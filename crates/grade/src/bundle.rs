@@ -4,12 +4,26 @@
 //! no `solutions/`, no mutation files and no hidden view. The workbench and the grader run in
 //! it as in a checkout (`shadelab --root BUNDLE`, `shadelab-grade --root BUNDLE shaders
 //! --public`), and Check there gives the full grader's public verdicts.
+//!
+//! The page reads a bundle without a file system: [`Bundle`] holds its files by path, fetched
+//! by the list [`INDEX`] that [`write`] puts beside them, and gives the tasks, the reference,
+//! the assets and the handout from them.
 
-use crate::manifest::{ManifestError, load_tasks};
+use crate::manifest::{LoadedTask, ManifestError, load_tasks};
+use crate::reference::{Reference, ReferenceError};
 use crate::{FileError, copy_dir};
 use serde_json::Value;
-use std::collections::BTreeSet;
+use shadelab_render::Lab;
+use shadelab_render::assets::MemoryAssets;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+
+/// The list of the files a reader of the bundle needs (the handout, the tasks with their
+/// scenes and instructions, the assets and the pack), one path relative to the bundle a line.
+pub const INDEX: &str = "files.txt";
+
+/// The folders and files under a bundle's root that [`INDEX`] lists.
+const LISTED: &[&str] = &["tasks", "shaders", "assets", crate::reference::PACK];
 
 #[derive(Debug, thiserror::Error)]
 pub enum BundleError {
@@ -22,6 +36,10 @@ pub enum BundleError {
     /// The bundle was written but its tasks do not load: a scene a public view needs is missing.
     #[error("the bundle's tasks do not load: {0}")]
     Tasks(#[from] ManifestError),
+    #[error("the bundle has no {0}")]
+    Missing(String),
+    #[error(transparent)]
+    Reference(#[from] ReferenceError),
 }
 
 /// What a bundle holds, for the command's summary.
@@ -75,8 +93,116 @@ pub fn write(root: &Path, out: &Path) -> Result<Written, BundleError> {
     write_framework(out)?;
     write_editor_setup(root, out)?;
     load_tasks(&out.join("tasks"))?;
+    write_index(out)?;
     let (files, bytes) = size(out)?;
     Ok(Written { files, bytes, tasks })
+}
+
+/// Writes [`INDEX`]: every file under [`LISTED`], sorted, with `/` between names.
+fn write_index(out: &Path) -> Result<(), FileError> {
+    fn list(base: &Path, path: &Path, files: &mut Vec<String>) -> Result<(), FileError> {
+        if path.is_dir() {
+            for entry in std::fs::read_dir(path).map_err(FileError::at(path))? {
+                list(base, &entry.map_err(FileError::at(path))?.path(), files)?;
+            }
+        } else if path.is_file() {
+            let relative = path.strip_prefix(base).expect("under the bundle");
+            files.push(relative.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/"));
+        }
+        Ok(())
+    }
+    let mut files = Vec::new();
+    for top in LISTED {
+        list(out, &out.join(top), &mut files)?;
+    }
+    files.sort();
+    let index = out.join(INDEX);
+    std::fs::write(&index, files.iter().map(|f| format!("{f}\n")).collect::<String>()).map_err(FileError::at(&index))
+}
+
+/// A bundle's files by their path relative to its root: the files [`INDEX`] lists.
+#[derive(Clone, Debug, Default)]
+pub struct Bundle {
+    files: BTreeMap<PathBuf, Vec<u8>>,
+}
+
+impl Bundle {
+    pub fn insert(&mut self, path: impl Into<PathBuf>, bytes: Vec<u8>) {
+        self.files.insert(path.into(), bytes);
+    }
+
+    /// The bundle folder at `root`, read by its index.
+    pub fn read(root: &Path) -> Result<Self, FileError> {
+        let mut bundle = Self::default();
+        let index = root.join(INDEX);
+        for line in std::fs::read_to_string(&index).map_err(FileError::at(&index))?.lines().filter(|l| !l.is_empty()) {
+            let path = root.join(line);
+            bundle.insert(line, std::fs::read(&path).map_err(FileError::at(&path))?);
+        }
+        Ok(bundle)
+    }
+
+    /// The file at `path`, as text.
+    pub fn text(&self, path: &str) -> Result<String, BundleError> {
+        let bytes = self.files.get(Path::new(path)).ok_or_else(|| BundleError::Missing(path.to_owned()))?;
+        Ok(String::from_utf8_lossy(bytes).into_owned())
+    }
+
+    /// The files under `assets/`, for the renderer.
+    pub fn assets(&self) -> MemoryAssets {
+        self.folder("assets")
+    }
+
+    /// The files under `folder`, by their path in it.
+    fn folder(&self, folder: &str) -> MemoryAssets {
+        let mut files = MemoryAssets::under(folder);
+        for (path, bytes) in &self.files {
+            if let Ok(relative) = path.strip_prefix(folder) {
+                files.insert(relative, bytes.clone());
+            }
+        }
+        files
+    }
+
+    /// Every task manifest (`tasks/*.json`) with its scenes, in id order, as the grader
+    /// loads them.
+    pub fn tasks(&self) -> Result<Vec<LoadedTask>, BundleError> {
+        let folder = self.folder("tasks");
+        let mut tasks = Vec::new();
+        for path in self.files.keys() {
+            if path.parent() == Some(Path::new("tasks")) && path.extension().is_some_and(|e| e == "json") {
+                let name = path.strip_prefix("tasks").unwrap_or(path);
+                tasks.push(LoadedTask::load(&folder, name)?);
+            }
+        }
+        tasks.sort_by(|a, b| a.task.id.cmp(&b.task.id));
+        Ok(tasks)
+    }
+
+    /// The reference, from the bundle's scrambled pack.
+    pub fn reference(&self) -> Result<Reference, BundleError> {
+        let pack = crate::reference::PACK;
+        let bytes = self.files.get(Path::new(pack)).ok_or_else(|| BundleError::Missing(pack.to_owned()))?;
+        Ok(Reference::from_pack(Path::new(""), bytes)?)
+    }
+
+    /// The handout's file `name` of `lab`, as the student starts from it.
+    pub fn handout(&self, lab: Lab, name: &str) -> Result<String, BundleError> {
+        self.text(&format!("shaders/{}/{name}", lab.name()))
+    }
+
+    /// The labs whose handout and scene the bundle holds, in [`Lab::ALL`]'s order.
+    pub fn labs(&self) -> Vec<Lab> {
+        let has = |path: PathBuf| self.files.contains_key(&path);
+        Lab::ALL
+            .iter()
+            .copied()
+            .filter(|lab| {
+                has(PathBuf::from(format!("tasks/scenes/{}.json", lab.name())))
+                    && lab.files().iter().all(|f| has(Path::new("shaders").join(lab.name()).join(f)))
+            })
+            .collect()
+    }
 }
 
 /// The renderer's own WGSL that the lab files are composed with (the shared types, the debug

@@ -14,6 +14,7 @@ pub mod gradescope;
 pub mod manifest;
 pub mod metric;
 pub mod mutation;
+pub mod polled;
 pub mod reference;
 pub mod report;
 pub mod submission;

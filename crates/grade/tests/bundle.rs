@@ -101,3 +101,46 @@ fn check_in_the_bundle_gives_the_full_graders_public_verdicts() {
         println!("{shaders}: {} of {} tasks pass in both", a.tasks.iter().filter(|t| t.passed).count(), a.tasks.len());
     }
 }
+
+/// What the page fetches: the index lists every file under the folders it reads, and the
+/// bundle read back by it gives the tasks, labs, handout and reference of the folder.
+#[test]
+fn the_bundle_reads_back_by_its_index() {
+    use shadelab_grade::bundle::{Bundle, INDEX};
+    use shadelab_render::Lab;
+    let folder = bundle("index");
+    let dir = folder.path();
+    let index = std::fs::read_to_string(dir.join(INDEX)).unwrap();
+    let listed: Vec<&str> = index.lines().collect();
+    let mut expected = Vec::new();
+    for top in ["tasks", "shaders", "assets"] {
+        files_under(&dir.join(top), &mut expected);
+    }
+    expected.push(dir.join(shadelab_grade::reference::PACK));
+    let mut expected: Vec<String> =
+        expected.iter().map(|p| p.strip_prefix(dir).unwrap().to_string_lossy().replace('\\', "/")).collect();
+    expected.sort();
+    assert_eq!(listed, expected, "the index lists every file the page reads, sorted");
+
+    let read = Bundle::read(dir).unwrap();
+    let ids =
+        |tasks: Vec<shadelab_grade::manifest::LoadedTask>| tasks.into_iter().map(|t| t.task.id).collect::<Vec<_>>();
+    let on_disk = shadelab_grade::manifest::load_tasks(&dir.join("tasks")).unwrap();
+    assert_eq!(ids(read.tasks().unwrap()), ids(on_disk));
+    let labs: Vec<Lab> = Lab::ALL
+        .iter()
+        .copied()
+        .filter(|lab| lab.files().iter().all(|f| dir.join("shaders").join(lab.name()).join(f).is_file()))
+        .filter(|lab| dir.join(format!("tasks/scenes/{}.json", lab.name())).is_file())
+        .collect();
+    assert!(!labs.is_empty());
+    assert_eq!(read.labs(), labs);
+    for lab in labs {
+        for name in lab.files() {
+            let on_disk = std::fs::read_to_string(dir.join("shaders").join(lab.name()).join(name)).unwrap();
+            assert_eq!(read.handout(lab, name).unwrap(), on_disk);
+        }
+        read.reference().unwrap().lab(lab).expect("the reference of every lab of the bundle");
+    }
+    assert!(matches!(read.text("tasks/none.json"), Err(shadelab_grade::bundle::BundleError::Missing(_))));
+}

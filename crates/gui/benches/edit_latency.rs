@@ -60,11 +60,15 @@ struct Sample {
 fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
+    let shadow = Lab::from_name("shadow").unwrap();
     let worker = Worker::spawn(root.to_owned(), || {});
     let checker = Worker::spawn(root.to_owned(), || {});
     let sender = worker.sender();
-    let watched = dir.to_owned();
-    let _watcher = watcher::watch(dir, move || sender.send(Command::Load(watched.clone()))).unwrap();
+    let (watched, watched_scene) = (dir.to_owned(), scene_path.clone());
+    let _watcher = watcher::watch(dir, move || {
+        sender.send(Command::Load { shaders: watched.clone(), lab: shadow, scene: watched_scene.clone() })
+    })
+    .unwrap();
     let job = |id| Job {
         id,
         scene_path: scene_path.clone(),
@@ -80,7 +84,7 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
         }
     };
     // Warm up: renderers, reference, first compile, the grader's first check.
-    worker.send(Command::Load(dir.to_owned()));
+    worker.send(Command::Load { shaders: dir.to_owned(), lab: shadow, scene: scene_path.clone() });
     worker.send(Command::Render(job(0)));
     wait("the first frame", &mut |e| matches!(e, Event::Difference(_)));
     if grading {
@@ -160,8 +164,9 @@ fn drag(root: &Path, viewport: [u32; 2], mode: CompareMode) {
     const FRAMES: u64 = 60;
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
+    let shadow = Lab::from_name("shadow").unwrap();
     let worker = Worker::spawn(root.to_owned(), || {});
-    worker.send(Command::Load(root.join("solutions")));
+    worker.send(Command::Load { shaders: root.join("solutions"), lab: shadow, scene: scene_path.clone() });
     let size = [viewport[0] / mode.pictures_across(), viewport[1]];
     let job = |id: u64| {
         let mut request = RenderRequest::new(&scene, size[0], size[1], 2.0);

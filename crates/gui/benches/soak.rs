@@ -10,7 +10,7 @@
 use shadelab::watcher;
 use shadelab::worker::{Command, Event, Job, Worker};
 use shadelab_render::Shown;
-use shadelab_render::{RenderRequest, Scene, workspace_root};
+use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
 use shadelab_rng::Rng;
 use std::time::{Duration, Instant};
 
@@ -35,10 +35,14 @@ fn main() {
     }
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
+    let (shadow, watched_scene) = (Lab::from_name("shadow").unwrap(), scene_path.clone());
     let worker = Worker::spawn(root.clone(), || {});
     let sender = worker.sender();
     let watched = dir.clone();
-    let _watcher = watcher::watch(&dir, move || sender.send(Command::Load(watched.clone()))).unwrap();
+    let _watcher = watcher::watch(&dir, move || {
+        sender.send(Command::Load { shaders: watched.clone(), lab: shadow, scene: watched_scene.clone() })
+    })
+    .unwrap();
     let job = |id| Job {
         id,
         scene_path: scene_path.clone(),
@@ -49,7 +53,7 @@ fn main() {
         Ok(e) => e,
         Err(_) => panic!("no answer to {what}"),
     };
-    worker.send(Command::Load(dir.clone()));
+    worker.send(Command::Load { shaders: dir.clone(), lab: shadow, scene: scene_path.clone() });
     worker.send(Command::Render(job(0)));
     while !matches!(next("the first frame"), Event::Difference(_)) {}
     let start = rss_mib();

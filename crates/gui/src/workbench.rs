@@ -190,7 +190,10 @@ impl Workbench {
         };
         for effect in self.session.effects() {
             match effect {
-                Effect::Compile { .. } => self.worker.send(Command::Load(shaders.clone())),
+                Effect::Compile { lab } => {
+                    let scene = self.options.root.join("tasks").join(&self.session.task().task.scene);
+                    self.worker.send(Command::Load { shaders: shaders.clone(), lab, scene });
+                }
                 Effect::Render(frame) => self.worker.send(Command::Render(job(frame))),
                 Effect::Inspect { pixel, frame } => self.worker.send(Command::Inspect { job: job(frame), pixel }),
                 Effect::Check { id, task } => {

@@ -8,12 +8,15 @@
 //! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
 //! when it finishes goes nowhere.
 
+use shadelab_grade::Submission;
+use shadelab_grade::manifest::{LoadedTask, load_tasks};
+use shadelab_grade::polled::{Checker, Scope};
 use shadelab_grade::reference::Reference;
 use shadelab_grade::report::TaskReport;
-use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Crop, Gpu, Lab, RenderError, RenderRequest, Renderer, Renderers, Scene, Shown};
+use shadelab_render::{Crop, Gpu, Lab, Pair, Pairs, RenderError, RenderRequest, Scene, Shown};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
@@ -32,8 +35,13 @@ pub struct Job {
 }
 
 pub enum Command {
-    /// (Re)load the student's shaders from this folder.
-    Load(PathBuf),
+    /// (Re)load the student's files of `lab` from the folder `shaders` (laid out like
+    /// `shaders/`) into every scene's renderer, the scene file `scene`'s first.
+    Load {
+        shaders: PathBuf,
+        lab: Lab,
+        scene: PathBuf,
+    },
     Render(Job),
     /// Grade the task's public views with the student's folder.
     Check {
@@ -253,22 +261,21 @@ impl CommandSender {
 /// camera moves.
 const FOLLOW_UP: Duration = Duration::from_millis(40);
 
-/// Whose shaders a renderer draws with.
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
-enum Role {
-    Student,
-    Reference,
-}
-
 struct State {
     root: PathBuf,
-    shaders: Option<PathBuf>,
-    /// Per scene file: the student's renderer and the reference's.
-    renderers: Renderers<(PathBuf, Role)>,
+    gpu: Gpu,
+    /// Per scene file: the student's renderer and the reference's, once the reference is read.
+    pairs: Option<Pairs<PathBuf>>,
+    /// The last [`Command::Load`]'s folder, lab and scene: loaded again on a new device.
+    loaded: Option<(PathBuf, Lab, PathBuf)>,
     /// The reference's last picture and what it was of: the reference never changes, so a
     /// save re-renders only the student's side.
     reference_picture: Option<(PathBuf, RenderRequest, image::RgbaImage)>,
-    grader: Option<Grader>,
+    /// The checkout's tasks, once a check has read them.
+    tasks: Option<Vec<LoadedTask>>,
+    /// Per lab, the checker (the page's too) that judges Check and the live verdicts; it keeps
+    /// the reference's pictures between checks.
+    checkers: HashMap<Lab, Checker<PathBuf>>,
     busy: Busy,
     /// How long after a frame a next request means the camera moves on ([`FOLLOW_UP`]).
     follow_up: Duration,
@@ -278,13 +285,14 @@ struct State {
 
 impl State {
     fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
-        let renderers = Renderers::new(&gpu, root.join("assets"));
         Self {
             root,
-            shaders: None,
-            renderers,
+            gpu,
+            pairs: None,
+            loaded: None,
             reference_picture: None,
-            grader: None,
+            tasks: None,
+            checkers: HashMap::new(),
             busy,
             follow_up: FOLLOW_UP,
             generation: 0,
@@ -302,10 +310,11 @@ impl State {
                 match command {
                     Command::Render(job) => latest_job = Some(job),
                     Command::CheckLab { lab, shaders } => latest_lab_check = Some((lab, shaders)),
-                    Command::Load(dir) => {
-                        self.shaders = Some(dir);
-                        let loaded = self.on_device(Activity::Loading, send, Self::reload_all);
-                        send(Event::Loaded(loaded));
+                    Command::Load { shaders, lab, scene } => {
+                        match self.on_device(Activity::Loading, send, |s| s.load(&shaders, lab, &scene)) {
+                            Ok(loaded) => send(Event::Loaded(loaded)),
+                            Err(e) => send(Event::Failed(e)),
+                        }
                     }
                     Command::Check { task, shaders } => {
                         let checked = self.on_device(Activity::Checking, send, |s| s.check(&task, &shaders));
@@ -360,13 +369,18 @@ impl State {
         self.set_busy(Some(activity));
         let mut result = f(self);
         if result.is_err()
-            && let Some(why) = self.renderers.gpu().lost()
+            && let Some(why) = self.gpu.lost()
         {
-            match self.renderers.gpu().recreate() {
+            match self.gpu.recreate() {
                 Ok(gpu) => {
-                    self.renderers = Renderers::new(&gpu, self.root.join("assets"));
+                    self.gpu = gpu;
+                    self.pairs = None;
+                    if let Some((shaders, lab, scene)) = self.loaded.clone() {
+                        // It compiled on the old device, or the renderers keep none of it.
+                        let _ = self.load(&shaders, lab, &scene);
+                    }
                     self.reference_picture = None;
-                    self.grader = None;
+                    self.checkers.clear();
                     send(Event::DeviceLost(why));
                     result = f(self);
                 }
@@ -383,49 +397,35 @@ impl State {
         }
     }
 
-    /// Reloads the student's shaders into every scene's renderer; the first failure's
-    /// diagnostics are returned (the others keep their last good shaders too).
-    fn reload_all(&mut self) -> Result<Duration, Vec<Diagnostic>> {
-        let Some(dir) = &self.shaders else { return Ok(Duration::ZERO) };
-        if self.renderers.is_empty() {
-            // Nothing compiled yet; the first render loads the shaders with its renderers.
-            return Ok(Duration::ZERO);
-        }
+    /// Compiles the student's files of `lab` in `shaders` into every scene's renderer of the
+    /// lab, `scene`'s first: how long it took, or the diagnostics (the last good code keeps
+    /// drawing). `Err` when there is no renderer to compile for.
+    fn load(&mut self, shaders: &Path, lab: Lab, scene: &Path) -> Result<Result<Duration, Vec<Diagnostic>>, String> {
         let started = Instant::now();
-        let mut errors = Vec::new();
-        for (_, student) in self.renderers.iter_mut().filter(|((_, role), _)| *role == Role::Student) {
-            if let Err(d) = student.load_shaders(dir) {
-                errors = d;
-            }
-        }
-        if errors.is_empty() { Ok(started.elapsed()) } else { Err(errors) }
+        self.loaded = Some((shaders.to_owned(), lab, scene.to_owned()));
+        let code = match lab.load(shaders) {
+            Ok(code) => code,
+            Err(d) => return Ok(Err(d)),
+        };
+        let compiled = self.pairs()?.compile(code, scene.to_owned(), || load_scene(scene))?;
+        Ok(compiled.map(|()| started.elapsed()))
     }
 
-    /// The renderer of `role` for a scene file, with its shaders loaded when it is made: the
-    /// reference's, and the student's last save (a broken save leaves it without shaders until
-    /// a good one; the UI shows the diagnostics it gets from `Load`).
-    fn renderer(&mut self, scene_path: &Path, role: Role) -> Result<&mut Renderer, String> {
-        let mut made = false;
-        let renderer = self
-            .renderers
-            .get((scene_path.to_owned(), role), || {
-                made = true;
-                Scene::load(scene_path).map_err(Box::<dyn std::error::Error>::from)
-            })
-            .map_err(|e| e.to_string())?;
-        if made {
-            match (role, &self.shaders) {
-                (Role::Reference, _) => {
-                    let set = Reference::open(&self.root).map_err(|e| e.to_string())?.lab(renderer.lab());
-                    set.and_then(|set| renderer.set_shaders(&set)).map_err(|d| format!("reference: {}", d[0]))?;
-                }
-                (Role::Student, Some(dir)) => {
-                    let _ = renderer.load_shaders(dir);
-                }
-                (Role::Student, None) => {}
-            }
+    /// The renderers, made the first time with the reference of every lab.
+    fn pairs(&mut self) -> Result<&mut Pairs<PathBuf>, String> {
+        if self.pairs.is_none() {
+            let reference = Reference::open(&self.root).map_err(|e| e.to_string())?;
+            let references = Lab::ALL.iter().map(|&lab| reference.lab(lab).map_err(|d| format!("reference: {}", d[0])));
+            let references = references.collect::<Result<_, _>>()?;
+            self.pairs = Some(Pairs::new(&self.gpu, self.root.join("assets"), references));
         }
-        Ok(renderer)
+        Ok(self.pairs.as_mut().expect("made above"))
+    }
+
+    /// The student's renderer and the reference's for a scene file, made the first time with
+    /// the reference's code and the student's last good code (none until a save compiles).
+    fn pair(&mut self, scene: &Path) -> Result<&mut Pair, String> {
+        self.pairs()?.get(scene.to_owned(), || load_scene(scene))
     }
 
     /// The reference's picture for `request` of `scene`: the last one when it was of the same
@@ -437,7 +437,7 @@ impl State {
         {
             return Ok(picture.clone());
         }
-        let reference = self.renderer(scene, Role::Reference)?;
+        let [_, reference] = self.pair(scene)?;
         let (picture, _) = reference.render_rgba8(request).map_err(|e| e.to_string())?;
         self.reference_picture = Some((scene.to_owned(), request.clone(), picture.clone()));
         Ok(picture)
@@ -518,11 +518,11 @@ impl State {
         scene: &Path,
         request: &RenderRequest,
     ) -> Result<(image::RgbaImage, Duration), String> {
-        let student = self.renderer(scene, Role::Student)?;
+        let [student, _] = self.pair(scene)?;
         match student.render_rgba8(request) {
             Ok(picture) => Ok(picture),
             // The device is gone: `on_device` replaces it and renders again.
-            Err(e) if self.renderers.gpu().lost().is_some() => Err(e.to_string()),
+            Err(e) if self.gpu.lost().is_some() => Err(e.to_string()),
             Err(e) => {
                 // Until the student's shaders first compile there is nothing of theirs to draw;
                 // any other failure is worth a line in the log, since the grey picture hides it.
@@ -538,9 +538,8 @@ impl State {
 
     /// Both sides' values at `pixel` of `job`'s picture.
     fn inspect(&mut self, job: &Job, pixel: [u32; 2]) -> Result<Comparison, String> {
-        let reference =
-            self.renderer(&job.scene_path, Role::Reference)?.inspect(&job.request, pixel).map_err(|e| e.to_string())?;
-        let student = self.renderer(&job.scene_path, Role::Student)?;
+        let [student, reference] = self.pair(&job.scene_path)?;
+        let reference = reference.inspect(&job.request, pixel).map_err(|e| e.to_string())?;
         let student = student.inspect(&job.request, pixel).map_err(|e| match e {
             RenderError::NoShaders => "your shaders have not compiled yet".to_owned(),
             e => e.to_string(),
@@ -548,35 +547,53 @@ impl State {
         Ok(Comparison::new(&student, &reference))
     }
 
-    fn grader(&mut self) -> Result<&mut Grader, String> {
-        if self.grader.is_none() {
-            self.grader = Some(Grader::new(self.renderers.gpu(), &self.root).map_err(|e| e.to_string())?);
+    /// The checkout's tasks, read the first time.
+    fn tasks(&mut self) -> Result<&[LoadedTask], String> {
+        if self.tasks.is_none() {
+            self.tasks = Some(load_tasks(&self.root.join("tasks")).map_err(|e| e.to_string())?);
         }
-        Ok(self.grader.as_mut().expect("just made"))
+        Ok(self.tasks.as_deref().unwrap_or_default())
     }
 
-    fn check_lab(&mut self, lab: Lab, shaders: &std::path::Path) -> Result<Vec<TaskReport>, String> {
-        let grader = self.grader()?;
-        let only: Vec<String> = grader.tasks().iter().filter(|t| t.lab() == lab).map(|t| t.task.id.clone()).collect();
-        let submission = Submission::open(shaders).map_err(|e| e.to_string())?;
-        Ok(grader
-            .grade(&submission, &GradeOptions { hidden: false, only, out: None, skip_hints: true, skip_combined: true })
-            .tasks)
+    /// The lab's checker, made the first time.
+    fn checker(&mut self, lab: Lab) -> Result<&mut Checker<PathBuf>, String> {
+        if !self.checkers.contains_key(&lab) {
+            let tasks = self.tasks()?.iter().filter(|t| t.lab() == lab).cloned().collect();
+            let pack = Reference::open(&self.root).map_err(|e| e.to_string())?;
+            let reference = pack.lab(lab).map_err(|d| format!("reference: {}", d[0]))?;
+            let checker = Checker::new(&self.gpu, self.root.join("assets"), tasks, reference, &pack);
+            self.checkers.insert(lab, checker);
+        }
+        Ok(self.checkers.get_mut(&lab).expect("made above"))
     }
 
-    fn check(&mut self, task: &str, shaders: &std::path::Path) -> Result<Box<TaskReport>, String> {
-        let grader = self.grader()?;
+    /// Judges `scope` of `lab` with the student's folder `shaders` as it is now.
+    fn judge(&mut self, lab: Lab, scope: Scope, shaders: &Path) -> Result<Vec<TaskReport>, String> {
         let submission = Submission::open(shaders).map_err(|e| e.to_string())?;
-        let options = GradeOptions {
-            hidden: false,
-            only: vec![task.to_owned()],
-            out: None,
-            skip_hints: false,
-            skip_combined: false,
-        };
-        let report = grader.grade(&submission, &options);
-        report.tasks.into_iter().next().map(Box::new).ok_or_else(|| format!("no task `{task}`"))
+        let student = submission.shader_set(lab).map_err(|d| format!("your files cannot be read: {}", d[0]))?;
+        let checker = self.checker(lab)?;
+        let run = checker.start(&student, scope);
+        checker.wait(run)
     }
+
+    fn check_lab(&mut self, lab: Lab, shaders: &Path) -> Result<Vec<TaskReport>, String> {
+        self.judge(lab, Scope::Lab, shaders)
+    }
+
+    fn check(&mut self, task: &str, shaders: &Path) -> Result<Box<TaskReport>, String> {
+        let lab = self
+            .tasks()?
+            .iter()
+            .find(|t| t.task.id == task)
+            .map(LoadedTask::lab)
+            .ok_or_else(|| format!("no task `{task}`"))?;
+        let reports = self.judge(lab, Scope::Task(task), shaders)?;
+        reports.into_iter().next().map(Box::new).ok_or_else(|| format!("no task `{task}`"))
+    }
+}
+
+fn load_scene(path: &Path) -> Result<Scene, String> {
+    Scene::load(path).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
@@ -590,9 +607,10 @@ mod tests {
         let root = workspace_root();
         let gpu = Gpu::headless().unwrap();
         let mut state = State::new(gpu.clone(), root.clone(), Busy::default());
-        state.shaders = Some(root.join("solutions"));
         let scene_path = root.join("tasks/scenes/envmap.json");
         let scene = Scene::load(&scene_path).unwrap();
+        let lab = Lab::from_name("envmap").unwrap();
+        state.load(&root.join("solutions"), lab, &scene_path).unwrap().expect("the reference compiles");
         let job = Job { id: 1, scene_path, request: RenderRequest::new(&scene, 64, 48, 0.5), shown: Shown::Both };
         let events = RefCell::new(Vec::new());
         let send = |e: Event| events.borrow_mut().push(e);
@@ -601,7 +619,7 @@ mod tests {
         gpu.device.destroy();
         let after = state.on_device(Activity::Rendering, &send, |s| s.render(&job, Shown::Both)).unwrap();
         assert!(events.borrow().iter().any(|e| matches!(e, Event::DeviceLost(_))), "the loss is reported");
-        assert!(state.renderers.gpu().lost().is_none(), "a new device took over");
+        assert!(state.gpu.lost().is_none(), "a new device took over");
         assert_eq!(before.reference, after.reference, "the new device renders the same picture");
         assert_eq!(after.student, after.reference, "and the student's shaders were loaded again");
     }
@@ -612,8 +630,9 @@ mod tests {
     fn the_pair_is_finished_when_no_newer_job_follows() {
         let root = workspace_root();
         let worker = Worker::spawn(root.clone(), || {});
-        worker.send(Command::Load(root.join("solutions")));
         let scene_path = root.join("tasks/scenes/shadow.json");
+        let lab = Lab::from_name("shadow").unwrap();
+        worker.send(Command::Load { shaders: root.join("solutions"), lab, scene: scene_path.clone() });
         let scene = Scene::load(&scene_path).unwrap();
         let job = |id, shown| Job {
             id,
@@ -690,8 +709,9 @@ mod tests {
             });
         });
         // The handout: no shadows, so its pictures differ from the reference's.
-        commands.send(Command::Load(root.join("shaders"))).unwrap();
         let scene_path = root.join("tasks/scenes/shadow.json");
+        let lab = Lab::from_name("shadow").unwrap();
+        commands.send(Command::Load { shaders: root.join("shaders"), lab, scene: scene_path.clone() }).unwrap();
         let scene = Scene::load(&scene_path).unwrap();
         let job = |id: u64| Job {
             id,

@@ -38,7 +38,7 @@ pub use gpu::{AdapterSummary, Gpu, GpuError};
 pub use labs::{CheckedLab, Control, Draw, Lab, LabSpec, LabView, SHADOW_TERM_DONT_CARE, TextureKind, UnknownLab};
 pub use picture::{DepthImage, FloatImage};
 pub use renderer::{PendingReading, RenderError, Renderer};
-pub use renderers::Renderers;
+pub use renderers::{Pair, Pairs, Renderers};
 pub use request::{Crop, RenderRequest};
 pub use scene::{Msaa, Scene};
 pub use switches::Switches;

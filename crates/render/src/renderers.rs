@@ -7,6 +7,7 @@ use std::hash::Hash;
 use std::path::PathBuf;
 
 use crate::assets::Assets;
+use crate::shader::{Diagnostic, ShaderSet};
 use crate::{Gpu, RenderError, Renderer, Scene};
 
 /// Renderers on one device, one per key (a scene file, a scene's content and a role), each made
@@ -56,4 +57,89 @@ impl<K: Eq + Hash, A: Assets> Renderers<K, A> {
     pub fn is_empty(&self) -> bool {
         self.by_key.is_empty()
     }
+}
+
+/// The workbench's renderers: per scene, the student's and the reference's, on one device, as
+/// a [`Pair`]. The reference's code never changes; the student's is compiled into every scene
+/// of its lab at once, so a picture of another scene (a task's, a view's Check jumped to) is
+/// of the same code.
+pub struct Pairs<K, A = PathBuf> {
+    gpu: Gpu,
+    assets: A,
+    /// The reference's code of each lab the pairs draw.
+    references: Vec<ShaderSet>,
+    /// Per lab, the student's code last compiled cleanly, which a pair made later draws with.
+    student: Vec<ShaderSet>,
+    by_key: HashMap<K, Pair>,
+}
+
+/// One scene's renderers: the student's, then the reference's.
+pub type Pair = [Renderer; 2];
+
+impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
+    /// Pairs on `gpu` whose scenes name meshes and textures in `assets`, the reference's side
+    /// drawing its lab's code of `references`.
+    pub fn new(gpu: &Gpu, assets: A, references: Vec<ShaderSet>) -> Self {
+        Self { gpu: gpu.clone(), assets, references, student: Vec::new(), by_key: HashMap::new() }
+    }
+
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// The pair of `key`; on first use made for the scene `scene` gives (which is not called
+    /// again for that key), with the reference's code and the student's last good code.
+    pub fn get(&mut self, key: K, scene: impl FnOnce() -> Result<Scene, String>) -> Result<&mut Pair, String> {
+        use std::collections::hash_map::Entry;
+        match self.by_key.entry(key) {
+            Entry::Occupied(e) => Ok(e.into_mut()),
+            Entry::Vacant(slot) => {
+                let scene = scene()?;
+                let make = |scene| Renderer::new(&self.gpu, scene, &self.assets).map_err(|e| e.to_string());
+                let (mut student, mut reference) = (make(scene.clone())?, make(scene)?);
+                let lab = reference.lab().name();
+                let code = self.references.iter().find(|set| set.lab == lab);
+                let code = code.ok_or_else(|| format!("there is no reference for the {lab} lab"))?;
+                reference.set_shaders(code).map_err(|d| format!("the reference: {}", join(&d)))?;
+                if let Some(good) = self.student.iter().find(|set| set.lab == lab) {
+                    // It compiled for every other scene of the lab; should this scene not take
+                    // it, the next compile says why.
+                    let _ = student.set_shaders(good);
+                }
+                Ok(slot.insert([student, reference]))
+            }
+        }
+    }
+
+    /// Compiles the student's `code` into the student renderer of every pair of its lab, the
+    /// pair of `first` made first when it is missing (so that there is always one to compile
+    /// for). On success it is the code later pairs of the lab are made with; on failure the
+    /// first failure's diagnostics are returned and every renderer keeps drawing its last good
+    /// code. `Err` when the pair of `first` cannot be made.
+    pub fn compile(
+        &mut self,
+        code: ShaderSet,
+        first: K,
+        scene: impl FnOnce() -> Result<Scene, String>,
+    ) -> Result<Result<(), Vec<Diagnostic>>, String> {
+        self.get(first, scene)?;
+        let mut failed = None;
+        for [student, _] in self.by_key.values_mut().filter(|[student, _]| student.lab().name() == code.lab) {
+            if let Err(d) = student.set_shaders(&code) {
+                failed.get_or_insert(d);
+            }
+        }
+        Ok(match failed {
+            Some(d) => Err(d),
+            None => {
+                self.student.retain(|set| set.lab != code.lab);
+                self.student.push(code);
+                Ok(())
+            }
+        })
+    }
+}
+
+fn join(diagnostics: &[Diagnostic]) -> String {
+    diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
 }

@@ -7,25 +7,24 @@
 //! them, and readbacks and checks are asked each frame whether they have arrived.
 
 use crate::bench::Bench;
-use crate::bundle::Bundle;
-use crate::check::{self, Checker};
 use crate::editor::{self, Mark};
+use crate::fetch;
 use crate::status::{self, Status};
 use crate::storage;
 use crate::transfer;
 use crate::url;
 use eframe::egui_wgpu::{self, wgpu};
+use shadelab_grade::bundle::Bundle;
+use shadelab_grade::polled::{self, Checker, Scope};
 use shadelab_grade::reference::Reference;
-use shadelab_grade::report::TaskReport;
 use shadelab_render::assets::MemoryAssets;
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
 use shadelab_render::target::PendingImage;
-use shadelab_render::{CompareMode, Gpu, Lab, PendingReading, RenderError, Renderer, Scene};
+use shadelab_render::{CompareMode, Gpu, Lab, Pair, Pairs, PendingReading, RenderError, Scene};
 use shadelab_widgets as widgets;
-use shadelab_workbench::{Check, Effect, Event, Frame, Session, ShaderStatus, TaskStatus};
+use shadelab_workbench::{Effect, Event, Frame, Session, ShaderStatus};
 use std::cell::RefCell;
-use std::collections::HashMap;
 use std::path::Path;
 use std::rc::Rc;
 use std::sync::Arc;
@@ -74,13 +73,8 @@ struct LabDriver {
     lab: Lab,
     /// The page's device (eframe's), which the renderers and the checker draw on.
     gpu: Gpu,
-    assets: MemoryAssets,
-    reference_set: ShaderSet,
-    /// The student's files as last compiled cleanly: a renderer made for another scene (a
-    /// task's, a view's) draws with them.
-    good: Option<ShaderSet>,
     /// Per scene file (the manifest's path): the student's renderer and the reference's.
-    renderers: HashMap<String, [Renderer; 2]>,
+    pairs: Pairs<String, MemoryAssets>,
     /// The lab's files as the student has them, by name.
     files: Vec<(String, String)>,
     open_file: usize,
@@ -114,15 +108,9 @@ struct LabDriver {
     last_tick: Instant,
     checker: Checker,
     /// The live verdicts' check of the lab, under way.
-    live: Option<check::Run>,
-    /// Check of the open task under way: its id in the session and how far it is.
-    check: Option<(u64, Checking)>,
-}
-
-/// Check of one task: its pictures judged, then (when it failed) its hint looked for.
-enum Checking {
-    Judging(check::Run),
-    Diagnosing(Box<TaskReport>, check::Diagnosing),
+    live: Option<polled::Run>,
+    /// Check of the open task under way, with its id in the session.
+    check: Option<(u64, polled::Run)>,
 }
 
 impl WebWorkbench {
@@ -130,21 +118,17 @@ impl WebWorkbench {
     /// natively, where there is no page, the bundle folder at that path).
     pub fn fetching(cc: &eframe::CreationContext<'_>, base: &'static str) -> Self {
         let arrival: Arrival = Rc::default();
-        #[cfg(target_arch = "wasm32")]
-        {
-            let sink = Rc::clone(&arrival);
-            let ctx = cc.egui_ctx.clone();
-            wasm_bindgen_futures::spawn_local(async move {
-                let fetched = Bundle::fetch(base).await;
-                *sink.borrow_mut() = Some(fetched);
+        let fetching = {
+            let (sink, ctx) = (Rc::clone(&arrival), cc.egui_ctx.clone());
+            async move {
+                *sink.borrow_mut() = Some(fetch::bundle(base).await);
                 ctx.request_repaint();
-            });
-        }
+            }
+        };
+        #[cfg(target_arch = "wasm32")]
+        wasm_bindgen_futures::spawn_local(fetching);
         #[cfg(not(target_arch = "wasm32"))]
-        {
-            let read = Bundle::read(Path::new(base)).map_err(|e| format!("the bundle at {base}: {e}"));
-            *arrival.borrow_mut() = Some(read);
-        }
+        pollster::block_on(fetching);
         Self { render_state: cc.wgpu_render_state.clone(), state: State::Loading(arrival), status: Status::default() }
     }
 
@@ -241,7 +225,8 @@ impl Page {
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui, status, &mut events));
         if let Some(bench) = &mut self.bench {
             let scene = self.session.scene().clone();
-            if let Some([_, reference]) = self.lab.renderers.get_mut(&self.session.task().task.scene) {
+            if let Ok([_, reference]) = self.lab.pairs.get(self.session.task().task.scene.clone(), || Ok(scene.clone()))
+            {
                 bench.step(reference, &scene, self.session.time(), &render_state.queue);
             }
             status.bench = Some((bench.results.clone(), bench.error.clone(), bench.done()));
@@ -392,7 +377,7 @@ impl Page {
             let (arrived, all) = self.lab.checker.progress(run);
             ui.label(format!("live verdicts: {arrived} of {all} tasks judged"));
         }
-        if matches!(&self.lab.check, Some((_, Checking::Diagnosing(..)))) {
+        if self.lab.check.as_ref().is_some_and(|(_, run)| run.diagnosing()) {
             ui.label("looking for a known mistake that gives these pictures…");
         }
         ui.separator();
@@ -412,53 +397,19 @@ impl Page {
 
     /// What the page shows, for scripts: the session's state and where its controls are.
     fn publish(&self, status: &mut Status) {
-        let session = &self.session;
         let lab = &self.lab;
-        status.lab = Some(lab.lab.name().to_owned());
+        status.session = self.session.summary();
         status.compiles = lab.compiles;
         status.draws = lab.draws;
         status.drawn_compile = lab.drawn_compile;
         status.shown = lab.on_canvas.load(Ordering::Relaxed);
         status.draw_ms = lab.draw_ms;
-        status.diagnostics = match session.shaders() {
-            ShaderStatus::Broken(diagnostics) => diagnostics
-                .iter()
-                .map(|d| status::Mark { path: d.path.display().to_string(), line: d.line, message: d.message.clone() })
-                .collect(),
-            _ => Vec::new(),
-        };
         status.frame_error = lab.frame_error.clone();
         status.abandoned = lab.abandoned;
         status.files_key = Some(lab.files_key());
         status.device_lost = lab.gpu.lost();
         status.notice = self.notice.clone();
-        status.inspection = session.inspector().map(|i| match &i.comparison {
-            Some(Ok(comparison)) => comparison.summary(),
-            Some(Err(e)) => e.clone(),
-            None => String::new(),
-        });
         status.difference = lab.difference.shown.as_ref().map(|(_, mean, draw)| (*mean, *draw));
-        let tasks = session.tasks().iter().filter(|t| t.lab() == lab.lab);
-        let live: Vec<_> = tasks.map(|t| (t.task.id.clone(), session.live(&t.task.id))).collect();
-        status.reports = live
-            .iter()
-            .filter_map(|(id, s)| {
-                let verdict = match s.as_ref()? {
-                    TaskStatus::Passing => "pass",
-                    TaskStatus::Failing => "fail",
-                    TaskStatus::CompileError => "error",
-                    TaskStatus::Checking | TaskStatus::TooSlow => return None,
-                };
-                Some((id.clone(), verdict.to_owned()))
-            })
-            .collect();
-        let check_running = matches!(session.check(), Check::Running { .. });
-        status.checking = check_running || live.iter().any(|(_, s)| *s == Some(TaskStatus::Checking));
-        status.diagnosing = check_running;
-        status.hints = match session.report() {
-            Some(Ok(report)) => report.hint_lines(),
-            _ => Vec::new(),
-        };
     }
 
     /// Every lab's files as the student has them: the open lab's from the editor, the others'
@@ -519,6 +470,7 @@ impl LabDriver {
         let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
         let lab_tasks = session.tasks().iter().filter(|t| t.lab() == lab).cloned().collect();
         let checker = Checker::new(&gpu, assets.clone(), lab_tasks, reference_set.clone(), reference);
+        let pairs = Pairs::new(&gpu, assets, vec![reference_set]);
         let files = lab
             .files()
             .iter()
@@ -531,10 +483,7 @@ impl LabDriver {
         let mut driver = Self {
             lab,
             gpu,
-            assets,
-            reference_set,
-            good: None,
-            renderers: HashMap::new(),
+            pairs,
             files,
             open_file: 0,
             shown: [None, None],
@@ -579,19 +528,9 @@ impl LabDriver {
         format!("{}:{:016x}", self.lab.name(), h.finish())
     }
 
-    /// The student's renderer and the reference's of the scene at `file`, made the first time
-    /// with the reference's code and the student's last good code.
-    fn renderers(&mut self, file: &str, scene: &Scene) -> Result<&mut [Renderer; 2], String> {
-        if !self.renderers.contains_key(file) {
-            let make = || Renderer::new(&self.gpu, scene.clone(), &self.assets).map_err(|e| e.to_string());
-            let (mut student, mut reference) = (make()?, make()?);
-            reference.set_shaders(&self.reference_set).map_err(|d| join(&d))?;
-            if let Some(good) = &self.good {
-                let _ = student.set_shaders(good);
-            }
-            self.renderers.insert(file.to_owned(), [student, reference]);
-        }
-        Ok(self.renderers.get_mut(file).expect("made above"))
+    /// The student's renderer and the reference's of the scene at `file`.
+    fn pair(&mut self, file: &str, scene: &Scene) -> Result<&mut Pair, String> {
+        self.pairs.get(file.to_owned(), || Ok(scene.clone()))
     }
 
     /// Compiles the student's files into every scene's renderer, the scene at `file` first
@@ -603,15 +542,11 @@ impl LabDriver {
             return None;
         }
         let started = Instant::now();
-        if let Err(e) = self.renderers(file, scene) {
-            self.frame_error = Some(e);
-        }
         let result = self.shader_set().and_then(|set| {
-            for [student, _] in self.renderers.values_mut() {
-                student.set_shaders(&set)?;
-            }
-            self.good = Some(set);
-            Ok(())
+            self.pairs.compile(set, file.to_owned(), || Ok(scene.clone())).unwrap_or_else(|e| {
+                self.frame_error = Some(e);
+                Ok(())
+            })
         });
         self.first_frame |= result.is_ok();
         self.abandoned = false;
@@ -637,7 +572,7 @@ impl LabDriver {
         let abandoned = self.abandoned;
         let mut failure = None;
         let mut pictures: [Option<wgpu::Texture>; 2] = [None, None];
-        match self.renderers(&frame.scene, scene) {
+        match self.pair(&frame.scene, scene) {
             Ok(renderers) => {
                 for (side, renderer) in renderers.iter_mut().enumerate() {
                     if side == 0 && abandoned {
@@ -696,7 +631,7 @@ impl LabDriver {
 
     /// Starts reading both sides' values at `pixel` of `frame` (without waiting).
     fn inspect(&mut self, scene: &Scene, frame: &Frame, pixel: [u32; 2]) -> Result<(), String> {
-        let [student, reference] = self.renderers(&frame.scene, scene)?;
+        let [student, reference] = self.pair(&frame.scene, scene)?;
         let started = student.inspect_later(&frame.request, pixel).and_then(|student| {
             let reference = reference.inspect_later(&frame.request, pixel)?;
             Ok([student, reference])
@@ -714,14 +649,14 @@ impl LabDriver {
     /// Starts Check of `task` with the student's files as they are.
     fn start_check(&mut self, id: u64, task: &str) -> Result<(), String> {
         let set = self.shader_set().map_err(|d| format!("your files cannot be read: {}", join(&d)))?;
-        self.check = Some((id, Checking::Judging(self.checker.start(&set, Some(task)))));
+        self.check = Some((id, self.checker.start(&set, Scope::Task(task))));
         Ok(())
     }
 
     /// Starts the lab's live verdicts with the student's files as they are.
     fn start_live(&mut self) {
         match self.shader_set() {
-            Ok(set) => self.live = Some(self.checker.start(&set, None)),
+            Ok(set) => self.live = Some(self.checker.start(&set, Scope::Lab)),
             Err(d) => self.frame_error = Some(format!("your files cannot be read: {}", join(&d))),
         }
     }
@@ -763,31 +698,12 @@ impl LabDriver {
                 None => ctx.request_repaint_after(soon),
             }
         }
-        if let Some((id, checking)) = &mut self.check {
-            let id = *id;
-            let mut answer = None;
-            match checking {
-                Checking::Judging(run) => {
-                    if let Some(reports) = self.checker.poll(run) {
-                        match reports.into_iter().next() {
-                            None => answer = Some(Err("the task is not one of this lab's".to_owned())),
-                            Some(report) => match self.checker.diagnose(&report.id) {
-                                Some(diagnosing) => *checking = Checking::Diagnosing(Box::new(report), diagnosing),
-                                None => answer = Some(Ok(Box::new(report))),
-                            },
-                        }
-                    }
-                }
-                Checking::Diagnosing(report, diagnosing) => {
-                    if let Some(diagnosis) = self.checker.poll_diagnosis(diagnosing) {
-                        report.diagnosis = diagnosis;
-                        answer = Some(Ok(report.clone()));
-                    }
-                }
-            }
-            match answer {
-                Some(result) => {
-                    events.push(Event::Checked { id, result });
+        if let Some((id, run)) = &mut self.check {
+            match self.checker.poll(run) {
+                Some(reports) => {
+                    let result = reports.into_iter().next().map(Box::new);
+                    let result = result.ok_or_else(|| "the task is not one of this lab's".to_owned());
+                    events.push(Event::Checked { id: *id, result });
                     self.check = None;
                 }
                 None => ctx.request_repaint_after(soon),

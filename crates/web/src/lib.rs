@@ -4,22 +4,20 @@
 //! scrambled pack; the student's files are edited in the page and kept in the browser.
 //!
 //! The workbench's state and UI are the native app's (`shadelab-workbench`,
-//! `shadelab-widgets`); this crate is their driver in the page: [`bundle`] (the files,
-//! fetched) → [`WebWorkbench`] (the session's effects carried out in the event loop, the
+//! `shadelab-widgets`); this crate is their driver in the page: [`fetch`] (the bundle's
+//! files) → [`WebWorkbench`] (the session's effects carried out in the event loop, the
 //! editor, the pictures shown from the renderer's own targets with no readback).
 
 mod app;
 mod bench;
-pub mod bundle;
-mod check;
 mod editor;
+mod fetch;
 mod status;
 mod storage;
 mod transfer;
 mod url;
 
 pub use app::{SETTLE, WebWorkbench};
-pub use bundle::Bundle;
 
 /// The page's entry point: starts the app on the canvas `shadelab`, fetching the bundle from
 /// `bundle/` beside the page.

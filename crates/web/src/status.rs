@@ -4,13 +4,17 @@
 //! where each picture, control and the editor are, in CSS pixels, as the UI laid them out.
 
 use serde::Serialize;
+use shadelab_workbench::Summary;
 
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Status {
     /// "loading", "failed" or "ready".
     pub state: &'static str,
     pub failure: Option<String>,
-    pub lab: Option<String>,
+    /// The session's state (the open lab and task, the diagnostics, the live verdicts, Check,
+    /// the inspector), once the lab is ready.
+    #[serde(flatten)]
+    pub session: Summary,
     /// `[x, y, width, height]` of each lab's button, by the lab's name.
     pub labs: Vec<(String, [f32; 4])>,
     /// Compiles of the student's files so far (each settled edit is one).
@@ -25,7 +29,6 @@ pub struct Status {
     pub shown: u64,
     /// Frames the page has run, this one included.
     pub frames: u64,
-    pub diagnostics: Vec<Mark>,
     pub frame_error: Option<String>,
     /// `[x, y, width, height]` of each picture shown, by "yours" and "reference".
     pub pictures: Vec<(String, [f32; 4])>,
@@ -59,32 +62,14 @@ pub struct Status {
     pub files_key: Option<String>,
     /// Why the device was lost, once it is.
     pub device_lost: Option<String>,
-    /// The pixel inspector's summary, once it has read the pinned pixel (empty while it reads).
-    pub inspection: Option<String>,
     /// The inspector's close button.
     pub inspector_close: Option<[f32; 4]>,
     /// The task list's rows, by task id.
     pub tasks: Vec<(String, [f32; 4])>,
     /// The Check button.
     pub check_button: Option<[f32; 4]>,
-    /// The live verdicts are being graded, or Check is under way.
-    pub checking: bool,
-    /// The open lab's live verdicts ("pass", "fail", "error"), by task id, in the lab's order:
-    /// each task on its public views, graded after every compile (the session's).
-    pub reports: Vec<(String, String)>,
-    /// The hint lines of Check's report of the open task, once it has come.
-    pub hints: Vec<String>,
-    /// Check of the open task (its verdict, then its hint) is under way.
-    pub diagnosing: bool,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,
-}
-
-#[derive(Clone, Debug, Serialize)]
-pub struct Mark {
-    pub path: String,
-    pub line: u32,
-    pub message: String,
 }
 
 pub fn rect(r: egui::Rect) -> [f32; 4] {

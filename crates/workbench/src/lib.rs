@@ -14,6 +14,7 @@ mod camera;
 mod effect;
 mod event;
 mod session;
+mod summary;
 
 pub use camera::{DEGREES_PER_PIXEL, FlyCamera};
 pub use effect::{Effect, Frame};
@@ -21,3 +22,4 @@ pub use event::Event;
 pub use session::{
     Check, FLY_SPEED, Inspector, PICTURE, START_TIME, Session, SessionError, ShaderStatus, TIME_RANGE, TaskStatus,
 };
+pub use summary::{Mark, Summary};

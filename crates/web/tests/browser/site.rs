@@ -115,29 +115,6 @@ pub fn build(root: &Path, out: &Path) -> Result<(), SiteError> {
     )?;
     let page = root.join("crates/web/index.html");
     std::fs::copy(&page, out.join("index.html")).map_err(|e| SiteError::File { path: page, source: e })?;
-    let bundle = out.join("bundle");
-    shadelab_grade::bundle::write(root, &bundle)?;
-    // The page fetches what this lists: the handout, the tasks, the assets and the pack.
-    let mut files = Vec::new();
-    for top in ["tasks", "shaders", "assets", "reference.pack"] {
-        list(&bundle, &bundle.join(top), &mut files)?;
-    }
-    files.sort();
-    let index = bundle.join("files.txt");
-    std::fs::write(&index, files.iter().map(|f| format!("{f}\n")).collect::<String>())
-        .map_err(|e| SiteError::File { path: index, source: e })
-}
-
-/// Every file at or under `path`, relative to `base` with `/` between names.
-fn list(base: &Path, path: &Path, files: &mut Vec<String>) -> Result<(), SiteError> {
-    if path.is_dir() {
-        for entry in std::fs::read_dir(path).map_err(|e| SiteError::File { path: path.to_owned(), source: e })? {
-            let entry = entry.map_err(|e| SiteError::File { path: path.to_owned(), source: e })?;
-            list(base, &entry.path(), files)?;
-        }
-    } else if path.is_file() {
-        let relative = path.strip_prefix(base).expect("under the bundle");
-        files.push(relative.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/"));
-    }
+    shadelab_grade::bundle::write(root, &out.join("bundle"))?;
     Ok(())
 }

@@ -2,6 +2,7 @@
 //! without a GPU.
 
 use super::*;
+use crate::Mark;
 use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::report::TaskReport;
 use shadelab_render::Shown;
@@ -311,4 +312,39 @@ fn settled_means_the_latest_frame_and_its_difference_are_on_screen() {
     let effects = s.effects();
     let frame = renders(&effects)[0];
     assert_eq!((frame.request.width, frame.shown), (320, Shown::Split { at: 80 }));
+}
+
+#[test]
+fn the_summary_says_what_the_session_shows() {
+    let mut s = session(Some("shadow-2.4"));
+    s.effects();
+    let summary = s.summary();
+    assert_eq!((summary.lab.as_str(), summary.task.as_str()), ("shadow", "shadow-2.4"));
+    assert!(summary.reports.is_empty() && !summary.checking && summary.inspection.is_none());
+    let broken = shadelab_render::shader::Diagnostic {
+        path: "shaders/shadow/shadow.wgsl".into(),
+        line: 12,
+        column: 3,
+        stage: shadelab_render::shader::Stage::Parse,
+        message: "expected expression".into(),
+        rendered: String::new(),
+    };
+    s.handle(Event::Compiled(Err(vec![broken])));
+    let summary = s.summary();
+    assert_eq!(
+        summary.diagnostics,
+        vec![Mark { path: "shaders/shadow/shadow.wgsl".into(), line: 12, message: "expected expression".into() }]
+    );
+    let shadow: Vec<String> = s.tasks().iter().filter(|t| t.lab() == s.lab()).map(|t| t.task.id.clone()).collect();
+    assert!(summary.reports.iter().all(|(_, v)| v == "error") && summary.reports.len() == shadow.len());
+    s.handle(Event::Compiled(Ok(Duration::ZERO)));
+    s.effects();
+    drawn(&mut s);
+    assert!(s.summary().checking && s.summary().reports.is_empty(), "judging, so no verdict yet");
+    s.handle(Event::LabChecked(vec![report(&shadow[0], true), report(&shadow[1], false)]));
+    let summary = s.summary();
+    assert_eq!(summary.reports, vec![(shadow[0].clone(), "pass".into()), (shadow[1].clone(), "fail".into())]);
+    assert!(summary.checking, "the lab's other tasks are still being judged");
+    s.handle(Event::Check);
+    assert!(s.summary().diagnosing);
 }

@@ -1,20 +1,22 @@
-//! The page's checks: the open lab's tasks (the live verdicts after each compile) or the open
-//! task (Check) judged on their public views by the grader's own rules ([`shadelab_grade::check`]): each task's functions put into the reference, rendered
+//! The workbench's checks, for an event loop that must not wait on the GPU: a lab's tasks
+//! (the live verdicts after each compile) or one task (Check) judged on their public views by
+//! the grader's own rules ([`check`]): each task's functions put into the reference, rendered
 //! from each view, and compared with the reference's renders in the task's unit and tolerance.
 //!
-//! A browser cannot wait for the GPU, so a check is queued whole (every picture drawn and its
-//! copy back started at once) and judged once every copy has arrived, asked each frame. The
-//! reference's pictures never change, so each is read back once per page.
+//! A check is queued whole (every picture drawn and its copy back started at once) and judged
+//! once every copy has arrived, asked each frame ([`Checker::poll`]); a thread that may wait
+//! polls the device in between. The reference's pictures never change, so each is read back
+//! once per checker.
 //!
-//! A failing task then gets the grader's hint ([`Checker::diagnose`]): the task's known
-//! mistakes, from the bundle's pack, are rendered from the same views and the one that gives
-//! the student's pictures is named. Their pictures never change either, and are kept too.
+//! A task checked alone that fails then gets the grader's hint: the task's known mistakes,
+//! from the reference's pack, are rendered from the same views and the one that gives the
+//! student's pictures is named. Their pictures never change either, and are kept too.
 
-use shadelab_grade::check::{self, ViewCheck};
-use shadelab_grade::manifest::LoadedTask;
-use shadelab_grade::reference::Reference as Pack;
-use shadelab_grade::report::{Diagnosis, TaskReport, ViewReport};
-use shadelab_render::assets::MemoryAssets;
+use crate::check::{self, ViewCheck};
+use crate::manifest::LoadedTask;
+use crate::reference::Reference as Pack;
+use crate::report::{Diagnosis, TaskReport, ViewReport};
+use shadelab_render::assets::{Assets, MemoryAssets};
 use shadelab_render::shader::{NamedText, ShaderSet};
 use shadelab_render::target::PendingImage;
 use shadelab_render::{FloatImage, Gpu, RenderError, RenderRequest, Renderers, Scene};
@@ -32,12 +34,12 @@ enum Role {
 
 /// What checks the open lab: its tasks, the reference, and the renderers and reference
 /// pictures kept between checks.
-pub struct Checker {
+pub struct Checker<A = MemoryAssets> {
     gpu: Gpu,
     tasks: Vec<LoadedTask>,
     reference: ShaderSet,
     /// By the scene's JSON and the role.
-    renderers: Renderers<(String, Role), MemoryAssets>,
+    renderers: Renderers<(String, Role), A>,
     /// The reference's pictures: by [`PictureKey`].
     references: HashMap<PictureKey, FloatImage>,
     /// Each task's known mistakes: the hint, and the text of the task's file.
@@ -84,12 +86,23 @@ struct TaskRun {
     views: Vec<(usize, Vec<Picture>, PendingImage)>,
 }
 
-/// A check under way: the tasks started, and the student's files for those still to start.
+/// What a check judges.
+#[derive(Clone, Copy, Debug)]
+pub enum Scope<'a> {
+    /// Every task of the lab, without hints (the live verdicts).
+    Lab,
+    /// One task, with its hint when it fails (Check).
+    Task(&'a str),
+}
+
+/// A check under way: the tasks started, and the student's files for those still to start;
+/// then, for a task checked alone that failed, its hint being looked for.
 pub struct Run {
     student: ShaderSet,
     /// The task checked, or every task of the lab.
     only: Option<String>,
     tasks: Vec<TaskRun>,
+    diagnosing: Option<(TaskReport, Diagnosing)>,
 }
 
 /// How long one frame may spend starting tasks: compiling a task's renderer and queueing its
@@ -97,10 +110,10 @@ pub struct Run {
 /// answering the pointer and the keys meanwhile.
 const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(40);
 
-impl Checker {
+impl<A: Assets> Checker<A> {
     /// The checker of `tasks` (one lab's), whose reference is `reference` and whose known
     /// mistakes are in `pack`'s.
-    pub fn new(gpu: &Gpu, assets: MemoryAssets, tasks: Vec<LoadedTask>, reference: ShaderSet, pack: &Pack) -> Self {
+    pub fn new(gpu: &Gpu, assets: A, tasks: Vec<LoadedTask>, reference: ShaderSet, pack: &Pack) -> Self {
         let mistakes = tasks
             .iter()
             .map(|t| {
@@ -125,11 +138,15 @@ impl Checker {
         }
     }
 
-    /// A check of `student` (the lab's files as the student has them), of task `only` or of
-    /// every task: [`Checker::poll`] queues its pictures a few tasks a frame, then judges them
-    /// once they have arrived.
-    pub fn start(&mut self, student: &ShaderSet, only: Option<&str>) -> Run {
-        Run { student: student.clone(), only: only.map(str::to_owned), tasks: Vec::new() }
+    /// A check of `student` (the lab's files as the student has them) in `scope`:
+    /// [`Checker::poll`] queues its pictures a few tasks a frame, then judges them once they
+    /// have arrived.
+    pub fn start(&mut self, student: &ShaderSet, scope: Scope) -> Run {
+        let only = match scope {
+            Scope::Lab => None,
+            Scope::Task(id) => Some(id.to_owned()),
+        };
+        Run { student: student.clone(), only, tasks: Vec::new(), diagnosing: None }
     }
 
     /// Starts the run's next tasks, for up to [`FRAME_BUDGET`] (one task at least); whether
@@ -206,8 +223,27 @@ impl Checker {
     }
 
     /// The check's reports once every picture has arrived (the reference's are kept for the
-    /// next check); `None` while some are on their way.
+    /// next check), with the hint of a task checked alone that failed; `None` while some are
+    /// on their way. A task the lab does not have gets no report.
     pub fn poll(&mut self, run: &mut Run) -> Option<Vec<TaskReport>> {
+        if let Some((_, diagnosing)) = &mut run.diagnosing {
+            let diagnosis = self.poll_diagnosis(diagnosing)?;
+            let (mut report, _) = run.diagnosing.take().expect("matched above");
+            report.diagnosis = diagnosis;
+            return Some(vec![report]);
+        }
+        let mut reports = self.judge_all(run)?;
+        if run.only.is_some()
+            && let [report] = reports.as_slice()
+            && let Some(diagnosing) = self.diagnose(&report.id)
+        {
+            run.diagnosing = Some((reports.remove(0), diagnosing));
+            return None;
+        }
+        Some(reports)
+    }
+
+    fn judge_all(&mut self, run: &mut Run) -> Option<Vec<TaskReport>> {
         if !self.start_tasks(run) {
             return None;
         }
@@ -267,7 +303,20 @@ impl Checker {
         report
     }
 
-    /// Tasks whose pictures have all arrived, and tasks.
+    /// The check's reports, polling the device until they are in: for a thread that may wait
+    /// (a browser's event loop delivers the pictures instead, so this would wait forever there).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait(&mut self, mut run: Run) -> Result<Vec<TaskReport>, String> {
+        loop {
+            if let Some(reports) = self.poll(&mut run) {
+                return Ok(reports);
+            }
+            let waited = self.gpu.device.poll(shadelab_render::wgpu::PollType::wait_indefinitely());
+            waited.map_err(|e| format!("the device: {e}"))?;
+        }
+    }
+
+    /// Tasks whose pictures have all arrived, and tasks checked.
     pub fn progress(&self, run: &Run) -> (usize, usize) {
         (run.tasks.iter().filter(|t| t.arrived(&self.gpu)).count(), self.tasks.iter().filter(|t| run.checks(t)).count())
     }
@@ -275,22 +324,22 @@ impl Checker {
 
 /// The hint of a task that failed the last check, being looked for: per known mistake, its
 /// pictures of the task's checks, or `None` when it does not build with the reference.
-pub struct Diagnosing {
+struct Diagnosing {
     task: String,
     mistakes: Vec<Option<Vec<(usize, Picture)>>>,
 }
 
-impl Checker {
+impl<A: Assets> Checker<A> {
     /// Starts looking for the hint of `task`, when it failed the last check and has not been
     /// looked for since; [`Checker::poll_diagnosis`] renders its known mistakes a few a frame
     /// and compares them with the student's pictures.
-    pub fn diagnose(&self, task: &str) -> Option<Diagnosing> {
+    fn diagnose(&self, task: &str) -> Option<Diagnosing> {
         self.failed.contains_key(task).then(|| Diagnosing { task: task.to_owned(), mistakes: Vec::new() })
     }
 
     /// The task's hint once every mistake's picture has arrived (`Some(None)` when nothing
     /// can be said); `None` while some are on their way.
-    pub fn poll_diagnosis(&mut self, d: &mut Diagnosing) -> Option<Option<Diagnosis>> {
+    fn poll_diagnosis(&mut self, d: &mut Diagnosing) -> Option<Option<Diagnosis>> {
         let Some(task) = self.tasks.iter().position(|t| t.task.id == d.task) else { return Some(None) };
         let count = self.mistakes.get(&d.task).map_or(0, Vec::len);
         if d.mistakes.len() < count {
@@ -366,6 +415,11 @@ impl Checker {
 }
 
 impl Run {
+    /// Whether the run's pictures are judged and it looks for the hint of a failed task.
+    pub fn diagnosing(&self) -> bool {
+        self.diagnosing.is_some()
+    }
+
     /// Whether the run checks `task`.
     fn checks(&self, task: &LoadedTask) -> bool {
         self.only.as_ref().is_none_or(|id| task.task.id == *id)
