@@ -613,7 +613,7 @@ impl Renderer {
                     let (near, far) = self.scene.shadow().map_or((0.1, 1.0), |s| (s.near as f32, s.far as f32));
                     let size = [request.width as f32, request.height as f32];
                     let origin = request.crop.map_or([0.0; 2], |c| [c.x as f32, c.y as f32]);
-                    let params = DepthViewUniform { near, far, origin, size };
+                    let params = DepthViewUniform { near, far, origin, size, _pad: [0.0; 2] };
                     if self.depth_view.is_none() {
                         self.depth_view = Some(DepthViewPass::new(&self.gpu).map_err(RenderError::Shaders)?);
                     }

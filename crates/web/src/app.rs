@@ -9,6 +9,7 @@
 use crate::bench::Bench;
 use crate::editor::{self, Mark};
 use crate::fetch;
+use crate::page;
 use crate::status::{self, Status};
 use crate::storage;
 use crate::transfer;
@@ -842,29 +843,6 @@ impl LabDriver {
             difference.pending = Some(([student, reference].map(|t| PendingImage::new(gpu, t)), self.draws));
             ctx.request_repaint_after(Duration::from_millis(16));
         }
-    }
-}
-
-/// The page around the canvas.
-mod page {
-    use eframe::egui_wgpu::wgpu;
-
-    /// Shows the page's notice of a lost device (`#device-lost` in index.html, with its Reload
-    /// button) once `device` is lost: the canvas is drawn on that device, so nothing drawn in
-    /// it could say so.
-    pub fn on_device_lost(device: &wgpu::Device) {
-        #[cfg(target_arch = "wasm32")]
-        device.set_device_lost_callback(|reason, message| {
-            let notice = web_sys::window().and_then(|w| w.document()).and_then(|d| d.get_element_by_id("device-lost"));
-            if let Some(notice) = notice {
-                if let Some(why) = notice.query_selector(".why").ok().flatten() {
-                    why.set_text_content(Some(&format!("({reason:?}: {message})")));
-                }
-                let _ = notice.remove_attribute("hidden");
-            }
-        });
-        #[cfg(not(target_arch = "wasm32"))]
-        let _ = device;
     }
 }
 

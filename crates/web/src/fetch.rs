@@ -9,12 +9,15 @@ use shadelab_grade::bundle::Bundle;
 /// The bundle served at `base` (a URL ending in `/`): its index, then every file it lists.
 #[cfg(target_arch = "wasm32")]
 pub async fn bundle(base: &str) -> Result<Bundle, String> {
-    let index = fetch_bytes(&format!("{base}{}", bundle::INDEX)).await?;
-    let mut bundle = Bundle::default();
-    for line in String::from_utf8_lossy(&index).lines().filter(|l| !l.is_empty()) {
-        bundle.insert(line, fetch_bytes(&format!("{base}{line}")).await?);
-    }
-    Ok(bundle)
+    let fetched = async {
+        let index = fetch_bytes(&format!("{base}{}", bundle::INDEX)).await?;
+        let mut bundle = Bundle::default();
+        for line in String::from_utf8_lossy(&index).lines().filter(|l| !l.is_empty()) {
+            bundle.insert(line, fetch_bytes(&format!("{base}{line}")).await?);
+        }
+        Ok(bundle)
+    };
+    fetched.await.map_err(|e: String| format!("the lab's files could not be fetched from beside the page ({e})"))
 }
 
 /// Natively, where there is no page, the bundle folder at `base`.

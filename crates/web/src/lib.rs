@@ -12,6 +12,7 @@ mod app;
 mod bench;
 mod editor;
 mod fetch;
+mod page;
 mod status;
 mod storage;
 mod transfer;
@@ -33,15 +34,20 @@ pub fn start() {
             .and_then(|d| d.get_element_by_id("shadelab"))
             .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
             .expect("the page has a canvas with id shadelab");
+        let mut options = eframe::WebOptions::default();
+        // WebGPU only. wgpu's GL backend starts the page on WebGL2 too, but there a depth
+        // texture cannot be read as a float (the shadow lab's depth map and its shadow lookups
+        // read 0), so pictures and verdicts would be wrong: a browser without WebGPU is told so.
+        if let eframe::egui_wgpu::WgpuSetup::CreateNew(setup) = &mut options.wgpu_options.wgpu_setup {
+            setup.instance_descriptor.backends = eframe::wgpu::Backends::BROWSER_WEBGPU;
+        }
         let started = eframe::WebRunner::new()
-            .start(
-                canvas,
-                eframe::WebOptions::default(),
-                Box::new(|cc| Ok(Box::new(WebWorkbench::fetching(cc, "bundle/")))),
-            )
+            .start(canvas, options, Box::new(|cc| Ok(Box::new(WebWorkbench::fetching(cc, "bundle/")))))
             .await;
         if let Err(e) = started {
-            log::error!("the workbench did not start: {e:?}");
+            let why = e.as_string().unwrap_or_else(|| format!("{e:?}"));
+            log::error!("the workbench did not start: {why}");
+            page::cannot_start(&format!("it gives the page no WebGPU device ({why})"));
         }
     });
 }

@@ -21,6 +21,7 @@ struct Light {
 struct ShadowParams {
     bias: f32,                // subtract from the fragment's light depth before comparing
     pcf_enabled: u32,         // 1 when the extra task's smooth shadows are switched on
+    _pad: vec2<u32>,          // unused: WebGL2 binds uniform buffers in 16-byte steps
 }
 
 struct Material {

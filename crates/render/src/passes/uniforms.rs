@@ -79,6 +79,8 @@ pub struct DepthViewUniform {
     /// the whole picture's size, in pixels (its aspect ratio letterboxes the map).
     pub origin: [f32; 2],
     pub size: [f32; 2],
+    /// Uniform buffers are sized in 16-byte steps (WebGL2 binds no other).
+    pub _pad: [f32; 2],
 }
 
 /// Values a lab's inspector can write (`values` in `passes/inspect/probe.wgsl`).
@@ -109,6 +111,19 @@ mod tests {
         assert_eq!(size("Light"), size_of::<LightUniform>());
         assert_eq!(size("Object"), size_of::<ObjectUniform>());
         assert_eq!(size("Material"), size_of::<MaterialUniform>());
-        assert!(size("ShadowParams") <= size_of::<ShadowParamsUniform>());
+        assert_eq!(size("ShadowParams"), size_of::<ShadowParamsUniform>());
+        let depth_view = [include_str!("fullscreen.wgsl"), include_str!("depth_view/depth_view.wgsl")].concat();
+        let depth_view = naga::front::wgsl::parse_str(&depth_view).unwrap();
+        let (_, ty) = depth_view.types.iter().find(|(_, t)| t.name.as_deref() == Some("DepthView")).unwrap();
+        assert_eq!(ty.inner.size(depth_view.to_ctx()) as u64, size_of::<DepthViewUniform>());
+        let uniforms = [
+            size_of::<CameraUniform>(),
+            size_of::<LightUniform>(),
+            size_of::<ObjectUniform>(),
+            size_of::<ShadowParamsUniform>(),
+            size_of::<DepthViewUniform>(),
+            size_of::<TextureParamsUniform>(),
+        ];
+        assert!(uniforms.iter().all(|size| size % 16 == 0), "WebGL2 binds uniform buffers in 16-byte steps");
     }
 }

@@ -16,17 +16,28 @@ use std::time::{Duration, Instant};
 /// The flags that give a headless Chromium a WebGPU device on SwiftShader whose canvas is
 /// composited: Dawn on SwiftShader's Vulkan, and the compositor on Vulkan too, so the canvas's
 /// images can be shared (with ANGLE's GL alone the device is destroyed at the first present).
-const FLAGS: &[&str] = &[
-    "--headless=new",
-    "--no-sandbox",
+const WEBGPU_FLAGS: &[&str] = &[
     "--enable-unsafe-webgpu",
     "--use-webgpu-adapter=swiftshader",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--ignore-gpu-blocklist",
     "--enable-gpu",
     "--enable-features=Vulkan",
     "--use-vulkan=swiftshader",
+];
+
+/// Whether the browser offers the page a WebGPU adapter. Without one it still exposes
+/// `navigator.gpu` (its adapter request answers none), and WebGL2 runs through ANGLE.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WebGpu {
+    On,
+    Off,
+}
+
+const FLAGS: &[&str] = &[
+    "--headless=new",
+    "--no-sandbox",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--ignore-gpu-blocklist",
     "--window-size=1400,900",
     "--remote-debugging-pipe",
 ];
@@ -45,25 +56,36 @@ pub struct Browser {
 
 impl Browser {
     /// Starts `chromium` with a fresh profile in `profile` and opens one page.
-    pub fn start(profile: &Path) -> Self {
+    pub fn start(profile: &Path, webgpu: WebGpu) -> Self {
         let (chrome_reads, to) = std::io::pipe().expect("a pipe");
         let (from, chrome_writes) = std::io::pipe().expect("a pipe");
         let (read_fd, write_fd) = (chrome_reads.as_raw_fd(), chrome_writes.as_raw_fd());
         let mut command = Command::new("chromium");
         command
             .args(FLAGS)
+            .args(if webgpu == WebGpu::On { WEBGPU_FLAGS } else { &[] })
             .arg(format!("--user-data-dir={}", profile.display()))
             .arg("about:blank")
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(Stdio::null());
-        // SAFETY: dup2 is async-signal-safe, and the descriptors are open in the parent.
+        // The write end is moved out of 3's way first, should it be there. A descriptor already
+        // at its place is not duplicated (dup2 onto itself leaves it closed on exec, and the
+        // pipe's ends are made so) but kept open across exec.
+        let place = |fd: i32, at: i32| {
+            // SAFETY: dup2 and fcntl are async-signal-safe; `fd` is open in the child.
+            let done = unsafe { if fd == at { libc::fcntl(fd, libc::F_SETFD, 0) } else { libc::dup2(fd, at) } };
+            if done < 0 { Err(std::io::Error::last_os_error()) } else { Ok(()) }
+        };
+        // SAFETY: only async-signal-safe calls between fork and exec.
         unsafe {
             command.pre_exec(move || {
-                if libc::dup2(read_fd, 3) < 0 || libc::dup2(write_fd, 4) < 0 {
+                let write_fd = if write_fd == 3 { libc::dup(write_fd) } else { write_fd };
+                if write_fd < 0 {
                     return Err(std::io::Error::last_os_error());
                 }
-                Ok(())
+                place(read_fd, 3)?;
+                place(write_fd, 4)
             });
         }
         let child = command.spawn().expect("chromium runs (the tests install it: ./dev test)");

@@ -9,7 +9,7 @@ mod page;
 mod serve;
 mod site;
 
-use cdp::Browser;
+use cdp::{Browser, WebGpu};
 use input::{click, next_frame, paste, press};
 use serde_json::Value;
 use shadelab_grade::manifest::{LoadedTask, Output, load_tasks};
@@ -410,7 +410,7 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let handout = |lab: &str, file: &str| std::fs::read_to_string(root.join("shaders").join(lab).join(file)).unwrap();
 
     let base = serve::serve(&site);
-    let mut browser = Browser::start(&work.join("profile"));
+    let mut browser = Browser::start(&work.join("profile"), WebGpu::On);
     browser.call("Page.addScriptToEvaluateOnNewDocument", serde_json::json!({ "source": KEEP_DEVICES }));
     let downloads = work.join("downloads");
     input::save_downloads(&mut browser, &downloads);
@@ -756,4 +756,43 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     phase("Checks of the environment lab");
     drop(browser);
     let _ = std::fs::remove_dir_all(&work);
+}
+
+/// A browser without WebGPU, and a page whose lab files are not beside it, each say in plain
+/// words what is missing, instead of a blank page.
+#[test]
+fn a_page_that_cannot_start_says_why() {
+    let root = root();
+    let work = temp_dir("cannot-start");
+    let site = work.join("site");
+    site::build(&root, &site).unwrap_or_else(|e| panic!("the site was not built: {e}"));
+    // The same page, without the bundle beside it.
+    let bare = work.join("bare");
+    std::fs::create_dir_all(&bare).unwrap();
+    for entry in std::fs::read_dir(&site).unwrap().map(Result::unwrap) {
+        if entry.file_name() != "bundle" {
+            std::fs::copy(entry.path(), bare.join(entry.file_name())).unwrap();
+        }
+    }
+
+    let mut browser = Browser::start(&work.join("without-webgpu"), WebGpu::Off);
+    browser.navigate(&serve::serve(&site));
+    let shown = "(() => { const n = document.getElementById('cannot-start'); \
+                 return n && !n.hidden ? n.textContent.replace(/\\s+/g, ' ') : null; })()";
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let notice = loop {
+        match browser.evaluate(shown).as_str() {
+            Some(text) => break text.to_owned(),
+            None if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(200)),
+            None => panic!("no notice within 60 s; console:\n{}", browser.console.join("\n")),
+        }
+    };
+    assert!(notice.contains("shadelab cannot start in this browser") && notice.contains("no WebGPU"), "{notice}");
+    drop(browser);
+
+    let mut browser = Browser::start(&work.join("without-bundle"), WebGpu::On);
+    browser.navigate(&serve::serve(&bare));
+    let status = wait_for(&mut browser, "the lab's failure to start", |s| s["state"] == "failed");
+    let failure = status["failure"].as_str().unwrap_or_default();
+    assert!(failure.contains("the lab's files could not be fetched") && failure.contains("files.txt"), "{failure}");
 }

@@ -78,8 +78,11 @@ fn clippy_driver() -> Result<PathBuf, SiteError> {
 }
 
 /// Builds the site of the checkout at `root` into `out`: installs the wasm target and the
-/// matching wasm-bindgen CLI when missing, as `./dev site` does.
+/// matching wasm-bindgen CLI when missing, as `./dev site` does. One build at a time: the
+/// tests that each build a site would otherwise install the CLI twice at once.
 pub fn build(root: &Path, out: &Path) -> Result<(), SiteError> {
+    static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _building = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
     // Already there on most machines; an offline one with the target installed goes on.
     let _ = Command::new("rustup").args(["target", "add", "wasm32-unknown-unknown"]).output();
     let version = bindgen_version(root)?;

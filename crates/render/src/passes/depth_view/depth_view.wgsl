@@ -9,6 +9,8 @@ struct DepthView {
     // crops), and the whole picture's size, in pixels (its aspect ratio letterboxes the map).
     origin: vec2<f32>,
     size: vec2<f32>,
+    // Unused: WebGL2 binds uniform buffers in 16-byte steps.
+    _pad: vec2<f32>,
 }
 
 @group(0) @binding(0) var depth_map: texture_2d<f32>;
