@@ -35,9 +35,9 @@ pub fn start() {
             .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
             .expect("the page has a canvas with id shadelab");
         let mut options = eframe::WebOptions::default();
-        // WebGPU only. wgpu's GL backend starts the page on WebGL2 too, but there a depth
-        // texture cannot be read as a float (the shadow lab's depth map and its shadow lookups
-        // read 0), so pictures and verdicts would be wrong: a browser without WebGPU is told so.
+        // WebGPU only. wgpu's GL backend starts the page on WebGL2 too, but there the shadow
+        // map reads as nothing (no shadow falls, the handout passes Task 1.1), so pictures and
+        // verdicts would be wrong: a browser without WebGPU is told so (docs/web.md).
         if let eframe::egui_wgpu::WgpuSetup::CreateNew(setup) = &mut options.wgpu_options.wgpu_setup {
             setup.instance_descriptor.backends = eframe::wgpu::Backends::BROWSER_WEBGPU;
         }
