@@ -19,7 +19,7 @@ use crate::picture::{DepthImage, FloatImage};
 use crate::plan::{Pass, Plan};
 use crate::request::RenderRequest;
 use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sampling, Scene};
-use crate::shader::{Diagnostic, Resource, ShaderSet, SourceFile};
+use crate::shader::{BindingKind, Diagnostic, Resource, ShaderSet, SourceFile};
 use crate::target::{self, PendingImage, Targets};
 use crate::texture::{SampledTexture, TextureData, TextureError};
 use crate::timer::{GpuTimer, Stamp};
@@ -71,6 +71,13 @@ pub enum RenderError {
     Crop { crop: crate::request::Crop, width: u32, height: u32 },
     #[error("pixel ({}, {}) is outside the {width}x{height} picture", .pixel[0], .pixel[1])]
     PixelOutside { pixel: [u32; 2], width: u32, height: u32 },
+    /// The device has no storage buffer a fragment shader may write (WebGL2), which the pixel
+    /// inspector's readings go into.
+    #[error(
+        "the pixel inspector writes its readings into a storage buffer, which this device does not have (WebGL2 \
+         offers none): it inspects pixels in a browser with WebGPU, or in the native workbench"
+    )]
+    NoInspector,
 }
 
 /// Per-object GPU state: its uniform buffer and the bind group that shows it to every pass.
@@ -187,7 +194,7 @@ impl Renderer {
             .iter()
             .map(|o| {
                 let buffer = uniform_buffer(device, &o.mesh, size_of::<ObjectUniform>());
-                let entries = bindings::entries(layouts.main_pass, 1, |r| {
+                let entries = bindings::entries(layouts.main_pass, 1, |r, _| {
                     (r == Resource::Object).then(|| buffer.as_entire_binding())
                 })
                 .map_err(|resource| RenderError::Unbound { lab, resource })?;
@@ -353,7 +360,7 @@ impl Renderer {
             queue.write_buffer(&shadow.params, 0, bytemuck::bytes_of(&params));
             if let Some(size) = plan.shadow_map_size() {
                 if shadow.map.size != size {
-                    shadow.map = ShadowMap::new(&self.gpu.device, size);
+                    shadow.map = ShadowMap::new(&self.gpu, size);
                     shadow.drawn_from = None;
                 }
                 // The map depends on the light, the casters' placement and the text of the
@@ -421,7 +428,7 @@ impl Renderer {
         let image = FloatImage { width, height, pixels: target::read_rgba16f(&self.gpu, &targets.color)? };
         let shadow_map = match &self.shadow {
             Some(shadow) if request.read_shadow_map && plan.has_shadow_map() => {
-                let values = target::read_depth32(&self.gpu, &shadow.map.texture)?;
+                let values = shadow.map.read(&self.gpu)?;
                 Some(DepthImage { size: shadow.map.size, values })
             }
             _ => None,
@@ -466,6 +473,12 @@ impl Renderer {
         let [width, height] = request.target_size();
         if pixel[0] >= width || pixel[1] >= height {
             return Err(RenderError::PixelOutside { pixel, width, height });
+        }
+        let writable = self.gpu.adapter.get_downlevel_capabilities().flags;
+        if !writable.contains(wgpu::DownlevelFlags::FRAGMENT_WRITABLE_STORAGE)
+            || self.gpu.device.limits().max_storage_buffers_per_shader_stage == 0
+        {
+            return Err(RenderError::NoInspector);
         }
         let Prepared { plan, redraw_shadow_map, .. } = self.prepare(request)?;
         let readback = self.encode_checked(|s, device| {
@@ -550,11 +563,11 @@ impl Renderer {
             (shown.view(key.sampling.mipmaps), shown.sampler(device, key.sampling), t.params.as_ref())
         });
         let shadow = self.shadow.as_ref();
-        let entries = bindings::entries(self.layouts.main_pass, 0, |resource| match resource {
+        let entries = bindings::entries(self.layouts.main_pass, 0, |resource, kind| match resource {
             Resource::Camera => Some(self.camera.as_entire_binding()),
             Resource::Light => self.light.as_ref().map(wgpu::Buffer::as_entire_binding),
             Resource::ShadowParams => shadow.map(|s| s.params.as_entire_binding()),
-            Resource::ShadowMap => shadow.map(|s| wgpu::BindingResource::TextureView(&s.map.view)),
+            Resource::ShadowMap => shadow.map(|s| wgpu::BindingResource::TextureView(s.map.view_for(kind))),
             Resource::ShadowSampler => shadow.map(|s| wgpu::BindingResource::Sampler(&s.nearest)),
             Resource::ShadowCompare => shadow.map(|s| wgpu::BindingResource::Sampler(&s.compare)),
             Resource::Texture => texture.as_ref().map(|(view, ..)| wgpu::BindingResource::TextureView(view)),
@@ -618,7 +631,13 @@ impl Renderer {
                         self.depth_view = Some(DepthViewPass::new(&self.gpu).map_err(RenderError::Shaders)?);
                     }
                     let depth_view = self.depth_view.as_mut().expect("just made");
-                    depth_view.encode(device, &mut pass, samples, &shadow.map.view, params);
+                    depth_view.encode(
+                        device,
+                        &mut pass,
+                        samples,
+                        shadow.map.view_for(BindingKind::DepthAsFloat),
+                        params,
+                    );
                 }
             }
         }
@@ -646,7 +665,7 @@ impl ShadowResources {
         let params = uniform_buffer(device, "shadow params", size_of::<ShadowParamsUniform>());
         // Until a plan needs the real map (and wherever none does), a 1x1 map cleared to the
         // far plane is bound, so everything is lit.
-        let map = ShadowMap::new(device, 1);
+        let map = ShadowMap::new(gpu, 1);
         map.clear(gpu);
         let sampler = |label: &str, compare, filter| {
             device.create_sampler(&wgpu::SamplerDescriptor {
@@ -663,8 +682,9 @@ impl ShadowResources {
             true => wgpu::FilterMode::Linear,
             false => wgpu::FilterMode::Nearest,
         };
-        let entries =
-            bindings::entries(bindings::SHADOW_PASS, 0, |r| (r == Resource::Light).then(|| light.as_entire_binding()))?;
+        let entries = bindings::entries(bindings::SHADOW_PASS, 0, |r, _| {
+            (r == Resource::Light).then(|| light.as_entire_binding())
+        })?;
         let light_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow-pass light"),
             layout: &layouts.light,

@@ -347,6 +347,12 @@ pub fn read_depth32(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<f32>, Read
     Ok(bytemuck::pod_collect_to_vec(&bytes))
 }
 
+/// The texels of an `R32Float` texture.
+pub fn read_r32f(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<f32>, ReadbackError> {
+    let bytes = read_texture(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 4)?;
+    Ok(bytemuck::pod_collect_to_vec(&bytes))
+}
+
 /// RGBA8 texels of one level and layer of an `Rgba8Unorm` texture.
 pub fn read_rgba8(gpu: &Gpu, texture: &wgpu::Texture, at: Subresource) -> Result<Vec<u8>, ReadbackError> {
     read_texture(gpu, texture, at, wgpu::TextureAspect::All, 4)

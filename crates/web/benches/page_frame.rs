@@ -8,7 +8,7 @@
 // The browser test's driver, the page's status and the server (the test's input helpers are
 // its own).
 #[path = "../tests/browser/cdp.rs"]
-#[expect(dead_code, reason = "the bench starts the browser with WebGPU on only")]
+#[expect(dead_code, reason = "the bench times the page on WebGPU only")]
 mod cdp;
 #[path = "../tests/browser/page.rs"]
 mod page;
@@ -38,7 +38,7 @@ fn main() {
     let built = Command::new("bash").arg(root.join("dev")).arg("site").arg(&site).status().expect("bash runs");
     assert!(built.success(), "./dev site failed");
     let base = serve::serve(&site);
-    let mut browser = cdp::Browser::start(&work.join("profile"), cdp::WebGpu::On);
+    let mut browser = cdp::Browser::start(&work.join("profile"), cdp::Graphics::WebGpu);
     // The browser the figures are of.
     println!("{}\n", browser.evaluate("navigator.userAgent").as_str().unwrap_or("an unknown browser"));
     println!("| lab | size | MSAA | shadelab in the page, a frame | batch of 2 | batch of 12 | the original | ratio |");

@@ -172,6 +172,7 @@ impl eframe::App for WebWorkbench {
             State::Ready(page) => {
                 status.state = "ready";
                 let render_state = self.render_state.as_ref().expect("a page has a device");
+                status.backend = Some(render_state.adapter.get_info().backend.to_str().to_owned());
                 page.ui(ui, render_state, status);
             }
         }

@@ -1,5 +1,5 @@
 //! shadelab's workbench as a web page: a static site a course hosts, with nothing for a
-//! student to install. The lab renders on the browser's WebGPU device with the same renderer
+//! student to install. The lab renders on the browser's WebGPU (or WebGL2) device with the same renderer
 //! the native workbench and the grader use; the reference comes from the student bundle's
 //! scrambled pack; the student's files are edited in the page and kept in the browser.
 //!
@@ -35,11 +35,10 @@ pub fn start() {
             .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
             .expect("the page has a canvas with id shadelab");
         let mut options = eframe::WebOptions::default();
-        // WebGPU only. wgpu's GL backend starts the page on WebGL2 too, but there the shadow
-        // map reads as nothing (no shadow falls, the handout passes Task 1.1), so pictures and
-        // verdicts would be wrong: a browser without WebGPU is told so (docs/web.md).
+        // WebGPU where the browser gives an adapter, else wgpu's GL backend on WebGL2, where
+        // the original lab ran (docs/web.md says what differs there).
         if let eframe::egui_wgpu::WgpuSetup::CreateNew(setup) = &mut options.wgpu_options.wgpu_setup {
-            setup.instance_descriptor.backends = eframe::wgpu::Backends::BROWSER_WEBGPU;
+            setup.instance_descriptor.backends = eframe::wgpu::Backends::BROWSER_WEBGPU | eframe::wgpu::Backends::GL;
         }
         let started = eframe::WebRunner::new()
             .start(canvas, options, Box::new(|cc| Ok(Box::new(WebWorkbench::fetching(cc, "bundle/")))))
@@ -47,7 +46,7 @@ pub fn start() {
         if let Err(e) = started {
             let why = e.as_string().unwrap_or_else(|| format!("{e:?}"));
             log::error!("the workbench did not start: {why}");
-            page::cannot_start(&format!("it gives the page no WebGPU device ({why})"));
+            page::cannot_start(&format!("it gives the page neither WebGPU nor WebGL2 ({why})"));
         }
     });
 }

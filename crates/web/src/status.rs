@@ -70,6 +70,8 @@ pub struct Status {
     pub check_button: Option<[f32; 4]>,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,
+    /// The backend the page draws with: "webgpu" or "gl" (WebGL2).
+    pub backend: Option<String>,
 }
 
 pub fn rect(r: egui::Rect) -> [f32; 4] {

@@ -54,17 +54,18 @@ pub const DEPTH_VIEW: &[Binding] = &[
     uniform(0, 1, size_of::<DepthViewUniform>(), Resource::DepthViewParams),
 ];
 
-/// The entries of `table` in `group`, each filled by `fill`; the first resource `fill` does
-/// not have is the error.
+/// The entries of `table` in `group`, each filled by `fill` from its resource and the kind of
+/// slot it fills (the shadow map fills a depth slot and a float one with different views); the
+/// first resource `fill` does not have is the error.
 pub fn entries<'a>(
     table: &[Binding],
     group: u32,
-    fill: impl Fn(Resource) -> Option<wgpu::BindingResource<'a>>,
+    fill: impl Fn(Resource, BindingKind) -> Option<wgpu::BindingResource<'a>>,
 ) -> Result<Vec<wgpu::BindGroupEntry<'a>>, Resource> {
     table
         .iter()
         .filter(|b| b.group == group)
-        .map(|b| Ok(wgpu::BindGroupEntry { binding: b.binding, resource: fill(b.resource).ok_or(b.resource)? }))
+        .map(|b| Ok(wgpu::BindGroupEntry { binding: b.binding, resource: fill(b.resource, b.kind).ok_or(b.resource)? }))
         .collect()
 }
 

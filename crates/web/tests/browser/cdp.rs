@@ -24,12 +24,26 @@ const WEBGPU_FLAGS: &[&str] = &[
     "--use-vulkan=swiftshader",
 ];
 
-/// Whether the browser offers the page a WebGPU adapter. Without one it still exposes
-/// `navigator.gpu` (its adapter request answers none), and WebGL2 runs through ANGLE.
+/// What the browser offers the page to draw with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WebGpu {
-    On,
-    Off,
+pub enum Graphics {
+    /// WebGPU on SwiftShader (and WebGL2).
+    WebGpu,
+    /// WebGL2 alone (ANGLE on SwiftShader): `navigator.gpu` is there, but its adapter request
+    /// answers none.
+    WebGl2,
+    /// Neither.
+    None,
+}
+
+impl Graphics {
+    fn flags(self) -> &'static [&'static str] {
+        match self {
+            Graphics::WebGpu => WEBGPU_FLAGS,
+            Graphics::WebGl2 => &[],
+            Graphics::None => &["--disable-3d-apis"],
+        }
+    }
 }
 
 const FLAGS: &[&str] = &[
@@ -56,14 +70,14 @@ pub struct Browser {
 
 impl Browser {
     /// Starts `chromium` with a fresh profile in `profile` and opens one page.
-    pub fn start(profile: &Path, webgpu: WebGpu) -> Self {
+    pub fn start(profile: &Path, graphics: Graphics) -> Self {
         let (chrome_reads, to) = std::io::pipe().expect("a pipe");
         let (from, chrome_writes) = std::io::pipe().expect("a pipe");
         let (read_fd, write_fd) = (chrome_reads.as_raw_fd(), chrome_writes.as_raw_fd());
         let mut command = Command::new("chromium");
         command
             .args(FLAGS)
-            .args(if webgpu == WebGpu::On { WEBGPU_FLAGS } else { &[] })
+            .args(graphics.flags())
             .arg(format!("--user-data-dir={}", profile.display()))
             .arg("about:blank")
             .stdin(Stdio::null())

@@ -9,7 +9,7 @@ mod page;
 mod serve;
 mod site;
 
-use cdp::{Browser, WebGpu};
+use cdp::{Browser, Graphics};
 use input::{click, next_frame, paste, press};
 use serde_json::Value;
 use shadelab_grade::manifest::{LoadedTask, Output, load_tasks};
@@ -24,6 +24,13 @@ const PICTURE: [u32; 2] = [480, 360];
 
 fn root() -> PathBuf {
     shadelab_render::workspace_root()
+}
+
+/// One browser test at a time: each drives a Chromium on SwiftShader while the native renderer
+/// works beside it, and on two cores side by side they would starve each other's waits.
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    static BROWSER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    BROWSER.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -385,6 +392,7 @@ fn lab_files(lab: &str) -> &'static [&'static str] {
 
 #[test]
 fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_and_keeps_edits() {
+    let _one = one_at_a_time();
     let started = Instant::now();
     let phase = |what: &str| eprintln!("[{:6.1} s] {what}", started.elapsed().as_secs_f64());
     let root = root();
@@ -410,7 +418,7 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let handout = |lab: &str, file: &str| std::fs::read_to_string(root.join("shaders").join(lab).join(file)).unwrap();
 
     let base = serve::serve(&site);
-    let mut browser = Browser::start(&work.join("profile"), WebGpu::On);
+    let mut browser = Browser::start(&work.join("profile"), Graphics::WebGpu);
     browser.call("Page.addScriptToEvaluateOnNewDocument", serde_json::json!({ "source": KEEP_DEVICES }));
     let downloads = work.join("downloads");
     input::save_downloads(&mut browser, &downloads);
@@ -758,10 +766,11 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let _ = std::fs::remove_dir_all(&work);
 }
 
-/// A browser without WebGPU, and a page whose lab files are not beside it, each say in plain
-/// words what is missing, instead of a blank page.
+/// A browser with neither WebGPU nor WebGL2, and a page whose lab files are not beside it,
+/// each say in plain words what is missing, instead of a blank page.
 #[test]
 fn a_page_that_cannot_start_says_why() {
+    let _one = one_at_a_time();
     let root = root();
     let work = temp_dir("cannot-start");
     let site = work.join("site");
@@ -775,7 +784,7 @@ fn a_page_that_cannot_start_says_why() {
         }
     }
 
-    let mut browser = Browser::start(&work.join("without-webgpu"), WebGpu::Off);
+    let mut browser = Browser::start(&work.join("without-graphics"), Graphics::None);
     browser.navigate(&serve::serve(&site));
     let shown = "(() => { const n = document.getElementById('cannot-start'); \
                  return n && !n.hidden ? n.textContent.replace(/\\s+/g, ' ') : null; })()";
@@ -787,12 +796,81 @@ fn a_page_that_cannot_start_says_why() {
             None => panic!("no notice within 60 s; console:\n{}", browser.console.join("\n")),
         }
     };
-    assert!(notice.contains("shadelab cannot start in this browser") && notice.contains("no WebGPU"), "{notice}");
+    assert!(
+        notice.contains("shadelab cannot start in this browser: it gives the page neither WebGPU nor WebGL2"),
+        "{notice}"
+    );
     drop(browser);
 
-    let mut browser = Browser::start(&work.join("without-bundle"), WebGpu::On);
+    let mut browser = Browser::start(&work.join("without-bundle"), Graphics::WebGpu);
     browser.navigate(&serve::serve(&bare));
     let status = wait_for(&mut browser, "the lab's failure to start", |s| s["state"] == "failed");
     let failure = status["failure"].as_str().unwrap_or_default();
     assert!(failure.contains("the lab's files could not be fetched") && failure.contains("files.txt"), "{failure}");
+}
+
+/// Where the browser has no WebGPU the page runs on WebGL2, as the original lab did: the lab
+/// draws the native renderer's picture, Check's verdicts and hint are the native grader's, and
+/// the inspector, which WebGL2 cannot run, says so.
+#[test]
+fn on_webgl2_the_page_draws_and_checks_as_the_grader_does() {
+    let _one = one_at_a_time();
+    let root = root();
+    let work = temp_dir("webgl2");
+    let site = work.join("site");
+    let native = std::thread::spawn(native_reference);
+    let graded = std::thread::spawn(|| native_verdicts("shadow", &with_mistakes(&["shadow-2.3"]), "shadow-2.3"));
+    site::build(&root, &site).unwrap_or_else(|e| panic!("the site was not built: {e}"));
+    let mut browser = Browser::start(&work.join("profile"), Graphics::WebGl2);
+    browser.navigate(&serve::serve(&site));
+    let status = wait_for(&mut browser, "the lab drawn", on_screen);
+    assert_eq!(status["backend"], "gl", "the page draws with WebGL2");
+    let status = shadow_term(&mut browser, &status);
+    let native = native.join().expect("the native render");
+    let shot = browser.screenshot();
+    let offset = alignment(&shot, rect(&status, "pictures", "reference"), &native);
+    let reference = crop(&shot, rect(&status, "pictures", "reference"), offset);
+    let (same, measured) = same_picture(&native, &reference);
+    assert!(same, "the reference's shadow term on WebGL2 is not the native renderer's: {measured}");
+
+    // The reference's light.wgsl, and shadow.wgsl with a known mistake of Task 2.3: Check fails
+    // 2.3 alone, as the native grader does, with its hint.
+    let tasks = load_tasks(&root.join("tasks")).expect("the tasks");
+    let mistaken = with_mistakes(&["shadow-2.3"]);
+    let compiles = number(&status, "compiles");
+    replace_text(&mut browser, &status, &mistaken[0].1);
+    wait_drawn(&mut browser, "light.wgsl compiled", compiles);
+    let status = page::wait_within(&mut browser, "the live verdicts", Duration::from_secs(300), |s| {
+        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
+    });
+    click_centre(&mut browser, rect(&status, "tasks", "shadow-2.3"));
+    let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
+    let compiles = number(&status, "compiles");
+    replace_text(&mut browser, &status, &mistaken[1].1);
+    let status = wait_drawn(&mut browser, "the mistake compiled", compiles);
+    click_centre(&mut browser, rect_of(&status["check_button"]));
+    let hinted = page::wait_within(&mut browser, "Check's verdicts and hint", Duration::from_secs(300), |s| {
+        s["checking"] == false
+            && s["diagnosing"] == false
+            && s["reports"].as_array().is_some_and(|r| !r.is_empty())
+            && s["hints"].as_array().is_some_and(|h| !h.is_empty())
+    });
+    let (grader, grader_hints) = graded.join().expect("the native grades");
+    let page: Vec<(String, String)> = serde_json::from_value(hinted["reports"].clone()).expect("verdicts");
+    let mut sorted = page.clone();
+    sorted.sort();
+    assert_eq!(sorted, expected_verdicts(&tasks, "shadow", &["shadow-2.3"]), "the page's verdicts on WebGL2");
+    assert_eq!(page, grader, "the page's verdicts on WebGL2 (left) differ from the grader's (right)");
+    let hints: Vec<String> = serde_json::from_value(hinted["hints"].clone()).expect("hint lines");
+    assert_eq!(hints, grader_hints, "the page's hint on WebGL2 (left) differs from the grader's (right)");
+
+    // The inspector cannot run here, and says why.
+    let picture = rect(&hinted, "pictures", "yours");
+    click(&mut browser, picture[0] + picture[2] / 2.0, picture[1] + picture[3] / 2.0);
+    let inspected =
+        wait_for(&mut browser, "the inspector's answer", |s| s["inspection"].as_str().is_some_and(|t| !t.is_empty()));
+    let said = inspected["inspection"].as_str().unwrap();
+    assert!(said.contains("WebGL2 offers none"), "{said}");
+    drop(browser);
+    let _ = std::fs::remove_dir_all(&work);
 }

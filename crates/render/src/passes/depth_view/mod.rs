@@ -87,7 +87,7 @@ impl DepthViewPass {
             contents: bytemuck::bytes_of(&params),
             usage: wgpu::BufferUsages::UNIFORM,
         });
-        let entries = bindings::entries(bindings::DEPTH_VIEW, 0, |resource| match resource {
+        let entries = bindings::entries(bindings::DEPTH_VIEW, 0, |resource, _| match resource {
             Resource::ShadowMap => Some(wgpu::BindingResource::TextureView(map)),
             Resource::DepthViewParams => Some(params.as_entire_binding()),
             _ => None,

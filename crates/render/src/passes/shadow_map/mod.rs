@@ -1,20 +1,39 @@
 //! The shadow-map pass: every shadow caster drawn from the light into a depth texture.
 //!
-//! Depth only — no colour target, no fragment shader. The vertex shader calls the student's
-//! `light_view_matrix` (Task 1.1), so the map is exactly what their light camera sees.
+//! Depth only — no colour target, no fragment shader — where the backend can read a depth
+//! texture as a float. On WebGL2 it cannot (the reads give nothing, wgpu issue 4524), so on GL
+//! the pass also writes each fragment's depth into an `R32Float` copy, which the lab's float
+//! reads of the map and its readback take; comparisons keep the depth texture. The vertex shader
+//! calls the student's `light_view_matrix` (Task 1.1), so the map is exactly what their light
+//! camera sees.
 
 use super::DEPTH_FORMAT;
 use super::bindings::{self, Layouts};
 use crate::gpu::Gpu;
 use crate::mesh::{GpuMesh, Vertex};
-use crate::shader::{CheckedModule, Diagnostic, ModuleSpec, Source};
+use crate::shader::{BindingKind, CheckedModule, Diagnostic, ModuleSpec, Source};
+use crate::target::{self, ReadbackError};
 
-/// What the pass requires of its module: `vs_depth`, binding the light and the object.
+/// What the pass requires of its module: `vs_depth` and `fs_depth` (drawn on GL only),
+/// binding the light and the object.
 pub const SPEC: ModuleSpec = ModuleSpec {
     label: "shadow-map",
-    entry_points: &[(naga::ShaderStage::Vertex, "vs_depth")],
+    entry_points: &[(naga::ShaderStage::Vertex, "vs_depth"), (naga::ShaderStage::Fragment, "fs_depth")],
     bindings: bindings::SHADOW_PASS,
 };
+
+/// The format of the map's float copy.
+const COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+const COPY_TARGET: &[Option<wgpu::ColorTargetState>] =
+    &[Some(wgpu::ColorTargetState { format: COPY_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+
+/// Whether the map takes its float copy on `gpu`: on GL where the device can draw into an
+/// `R32Float` texture (WebGL2 with `EXT_color_buffer_float`). A desktop GL device that wgpu
+/// gives no float targets reads its depth textures as floats itself (llvmpipe does).
+fn needs_copy(gpu: &Gpu) -> bool {
+    let renderable = gpu.adapter.get_texture_format_features(COPY_FORMAT).allowed_usages;
+    gpu.adapter.get_info().backend == wgpu::Backend::Gl && renderable.contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
+}
 
 /// The pass's own vertex stage, composed after the lab's files that define the light camera.
 pub const DEPTH: Source =
@@ -22,27 +41,66 @@ pub const DEPTH: Source =
 
 /// The light's depth map, written by this pass and sampled by the main pass.
 pub struct ShadowMap {
-    pub texture: wgpu::Texture,
-    pub view: wgpu::TextureView,
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    /// The depth as a float colour texture, on GL (see the module's note).
+    copy: Option<(wgpu::Texture, wgpu::TextureView)>,
     pub size: u32,
 }
 
 impl ShadowMap {
-    pub fn new(device: &wgpu::Device, size: u32) -> Self {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("shadow map"),
-            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
+    pub fn new(gpu: &Gpu, size: u32) -> Self {
+        let texture = |label, format| {
+            gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            })
+        };
+        let view = |t: &wgpu::Texture| t.create_view(&wgpu::TextureViewDescriptor::default());
+        let depth = texture("shadow map", DEPTH_FORMAT);
+        let copy = needs_copy(gpu).then(|| {
+            let copy = texture("shadow map as floats", COPY_FORMAT);
+            let copy_view = view(&copy);
+            (copy, copy_view)
         });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        Self { texture, view, size }
+        Self { view: view(&depth), texture: depth, copy, size }
+    }
+
+    /// The view that fills a slot of `kind`: the depth texture for comparisons, and for the
+    /// float reads the float copy where there is one.
+    pub fn view_for(&self, kind: BindingKind) -> &wgpu::TextureView {
+        match (&self.copy, kind) {
+            (Some((_, copy)), BindingKind::DepthAsFloat) => copy,
+            _ => &self.view,
+        }
+    }
+
+    /// The map's depths, row by row.
+    pub fn read(&self, gpu: &Gpu) -> Result<Vec<f32>, ReadbackError> {
+        match &self.copy {
+            Some((copy, _)) => target::read_r32f(gpu, copy),
+            None => target::read_depth32(gpu, &self.texture),
+        }
+    }
+
+    /// The pass's colour attachments: the float copy's, cleared to the far plane like the
+    /// depth, where there is one; else none.
+    fn colour_attachments(&self) -> Vec<Option<wgpu::RenderPassColorAttachment<'_>>> {
+        let copy = self.copy.as_ref().map(|(_, view)| wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::WHITE), store: wgpu::StoreOp::Store },
+        });
+        copy.into_iter().map(Some).collect()
     }
 
     /// Clears the map to the far plane (1.0): what a scene without casters samples.
@@ -50,7 +108,7 @@ impl ShadowMap {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("clear shadow map"),
-            color_attachments: &[],
+            color_attachments: &self.colour_attachments(),
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.view,
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
@@ -99,7 +157,12 @@ impl ShadowMapPass {
                     bias: Default::default(),
                 }),
                 multisample: Default::default(),
-                fragment: None,
+                fragment: needs_copy(gpu).then(|| wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_depth"),
+                    compilation_options: Default::default(),
+                    targets: COPY_TARGET,
+                }),
                 multiview_mask: None,
                 cache: None,
             })
@@ -131,7 +194,7 @@ impl ShadowMapPass {
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("shadow-map"),
-            color_attachments: &[],
+            color_attachments: &map.colour_attachments(),
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &map.view,
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
