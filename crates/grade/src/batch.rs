@@ -13,6 +13,7 @@ use crate::FileError;
 use crate::grader::slug;
 use crate::manifest::LoadedTask;
 use crate::report::Report;
+use shadelab_render::Lab;
 use std::collections::VecDeque;
 use std::fmt::Write as _;
 use std::io::{BufRead as _, Write as _};
@@ -362,7 +363,7 @@ fn write_outputs(out: &Path, results: &[StudentResult], tasks: &[Scoring]) -> Re
             Outcome::Failed(_) => ("error", 0, ",0.000".repeat(task_ids.len())),
         };
         let results_json = gradescope(r, tasks);
-        let score = results_json["score"].as_f64().unwrap_or_default();
+        let score = total(&results_json);
         writeln!(
             csv,
             "{},{},{status},{passed},{score:.3},{},{:.1}{columns}",
@@ -447,6 +448,12 @@ fn csv_field(s: &str) -> String {
 pub struct Scoring {
     pub id: String,
     pub title: String,
+    /// Its number in the labs' order ("2.4"), which Gradescope sorts the tests by.
+    #[serde(default)]
+    pub number: String,
+    /// Its lab's name, the tests' tag.
+    #[serde(default)]
+    pub lab: String,
     pub points: f64,
     pub extra_credit: bool,
     pub partial_credit: bool,
@@ -456,11 +463,16 @@ pub struct Scoring {
 }
 
 impl Scoring {
+    /// The scoring of `task`, numbered as its title says ("Task 2.4: ..."), else by its id.
     pub fn of(task: &LoadedTask, hidden: bool) -> Self {
         let t = &task.task;
+        let titled = t.title.strip_prefix("Task ").and_then(|rest| rest.split_once(':')).map(|(n, _)| n.trim());
+        let number = titled.filter(|n| numbered(n).is_some()).unwrap_or(&t.id).to_owned();
         Self {
             id: t.id.clone(),
             title: t.title.clone(),
+            number,
+            lab: task.lab().name().to_owned(),
             points: t.points,
             extra_credit: t.extra_credit,
             partial_credit: t.partial_credit,
@@ -469,11 +481,33 @@ impl Scoring {
         }
     }
 
+    /// The scorings of `tasks`, in the labs' order by number; a task whose title gives it no
+    /// number (an extra task) is numbered after the last of its lab ("2.6" after "2.5").
+    pub fn all(tasks: &[LoadedTask], hidden: bool) -> Vec<Self> {
+        let mut all: Vec<Self> = tasks.iter().map(|t| Self::of(t, hidden)).collect();
+        let unnumbered: Vec<usize> = (0..all.len()).filter(|&i| numbered(&all[i].number).is_none()).collect();
+        for i in unnumbered {
+            let last = all
+                .iter()
+                .filter(|s| s.lab == all[i].lab)
+                .filter_map(|s| numbered(&s.number))
+                .max()
+                .unwrap_or((Lab::ALL.iter().position(|l| l.name() == all[i].lab).unwrap_or(0) as u32 + 1, 0));
+            all[i].number = format!("{}.{}", last.0, last.1 + 1);
+        }
+        all.sort_by_key(|s| numbered(&s.number));
+        all
+    }
+
     /// The assignment's maximum: every task's points but the extra credit.
     pub fn maximum(tasks: &[Scoring]) -> f64 {
         tasks.iter().filter(|t| !t.extra_credit).map(|t| t.points).sum()
     }
 }
+
+/// The version of what `results.json`'s `extra_data` holds, raised when a field changes
+/// meaning or goes away.
+pub const EXTRA_DATA_VERSION: u32 = 1;
 
 /// Gradescope's autograder `results.json` (gradescope-autograders.readthedocs.io, "Autograder
 /// Specifications"): per task a test for its public views, visible, and one for its hidden
@@ -481,6 +515,11 @@ impl Scoring {
 /// of the task's points (all of them only when the task passes, without partial credit). Extra
 /// credit tests have a `max_score` of 0, so what they earn counts beyond the maximum. A
 /// submission that timed out or crashed gets every test at 0 with the reason.
+///
+/// Every text is plain (`text` formats: WGSL's `vec3<f32>` is not a tag), the tests are
+/// numbered in the labs' order and tagged with their lab, the summary line counts only what a
+/// student sees before the grades are published, and `extra_data` holds per view its figures
+/// for an instructor's export.
 pub fn gradescope(r: &StudentResult, tasks: &[Scoring]) -> serde_json::Value {
     let report = match &r.outcome {
         Outcome::Graded(report) => Some(report.as_ref()),
@@ -529,30 +568,83 @@ pub fn gradescope(r: &StudentResult, tasks: &[Scoring]) -> serde_json::Value {
                 (None, None) => writeln!(output, "not graded: the task was not in the report").unwrap(),
             }
             let score = s.points * passing as f64 / views;
+            let figures: Vec<serde_json::Value> = t
+                .iter()
+                .flat_map(|t| &t.views)
+                .filter(|v| v.hidden == hidden)
+                .map(|v| serde_json::json!({ "view": v.view, "output": v.output, "scores": v.isolated }))
+                .collect();
             tests.push(serde_json::json!({
-                "name": format!("{}: {}{}", s.id, s.title, if hidden { " (hidden views)" } else { "" }),
-                "number": s.id,
+                "name": format!("{}{}", s.title, if hidden { " (hidden views)" } else { "" }),
+                "name_format": "text",
+                "number": s.number,
                 "score": round(score),
                 "max_score": if s.extra_credit { 0.0 } else { round(share) },
                 "status": if passing == count { "passed" } else { "failed" },
                 "output": output,
+                "output_format": "text",
+                "tags": [s.lab],
                 "visibility": if hidden { "after_published" } else { "visible" },
+                "extra_data": { "task": s.id, "hidden": hidden, "views": figures },
             }));
         }
     }
-    let score: f64 = tests.iter().filter_map(|t| t["score"].as_f64()).sum();
+    // What a student sees before publication: the visible tests, whose maxima add up to what
+    // the public views are worth.
+    let shown = tests.iter().filter(|t| t["visibility"] == "visible");
+    let (seen, seen_max) = shown.fold((0.0, 0.0), |(score, max), t| {
+        (score + t["score"].as_f64().unwrap_or_default(), max + t["max_score"].as_f64().unwrap_or_default())
+    });
     let output = match &not_graded {
         Some(why) => why.clone(),
-        None => format!("{:.2} of {} points", score, Scoring::maximum(tasks)),
+        None if tasks.iter().any(|s| s.hidden > 0) => format!(
+            "{} of {} points on the public views; the hidden views' points are shown when the grades are published",
+            points(seen),
+            points(seen_max)
+        ),
+        None => format!("{} of {} points", points(seen), points(seen_max)),
     };
+    let outcome = match &r.outcome {
+        Outcome::Graded(_) => "graded",
+        Outcome::Timeout => "timeout",
+        Outcome::Failed(_) => "failed",
+    };
+    // No top-level score: Gradescope then totals the tests itself, and shows a student only
+    // the tests they may see.
     serde_json::json!({
-        "score": round(score),
         "execution_time": r.seconds.round() as u64,
         "output": output,
+        "output_format": "text",
+        "test_output_format": "text",
+        "test_name_format": "text",
         "visibility": "visible",
         "stdout_visibility": "hidden",
+        "extra_data": {
+            "version": EXTRA_DATA_VERSION,
+            "outcome": outcome,
+            "adapter": report.map(|r| r.adapter.clone()),
+            "report_schema": report.map(|r| r.schema_version),
+        },
         "tests": tests,
     })
+}
+
+/// The points of a `results.json`: its tests' scores added up, as Gradescope totals them.
+pub fn total(results: &serde_json::Value) -> f64 {
+    let tests = results["tests"].as_array().into_iter().flatten();
+    round(tests.filter_map(|t| t["score"].as_f64()).sum())
+}
+
+/// The major and minor of a test number such as "2.4".
+fn numbered(number: &str) -> Option<(u32, u32)> {
+    let (major, minor) = number.split_once('.')?;
+    Some((major.parse().ok()?, minor.parse().ok()?))
+}
+
+/// Points as a student reads them: to three decimals, without trailing zeros ("0.833", "2").
+pub fn points(points: f64) -> String {
+    let text = format!("{:.3}", round(points));
+    text.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
 /// Points to three decimals, as every figure a student sees.

@@ -25,33 +25,65 @@ pub struct Autograder {
 }
 
 /// Grades `dir/submission` with `exe` (this program) and writes `dir/results/results.json`.
-/// Returns what it wrote.
+/// Returns what it wrote. An upload that cannot be laid out gets every test at 0 with why.
 pub fn run(exe: &Path, a: &Autograder) -> Result<serde_json::Value, FileError> {
     let work = a.dir.join("work");
     let submission = work.join("submission");
     let _ = std::fs::remove_dir_all(&work);
-    let notes = lay_out(&a.dir.join("submission"), &submission)?;
-    let options = BatchOptions {
-        root: work.clone(),
-        out: work.clone(),
-        jobs: 1,
-        timeout: a.timeout,
-        child_args: a.child_args.clone(),
-        tasks: a.tasks.clone(),
-        shard: None,
+    let (result, notes) = match lay_out(&a.dir.join("submission"), &submission) {
+        Ok(notes) => {
+            let options = BatchOptions {
+                root: work.clone(),
+                out: work.clone(),
+                jobs: 1,
+                timeout: a.timeout,
+                child_args: a.child_args.clone(),
+                tasks: a.tasks.clone(),
+                shard: None,
+            };
+            (batch::grade_one(exe, &options, None, &mut None, "submission", &submission, "graded"), notes)
+        }
+        Err(e) => {
+            let outcome = batch::Outcome::Failed(format!("the upload could not be laid out like shaders/ ({e})"));
+            let result =
+                batch::StudentResult { name: "submission".into(), folder: "submission".into(), outcome, seconds: 0.0 };
+            (result, Vec::new())
+        }
     };
-    let result = batch::grade_one(exe, &options, None, &mut None, "submission", &submission, "graded");
     let mut results = batch::gradescope(&result, &a.tasks);
     if !notes.is_empty() {
         let output = results["output"].as_str().unwrap_or_default().to_owned();
         results["output"] = format!("{}\n{output}", notes.join("\n")).into();
     }
-    let folder = a.dir.join("results");
+    write_results(&a.dir, &results)?;
+    Ok(results)
+}
+
+/// Writes `results` as `dir/results/results.json`.
+fn write_results(dir: &Path, results: &serde_json::Value) -> Result<(), FileError> {
+    let folder = dir.join("results");
     std::fs::create_dir_all(&folder).map_err(FileError::at(&folder))?;
     let path = folder.join("results.json");
-    let text = serde_json::to_string_pretty(&results).expect("JSON values serialise");
-    std::fs::write(&path, text).map_err(FileError::at(&path))?;
-    Ok(results)
+    let text = serde_json::to_string_pretty(results).expect("JSON values serialise");
+    std::fs::write(&path, text).map_err(FileError::at(&path))
+}
+
+/// Writes the `results.json` of a run that could not grade at all (its tasks do not load, the
+/// grader cannot find itself): no test, and why, for the student and the instructor to see.
+pub fn write_failure(dir: &Path, why: &str) -> Result<(), FileError> {
+    let results = serde_json::json!({
+        "score": 0.0,
+        "execution_time": 0,
+        "output": format!("not graded: {why}"),
+        "output_format": "text",
+        "test_output_format": "text",
+        "test_name_format": "text",
+        "visibility": "visible",
+        "stdout_visibility": "hidden",
+        "extra_data": { "version": batch::EXTRA_DATA_VERSION, "outcome": "failed" },
+        "tests": [],
+    });
+    write_results(dir, &results)
 }
 
 /// Copies the lab files of `upload` into `into`, laid out like `shaders/`: each file from

@@ -7,7 +7,7 @@ mod common;
 use common::{conforms, copy_dir};
 
 use indicatif::ProgressBar;
-use shadelab_grade::batch::{self, BatchOptions, Outcome, Scoring, Shard, StudentResult};
+use shadelab_grade::batch::{self, BatchOptions, Outcome, Scoring, Shard, StudentResult, total};
 use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::Gpu;
@@ -103,7 +103,7 @@ fn a_class_is_graded_with_one_row_per_student() {
     let log = std::fs::read_to_string(out.join("ada/grader.log")).unwrap();
     assert!(!log.contains("XDG_RUNTIME_DIR"), "no Mesa noise in the grader's log: {log}");
     let results = read("ada");
-    assert_eq!(results["score"], 2.0);
+    assert_eq!(total(&results), 2.0);
     assert_eq!(results["tests"].as_array().unwrap().len(), 2);
     assert!(results["tests"].as_array().unwrap().iter().all(|t| t["score"] == 1.0 && t["max_score"] == 1.0));
     let grace = read("grace-hopper");
@@ -158,7 +158,7 @@ fn a_submission_that_never_finishes_is_killed_at_the_limit_and_reported() {
     let hung: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("loops-forever/results.json")).unwrap()).unwrap();
     conforms(&hung);
-    assert_eq!(hung["score"], 0.0);
+    assert_eq!(total(&hung), 0.0);
     assert!(hung["output"].as_str().unwrap().contains("ran out of time"), "{hung}");
     let tests = hung["tests"].as_array().unwrap();
     assert!(tests.len() == 2 && tests.iter().all(|t| t["score"] == 0.0 && t["max_score"] == 1.0), "{hung}");
@@ -194,12 +194,7 @@ fn hidden_views_show_after_publishing_and_extra_credit_counts_beyond_the_maximum
     let (public, hidden) = (scoring.public as f64, scoring.hidden as f64);
     let expected = [public, hidden].map(|n| (task.task.points * n / (public + hidden) * 1000.0).round() / 1000.0);
     assert_eq!([tests[0]["score"].as_f64().unwrap(), tests[1]["score"].as_f64().unwrap()], expected);
-    assert_eq!(
-        results["score"].as_f64().unwrap(),
-        expected[0] + expected[1],
-        "beyond a maximum of {}",
-        Scoring::maximum(&[scoring])
-    );
+    assert_eq!(total(&results), expected[0] + expected[1], "beyond a maximum of {}", Scoring::maximum(&[scoring]));
     assert!(
         tests[1]["output"].as_str().unwrap().lines().count() >= hidden as usize,
         "a line per hidden view and output"
@@ -288,4 +283,59 @@ fn four_shards_merged_equal_one_batch() {
         assert!(base.join("merged").join(&r.folder).join("report.json").is_file());
     }
     assert!("5/4".parse::<Shard>().is_err() && "0/4".parse::<Shard>().is_err() && "2/4".parse::<Shard>().is_ok());
+}
+
+/// What Gradescope shows is plain text, so a message quoting WGSL (`vec3<f32>`) or holding `&`
+/// and backticks reaches the student as written; the tests are numbered in the labs' order
+/// (the extra task after its lab's last), named without their ids, tagged with their lab, and
+/// the summary counts only what a student sees before the grades are published.
+#[test]
+fn results_are_plain_text_numbered_in_the_labs_order_and_say_only_what_is_visible() {
+    let root = workspace_root();
+    let tasks = load_tasks(&root.join("tasks")).unwrap();
+    let scorings = Scoring::all(&tasks, true);
+    let numbers: Vec<&str> = scorings.iter().map(|s| s.number.as_str()).collect();
+    assert_eq!(
+        numbers,
+        ["1.1", "2.1", "2.2", "2.3", "2.4", "2.5", "2.6", "3.1", "3.2", "3.3", "4.1", "4.2", "4.3"],
+        "{scorings:?}"
+    );
+    assert_eq!(scorings.iter().find(|s| s.id == "shadow-pcf").map(|s| s.number.as_str()), Some("2.6"));
+
+    let quoted = "`light.wgsl:3:9`: cannot build `vec3<f32>` from `vec2<f32>` & <b>1.0</b>";
+    let task = tasks.iter().find(|t| t.task.id == "shadow-2.4").unwrap();
+    let mut failed = shadelab_grade::report::TaskReport::new(&task.task);
+    failed.error = Some(quoted.to_owned());
+    let report = shadelab_grade::Report {
+        schema_version: shadelab_grade::Report::SCHEMA_VERSION,
+        submission: "ada".into(),
+        adapter: "lavapipe".into(),
+        tasks: vec![failed],
+    };
+    let result = StudentResult {
+        name: "ada".into(),
+        folder: "ada".into(),
+        outcome: Outcome::Graded(Box::new(report)),
+        seconds: 1.0,
+    };
+    let scoring: Vec<Scoring> = scorings.into_iter().filter(|s| s.id == "shadow-2.4").collect();
+    let results = batch::gradescope(&result, &scoring);
+    conforms(&results);
+    for test in results["tests"].as_array().unwrap() {
+        assert_eq!((test["output_format"].as_str(), test["name_format"].as_str()), (Some("text"), Some("text")));
+        assert!(test["output"].as_str().unwrap().contains(quoted), "the message as written: {test}");
+        assert_eq!(test["number"], "2.4");
+        assert!(
+            test["name"].as_str().unwrap().starts_with("Task 2.4: ")
+                && !test["name"].as_str().unwrap().contains("shadow-2.4"),
+            "{test}"
+        );
+        assert_eq!(test["tags"], serde_json::json!(["shadow"]));
+        assert_eq!(test["extra_data"]["task"], "shadow-2.4");
+    }
+    assert_eq!(results["output_format"], "text");
+    let public = scoring[0].points * scoring[0].public as f64 / (scoring[0].public + scoring[0].hidden) as f64;
+    let summary = results["output"].as_str().unwrap();
+    assert!(summary.starts_with(&format!("0 of {} points on the public views", batch::points(public))), "{summary}");
+    assert_eq!(results["extra_data"]["adapter"], "lavapipe");
 }

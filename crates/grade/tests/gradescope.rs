@@ -20,6 +20,7 @@ mod common;
 
 use common::{conforms, copy_dir};
 use libtest_mimic::{Arguments, Failed, Trial};
+use shadelab_grade::batch::total;
 use shadelab_render::workspace_root;
 use std::collections::BTreeMap;
 use std::os::unix::fs::PermissionsExt;
@@ -130,7 +131,7 @@ fn run(
     assert!(status.success(), "{name}: run_autograder exits 0 whatever the submission");
     let results: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("results/results.json")).unwrap()).unwrap();
-    println!("{name}: score {} in {} s", results["score"], results["execution_time"]);
+    println!("{name}: score {} in {} s", total(&results), results["execution_time"]);
     conforms(&results);
     results
 }
@@ -146,7 +147,7 @@ fn flat(from: &Path, to: &Path) {
 
 fn test_output(results: &serde_json::Value, task: &str) -> String {
     let tests = results["tests"].as_array().unwrap();
-    tests.iter().filter(|t| t["number"] == task).map(|t| t["output"].as_str().unwrap().to_owned()).collect()
+    tests.iter().filter(|t| t["extra_data"]["task"] == task).map(|t| t["output"].as_str().unwrap().to_owned()).collect()
 }
 
 /// Every file under `dir`, by its path from `dir`.
@@ -192,7 +193,7 @@ fn every_kind_of_upload() -> Result<(), Failed> {
 
     // Correct, uploaded flat: every test passes, hidden views shown after publishing.
     let correct = run(&kit, base.path(), "correct", |to| flat(&root.join("solutions"), to), 300, &[]);
-    assert_eq!(correct["score"], 2.0, "{correct}");
+    assert_eq!(total(&correct), 2.0, "{correct}");
     let tests = correct["tests"].as_array().unwrap();
     assert_eq!(tests.len(), 4, "public and hidden views of two tasks: {correct}");
     assert!(tests.iter().all(|t| t["status"] == "passed"));
@@ -202,7 +203,7 @@ fn every_kind_of_upload() -> Result<(), Failed> {
 
     // The handout, in lab folders: nothing passes, and the output says why.
     let wrong = run(&kit, base.path(), "wrong", |to| copy_dir(&root.join("shaders"), to), 300, &[]);
-    assert_eq!(wrong["score"], 0.0, "{wrong}");
+    assert_eq!(total(&wrong), 0.0, "{wrong}");
     assert!(test_output(&wrong, "shadow-2.4").contains("placeholder"), "{wrong}");
 
     // A syntax error in a task's function: the task is an error at the line, the other passes.
@@ -225,9 +226,26 @@ fn every_kind_of_upload() -> Result<(), Failed> {
         300,
         &[],
     );
-    assert_eq!(broken["score"], 1.0, "{broken}");
+    assert_eq!(total(&broken), 1.0, "{broken}");
     let output = test_output(&broken, "envmap-3.1");
     assert!(output.contains(&format!("envmap.wgsl:{line}:")), "the error at line {line}: {broken}");
+
+    // An upload that cannot be laid out (here the folder it is copied into cannot be made):
+    // results all the same, every test at 0 with why.
+    let unplaced = run(
+        &kit,
+        base.path(),
+        "unplaced",
+        |to| {
+            flat(&root.join("solutions"), to);
+            std::fs::write(to.parent().unwrap().join("work"), "a file where the grader's folder goes").unwrap();
+        },
+        300,
+        &[],
+    );
+    assert_eq!(total(&unplaced), 0.0, "{unplaced}");
+    assert_eq!(unplaced["tests"].as_array().unwrap().len(), 4, "every test: {unplaced}");
+    assert!(unplaced["output"].as_str().unwrap().contains("could not be laid out"), "{unplaced}");
     Ok(())
 }
 
@@ -245,7 +263,7 @@ fn a_crash() -> Result<(), Failed> {
         300,
         &[("SHADELAB_GRADE_TEST_ABORT", "1")],
     );
-    assert_eq!(crashed["score"], 0.0, "{crashed}");
+    assert_eq!(total(&crashed), 0.0, "{crashed}");
     let tests = crashed["tests"].as_array().unwrap();
     assert_eq!(tests.len(), 4, "every test, at 0 points: {crashed}");
     let output = crashed["output"].as_str().unwrap();
@@ -279,7 +297,7 @@ fn a_hang() -> Result<(), Failed> {
         timeout,
         &[],
     );
-    assert_eq!(hanging["score"], 0.0, "{hanging}");
+    assert_eq!(total(&hanging), 0.0, "{hanging}");
     assert!(hanging["output"].as_str().unwrap().contains("ran out of time"), "{hanging}");
     assert_eq!(hanging["tests"].as_array().unwrap().len(), 4, "every test, at 0 points: {hanging}");
     let seconds = hanging["execution_time"].as_u64().unwrap();

@@ -171,14 +171,24 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
         if !tasks.is_empty() {
             child_args.extend(["--tasks".to_owned(), tasks.join(",")]);
         }
-        let scoring = scoring(&root, tasks, true)?;
+        // Whatever stops the run before the upload is graded still leaves a results.json.
+        let prepared = scoring(&root, tasks, true).and_then(|scoring| {
+            let exe = std::env::current_exe().map_err(|e| format!("cannot find this program: {e}"))?;
+            Ok((scoring, exe))
+        });
+        let (scoring, exe) = match prepared {
+            Ok(prepared) => prepared,
+            Err(e) => {
+                shadelab_grade::gradescope::write_failure(autograder, &e.to_string())?;
+                return Err(e);
+            }
+        };
         let run = shadelab_grade::gradescope::Autograder {
             dir: autograder.clone(),
             child_args,
             timeout: Duration::from_secs(*timeout),
             tasks: scoring,
         };
-        let exe = std::env::current_exe().map_err(|e| format!("cannot find this program: {e}"))?;
         let results = shadelab_grade::gradescope::run(&exe, &run)?;
         println!("{}", results["output"].as_str().unwrap_or_default());
         return Ok(ExitCode::SUCCESS);
@@ -266,11 +276,9 @@ fn grader(args: &Args) -> Result<Grader, Failure> {
 
 /// How the tasks a run grades (`only`, or all) are scored, hidden views counted or not.
 fn scoring(root: &std::path::Path, only: &[String], hidden: bool) -> Result<Vec<Scoring>, Failure> {
-    Ok(shadelab_grade::manifest::load_tasks(&root.join("tasks"))?
-        .iter()
-        .filter(|t| only.is_empty() || only.contains(&t.task.id))
-        .map(|t| Scoring::of(t, hidden))
-        .collect())
+    // Numbered among all the tasks, so that a task keeps its number when others are left out.
+    let tasks = shadelab_grade::manifest::load_tasks(&root.join("tasks"))?;
+    Ok(Scoring::all(&tasks, hidden).into_iter().filter(|s| only.is_empty() || only.contains(&s.id)).collect())
 }
 
 fn run_batch(batch: &std::path::Path, args: &Args) -> Result<ExitCode, Failure> {

@@ -40,18 +40,64 @@ pub fn mutation_submission(scratch: &Path, task: &LoadedTask, mutation: &Mutatio
 /// it names.
 #[allow(dead_code, reason = "not every test binary writes Gradescope results")]
 pub fn conforms(results: &serde_json::Value) {
-    const TOP: &[&str] =
-        &["score", "execution_time", "output", "visibility", "stdout_visibility", "extra_data", "tests"];
-    const TEST: &[&str] =
-        &["score", "max_score", "status", "name", "number", "output", "tags", "visibility", "extra_data"];
+    // The specification's fields, every one (gradescope-autograders.readthedocs.io/en/latest/specs/).
+    const TOP: &[&str] = &[
+        "score",
+        "execution_time",
+        "output",
+        "output_format",
+        "test_output_format",
+        "test_name_format",
+        "visibility",
+        "stdout_visibility",
+        "extra_data",
+        "tests",
+        "leaderboard",
+    ];
+    const TEST: &[&str] = &[
+        "score",
+        "max_score",
+        "status",
+        "name",
+        "name_format",
+        "number",
+        "output",
+        "output_format",
+        "tags",
+        "visibility",
+        "extra_data",
+    ];
     const VISIBILITY: &[&str] = &["visible", "hidden", "after_due_date", "after_published"];
+    const FORMAT: &[&str] = &["text", "html", "simple_format", "md", "ansi"];
     let top = results.as_object().unwrap();
     assert!(top.keys().all(|k| TOP.contains(&k.as_str())), "{results}");
-    assert!(top["score"].as_f64().unwrap() >= 0.0 && top["execution_time"].is_u64() && top["output"].is_string());
+    assert!(top["execution_time"].is_u64() && top["output"].is_string() && top["extra_data"].is_object());
+    // A student would see a top-level score before the hidden tests are published; only a run
+    // that graded nothing, and so has no test to total, gives one (its 0).
+    let tests = top["tests"].as_array().unwrap();
+    assert!(
+        !top.contains_key("score") || (tests.is_empty() && top["score"] == 0.0),
+        "no top-level score: Gradescope totals the tests it shows: {results}"
+    );
     for v in ["visibility", "stdout_visibility"] {
         assert!(VISIBILITY.contains(&top[v].as_str().unwrap()), "{v}: {results}");
     }
-    let mut sum = 0.0;
+    for f in ["output_format", "test_output_format", "test_name_format"] {
+        assert!(FORMAT.contains(&top[f].as_str().unwrap()), "{f}: {results}");
+    }
+    let shown = top["tests"].as_array().unwrap().iter().filter(|t| t["visibility"] == "visible");
+    let (seen, seen_max) =
+        shown.fold((0.0, 0.0), |(s, m), t| (s + t["score"].as_f64().unwrap(), m + t["max_score"].as_f64().unwrap()));
+    let output = top["output"].as_str().unwrap();
+    assert!(
+        output.contains(&format!(
+            "{} of {} points",
+            shadelab_grade::batch::points(seen),
+            shadelab_grade::batch::points(seen_max)
+        )) || output.contains("not graded")
+            || !output.contains("points"),
+        "the summary counts only the visible tests ({seen} of {seen_max}): {output}"
+    );
     for test in top["tests"].as_array().unwrap() {
         let t = test.as_object().unwrap();
         assert!(t.keys().all(|k| TEST.contains(&k.as_str())), "{test}");
@@ -59,8 +105,10 @@ pub fn conforms(results: &serde_json::Value) {
         assert!(score >= 0.0 && (max == 0.0 || score <= max + 1e-9), "{test}");
         assert!(["passed", "failed"].contains(&t["status"].as_str().unwrap()), "{test}");
         assert!(VISIBILITY.contains(&t["visibility"].as_str().unwrap()), "{test}");
-        assert!(t["name"].is_string() && t["output"].is_string(), "{test}");
-        sum += score;
+        assert!(t["name"].is_string() && t["output"].is_string() && t["number"].is_string(), "{test}");
+        assert!(t["tags"].as_array().is_some_and(|tags| tags.iter().all(serde_json::Value::is_string)), "{test}");
+        for f in ["name_format", "output_format"] {
+            assert!(FORMAT.contains(&t[f].as_str().unwrap()), "{f}: {test}");
+        }
     }
-    assert!((sum - top["score"].as_f64().unwrap()).abs() < 1e-6, "the score is the tests' sum: {results}");
 }
