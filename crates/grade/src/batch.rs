@@ -438,8 +438,13 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Vec<StudentResult>, Merge
     Ok(results)
 }
 
+/// A text field of `summary.csv` (a student's name or folder, which a student chooses): one
+/// that starts as a spreadsheet formula would (`=`, `+`, `-`, `@`, a tab or a carriage
+/// return) gets a `'` before it, so that a gradebook shows it as text (OWASP's advice against
+/// CSV injection), and one holding a comma, a quote or a line break is quoted.
 fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_owned() }
+    let s = if s.starts_with(['=', '+', '-', '@', '\t', '\r']) { format!("'{s}") } else { s.to_owned() };
+    if s.contains([',', '"', '\n', '\r']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s }
 }
 
 /// What a task is worth and how many views decide it: known before grading, so that a

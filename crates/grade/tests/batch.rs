@@ -71,6 +71,9 @@ fn a_class_is_graded_with_one_row_per_student() {
     std::fs::create_dir_all(class.join("mallory/shadow")).unwrap();
     std::os::unix::fs::symlink("/etc/passwd", class.join("mallory/shadow/light.wgsl")).unwrap();
     std::fs::write(class.join("not-a-folder.txt"), "ignored").unwrap();
+    // A name a spreadsheet would run as a formula, with a comma, quotes and a carriage return.
+    let hostile = "=HYPERLINK(\"evil.example\",\"y\")\r";
+    std::fs::create_dir_all(class.join(hostile)).unwrap();
 
     let options = options(&class, &out, Duration::from_secs(3600), &["shadow-2.5", "envmap-3.3"]);
     let exe = PathBuf::from(env!("CARGO_BIN_EXE_shadelab-grade"));
@@ -84,11 +87,14 @@ fn a_class_is_graded_with_one_row_per_student() {
     let rows: Vec<&str> = csv.lines().collect();
     // A row per student with an id a gradebook import can match and the points per task.
     assert_eq!(rows[0], "student,id,status,tasks_passed,score,max_score,seconds,envmap-3.3,shadow-2.5");
-    assert_eq!(rows.len(), 4, "{csv}");
-    assert!(rows[1].starts_with("Grace Hopper,grace-hopper,graded,0,0.000,2,"), "{csv}");
-    assert!(rows[1].ends_with(",0.000,0.000"), "{csv}");
-    assert!(rows[2].starts_with("ada,ada,graded,2,2.000,2,") && rows[2].ends_with(",1.000,1.000"), "{csv}");
-    assert!(rows[3].starts_with("mallory,mallory,graded,0,0.000,2,"), "{csv}");
+    // The hostile name: text, not a formula, and its carriage return inside the quotes.
+    assert!(csv.starts_with(&format!("{}\n\"'=HYPERLINK(\"\"evil.example\"\",\"\"y\"\")\r\",", rows[0])), "{csv}");
+    let rows: Vec<&str> = csv.split('\n').filter(|r| !r.is_empty()).skip(2).collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    assert!(rows[0].starts_with("Grace Hopper,grace-hopper,graded,0,0.000,2,"), "{csv}");
+    assert!(rows[0].ends_with(",0.000,0.000"), "{csv}");
+    assert!(rows[1].starts_with("ada,ada,graded,2,2.000,2,") && rows[1].ends_with(",1.000,1.000"), "{csv}");
+    assert!(rows[2].starts_with("mallory,mallory,graded,0,0.000,2,"), "{csv}");
 
     // Gradescope's format: a test per task (public views only here), each valid by the spec.
     let read = |folder: &str| -> serde_json::Value {
