@@ -807,6 +807,8 @@ fn a_page_that_cannot_start_says_why() {
     let status = wait_for(&mut browser, "the lab's failure to start", |s| s["state"] == "failed");
     let failure = status["failure"].as_str().unwrap_or_default();
     assert!(failure.contains("the lab's files could not be fetched") && failure.contains("files.txt"), "{failure}");
+    drop(browser);
+    let _ = std::fs::remove_dir_all(&work);
 }
 
 /// Where the browser has no WebGPU the page runs on WebGL2, as the original lab did: the lab
