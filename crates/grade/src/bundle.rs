@@ -6,7 +6,7 @@
 //! --public`), and Check there gives the full grader's public verdicts.
 //!
 //! The page reads a bundle without a file system: [`Bundle`] holds its files by path, fetched
-//! by the list [`INDEX`] that [`write`] puts beside them, and gives the tasks, the reference,
+//! by the list [`INDEX`] that [`write()`] puts beside them, and gives the tasks, the reference,
 //! the assets and the handout from them.
 
 use crate::manifest::{LoadedTask, ManifestError, load_tasks};

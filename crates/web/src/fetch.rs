@@ -1,6 +1,6 @@
 //! The student bundle over HTTP: the page has no file system, so every file of
 //! `shadelab-grade bundle`'s folder is fetched once at start, by the index the bundle holds
-//! ([`bundle::INDEX`]).
+//! ([`shadelab_grade::bundle::INDEX`]).
 
 #[cfg(target_arch = "wasm32")]
 use shadelab_grade::bundle;

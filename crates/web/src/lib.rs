@@ -4,7 +4,7 @@
 //! scrambled pack; the student's files are edited in the page and kept in the browser.
 //!
 //! The workbench's state and UI are the native app's (`shadelab-workbench`,
-//! `shadelab-widgets`); this crate is their driver in the page: [`fetch`] (the bundle's
+//! `shadelab-widgets`); this crate is their driver in the page: `fetch` (the bundle's
 //! files) → [`WebWorkbench`] (the session's effects carried out in the event loop, the
 //! editor, the pictures shown from the renderer's own targets with no readback).
 
