@@ -154,6 +154,12 @@ fn a_submission_that_never_finishes_is_killed_at_the_limit_and_reported() {
     let limit = timeout.as_secs_f64();
     assert!(hung.seconds >= limit && hung.seconds < 2.0 * limit, "{} s for a limit of {limit} s", hung.seconds);
     let pid: u32 = std::fs::read_to_string(&pid_file).expect("the hang began").trim().parse().unwrap();
+    // A killed process ends when the kernel next schedules it, which on a loaded machine can be
+    // a moment after the batch returns; one left running would sleep for the hour.
+    let killed_by = std::time::Instant::now() + Duration::from_secs(5);
+    while running(pid) && std::time::Instant::now() < killed_by {
+        std::thread::sleep(Duration::from_millis(20));
+    }
     assert!(
         !running(pid),
         "the hanging submission's process {pid} still runs: it should have been killed with its child"
