@@ -825,7 +825,12 @@ fn on_webgl2_the_page_draws_and_checks_as_the_grader_does() {
     site::build(&root, &site).unwrap_or_else(|e| panic!("the site was not built: {e}"));
     let mut browser = Browser::start(&work.join("profile"), Graphics::WebGl2);
     browser.navigate(&serve::serve(&site));
-    let status = wait_for(&mut browser, "the lab drawn", on_screen);
+    wait_for(&mut browser, "the lab drawn", on_screen);
+    // The live verdicts first: while their renderers compile (longer on WebGL2) the page may
+    // miss a click, so the test clicks once the page is idle.
+    let status = page::wait_within(&mut browser, "the live verdicts", Duration::from_secs(300), |s| {
+        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
+    });
     assert_eq!(status["backend"], "gl", "the page draws with WebGL2");
     let status = shadow_term(&mut browser, &status);
     let native = native.join().expect("the native render");
