@@ -21,7 +21,7 @@ use crate::request::RenderRequest;
 use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sampling, Scene};
 use crate::shader::{BindingKind, Diagnostic, Resource, ShaderSet, SourceFile};
 use crate::target::{self, PendingImage, Targets};
-use crate::texture::{SampledTexture, TextureData, TextureError};
+use crate::texture::{SharedTexture, SharedTextures, TextureError};
 use crate::timer::{GpuTimer, Stamp};
 use crate::view::View;
 use std::collections::HashMap;
@@ -101,12 +101,11 @@ struct ShadowResources {
     compare: wgpu::Sampler,
 }
 
-/// What a textured lab adds: the texture (with mips once they are asked for), the mip-level
-/// debug texture (made when first shown) and the texture parameters, where the lab binds them.
+/// What a textured lab adds: the texture, shared with the device's other renderers (with mips
+/// once they are asked for, and the mip-level debug texture once shown), and the texture
+/// parameters, where the lab binds them.
 struct TextureResources {
-    data: TextureData,
-    texture: SampledTexture,
-    mip_colours: Option<SampledTexture>,
+    shared: Arc<SharedTexture>,
     params: Option<wgpu::Buffer>,
 }
 
@@ -176,6 +175,17 @@ impl Renderer {
     /// Uploads the scene's meshes and textures and creates its buffers; shaders come with
     /// [`Renderer::set_shaders`].
     pub fn new(gpu: &Gpu, scene: Scene, assets: &(impl Assets + ?Sized)) -> Result<Self, RenderError> {
+        Self::sharing(&SharedTextures::new(gpu), scene, assets)
+    }
+
+    /// A renderer on the device of `textures` that samples the textures there, uploading those
+    /// not there yet: renderers of one scene share them.
+    pub fn sharing(
+        textures: &SharedTextures,
+        scene: Scene,
+        assets: &(impl Assets + ?Sized),
+    ) -> Result<Self, RenderError> {
+        let gpu = textures.gpu();
         scene.validate()?;
         let lab = scene.lab;
         let device = &gpu.device;
@@ -220,18 +230,17 @@ impl Renderer {
             (None, _) => None,
             (Some(kind), None) => return Err(RenderError::NoTexture { lab, cube: kind == TextureKind::Cube }),
             (Some(kind), Some(t)) => {
-                let data = TextureData::load(assets, &t.source)?;
-                if (kind == TextureKind::Cube) != data.cube {
+                let shared = textures.get(assets, &t.source)?;
+                if (kind == TextureKind::Cube) != shared.data.cube {
                     return Err(RenderError::WrongTexture { lab, cube: kind == TextureKind::Cube });
                 }
-                let texture = SampledTexture::upload(gpu, &data, t.sampling.mipmaps);
                 let params = lab.binds(Resource::TextureParams).then(|| {
                     let params = uniform_buffer(device, "texture params", size_of::<TextureParamsUniform>());
                     let uniform = TextureParamsUniform { uv_repeat: t.uv_repeat as f32, _pad: [0.0; 3] };
                     gpu.queue.write_buffer(&params, 0, bytemuck::bytes_of(&uniform));
                     params
                 });
-                Some(TextureResources { data, texture, mip_colours: None, params })
+                Some(TextureResources { shared, params })
             }
         };
 
@@ -312,7 +321,7 @@ impl Renderer {
     }
 
     pub fn plan(&self, request: &RenderRequest) -> Plan {
-        Plan::new(&self.scene, request, self.sampling(request), self.texture.as_ref().map(|t| t.data.size))
+        Plan::new(&self.scene, request, self.sampling(request), self.texture.as_ref().map(|t| t.shared.data.size))
     }
 
     fn sampling(&self, request: &RenderRequest) -> Sampling {
@@ -545,21 +554,10 @@ impl Renderer {
         if self.frame.as_ref().is_some_and(|(k, _)| *k == key) {
             return Ok(());
         }
-        if let Some(t) = &mut self.texture {
-            if key.sampling.mipmaps && !t.texture.has_mips() {
-                t.texture = SampledTexture::upload(&self.gpu, &t.data, true);
-            }
-            if key.mip_debug && t.mip_colours.is_none() {
-                t.mip_colours = Some(SampledTexture::mip_level_colours(&self.gpu, &t.data));
-            }
-        }
         let device = &self.gpu.device;
         // The texture shown and its sampler, made for this key; the table says where they go.
         let texture = self.texture.as_ref().map(|t| {
-            let shown = match (&t.mip_colours, key.mip_debug) {
-                (Some(colours), true) => colours,
-                _ => &t.texture,
-            };
+            let shown = if key.mip_debug { t.shared.mip_colours() } else { t.shared.sampled(key.sampling.mipmaps) };
             (shown.view(key.sampling.mipmaps), shown.sampler(device, key.sampling), t.params.as_ref())
         });
         let shadow = self.shadow.as_ref();
@@ -648,9 +646,10 @@ impl Renderer {
         Ok(ran)
     }
 
-    /// The lab's sampled texture, for tests and tools that inspect its mip levels.
-    pub fn sampled_texture(&self) -> Option<&wgpu::Texture> {
-        self.texture.as_ref().map(|t| &t.texture.texture)
+    /// The lab's sampled texture as last uploaded (none before a render sampled it), for
+    /// tests and tools that inspect its mip levels.
+    pub fn sampled_texture(&self) -> Option<wgpu::Texture> {
+        self.texture.as_ref().and_then(|t| t.shared.uploaded())
     }
 }
 

@@ -8,54 +8,77 @@ use std::path::PathBuf;
 
 use crate::assets::Assets;
 use crate::shader::{Diagnostic, ShaderSet};
+use crate::texture::SharedTextures;
 use crate::{Gpu, RenderError, Renderer, Scene};
 
 /// Renderers on one device, one per key (a scene file, a scene's content and a role), each made
 /// the first time its key is asked for and kept with the shaders last loaded into it.
 /// [`Renderer::set_shaders`] compiles only when the text changed, so a caller hands every
-/// renderer the set it should draw with and pays for compiling once.
+/// renderer the set it should draw with and pays for compiling once. The renderers share their
+/// textures ([`SharedTextures`]).
 ///
 /// The scenes' meshes and textures come from `A`: a folder on disk, or the files a page
 /// downloaded ([`crate::assets::MemoryAssets`]).
 ///
 /// A lost device takes every renderer with it: make a new `Renderers` on the new device.
 pub struct Renderers<K, A = PathBuf> {
-    gpu: Gpu,
+    textures: SharedTextures,
     assets: A,
-    by_key: HashMap<K, Renderer>,
+    /// How many renderers are kept at most: past that the least recently used is dropped.
+    keep: usize,
+    /// Each renderer with when it was last asked for.
+    by_key: HashMap<K, (Renderer, u64)>,
+    asked: u64,
 }
 
 impl<K: Eq + Hash, A: Assets> Renderers<K, A> {
-    /// Renderers on `gpu` whose scenes name meshes and textures in `assets`.
+    /// Renderers on `gpu` whose scenes name meshes and textures in `assets`, every one kept.
     pub fn new(gpu: &Gpu, assets: A) -> Self {
-        Self { gpu: gpu.clone(), assets, by_key: HashMap::new() }
+        Self { textures: SharedTextures::new(gpu), assets, keep: usize::MAX, by_key: HashMap::new(), asked: 0 }
+    }
+
+    /// Keeps at most `keep` renderers (at least one), dropping the least recently used: what
+    /// bounds the memory of a grader that meets many scenes, each renderer holding its
+    /// targets, shadow map and pipelines.
+    pub fn keeping(mut self, keep: usize) -> Self {
+        self.keep = keep.max(1);
+        self
     }
 
     pub fn gpu(&self) -> &Gpu {
-        &self.gpu
+        self.textures.gpu()
     }
 
-    /// The renderer of `key`; on first use made for the scene `scene` gives (which is not
-    /// called again for that key).
+    /// How many renderers are kept now.
+    pub fn len(&self) -> usize {
+        self.by_key.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.by_key.is_empty()
+    }
+
+    /// The renderer of `key`; on first use (or after it was dropped) made for the scene `scene`
+    /// gives, which is not called otherwise.
     pub fn get<E: From<RenderError>>(
         &mut self,
         key: K,
         scene: impl FnOnce() -> Result<Scene, E>,
     ) -> Result<&mut Renderer, E> {
-        use std::collections::hash_map::Entry;
-        match self.by_key.entry(key) {
-            Entry::Occupied(e) => Ok(e.into_mut()),
-            Entry::Vacant(slot) => Ok(slot.insert(Renderer::new(&self.gpu, scene()?, &self.assets)?)),
+        self.asked += 1;
+        let now = self.asked;
+        if self.by_key.contains_key(&key) {
+            let (renderer, asked) = self.by_key.get_mut(&key).expect("checked above");
+            *asked = now;
+            return Ok(renderer);
         }
-    }
-
-    /// Every renderer made so far, with its key.
-    pub fn iter_mut(&mut self) -> impl Iterator<Item = (&K, &mut Renderer)> {
-        self.by_key.iter_mut()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.by_key.is_empty()
+        let renderer = Renderer::sharing(&self.textures, scene()?, &self.assets)?;
+        if self.by_key.len() >= self.keep
+            && let Some(oldest) = self.by_key.values().map(|(_, asked)| *asked).min()
+        {
+            self.by_key.retain(|_, (_, asked)| *asked != oldest);
+        }
+        Ok(&mut self.by_key.entry(key).or_insert((renderer, now)).0)
     }
 }
 
@@ -64,7 +87,8 @@ impl<K: Eq + Hash, A: Assets> Renderers<K, A> {
 /// of its lab at once, so a picture of another scene (a task's, a view's Check jumped to) is
 /// of the same code.
 pub struct Pairs<K, A = PathBuf> {
-    gpu: Gpu,
+    /// The device, and the textures both sides of every pair sample.
+    textures: SharedTextures,
     assets: A,
     /// The reference's code of each lab the pairs draw.
     references: Vec<ShaderSet>,
@@ -80,11 +104,11 @@ impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
     /// Pairs on `gpu` whose scenes name meshes and textures in `assets`, the reference's side
     /// drawing its lab's code of `references`.
     pub fn new(gpu: &Gpu, assets: A, references: Vec<ShaderSet>) -> Self {
-        Self { gpu: gpu.clone(), assets, references, student: Vec::new(), by_key: HashMap::new() }
+        Self { textures: SharedTextures::new(gpu), assets, references, student: Vec::new(), by_key: HashMap::new() }
     }
 
     pub fn gpu(&self) -> &Gpu {
-        &self.gpu
+        self.textures.gpu()
     }
 
     /// The pair of `key`; on first use made for the scene `scene` gives (which is not called
@@ -95,7 +119,7 @@ impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
             Entry::Occupied(e) => Ok(e.into_mut()),
             Entry::Vacant(slot) => {
                 let scene = scene()?;
-                let make = |scene| Renderer::new(&self.gpu, scene, &self.assets).map_err(|e| e.to_string());
+                let make = |scene| Renderer::sharing(&self.textures, scene, &self.assets).map_err(|e| e.to_string());
                 let (mut student, mut reference) = (make(scene.clone())?, make(scene)?);
                 let lab = reference.lab().name();
                 let code = self.references.iter().find(|set| set.lab == lab);

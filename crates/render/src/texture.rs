@@ -4,7 +4,9 @@
 use crate::assets::Assets;
 use crate::gpu::Gpu;
 use crate::scene::{CUBE_FACES, Sampling, TextureSource};
+use std::collections::HashMap;
 use std::path::Path;
+use std::sync::{Arc, Mutex, OnceLock, PoisonError, Weak};
 
 /// Textures hold display values, like everything else in shadelab (see `FloatImage`), so they
 /// are plain `Rgba8Unorm` and mip levels average those values.
@@ -55,6 +57,83 @@ impl TextureData {
     }
 }
 
+/// The textures of one device's renderers, each decoded and uploaded once however many
+/// renderers sample it: the renderers of one scene (the workbench's student and reference,
+/// the grader's lanes) sample the same texels, and a 1024² cube map is 24 MB a copy, 32 MB
+/// with its mips, as much again for its mip-level colours. A texture lives as long as a
+/// renderer holds it: a grader that moves on to another lab's scenes lets the last lab's go.
+/// Cloning shares the store.
+#[derive(Clone)]
+pub struct SharedTextures {
+    gpu: Gpu,
+    by_source: Arc<Mutex<HashMap<TextureSource, Weak<SharedTexture>>>>,
+}
+
+impl SharedTextures {
+    pub fn new(gpu: &Gpu) -> Self {
+        Self { gpu: gpu.clone(), by_source: Arc::default() }
+    }
+
+    /// The device the textures are uploaded to.
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// The texture of `source`, read from `assets` the first time.
+    pub fn get(
+        &self,
+        assets: &(impl Assets + ?Sized),
+        source: &TextureSource,
+    ) -> Result<Arc<SharedTexture>, TextureError> {
+        let mut by_source = self.by_source.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(texture) = by_source.get(source).and_then(Weak::upgrade) {
+            return Ok(texture);
+        }
+        by_source.retain(|_, texture| texture.strong_count() > 0);
+        let texture = Arc::new(SharedTexture {
+            gpu: self.gpu.clone(),
+            data: TextureData::load(assets, source)?,
+            sampled: Mutex::new(None),
+            mip_colours: OnceLock::new(),
+        });
+        by_source.insert(source.clone(), Arc::downgrade(&texture));
+        Ok(texture)
+    }
+}
+
+/// One texture of a [`SharedTextures`]: its texels, and its uploads, each made the first time
+/// a render asks for it.
+pub struct SharedTexture {
+    gpu: Gpu,
+    pub data: TextureData,
+    /// The upload, with its mip chain once a render sampled it with mipmaps (renders without
+    /// then sample level 0 alone, the same texels).
+    sampled: Mutex<Option<SampledTexture>>,
+    mip_colours: OnceLock<SampledTexture>,
+}
+
+impl SharedTexture {
+    /// The texture uploaded; with `mipmaps`, with its mip chain.
+    pub fn sampled(&self, mipmaps: bool) -> SampledTexture {
+        let mut sampled = self.sampled.lock().unwrap_or_else(PoisonError::into_inner);
+        match &*sampled {
+            Some(texture) if texture.has_mips() || !mipmaps => texture.clone(),
+            _ => sampled.insert(SampledTexture::upload(&self.gpu, &self.data, mipmaps)).clone(),
+        }
+    }
+
+    /// The upload made last, if any.
+    pub fn uploaded(&self) -> Option<wgpu::Texture> {
+        self.sampled.lock().unwrap_or_else(PoisonError::into_inner).as_ref().map(|s| s.texture.clone())
+    }
+
+    /// The texture's mip-level colours ([`SampledTexture::mip_level_colours`]).
+    pub fn mip_colours(&self) -> SampledTexture {
+        self.mip_colours.get_or_init(|| SampledTexture::mip_level_colours(&self.gpu, &self.data)).clone()
+    }
+}
+
+#[derive(Clone)]
 pub struct SampledTexture {
     pub texture: wgpu::Texture,
     pub cube: bool,

@@ -141,7 +141,7 @@ fn mip_levels_are_box_averages_of_the_level_above() {
     let mut req = request(&s, 0.0);
     req.sampling = Some(Sampling { mipmaps: true, anisotropy: 1 });
     r.render(&req).unwrap();
-    let texture = r.sampled_texture().unwrap();
+    let texture = &r.sampled_texture().unwrap();
     assert_eq!(texture.mip_level_count(), 11, "1024² has an 11-level chain");
     for layer in 0..6 {
         for level in 1..texture.mip_level_count() {

@@ -8,8 +8,9 @@ use common::{gpu, renderer, request, root, shadow_scene};
 use shadelab_render::plan::{Pass, Plan};
 use shadelab_render::scene::{Camera, Sampling};
 use shadelab_render::shader::{ShaderSet, SourceFile};
+use shadelab_render::texture::SharedTextures;
 use shadelab_render::texture::TextureData;
-use shadelab_render::{Msaa, RenderRequest, Renderer, Scene, View};
+use shadelab_render::{Msaa, RenderRequest, Renderer, Renderers, Scene, View};
 
 fn scene(name: &str) -> Scene {
     Scene::load(&root().join("tasks/scenes").join(format!("{name}.json"))).unwrap()
@@ -154,4 +155,50 @@ fn passes_a_scene_does_not_use_are_never_built() {
         11,
         "made when first sampled with mipmaps (1024² faces)"
     );
+}
+
+#[test]
+fn renderers_of_one_device_share_a_texture_while_one_holds_it() {
+    let envmap = scene("envmap");
+    let mut with_mips = request(&envmap, 0.0);
+    with_mips.sampling = Some(Sampling { mipmaps: true, anisotropy: 1 });
+    let textures = SharedTextures::new(gpu());
+    let assets = root().join("assets");
+    let mut a = Renderer::sharing(&textures, envmap.clone(), &assets).unwrap();
+    let mut b = Renderer::sharing(&textures, envmap.clone(), &assets).unwrap();
+    for r in [&mut a, &mut b] {
+        r.load_shaders(&root().join("solutions")).unwrap();
+    }
+    a.render(&with_mips).unwrap();
+    b.render(&request(&envmap, 0.0)).unwrap();
+    let shared = a.sampled_texture().unwrap();
+    assert_eq!(b.sampled_texture().as_ref(), Some(&shared), "one upload, its mip chain made once for both");
+    assert_eq!(shared.mip_level_count(), 11);
+    // A renderer on its own device's store uploads its own.
+    let mut alone = Renderer::new(gpu(), envmap.clone(), &assets).unwrap();
+    alone.load_shaders(&root().join("solutions")).unwrap();
+    alone.render(&request(&envmap, 0.0)).unwrap();
+    assert_ne!(alone.sampled_texture(), Some(shared));
+
+    // The store keeps no texture that no renderer holds.
+    let held = textures.get(&assets, &envmap.texture.as_ref().unwrap().source).unwrap();
+    let gone = std::sync::Arc::downgrade(&held);
+    drop((a, b, held));
+    assert!(gone.upgrade().is_none(), "the texture outlived its renderers");
+}
+
+#[test]
+fn renderers_kept_are_bounded_and_the_least_recently_used_goes() {
+    let made = std::cell::Cell::new(0);
+    let make = || {
+        made.set(made.get() + 1);
+        Ok::<_, shadelab_render::RenderError>(scene("shadow"))
+    };
+    let mut renderers = Renderers::new(gpu(), root().join("assets")).keeping(2);
+    for key in ["a", "b", "a", "c", "a", "b"] {
+        renderers.get(key, make).unwrap();
+        assert!(renderers.len() <= 2);
+    }
+    // a, b, (a kept), c drops b, (a kept), b again drops c.
+    assert_eq!(made.get(), 4);
 }
