@@ -6,7 +6,13 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "shadelab", version, about = "The shadelab workbench: edit the lab's WGSL, see it live")]
+#[command(
+    name = "shadelab",
+    version,
+    about = "The shadelab workbench: edit the lab's WGSL, see it live",
+    after_help = "Exit codes: 0 the window was closed, 2 usage error or the workbench could not start \
+                  (no display, no graphics adapter, no lab files)."
+)]
 struct Args {
     /// The task to open, e.g. shadow-2.4 (default: the first shadow-lab task).
     #[arg(long)]

@@ -93,10 +93,18 @@ fn plan_prints_the_golden_plans() {
     let o = run(&["--plan"], &[]);
     assert!(o.status.success());
     assert_eq!(String::from_utf8_lossy(&o.stdout), golden("shadow-final"));
-    let o = run(&["--plan", "--view", "depth_map"], &[]);
+    let o = run(&["--plan", "--view", "depth-map"], &[]);
     assert_eq!(String::from_utf8_lossy(&o.stdout), golden("shadow-depth-map"));
-    let o = run(&["--plan", "--scene", "envmap", "--mipmaps", "true", "--anisotropy", "16"], &[]);
+    // The manifests' spelling is taken too.
+    let o = run(&["--plan", "--view", "shadow_term"], &[]);
+    assert_eq!(String::from_utf8_lossy(&o.stdout), golden("shadow-term"));
+    let o = run(&["--plan", "--scene", "envmap", "--mipmaps", "--anisotropy", "16"], &[]);
     assert_eq!(String::from_utf8_lossy(&o.stdout), golden("envmap-mipmaps"));
+    // Of a pair of switches the last wins.
+    let o = run(&["--plan", "--scene", "envmap", "--no-mipmaps", "--mipmaps", "--anisotropy", "16"], &[]);
+    assert_eq!(String::from_utf8_lossy(&o.stdout), golden("envmap-mipmaps"));
+    let o = run(&["--plan", "--scene", "envmap", "--mipmaps", "--no-mipmaps"], &[]);
+    assert_eq!(String::from_utf8_lossy(&o.stdout), golden("envmap-final"));
 }
 
 /// The editor setup's build task (`.vscode/tasks.json`), run as VS Code runs it in a folder

@@ -20,7 +20,8 @@ use std::time::{Duration, Instant};
 #[command(
     name = "shadelab-fuzz",
     version,
-    about = "Fuzz the shader path (read, parse, validate, pipeline, render), or the scene and task JSON loaders"
+    about = "Fuzz the shader path (read, parse, validate, pipeline, render), or the scene and task JSON loaders",
+    after_help = "Exit codes: 0 no panic, abort or unpositioned diagnostic; 1 some; 2 usage or setup error."
 )]
 struct Args {
     /// What to fuzz: student shaders, or the scenes and task manifests an instructor writes.

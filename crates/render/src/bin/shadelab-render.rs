@@ -14,7 +14,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "shadelab-render", version, about = "Render a shadelab scene headlessly to a PNG")]
+#[command(
+    name = "shadelab-render",
+    version,
+    about = "Render a shadelab scene headlessly to a PNG",
+    after_help = "Exit codes: 0 rendered (or checked), 1 the shaders have errors (printed as \
+                  path:line:col: error: ...), 2 usage or setup error (no GPU adapter, missing scene, \
+                  unwritable output)."
+)]
 struct Args {
     /// Scene name under tasks/scenes/ (e.g. `shadow`) or a path to a scene JSON file.
     /// Default: `shadow`; with `--check`, every lab.
@@ -37,14 +44,19 @@ struct Args {
     /// What to draw.
     #[arg(long, value_enum, default_value_t = View::Final)]
     view: View,
-    /// Switch the extra task's 3x3 PCF on or off (default: the scene's setting).
+    /// Switch the extra task's 3x3 PCF on (default: the scene's setting).
+    #[arg(long, overrides_with = "no_pcf")]
+    pcf: bool,
+    /// Switch the extra task's 3x3 PCF off.
     #[arg(long)]
-    pcf: Option<bool>,
-    /// Mipmapping of the lab's texture, on (trilinear) or off (level 0, linear); default: the
-    /// scene's.
+    no_pcf: bool,
+    /// Mipmap the lab's texture: trilinear filtering (default: the scene's setting).
+    #[arg(long, overrides_with = "no_mipmaps")]
+    mipmaps: bool,
+    /// Sample the lab's texture's level 0 alone, linearly.
     #[arg(long)]
-    mipmaps: Option<bool>,
-    /// Maximum anisotropy 1..=16 (needs --mipmaps true); default: the scene's.
+    no_mipmaps: bool,
+    /// Maximum anisotropy 1..=16 (needs mipmaps); default: the scene's.
     #[arg(long)]
     anisotropy: Option<u16>,
     /// Colour each mip level (texture-filtering scene) to show which level is read.
@@ -82,6 +94,12 @@ fn main() -> ExitCode {
     }
 }
 
+/// A setting a pair of switches (`--x`, `--no-x`; the last given wins) overrides, if either
+/// was given.
+fn switch(on: bool, off: bool) -> Option<bool> {
+    (on || off).then_some(on)
+}
+
 /// The scene a `--scene` argument names: a JSON file, or a name under the root's tasks/scenes.
 fn scene_path(root: &Path, scene: &str) -> PathBuf {
     if scene.ends_with(".json") {
@@ -116,12 +134,13 @@ fn run(args: Args) -> Result<ExitCode, String> {
         request.msaa = Msaa::try_from(n)?;
     }
     request.view = args.view;
-    request.pcf = args.pcf;
+    request.pcf = switch(args.pcf, args.no_pcf);
     request.mip_debug = args.mip_debug;
     let scene_sampling = scene.texture.as_ref().map(|t| t.sampling).unwrap_or_default();
-    if args.mipmaps.is_some() || args.anisotropy.is_some() {
+    let mipmaps = switch(args.mipmaps, args.no_mipmaps);
+    if mipmaps.is_some() || args.anisotropy.is_some() {
         let sampling = shadelab_render::scene::Sampling {
-            mipmaps: args.mipmaps.unwrap_or(scene_sampling.mipmaps),
+            mipmaps: mipmaps.unwrap_or(scene_sampling.mipmaps),
             anisotropy: args.anisotropy.unwrap_or(scene_sampling.anisotropy),
         };
         sampling.validate().map_err(|e| e.to_string())?;

@@ -11,11 +11,13 @@ use std::process::ExitCode;
 #[command(
     name = "shadelab-sweep",
     version,
-    about = "Error against run time for shadow maps, texture filtering and cube maps"
+    about = "Error against run time for shadow maps, texture filtering and cube maps",
+    after_help = "Exit codes: 0 written, 1 a sweep failed, 2 usage error."
 )]
 struct Args {
-    /// Where the CSVs, plots and summary go.
-    #[arg(long, default_value = "docs/sweeps")]
+    /// Where the CSVs, plots and summary go (the committed figures are in docs/sweeps: a run
+    /// from a checkout that writes there replaces them).
+    #[arg(long)]
     out: PathBuf,
     /// The checkout holding tasks/, solutions/ and assets/ (default: found automatically).
     #[arg(long)]

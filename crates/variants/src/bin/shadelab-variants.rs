@@ -15,7 +15,9 @@ use std::process::ExitCode;
 #[command(
     name = "shadelab-variants",
     version,
-    about = "Grade generated rewrites and mutations of the tasks' reference code"
+    about = "Grade generated rewrites and mutations of the tasks' reference code",
+    after_help = "Exit codes: 0 every rewrite passes and every task detects at least --min-rate of its \
+                  effective mutations, 1 otherwise, 2 usage or setup error."
 )]
 struct Args {
     /// Only these task ids, comma-separated (default: all).
