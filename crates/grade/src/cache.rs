@@ -143,6 +143,13 @@ impl<V: Clone> Recent<V> {
         self.kept.is_empty()
     }
 
+    /// Keeps only what `keep` holds to.
+    pub fn retain(&mut self, mut keep: impl FnMut(&V) -> bool) {
+        self.kept.retain(|_, v| keep(v));
+        let kept = &self.kept;
+        self.order.retain(|k| kept.contains_key(k));
+    }
+
     fn touch(&mut self, key: ContentKey) {
         if let Some(i) = self.order.iter().position(|k| *k == key) {
             self.order.remove(i);
@@ -155,17 +162,17 @@ impl<V: Clone> Recent<V> {
 pub type RenderResult = Result<Rendered, Vec<String>>;
 
 /// The renders every submission of a class needs (the reference's, the known mistakes'), by
-/// content key: in memory for the cache's life and, with a folder, on disk, where the
+/// content key: the most recent in memory and, with a folder, all on disk, where the
 /// processes of a batch and later runs find them. Failures stay in memory only.
-#[derive(Default)]
 pub struct RenderCache {
-    memory: HashMap<ContentKey, RenderResult>,
+    memory: Recent<RenderResult>,
     dir: Option<PathBuf>,
 }
 
 impl RenderCache {
-    pub fn on_disk(dir: PathBuf) -> Self {
-        Self { memory: HashMap::new(), dir: Some(dir) }
+    /// Keeps the `kept` renders most recently asked for in memory, and every one in `dir`.
+    pub fn new(kept: usize, dir: Option<PathBuf>) -> Self {
+        Self { memory: Recent::new(kept), dir }
     }
 
     fn file(&self, key: ContentKey) -> Option<PathBuf> {
@@ -174,8 +181,8 @@ impl RenderCache {
 
     /// What is kept under `key`, from memory or else from disk.
     pub fn get(&mut self, key: ContentKey) -> Option<RenderResult> {
-        if let Some(hit) = self.memory.get(&key) {
-            return Some(hit.clone());
+        if let Some(hit) = self.memory.get(key) {
+            return Some(hit);
         }
         let (image, millis) = load(&self.file(key)?)?;
         let rendered = Rendered { image, millis };
@@ -195,7 +202,7 @@ impl RenderCache {
 
     /// Forgets the failures: after a device was lost they may have been its fault.
     pub fn forget_failures(&mut self) {
-        self.memory.retain(|_, r| r.is_ok());
+        self.memory.retain(Result::is_ok);
     }
 }
 

@@ -134,21 +134,71 @@ pub struct Grader {
     /// Reference and known-mistake renders: made once per run (or per class, on disk),
     /// however many submissions.
     cache: RenderCache,
+    /// Where `cache` keeps its renders on disk, if anywhere.
+    cache_dir: Option<PathBuf>,
+    /// What is kept for later: how many renderers and renders in memory.
+    keep: Keep,
     /// Content keys of asset files, read once.
     assets: HashMap<PathBuf, ContentKey>,
     /// The student's renders (each task's functions in the reference, and the whole lab) most
     /// recently asked for: the tasks of a lab share many views, for which the whole lab draws
-    /// the same picture; the workbench grades again after every save, which changes one task.
+    /// the same picture.
     students: Recent<Rendered>,
     /// The whole lab's scores against a view's references, recently compared: a lab's tasks
     /// share views, and the whole lab's picture of a view is the same for each.
     combined_scores: Recent<Scores>,
 }
 
-/// How many of the student's renders a grader keeps: more than a lab's check asks for (the
-/// shadow lab's public views: 35), so a check after a save finds every unchanged task's.
-/// About 50 MB at the tasks' size.
-const STUDENT_RENDERS_KEPT: usize = 64;
+/// How much of what it made a grader keeps for later.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Keep {
+    /// Everything a next submission needs again: every scene's renderers with their compiled
+    /// shaders, and every render of the reference and of the known mistakes. For a grader that
+    /// grades one submission after another (batch mode's processes, the measuring tools).
+    #[default]
+    EverySubmission,
+    /// What the rest of one submission's tasks use again: for a process that grades one upload
+    /// in a container with little memory (Gradescope's default is 768 MB). The tasks are graded
+    /// lab by lab, so the renderers of scenes no later task draws (a renderer holds its
+    /// targets, shadow map and pipelines: 10 to 20 MB on lavapipe) and renders no later task
+    /// compares with are let go. Grading the handout then peaks at about half the memory.
+    OneSubmission,
+}
+
+impl Keep {
+    /// How many renderers are kept: a task's views draw at most three scenes, each in three
+    /// lanes, so grading one task never makes one again.
+    fn renderers(self) -> usize {
+        match self {
+            Keep::EverySubmission => usize::MAX,
+            Keep::OneSubmission => 9,
+        }
+    }
+
+    /// How many of the student's renders are kept: for one submission, more than the views one
+    /// task has (11 at most), so that the next task of the lab finds the whole lab's renders of
+    /// the views they share (about 19 MB at the tasks' size); for a class, more than a lab's
+    /// public views (the shadow lab's: 35), as students who wrote the same function share its
+    /// renders and a check after a save finds every unchanged task's (about 50 MB).
+    fn student_renders(self) -> usize {
+        match self {
+            Keep::EverySubmission => 64,
+            Keep::OneSubmission => 24,
+        }
+    }
+
+    /// How many reference and known-mistake renders are kept in memory: more than grading one
+    /// task asks for (its views' references and its known mistakes' renders; the handout's
+    /// shadow-2.1 asks for the most, 84), so that the tasks of a lab, which share views, find
+    /// them again: about 75 MB at the tasks' size. One pushed out is drawn again or read from
+    /// the disk cache.
+    fn renders(self) -> usize {
+        match self {
+            Keep::EverySubmission => usize::MAX,
+            Keep::OneSubmission => 96,
+        }
+    }
+}
 
 /// How many of the whole lab's comparisons a grader keeps: a submission's (at most one per
 /// view of every task), a few bytes each.
@@ -170,30 +220,49 @@ impl Grader {
                 slot.insert(Variant::new(set, lab));
             }
         }
+        let keep = Keep::default();
         Ok(Self {
-            renderers: Renderers::new(gpu, root.join("assets")),
+            renderers: Renderers::new(gpu, root.join("assets")).keeping(keep.renderers()),
             reference_renderers: None,
             root: root.to_owned(),
             tasks,
             mutations,
             references,
-            cache: RenderCache::default(),
+            cache: RenderCache::new(keep.renders(), None),
+            cache_dir: None,
+            keep,
             assets: HashMap::new(),
-            students: Recent::new(STUDENT_RENDERS_KEPT),
+            students: Recent::new(keep.student_renders()),
             combined_scores: Recent::new(COMBINED_SCORES_KEPT),
         })
     }
 
     /// Keeps reference and known-mistake renders in `dir` across runs.
     pub fn with_cache_dir(mut self, dir: PathBuf) -> Self {
-        self.cache = RenderCache::on_disk(dir);
+        self.cache_dir = Some(dir);
+        self.cache = RenderCache::new(self.keep.renders(), self.cache_dir.clone());
         self
+    }
+
+    /// Keeps what `keep` says for later.
+    pub fn with_keep(mut self, keep: Keep) -> Self {
+        self.keep = keep;
+        self.renderers = self.renderers_on(&self.renderers.gpu().clone());
+        self.reference_renderers = self.reference_renderers.as_ref().map(|r| self.renderers_on(&r.gpu().clone()));
+        self.cache = RenderCache::new(keep.renders(), self.cache_dir.clone());
+        self.students = Recent::new(keep.student_renders());
+        self
+    }
+
+    /// Renderers on `gpu` for the grader's assets, as many kept as `keep` says.
+    fn renderers_on(&self, gpu: &Gpu) -> Renderers<(ContentKey, Lane)> {
+        Renderers::new(gpu, self.root.join("assets")).keeping(self.keep.renderers())
     }
 
     /// Renders the reference and the known mistakes on `gpu`, the student's code on the
     /// grader's own adapter.
     pub fn with_reference_gpu(mut self, gpu: &Gpu) -> Self {
-        self.reference_renderers = Some(Renderers::new(gpu, self.root.join("assets")));
+        self.reference_renderers = Some(self.renderers_on(gpu));
         self
     }
 
@@ -202,14 +271,14 @@ impl Grader {
     /// finished ones stay valid.
     fn replace_lost_devices(&mut self) -> Option<String> {
         let mut why = None;
-        let assets = self.root.join("assets");
+        let (assets, kept) = (self.root.join("assets"), self.keep.renderers());
         for renderers in std::iter::once(&mut self.renderers).chain(self.reference_renderers.as_mut()) {
             let Some(reason) = renderers.gpu().lost() else { continue };
             let gpu = renderers.gpu().recreate().unwrap_or_else(|e| {
                 log::error!("cannot re-create the lost device: {e}");
                 renderers.gpu().clone()
             });
-            *renderers = Renderers::new(&gpu, assets.clone());
+            *renderers = Renderers::new(&gpu, assets.clone()).keeping(kept);
             why = Some(reason);
         }
         if why.is_some() {

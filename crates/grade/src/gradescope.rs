@@ -150,25 +150,58 @@ shadelab-grade --root . --cache /autograder/source/cache solutions > /autograder
 shadelab-grade --root . --cache /autograder/source/cache shaders > /autograder/source/handout.log || true
 "#;
 
-/// The `run_autograder` Gradescope runs per submission. `SHADELAB_AUTOGRADER` and
-/// `SHADELAB_GRADER` point it at another folder and program (the tests run it so); extra
-/// arguments go to the grader.
-const RUN: &str = r#"#!/usr/bin/env bash
-dir="${SHADELAB_AUTOGRADER:-/autograder}"
-grader="${SHADELAB_GRADER:-shadelab-grade}"
-root="${SHADELAB_ROOT:-$dir/source/shadelab}"
-exec "$grader" gradescope --autograder "$dir" --root "$root" --cache "$dir/source/cache" "$@"
-"#;
+/// The limits the kit is made for: Gradescope's defaults for an assignment (its
+/// "Autograder Settings"): 10 minutes for a whole run, 768 MB of memory, half a virtual CPU.
+/// Grading stops well before the run's limit, so that a hanging upload still gets its results.
+pub const PLATFORM_LIMITS: &str = "10 minutes a run, 768 MB of memory, 1/2 CPU (Gradescope's defaults)";
+
+/// How long grading one upload may take unless the kit is written with another limit: on
+/// half a CPU a whole submission takes about 35 s (the handout, which fails every task and is
+/// looked for hints, the longest), so a correct upload never meets it, and a hanging one
+/// leaves the run more than 5 of its 10 minutes to write the results.
+pub const TIMEOUT: Duration = Duration::from_secs(240);
+
+/// What the kit's `run_autograder` grades with.
+pub struct KitOptions {
+    /// The grading's time limit.
+    pub timeout: Duration,
+    /// Only these tasks (all when empty).
+    pub tasks: Vec<String>,
+}
+
+impl Default for KitOptions {
+    fn default() -> Self {
+        Self { timeout: TIMEOUT, tasks: Vec::new() }
+    }
+}
+
+/// The `run_autograder` Gradescope runs per submission, from where it puts it
+/// (`/autograder/run_autograder`): the folder it lies in is the autograder's, so that a copy
+/// laid out like `/autograder` elsewhere (as the tests lay one out) runs the same.
+fn run_script(options: &KitOptions) -> String {
+    let mut args = format!("--timeout {}", options.timeout.as_secs());
+    if !options.tasks.is_empty() {
+        args += &format!(" --tasks {}", options.tasks.join(","));
+    }
+    format!(
+        r#"#!/usr/bin/env bash
+# Made for {PLATFORM_LIMITS}: grading stops after {timeout} s.
+dir="$(cd "$(dirname "$0")" && pwd)"
+exec shadelab-grade gradescope --autograder "$dir" --root "$dir/source/shadelab" --cache "$dir/source/cache" {args}
+"#,
+        timeout = options.timeout.as_secs()
+    )
+}
 
 /// The files of a checkout the autograder builds and grades with.
 const CHECKOUT: &[&str] = &["Cargo.toml", "Cargo.lock", "crates", "tasks", "solutions", "shaders", "assets"];
 
-/// Writes `setup.sh`, `run_autograder` and the checkout at `root` into the zip at `out`.
-/// Returns its size in bytes.
-pub fn kit(root: &Path, out: &Path) -> Result<u64, FileError> {
+/// Writes `setup.sh`, `run_autograder` (grading with `options`) and the checkout at `root`
+/// into the zip at `out`. Returns its size in bytes.
+pub fn kit(root: &Path, out: &Path, options: &KitOptions) -> Result<u64, FileError> {
     let mut zip = Zip::default();
     zip.add("setup.sh", SETUP.as_bytes(), true);
-    zip.add("run_autograder", RUN.as_bytes(), true);
+    zip.add("run_autograder", run_script(options).as_bytes(), true);
     for entry in CHECKOUT {
         add_tree(&mut zip, root, &root.join(entry))?;
     }

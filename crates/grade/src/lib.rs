@@ -20,7 +20,7 @@ pub mod report;
 pub mod submission;
 pub mod zip;
 
-pub use grader::{GradeOptions, Grader};
+pub use grader::{GradeOptions, Grader, Keep};
 
 /// A file or folder that could not be read or written, with its path.
 #[derive(Debug, thiserror::Error)]

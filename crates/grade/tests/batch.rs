@@ -21,17 +21,16 @@ use std::time::Duration;
 /// the time limit is what ends it.
 fn grader_that_hangs_on_loops_forever(dir: &Path, pid: &Path) -> PathBuf {
     let script = dir.join("grade-or-hang");
-    std::fs::write(
+    common::write_program(
         &script,
         format!(
             "#!/bin/sh\nwhile IFS= read -r line; do\n  case \"$line\" in *loops-forever*) exec sh -c 'echo $$ > \"$1\"; exec sleep 3600' sh '{}';; esac\n  printf '%s\\n' \"$line\"\ndone | '{}' \"$@\"\n",
             pid.display(),
             env!("CARGO_BIN_EXE_shadelab-grade")
-        ),
-    )
-    .unwrap();
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(&script, std::fs::Permissions::from_mode(0o755)).unwrap();
+        )
+        .as_bytes(),
+        0o755,
+    );
     script
 }
 

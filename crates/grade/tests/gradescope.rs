@@ -9,9 +9,9 @@
 //! Two things are not Gradescope's. `setup.sh` is not run: it installs packages and builds the
 //! grader from the zip's checkout with cargo (minutes), so the grader on `PATH`, where
 //! `setup.sh` installs it, is cargo's build of this checkout, whose sources the test finds
-//! byte for byte in the zip. And `run_autograder` is given the folder (`SHADELAB_AUTOGRADER`,
-//! as `/autograder` is not the test's to write) and, to keep the test short, two tasks and a
-//! time limit.
+//! byte for byte in the zip. And the folder laid out like `/autograder` is another one
+//! (`/autograder` is not the test's to write), which `run_autograder` finds as its own; to
+//! keep the test short the kit is written for two tasks (`autograder --tasks`).
 //!
 //! The upload that never finishes stalls only on lavapipe: on another adapter the harness
 //! reports that test as ignored, with the reason.
@@ -62,11 +62,15 @@ struct Kit {
     entries: BTreeMap<String, Entry>,
 }
 
+/// The tasks the kits are written for.
+const TASKS: &str = "shadow-2.4,envmap-3.1";
+
 impl Kit {
-    fn write(dir: &Path) -> Kit {
+    /// The kit for [`TASKS`], grading with a limit of `timeout` seconds.
+    fn write(dir: &Path, timeout: u64) -> Kit {
         let zip = dir.join("autograder.zip");
         let output = Command::new(env!("CARGO_BIN_EXE_shadelab-grade"))
-            .args(["autograder", "--zip"])
+            .args(["autograder", "--tasks", TASKS, "--timeout", &timeout.to_string(), "--zip"])
             .arg(&zip)
             .output()
             .unwrap();
@@ -82,11 +86,19 @@ impl Kit {
         for (name, entry) in &self.entries {
             let path = source.join(name);
             std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-            std::fs::write(&path, &entry.bytes).unwrap();
-            std::fs::set_permissions(&path, std::fs::Permissions::from_mode(entry.mode & 0o777)).unwrap();
+            if entry.mode & 0o111 == 0 {
+                std::fs::write(&path, &entry.bytes).unwrap();
+                std::fs::set_permissions(&path, std::fs::Permissions::from_mode(entry.mode & 0o777)).unwrap();
+            } else {
+                common::write_program(&path, &entry.bytes, entry.mode & 0o777);
+            }
         }
         let script = dir.join("run_autograder");
-        std::fs::copy(source.join("run_autograder"), &script).unwrap();
+        common::write_program(
+            &script,
+            &self.entries["run_autograder"].bytes,
+            self.entries["run_autograder"].mode & 0o777,
+        );
         for folder in ["submission", "results"] {
             std::fs::create_dir_all(dir.join(folder)).unwrap();
         }
@@ -106,28 +118,13 @@ fn grader_on_path(dir: &Path) -> PathBuf {
 }
 
 /// Runs the kit's `run_autograder` on `upload` in a fresh folder laid out like /autograder,
-/// with `env` added; returns the results it wrote, checked against the specification.
-fn run(
-    kit: &Kit,
-    base: &Path,
-    name: &str,
-    upload: impl Fn(&Path),
-    timeout: u64,
-    env: &[(&str, &str)],
-) -> serde_json::Value {
+/// as Gradescope does (no arguments, from another folder), with `env` added; returns the
+/// results it wrote, checked against the specification.
+fn run(kit: &Kit, base: &Path, name: &str, upload: impl Fn(&Path), env: &[(&str, &str)]) -> serde_json::Value {
     let dir = base.join(name);
     let script = kit.autograder(&dir, upload);
     let path = format!("{}:{}", grader_on_path(base).display(), std::env::var("PATH").unwrap_or_default());
-    let status = Command::new(&script)
-        .args(["--tasks", "shadow-2.4,envmap-3.1", "--timeout", &timeout.to_string()])
-        .current_dir(&dir)
-        .env("SHADELAB_AUTOGRADER", &dir)
-        .env("PATH", path)
-        .env_remove("SHADELAB_GRADER")
-        .env_remove("SHADELAB_ROOT")
-        .envs(env.iter().copied())
-        .status()
-        .unwrap();
+    let status = Command::new(&script).current_dir(base).env("PATH", path).envs(env.iter().copied()).status().unwrap();
     assert!(status.success(), "{name}: run_autograder exits 0 whatever the submission");
     let results: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("results/results.json")).unwrap()).unwrap();
@@ -170,7 +167,12 @@ fn files(dir: &Path, under: &Path, out: &mut BTreeMap<PathBuf, Vec<u8>>) {
 fn every_kind_of_upload() -> Result<(), Failed> {
     let root = workspace_root();
     let base = common::scratch("gradescope");
-    let kit = Kit::write(base.path());
+    let kit = Kit::write(base.path(), 300);
+    let run_autograder = String::from_utf8_lossy(&kit.entries["run_autograder"].bytes).into_owned();
+    assert!(
+        run_autograder.contains(&format!("--timeout 300 --tasks {TASKS}")),
+        "the limit and the tasks in the script: {run_autograder}"
+    );
     for name in ["setup.sh", "run_autograder", "shadelab/Cargo.lock", "shadelab/solutions/shadow/shadow.wgsl"] {
         assert!(kit.entries.contains_key(name), "the zip has {name}");
     }
@@ -192,7 +194,7 @@ fn every_kind_of_upload() -> Result<(), Failed> {
     }
 
     // Correct, uploaded flat: every test passes, hidden views shown after publishing.
-    let correct = run(&kit, base.path(), "correct", |to| flat(&root.join("solutions"), to), 300, &[]);
+    let correct = run(&kit, base.path(), "correct", |to| flat(&root.join("solutions"), to), &[]);
     assert_eq!(total(&correct), 2.0, "{correct}");
     let tests = correct["tests"].as_array().unwrap();
     assert_eq!(tests.len(), 4, "public and hidden views of two tasks: {correct}");
@@ -202,7 +204,7 @@ fn every_kind_of_upload() -> Result<(), Failed> {
     assert!(graded.join("source/cache").read_dir().is_ok_and(|mut d| d.next().is_some()), "the kit's own cache");
 
     // The handout, in lab folders: nothing passes, and the output says why.
-    let wrong = run(&kit, base.path(), "wrong", |to| copy_dir(&root.join("shaders"), to), 300, &[]);
+    let wrong = run(&kit, base.path(), "wrong", |to| copy_dir(&root.join("shaders"), to), &[]);
     assert_eq!(total(&wrong), 0.0, "{wrong}");
     assert!(test_output(&wrong, "shadow-2.4").contains("placeholder"), "{wrong}");
 
@@ -223,7 +225,6 @@ fn every_kind_of_upload() -> Result<(), Failed> {
             flat(&root.join("solutions"), to);
             std::fs::write(to.join("envmap.wgsl"), &broken_text).unwrap();
         },
-        300,
         &[],
     );
     assert_eq!(total(&broken), 1.0, "{broken}");
@@ -240,7 +241,6 @@ fn every_kind_of_upload() -> Result<(), Failed> {
             flat(&root.join("solutions"), to);
             std::fs::write(to.parent().unwrap().join("work"), "a file where the grader's folder goes").unwrap();
         },
-        300,
         &[],
     );
     assert_eq!(total(&unplaced), 0.0, "{unplaced}");
@@ -254,13 +254,12 @@ fn every_kind_of_upload() -> Result<(), Failed> {
 fn a_crash() -> Result<(), Failed> {
     let root = workspace_root();
     let base = common::scratch("gradescope-crash");
-    let kit = Kit::write(base.path());
+    let kit = Kit::write(base.path(), 300);
     let crashed = run(
         &kit,
         base.path(),
         "crashed",
         |to| flat(&root.join("solutions"), to),
-        300,
         &[("SHADELAB_GRADE_TEST_ABORT", "1")],
     );
     assert_eq!(total(&crashed), 0.0, "{crashed}");
@@ -279,8 +278,8 @@ fn a_crash() -> Result<(), Failed> {
 fn a_hang() -> Result<(), Failed> {
     let root = workspace_root();
     let base = common::scratch("gradescope-hang");
-    let kit = Kit::write(base.path());
     let timeout = 10;
+    let kit = Kit::write(base.path(), timeout);
     let hanging = run(
         &kit,
         base.path(),
@@ -294,7 +293,6 @@ fn a_hang() -> Result<(), Failed> {
             let stall = "\n    var n = 1u;\n    for (var i = 0u; i < 60000u; i++) {\n        n = (n ^ (n >> 13u)) * 747796405u + i;\n        n = (n ^ (n >> 7u)) * 2891336453u;\n    }\n    if n == 7u { return 0.5; }";
             std::fs::write(&file, format!("{}{stall}{}", &text[..body], &text[body..])).unwrap();
         },
-        timeout,
         &[],
     );
     assert_eq!(total(&hanging), 0.0, "{hanging}");

@@ -3,7 +3,7 @@
 
 mod common;
 
-use shadelab_grade::{GradeOptions, Grader, Submission};
+use shadelab_grade::{GradeOptions, Grader, Keep, Submission};
 use shadelab_render::{Gpu, Lab, wgpu, workspace_root};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -488,4 +488,38 @@ fn manifests_are_checked_against_their_lab() {
     std::fs::write(&scene, scene_text.replacen("\"lab\": \"normalmap\"", "\"lab\": \"bumps\"", 1)).unwrap();
     let error = shadelab_grade::manifest::load_tasks(&tasks).unwrap_err().to_string();
     assert!(error.contains("normalmap.json") && error.contains("unknown lab `bumps`"), "{error}");
+}
+
+/// The report without what differs from one run to the next (times).
+fn without_times(mut value: serde_json::Value) -> serde_json::Value {
+    match &mut value {
+        serde_json::Value::Object(fields) => {
+            fields.retain(|k, _| !k.ends_with("_ms"));
+            for v in fields.values_mut() {
+                *v = without_times(v.take());
+            }
+        }
+        serde_json::Value::Array(items) => items.iter_mut().for_each(|v| *v = without_times(v.take())),
+        _ => {}
+    }
+    value
+}
+
+#[test]
+fn a_grader_that_lets_go_of_what_it_made_grades_the_same() {
+    // Tasks of two labs whose views draw three scenes each: keeping nine renderers, the
+    // one-submission grader drops and makes renderers again between them, and its hints
+    // render the known mistakes.
+    let options = GradeOptions {
+        hidden: true,
+        only: ["envmap-3.3", "shadow-2.4", "shadow-pcf", "shadow-2.5"].map(String::from).to_vec(),
+        ..GradeOptions::default()
+    };
+    let handout = Submission::open(&workspace_root().join("shaders")).unwrap();
+    let [every, one] = [Keep::EverySubmission, Keep::OneSubmission].map(|keep| {
+        let mut grader = Grader::new(gpu(), &workspace_root()).unwrap().with_keep(keep);
+        without_times(serde_json::to_value(grader.grade(&handout, &options)).unwrap())
+    });
+    assert!(every["tasks"].as_array().unwrap().iter().all(|t| t["passed"] == false && !t["diagnosis"].is_null()));
+    assert_eq!(every, one);
 }

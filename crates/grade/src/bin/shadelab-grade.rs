@@ -5,7 +5,8 @@
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use shadelab_grade::batch::{self, BatchOptions, Outcome, Scoring};
-use shadelab_grade::{GradeOptions, Grader, Submission};
+use shadelab_grade::gradescope::KitOptions;
+use shadelab_grade::{GradeOptions, Grader, Keep, Submission};
 use shadelab_render::{Gpu, wgpu, workspace_root};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,6 +17,9 @@ use std::time::Duration;
     name = "shadelab-grade",
     version,
     about = "Grade shadelab submissions against the reference",
+    after_help = "Exit codes: 0 every task passes (for a subcommand: it did what it says), 1 some task \
+                  fails, 2 usage or setup error. A submission folder named like a subcommand \
+                  (bundle, merge, ...) is written ./bundle.",
     args_conflicts_with_subcommands = true,
     subcommand_negates_reqs = true
 )]
@@ -35,10 +39,10 @@ struct Args {
     #[arg(long, value_name = "I/N", requires = "batch")]
     shard: Option<batch::Shard>,
     /// Submissions graded at once in batch mode.
-    #[arg(long, default_value_t = std::thread::available_parallelism().map_or(1, |n| n.get()))]
+    #[arg(long, requires = "batch", default_value_t = std::thread::available_parallelism().map_or(1, |n| n.get()))]
     jobs: usize,
     /// Seconds one submission may take in batch mode before it is stopped.
-    #[arg(long, default_value_t = 300)]
+    #[arg(long, requires = "batch", default_value_t = 300)]
     timeout: u64,
     /// Keep reference renders here between runs.
     #[arg(long)]
@@ -67,6 +71,10 @@ struct Args {
     /// with one grader (see `batch::Server`).
     #[arg(long, hide = true, conflicts_with = "batch")]
     serve: bool,
+    /// The child `--serve` is given one submission only (Gradescope's): it keeps only what that
+    /// submission's later tasks use again (see `Keep`).
+    #[arg(long, hide = true, requires = "serve")]
+    one_submission: bool,
 }
 
 fn main() -> ExitCode {
@@ -109,8 +117,9 @@ enum Command {
         /// Only these task ids, comma-separated (default: all).
         #[arg(long, value_delimiter = ',')]
         tasks: Vec<String>,
-        /// Seconds the grading may take before it is stopped (the results still name every test).
-        #[arg(long, default_value_t = 600)]
+        /// Seconds the grading may take before it is stopped (the results still name every
+        /// test): well below the platform's limit for the whole run.
+        #[arg(long, default_value_t = shadelab_grade::gradescope::TIMEOUT.as_secs())]
         timeout: u64,
     },
     /// Join the output folders of a class graded in shards (--batch --shard I/N) into one:
@@ -132,6 +141,13 @@ enum Command {
         /// The checkout to pack (default: found automatically).
         #[arg(long)]
         root: Option<PathBuf>,
+        /// Seconds grading one upload may take, written into run_autograder: keep it well
+        /// below the assignment's timeout on Gradescope (10 minutes by default).
+        #[arg(long, default_value_t = shadelab_grade::gradescope::TIMEOUT.as_secs())]
+        timeout: u64,
+        /// Only these task ids, comma-separated, written into run_autograder (default: all).
+        #[arg(long, value_delimiter = ',')]
+        tasks: Vec<String>,
     },
 }
 
@@ -156,15 +172,23 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
         println!("wrote {}: {} students from {} shards", out.join("index.html").display(), results.len(), shards.len());
         return Ok(ExitCode::SUCCESS);
     }
-    if let Some(Command::Autograder { zip, root }) = &args.command {
+    if let Some(Command::Autograder { zip, root, timeout, tasks }) = &args.command {
         let root = root.clone().unwrap_or_else(workspace_root);
-        let bytes = shadelab_grade::gradescope::kit(&root, zip)?;
+        // The tasks named must be the checkout's, or every upload would get the same error.
+        scoring(&root, tasks, true)?;
+        let options = KitOptions { timeout: Duration::from_secs(*timeout), tasks: tasks.clone() };
+        let bytes = shadelab_grade::gradescope::kit(&root, zip, &options)?;
         println!("wrote {}: {:.1} MB", zip.display(), bytes as f64 / 1e6);
+        println!(
+            "it grades {} with a limit of {timeout} s, made for {}",
+            if tasks.is_empty() { "every task".to_owned() } else { tasks.join(", ") },
+            shadelab_grade::gradescope::PLATFORM_LIMITS
+        );
         return Ok(ExitCode::SUCCESS);
     }
     if let Some(Command::Gradescope { autograder, root, cache, tasks, timeout }) = &args.command {
         let root = root.clone().unwrap_or_else(workspace_root);
-        let mut child_args = vec!["--root".to_owned(), root.display().to_string()];
+        let mut child_args = vec!["--root".to_owned(), root.display().to_string(), "--one-submission".to_owned()];
         if let Some(cache) = cache {
             child_args.extend(["--cache".to_owned(), cache.display().to_string()]);
         }
@@ -255,7 +279,9 @@ fn serve(args: &Args) -> Result<ExitCode, Failure> {
 fn grader(args: &Args) -> Result<Grader, Failure> {
     let root = args.root.clone().unwrap_or_else(workspace_root);
     let gpu = Gpu::headless()?;
-    let mut grader = Grader::new(&gpu, &root)?;
+    let keep =
+        if args.submission.is_some() || args.one_submission { Keep::OneSubmission } else { Keep::EverySubmission };
+    let mut grader = Grader::new(&gpu, &root)?.with_keep(keep);
     if let Some(cache) = &args.cache {
         grader = grader.with_cache_dir(cache.clone());
     }
@@ -278,6 +304,10 @@ fn grader(args: &Args) -> Result<Grader, Failure> {
 fn scoring(root: &std::path::Path, only: &[String], hidden: bool) -> Result<Vec<Scoring>, Failure> {
     // Numbered among all the tasks, so that a task keeps its number when others are left out.
     let tasks = shadelab_grade::manifest::load_tasks(&root.join("tasks"))?;
+    if let Some(unknown) = only.iter().find(|id| !tasks.iter().any(|t| t.task.id == **id)) {
+        let known: Vec<&str> = tasks.iter().map(|t| t.task.id.as_str()).collect();
+        return Err(format!("unknown task `{unknown}` (known: {})", known.join(", ")).into());
+    }
     Ok(Scoring::all(&tasks, hidden).into_iter().filter(|s| only.is_empty() || only.contains(&s.id)).collect())
 }
 

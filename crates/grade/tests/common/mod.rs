@@ -14,6 +14,21 @@ pub fn scratch(name: &str) -> tempfile::TempDir {
 }
 
 /// Copies a folder tree (a submission, a lab folder); a test fails when it cannot.
+/// Writes a program (a script) to `path` with the permissions `mode`, without this process ever
+/// holding it open for writing: another test's thread that forks meanwhile would carry the
+/// open file into its child until that child execs, and running the program then fails with
+/// "Text file busy". A `cp` process writes it instead.
+#[allow(dead_code, reason = "not every test binary runs a program it wrote")]
+pub fn write_program(path: &Path, text: &[u8], mode: u32) {
+    use std::os::unix::fs::PermissionsExt;
+    let draft = path.with_extension("draft");
+    std::fs::write(&draft, text).unwrap();
+    let copied = std::process::Command::new("cp").arg(&draft).arg(path).status().unwrap();
+    assert!(copied.success(), "cp {} {}", draft.display(), path.display());
+    std::fs::remove_file(&draft).unwrap();
+    std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode)).unwrap();
+}
+
 pub fn copy_dir(from: &Path, to: &Path) {
     shadelab_grade::copy_dir(from, to).unwrap();
 }
