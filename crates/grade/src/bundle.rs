@@ -278,6 +278,11 @@ const STUDENT_README: &str = "\
 
 Edit the WGSL under `shaders/`; the tasks and their instructions are in the workbench.
 
+This folder holds no programs. Where your course hosts the workbench as a web page, use that:
+nothing to install. To work natively, install the programs from the course's shadelab
+checkout (`cargo install --locked --path crates/gui`, likewise `crates/render` and
+`crates/grade`; its `./dev` installs the system packages they need), then, in this folder:
+
     shadelab --root .          # the workbench: your shaders live, the reference beside them
     shadelab-grade --root . shaders --public   # Check from the command line
     shadelab-render --check --shaders shaders  # compile only: errors as file:line:col

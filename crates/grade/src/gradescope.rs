@@ -129,27 +129,6 @@ fn find(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// The `setup.sh` Gradescope runs once when it builds the image (Ubuntu): Mesa's lavapipe, a
-/// Rust toolchain, the grader built from the checkout in the zip, and the reference's renders
-/// made once on this image's adapter, so that each submission renders only its own. Grading
-/// the handout there too, which fails every task, makes the known mistakes' renders that a
-/// hint is looked for among (each container starts from the image, so renders made while
-/// grading an upload are not there for the next).
-const SETUP: &str = r#"#!/usr/bin/env bash
-set -euo pipefail
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 \
-  libgl1-mesa-dri g++ curl ca-certificates
-curl -sSf https://sh.rustup.rs | sh -s -- -y --profile minimal
-. "$HOME/.cargo/env"
-cd /autograder/source/shadelab
-cargo build --release -p shadelab-grade
-install -m 755 target/release/shadelab-grade /usr/local/bin/shadelab-grade
-shadelab-grade --root . --cache /autograder/source/cache solutions > /autograder/source/reference.log || true
-shadelab-grade --root . --cache /autograder/source/cache shaders > /autograder/source/handout.log || true
-"#;
-
 /// The limits the kit is made for: Gradescope's defaults for an assignment (its
 /// "Autograder Settings"): 10 minutes for a whole run, 768 MB of memory, half a virtual CPU.
 /// Grading stops well before the run's limit, so that a hanging upload still gets its results.
@@ -161,47 +140,124 @@ pub const PLATFORM_LIMITS: &str = "10 minutes a run, 768 MB of memory, 1/2 CPU (
 /// leaves the run more than 5 of its 10 minutes to write the results.
 pub const TIMEOUT: Duration = Duration::from_secs(240);
 
-/// What the kit's `run_autograder` grades with.
+/// What the kit grades with.
 pub struct KitOptions {
     /// The grading's time limit.
     pub timeout: Duration,
     /// Only these tasks (all when empty).
     pub tasks: Vec<String>,
+    /// A grader program to put in the kit (this one, built here), which `setup.sh` installs
+    /// when it runs on Gradescope's image instead of building one from the checkout.
+    pub prebuilt: Option<PathBuf>,
 }
 
 impl Default for KitOptions {
     fn default() -> Self {
-        Self { timeout: TIMEOUT, tasks: Vec::new() }
+        Self { timeout: TIMEOUT, tasks: Vec::new(), prebuilt: None }
     }
+}
+
+/// Where the kit's files are, from the folder the zip is unpacked into (Gradescope's
+/// `/autograder/source`): the checkout, the grader and the reference's renders.
+const CHECKOUT_DIR: &str = "shadelab";
+const GRADER: &str = "bin/shadelab-grade";
+const CACHE: &str = "cache";
+
+/// The `setup.sh` Gradescope runs once, as root, when it builds the image (Ubuntu) from the
+/// folder it lies in: Mesa's lavapipe where it is missing; the prebuilt grader when the kit has
+/// one that runs on this image, else a grader built from the checkout with its pinned
+/// toolchain and `Cargo.lock`; and the reference's renders made once on this image's adapter,
+/// so that each submission renders only its own. Grading the handout there too, which fails
+/// every task, makes the known mistakes' renders that a hint is looked for among (each
+/// container starts from the image, so renders made while grading an upload are not there for
+/// the next).
+fn setup_script(tasks: &str) -> String {
+    format!(
+        r#"#!/usr/bin/env bash
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+source="$(cd "$(dirname "$0")" && pwd)"
+install_missing() {{
+  local missing=()
+  for p in "$@"; do
+    dpkg-query -W -f='${{Status}}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${{#missing[@]}} -gt 0 ]; then
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${{missing[@]}}"
+  fi
+}}
+install_missing mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri
+grader="$source/{GRADER}"
+if "$grader" --version >/dev/null 2>&1; then
+  echo "the kit's prebuilt grader runs here: $("$grader" --version)"
+else
+  if [ -e "$grader" ]; then
+    echo "the kit's prebuilt grader does not run here ($(ldd --version | head -n 1)): building one"
+  else
+    echo "the kit has no prebuilt grader: building one"
+  fi
+  install_missing gcc libc6-dev curl ca-certificates
+  [ -x "$HOME/.cargo/bin/rustup" ] || curl -sSf https://sh.rustup.rs | sh -s -- -y --profile minimal --default-toolchain none
+  toolchain=$(sed -n 's/^channel = "\(.*\)"$/\1/p' "$source/{CHECKOUT_DIR}/rust-toolchain.toml")
+  (cd "$source/{CHECKOUT_DIR}" && RUSTUP_TOOLCHAIN="$toolchain" "$HOME/.cargo/bin/cargo" build --release --locked -p shadelab-grade)
+  mkdir -p "$(dirname "$grader")"
+  install -m 755 "$source/{CHECKOUT_DIR}/target/release/shadelab-grade" "$grader"
+fi
+for shaders in solutions shaders; do
+  "$grader" --root "$source/{CHECKOUT_DIR}" --cache "$source/{CACHE}"{tasks} "$source/{CHECKOUT_DIR}/$shaders" > "$source/$shaders.log" || true
+done
+"#
+    )
 }
 
 /// The `run_autograder` Gradescope runs per submission, from where it puts it
 /// (`/autograder/run_autograder`): the folder it lies in is the autograder's, so that a copy
 /// laid out like `/autograder` elsewhere (as the tests lay one out) runs the same.
-fn run_script(options: &KitOptions) -> String {
-    let mut args = format!("--timeout {}", options.timeout.as_secs());
-    if !options.tasks.is_empty() {
-        args += &format!(" --tasks {}", options.tasks.join(","));
-    }
+fn run_script(timeout: Duration, tasks: &str) -> String {
     format!(
         r#"#!/usr/bin/env bash
 # Made for {PLATFORM_LIMITS}: grading stops after {timeout} s.
 dir="$(cd "$(dirname "$0")" && pwd)"
-exec shadelab-grade gradescope --autograder "$dir" --root "$dir/source/shadelab" --cache "$dir/source/cache" {args}
+exec "$dir/source/{GRADER}" gradescope --autograder "$dir" --root "$dir/source/{CHECKOUT_DIR}" --cache "$dir/source/{CACHE}" --timeout {timeout}{tasks}
 "#,
-        timeout = options.timeout.as_secs()
+        timeout = timeout.as_secs()
     )
 }
 
-/// The files of a checkout the autograder builds and grades with.
-const CHECKOUT: &[&str] = &["Cargo.toml", "Cargo.lock", "crates", "tasks", "solutions", "shaders", "assets"];
+/// The newest version of the C library's symbols that the program `bytes` names
+/// (`GLIBC_2.35` → (2, 35)): the oldest glibc it runs with.
+pub fn glibc_needed(bytes: &[u8]) -> Option<(u32, u32)> {
+    let tag = b"GLIBC_";
+    let number = |b: &[u8]| -> (Option<u32>, usize) {
+        let digits = b.iter().take_while(|c| c.is_ascii_digit()).count();
+        (std::str::from_utf8(&b[..digits]).ok().and_then(|d| d.parse().ok()), digits)
+    };
+    (0..bytes.len().saturating_sub(tag.len()))
+        .filter(|&i| bytes[i..].starts_with(tag))
+        .filter_map(|i| {
+            let rest = &bytes[i + tag.len()..];
+            let (major, len) = number(rest);
+            let minor = rest.get(len).filter(|c| **c == b'.').and_then(|_| number(&rest[len + 1..]).0);
+            Some((major?, minor?))
+        })
+        .max()
+}
 
-/// Writes `setup.sh`, `run_autograder` (grading with `options`) and the checkout at `root`
-/// into the zip at `out`. Returns its size in bytes.
+/// The files of a checkout the autograder builds and grades with.
+const CHECKOUT: &[&str] =
+    &["Cargo.toml", "Cargo.lock", "rust-toolchain.toml", "crates", "tasks", "solutions", "shaders", "assets"];
+
+/// Writes `setup.sh`, `run_autograder` (grading with `options`), the checkout at `root` and
+/// the prebuilt grader, if any, into the zip at `out`. Returns its size in bytes.
 pub fn kit(root: &Path, out: &Path, options: &KitOptions) -> Result<u64, FileError> {
+    let tasks = if options.tasks.is_empty() { String::new() } else { format!(" --tasks {}", options.tasks.join(",")) };
     let mut zip = Zip::default();
-    zip.add("setup.sh", SETUP.as_bytes(), true);
-    zip.add("run_autograder", run_script(options).as_bytes(), true);
+    zip.add("setup.sh", setup_script(&tasks).as_bytes(), true);
+    zip.add("run_autograder", run_script(options.timeout, &tasks).as_bytes(), true);
+    if let Some(program) = &options.prebuilt {
+        zip.add(GRADER, &std::fs::read(program).map_err(FileError::at(program))?, true);
+    }
     for entry in CHECKOUT {
         add_tree(&mut zip, root, &root.join(entry))?;
     }
@@ -222,7 +278,7 @@ fn add_tree(zip: &mut Zip, root: &Path, path: &Path) -> Result<(), FileError> {
         }
     } else if meta.is_file() {
         let bytes = std::fs::read(path).map_err(FileError::at(path))?;
-        let name = Path::new("shadelab").join(path.strip_prefix(root).expect("under the root"));
+        let name = Path::new(CHECKOUT_DIR).join(path.strip_prefix(root).expect("under the root"));
         zip.add(&name.to_string_lossy().replace('\\', "/"), &bytes, false);
     }
     Ok(())

@@ -1,5 +1,6 @@
-//! Zip archives with stored (uncompressed) entries: what Gradescope's upload takes and what the
-//! browser workbench downloads as a submission, without a compression library.
+//! Zip archives: what Gradescope's upload takes and what the browser workbench downloads as a
+//! submission, each entry deflated where that makes it smaller (miniz_oxide) and stored
+//! otherwise.
 
 /// A zip archive being written.
 #[derive(Default)]
@@ -13,26 +14,29 @@ impl Zip {
     pub fn add(&mut self, name: &str, bytes: &[u8], executable: bool) {
         let crc = crc32(bytes);
         let offset = self.data.len() as u32;
-        let (size, name_len) = (bytes.len() as u32, name.len() as u16);
-        // Local file header: version 2.0, no flags, stored, no time.
-        for field in [&0x0403_4b50u32.to_le_bytes()[..], &20u16.to_le_bytes(), &[0; 2], &[0; 2], &[0; 4]] {
+        let deflated = miniz_oxide::deflate::compress_to_vec(bytes, 6);
+        let (method, data) = if deflated.len() < bytes.len() { (8u16, &deflated[..]) } else { (0, bytes) };
+        let (size, packed, name_len) = (bytes.len() as u32, data.len() as u32, name.len() as u16);
+        // Local file header: version 2.0, no flags, the method, no time.
+        for field in [&0x0403_4b50u32.to_le_bytes()[..], &20u16.to_le_bytes(), &[0; 2], &method.to_le_bytes(), &[0; 4]]
+        {
             self.data.extend_from_slice(field);
         }
-        for field in [crc, size, size] {
+        for field in [crc, packed, size] {
             self.data.extend_from_slice(&field.to_le_bytes());
         }
         self.data.extend_from_slice(&name_len.to_le_bytes());
         self.data.extend_from_slice(&[0; 2]);
         self.data.extend_from_slice(name.as_bytes());
-        self.data.extend_from_slice(bytes);
+        self.data.extend_from_slice(data);
         // Central directory entry, made by Unix (3) so the mode in the external attributes counts.
         let mode: u32 = if executable { 0o100755 } else { 0o100644 };
         self.central.extend_from_slice(&0x0201_4b50u32.to_le_bytes());
         self.central.extend_from_slice(&(0x0300u16 | 20).to_le_bytes());
-        for field in [20u16, 0, 0, 0, 0] {
+        for field in [20u16, 0, method, 0, 0] {
             self.central.extend_from_slice(&field.to_le_bytes());
         }
-        for field in [crc, size, size] {
+        for field in [crc, packed, size] {
             self.central.extend_from_slice(&field.to_le_bytes());
         }
         for field in [name_len, 0, 0, 0, 0] {
@@ -169,24 +173,18 @@ mod tests {
     }
 
     #[test]
-    fn a_deflated_entry_is_inflated() {
-        // A stored archive with its one entry's data replaced by the deflated text, as zip
-        // tools write them (method 8).
+    fn text_is_deflated_and_what_deflate_cannot_shrink_is_stored() {
         let text = b"fn light_view_matrix() {}\n".repeat(20);
-        let packed = miniz_oxide::deflate::compress_to_vec(&text, 6);
+        let noise: Vec<u8> = (0..64u32).map(|i| (i.wrapping_mul(2_654_435_761) >> 24) as u8).collect();
         let mut zip = Zip::default();
-        zip.add("light.wgsl", &packed, false);
-        let mut bytes = zip.finish();
-        let crc = crc32(&text).to_le_bytes();
-        let size = (text.len() as u32).to_le_bytes();
-        let central = bytes.len() - 22 - (46 + "light.wgsl".len());
-        for header in [0, central] {
-            let method = if header == 0 { 8 } else { 10 };
-            bytes[header + method] = 8;
-            let (crc_at, size_at) = if header == 0 { (14, 22) } else { (16, 24) };
-            bytes[header + crc_at..header + crc_at + 4].copy_from_slice(&crc);
-            bytes[header + size_at..header + size_at + 4].copy_from_slice(&size);
-        }
-        assert_eq!(read(&bytes).unwrap(), vec![("light.wgsl".to_owned(), text)]);
+        zip.add("light.wgsl", &text, false);
+        zip.add("noise", &noise, false);
+        let bytes = zip.finish();
+        // The methods in the local headers: deflate (8) for the text, stored (0) for the noise.
+        assert_eq!(u16::from_le_bytes([bytes[8], bytes[9]]), 8);
+        assert!(bytes.len() < text.len(), "the text is smaller in the archive");
+        let second = bytes.windows(5).position(|w| w == b"noise").unwrap() - 30;
+        assert_eq!(u16::from_le_bytes([bytes[second + 8], bytes[second + 9]]), 0);
+        assert_eq!(read(&bytes).unwrap(), vec![("light.wgsl".to_owned(), text), ("noise".to_owned(), noise)]);
     }
 }

@@ -523,3 +523,26 @@ fn a_grader_that_lets_go_of_what_it_made_grades_the_same() {
     assert!(every["tasks"].as_array().unwrap().iter().all(|t| t["passed"] == false && !t["diagnosis"].is_null()));
     assert_eq!(every, one);
 }
+
+#[test]
+fn flags_that_would_do_nothing_are_refused_and_help_gives_the_exit_codes() {
+    let grade = |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_shadelab-grade")).args(args).output().unwrap();
+    let solutions = workspace_root().join("solutions");
+    let solutions = solutions.to_str().unwrap();
+    for args in [
+        &[solutions, "--jobs", "2"][..],
+        &[solutions, "--timeout", "9"],
+        &["--batch", solutions, "--out", "/nonexistent/out", "--json", "r.json"],
+        &["--batch", solutions, "--out", "/nonexistent/out", "--cache", "c"],
+    ] {
+        let o = grade(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?} is refused");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains("cannot be used with")
+                || String::from_utf8_lossy(&o.stderr).contains("--batch <ROOT>"),
+            "{args:?}: says why"
+        );
+    }
+    let help = grade(&["--help"]);
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Exit codes: 0 every task passes"));
+}

@@ -44,8 +44,8 @@ struct Args {
     /// Seconds one submission may take in batch mode before it is stopped.
     #[arg(long, requires = "batch", default_value_t = 300)]
     timeout: u64,
-    /// Keep reference renders here between runs.
-    #[arg(long)]
+    /// Keep reference renders here between runs (batch mode keeps them in OUT/.cache).
+    #[arg(long, conflicts_with = "batch")]
     cache: Option<PathBuf>,
     /// Only these task ids, comma-separated (default: all).
     #[arg(long, value_delimiter = ',')]
@@ -53,8 +53,8 @@ struct Args {
     /// Grade the public views only (what students may run).
     #[arg(long)]
     public: bool,
-    /// Write the report as JSON.
-    #[arg(long)]
+    /// Write the report as JSON (batch mode writes each student's into OUT/<student>/).
+    #[arg(long, conflicts_with = "batch")]
     json: Option<PathBuf>,
     /// Write student, reference and difference PNGs for every view under this folder.
     #[arg(long)]
@@ -148,6 +148,10 @@ enum Command {
         /// Only these task ids, comma-separated, written into run_autograder (default: all).
         #[arg(long, value_delimiter = ',')]
         tasks: Vec<String>,
+        /// Put a grader program in the zip (this one when no PROGRAM is given), which setup.sh
+        /// installs where it runs instead of building one from the checkout (minutes).
+        #[arg(long, value_name = "PROGRAM", num_args = 0..=1)]
+        prebuilt: Option<Option<PathBuf>>,
     },
 }
 
@@ -172,11 +176,16 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
         println!("wrote {}: {} students from {} shards", out.join("index.html").display(), results.len(), shards.len());
         return Ok(ExitCode::SUCCESS);
     }
-    if let Some(Command::Autograder { zip, root, timeout, tasks }) = &args.command {
+    if let Some(Command::Autograder { zip, root, timeout, tasks, prebuilt }) = &args.command {
         let root = root.clone().unwrap_or_else(workspace_root);
         // The tasks named must be the checkout's, or every upload would get the same error.
         scoring(&root, tasks, true)?;
-        let options = KitOptions { timeout: Duration::from_secs(*timeout), tasks: tasks.clone() };
+        let prebuilt = match prebuilt {
+            Some(Some(program)) => Some(program.clone()),
+            Some(None) => Some(std::env::current_exe().map_err(|e| format!("cannot find this program: {e}"))?),
+            None => None,
+        };
+        let options = KitOptions { timeout: Duration::from_secs(*timeout), tasks: tasks.clone(), prebuilt };
         let bytes = shadelab_grade::gradescope::kit(&root, zip, &options)?;
         println!("wrote {}: {:.1} MB", zip.display(), bytes as f64 / 1e6);
         println!(
@@ -184,6 +193,10 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
             if tasks.is_empty() { "every task".to_owned() } else { tasks.join(", ") },
             shadelab_grade::gradescope::PLATFORM_LIMITS
         );
+        match &options.prebuilt {
+            Some(program) => println!("{}", prebuilt_note(program)?),
+            None => println!("setup.sh builds the grader from the checkout in the zip (--prebuilt puts this one in)"),
+        }
         return Ok(ExitCode::SUCCESS);
     }
     if let Some(Command::Gradescope { autograder, root, cache, tasks, timeout }) = &args.command {
@@ -239,6 +252,26 @@ fn run(args: Args) -> Result<ExitCode, Failure> {
         std::fs::write(path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(if report.all_passed() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+/// Where the prebuilt grader `program` runs: the Ubuntu releases of Gradescope's images whose C
+/// library is as new as the one it needs (setup.sh builds a grader on the others).
+fn prebuilt_note(program: &std::path::Path) -> Result<String, Failure> {
+    let bytes = std::fs::read(program).map_err(|e| format!("cannot read {}: {e}", program.display()))?;
+    let ubuntu = [("18.04", (2, 27)), ("20.04", (2, 31)), ("22.04", (2, 35)), ("24.04", (2, 39))];
+    Ok(match shadelab_grade::gradescope::glibc_needed(&bytes) {
+        Some(needed @ (major, minor)) => {
+            let runs: Vec<&str> =
+                ubuntu.iter().filter(|(_, has)| *has >= needed).map(|(release, _)| *release).collect();
+            format!(
+                "the prebuilt grader needs glibc {major}.{minor}: it runs on Ubuntu {} (setup.sh builds one on older images)",
+                if runs.is_empty() { "none of 18.04-24.04".to_owned() } else { runs.join(", ") }
+            )
+        }
+        None => {
+            "the prebuilt grader names no glibc version: setup.sh tries it, and builds one if it does not run".into()
+        }
+    })
 }
 
 /// `--serve`: one grader for every request on standard input. A request that cannot be

@@ -68,13 +68,32 @@ pub struct Browser {
     events: VecDeque<Value>,
 }
 
+/// The Chromium to drive: `SHADELAB_CHROMIUM`, or the first of Debian's, Ubuntu's snap and
+/// Google's names found on `PATH`.
+fn chromium() -> std::path::PathBuf {
+    if let Some(program) = std::env::var_os("SHADELAB_CHROMIUM") {
+        return program.into();
+    }
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .find_map(|name| std::env::split_paths(&path).map(|dir| dir.join(name)).find(|p| p.is_file()))
+        .unwrap_or_else(|| {
+            panic!(
+                "the browser tests need Chromium: on Debian `apt-get install chromium` (./dev test does), on \
+                 Ubuntu `snap install chromium`, or SHADELAB_CHROMIUM set to a Chromium or Chrome program"
+            )
+        })
+}
+
 impl Browser {
-    /// Starts `chromium` with a fresh profile in `profile` and opens one page.
+    /// Starts Chromium ([`chromium`]) with a fresh profile in `profile` and opens one page.
     pub fn start(profile: &Path, graphics: Graphics) -> Self {
         let (chrome_reads, to) = std::io::pipe().expect("a pipe");
         let (from, chrome_writes) = std::io::pipe().expect("a pipe");
         let (read_fd, write_fd) = (chrome_reads.as_raw_fd(), chrome_writes.as_raw_fd());
-        let mut command = Command::new("chromium");
+        let program = chromium();
+        let mut command = Command::new(&program);
         command
             .args(FLAGS)
             .args(graphics.flags())
@@ -102,7 +121,7 @@ impl Browser {
                 place(write_fd, 4)
             });
         }
-        let child = command.spawn().expect("chromium runs (the tests install it: ./dev test)");
+        let child = command.spawn().unwrap_or_else(|e| panic!("{} does not start: {e}", program.display()));
         drop((chrome_reads, chrome_writes));
         let (sink, messages) = channel();
         std::thread::spawn(move || {

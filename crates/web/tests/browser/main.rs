@@ -766,6 +766,14 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let _ = std::fs::remove_dir_all(&work);
 }
 
+/// The page's status once its live verdicts are in and no check runs: while their renderers
+/// compile (longer on WebGL2) the page may miss a click, so a test clicks after this.
+fn live_verdicts_in(browser: &mut Browser) -> serde_json::Value {
+    page::wait_within(browser, "the live verdicts", Duration::from_secs(300), |s| {
+        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
+    })
+}
+
 /// A browser with neither WebGPU nor WebGL2, and a page whose lab files are not beside it,
 /// each say in plain words what is missing, instead of a blank page.
 #[test]
@@ -826,11 +834,7 @@ fn on_webgl2_the_page_draws_and_checks_as_the_grader_does() {
     let mut browser = Browser::start(&work.join("profile"), Graphics::WebGl2);
     browser.navigate(&serve::serve(&site));
     wait_for(&mut browser, "the lab drawn", on_screen);
-    // The live verdicts first: while their renderers compile (longer on WebGL2) the page may
-    // miss a click, so the test clicks once the page is idle.
-    let status = page::wait_within(&mut browser, "the live verdicts", Duration::from_secs(300), |s| {
-        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
-    });
+    let status = live_verdicts_in(&mut browser);
     assert_eq!(status["backend"], "gl", "the page draws with WebGL2");
     let status = shadow_term(&mut browser, &status);
     let native = native.join().expect("the native render");
@@ -847,9 +851,7 @@ fn on_webgl2_the_page_draws_and_checks_as_the_grader_does() {
     let compiles = number(&status, "compiles");
     replace_text(&mut browser, &status, &mistaken[0].1);
     wait_drawn(&mut browser, "light.wgsl compiled", compiles);
-    let status = page::wait_within(&mut browser, "the live verdicts", Duration::from_secs(300), |s| {
-        s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
-    });
+    let status = live_verdicts_in(&mut browser);
     click_centre(&mut browser, rect(&status, "tasks", "shadow-2.3"));
     let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
     let compiles = number(&status, "compiles");
