@@ -6,7 +6,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(version, about = "Generate shadelab's meshes and images")]
+#[command(
+    version,
+    about = "Generate shadelab's meshes and images",
+    after_help = "Exit codes: 0 written (with --check: up to date), 1 with --check: something differs, 2 a \
+                  file cannot be written or usage error."
+)]
 struct Args {
     /// Folder to write into; defaults to the checkout's assets/.
     #[arg(long)]

@@ -9,7 +9,9 @@ use crate::metric::{self, Background, Comparison, ShadowRegions};
 use crate::mutation::{Expect, Mutation};
 use crate::report::Diagnosis;
 use shadelab_render::scene::Camera;
-use shadelab_render::shader::{NamedText, ShaderSet, SourceFile, SpliceError, splice_files};
+use shadelab_render::shader::{
+    Diagnostic, ItemKind, NamedText, ShaderSet, SourceFile, SpliceError, items, line_column, splice_files,
+};
 use shadelab_render::{FloatImage, Lab, Msaa, RenderRequest, Scene};
 use std::path::Path;
 use std::sync::Arc;
@@ -162,6 +164,44 @@ pub fn splice(
         })
         .collect();
     Ok(ShaderSet::from_files(&reference.root, &reference.lab, files))
+}
+
+/// Why `task` is not judged, when the compiler refuses its functions as the student wrote
+/// them: one of them is defined more than once in one of the student's files (the compiler
+/// refuses the file, where a splice would take one of the definitions), or `errors`, the compiler's
+/// errors in the student's own lab, lie inside one of them (put into the reference the
+/// function might compile, next to the reference's helpers). Errors elsewhere in the files
+/// fail the tasks whose functions they are in, not this one, which is judged in the
+/// reference as always; the report lists them all.
+pub fn refused_by_compiler(task: &LoadedTask, student: &ShaderSet, errors: &[Diagnostic]) -> Option<String> {
+    let functions = |text: &str| -> Vec<(String, std::ops::Range<u32>)> {
+        items(text)
+            .into_iter()
+            .filter(|i| i.kind == ItemKind::Function && task.task.functions.contains(&i.name))
+            .map(|i| (i.name, line_column(text, i.range.start).0..line_column(text, i.range.end).0 + 1))
+            .collect()
+    };
+    for file in student.files() {
+        let defined = functions(&file.text);
+        for name in &task.task.functions {
+            let lines: Vec<String> =
+                defined.iter().filter(|(n, _)| n == name).map(|(_, lines)| lines.start.to_string()).collect();
+            if lines.len() > 1 {
+                let file_name = file.path.file_name().unwrap_or_default().to_string_lossy();
+                return Some(format!(
+                    "`{name}` is defined {} times in {file_name} (lines {}): the compiler refuses that, so the \
+                     task is not judged",
+                    lines.len(),
+                    lines.join(", ")
+                ));
+            }
+        }
+    }
+    errors.iter().find_map(|error| {
+        let file = student.files().iter().find(|f| f.path == error.path)?;
+        let (name, _) = functions(&file.text).into_iter().find(|(_, lines)| lines.contains(&error.line))?;
+        Some(format!("`{name}` does not compile in your file, so the task is not judged: {error}"))
+    })
 }
 
 /// The reference with the task's functions taken from the student's whole lab: what a task's

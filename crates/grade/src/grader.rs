@@ -360,13 +360,17 @@ impl Grader {
         };
         // The student's whole lab, for the diagnostics (they point into the student's own
         // files) and the combined render.
-        let combined = match lab.check(&student) {
-            Ok(_) => (!options.skip_combined).then(|| Variant::new(student.clone(), lab)),
+        let (combined, errors) = match lab.check(&student) {
+            Ok(_) => ((!options.skip_combined).then(|| Variant::new(student.clone(), lab)), Vec::new()),
             Err(diagnostics) => {
                 report.diagnostics = diagnostics.iter().map(ToString::to_string).collect();
-                None
+                (None, diagnostics)
             }
         };
+        if let Some(why) = check::refused_by_compiler(task, &student, &errors) {
+            report.error = Some(why);
+            return report;
+        }
         let isolated = match self.isolate(lab, &student, task) {
             Ok(v) => v,
             Err(e) => {

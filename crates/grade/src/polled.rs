@@ -17,9 +17,9 @@ use crate::manifest::LoadedTask;
 use crate::reference::Reference as Pack;
 use crate::report::{Diagnosis, TaskReport, ViewReport};
 use shadelab_render::assets::{Assets, MemoryAssets};
-use shadelab_render::shader::{NamedText, ShaderSet};
+use shadelab_render::shader::{Diagnostic, NamedText, ShaderSet};
 use shadelab_render::target::PendingImage;
-use shadelab_render::{FloatImage, Gpu, RenderError, RenderRequest, Renderers, Scene};
+use shadelab_render::{FloatImage, Gpu, Lab, RenderError, RenderRequest, Renderers, Scene};
 use std::collections::HashMap;
 
 /// Whose code a renderer draws: the reference's, or one task's functions in it (a renderer
@@ -99,6 +99,9 @@ pub enum Scope<'a> {
 /// then, for a task checked alone that failed, its hint being looked for.
 pub struct Run {
     student: ShaderSet,
+    /// The compiler's errors in the student's lab as they wrote it (see
+    /// [`check::refused_by_compiler`]).
+    errors: Vec<Diagnostic>,
     /// The task checked, or every task of the lab.
     only: Option<String>,
     tasks: Vec<TaskRun>,
@@ -146,7 +149,8 @@ impl<A: Assets> Checker<A> {
             Scope::Lab => None,
             Scope::Task(id) => Some(id.to_owned()),
         };
-        Run { student: student.clone(), only, tasks: Vec::new(), diagnosing: None }
+        let errors = Lab::from_name(&student.lab).ok().and_then(|lab| lab.check(student).err()).unwrap_or_default();
+        Run { student: student.clone(), errors, only, tasks: Vec::new(), diagnosing: None }
     }
 
     /// Starts the run's next tasks, for up to [`FRAME_BUDGET`] (one task at least); whether
@@ -156,7 +160,7 @@ impl<A: Assets> Checker<A> {
         let tasks = std::mem::take(&mut self.tasks);
         let chosen: Vec<&LoadedTask> = tasks.iter().filter(|t| run.checks(t)).collect();
         while let Some(task) = chosen.get(run.tasks.len()) {
-            let next = self.start_task(task, &run.student);
+            let next = self.start_task(task, &run.student, &run.errors);
             run.tasks.push(next);
             if started.elapsed() >= FRAME_BUDGET {
                 break;
@@ -167,8 +171,12 @@ impl<A: Assets> Checker<A> {
         all
     }
 
-    fn start_task(&mut self, task: &LoadedTask, student: &ShaderSet) -> TaskRun {
+    fn start_task(&mut self, task: &LoadedTask, student: &ShaderSet, errors: &[Diagnostic]) -> TaskRun {
         let mut run = TaskRun { report: TaskReport::new(&task.task), views: Vec::new() };
+        if let Some(why) = check::refused_by_compiler(task, student, errors) {
+            run.report.error = Some(why);
+            return run;
+        }
         let isolated = match check::isolate(&self.reference, task, student) {
             Ok(set) => set,
             Err(e) => {

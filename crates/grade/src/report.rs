@@ -214,6 +214,20 @@ impl Report {
                 writeln!(out, "  {line}").unwrap();
             }
         }
+        // What the compiler refuses in the files, where it did not stop a task that passed.
+        let mut refused: Vec<&String> = self.tasks.iter().filter(|t| t.passed).flat_map(|t| &t.diagnostics).collect();
+        refused.sort();
+        refused.dedup();
+        if !refused.is_empty() {
+            writeln!(
+                out,
+                "\nthe files do not compile as they are (the tasks above were judged without what is refused):"
+            )
+            .unwrap();
+            for d in refused {
+                writeln!(out, "  {d}").unwrap();
+            }
+        }
         let passed = self.tasks.iter().filter(|t| t.passed).count();
         writeln!(out, "\n{passed} of {} tasks passed", self.tasks.len()).unwrap();
         out

@@ -546,3 +546,59 @@ fn flags_that_would_do_nothing_are_refused_and_help_gives_the_exit_codes() {
     let help = grade(&["--help"]);
     assert!(String::from_utf8_lossy(&help.stdout).contains("Exit codes: 0 every task passes"));
 }
+
+/// The body of `function` in `text`, replaced by `edit` of it.
+fn edit_function(text: &str, function: &str, edit: impl Fn(&str) -> String) -> String {
+    let at = text.find(&format!("fn {function}(")).unwrap();
+    let end = at + text[at..].find("\n}").unwrap() + 2;
+    format!("{}{}{}", &text[..at], edit(&text[at..end]), &text[end..])
+}
+
+#[test]
+fn a_task_whose_function_the_compiler_refuses_is_not_judged_and_the_others_are() {
+    let mut grader = Grader::new(gpu(), &workspace_root()).unwrap();
+    let options = GradeOptions {
+        hidden: false,
+        only: vec!["shadow-2.4".into(), "shadow-2.5".into()],
+        out: None,
+        skip_hints: true,
+        skip_combined: true,
+    };
+    let grade = |grader: &mut Grader, name: &str, shadow: &str| {
+        let folder = scratch(name);
+        copy_solutions(folder.path());
+        std::fs::write(folder.path().join("shadow/shadow.wgsl"), shadow).unwrap();
+        let report = grader.grade(&Submission::open(folder.path()).unwrap(), &options);
+        let [a, b] = &report.tasks[..] else { panic!("two tasks: {}", report.table()) };
+        (a.clone(), b.clone(), report.table())
+    };
+    let reference = std::fs::read_to_string(workspace_root().join("solutions/shadow/shadow.wgsl")).unwrap();
+
+    // A correct shadow_coefficient, and an old try of it left at the end of the file.
+    let start = reference.find("fn shadow_coefficient(").unwrap();
+    let old_try = &reference[start..start + reference[start..].find("\n}").unwrap() + 2];
+    let twice = format!("{reference}\n// an old try\n{}\n", old_try.replacen("return 0.0", "return 0.5", 1));
+    let (t24, t25, table) = grade(&mut grader, "twice", &twice);
+    assert!(
+        table.contains("redefinition of `shadow_coefficient`"),
+        "the table says what the compiler refuses: {table}"
+    );
+    assert!(!t24.passed, "Task 2.4 passed with its function defined twice");
+    let error = t24.error.as_deref().unwrap_or_default();
+    assert!(error.contains("`shadow_coefficient` is defined 2 times in shadow.wgsl"), "{error}");
+    assert!(t25.passed, "Task 2.5's function compiles: {:?}", t25.error);
+    assert!(
+        t25.diagnostics.iter().any(|d| d.contains("redefinition of `shadow_coefficient`")),
+        "{:?}",
+        t25.diagnostics
+    );
+
+    // An error in Task 2.5's function: that task is refused at the line, Task 2.4 judged.
+    let broken = edit_function(&reference, "shade", |f| f.replacen("return", "return undefined_term +", 1));
+    let line = 1 + broken[..broken.find("undefined_term").unwrap()].matches('\n').count();
+    let (t24, t25, _) = grade(&mut grader, "broken-shade", &broken);
+    assert!(t24.passed, "Task 2.4 failed for Task 2.5's error: {:?}", t24.error);
+    let error = t25.error.as_deref().unwrap_or_default();
+    assert!(!t25.passed && error.contains("`shade` does not compile in your file"), "{error}");
+    assert!(error.contains(&format!("shadow.wgsl:{line}:")), "the error at line {line}: {error}");
+}

@@ -72,12 +72,13 @@ impl<K: Eq + Hash, A: Assets> Renderers<K, A> {
             *asked = now;
             return Ok(renderer);
         }
-        let renderer = Renderer::sharing(&self.textures, scene()?, &self.assets)?;
+        // The oldest goes first, so that no more than `keep` are held at once.
         if self.by_key.len() >= self.keep
             && let Some(oldest) = self.by_key.values().map(|(_, asked)| *asked).min()
         {
             self.by_key.retain(|_, (_, asked)| *asked != oldest);
         }
+        let renderer = Renderer::sharing(&self.textures, scene()?, &self.assets)?;
         Ok(&mut self.by_key.entry(key).or_insert((renderer, now)).0)
     }
 }

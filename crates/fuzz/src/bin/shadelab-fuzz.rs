@@ -45,8 +45,10 @@ struct Args {
     /// Run cases `from..to` in this process, printing one line each (used by the parent).
     #[arg(long, hide = true)]
     worker: bool,
+    /// The worker's first case.
     #[arg(long, hide = true, default_value_t = 0)]
     from: u64,
+    /// The case after the worker's last.
     #[arg(long, hide = true, default_value_t = 0)]
     to: u64,
 }

@@ -34,8 +34,10 @@ struct Args {
     /// Seconds since the start of the animation.
     #[arg(long, default_value_t = 0.0)]
     time: f64,
+    /// The picture's width in pixels.
     #[arg(long, default_value_t = 800)]
     width: u32,
+    /// The picture's height in pixels.
     #[arg(long, default_value_t = 600)]
     height: u32,
     /// Samples per pixel: 1 (off) or 4. Defaults to the scene's setting.

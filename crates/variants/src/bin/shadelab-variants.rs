@@ -23,6 +23,7 @@ struct Args {
     /// Only these task ids, comma-separated (default: all).
     #[arg(long, value_delimiter = ',')]
     tasks: Vec<String>,
+    /// The seed of the rewrites and mutations made: the same seed, the same variants.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Rewrites per task, at least (every single rewrite is made, then pairs of them).
