@@ -4,11 +4,13 @@
 //! turn), some that do not compile, and one that stalls past the time limit (20 s). Graded
 //! twice: with no reference renders cached (the first run) and with them cached on disk (every
 //! later run, or after `shadelab-grade solutions --cache`). Prints the wall time, the cost per
-//! submission besides the stalling one and what a class of 100 (one of which stalls) takes at
-//! that rate.
+//! submission besides the stalling one, what a class of 100 (one of which stalls) takes at
+//! that rate, and what the class at a glance (statistics, similar code) costs of the batch.
 //!
 //! `cargo bench -p shadelab-grade --bench class_time`.
 
+use shadelab_grade::batch::{Scoring, StudentResult};
+use shadelab_grade::class::Class;
 use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::mutation::{self, Expect};
 use shadelab_render::shader::splice;
@@ -115,6 +117,32 @@ fn main() {
              a class of 100 in {:.1} min (exit {:?})",
             (per_submission * 99.0 + stall) / 60.0,
             status.code()
+        );
+        // What the class at a glance costs within that: made again from the students' results,
+        // as the batch makes it from the results it holds.
+        let read = |path: std::path::PathBuf| std::fs::read_to_string(path).unwrap();
+        let scoring: Vec<Scoring> = serde_json::from_str(&read(out.join("scoring.json"))).unwrap();
+        let results: Vec<StudentResult> = std::fs::read_dir(&out)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.path().join("student.json").is_file())
+            .map(|e| serde_json::from_str(&read(e.path().join("student.json"))).unwrap())
+            .collect();
+        let started = Instant::now();
+        let statistics = Class::of(&results, &scoring);
+        let written = [
+            statistics.page(),
+            statistics.tasks_csv(),
+            statistics.mistakes_csv(),
+            serde_json::to_string_pretty(&statistics).unwrap(),
+        ];
+        let cost = started.elapsed().as_secs_f64();
+        println!(
+            "    the class at a glance: {:.0} ms of it ({:.2}% of the batch; {} KB written, {} groups of similar code)",
+            cost * 1000.0,
+            100.0 * cost / seconds,
+            written.iter().map(String::len).sum::<usize>() / 1000,
+            statistics.similar.len()
         );
     }
     let _ = std::fs::remove_dir_all(&base);

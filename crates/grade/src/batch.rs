@@ -7,9 +7,11 @@
 //!
 //! Writes, under the output folder: `summary.csv`; per student `<student>/report.json` (the
 //! grader's report), `<student>/results.json` (Gradescope's format) and the images; and a
-//! static HTML report, `index.html` with a row per student and a page per student.
+//! static HTML report, `index.html` with a row per student and a page per student; and the
+//! class at a glance ([`Class`]): `class.html`, `class.json`, `class.csv`, `mistakes.csv`.
 
 use crate::FileError;
+use crate::class::Class;
 use crate::grader::slug;
 use crate::manifest::LoadedTask;
 use crate::report::Report;
@@ -381,6 +383,11 @@ fn write_outputs(out: &Path, results: &[StudentResult], tasks: &[Scoring]) -> Re
     write(out.join("summary.csv"), csv)?;
     write(out.join("scoring.json"), serde_json::to_string_pretty(tasks).expect("scoring serialises"))?;
     write(out.join("index.html"), index_page(results, &task_ids))?;
+    let class = Class::of(results, tasks);
+    write(out.join("class.json"), serde_json::to_string_pretty(&class).expect("statistics serialise"))?;
+    write(out.join("class.csv"), class.tasks_csv())?;
+    write(out.join("mistakes.csv"), class.mistakes_csv())?;
+    write(out.join("class.html"), class.page())?;
     Ok(())
 }
 
@@ -442,7 +449,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Vec<StudentResult>, Merge
 /// that starts as a spreadsheet formula would (`=`, `+`, `-`, `@`, a tab or a carriage
 /// return) gets a `'` before it, so that a gradebook shows it as text (OWASP's advice against
 /// CSV injection), and one holding a comma, a quote or a line break is quoted.
-fn csv_field(s: &str) -> String {
+pub(crate) fn csv_field(s: &str) -> String {
     let s = if s.starts_with(['=', '+', '-', '@', '\t', '\r']) { format!("'{s}") } else { s.to_owned() };
     if s.contains([',', '"', '\n', '\r']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s }
 }
@@ -657,17 +664,17 @@ fn round(points: f64) -> f64 {
     (points * 1000.0).round() / 1000.0
 }
 
-fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-const STYLE: &str = "body{font-family:system-ui,sans-serif;margin:2em}table{border-collapse:collapse}\
+pub(crate) const STYLE: &str = "body{font-family:system-ui,sans-serif;margin:2em}table{border-collapse:collapse}\
     td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{background:#dfd}.fail{background:#fdd}\
     .error{background:#fec}img{width:256px;image-rendering:pixelated}figure{display:inline-block;margin:4px}";
 
 fn index_page(results: &[StudentResult], task_ids: &[String]) -> String {
     let mut html = format!(
-        "<!doctype html><meta charset=utf-8><title>shadelab grades</title><style>{STYLE}</style><h1>shadelab grades</h1><table><tr><th>student</th><th>score</th>"
+        "<!doctype html><meta charset=utf-8><title>shadelab grades</title><style>{STYLE}</style><h1>shadelab grades</h1><p><a href=\"class.html\">The class at a glance</a>: what the class got wrong, task by task, and similar submissions.</p><table><tr><th>student</th><th>score</th>"
     );
     for id in task_ids {
         write!(html, "<th>{}</th>", escape(id)).unwrap();

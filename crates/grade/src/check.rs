@@ -199,7 +199,7 @@ pub fn refused_by_compiler(task: &LoadedTask, student: &ShaderSet, errors: &[Dia
     }
     errors.iter().find_map(|error| {
         let file = student.files().iter().find(|f| f.path == error.path)?;
-        let (name, _) = functions(&file.text).into_iter().find(|(_, lines)| lines.contains(&error.line))?;
+        let name = crate::class::function_at(&file.text, error.line).filter(|n| task.task.functions.contains(n))?;
         Some(format!("`{name}` does not compile in your file, so the task is not judged: {error}"))
     })
 }

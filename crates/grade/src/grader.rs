@@ -4,6 +4,7 @@
 
 use crate::cache::{self, ContentKey, KeyHasher, Recent, RenderCache, RenderResult, Rendered};
 use crate::check::{self, ViewCheck};
+use crate::class;
 use crate::manifest::{LoadedTask, Output, load_tasks};
 use crate::metric::Scores;
 use crate::mutation::Mutation;
@@ -364,9 +365,11 @@ impl Grader {
             Ok(_) => ((!options.skip_combined).then(|| Variant::new(student.clone(), lab)), Vec::new()),
             Err(diagnostics) => {
                 report.diagnostics = diagnostics.iter().map(ToString::to_string).collect();
+                report.compile_errors = class::compile_errors(&student, &diagnostics, &self.tasks);
                 (None, diagnostics)
             }
         };
+        report.code = class::task_code(task, &student, &self.references[&lab].set);
         if let Some(why) = check::refused_by_compiler(task, &student, &errors) {
             report.error = Some(why);
             return report;

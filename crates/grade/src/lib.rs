@@ -9,6 +9,7 @@ pub mod batch;
 pub mod bundle;
 pub mod cache;
 pub mod check;
+pub mod class;
 pub mod grader;
 pub mod gradescope;
 pub mod manifest;

@@ -1,6 +1,7 @@
 //! What grading produces: per task a verdict, a score, per-view figures, feedback and hints;
 //! as a table for the terminal and as JSON for tools.
 
+use crate::class::{CompileError, TaskCode};
 use crate::metric::Scores;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
@@ -38,6 +39,12 @@ pub struct TaskReport {
     pub diagnostics: Vec<String>,
     /// What the failing renders say about the mistake, when they say something.
     pub diagnosis: Option<Diagnosis>,
+    /// The task's functions as the student wrote them, when the files have them.
+    #[serde(default)]
+    pub code: Option<TaskCode>,
+    /// The compiler's errors in the student's files for the task's lab, each in its function.
+    #[serde(default)]
+    pub compile_errors: Vec<CompileError>,
 }
 
 /// What a failing task's renders tell about the mistake.
@@ -107,6 +114,8 @@ impl TaskReport {
             error: None,
             diagnostics: Vec::new(),
             diagnosis: None,
+            code: None,
+            compile_errors: Vec::new(),
         }
     }
 

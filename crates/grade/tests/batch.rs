@@ -281,6 +281,9 @@ fn four_shards_merged_equal_one_batch() {
             .collect()
     };
     assert_eq!(without_seconds("merged"), without_seconds("whole"));
+    let class = |dir: &str| std::fs::read_to_string(base.join(dir).join("class.json")).unwrap();
+    assert_eq!(class("merged"), class("whole"), "the class at a glance of the shards merged is the batch's");
+    assert!(class("whole").contains("\"failed\": 2"), "grace and linus fail: {}", class("whole"));
     for r in &whole {
         let results = |dir: &str| {
             let mut v: serde_json::Value = serde_json::from_str(

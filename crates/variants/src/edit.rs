@@ -1,7 +1,7 @@
 //! Walking a function's statements and expressions in one fixed order, to change exactly the
 //! n-th place where an edit applies.
 
-use crate::wgsl::{Expr, Function, Stmt};
+use shadelab_wgsl::{Expr, Function, Stmt};
 
 /// Calls `f` on every expression of `body`, parents before children, left to right.
 pub fn walk_exprs(body: &[Stmt], f: &mut dyn FnMut(&Expr)) {

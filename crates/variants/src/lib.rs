@@ -3,7 +3,7 @@
 //! change it (every one that changes the pictures must fail). Neither list is written by
 //! hand, so the grader cannot be tuned to it.
 //!
-//! [`wgsl`] parses and prints a task function, [`types`] infers enough types to keep the
+//! [`shadelab_wgsl`] parses and prints a task function, [`types`] infers enough types to keep the
 //! variants compiling, [`ops`] holds the operators, [`generate`] applies them, and [`run`]
 //! grades the variants and explains every mutation that survives.
 
@@ -11,7 +11,7 @@ pub mod edit;
 pub mod ops;
 pub mod run;
 pub mod types;
-pub mod wgsl;
+use shadelab_wgsl as wgsl;
 
 use ops::{Ctx, Edited, Facts, Kind, OPERATORS};
 use shadelab_rng::Rng;

@@ -8,7 +8,7 @@
 
 use crate::edit::{assigns_or_jumps, identifiers, is_plain, nth_expr, nth_stmt, rename};
 use crate::types::{Env, Scalar, Ty};
-use crate::wgsl::{BinOp, Binding, Expr, Function, Stmt, UnOp};
+use shadelab_wgsl::{BinOp, Binding, Expr, Function, Stmt, UnOp};
 
 /// What a task lets a solution choose, from its manifest.
 #[derive(Clone, Debug, Default)]
@@ -455,7 +455,7 @@ fn extract_helper(ctx: &Ctx, f: &Function, n: usize) -> Option<Edited> {
         "fn {helper}({}) -> {} {{\n    return {};\n}}",
         signature.join(", "),
         ty.spelled()?,
-        crate::wgsl::print_expr(&body)
+        shadelab_wgsl::print_expr(&body)
     );
     Some(Edited { function: edited, items: vec![item] })
 }
@@ -621,7 +621,7 @@ fn normalise_direction(ctx: &Ctx, f: &Function, n: usize) -> Option<Edited> {
 fn accepted(ctx: &Ctx, f: &Function, n: usize, high: bool) -> Option<Edited> {
     let (expr, from, to) = ctx.facts.accepted.first()?;
     let value = float_literal(if high { *to } else { *from });
-    nth_expr(f, n, &mut |e| (crate::wgsl::print_expr(e) == *expr).then(|| lit(&value))).map(Edited::plain)
+    nth_expr(f, n, &mut |e| (shadelab_wgsl::print_expr(e) == *expr).then(|| lit(&value))).map(Edited::plain)
 }
 
 fn accepted_low(ctx: &Ctx, f: &Function, n: usize) -> Option<Edited> {

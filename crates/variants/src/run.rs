@@ -5,12 +5,13 @@
 //! task's tolerance everywhere, or failing a probe (a blind spot of the task's views).
 
 use crate::ops::{Facts, Kind};
-use crate::{Encoding, Source, Variant, generate, wgsl};
+use crate::{Encoding, Source, Variant, generate};
 use serde::Serialize;
 use shadelab_grade::manifest::{LoadedTask, Output, Parameter, Pose, ViewSpec};
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::shader::{self, ItemKind};
+use shadelab_wgsl as wgsl;
 use std::path::{Path, PathBuf};
 
 pub struct Options {

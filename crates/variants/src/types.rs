@@ -2,7 +2,7 @@
 //! matrices), which terms can be dropped (those of the expression's own type), which
 //! components a vector has.
 
-use crate::wgsl::{BinOp, Declarations, Expr, Function, Stmt, UnOp};
+use shadelab_wgsl::{BinOp, Declarations, Expr, Function, Stmt, UnOp};
 use std::collections::HashMap;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,4 +1,4 @@
-//! A syntax tree for the WGSL a task function is written in — statements, expressions,
+//! The syntax tree for the WGSL a task function is written in — statements, expressions,
 //! `let`/`var`, `if`, `for` — with a parser and a printer, so that code can be rewritten by
 //! structure rather than by text. Module-level declarations (structs, globals, other
 //! functions' signatures) are read only for their types.
