@@ -105,11 +105,12 @@ struct LabDriver {
     /// A draw whose frame (painted after this frame's UI) is not watched yet.
     unwatched: Option<u64>,
     draw_ms: f64,
+    compile_ms: f64,
     scroll_to: Option<usize>,
     last_tick: Instant,
     checker: Checker,
-    /// The live verdicts' check of the lab, under way.
-    live: Option<polled::Run>,
+    /// The live verdicts' check of the lab.
+    live: Live,
     /// Check of the open task under way, with its id in the session.
     check: Option<(u64, polled::Run)>,
 }
@@ -307,7 +308,7 @@ impl Page {
                             self.session.handle(Event::Checked { id, result: Err(e) });
                         }
                     }
-                    Effect::CheckLab { .. } => self.lab.start_live(),
+                    Effect::CheckLab { .. } => self.lab.live = Live::Waiting,
                 }
             }
         }
@@ -375,7 +376,7 @@ impl Page {
         status.tasks = rows.into_iter().map(|(id, r)| (id, status::rect(r))).collect();
         ui.separator();
         status.check_button = Some(status::rect(widgets::check_section(ui, &self.session, events)));
-        if let Some(run) = &self.lab.live {
+        if let Live::Running(run) = &self.lab.live {
             let (arrived, all) = self.lab.checker.progress(run);
             ui.label(format!("live verdicts: {arrived} of {all} tasks judged"));
         }
@@ -406,6 +407,7 @@ impl Page {
         status.drawn_compile = lab.drawn_compile;
         status.shown = lab.on_canvas.load(Ordering::Relaxed);
         status.draw_ms = lab.draw_ms;
+        status.compile_ms = lab.compile_ms;
         status.frame_error = lab.frame_error.clone();
         status.abandoned = lab.abandoned;
         status.files_key = Some(lab.files_key());
@@ -502,10 +504,11 @@ impl LabDriver {
             on_canvas: Arc::default(),
             unwatched: None,
             draw_ms: 0.0,
+            compile_ms: 0.0,
             scroll_to: None,
             last_tick: Instant::now(),
             checker,
-            live: None,
+            live: Live::Idle,
             check: None,
         };
         driver.abandoned = storage::load(storage::DRAWING).is_some_and(|noted| noted == driver.files_key());
@@ -553,8 +556,9 @@ impl LabDriver {
         self.first_frame |= result.is_ok();
         self.abandoned = false;
         self.compiles += 1;
+        self.compile_ms = started.elapsed().as_secs_f64() * 1e3;
         // Checks of code the student has since changed would mislead.
-        self.live = None;
+        self.live = Live::Idle;
         self.check = None;
         Some(result.map(|()| started.elapsed()))
     }
@@ -658,8 +662,11 @@ impl LabDriver {
     /// Starts the lab's live verdicts with the student's files as they are.
     fn start_live(&mut self) {
         match self.shader_set() {
-            Ok(set) => self.live = Some(self.checker.start(&set, Scope::Lab)),
-            Err(d) => self.frame_error = Some(format!("your files cannot be read: {}", join(&d))),
+            Ok(set) => self.live = Live::Running(Box::new(self.checker.start(&set, Scope::Lab))),
+            Err(d) => {
+                self.live = Live::Idle;
+                self.frame_error = Some(format!("your files cannot be read: {}", join(&d)));
+            }
         }
     }
 
@@ -691,11 +698,18 @@ impl LabDriver {
                 ctx.request_repaint_after(soon);
             }
         }
-        if let Some(run) = &mut self.live {
+        if matches!(self.live, Live::Waiting) {
+            if self.on_canvas.load(Ordering::Relaxed) >= self.draws {
+                self.start_live();
+            } else {
+                ctx.request_repaint_after(soon);
+            }
+        }
+        if let Live::Running(run) = &mut self.live {
             match self.checker.poll(run) {
                 Some(reports) => {
                     events.push(Event::LabChecked(reports));
-                    self.live = None;
+                    self.live = Live::Idle;
                 }
                 None => ctx.request_repaint_after(soon),
             }
@@ -845,6 +859,16 @@ impl LabDriver {
             ctx.request_repaint_after(Duration::from_millis(16));
         }
     }
+}
+
+/// Where the lab's live verdicts are. They wait for the pictures they follow to be on the
+/// canvas: their renders share the GPU's queue with the pictures, and a student waits for the
+/// pictures first (their arrival is known only once all work submitted before it is done).
+enum Live {
+    Idle,
+    /// Asked for, and started once the latest draw is on the canvas.
+    Waiting,
+    Running(Box<polled::Run>),
 }
 
 /// The FLIP difference of the two pictures, which needs them back on the CPU.

@@ -70,6 +70,11 @@ pub struct Status {
     pub check_button: Option<[f32; 4]>,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,
+    /// Milliseconds the last compile of the student's files took (into every scene's renderer).
+    pub compile_ms: f64,
+    /// The page's clock when this status was published: milliseconds since the page's
+    /// navigation began (`performance.now()`), so that a script can time what it sees.
+    pub now_ms: f64,
     /// The backend the page draws with: "webgpu" or "gl" (WebGL2).
     pub backend: Option<String>,
 }
@@ -79,9 +84,13 @@ pub fn rect(r: egui::Rect) -> [f32; 4] {
 }
 
 impl Status {
-    /// Publishes the status to the page (natively, nowhere), and tells a script waiting for
-    /// the next one by the window's event `shadelabstatus`.
-    pub fn publish(&self) {
+    /// Publishes the status to the page (natively, nowhere), stamped with the page's clock,
+    /// and tells a script waiting for the next one by the window's event `shadelabstatus`.
+    pub fn publish(&mut self) {
+        #[cfg(target_arch = "wasm32")]
+        if let Some(performance) = web_sys::window().and_then(|w| w.performance()) {
+            self.now_ms = performance.now();
+        }
         #[cfg(target_arch = "wasm32")]
         if let (Some(window), Ok(json)) = (web_sys::window(), serde_json::to_string(self)) {
             let _ = js_sys::Reflect::set(&window, &"shadelabStatus".into(), &json.into());
