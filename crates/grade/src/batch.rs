@@ -12,10 +12,10 @@
 
 use crate::FileError;
 use crate::class::Class;
+use crate::format::{STYLE, csv_field, escape};
 use crate::grader::slug;
-use crate::manifest::LoadedTask;
 use crate::report::Report;
-use shadelab_render::Lab;
+pub use crate::results::{Outcome, Scoring, StudentResult};
 use std::collections::VecDeque;
 use std::fmt::Write as _;
 use std::io::{BufRead as _, Write as _};
@@ -64,26 +64,6 @@ impl Shard {
     fn takes(self, position: usize) -> bool {
         position % self.count == self.index - 1
     }
-}
-
-/// How one student's grading ended.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    Graded(Box<Report>),
-    /// The child ran out of time and was killed.
-    Timeout,
-    /// The child failed without a report (crash, setup error): its last words.
-    Failed(String),
-}
-
-/// One student's row, also kept as `<folder>/student.json` so that shards can be merged.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-pub struct StudentResult {
-    pub name: String,
-    pub folder: String,
-    pub outcome: Outcome,
-    pub seconds: f64,
 }
 
 /// The student folders under `root`, sorted, with unique file-name-safe output names.
@@ -445,78 +425,6 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Vec<StudentResult>, Merge
     Ok(results)
 }
 
-/// A text field of `summary.csv` (a student's name or folder, which a student chooses): one
-/// that starts as a spreadsheet formula would (`=`, `+`, `-`, `@`, a tab or a carriage
-/// return) gets a `'` before it, so that a gradebook shows it as text (OWASP's advice against
-/// CSV injection), and one holding a comma, a quote or a line break is quoted.
-pub(crate) fn csv_field(s: &str) -> String {
-    let s = if s.starts_with(['=', '+', '-', '@', '\t', '\r']) { format!("'{s}") } else { s.to_owned() };
-    if s.contains([',', '"', '\n', '\r']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s }
-}
-
-/// What a task is worth and how many views decide it: known before grading, so that a
-/// submission that timed out is scored against the same tests as one that finished.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Scoring {
-    pub id: String,
-    pub title: String,
-    /// Its number in the labs' order ("2.4"), which Gradescope sorts the tests by.
-    #[serde(default)]
-    pub number: String,
-    /// Its lab's name, the tests' tag.
-    #[serde(default)]
-    pub lab: String,
-    pub points: f64,
-    pub extra_credit: bool,
-    pub partial_credit: bool,
-    pub public: usize,
-    /// None when the hidden views are not graded (`--public`).
-    pub hidden: usize,
-}
-
-impl Scoring {
-    /// The scoring of `task`, numbered as its title says ("Task 2.4: ..."), else by its id.
-    pub fn of(task: &LoadedTask, hidden: bool) -> Self {
-        let t = &task.task;
-        let titled = t.title.strip_prefix("Task ").and_then(|rest| rest.split_once(':')).map(|(n, _)| n.trim());
-        let number = titled.filter(|n| numbered(n).is_some()).unwrap_or(&t.id).to_owned();
-        Self {
-            id: t.id.clone(),
-            title: t.title.clone(),
-            number,
-            lab: task.lab().name().to_owned(),
-            points: t.points,
-            extra_credit: t.extra_credit,
-            partial_credit: t.partial_credit,
-            public: t.views.public.len(),
-            hidden: if hidden { t.views.hidden.len() } else { 0 },
-        }
-    }
-
-    /// The scorings of `tasks`, in the labs' order by number; a task whose title gives it no
-    /// number (an extra task) is numbered after the last of its lab ("2.6" after "2.5").
-    pub fn all(tasks: &[LoadedTask], hidden: bool) -> Vec<Self> {
-        let mut all: Vec<Self> = tasks.iter().map(|t| Self::of(t, hidden)).collect();
-        let unnumbered: Vec<usize> = (0..all.len()).filter(|&i| numbered(&all[i].number).is_none()).collect();
-        for i in unnumbered {
-            let last = all
-                .iter()
-                .filter(|s| s.lab == all[i].lab)
-                .filter_map(|s| numbered(&s.number))
-                .max()
-                .unwrap_or((Lab::ALL.iter().position(|l| l.name() == all[i].lab).unwrap_or(0) as u32 + 1, 0));
-            all[i].number = format!("{}.{}", last.0, last.1 + 1);
-        }
-        all.sort_by_key(|s| numbered(&s.number));
-        all
-    }
-
-    /// The assignment's maximum: every task's points but the extra credit.
-    pub fn maximum(tasks: &[Scoring]) -> f64 {
-        tasks.iter().filter(|t| !t.extra_credit).map(|t| t.points).sum()
-    }
-}
-
 /// The version of what `results.json`'s `extra_data` holds, raised when a field changes
 /// meaning or goes away.
 pub const EXTRA_DATA_VERSION: u32 = 1;
@@ -647,12 +555,6 @@ pub fn total(results: &serde_json::Value) -> f64 {
     round(tests.filter_map(|t| t["score"].as_f64()).sum())
 }
 
-/// The major and minor of a test number such as "2.4".
-fn numbered(number: &str) -> Option<(u32, u32)> {
-    let (major, minor) = number.split_once('.')?;
-    Some((major.parse().ok()?, minor.parse().ok()?))
-}
-
 /// Points as a student reads them: to three decimals, without trailing zeros ("0.833", "2").
 pub fn points(points: f64) -> String {
     let text = format!("{:.3}", round(points));
@@ -663,14 +565,6 @@ pub fn points(points: f64) -> String {
 fn round(points: f64) -> f64 {
     (points * 1000.0).round() / 1000.0
 }
-
-pub(crate) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
-}
-
-pub(crate) const STYLE: &str = "body{font-family:system-ui,sans-serif;margin:2em}table{border-collapse:collapse}\
-    td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{background:#dfd}.fail{background:#fdd}\
-    .error{background:#fec}img{width:256px;image-rendering:pixelated}figure{display:inline-block;margin:4px}";
 
 fn index_page(results: &[StudentResult], task_ids: &[String]) -> String {
     let mut html = format!(

@@ -14,37 +14,13 @@
 //! - Similar submissions: students whose task functions have the same normal form
 //!   ([`shadelab_wgsl::normal_form`]); see [`Similar`] for which are left out and why.
 
-use crate::batch::{Outcome, Scoring, StudentResult};
 use crate::manifest::LoadedTask;
-use crate::report::{Diagnosis, Verdict};
+use crate::report::{CompileError, Diagnosis, TaskCode, Verdict};
+use crate::results::{Outcome, Scoring, StudentResult};
 use serde::{Deserialize, Serialize};
 use shadelab_render::shader::{Diagnostic, ItemKind, ShaderSet, items, line_column};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-
-/// A task's functions as the student wrote them, kept in the report so that the class's
-/// code can be compared after grading.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TaskCode {
-    /// Each of the task's functions as written, in the manifest's order.
-    pub functions: Vec<String>,
-    /// Whether they have the reference's normal form: the answer the lab leads to, which many
-    /// students write and which says nothing about copying.
-    pub as_reference: bool,
-}
-
-/// One error the compiler gives for the student's files, with the function it lies in.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct CompileError {
-    /// The file's name in the lab folder.
-    pub file: String,
-    pub line: u32,
-    pub message: String,
-    /// The function whose text holds the error, if one does.
-    pub function: Option<String>,
-    /// The task whose functions include `function`.
-    pub task: Option<String>,
-}
 
 /// The student's `task` functions, from the task's file first, then the lab's other files;
 /// `None` when one is missing (the report says why elsewhere).
@@ -333,10 +309,10 @@ impl Class {
             writeln!(
                 csv,
                 "{},{kind},{},{},{}",
-                crate::batch::csv_field(task),
-                crate::batch::csv_field(what),
+                crate::format::csv_field(task),
+                crate::format::csv_field(what),
                 students.len(),
-                crate::batch::csv_field(&students.join(" "))
+                crate::format::csv_field(&students.join(" "))
             )
             .unwrap();
         };
@@ -423,7 +399,7 @@ fn compile_error_counts(results: &[StudentResult]) -> Vec<CompileErrorCount> {
 impl Class {
     /// `class.html`: the statistics as a page beside the batch's `index.html`.
     pub fn page(&self) -> String {
-        use crate::batch::{STYLE, escape};
+        use crate::format::{STYLE, escape};
         let mut html = format!(
             "<!doctype html><meta charset=utf-8><title>shadelab: the class at a glance</title><style>{STYLE}\
              .bars rect{{fill:#68c}}.bars text{{font-size:10px}}pre{{margin:0}}td{{vertical-align:top}}\

@@ -10,6 +10,7 @@ pub mod bundle;
 pub mod cache;
 pub mod check;
 pub mod class;
+mod format;
 pub mod grader;
 pub mod gradescope;
 pub mod manifest;
@@ -18,6 +19,7 @@ pub mod mutation;
 pub mod polled;
 pub mod reference;
 pub mod report;
+pub mod results;
 pub mod submission;
 pub mod zip;
 

@@ -1,7 +1,6 @@
 //! What grading produces: per task a verdict, a score, per-view figures, feedback and hints;
 //! as a table for the terminal and as JSON for tools.
 
-use crate::class::{CompileError, TaskCode};
 use crate::metric::Scores;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
@@ -45,6 +44,30 @@ pub struct TaskReport {
     /// The compiler's errors in the student's files for the task's lab, each in its function.
     #[serde(default)]
     pub compile_errors: Vec<CompileError>,
+}
+
+/// A task's functions as the student wrote them, kept in the report so that the class's
+/// code can be compared after grading.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskCode {
+    /// Each of the task's functions as written, in the manifest's order.
+    pub functions: Vec<String>,
+    /// Whether they have the reference's normal form: the answer the lab leads to, which many
+    /// students write and which says nothing about copying.
+    pub as_reference: bool,
+}
+
+/// One error the compiler gives for the student's files, with the function it lies in.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CompileError {
+    /// The file's name in the lab folder.
+    pub file: String,
+    pub line: u32,
+    pub message: String,
+    /// The function whose text holds the error, if one does.
+    pub function: Option<String>,
+    /// The task whose functions include `function`.
+    pub task: Option<String>,
 }
 
 /// What a failing task's renders tell about the mistake.
