@@ -15,7 +15,8 @@ mod page;
 #[path = "../tests/browser/serve.rs"]
 mod serve;
 
-use std::process::Command;
+mod hosted;
+
 use std::time::Duration;
 
 /// The original lab's frame in this browser: (lab, size, MSAA, ms).
@@ -31,24 +32,16 @@ const ORIGINAL: [(&str, u32, bool, f64); 8] = [
 ];
 
 fn main() {
-    let root = shadelab_render::workspace_root();
-    let work = std::env::temp_dir().join(format!("shadelab-page-bench-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&work);
-    let site = work.join("site");
-    let built = Command::new("bash").arg(root.join("dev")).arg("site").arg(&site).status().expect("bash runs");
-    assert!(built.success(), "./dev site failed");
-    let base = serve::serve(&site);
-    let mut browser = cdp::Browser::start(&work.join("profile"), cdp::Graphics::WebGpu);
-    // The browser the figures are of.
-    println!("{}\n", browser.evaluate("navigator.userAgent").as_str().unwrap_or("an unknown browser"));
+    let mut hosted = hosted::Hosted::open("page-bench");
+    let base = hosted.base.clone();
+    let browser = &mut hosted.browser;
     println!("| lab | size | MSAA | shadelab in the page, a frame | batch of 2 | batch of 12 | the original | ratio |");
     println!("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: |");
     for lab in ["shadow", "envmap"] {
         browser.navigate(&format!("{base}?bench&lab={lab}"));
-        let done =
-            page::wait_within(&mut browser, &format!("the {lab} bench finished"), Duration::from_secs(600), |s| {
-                s["bench"][2] == true && s["lab"] == lab
-            });
+        let done = page::wait_within(browser, &format!("the {lab} bench finished"), Duration::from_secs(600), |s| {
+            s["bench"][2] == true && s["lab"] == lab
+        });
         let bench = &done["bench"];
         assert!(bench[1].is_null(), "the {lab} bench failed: {}; console:\n{}", bench[1], browser.console.join("\n"));
         for timing in bench[0].as_array().expect("timings") {
@@ -65,6 +58,5 @@ fn main() {
             );
         }
     }
-    drop(browser);
-    let _ = std::fs::remove_dir_all(&work);
+    hosted.close();
 }

@@ -28,8 +28,9 @@ mod page;
 #[path = "../tests/browser/serve.rs"]
 mod serve;
 
+mod hosted;
+
 use serde_json::{Value, json};
-use std::process::Command;
 use std::time::{Duration, Instant};
 
 /// Page loads timed: the first fetches everything; later ones find the wasm and the bundle
@@ -86,14 +87,9 @@ fn row(what: &str, values: &[f64]) {
 
 fn main() {
     let root = shadelab_render::workspace_root();
-    let work = std::env::temp_dir().join(format!("shadelab-latency-bench-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&work);
-    let site = work.join("site");
-    let built = Command::new("bash").arg(root.join("dev")).arg("site").arg(&site).status().expect("bash runs");
-    assert!(built.success(), "./dev site failed");
-    let base = serve::serve(&site);
-    let mut browser = cdp::Browser::start(&work.join("profile"), cdp::Graphics::WebGpu);
-    println!("{}\n", browser.evaluate("navigator.userAgent").as_str().unwrap_or("an unknown browser"));
+    let mut hosted = hosted::Hosted::open("latency-bench");
+    let base = hosted.base.clone();
+    let browser = &mut hosted.browser;
     browser.call("Page.addScriptToEvaluateOnNewDocument", json!({ "source": RECORDER }));
 
     // The first picture, load by load.
@@ -109,13 +105,13 @@ fn main() {
         std::thread::sleep(Duration::from_millis(500));
         browser.navigate(&base);
         let first = poll(
-            &mut browser,
+            browser,
             "the first picture",
             "window.shadelabFirst && window.shadelabFirst.shown !== undefined ? window.shadelabFirst : null",
             Duration::from_secs(300),
         );
-        let wasm = resource_end(&mut browser, "e.name.endsWith('.wasm')");
-        let bundle = resource_end(&mut browser, "e.name.includes('/bundle/')");
+        let wasm = resource_end(browser, "e.name.endsWith('.wasm')");
+        let bundle = resource_end(browser, "e.name.includes('/bundle/')");
         let (ready, shown) = (first["ready"].as_f64().unwrap(), first["shown"].as_f64().unwrap());
         loads.push([wasm, bundle, ready, shown, first["compile_ms"].as_f64().unwrap_or(f64::NAN)]);
     }
@@ -139,7 +135,7 @@ fn main() {
     // a trailing line break: valid code each time), once the page is idle.
     let idle =
         |s: &Value| s["state"] == "ready" && s["checking"] == false && s["shown"].as_u64() >= s["draws"].as_u64();
-    let status = page::wait_within(&mut browser, "the page idle", Duration::from_secs(300), idle);
+    let status = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
     let editor = status["editor"]
         .as_array()
         .expect("the editor's place")
@@ -162,9 +158,9 @@ fn main() {
         std::fs::read_to_string(root.join("shaders").join(lab).join(name)).expect("the handout's file")
     };
     for i in 1..=EDITS {
-        let status = page::wait_within(&mut browser, "the page idle", Duration::from_secs(300), idle);
-        input::click(&mut browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
-        input::press(&mut browser, "a", "KeyA", 65, 2);
+        let status = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
+        input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
+        input::press(browser, "a", "KeyA", 65, 2);
         let text = if i % 2 == 1 { format!("{handout}\n") } else { handout.clone() };
         let text = serde_json::to_string(&text).expect("JSON");
         browser.evaluate(&format!(
@@ -173,19 +169,19 @@ fn main() {
                document.dispatchEvent(new ClipboardEvent('paste', {{ clipboardData: data, bubbles: true }})); }})()",
             status["compiles"]
         ));
-        let watch = watched(&mut browser, "the edit's pictures");
+        let watch = watched(browser, "the edit's pictures");
         let total = watch["hit"].as_f64().unwrap() - watch["t0"].as_f64().unwrap();
         edits.push([total, watch["compile_ms"].as_f64().unwrap(), watch["draw_ms"].as_f64().unwrap()]);
 
         // The floor: out of the editor, a fly-camera key held for two of the page's frames.
-        page::wait_within(&mut browser, "the page idle", Duration::from_secs(300), idle);
-        input::press(&mut browser, "Escape", "Escape", 27, 0);
+        page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
+        input::press(browser, "Escape", "Escape", 27, 0);
         let (key, code, key_code) = if i % 2 == 1 { ("d", "KeyD", 68) } else { ("a", "KeyA", 65) };
         browser.evaluate(
             "window.shadelabWatch = { draws: JSON.parse(window.shadelabStatus).draws, t0: performance.now() }",
         );
-        input::hold(&mut browser, key, code, key_code, 2);
-        let watch = watched(&mut browser, "the moved camera's pictures");
+        input::hold(browser, key, code, key_code, 2);
+        let watch = watched(browser, "the moved camera's pictures");
         redraws.push(watch["hit"].as_f64().unwrap() - watch["t0"].as_f64().unwrap());
     }
     let rest = shadelab_web::SETTLE.as_secs_f64() * 1e3;
@@ -199,6 +195,5 @@ fn main() {
     row("of which the draw (both pictures, encoded and submitted)", &edits.iter().map(|e| e[2]).collect::<Vec<_>>());
     row("of which the rest: the GPU, the canvas, the frames between", &others);
     row("the floor, in the same run: a redraw with no compile (a fly-camera key)", &redraws);
-    drop(browser);
-    let _ = std::fs::remove_dir_all(&work);
+    hosted.close();
 }
