@@ -15,6 +15,7 @@ use crate::class::Class;
 use crate::format::{STYLE, csv_field, escape};
 use crate::grader::slug;
 use crate::report::Report;
+use crate::results::picture_in_folder;
 pub use crate::results::{Outcome, Scoring, StudentResult};
 use std::collections::VecDeque;
 use std::fmt::Write as _;
@@ -633,12 +634,10 @@ fn student_page(r: &StudentResult) -> String {
             if let Some(images) = &v.images {
                 for (path, label) in images.iter().zip(["student", "reference", "difference"]) {
                     // Links relative to this page, which sits next to the images folder.
-                    let file = Path::new(path);
-                    let relative = file.strip_prefix(file.ancestors().nth(3).unwrap_or(Path::new(""))).unwrap_or(file);
                     write!(
                         html,
                         "<figure><img src=\"{}\" alt=\"{label}\"><figcaption>{label}</figcaption></figure>",
-                        escape(&relative.display().to_string())
+                        escape(&picture_in_folder(path))
                     )
                     .unwrap();
                 }

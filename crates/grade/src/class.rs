@@ -16,7 +16,7 @@
 
 use crate::manifest::LoadedTask;
 use crate::report::{CompileError, Diagnosis, TaskCode, Verdict};
-use crate::results::{Outcome, Scoring, StudentResult};
+use crate::results::{Outcome, Scoring, StudentResult, picture_in_folder};
 use serde::{Deserialize, Serialize};
 use shadelab_render::shader::{Diagnostic, ItemKind, ShaderSet, items, line_column};
 use std::collections::BTreeMap;
@@ -218,13 +218,14 @@ impl Class {
                     Verdict::Error => t.not_compiled += 1,
                     Verdict::Fail => {
                         t.failed += 1;
-                        let example = example(&r.folder, task);
+                        // Only a group's first student's picture is kept.
+                        let example = || example(&r.folder, task);
                         match &task.diagnosis {
                             Some(Diagnosis::Cause { hint }) => {
                                 let entry = known.entry(hint.clone()).or_insert_with(|| KnownMistake {
                                     hint: hint.clone(),
                                     students: Vec::new(),
-                                    example,
+                                    example: example(),
                                 });
                                 entry.students.push(r.folder.clone());
                             }
@@ -240,7 +241,7 @@ impl Class {
                                     signature,
                                     candidates,
                                     students: Vec::new(),
-                                    example,
+                                    example: example(),
                                 });
                                 entry.students.push(r.folder.clone());
                             }
@@ -354,12 +355,7 @@ fn signature(task: &crate::report::TaskReport) -> Vec<String> {
 fn example(folder: &str, task: &crate::report::TaskReport) -> Option<Example> {
     let view = task.views.iter().find(|v| !v.isolated.passed && v.images.is_some())?;
     let [picture, reference, _] = view.images.as_ref()?;
-    // The images sit in `<folder>/images/<task>/`: the last two parts are the batch's own.
-    let relative = |path: &str| {
-        let path = std::path::Path::new(path);
-        let parts: Vec<_> = path.iter().rev().take(2).collect();
-        format!("{folder}/images/{}/{}", parts[1].to_string_lossy(), parts[0].to_string_lossy())
-    };
+    let relative = |path: &str| format!("{folder}/{}", picture_in_folder(path));
     Some(Example {
         student: folder.to_owned(),
         view: view.view.clone(),

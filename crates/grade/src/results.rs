@@ -5,6 +5,7 @@
 use crate::manifest::LoadedTask;
 use crate::report::Report;
 use shadelab_render::Lab;
+use std::path::Path;
 
 /// How one student's grading ended.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -93,4 +94,13 @@ impl Scoring {
 fn numbered(number: &str) -> Option<(u32, u32)> {
     let (major, minor) = number.split_once('.')?;
     Some((major.parse().ok()?, minor.parse().ok()?))
+}
+
+/// Where a picture of a student's report lies within the student's output folder: the grader
+/// writes them to `<folder>/images/<task>/<file>`, so the last three parts of its path
+/// (`images/<task>/<file>`), whichever folder the batch or its shards wrote them under.
+pub fn picture_in_folder(path: &str) -> String {
+    let file = Path::new(path);
+    let relative = file.strip_prefix(file.ancestors().nth(3).unwrap_or(Path::new(""))).unwrap_or(file);
+    relative.display().to_string()
 }
