@@ -1,111 +1,98 @@
-//! The native window: the shared UI's panels (`shadelab-widgets`) around the viewport, the
-//! native readouts, and "open" beside each diagnostic, which starts the student's editor.
+//! The native window: the shared window (`shadelab-widgets`) with the native readouts, the
+//! instructions read from the checkout, and "open" beside each diagnostic, which starts the
+//! student's editor.
 
 use crate::workbench::{MAX_RENDER_SIZE, Workbench};
 use crate::worker::Measure;
 use shadelab_render::shader::Diagnostic;
 use shadelab_widgets as widgets;
-use shadelab_workbench::{Event, ShaderStatus};
+use shadelab_workbench::{Event, Session, ShaderStatus};
+use std::path::Path;
+use std::time::Duration;
 
 impl Workbench {
     /// The whole window.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.update(&ctx);
-        let mut events = widgets::lab_keys(&ctx, &self.session);
-        events.push(Event::Tick(f64::from(ctx.input(|i| i.stable_dt))));
-
-        egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
-            widgets::task_list(ui, &self.session, &mut events);
-            // Check above the instructions, so a long task list or long instructions never
-            // push it out of sight.
-            ui.separator();
-            widgets::check_section(ui, &self.session, &mut events);
-            ui.separator();
-            self.read_instructions();
-            let (markdown, instructions) = (&mut self.markdown, &self.instructions.1);
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                egui_commonmark::CommonMarkViewer::new().show(ui, markdown, instructions);
-            });
-        });
-        egui::Panel::top("controls").show(ui, |ui| {
-            widgets::toolbar(ui, &self.session, &mut events, |_, _| {});
-            widgets::view_legend(ui, &self.session);
-            self.readouts(ui);
-        });
-        egui::Panel::bottom("diagnostics").show(ui, |ui| {
-            widgets::diagnostics(ui, &self.session, |ui, d| {
-                if ui.button("open").on_hover_text("open in $EDITOR (or copy file:line)").clicked() {
-                    open_in_editor(ui.ctx(), d);
-                }
-            });
-        });
-        if let Some(inspector) = self.session.inspector() {
-            egui::Panel::right("inspector").resizable(true).default_size(360.0).size_range(280.0..=560.0).show(
-                ui,
-                |ui| {
-                    if widgets::inspection(ui, inspector.pixel, inspector.comparison.as_ref()).clicked() {
-                        events.push(Event::CloseInspector);
-                    }
-                },
-            );
-        }
-        egui::CentralPanel::default().show(ui, |ui| self.viewport(ui, &mut events));
-
+        let mut events = vec![Event::Tick(f64::from(ctx.input(|i| i.stable_dt)))];
+        let mut shell = Native {
+            textures: self.textures.as_ref(),
+            heat_map: self.heat_map,
+            frame_time: self.last_frame.as_ref().map(|f| f.pictures.student_time),
+            readouts: self.readouts,
+            root: &self.options.root,
+            shaders: &self.options.shaders,
+        };
+        self.window.show(ui, &self.session, &mut shell, &mut events);
         if self.session.handle_all(events) {
             ctx.request_repaint();
         }
         self.carry_out(&ctx);
     }
+}
 
-    /// The frame's time, the FLIP mean, the last compile's time and the shaders' folder.
-    fn readouts(&self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            if !self.readouts {
-                return;
-            }
-            if let Some(f) = &self.last_frame {
-                ui.label(format!("frame {:.1} ms", f.student_time.as_secs_f64() * 1e3));
-            }
-            if let Some(mean) = self.session.flip_mean() {
-                ui.label(format!("FLIP mean vs reference {mean:.4}"));
-            }
-            if let ShaderStatus::Good { reload } = self.session.shaders()
-                && !reload.is_zero()
-            {
-                ui.label(format!("reload {:.1} ms", reload.as_secs_f64() * 1e3));
-            }
-            ui.label(format!("shaders: {}", self.options.shaders.join(self.session.lab().name()).display()));
-        });
-    }
+/// What the native window adds to the shared one: the readouts, the instructions from the
+/// checkout, "open" beside each diagnostic.
+struct Native<'a> {
+    textures: Option<&'a [egui::TextureHandle; 3]>,
+    heat_map: Option<Measure>,
+    /// How long the student's picture on screen took.
+    frame_time: Option<Duration>,
+    readouts: bool,
+    root: &'a Path,
+    shaders: &'a Path,
+}
 
-    /// The pictures at the viewport's size (each half of it side by side), capped for a CPU
-    /// renderer.
-    fn viewport(&mut self, ui: &mut egui::Ui, events: &mut Vec<Event>) {
-        let available = ui.available_size();
-        let ppp = ui.ctx().pixels_per_point();
-        let halves = self.session.compare().pictures_across() as f32;
-        let wanted = [
-            ((available.x / halves * ppp) as u32).clamp(16, MAX_RENDER_SIZE[0]),
-            ((available.y * ppp) as u32).clamp(16, MAX_RENDER_SIZE[1]),
-        ];
-        if self.session.size() != wanted {
-            events.push(Event::Resize(wanted));
-        }
-        let Some([student, reference, diff]) = &self.textures else {
-            ui.centered_and_justified(|ui| ui.label("rendering…"));
-            return;
+impl widgets::Shell for Native<'_> {
+    fn textures(&self) -> widgets::Textures {
+        let Some([student, reference, diff]) = self.textures else {
+            return widgets::Textures { student: None, reference: None, difference: None };
         };
         let heat = self.heat_map.map(|measure| match measure {
             Measure::Flip { mean } => widgets::Heat::Flip(mean),
             Measure::Colour => widgets::Heat::Colour,
         });
-        let textures = widgets::Textures {
+        widgets::Textures {
             student: Some(student.id()),
             reference: Some(reference.id()),
             difference: heat.map(|heat| (diff.id(), heat)),
-        };
-        widgets::pictures(ui, &self.session, &textures, widgets::Arrangement::Across, events);
+        }
+    }
+
+    fn instructions(&self, path: &str) -> Result<String, String> {
+        std::fs::read_to_string(self.root.join("tasks").join(path)).map_err(|e| e.to_string())
+    }
+
+    fn largest_picture(&self) -> [u32; 2] {
+        MAX_RENDER_SIZE
+    }
+
+    /// The frame's time, the FLIP mean, the last compile's time and the shaders' folder.
+    fn readouts(&mut self, ui: &mut egui::Ui, session: &Session) {
+        ui.horizontal(|ui| {
+            if !self.readouts {
+                return;
+            }
+            if let Some(time) = self.frame_time {
+                ui.label(format!("frame {:.1} ms", time.as_secs_f64() * 1e3));
+            }
+            if let Some(mean) = session.flip_mean() {
+                ui.label(format!("FLIP mean vs reference {mean:.4}"));
+            }
+            if let ShaderStatus::Good { reload } = session.shaders()
+                && !reload.is_zero()
+            {
+                ui.label(format!("reload {:.1} ms", reload.as_secs_f64() * 1e3));
+            }
+            ui.label(format!("shaders: {}", self.shaders.join(session.lab().name()).display()));
+        });
+    }
+
+    fn beside_diagnostic(&mut self, ui: &mut egui::Ui, d: &Diagnostic) {
+        if ui.button("open").on_hover_text("open in $EDITOR (or copy file:line)").clicked() {
+            open_in_editor(ui.ctx(), d);
+        }
     }
 }
 

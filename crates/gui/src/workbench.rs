@@ -52,9 +52,7 @@ pub struct Workbench {
     /// What the heat map on screen measures: FLIP, or while the camera moves the colour
     /// difference of each pair.
     pub(crate) heat_map: Option<Measure>,
-    pub(crate) markdown: egui_commonmark::CommonMarkCache,
-    /// The open task's id and instructions, read when it is opened.
-    pub(crate) instructions: (String, String),
+    pub(crate) window: shadelab_widgets::Window,
 }
 
 impl Workbench {
@@ -90,8 +88,7 @@ impl Workbench {
             textures: None,
             last_frame: None,
             heat_map: None,
-            markdown: Default::default(),
-            instructions: (String::new(), String::new()),
+            window: Default::default(),
         };
         app.carry_out(ctx);
         Ok(app)
@@ -134,13 +131,13 @@ impl Workbench {
     /// The student's picture of the last frame, whole (none while the camera moves in the
     /// reference's view or the wipe).
     pub fn student_image(&self) -> Option<&image::RgbaImage> {
-        self.last_frame.as_ref().and_then(Images::whole_student)
+        self.last_frame.as_ref().and_then(|f| f.pictures.whole_student())
     }
 
     /// The reference's picture of the last frame, whole (none while the camera moves in the
     /// student's view or the wipe).
     pub fn reference_image(&self) -> Option<&image::RgbaImage> {
-        self.last_frame.as_ref().and_then(Images::whole_reference)
+        self.last_frame.as_ref().and_then(|f| f.pictures.whole_reference())
     }
 
     /// The pinned pixel's values, once they have come.
@@ -155,17 +152,6 @@ impl Workbench {
     /// Where the camera stands (world space).
     pub fn camera_position(&self) -> [f64; 3] {
         self.session.camera().position.into()
-    }
-
-    /// Reads the open task's instructions and how it is judged, once each time a task opens.
-    pub(crate) fn read_instructions(&mut self) {
-        let task = self.session.task();
-        if self.instructions.0 != task.task.id {
-            let path = self.options.root.join("tasks").join(&task.task.instructions);
-            let text =
-                std::fs::read_to_string(&path).unwrap_or_else(|e| format!("cannot read {}: {e}", path.display()));
-            self.instructions = (task.task.id.clone(), format!("{text}\n\n{}", task.judging()));
-        }
     }
 
     /// Takes the workers' news and the watcher's saves as the session's events, gives up on a
@@ -227,9 +213,9 @@ impl Workbench {
                     self.show(ctx, &images);
                     let event = Event::Drawn {
                         frame: images.job,
-                        student: images.student.is_some(),
-                        reference: images.reference.is_some(),
-                        whole: images.parts.is_none(),
+                        student: images.pictures.student.is_some(),
+                        reference: images.pictures.reference.is_some(),
+                        whole: images.pictures.parts.is_none(),
                     };
                     self.last_frame = Some(*images);
                     event
@@ -266,13 +252,14 @@ impl Workbench {
             let size = [image.width() as usize, image.height() as usize];
             egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw())
         };
-        let [student, reference] = [&images.student, &images.reference].map(|p| p.as_ref().map(picture));
+        let [student, reference] =
+            [&images.pictures.student, &images.pictures.reference].map(|p| p.as_ref().map(picture));
         let textures = self.textures.get_or_insert_with(|| {
             // Until a picture arrives, it is blank (the difference follows its pair).
             let blank = egui::ColorImage::filled([1, 1], egui::Color32::BLACK);
             ["student", "reference", "diff"].map(|name| ctx.load_texture(name, blank.clone(), TextureOptions::LINEAR))
         });
-        let columns = images.parts.map_or([None; 2], |columns| columns.map(Some));
+        let columns = images.pictures.parts.map_or([None; 2], |columns| columns.map(Some));
         let size = self.session.size();
         let whole = [size[0] as usize, size[1] as usize];
         for ((texture, picture), column) in textures.iter_mut().zip([student, reference]).zip(columns) {

@@ -15,7 +15,7 @@ use shadelab_grade::reference::Reference;
 use shadelab_grade::report::TaskReport;
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Crop, Gpu, Lab, Pair, Pairs, RenderError, RenderRequest, Scene, Shown};
+use shadelab_render::{Gpu, Lab, Pairs, Pictures, RenderRequest, Scene, Shown};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -72,31 +72,15 @@ pub struct Inspected {
 #[derive(Clone)]
 pub struct Images {
     pub job: u64,
-    pub student: Option<image::RgbaImage>,
-    pub reference: Option<image::RgbaImage>,
-    pub student_time: Duration,
-    /// Set when the pictures are only the parts on screen (a wipe's, see [`Shown::parts`]):
-    /// the column of the whole picture at which each begins, the student's and the
-    /// reference's. The whole pair follows once the camera rests.
-    pub parts: Option<[u32; 2]>,
+    pub pictures: Pictures,
     /// The [`Worker::generation`] of the thread that drew them.
     pub worker: u64,
 }
 
 impl Images {
-    /// The student's picture when it is whole, not a part.
-    pub fn whole_student(&self) -> Option<&image::RgbaImage> {
-        self.student.as_ref().filter(|_| self.parts.is_none())
-    }
-
-    /// The reference's picture when it is whole, not a part.
-    pub fn whole_reference(&self) -> Option<&image::RgbaImage> {
-        self.reference.as_ref().filter(|_| self.parts.is_none())
-    }
-
     /// The whole pair's colour difference, the difference view's while the camera moves.
     fn colour_difference(&self) -> Option<Difference> {
-        let (student, reference) = self.whole_student().zip(self.whole_reference())?;
+        let (student, reference) = self.pictures.whole_student().zip(self.pictures.whole_reference())?;
         let heat_map = shadelab_grade::metric::colour_difference_heat_map(reference, student);
         Some(Difference { job: self.job, heat_map, measure: Measure::Colour })
     }
@@ -268,9 +252,6 @@ struct State {
     pairs: Option<Pairs<PathBuf>>,
     /// The last [`Command::Load`]'s folder, lab and scene: loaded again on a new device.
     loaded: Option<(PathBuf, Lab, PathBuf)>,
-    /// The reference's last picture and what it was of: the reference never changes, so a
-    /// save re-renders only the student's side.
-    reference_picture: Option<(PathBuf, RenderRequest, image::RgbaImage)>,
     /// The checkout's tasks, once a check has read them.
     tasks: Option<Vec<LoadedTask>>,
     /// Per lab, the checker (the page's too) that judges Check and the live verdicts; it keeps
@@ -290,7 +271,6 @@ impl State {
             gpu,
             pairs: None,
             loaded: None,
-            reference_picture: None,
             tasks: None,
             checkers: HashMap::new(),
             busy,
@@ -379,7 +359,6 @@ impl State {
                         // It compiled on the old device, or the renderers keep none of it.
                         let _ = self.load(&shaders, lab, &scene);
                     }
-                    self.reference_picture = None;
                     self.checkers.clear();
                     send(Event::DeviceLost(why));
                     result = f(self);
@@ -422,75 +401,27 @@ impl State {
         Ok(self.pairs.as_mut().expect("made above"))
     }
 
-    /// The student's renderer and the reference's for a scene file, made the first time with
-    /// the reference's code and the student's last good code (none until a save compiles).
-    fn pair(&mut self, scene: &Path) -> Result<&mut Pair, String> {
-        self.pairs()?.get(scene.to_owned(), || load_scene(scene))
-    }
-
-    /// The reference's picture for `request` of `scene`: the last one when it was of the same
-    /// scene and request.
-    fn reference_picture(&mut self, scene: &Path, request: &RenderRequest) -> Result<image::RgbaImage, String> {
-        if let Some((last_scene, last_request, picture)) = &self.reference_picture
-            && last_scene == scene
-            && last_request == request
-        {
-            return Ok(picture.clone());
-        }
-        let [_, reference] = self.pair(scene)?;
-        let (picture, _) = reference.render_rgba8(request).map_err(|e| e.to_string())?;
-        self.reference_picture = Some((scene.to_owned(), request.clone(), picture.clone()));
-        Ok(picture)
-    }
-
     /// The pictures of `job` that `which` names, or their parts on screen.
     fn render(&mut self, job: &Job, which: Shown) -> Result<Images, String> {
-        let (width, height) = (job.request.width, job.request.height);
-        let split = matches!(which, Shown::Split { .. });
-        let part =
-            |crop: Option<Crop>| crop.map(|crop| RenderRequest { crop: split.then_some(crop), ..job.request.clone() });
-        let [student_part, reference_part] = which.parts(width, height).map(part);
-        let reference = reference_part.as_ref().map(|r| self.reference_picture(&job.scene_path, r)).transpose()?;
-        let (student, student_time) = match &student_part {
-            Some(request) => {
-                let (picture, time) = self.student_picture(&job.scene_path, request)?;
-                (Some(picture), time)
-            }
-            None => (None, Duration::ZERO),
-        };
-        let column = |r: &Option<RenderRequest>| r.as_ref().and_then(|r| r.crop).map_or(0, |c| c.x);
-        let parts = split.then(|| [column(&student_part), column(&reference_part)]);
-        Ok(Images { job: job.id, student, reference, student_time, parts, worker: self.generation })
+        let scene = &job.scene_path;
+        let pictures = self.pairs()?.pictures(scene, || load_scene(scene), &job.request, which)?;
+        Ok(Images { job: job.id, pictures, worker: self.generation })
     }
 
     /// Renders what `shown` lacks of the whole pair, sends the pair when it was not whole,
     /// then the pair's difference.
     fn finish_pair(&mut self, job: &Job, shown: Images, send: &dyn Fn(Event)) {
-        // Whole pictures already sent are kept; parts are drawn again whole.
-        let (student, reference) = match shown.parts {
-            None => (shown.student, shown.reference),
-            Some(_) => (None, None),
-        };
-        let missing = match (&student, &reference) {
-            (Some(_), Some(_)) => None,
-            (None, None) => Some(Shown::Both),
-            (None, Some(_)) => Some(Shown::Student),
-            (Some(_), None) => Some(Shown::Reference),
-        };
-        let pair = match missing {
-            None => student.zip(reference),
+        let pair = match shown.pictures.missing() {
+            None => Some(shown.pictures),
             Some(missing) => match self.on_device(Activity::Rendering, send, |s| s.render(job, missing)) {
                 Ok(rest) => {
                     let pair = Images {
                         job: job.id,
-                        student: student.or(rest.student),
-                        reference: reference.or(rest.reference),
-                        student_time: shown.student_time.max(rest.student_time),
-                        parts: None,
+                        pictures: shown.pictures.completed(rest.pictures),
                         worker: self.generation,
                     };
                     send(Event::Frame(Box::new(pair.clone())));
-                    pair.student.zip(pair.reference)
+                    Some(pair.pictures)
                 }
                 Err(e) => {
                     send(Event::Failed(e));
@@ -498,7 +429,7 @@ impl State {
                 }
             },
         };
-        if let Some((student, reference)) = pair {
+        if let Some(Pictures { student: Some(student), reference: Some(reference), .. }) = pair {
             // The worker waits for it with the cores otherwise idle: a band of rows on each.
             let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
             let difference = shadelab_grade::metric::flip_pictures_in_bands(&reference, &student, cores);
@@ -511,40 +442,10 @@ impl State {
         }
     }
 
-    /// The student's picture for `request` of `scene` and its render time; a neutral grey of its size
-    /// while no good shaders have loaded, so the compare views still line up.
-    fn student_picture(
-        &mut self,
-        scene: &Path,
-        request: &RenderRequest,
-    ) -> Result<(image::RgbaImage, Duration), String> {
-        let [student, _] = self.pair(scene)?;
-        match student.render_rgba8(request) {
-            Ok(picture) => Ok(picture),
-            // The device is gone: `on_device` replaces it and renders again.
-            Err(e) if self.gpu.lost().is_some() => Err(e.to_string()),
-            Err(e) => {
-                // Until the student's shaders first compile there is nothing of theirs to draw;
-                // any other failure is worth a line in the log, since the grey picture hides it.
-                if !matches!(e, RenderError::NoShaders) {
-                    log::warn!("the student's picture did not render: {e}");
-                }
-                let grey = image::Rgba([60, 60, 60, 255]);
-                let [width, height] = request.target_size();
-                Ok((image::RgbaImage::from_pixel(width, height, grey), Duration::ZERO))
-            }
-        }
-    }
-
     /// Both sides' values at `pixel` of `job`'s picture.
     fn inspect(&mut self, job: &Job, pixel: [u32; 2]) -> Result<Comparison, String> {
-        let [student, reference] = self.pair(&job.scene_path)?;
-        let reference = reference.inspect(&job.request, pixel).map_err(|e| e.to_string())?;
-        let student = student.inspect(&job.request, pixel).map_err(|e| match e {
-            RenderError::NoShaders => "your shaders have not compiled yet".to_owned(),
-            e => e.to_string(),
-        })?;
-        Ok(Comparison::new(&student, &reference))
+        let (gpu, scene) = (self.gpu.clone(), &job.scene_path);
+        self.pairs()?.inspect(scene.clone(), || load_scene(scene), &job.request, pixel)?.wait(&gpu)
     }
 
     /// The checkout's tasks, read the first time.
@@ -558,10 +459,9 @@ impl State {
     /// The lab's checker, made the first time.
     fn checker(&mut self, lab: Lab) -> Result<&mut Checker<PathBuf>, String> {
         if !self.checkers.contains_key(&lab) {
-            let tasks = self.tasks()?.iter().filter(|t| t.lab() == lab).cloned().collect();
             let pack = Reference::open(&self.root).map_err(|e| e.to_string())?;
-            let reference = pack.lab(lab).map_err(|d| format!("reference: {}", d[0]))?;
-            let checker = Checker::new(&self.gpu, self.root.join("assets"), tasks, reference, &pack);
+            let (gpu, assets) = (self.gpu.clone(), self.root.join("assets"));
+            let checker = Checker::new(&gpu, assets, self.tasks()?, lab, &pack)?;
             self.checkers.insert(lab, checker);
         }
         Ok(self.checkers.get_mut(&lab).expect("made above"))
@@ -620,8 +520,8 @@ mod tests {
         let after = state.on_device(Activity::Rendering, &send, |s| s.render(&job, Shown::Both)).unwrap();
         assert!(events.borrow().iter().any(|e| matches!(e, Event::DeviceLost(_))), "the loss is reported");
         assert!(state.gpu.lost().is_none(), "a new device took over");
-        assert_eq!(before.reference, after.reference, "the new device renders the same picture");
-        assert_eq!(after.student, after.reference, "and the student's shaders were loaded again");
+        assert_eq!(before.pictures.reference, after.pictures.reference, "the new device renders the same picture");
+        assert_eq!(after.pictures.student, after.pictures.reference, "and the student's shaders were loaded again");
     }
 
     /// While the camera moves only what the view shows is rendered; once it rests, the rest
@@ -652,31 +552,34 @@ mod tests {
         worker.send(Command::Render(job(1, Shown::Student)));
         worker.send(Command::Render(job(2, Shown::Student)));
         let Event::Frame(shown) = skip_loads(next()) else { panic!("a frame first") };
-        assert_eq!((shown.job, shown.student.is_some(), shown.reference.is_none()), (2, true, true));
+        assert_eq!((shown.job, shown.pictures.student.is_some(), shown.pictures.reference.is_none()), (2, true, true));
         let Event::Frame(pair) = next() else { panic!("then the pair") };
         assert_eq!(pair.job, 2);
-        assert_eq!(pair.student, shown.student, "the shown picture is not rendered again");
-        assert_eq!(pair.reference, pair.student, "the reference's own shaders draw the same");
+        assert_eq!(pair.pictures.student, shown.pictures.student, "the shown picture is not rendered again");
+        assert_eq!(pair.pictures.reference, pair.pictures.student, "the reference's own shaders draw the same");
         let Event::Difference(difference) = next() else { panic!("then the difference") };
         assert_eq!((difference.job, difference.measure), (2, Measure::Flip { mean: 0.0 }));
 
         // A job that shows both sends one frame, then its difference.
         worker.send(Command::Render(job(3, Shown::Both)));
         let Event::Frame(both) = next() else { panic!("a frame") };
-        assert!(both.student.is_some() && both.reference.is_some());
+        assert!(both.pictures.student.is_some() && both.pictures.reference.is_some());
         assert!(matches!(next(), Event::Difference(d) if d.job == 3));
 
         // The wipe: first the part of each picture on screen, at its place in the whole
         // picture, then the whole pair, which the parts match (the same shaders on both sides).
         worker.send(Command::Render(job(4, Shown::Split { at: 25 })));
         let Event::Frame(parts) = next() else { panic!("the parts") };
-        let (student, reference) = (parts.student.clone().unwrap(), parts.reference.clone().unwrap());
-        assert_eq!(parts.parts, Some([0, 24]));
+        let (student, reference) = (parts.pictures.student.clone().unwrap(), parts.pictures.reference.clone().unwrap());
+        assert_eq!(parts.pictures.parts, Some([0, 24]));
         assert_eq!([student.dimensions(), reference.dimensions()], [(25, 48), (40, 48)]);
-        assert!(parts.whole_student().is_none() && parts.whole_reference().is_none(), "parts are not whole");
+        assert!(
+            parts.pictures.whole_student().is_none() && parts.pictures.whole_reference().is_none(),
+            "parts are not whole"
+        );
         let Event::Frame(pair) = next() else { panic!("then the whole pair") };
-        assert!(pair.whole_reference().is_some());
-        let whole = pair.whole_student().expect("whole pictures");
+        assert!(pair.pictures.whole_reference().is_some());
+        let whole = pair.pictures.whole_student().expect("whole pictures");
         let visibly_different = |part: &image::RgbaImage, column: u32| {
             part.enumerate_pixels()
                 .filter(|(x, y, p)| {
@@ -728,7 +631,7 @@ mod tests {
 
         commands.send(Command::Render(job(1))).unwrap();
         let Event::Frame(frame) = next() else { panic!("the frame first") };
-        let (student, reference) = (frame.whole_student().unwrap(), frame.whole_reference().unwrap());
+        let (student, reference) = (frame.pictures.whole_student().unwrap(), frame.pictures.whole_reference().unwrap());
         commands.send(Command::Render(job(2))).unwrap();
         let Event::Difference(moving) = next() else { panic!("then its colour difference") };
         assert_eq!((moving.job, moving.measure), (1, Measure::Colour));

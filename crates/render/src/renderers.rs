@@ -7,9 +7,10 @@ use std::hash::Hash;
 use std::path::PathBuf;
 
 use crate::assets::Assets;
+use crate::inspect::Comparison;
 use crate::shader::{Diagnostic, ShaderSet};
 use crate::texture::SharedTextures;
-use crate::{Gpu, RenderError, Renderer, Scene};
+use crate::{Gpu, PendingReading, RenderError, RenderRequest, Renderer, Scene};
 
 /// Renderers on one device, one per key (a scene file, a scene's content and a role), each made
 /// the first time its key is asked for and kept with the shaders last loaded into it.
@@ -96,6 +97,9 @@ pub struct Pairs<K, A = PathBuf> {
     /// Per lab, the student's code last compiled cleanly, which a pair made later draws with.
     student: Vec<ShaderSet>,
     by_key: HashMap<K, Pair>,
+    /// The reference's last picture ([`Pairs::pictures`]) and what it was of: the reference
+    /// never changes, so a save draws only the student's side again.
+    pub(crate) last_reference: Option<(K, RenderRequest, image::RgbaImage)>,
 }
 
 /// One scene's renderers: the student's, then the reference's.
@@ -105,7 +109,14 @@ impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
     /// Pairs on `gpu` whose scenes name meshes and textures in `assets`, the reference's side
     /// drawing its lab's code of `references`.
     pub fn new(gpu: &Gpu, assets: A, references: Vec<ShaderSet>) -> Self {
-        Self { textures: SharedTextures::new(gpu), assets, references, student: Vec::new(), by_key: HashMap::new() }
+        Self {
+            textures: SharedTextures::new(gpu),
+            assets,
+            references,
+            student: Vec::new(),
+            by_key: HashMap::new(),
+            last_reference: None,
+        }
     }
 
     pub fn gpu(&self) -> &Gpu {
@@ -162,6 +173,53 @@ impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
                 Ok(())
             }
         })
+    }
+}
+
+impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
+    /// Starts reading both sides' values at `pixel` of `request` in the pair of `key` (the
+    /// pixel inspector), without waiting: the page polls for them, the native worker waits.
+    pub fn inspect(
+        &mut self,
+        key: K,
+        scene: impl FnOnce() -> Result<Scene, String>,
+        request: &RenderRequest,
+        pixel: [u32; 2],
+    ) -> Result<PendingComparison, String> {
+        let [student, reference] = self.get(key, scene)?;
+        let student = student.inspect_later(request, pixel).map_err(|e| match e {
+            RenderError::NoShaders => "your shaders have not compiled yet".to_owned(),
+            e => e.to_string(),
+        })?;
+        let reference = reference.inspect_later(request, pixel).map_err(|e| e.to_string())?;
+        Ok(PendingComparison([student, reference]))
+    }
+}
+
+/// Both sides' readings of one pixel on their way: the student's, then the reference's.
+pub struct PendingComparison([PendingReading; 2]);
+
+impl PendingComparison {
+    /// Whether both have arrived, without waiting.
+    pub fn is_ready(&self, gpu: &Gpu) -> bool {
+        self.0.iter().all(|reading| reading.is_ready(gpu))
+    }
+
+    /// The comparison, once [`PendingComparison::is_ready`] said so.
+    pub fn take(self) -> Result<Comparison, String> {
+        compare(self.0.map(PendingReading::take))
+    }
+
+    /// The comparison, waiting on `gpu` for it.
+    pub fn wait(self, gpu: &Gpu) -> Result<Comparison, String> {
+        compare(self.0.map(|reading| reading.wait(gpu)))
+    }
+}
+
+fn compare([student, reference]: [Result<crate::inspect::Reading, RenderError>; 2]) -> Result<Comparison, String> {
+    match (student, reference) {
+        (Ok(student), Ok(reference)) => Ok(Comparison::new(&student, &reference)),
+        (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
     }
 }
 

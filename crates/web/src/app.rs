@@ -7,7 +7,6 @@
 //! them, and readbacks and checks are asked each frame whether they have arrived.
 
 use crate::bench::Bench;
-use crate::editor::{self, Mark};
 use crate::fetch;
 use crate::page;
 use crate::status::{self, Status};
@@ -19,12 +18,11 @@ use shadelab_grade::bundle::Bundle;
 use shadelab_grade::polled::{self, Checker, Scope};
 use shadelab_grade::reference::Reference;
 use shadelab_render::assets::MemoryAssets;
-use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
 use shadelab_render::target::PendingImage;
-use shadelab_render::{CompareMode, Gpu, Lab, Pair, Pairs, PendingReading, RenderError, Scene};
+use shadelab_render::{CompareMode, Gpu, Lab, Pair, Pairs, PendingComparison, Scene};
 use shadelab_widgets as widgets;
-use shadelab_workbench::{Effect, Event, Frame, Session, ShaderStatus};
+use shadelab_workbench::{Effect, Event, Frame, Session};
 use std::cell::RefCell;
 use std::path::Path;
 use std::rc::Rc;
@@ -65,8 +63,8 @@ struct Page {
     notice: Option<String>,
     /// The frame benchmark, when the page was opened with `?bench`.
     bench: Option<Bench>,
-    /// The instructions' rendered markdown.
-    markdown: egui_commonmark::CommonMarkCache,
+    /// The shared window's state.
+    window: widgets::Window,
 }
 
 /// The open lab: its renderers, the student's files in the editor, and its checker.
@@ -84,7 +82,7 @@ struct LabDriver {
     /// The difference of the pictures: being read back, and the last one computed.
     difference: Difference,
     /// Both sides' readings of the pinned pixel, on their way.
-    inspecting: Option<([PendingReading; 2], [u32; 2])>,
+    inspecting: Option<(PendingComparison, [u32; 2])>,
     /// A draw's failure that is not the student's text (the device's, the storage's).
     frame_error: Option<String>,
     /// The student's code last compiled has not been drawn yet: its first frame is watched
@@ -202,7 +200,7 @@ impl Page {
             picked: transfer::Picked::default(),
             notice: None,
             bench: url::param(&query, "bench").map(|_| Bench::default()),
-            markdown: Default::default(),
+            window: Default::default(),
         };
         page.carry_out(render_state);
         Ok(page)
@@ -212,7 +210,6 @@ impl Page {
     fn ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState, status: &mut Status) {
         let ctx = ui.ctx().clone();
         let mut events = self.lab.poll(&ctx, render_state);
-        events.extend(widgets::lab_keys(&ctx, &self.session));
         events.push(Event::Tick(std::mem::replace(&mut self.lab.last_tick, Instant::now()).elapsed().as_secs_f64()));
         let picked: Vec<_> = self.picked.borrow_mut().drain(..).collect();
         for (name, bytes) in picked {
@@ -225,7 +222,6 @@ impl Page {
             });
         }
 
-        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui, status, &mut events));
         if let Some(bench) = &mut self.bench {
             let scene = self.session.scene().clone();
             if let Ok([_, reference]) = self.lab.pairs.get(self.session.task().task.scene.clone(), || Ok(scene.clone()))
@@ -237,15 +233,23 @@ impl Page {
                 ctx.request_repaint();
             }
         }
-        egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.tasks_ui(ui, status, &mut events));
-        });
-        status.inspector_close = None;
-        let width = self.session.size()[0] as f32 + 16.0;
-        egui::Panel::right("pictures").resizable(true).default_size(width).show(ui, |ui| {
-            self.lab.pictures_ui(ui, &self.session, status, &mut events);
-        });
-        egui::CentralPanel::default().show(ui, |ui| self.lab.editor_ui(ui, &self.session, status));
+        let mut shell = PageShell {
+            lab: &mut self.lab,
+            status,
+            bundle: &self.bundle,
+            labs: &self.labs,
+            notice: &mut self.notice,
+            picked: &self.picked,
+        };
+        let layout = self.window.show(ui, &self.session, &mut shell, &mut events);
+        let rects = |places: Vec<(String, egui::Rect)>| places.into_iter().map(|(k, r)| (k, status::rect(r))).collect();
+        status.tasks = rects(layout.tasks);
+        status.check_button = layout.check.map(status::rect);
+        status.compare = rects(layout.toolbar.compare);
+        status.views = rects(layout.toolbar.views);
+        status.pictures = rects(layout.pictures.pictures.into_iter().map(|(c, r)| (c.to_owned(), r)).collect());
+        status.wipe = layout.pictures.wipe.map(|(r, split)| (status::rect(r), split));
+        status.inspector_close = layout.inspector_close.map(status::rect);
 
         if self.session.handle_all(events) {
             ctx.request_repaint();
@@ -325,79 +329,6 @@ impl Page {
         }
     }
 
-    /// The labs, and Download and Upload of the student's files.
-    fn labs_ui(&mut self, ui: &mut egui::Ui, status: &mut Status, events: &mut Vec<Event>) {
-        ui.horizontal_wrapped(|ui| {
-            ui.strong("shadelab");
-            status.labs.clear();
-            for &lab in &self.labs {
-                let button = ui.selectable_label(self.session.lab() == lab, lab.name());
-                status.labs.push((lab.name().to_owned(), status::rect(button.rect)));
-                if button.clicked() {
-                    events.push(Event::SelectLab(lab));
-                }
-            }
-        });
-        ui.horizontal_wrapped(|ui| {
-            let download =
-                ui.button("Download").on_hover_text("your files of every lab, as a zip laid out like shaders/");
-            status.download_button = Some(status::rect(download.rect));
-            if download.clicked() {
-                let name = "shadelab-submission.zip";
-                self.notice = Some(match transfer::download(name, &transfer::submission(&self.submission_files())) {
-                    Ok(()) => format!("downloaded {name}"),
-                    Err(e) => e,
-                });
-            }
-            let upload = ui.button("Upload").on_hover_text("WGSL files or a submission zip: they replace your files");
-            status.upload_button = Some(status::rect(upload.rect));
-            if upload.clicked() {
-                transfer::pick(self.picked.clone(), ui.ctx().clone());
-            }
-            if let Some(notice) = &self.notice {
-                ui.label(notice);
-            }
-        });
-    }
-
-    /// The shared toolbar, with where its buttons are.
-    fn toolbar(&mut self, ui: &mut egui::Ui, status: &mut Status, events: &mut Vec<Event>) {
-        let places = widgets::toolbar(ui, &self.session, events, |_, _| {});
-        status.compare = places.compare.iter().map(|(label, r)| (label.clone(), status::rect(*r))).collect();
-        status.views = places.views.iter().map(|(label, r)| (label.clone(), status::rect(*r))).collect();
-    }
-
-    /// The labs, the task list, Check, the open file's task functions, and the open task's
-    /// instructions.
-    fn tasks_ui(&mut self, ui: &mut egui::Ui, status: &mut Status, events: &mut Vec<Event>) {
-        self.labs_ui(ui, status, events);
-        ui.separator();
-        let rows = widgets::task_list(ui, &self.session, events);
-        status.tasks = rows.into_iter().map(|(id, r)| (id, status::rect(r))).collect();
-        ui.separator();
-        status.check_button = Some(status::rect(widgets::check_section(ui, &self.session, events)));
-        if let Live::Running(run) = &self.lab.live {
-            let (arrived, all) = self.lab.checker.progress(run);
-            ui.label(format!("live verdicts: {arrived} of {all} tasks judged"));
-        }
-        if self.lab.check.as_ref().is_some_and(|(_, run)| run.diagnosing()) {
-            ui.label("looking for a known mistake that gives these pictures…");
-        }
-        ui.separator();
-        let task = self.session.task();
-        let text = &self.lab.files[self.lab.open_file].1;
-        for (function, line) in editor::function_lines(text, &task.task.functions) {
-            if ui.link(format!("fn {function}  (line {line})")).clicked() {
-                self.lab.scroll_to = Some(line);
-            }
-        }
-        ui.separator();
-        let mut markdown = self.bundle.text(&format!("tasks/{}", task.task.instructions)).unwrap_or_default();
-        markdown.push_str("\n\n");
-        markdown.push_str(&task.judging());
-        egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, &markdown);
-    }
-
     /// What the page shows, for scripts: the session's state and where its controls are.
     fn publish(&self, status: &mut Status) {
         let lab = &self.lab;
@@ -414,27 +345,6 @@ impl Page {
         status.device_lost = lab.gpu.lost();
         status.notice = self.notice.clone();
         status.difference = lab.difference.shown.as_ref().map(|(_, mean, draw)| (*mean, *draw));
-    }
-
-    /// Every lab's files as the student has them: the open lab's from the editor, the others'
-    /// as the browser keeps them, or the handout's.
-    fn submission_files(&self) -> Vec<(Lab, String, String)> {
-        let mut files = Vec::new();
-        for &lab in &self.labs {
-            for name in lab.files() {
-                let open = (lab == self.lab.lab).then(|| self.lab.files.iter().find(|(n, _)| n == name)).flatten();
-                let text = match open {
-                    Some((_, text)) => Some(text.clone()),
-                    None => {
-                        storage::load(&storage::key(lab.name(), name)).or_else(|| self.bundle.handout(lab, name).ok())
-                    }
-                };
-                if let Some(text) = text {
-                    files.push((lab, (*name).to_owned(), text));
-                }
-            }
-        }
-        files
     }
 
     /// Takes uploaded files as the student's: kept in the browser, and the open lab's put in
@@ -472,8 +382,7 @@ impl LabDriver {
             Gpu::from_parts(render_state.adapter.clone(), render_state.device.clone(), render_state.queue.clone());
         let assets = bundle.assets();
         let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
-        let lab_tasks = session.tasks().iter().filter(|t| t.lab() == lab).cloned().collect();
-        let checker = Checker::new(&gpu, assets.clone(), lab_tasks, reference_set.clone(), reference);
+        let checker = Checker::new(&gpu, assets.clone(), session.tasks(), lab, reference)?;
         let pairs = Pairs::new(&gpu, assets, vec![reference_set]);
         let files = lab
             .files()
@@ -637,19 +546,9 @@ impl LabDriver {
 
     /// Starts reading both sides' values at `pixel` of `frame` (without waiting).
     fn inspect(&mut self, scene: &Scene, frame: &Frame, pixel: [u32; 2]) -> Result<(), String> {
-        let [student, reference] = self.pair(&frame.scene, scene)?;
-        let started = student.inspect_later(&frame.request, pixel).and_then(|student| {
-            let reference = reference.inspect_later(&frame.request, pixel)?;
-            Ok([student, reference])
-        });
-        match started {
-            Ok(pending) => {
-                self.inspecting = Some((pending, pixel));
-                Ok(())
-            }
-            Err(RenderError::NoShaders) => Err("your shaders have not compiled yet".to_owned()),
-            Err(e) => Err(e.to_string()),
-        }
+        let pending = self.pairs.inspect(frame.scene.clone(), || Ok(scene.clone()), &frame.request, pixel)?;
+        self.inspecting = Some((pending, pixel));
+        Ok(())
     }
 
     /// Starts Check of `task` with the student's files as they are.
@@ -685,15 +584,15 @@ impl LabDriver {
                 ctx.request_repaint();
             });
         }
-        if let Some((pending, pixel)) = &self.inspecting {
-            if pending.iter().all(|p| p.is_ready(&self.gpu)) {
-                let pixel = *pixel;
-                let [student, reference] = self.inspecting.take().expect("checked above").0.map(PendingReading::take);
-                let comparison = match (student, reference) {
-                    (Ok(student), Ok(reference)) => Ok(Comparison::new(&student, &reference)),
-                    (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
-                };
-                events.push(Event::Inspected { pixel, comparison });
+        // Until then the page keeps drawing frames: on WebGL2 the GPU's word that work is done
+        // comes only with a later submission.
+        if self.on_canvas.load(Ordering::Relaxed) < self.draws {
+            ctx.request_repaint_after(soon);
+        }
+        if let Some((pending, _)) = &self.inspecting {
+            if pending.is_ready(&self.gpu) {
+                let (pending, pixel) = self.inspecting.take().expect("checked above");
+                events.push(Event::Inspected { pixel, comparison: pending.take() });
             } else {
                 ctx.request_repaint_after(soon);
             }
@@ -741,93 +640,6 @@ impl LabDriver {
         }
     }
 
-    fn editor_ui(&mut self, ui: &mut egui::Ui, session: &Session, status: &mut Status) {
-        status.tabs.clear();
-        ui.horizontal(|ui| {
-            for (i, (name, _)) in self.files.iter().enumerate() {
-                let tab = ui.selectable_label(self.open_file == i, name);
-                if tab.clicked() {
-                    self.open_file = i;
-                }
-                status.tabs.push((name.clone(), status::rect(tab.rect)));
-            }
-        });
-        let path = Path::new("shaders").join(self.lab.name()).join(&self.files[self.open_file].0);
-        let diagnostics = match session.shaders() {
-            ShaderStatus::Broken(diagnostics) => diagnostics.as_slice(),
-            _ => &[],
-        };
-        let marks: Vec<Mark> = diagnostics
-            .iter()
-            .filter(|d| d.path == path)
-            .map(|d| Mark { line: d.line as usize, message: d.message.clone() })
-            .collect();
-        let red = egui::Color32::from_rgb(230, 90, 80);
-        egui::Panel::bottom("diagnostics").resizable(true).show(ui, |ui| {
-            egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
-                // The page's own notice, outside the canvas, offers the reload: a lost device
-                // draws nothing more here.
-                if let Some(why) = self.gpu.lost() {
-                    ui.colored_label(
-                        red,
-                        format!("The browser lost the graphics device ({why}). Your files are kept."),
-                    );
-                }
-                if self.abandoned {
-                    ui.colored_label(
-                        red,
-                        "This code did not finish drawing when the page last ran it (a loop that never ends \
-                         stalls the browser's GPU). It is kept here but not drawn: change it to draw it again.",
-                    );
-                } else {
-                    widgets::diagnostics(ui, session, |_, _| {});
-                }
-                // Below the pictures it would make their panel scroll, and its fade cover them.
-                widgets::view_legend(ui, session);
-                if let Some(e) = &self.frame_error {
-                    ui.colored_label(red, e);
-                }
-            });
-        });
-        let (name, text) = &mut self.files[self.open_file];
-        let edited = editor::show(ui, name, text, &marks, self.scroll_to.take());
-        status.editor = Some(status::rect(edited.rect));
-        status.open_file = Some((name.clone(), text.len()));
-        if edited.changed {
-            if !storage::save(&storage::key(self.lab.name(), name), text) {
-                self.frame_error = Some("the browser would not keep your edit (its storage is full or off)".into());
-            }
-            self.edited_at = Some(Instant::now());
-        }
-    }
-
-    /// The inspector above the pictures, and the pictures in the session's compare mode, one
-    /// above the other (the panel is narrow).
-    fn pictures_ui(&mut self, ui: &mut egui::Ui, session: &Session, status: &mut Status, events: &mut Vec<Event>) {
-        let [student, reference] = [0, 1].map(|side| self.shown[side].as_ref().map(|(_, id)| *id));
-        let difference = self.difference.shown.as_ref().map(|(t, mean, _)| (t.id(), widgets::Heat::Flip(*mean)));
-        let textures = widgets::Textures { student, reference, difference };
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            // The inspector above the pictures, in a band of its own, so that its close button
-            // stays in sight.
-            if let Some(inspector) = session.inspector() {
-                let band = egui::vec2(ui.available_width(), 260.0);
-                let close = ui
-                    .allocate_ui(band, |ui| widgets::inspection(ui, inspector.pixel, inspector.comparison.as_ref()))
-                    .inner;
-                status.inspector_close = Some(status::rect(close.rect));
-                if close.clicked() {
-                    events.push(Event::CloseInspector);
-                }
-                ui.separator();
-            }
-            let placed = widgets::pictures(ui, session, &textures, widgets::Arrangement::Stacked, events);
-            status.pictures =
-                placed.pictures.iter().map(|(caption, r)| ((*caption).to_owned(), status::rect(*r))).collect();
-            status.wipe = placed.wipe.map(|(r, split)| (status::rect(r), split));
-        });
-    }
-
     /// Keeps the difference picture up to date: once both pictures have come back (the copy
     /// started when they were drawn anew), FLIP of the two as FLIP's heat map. One copy is
     /// under way at a time, so a moving picture is caught up with, not queued behind.
@@ -859,6 +671,154 @@ impl LabDriver {
             ctx.request_repaint_after(Duration::from_millis(16));
         }
     }
+}
+
+/// What the page adds to the shared window, from the page's state beside the session.
+struct PageShell<'a> {
+    lab: &'a mut LabDriver,
+    status: &'a mut Status,
+    bundle: &'a Bundle,
+    labs: &'a [Lab],
+    notice: &'a mut Option<String>,
+    picked: &'a transfer::Picked,
+}
+
+impl widgets::Shell for PageShell<'_> {
+    fn textures(&self) -> widgets::Textures {
+        let [student, reference] = [0, 1].map(|side| self.lab.shown[side].as_ref().map(|(_, id)| *id));
+        let difference = self.lab.difference.shown.as_ref().map(|(t, mean, _)| (t.id(), widgets::Heat::Flip(*mean)));
+        widgets::Textures { student, reference, difference }
+    }
+
+    fn instructions(&self, path: &str) -> Result<String, String> {
+        self.bundle.text(&format!("tasks/{path}")).map_err(|e| e.to_string())
+    }
+
+    fn has_editor(&self) -> bool {
+        true
+    }
+
+    /// The labs, and Download and Upload of the student's files.
+    fn above_tasks(&mut self, ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
+        let status = &mut *self.status;
+        ui.horizontal_wrapped(|ui| {
+            ui.strong("shadelab");
+            status.labs.clear();
+            for &lab in self.labs {
+                let button = ui.selectable_label(session.lab() == lab, lab.name());
+                status.labs.push((lab.name().to_owned(), status::rect(button.rect)));
+                if button.clicked() {
+                    events.push(Event::SelectLab(lab));
+                }
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            let download =
+                ui.button("Download").on_hover_text("your files of every lab, as a zip laid out like shaders/");
+            status.download_button = Some(status::rect(download.rect));
+            if download.clicked() {
+                let name = "shadelab-submission.zip";
+                let files = submission_files(self.labs, self.lab, self.bundle);
+                *self.notice = Some(match transfer::download(name, &transfer::submission(&files)) {
+                    Ok(()) => format!("downloaded {name}"),
+                    Err(e) => e,
+                });
+            }
+            let upload = ui.button("Upload").on_hover_text("WGSL files or a submission zip: they replace your files");
+            status.upload_button = Some(status::rect(upload.rect));
+            if upload.clicked() {
+                transfer::pick(self.picked.clone(), ui.ctx().clone());
+            }
+            if let Some(notice) = &*self.notice {
+                ui.label(notice);
+            }
+        });
+        ui.separator();
+    }
+
+    /// How far the live verdicts are, and the open file's task functions as links.
+    fn below_check(&mut self, ui: &mut egui::Ui, session: &Session) {
+        let lab = &mut *self.lab;
+        if let Live::Running(run) = &lab.live {
+            let (arrived, all) = lab.checker.progress(run);
+            ui.label(format!("live verdicts: {arrived} of {all} tasks judged"));
+        }
+        if lab.check.as_ref().is_some_and(|(_, run)| run.diagnosing()) {
+            ui.label("looking for a known mistake that gives these pictures…");
+        }
+        let text = &lab.files[lab.open_file].1;
+        for (function, line) in widgets::function_lines(text, &session.task().task.functions) {
+            if ui.link(format!("fn {function}  (line {line})")).clicked() {
+                lab.scroll_to = Some(line);
+            }
+        }
+    }
+
+    /// The page's own notices, outside the canvas: a lost device draws nothing more here,
+    /// and code that stalled the browser is not drawn (its diagnostics would be stale).
+    fn notices(&mut self, ui: &mut egui::Ui) -> bool {
+        let red = egui::Color32::from_rgb(230, 90, 80);
+        if let Some(why) = self.lab.gpu.lost() {
+            ui.colored_label(red, format!("The browser lost the graphics device ({why}). Your files are kept."));
+        }
+        if let Some(e) = &self.lab.frame_error {
+            ui.colored_label(red, e);
+        }
+        if self.lab.abandoned {
+            ui.colored_label(
+                red,
+                "This code did not finish drawing when the page last ran it (a loop that never ends \
+                 stalls the browser's GPU). It is kept here but not drawn: change it to draw it again.",
+            );
+        }
+        !self.lab.abandoned
+    }
+
+    /// The lab's files as tabs, and the open one in the editor, its diagnostics marked.
+    fn editor(&mut self, ui: &mut egui::Ui, session: &Session) {
+        let (lab, status) = (&mut *self.lab, &mut *self.status);
+        status.tabs.clear();
+        ui.horizontal(|ui| {
+            for (i, (name, _)) in lab.files.iter().enumerate() {
+                let tab = ui.selectable_label(lab.open_file == i, name);
+                if tab.clicked() {
+                    lab.open_file = i;
+                }
+                status.tabs.push((name.clone(), status::rect(tab.rect)));
+            }
+        });
+        let path = Path::new("shaders").join(lab.lab.name()).join(&lab.files[lab.open_file].0);
+        let marks = widgets::marks(session, &path);
+        let (name, text) = &mut lab.files[lab.open_file];
+        let edited = widgets::code_editor(ui, name, text, &marks, lab.scroll_to.take());
+        status.editor = Some(status::rect(edited.rect));
+        status.open_file = Some((name.clone(), text.len()));
+        if edited.changed {
+            if !storage::save(&storage::key(lab.lab.name(), name), text) {
+                lab.frame_error = Some("the browser would not keep your edit (its storage is full or off)".into());
+            }
+            lab.edited_at = Some(Instant::now());
+        }
+    }
+}
+
+/// Every lab's files as the student has them: the open lab's from `editor`, the others'
+/// as the browser keeps them, or the handout's.
+fn submission_files(labs: &[Lab], editor: &LabDriver, bundle: &Bundle) -> Vec<(Lab, String, String)> {
+    let mut files = Vec::new();
+    for &lab in labs {
+        for name in lab.files() {
+            let open = (lab == editor.lab).then(|| editor.files.iter().find(|(n, _)| n == name)).flatten();
+            let text = match open {
+                Some((_, text)) => Some(text.clone()),
+                None => storage::load(&storage::key(lab.name(), name)).or_else(|| bundle.handout(lab, name).ok()),
+            };
+            if let Some(text) = text {
+                files.push((lab, (*name).to_owned(), text));
+            }
+        }
+    }
+    files
 }
 
 /// Where the lab's live verdicts are. They wait for the pictures they follow to be on the

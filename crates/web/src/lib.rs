@@ -10,7 +10,6 @@
 
 mod app;
 mod bench;
-mod editor;
 mod fetch;
 mod page;
 mod status;

@@ -1,16 +1,20 @@
 //! The workbench's egui UI, drawn by the native app (`crates/gui`) and the page (`crates/web`)
 //! from one [`shadelab_workbench::Session`]: the task list with live verdicts, Check and its
-//! report, the toolbar, the diagnostics, the lab's keys, and the pictures in each compare
-//! mode. Each piece reads the session and answers with [`Event`]s, which the app hands to the
+//! report, the toolbar, the diagnostics, the lab's keys, the pictures in each compare
+//! mode, and the editor of the app that edits the files itself (the page). Each piece reads the session and answers with [`Event`]s, which the app hands to the
 //! session; nothing here changes it, so both apps behave alike by construction.
 
 mod compare;
+mod editor;
 mod keys;
 mod panels;
 mod pictures;
+mod window;
 
 pub use compare::{Arrangement, Heat, Placed, Textures, pictures};
+pub use editor::{Edited, Mark, code_editor, function_lines, marks};
 pub use keys::lab_keys;
 pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_list, toolbar, view_legend};
 pub use pictures::inspection;
 pub use shadelab_workbench::Event;
+pub use window::{Layout, Shell, Window};

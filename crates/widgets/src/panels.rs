@@ -100,18 +100,11 @@ pub fn check_section(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Even
     button.inner
 }
 
-/// The compare modes, the animation, the lab's views, MSAA and the lab's switches, after what
-/// the app puts first in the row (`leading`: the page's labs, Download and Upload); under
+/// The compare modes, the animation, the lab's views, MSAA and the lab's switches; under
 /// them the session's notice.
-pub fn toolbar(
-    ui: &mut egui::Ui,
-    session: &Session,
-    events: &mut Vec<Event>,
-    leading: impl FnOnce(&mut egui::Ui, &mut Vec<Event>),
-) -> Toolbar {
+pub fn toolbar(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> Toolbar {
     let mut places = Toolbar::default();
     ui.horizontal_wrapped(|ui| {
-        leading(ui, events);
         for mode in CompareMode::ALL {
             let button = ui.selectable_label(session.compare() == mode, mode.label());
             if button.clicked() {

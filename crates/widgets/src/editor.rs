@@ -1,8 +1,11 @@
-//! The in-page WGSL editor: the file's text with line numbers, the lines an error points at
-//! marked, and a list of the task functions the file holds, each a button that scrolls to it.
+//! A WGSL editor for an app that edits the student's files itself (the page; natively the
+//! student's own editor does): the file's text with line numbers, the lines the compiler's
+//! diagnostics point at marked, and where the task functions are, for links that scroll there.
 
 use egui::text::{LayoutJob, TextFormat};
 use egui::{Color32, FontId, TextBuffer};
+use shadelab_workbench::{Session, ShaderStatus};
+use std::path::Path;
 
 /// Where a line of the file is marked.
 #[derive(Clone, Debug, PartialEq)]
@@ -10,6 +13,17 @@ pub struct Mark {
     /// 1-based, as the diagnostics count.
     pub line: usize,
     pub message: String,
+}
+
+/// The marks of the session's diagnostics that point into the file at `path` (named as the
+/// diagnostics name it, `shaders/<lab>/<file>`).
+pub fn marks(session: &Session, path: &Path) -> Vec<Mark> {
+    let ShaderStatus::Broken(diagnostics) = session.shaders() else { return Vec::new() };
+    diagnostics
+        .iter()
+        .filter(|d| d.path == path)
+        .map(|d| Mark { line: d.line as usize, message: d.message.clone() })
+        .collect()
 }
 
 /// What the editor did this frame.
@@ -39,7 +53,13 @@ pub fn function_lines(text: &str, functions: &[String]) -> Vec<(String, usize)> 
 /// Each file has its own editor state (cursor, selection, scroll): one state shared by all
 /// kept the longer file's cursor past the shorter one's end, and the shorter file's editor then
 /// took no focus.
-pub fn show(ui: &mut egui::Ui, name: &str, text: &mut String, marks: &[Mark], scroll_to: Option<usize>) -> Edited {
+pub fn code_editor(
+    ui: &mut egui::Ui,
+    name: &str,
+    text: &mut String,
+    marks: &[Mark],
+    scroll_to: Option<usize>,
+) -> Edited {
     let font = FontId::monospace(13.0);
     let row = ui.fonts_mut(|f| f.row_height(&font));
     let marked: std::collections::BTreeSet<usize> = marks.iter().map(|m| m.line).collect();
