@@ -15,7 +15,7 @@ use shadelab_grade::reference::Reference;
 use shadelab_grade::report::TaskReport;
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{Gpu, Lab, Pairs, Pictures, RenderRequest, Scene, Shown};
+use shadelab_render::{ColourTarget, Gpu, Lab, Pairs, Pictures, RenderRequest, Scene, Shown};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -396,7 +396,8 @@ impl State {
             let reference = Reference::open(&self.root).map_err(|e| e.to_string())?;
             let references = Lab::ALL.iter().map(|&lab| reference.lab(lab).map_err(|d| format!("reference: {}", d[0])));
             let references = references.collect::<Result<_, _>>()?;
-            self.pairs = Some(Pairs::new(&self.gpu, self.root.join("assets"), references));
+            // Float targets: their NaN shows in magenta (`FloatImage::to_rgba8`).
+            self.pairs = Some(Pairs::new(&self.gpu, self.root.join("assets"), references, ColourTarget::Float));
         }
         Ok(self.pairs.as_mut().expect("made above"))
     }

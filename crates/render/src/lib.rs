@@ -37,6 +37,7 @@ pub use compare::{CompareMode, Shown};
 pub use frame::{Frame, Timings};
 pub use gpu::{AdapterSummary, Gpu, GpuError};
 pub use labs::{CheckedLab, Control, Draw, Lab, LabSpec, LabView, SHADOW_TERM_DONT_CARE, TextureKind, UnknownLab};
+pub use passes::ColourTarget;
 pub use picture::{DepthImage, FloatImage};
 pub use pictures::Pictures;
 pub use renderer::{PendingReading, RenderError, Renderer};

@@ -81,8 +81,14 @@ pub struct Plan {
 impl Plan {
     /// The plan of `request` on `scene`. `sampling` is the texture filtering in force (the
     /// scene's, or the request's override); `texture_size` the side of the scene's texture
-    /// (a cube face), which lives in its file.
-    pub fn new(scene: &Scene, request: &RenderRequest, sampling: Sampling, texture_size: Option<u32>) -> Self {
+    /// (a cube face), which lives in its file; `colour` what the renderer draws into.
+    pub fn new(
+        scene: &Scene,
+        request: &RenderRequest,
+        sampling: Sampling,
+        texture_size: Option<u32>,
+        colour: crate::passes::ColourTarget,
+    ) -> Self {
         let view = request.view;
         let draw = scene.lab.draw(view);
         let casters = scene.objects.iter().filter(|o| o.casts_shadow).count();
@@ -153,9 +159,9 @@ impl Plan {
 
         let ([width, height], samples) = (request.target_size(), request.msaa.samples());
         let target = |name, format, samples| Texture { name, format, width, height, layers: 1, levels: 1, samples };
-        textures.push(target("colour", crate::passes::COLOR_FORMAT, 1));
+        textures.push(target("colour", colour.format(), 1));
         if samples > 1 {
-            textures.push(target("colour (multisampled)", crate::passes::COLOR_FORMAT, samples));
+            textures.push(target("colour (multisampled)", colour.format(), samples));
         }
         textures.push(target("depth", crate::passes::DEPTH_FORMAT, samples));
         Self { passes, textures }

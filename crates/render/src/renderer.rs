@@ -7,6 +7,7 @@ use crate::inspect::Reading;
 use crate::labs::{CheckedLab, Draw, InspectorError, Lab, Programs, TextureKind};
 use crate::math::NonFiniteMatrix;
 use crate::mesh::{GpuMesh, MeshData, MeshError};
+use crate::passes::ColourTarget;
 use crate::passes::bindings::{self, Layouts};
 use crate::passes::depth_view::DepthViewPass;
 use crate::passes::inspect as probe;
@@ -160,6 +161,8 @@ pub struct Renderer {
     /// Frame times from the GPU's timestamps, where the device has them.
     timer: Option<GpuTimer>,
     targets: Option<Targets>,
+    /// What every frame is drawn into, for the renderer's life (its pipelines are made for it).
+    colour: ColourTarget,
 }
 
 fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
@@ -184,6 +187,17 @@ impl Renderer {
         textures: &SharedTextures,
         scene: Scene,
         assets: &(impl Assets + ?Sized),
+    ) -> Result<Self, RenderError> {
+        Self::sharing_for(textures, scene, assets, ColourTarget::Float)
+    }
+
+    /// [`Renderer::sharing`], drawing into a `colour` target: [`ColourTarget::Display`] for
+    /// pictures that are only shown.
+    pub fn sharing_for(
+        textures: &SharedTextures,
+        scene: Scene,
+        assets: &(impl Assets + ?Sized),
+        colour: ColourTarget,
     ) -> Result<Self, RenderError> {
         let gpu = textures.gpu();
         scene.validate()?;
@@ -262,6 +276,7 @@ impl Renderer {
             compilations: 0,
             timer: GpuTimer::new(gpu),
             targets: None,
+            colour,
         })
     }
 
@@ -302,7 +317,7 @@ impl Renderer {
                 message,
             )]);
         }
-        let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples())?;
+        let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples(), self.colour)?;
         self.programs = Some(programs);
         self.compilations += 1;
         self.loaded.clear();
@@ -321,7 +336,8 @@ impl Renderer {
     }
 
     pub fn plan(&self, request: &RenderRequest) -> Plan {
-        Plan::new(&self.scene, request, self.sampling(request), self.texture.as_ref().map(|t| t.shared.data.size))
+        let texture_size = self.texture.as_ref().map(|t| t.shared.data.size);
+        Plan::new(&self.scene, request, self.sampling(request), texture_size, self.colour)
     }
 
     fn sampling(&self, request: &RenderRequest) -> Sampling {
@@ -394,12 +410,12 @@ impl Renderer {
 
         let [width, height] = request.target_size();
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height, t.samples) != (width, height, samples)) {
-            self.targets = Some(Targets::new(&self.gpu.device, width, height, samples));
+            self.targets = Some(Targets::new(&self.gpu.device, width, height, samples, self.colour));
         }
         Ok(Prepared { plan, samples, redraw_shadow_map })
     }
 
-    /// Draws `request` into the renderer's colour target (`Rgba16Float`, display values) and
+    /// Draws `request` into the renderer's colour target (display values, see [`ColourTarget`]) and
     /// returns it, without waiting for the GPU or reading the picture back: for showing the
     /// picture where it is, as the browser's workbench does, where nothing may block on the
     /// GPU. The target is the renderer's own and is drawn over by its next frame.
@@ -424,7 +440,7 @@ impl Renderer {
     pub fn render_rgba8(&mut self, request: &RenderRequest) -> Result<(image::RgbaImage, Duration), RenderError> {
         let Drawn { render, .. } = self.draw_and_wait(request)?;
         let targets = self.targets.as_ref().expect("targets were just created");
-        Ok((target::read_rgba16f_as_rgba8(&self.gpu, &targets.color)?, render))
+        Ok((target::read_colour_as_rgba8(&self.gpu, &targets.color)?, render))
     }
 
     pub fn render(&mut self, request: &RenderRequest) -> Result<Frame, RenderError> {
@@ -434,7 +450,7 @@ impl Renderer {
 
         let started = Instant::now();
         let targets = self.targets.as_ref().expect("targets were just created");
-        let image = FloatImage { width, height, pixels: target::read_rgba16f(&self.gpu, &targets.color)? };
+        let image = FloatImage { width, height, pixels: target::read_colour(&self.gpu, &targets.color)? };
         let shadow_map = match &self.shadow {
             Some(shadow) if request.read_shadow_map && plan.has_shadow_map() => {
                 let values = shadow.map.read(&self.gpu)?;
@@ -626,7 +642,8 @@ impl Renderer {
                     let origin = request.crop.map_or([0.0; 2], |c| [c.x as f32, c.y as f32]);
                     let params = DepthViewUniform { near, far, origin, size, _pad: [0.0; 2] };
                     if self.depth_view.is_none() {
-                        self.depth_view = Some(DepthViewPass::new(&self.gpu).map_err(RenderError::Shaders)?);
+                        self.depth_view =
+                            Some(DepthViewPass::new(&self.gpu, self.colour).map_err(RenderError::Shaders)?);
                     }
                     let depth_view = self.depth_view.as_mut().expect("just made");
                     depth_view.encode(

@@ -10,7 +10,7 @@ use crate::assets::Assets;
 use crate::inspect::Comparison;
 use crate::shader::{Diagnostic, ShaderSet};
 use crate::texture::SharedTextures;
-use crate::{Gpu, PendingReading, RenderError, RenderRequest, Renderer, Scene};
+use crate::{ColourTarget, Gpu, PendingReading, RenderError, RenderRequest, Renderer, Scene};
 
 /// Renderers on one device, one per key (a scene file, a scene's content and a role), each made
 /// the first time its key is asked for and kept with the shaders last loaded into it.
@@ -87,13 +87,16 @@ impl<K: Eq + Hash, A: Assets> Renderers<K, A> {
 /// The workbench's renderers: per scene, the student's and the reference's, on one device, as
 /// a [`Pair`]. The reference's code never changes; the student's is compiled into every scene
 /// of its lab at once, so a picture of another scene (a task's, a view's Check jumped to) is
-/// of the same code.
+/// of the same code. Their pictures are for showing; what is judged is drawn by the checker's
+/// own renderers.
 pub struct Pairs<K, A = PathBuf> {
     /// The device, and the textures both sides of every pair sample.
     textures: SharedTextures,
     assets: A,
     /// The reference's code of each lab the pairs draw.
     references: Vec<ShaderSet>,
+    /// What every renderer draws into.
+    colour: ColourTarget,
     /// Per lab, the student's code last compiled cleanly, which a pair made later draws with.
     student: Vec<ShaderSet>,
     by_key: HashMap<K, Pair>,
@@ -107,12 +110,15 @@ pub type Pair = [Renderer; 2];
 
 impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
     /// Pairs on `gpu` whose scenes name meshes and textures in `assets`, the reference's side
-    /// drawing its lab's code of `references`.
-    pub fn new(gpu: &Gpu, assets: A, references: Vec<ShaderSet>) -> Self {
+    /// drawing its lab's code of `references`, both into `colour` targets: the page shows its
+    /// pictures from 8-bit ones ([`ColourTarget::Display`]); the native workbench reads float
+    /// ones, whose NaN it shows in magenta.
+    pub fn new(gpu: &Gpu, assets: A, references: Vec<ShaderSet>, colour: ColourTarget) -> Self {
         Self {
             textures: SharedTextures::new(gpu),
             assets,
             references,
+            colour,
             student: Vec::new(),
             by_key: HashMap::new(),
             last_reference: None,
@@ -131,7 +137,9 @@ impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
             Entry::Occupied(e) => Ok(e.into_mut()),
             Entry::Vacant(slot) => {
                 let scene = scene()?;
-                let make = |scene| Renderer::sharing(&self.textures, scene, &self.assets).map_err(|e| e.to_string());
+                let make = |scene| {
+                    Renderer::sharing_for(&self.textures, scene, &self.assets, self.colour).map_err(|e| e.to_string())
+                };
                 let (mut student, mut reference) = (make(scene.clone())?, make(scene)?);
                 let lab = reference.lab().name();
                 let code = self.references.iter().find(|set| set.lab == lab);

@@ -2,7 +2,7 @@
 
 use crate::FloatImage;
 use crate::gpu::Gpu;
-use crate::passes::{COLOR_FORMAT, DEPTH_FORMAT};
+use crate::passes::{ColourTarget, DEPTH_FORMAT};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
 use std::time::Duration;
 
@@ -11,6 +11,7 @@ pub struct Targets {
     pub width: u32,
     pub height: u32,
     pub samples: u32,
+    pub colour: ColourTarget,
     /// Single-sampled result: the resolve target with MSAA, the attachment without.
     pub color: wgpu::Texture,
     pub color_view: wgpu::TextureView,
@@ -21,7 +22,7 @@ pub struct Targets {
 }
 
 impl Targets {
-    pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Self {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32, colour: ColourTarget) -> Self {
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let texture = |label: &str, format, samples, usage| {
             device.create_texture(&wgpu::TextureDescriptor {
@@ -37,14 +38,14 @@ impl Targets {
         };
         let color = texture(
             "color",
-            COLOR_FORMAT,
+            colour.format(),
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
         );
         let multisampled_view = (samples > 1).then(|| {
-            texture("color (multisampled)", COLOR_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
+            texture("color (multisampled)", colour.format(), samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
                 .create_view(&Default::default())
         });
         let depth_usage = match samples {
@@ -56,6 +57,7 @@ impl Targets {
             width,
             height,
             samples,
+            colour,
             color_view: color.create_view(&Default::default()),
             color,
             multisampled_view,
@@ -292,15 +294,34 @@ impl Readback {
         }
         Ok(pixels)
     }
+
+    /// The texels as f32 RGBA, for a copy of a colour target of either kind.
+    fn colour(self, colour: ColourTarget, wait: Option<&Gpu>) -> Result<Vec<[f32; 4]>, ReadbackError> {
+        match colour {
+            ColourTarget::Float => self.rgba16f(wait),
+            ColourTarget::Display => {
+                let bytes = self.bytes(wait)?;
+                Ok(bytes.chunks_exact(4).map(|t| [0, 1, 2, 3].map(|c| f32::from(t[c]) / 255.0)).collect())
+            }
+        }
+    }
 }
 
-/// An `Rgba16Float` picture on its way back (see [`Readback`]): what
+/// Which colour target `texture` is, by its format (see [`ColourTarget::format`]).
+fn colour_of(texture: &wgpu::Texture) -> ColourTarget {
+    if texture.format() == ColourTarget::Display.format() { ColourTarget::Display } else { ColourTarget::Float }
+}
+
+/// A colour target's picture on its way back (see [`Readback`]): what
 /// [`crate::Renderer::render_later`] returns.
-pub struct PendingImage(Readback);
+pub struct PendingImage(Readback, ColourTarget);
 
 impl PendingImage {
     pub fn new(gpu: &Gpu, texture: &wgpu::Texture) -> Self {
-        Self(Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8))
+        let colour = colour_of(texture);
+        let readback =
+            Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, colour.bytes_per_texel());
+        Self(readback, colour)
     }
 
     /// Whether the picture has arrived, without waiting.
@@ -311,7 +332,7 @@ impl PendingImage {
     /// The picture, once [`PendingImage::is_ready`] said so.
     pub fn take(self) -> Result<FloatImage, ReadbackError> {
         let (width, height) = (self.0.width, self.0.height);
-        Ok(FloatImage { width, height, pixels: self.0.rgba16f(None)? })
+        Ok(FloatImage { width, height, pixels: self.0.colour(self.1, None)? })
     }
 }
 
@@ -326,18 +347,28 @@ fn read_texture(
     Readback::start(gpu, texture, at, aspect, bytes_per_texel).bytes(Some(gpu))
 }
 
-/// RGBA as f32 from an `Rgba16Float` texture, waiting for it.
-pub fn read_rgba16f(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<[f32; 4]>, ReadbackError> {
-    Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8).rgba16f(Some(gpu))
+/// RGBA as f32 from a colour target (either kind), waiting for it.
+pub fn read_colour(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<[f32; 4]>, ReadbackError> {
+    let colour = colour_of(texture);
+    Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, colour.bytes_per_texel())
+        .colour(colour, Some(gpu))
 }
 
-/// 8-bit RGBA from an `Rgba16Float` texture, waiting for it: for display, the bytes
-/// [`crate::FloatImage::to_rgba8`] gives of [`read_rgba16f`]'s picture.
-pub fn read_rgba16f_as_rgba8(gpu: &Gpu, texture: &wgpu::Texture) -> Result<image::RgbaImage, ReadbackError> {
+/// 8-bit RGBA from a colour target, waiting for it: for display, the bytes
+/// [`crate::FloatImage::to_rgba8`] gives of [`read_colour`]'s picture (a display target's
+/// are those already).
+pub fn read_colour_as_rgba8(gpu: &Gpu, texture: &wgpu::Texture) -> Result<image::RgbaImage, ReadbackError> {
     let (width, height) = (texture.width(), texture.height());
-    let mut bytes = Vec::with_capacity(width as usize * height as usize * 4);
-    Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::All, 8)
-        .wait(gpu, |_, row| crate::encode::rgba16f_to_rgba8(row, &mut bytes))?;
+    let at = Subresource::default();
+    let bytes = match colour_of(texture) {
+        ColourTarget::Display => read_texture(gpu, texture, at, wgpu::TextureAspect::All, 4)?,
+        ColourTarget::Float => {
+            let mut bytes = Vec::with_capacity(width as usize * height as usize * 4);
+            Readback::start(gpu, texture, at, wgpu::TextureAspect::All, 8)
+                .wait(gpu, |_, row| crate::encode::rgba16f_to_rgba8(row, &mut bytes))?;
+            bytes
+        }
+    };
     Ok(image::RgbaImage::from_raw(width, height, bytes).expect("four bytes per pixel"))
 }
 

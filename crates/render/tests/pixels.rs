@@ -14,7 +14,8 @@ mod common;
 use common::{gpu, renderer, root};
 use image::RgbaImage;
 use shadelab_render::scene::Sampling;
-use shadelab_render::{Control, Crop, Lab, Msaa, RenderError, RenderRequest, Scene};
+use shadelab_render::texture::SharedTextures;
+use shadelab_render::{ColourTarget, Control, Crop, Lab, Msaa, RenderError, RenderRequest, Renderer, Scene};
 
 /// FNV-1a over the bits of every channel: stable across toolchains and machines.
 fn hash(pixels: &[[f32; 4]]) -> u64 {
@@ -192,6 +193,49 @@ fn a_cropped_picture_is_the_part_of_the_whole_it_names() {
         for bad in [Crop { x: 1, ..crop }, Crop { y: 3, ..crop }, Crop { width: 0, ..crop }, Crop { x: 100, ..crop }] {
             let result = renderer.render(&RenderRequest { crop: Some(bad), ..request.clone() });
             assert!(matches!(result, Err(RenderError::Crop { .. })), "{lab} {bad:?}");
+        }
+    }
+}
+
+/// A renderer drawing into an 8-bit display target ([`ColourTarget::Display`], the page's)
+/// shows what the float target shows: every lab, view and switch. Without multisampling each
+/// channel is within one 8-bit step of the float picture's display bytes (they round once or
+/// twice: the float target keeps half floats). With it, the display target clamps each sample
+/// to [0, 1] before the samples are averaged, and the float target after: where an edge's
+/// samples lie outside that range (the signed direction views, highlights above 1) the
+/// pictures may differ by more, in at most [`CLAMPED_EDGES`] of the pixels.
+#[test]
+fn a_display_target_shows_the_float_targets_picture() {
+    const CLAMPED_EDGES: f64 = 0.02;
+    let textures = SharedTextures::new(gpu());
+    for &lab in Lab::ALL {
+        let scene = Scene::load(&root().join("tasks/scenes").join(format!("{}.json", lab.spec().scene))).unwrap();
+        let mut float = renderer(scene.clone(), "solutions");
+        let mut display =
+            Renderer::sharing_for(&textures, scene.clone(), &root().join("assets"), ColourTarget::Display).unwrap();
+        display.load_shaders(&root().join("solutions")).unwrap();
+        let mut cases = cases(lab, &scene);
+        // Each case also without multisampling, where nothing is clamped before averaging.
+        let single: Vec<_> = cases
+            .iter()
+            .map(|(name, r)| (format!("{name} (no MSAA)"), RenderRequest { msaa: Msaa::Off, ..r.clone() }))
+            .collect();
+        cases.extend(single);
+        for (name, request) in cases {
+            let (wanted, _) = float.render_rgba8(&request).unwrap();
+            let (shown, _) = display.render_rgba8(&request).unwrap();
+            assert_eq!(shown.dimensions(), wanted.dimensions(), "{lab} {name}");
+            let off = wanted
+                .pixels()
+                .zip(shown.pixels())
+                .filter(|(a, b)| a.0.iter().zip(b.0).any(|(a, b)| a.abs_diff(b) > 1));
+            let share = off.count() as f64 / f64::from(shown.width() * shown.height());
+            let allowed = if request.msaa == Msaa::Off { 0.0 } else { CLAMPED_EDGES };
+            println!("{lab} {name}: {:.2}% of pixels more than a step off the float picture's", share * 100.0);
+            assert!(share <= allowed, "{lab} {name}: {:.2}% of pixels more than a step off", share * 100.0);
+            // The float readback of a display picture is its bytes.
+            let frame = display.render(&request).unwrap();
+            assert_eq!(frame.image.to_rgba8(), shown, "{lab} {name}");
         }
     }
 }

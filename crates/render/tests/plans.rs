@@ -20,7 +20,7 @@ fn scene(name: &str) -> Scene {
 fn plan(scene: &Scene, request: &RenderRequest) -> Plan {
     let texture = scene.texture.as_ref().map(|t| TextureData::load(&root().join("assets"), &t.source).unwrap().size);
     let sampling = request.sampling.or(scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default();
-    Plan::new(scene, request, sampling, texture)
+    Plan::new(scene, request, sampling, texture, Default::default())
 }
 
 fn no_receivers(mut scene: Scene) -> Scene {

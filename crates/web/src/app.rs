@@ -20,7 +20,7 @@ use shadelab_grade::reference::Reference;
 use shadelab_render::assets::MemoryAssets;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
 use shadelab_render::target::PendingImage;
-use shadelab_render::{CompareMode, Gpu, Lab, Pair, Pairs, PendingComparison, Scene};
+use shadelab_render::{ColourTarget, CompareMode, Gpu, Lab, Pair, Pairs, PendingComparison, Scene};
 use shadelab_widgets as widgets;
 use shadelab_workbench::{Effect, Event, Frame, Session};
 use std::cell::RefCell;
@@ -383,7 +383,9 @@ impl LabDriver {
         let assets = bundle.assets();
         let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
         let checker = Checker::new(&gpu, assets.clone(), session.tasks(), lab, reference)?;
-        let pairs = Pairs::new(&gpu, assets, vec![reference_set]);
+        // Only shown: 8-bit targets, half the bytes a sample of float ones, which SwiftShader
+        // pays for in every sample.
+        let pairs = Pairs::new(&gpu, assets, vec![reference_set], ColourTarget::Display);
         let files = lab
             .files()
             .iter()

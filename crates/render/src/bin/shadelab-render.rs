@@ -153,7 +153,10 @@ fn run(args: Args) -> Result<ExitCode, String> {
             Some(t) => Some(TextureData::load(&assets, &t.source).map_err(|e| e.to_string())?.size),
             None => None,
         };
-        print!("{}", Plan::new(&scene, &request, request.sampling.unwrap_or(scene_sampling), texture_size));
+        print!(
+            "{}",
+            Plan::new(&scene, &request, request.sampling.unwrap_or(scene_sampling), texture_size, Default::default())
+        );
         return Ok(ExitCode::SUCCESS);
     }
     let gpu = Gpu::headless().map_err(|e| e.to_string())?;

@@ -21,6 +21,7 @@ pub use shadow::DONT_CARE as SHADOW_TERM_DONT_CARE;
 
 use crate::gpu::Gpu;
 use crate::inspect::value::Value;
+use crate::passes::ColourTarget;
 use crate::passes::bindings::Layouts;
 use crate::passes::inspect::{self as inspect_pass, InspectPass};
 use crate::passes::mesh_pass::MeshPass;
@@ -359,14 +360,21 @@ impl CheckedLab {
     }
 
     /// Creates shader modules and pipelines on the device.
-    pub fn create(self, gpu: &Gpu, layouts: &Layouts, samples: u32) -> Result<Programs, Vec<Diagnostic>> {
+    pub fn create(
+        self,
+        gpu: &Gpu,
+        layouts: &Layouts,
+        samples: u32,
+        colour: ColourTarget,
+    ) -> Result<Programs, Vec<Diagnostic>> {
         let one = |d| vec![d];
         let spec = self.lab.0;
         let shadow_map = self.shadow_map.map(|m| ShadowMapPass::new(gpu, layouts, &m).map_err(one)).transpose()?;
-        let main = MeshPass::new(gpu, layouts, self.main, spec.main_pass.spec.label, spec.entry_points, samples)
-            .map_err(one)?;
+        let main =
+            MeshPass::new(gpu, layouts, self.main, spec.main_pass.spec.label, spec.entry_points, samples, colour)
+                .map_err(one)?;
         let inspector = self.inspector.map(|checked| InspectorModule { checked, pass: OnceCell::new() });
-        Ok(Programs { shadow_map, main, inspector })
+        Ok(Programs { shadow_map, main, inspector, colour })
     }
 }
 
@@ -377,6 +385,8 @@ pub struct Programs {
     pub main: MeshPass,
     /// Present when the lab has an inspector.
     inspector: Option<InspectorModule>,
+    /// What the main pass and the inspector draw into.
+    colour: ColourTarget,
 }
 
 /// The inspector's module, checked; its pipelines are made at the first inspection, since
@@ -395,7 +405,7 @@ impl Programs {
         let checked = module.checked.as_ref().map_err(|d| InspectorError::Refused(d.clone()))?;
         module
             .pass
-            .get_or_init(|| InspectPass::new(gpu, layouts, checked, vertex_entry))
+            .get_or_init(|| InspectPass::new(gpu, layouts, checked, vertex_entry, self.colour))
             .as_ref()
             .map_err(|d| InspectorError::Refused(vec![d.clone()]))
     }

@@ -3,7 +3,7 @@
 //! are all this, with different modules and bind groups.
 
 use super::bindings::Layouts;
-use super::{COLOR_FORMAT, DEPTH_FORMAT};
+use super::{ColourTarget, DEPTH_FORMAT};
 use crate::gpu::Gpu;
 use crate::mesh::{GpuMesh, Vertex};
 use crate::shader::{CheckedModule, Diagnostic};
@@ -15,6 +15,8 @@ pub struct MeshPass {
     checked: CheckedModule,
     module: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
+    /// What the pipelines draw into.
+    colour: ColourTarget,
     /// One pipeline per fragment entry point and sample count, made when first asked for.
     pipelines: HashMap<(&'static str, u32), wgpu::RenderPipeline>,
 }
@@ -29,6 +31,7 @@ impl MeshPass {
         label: &'static str,
         (vertex_entry, fragment_entry): (&'static str, &'static str),
         samples: u32,
+        colour: ColourTarget,
     ) -> Result<Self, Diagnostic> {
         let module = checked.create(gpu, label)?;
         let layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -36,7 +39,7 @@ impl MeshPass {
             bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.object)],
             immediate_size: 0,
         });
-        let mut pass = Self { label, vertex_entry, checked, module, layout, pipelines: HashMap::new() };
+        let mut pass = Self { label, vertex_entry, checked, module, layout, colour, pipelines: HashMap::new() };
         pass.pipeline(gpu, fragment_entry, samples)?;
         Ok(pass)
     }
@@ -72,7 +75,7 @@ impl MeshPass {
                         module: &self.module,
                         entry_point: Some(fragment_entry),
                         compilation_options: Default::default(),
-                        targets: &[Some(COLOR_FORMAT.into())],
+                        targets: &[Some(self.colour.format().into())],
                     }),
                     multiview_mask: None,
                     cache: None,

@@ -19,8 +19,36 @@ pub mod uniforms;
 use crate::shader::{Source, SourceFile};
 use std::sync::Arc;
 
-/// Colour targets are linear float so metrics see NaN, Inf and values above 1 as they are.
-pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// What a renderer's colour target holds its display values in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ColourTarget {
+    /// `Rgba16Float`, what the grader, the sweeps and the inspector's picture read: metrics
+    /// see NaN, Inf and values above 1 as they are.
+    #[default]
+    Float,
+    /// `Rgba8Unorm`, for pictures only shown: half the bytes of a float sample, which a CPU
+    /// rasteriser pays for in every sample it writes and resolves (with 4x MSAA, 16 bytes a
+    /// pixel against 32). The values are the float target's, clamped to [0, 1] and rounded
+    /// to 8 bits, which is what showing them does anyway.
+    Display,
+}
+
+impl ColourTarget {
+    pub fn format(self) -> wgpu::TextureFormat {
+        match self {
+            ColourTarget::Float => wgpu::TextureFormat::Rgba16Float,
+            ColourTarget::Display => wgpu::TextureFormat::Rgba8Unorm,
+        }
+    }
+
+    /// The bytes of one texel of [`ColourTarget::format`].
+    pub fn bytes_per_texel(self) -> u32 {
+        match self {
+            ColourTarget::Float => 8,
+            ColourTarget::Display => 4,
+        }
+    }
+}
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// The full-screen triangle's vertex stage (`vs_fullscreen`) for the renderer's own

@@ -55,6 +55,8 @@ fn file(root: &Path, url_path: &str) -> Option<(Vec<u8>, &'static str)> {
         Some("wasm") => "application/wasm",
         Some("json") => "application/json",
         Some("png") => "image/png",
+        Some("jpg" | "jpeg") => "image/jpeg",
+        Some("css") => "text/css",
         _ => "application/octet-stream",
     };
     Some((std::fs::read(path).ok()?, kind))

@@ -1,7 +1,7 @@
 //! Debug view of the light's depth map, drawn over the whole viewport: how a student checks
 //! Task 1.1, and what the grader compares for it.
 
-use super::COLOR_FORMAT;
+use super::ColourTarget;
 use super::bindings;
 use super::uniforms::DepthViewUniform;
 use crate::gpu::Gpu;
@@ -19,12 +19,14 @@ pub struct DepthViewPass {
     module: wgpu::ShaderModule,
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
+    /// What the pipelines draw into: the renderer's colour target.
+    colour: ColourTarget,
     pipelines: HashMap<u32, wgpu::RenderPipeline>,
 }
 
 impl DepthViewPass {
     /// The pass's WGSL is the renderer's own, so a failure here is a bug, reported all the same.
-    pub fn new(gpu: &Gpu) -> Result<Self, Vec<Diagnostic>> {
+    pub fn new(gpu: &Gpu, colour: ColourTarget) -> Result<Self, Vec<Diagnostic>> {
         let source = SourceFile::framework(
             "crates/render/src/passes/depth_view/depth_view.wgsl",
             include_str!("depth_view.wgsl"),
@@ -37,7 +39,7 @@ impl DepthViewPass {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        Ok(Self { module, layout, pipeline_layout, pipelines: HashMap::new() })
+        Ok(Self { module, layout, pipeline_layout, colour, pipelines: HashMap::new() })
     }
 
     fn pipeline(&mut self, device: &wgpu::Device, samples: u32) -> &wgpu::RenderPipeline {
@@ -64,7 +66,7 @@ impl DepthViewPass {
                     module: &self.module,
                     entry_point: Some("fs_depth_view"),
                     compilation_options: Default::default(),
-                    targets: &[Some(COLOR_FORMAT.into())],
+                    targets: &[Some(self.colour.format().into())],
                 }),
                 multiview_mask: None,
                 cache: None,

@@ -5,7 +5,7 @@
 //! It runs the student's own functions, as composed for the main pass, on the fragment's own
 //! interpolated inputs: what it reports is what their shader computed at that pixel.
 
-use super::COLOR_FORMAT;
+use super::ColourTarget;
 use super::bindings::{self, Layouts};
 use super::uniforms::{PROBE_BYTES, PROBE_HEADER_BYTES as HEADER_BYTES};
 use crate::gpu::Gpu;
@@ -30,7 +30,14 @@ pub struct InspectPass {
 }
 
 impl InspectPass {
-    pub fn new(gpu: &Gpu, layouts: &Layouts, checked: &CheckedModule, vertex_entry: &str) -> Result<Self, Diagnostic> {
+    /// The pass drawing into the renderer's `colour` target (its picture is not read).
+    pub fn new(
+        gpu: &Gpu,
+        layouts: &Layouts,
+        checked: &CheckedModule,
+        vertex_entry: &str,
+        colour: ColourTarget,
+    ) -> Result<Self, Diagnostic> {
         let module = checked.create(gpu, "inspector")?;
         let device = &gpu.device;
         let probe_layout = bindings::layout(device, "inspector", &[bindings::PROBE], 2);
@@ -58,7 +65,7 @@ impl InspectPass {
                         module: &module,
                         entry_point: Some(entry),
                         compilation_options: Default::default(),
-                        targets: &[Some(COLOR_FORMAT.into())],
+                        targets: &[Some(colour.format().into())],
                     }),
                     multiview_mask: None,
                     cache: None,
