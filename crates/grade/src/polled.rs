@@ -114,11 +114,11 @@ pub struct Run {
 const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(40);
 
 impl<A: Assets> Checker<A> {
-    /// The checker of the tasks of `lab` among `tasks`, whose reference and known mistakes
-    /// are in `pack`; `Err` when the pack's reference of the lab cannot be read.
-    pub fn new(gpu: &Gpu, assets: A, tasks: &[LoadedTask], lab: Lab, pack: &Pack) -> Result<Self, String> {
-        let reference = pack.lab(lab).map_err(|d| format!("the reference of the {lab} lab: {}", d[0]))?;
-        let tasks: Vec<LoadedTask> = tasks.iter().filter(|t| t.lab() == lab).cloned().collect();
+    /// The checker of the tasks among `tasks` of the lab whose reference code is `reference`
+    /// (which the caller has read from `pack` for its own pictures too), the known mistakes
+    /// from `pack`.
+    pub fn new(gpu: &Gpu, assets: A, tasks: &[LoadedTask], reference: ShaderSet, pack: &Pack) -> Self {
+        let tasks: Vec<LoadedTask> = tasks.iter().filter(|t| t.lab().name() == reference.lab).cloned().collect();
         let mistakes = tasks
             .iter()
             .map(|t| {
@@ -131,7 +131,7 @@ impl<A: Assets> Checker<A> {
                 (t.task.id.clone(), wrong)
             })
             .collect();
-        Ok(Self {
+        Self {
             gpu: gpu.clone(),
             tasks,
             reference,
@@ -140,7 +140,7 @@ impl<A: Assets> Checker<A> {
             mistakes,
             mistake_pictures: HashMap::new(),
             failed: HashMap::new(),
-        })
+        }
     }
 
     /// A check of `student` (the lab's files as the student has them) in `scope`:

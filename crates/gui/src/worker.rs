@@ -461,8 +461,9 @@ impl State {
     fn checker(&mut self, lab: Lab) -> Result<&mut Checker<PathBuf>, String> {
         if !self.checkers.contains_key(&lab) {
             let pack = Reference::open(&self.root).map_err(|e| e.to_string())?;
+            let reference = pack.lab(lab).map_err(|d| format!("the reference of the {lab} lab: {}", d[0]))?;
             let (gpu, assets) = (self.gpu.clone(), self.root.join("assets"));
-            let checker = Checker::new(&gpu, assets, self.tasks()?, lab, &pack)?;
+            let checker = Checker::new(&gpu, assets, self.tasks()?, reference, &pack);
             self.checkers.insert(lab, checker);
         }
         Ok(self.checkers.get_mut(&lab).expect("made above"))

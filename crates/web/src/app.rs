@@ -382,7 +382,7 @@ impl LabDriver {
             Gpu::from_parts(render_state.adapter.clone(), render_state.device.clone(), render_state.queue.clone());
         let assets = bundle.assets();
         let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
-        let checker = Checker::new(&gpu, assets.clone(), session.tasks(), lab, reference)?;
+        let checker = Checker::new(&gpu, assets.clone(), session.tasks(), reference_set.clone(), reference);
         // Only shown: 8-bit targets, half the bytes a sample of float ones, which SwiftShader
         // pays for in every sample.
         let pairs = Pairs::new(&gpu, assets, vec![reference_set], ColourTarget::Display);
@@ -599,12 +599,10 @@ impl LabDriver {
                 ctx.request_repaint_after(soon);
             }
         }
-        if matches!(self.live, Live::Waiting) {
-            if self.on_canvas.load(Ordering::Relaxed) >= self.draws {
-                self.start_live();
-            } else {
-                ctx.request_repaint_after(soon);
-            }
+        // Waiting live verdicts start once the latest draw is on the canvas (the frames
+        // until then are asked for above).
+        if matches!(self.live, Live::Waiting) && self.on_canvas.load(Ordering::Relaxed) >= self.draws {
+            self.start_live();
         }
         if let Live::Running(run) = &mut self.live {
             match self.checker.poll(run) {
