@@ -89,7 +89,10 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
     wait("the first frame", &mut |e| matches!(e, Event::Difference(_)));
     if grading {
         checker.send(Command::CheckLab { lab: Lab::from_name("shadow").unwrap(), shaders: dir.to_owned() });
-        while !matches!(checker.events.recv_timeout(Duration::from_secs(120)), Ok(Event::LabChecked(_))) {}
+        while !matches!(
+            checker.events.recv_timeout(Duration::from_secs(120)),
+            Ok(Event::Answer(shadelab_workbench::Event::LabChecked(_)))
+        ) {}
     }
 
     // Every run edits the reference's file afresh.

@@ -10,7 +10,6 @@ use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_render::CompareMode;
 use shadelab_render::inspect::Comparison;
 use shadelab_workbench::{Effect, Event, Session};
-use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
@@ -42,8 +41,6 @@ pub struct Workbench {
     /// A second worker, with its own device, that grades the lab's tasks after every
     /// compile, so the task list's verdicts never hold up the pictures.
     checker: Worker,
-    /// The ids of the checks sent to the render worker, which answers them in order.
-    checks: VecDeque<u64>,
     /// A save the file watcher saw.
     saves: Receiver<()>,
     _watcher: Option<Watcher>,
@@ -82,7 +79,6 @@ impl Workbench {
             readouts: true,
             worker,
             checker,
-            checks: VecDeque::new(),
             saves,
             _watcher: watcher,
             textures: None,
@@ -182,10 +178,7 @@ impl Workbench {
                 }
                 Effect::Render(frame) => self.worker.send(Command::Render(job(frame))),
                 Effect::Inspect { pixel, frame } => self.worker.send(Command::Inspect { job: job(frame), pixel }),
-                Effect::Check { id, task } => {
-                    self.checks.push_back(id);
-                    self.worker.send(Command::Check { task, shaders: shaders.clone() });
-                }
+                Effect::Check { id, task } => self.worker.send(Command::Check { id, task, shaders: shaders.clone() }),
                 Effect::CheckLab { lab } => self.checker.send(Command::CheckLab { lab, shaders: shaders.clone() }),
             }
         }
@@ -201,14 +194,14 @@ impl Workbench {
     /// The workers' news, as events; the pictures go into the textures egui shows.
     fn receive(&mut self, ctx: &egui::Context) {
         while let Ok(news) = self.checker.events.try_recv() {
-            if let News::LabChecked(reports) = news {
-                self.session.handle(Event::LabChecked(reports));
+            if let News::Answer(answer) = news {
+                self.session.handle(answer);
             }
         }
         while let Ok(news) = self.worker.events.try_recv() {
             let event = match news {
                 News::Loaded(result) => Event::Compiled(result),
-                News::LabChecked(reports) => Event::LabChecked(reports),
+                News::Answer(answer) => answer,
                 News::Frame(images) => {
                     self.show(ctx, &images);
                     let event = Event::Drawn {
@@ -233,11 +226,6 @@ impl Workbench {
                     let Measure::Flip { mean } = difference.measure else { continue };
                     Event::Difference { frame: difference.job, flip_mean: mean }
                 }
-                News::Inspected(answer) => Event::Inspected { pixel: answer.pixel, comparison: answer.comparison },
-                News::Checked(result) => match self.checks.pop_front() {
-                    Some(id) => Event::Checked { id, result },
-                    None => continue,
-                },
                 News::Failed(message) => Event::DrawFailed(message),
                 News::DeviceLost(why) => Event::DeviceLost(why),
             };
@@ -289,7 +277,6 @@ impl Workbench {
             && elapsed > limit(activity)
         {
             self.worker.restart();
-            self.checks.clear();
             self.session.handle(Event::Stalled { doing: activity.describe(), seconds: elapsed.as_secs_f64() });
         }
         if let Some((elapsed, activity)) = self.checker.busy()

@@ -8,15 +8,12 @@
 //! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
 //! when it finishes goes nowhere.
 
+use shadelab_effects::Executor;
 use shadelab_grade::Submission;
-use shadelab_grade::manifest::{LoadedTask, load_tasks};
-use shadelab_grade::polled::{Checker, Scope};
+use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::reference::Reference;
-use shadelab_grade::report::TaskReport;
-use shadelab_render::inspect::Comparison;
-use shadelab_render::shader::Diagnostic;
-use shadelab_render::{ColourTarget, Gpu, Lab, Pairs, Pictures, RenderRequest, Scene, Shown};
-use std::collections::HashMap;
+use shadelab_render::shader::{Diagnostic, ShaderSet};
+use shadelab_render::{ColourTarget, Gpu, Lab, Pictures, RenderRequest, Scene, Shown};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
@@ -43,8 +40,9 @@ pub enum Command {
         scene: PathBuf,
     },
     Render(Job),
-    /// Grade the task's public views with the student's folder.
+    /// Grade the task's public views with the student's folder (answered under `id`).
     Check {
+        id: u64,
         task: String,
         shaders: PathBuf,
     },
@@ -59,13 +57,6 @@ pub enum Command {
         job: Job,
         pixel: [u32; 2],
     },
-}
-
-/// The inspector's answer for one pixel.
-pub struct Inspected {
-    pub job: u64,
-    pub pixel: [u32; 2],
-    pub comparison: Result<Comparison, String>,
 }
 
 /// A job's pictures: those it shows, or the whole pair once the camera rests.
@@ -114,10 +105,9 @@ pub enum Event {
     /// job brings the pair once the camera rests.
     Frame(Box<Images>),
     Difference(Box<Difference>),
-    Checked(Result<Box<TaskReport>, String>),
-    /// Verdicts of a lab's tasks on their public views.
-    LabChecked(Vec<TaskReport>),
-    Inspected(Box<Inspected>),
+    /// A reading of the inspector's pixel, Check's report or the lab's live verdicts, as
+    /// the session takes them.
+    Answer(shadelab_workbench::Event),
     Failed(String),
     /// The device was lost (why); a new one took over and the command was retried.
     DeviceLost(String),
@@ -248,15 +238,11 @@ const FOLLOW_UP: Duration = Duration::from_millis(40);
 struct State {
     root: PathBuf,
     gpu: Gpu,
-    /// Per scene file: the student's renderer and the reference's, once the reference is read.
-    pairs: Option<Pairs<PathBuf>>,
+    /// Per scene file the student's renderer and the reference's, and the checkers (the
+    /// page's too), once the checkout's reference and tasks are read.
+    executor: Option<Executor<PathBuf, PathBuf>>,
     /// The last [`Command::Load`]'s folder, lab and scene: loaded again on a new device.
     loaded: Option<(PathBuf, Lab, PathBuf)>,
-    /// The checkout's tasks, once a check has read them.
-    tasks: Option<Vec<LoadedTask>>,
-    /// Per lab, the checker (the page's too) that judges Check and the live verdicts; it keeps
-    /// the reference's pictures between checks.
-    checkers: HashMap<Lab, Checker<PathBuf>>,
     busy: Busy,
     /// How long after a frame a next request means the camera moves on ([`FOLLOW_UP`]).
     follow_up: Duration,
@@ -266,17 +252,7 @@ struct State {
 
 impl State {
     fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
-        Self {
-            root,
-            gpu,
-            pairs: None,
-            loaded: None,
-            tasks: None,
-            checkers: HashMap::new(),
-            busy,
-            follow_up: FOLLOW_UP,
-            generation: 0,
-        }
+        Self { root, gpu, executor: None, loaded: None, busy, follow_up: FOLLOW_UP, generation: 0 }
     }
 
     fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
@@ -296,13 +272,22 @@ impl State {
                             Err(e) => send(Event::Failed(e)),
                         }
                     }
-                    Command::Check { task, shaders } => {
-                        let checked = self.on_device(Activity::Checking, send, |s| s.check(&task, &shaders));
-                        send(Event::Checked(checked));
+                    Command::Check { id, task, shaders } => {
+                        let checked = self.on_device(Activity::Checking, send, |s| {
+                            let executor = s.executor()?;
+                            executor.check(id, &task, |lab| student(&shaders, lab));
+                            Ok(executor.wait())
+                        });
+                        answer(checked, send, |e| shadelab_workbench::Event::Checked { id, result: Err(e) });
                     }
                     Command::Inspect { job, pixel } => {
-                        let comparison = self.on_device(Activity::Inspecting, send, |s| s.inspect(&job, pixel));
-                        send(Event::Inspected(Box::new(Inspected { job: job.id, pixel, comparison })));
+                        let inspected = self.on_device(Activity::Inspecting, send, |s| {
+                            let executor = s.executor()?;
+                            let scene = &job.scene_path;
+                            executor.inspect(scene.clone(), || load_scene(scene), &job.request, pixel);
+                            Ok(executor.wait())
+                        });
+                        answer(inspected, send, |e| shadelab_workbench::Event::Inspected { pixel, comparison: Err(e) });
                     }
                 }
             }
@@ -330,16 +315,23 @@ impl State {
                 }
             }
             if let Some((lab, shaders)) = latest_lab_check {
-                match self.on_device(Activity::Checking, send, |s| s.check_lab(lab, &shaders)) {
-                    Ok(reports) => send(Event::LabChecked(reports)),
+                let checked = self.on_device(Activity::Checking, send, |s| {
+                    let student = student(&shaders, lab)?;
+                    let executor = s.executor()?;
+                    executor.check_lab(&student)?;
+                    Ok(executor.wait())
+                });
+                match checked {
+                    Ok(answers) => answers.into_iter().for_each(|a| send(Event::Answer(a))),
                     Err(e) => send(Event::Failed(e)),
                 }
             }
         }
     }
 
-    /// Runs `f` as `activity` (visible to the watchdog). When it fails because the device was
-    /// lost, makes a new device, drops everything built on the old one and runs `f` once more.
+    /// Runs `f` as `activity` (visible to the watchdog). When the device was lost meanwhile
+    /// (which `f` may answer as a failure or in the events it returns), makes a new device,
+    /// drops everything built on the old one and runs `f` once more.
     fn on_device<T, E>(
         &mut self,
         activity: Activity,
@@ -348,18 +340,15 @@ impl State {
     ) -> Result<T, E> {
         self.set_busy(Some(activity));
         let mut result = f(self);
-        if result.is_err()
-            && let Some(why) = self.gpu.lost()
-        {
+        if let Some(why) = self.gpu.lost() {
             match self.gpu.recreate() {
                 Ok(gpu) => {
                     self.gpu = gpu;
-                    self.pairs = None;
+                    self.executor = None;
                     if let Some((shaders, lab, scene)) = self.loaded.clone() {
                         // It compiled on the old device, or the renderers keep none of it.
                         let _ = self.load(&shaders, lab, &scene);
                     }
-                    self.checkers.clear();
                     send(Event::DeviceLost(why));
                     result = f(self);
                 }
@@ -386,26 +375,28 @@ impl State {
             Ok(code) => code,
             Err(d) => return Ok(Err(d)),
         };
-        let compiled = self.pairs()?.compile(code, scene.to_owned(), || load_scene(scene))?;
+        let compiled = self.executor()?.compile(code, scene.to_owned(), || load_scene(scene))?;
         Ok(compiled.map(|()| started.elapsed()))
     }
 
-    /// The renderers, made the first time with the reference of every lab.
-    fn pairs(&mut self) -> Result<&mut Pairs<PathBuf>, String> {
-        if self.pairs.is_none() {
-            let reference = Reference::open(&self.root).map_err(|e| e.to_string())?;
-            let references = Lab::ALL.iter().map(|&lab| reference.lab(lab).map_err(|d| format!("reference: {}", d[0])));
-            let references = references.collect::<Result<_, _>>()?;
+    /// The renderers and checkers, made the first time with the checkout's tasks and the
+    /// reference of every lab.
+    fn executor(&mut self) -> Result<&mut Executor<PathBuf, PathBuf>, String> {
+        if self.executor.is_none() {
+            let tasks = load_tasks(&self.root.join("tasks")).map_err(|e| e.to_string())?;
+            let pack = Reference::open(&self.root).map_err(|e| e.to_string())?;
+            let assets = self.root.join("assets");
             // Float targets: their NaN shows in magenta (`FloatImage::to_rgba8`).
-            self.pairs = Some(Pairs::new(&self.gpu, self.root.join("assets"), references, ColourTarget::Float));
+            let executor = Executor::new(&self.gpu, assets, tasks, pack, Lab::ALL, ColourTarget::Float)?;
+            self.executor = Some(executor);
         }
-        Ok(self.pairs.as_mut().expect("made above"))
+        Ok(self.executor.as_mut().expect("made above"))
     }
 
     /// The pictures of `job` that `which` names, or their parts on screen.
     fn render(&mut self, job: &Job, which: Shown) -> Result<Images, String> {
         let scene = &job.scene_path;
-        let pictures = self.pairs()?.pictures(scene, || load_scene(scene), &job.request, which)?;
+        let pictures = self.executor()?.pairs().pictures(scene, || load_scene(scene), &job.request, which)?;
         Ok(Images { job: job.id, pictures, worker: self.generation })
     }
 
@@ -442,56 +433,22 @@ impl State {
             })));
         }
     }
+}
 
-    /// Both sides' values at `pixel` of `job`'s picture.
-    fn inspect(&mut self, job: &Job, pixel: [u32; 2]) -> Result<Comparison, String> {
-        let (gpu, scene) = (self.gpu.clone(), &job.scene_path);
-        self.pairs()?.inspect(scene.clone(), || load_scene(scene), &job.request, pixel)?.wait(&gpu)
-    }
+/// The student's files of `lab` in the folder `shaders`.
+fn student(shaders: &Path, lab: Lab) -> Result<ShaderSet, String> {
+    let submission = Submission::open(shaders).map_err(|e| e.to_string())?;
+    submission.shader_set(lab).map_err(|d| format!("your files cannot be read: {}", d[0]))
+}
 
-    /// The checkout's tasks, read the first time.
-    fn tasks(&mut self) -> Result<&[LoadedTask], String> {
-        if self.tasks.is_none() {
-            self.tasks = Some(load_tasks(&self.root.join("tasks")).map_err(|e| e.to_string())?);
-        }
-        Ok(self.tasks.as_deref().unwrap_or_default())
-    }
-
-    /// The lab's checker, made the first time.
-    fn checker(&mut self, lab: Lab) -> Result<&mut Checker<PathBuf>, String> {
-        if !self.checkers.contains_key(&lab) {
-            let pack = Reference::open(&self.root).map_err(|e| e.to_string())?;
-            let reference = pack.lab(lab).map_err(|d| format!("the reference of the {lab} lab: {}", d[0]))?;
-            let (gpu, assets) = (self.gpu.clone(), self.root.join("assets"));
-            let checker = Checker::new(&gpu, assets, self.tasks()?, reference, &pack);
-            self.checkers.insert(lab, checker);
-        }
-        Ok(self.checkers.get_mut(&lab).expect("made above"))
-    }
-
-    /// Judges `scope` of `lab` with the student's folder `shaders` as it is now.
-    fn judge(&mut self, lab: Lab, scope: Scope, shaders: &Path) -> Result<Vec<TaskReport>, String> {
-        let submission = Submission::open(shaders).map_err(|e| e.to_string())?;
-        let student = submission.shader_set(lab).map_err(|d| format!("your files cannot be read: {}", d[0]))?;
-        let checker = self.checker(lab)?;
-        let run = checker.start(&student, scope);
-        checker.wait(run)
-    }
-
-    fn check_lab(&mut self, lab: Lab, shaders: &Path) -> Result<Vec<TaskReport>, String> {
-        self.judge(lab, Scope::Lab, shaders)
-    }
-
-    fn check(&mut self, task: &str, shaders: &Path) -> Result<Box<TaskReport>, String> {
-        let lab = self
-            .tasks()?
-            .iter()
-            .find(|t| t.task.id == task)
-            .map(LoadedTask::lab)
-            .ok_or_else(|| format!("no task `{task}`"))?;
-        let reports = self.judge(lab, Scope::Task(task), shaders)?;
-        reports.into_iter().next().map(Box::new).ok_or_else(|| format!("no task `{task}`"))
-    }
+/// Sends the executor's answers, or the answer `failed` makes of why there are none.
+fn answer(
+    answers: Result<Vec<shadelab_workbench::Event>, String>,
+    send: &dyn Fn(Event),
+    failed: impl FnOnce(String) -> shadelab_workbench::Event,
+) {
+    let answers = answers.unwrap_or_else(|e| vec![failed(e)]);
+    answers.into_iter().for_each(|a| send(Event::Answer(a)));
 }
 
 fn load_scene(path: &Path) -> Result<Scene, String> {

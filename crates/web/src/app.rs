@@ -14,13 +14,12 @@ use crate::storage;
 use crate::transfer;
 use crate::url;
 use eframe::egui_wgpu::{self, wgpu};
+use shadelab_effects::{Executor, join};
 use shadelab_grade::bundle::Bundle;
-use shadelab_grade::polled::{self, Checker, Scope};
-use shadelab_grade::reference::Reference;
 use shadelab_render::assets::MemoryAssets;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
 use shadelab_render::target::PendingImage;
-use shadelab_render::{ColourTarget, CompareMode, Gpu, Lab, Pair, Pairs, PendingComparison, Scene};
+use shadelab_render::{ColourTarget, CompareMode, Gpu, Lab, Scene};
 use shadelab_widgets as widgets;
 use shadelab_workbench::{Effect, Event, Frame, Session};
 use std::cell::RefCell;
@@ -52,8 +51,10 @@ enum State {
 struct Page {
     session: Session,
     bundle: Bundle,
-    reference: Reference,
     labs: Vec<Lab>,
+    /// Per scene file (the manifest's path) the student's renderer and the reference's, the
+    /// checkers, and the readings and checks under way.
+    executor: Executor<String, MemoryAssets>,
     lab: LabDriver,
     /// The task whose file the editor opened last: opening a task opens its file.
     opened: String,
@@ -67,13 +68,11 @@ struct Page {
     window: widgets::Window,
 }
 
-/// The open lab: its renderers, the student's files in the editor, and its checker.
+/// The open lab: the student's files in the editor, and its pictures on screen.
 struct LabDriver {
     lab: Lab,
     /// The page's device (eframe's), which the renderers and the checker draw on.
     gpu: Gpu,
-    /// Per scene file (the manifest's path): the student's renderer and the reference's.
-    pairs: Pairs<String, MemoryAssets>,
     /// The lab's files as the student has them, by name.
     files: Vec<(String, String)>,
     open_file: usize,
@@ -81,8 +80,6 @@ struct LabDriver {
     shown: [Option<(wgpu::Texture, egui::TextureId)>; 2],
     /// The difference of the pictures: being read back, and the last one computed.
     difference: Difference,
-    /// Both sides' readings of the pinned pixel, on their way.
-    inspecting: Option<(PendingComparison, [u32; 2])>,
     /// A draw's failure that is not the student's text (the device's, the storage's).
     frame_error: Option<String>,
     /// The student's code last compiled has not been drawn yet: its first frame is watched
@@ -106,11 +103,10 @@ struct LabDriver {
     compile_ms: f64,
     scroll_to: Option<usize>,
     last_tick: Instant,
-    checker: Checker,
-    /// The live verdicts' check of the lab.
-    live: Live,
-    /// Check of the open task under way, with its id in the session.
-    check: Option<(u64, polled::Run)>,
+    /// The live verdicts were asked for, and start once the latest draw is on the canvas: their
+    /// renders share the GPU's queue with the pictures, and a student waits for the pictures
+    /// first (their arrival is known only once all work submitted before it is done).
+    live_waiting: bool,
 }
 
 impl WebWorkbench {
@@ -181,7 +177,6 @@ impl eframe::App for WebWorkbench {
 
 impl Page {
     fn new(bundle: Bundle, render_state: &egui_wgpu::RenderState) -> Result<Self, String> {
-        let reference = bundle.reference().map_err(|e| e.to_string())?;
         let labs = bundle.labs();
         let query = url::query();
         let asked = url::param(&query, "lab").and_then(|name| labs.iter().copied().find(|l| l.name() == name));
@@ -189,13 +184,20 @@ impl Page {
         let tasks = bundle.tasks().map_err(|e| e.to_string())?;
         let first_task = tasks.iter().find(|t| t.lab() == first).map(|t| t.task.id.clone());
         let session = Session::new(tasks, first_task.as_deref(), CompareMode::SideBySide).map_err(|e| e.to_string())?;
-        let lab = LabDriver::new(&bundle, &reference, &session, session.lab(), render_state)?;
+        let gpu =
+            Gpu::from_parts(render_state.adapter.clone(), render_state.device.clone(), render_state.queue.clone());
+        let pack = bundle.reference().map_err(|e| e.to_string())?;
+        // Only shown: 8-bit targets, half the bytes a sample of float ones, which SwiftShader
+        // pays for in every sample.
+        let tasks = session.tasks().to_vec();
+        let executor = Executor::new(&gpu, bundle.assets(), tasks, pack, &labs, ColourTarget::Display)?;
+        let lab = LabDriver::new(&bundle, gpu, session.lab())?;
         let mut page = Self {
             opened: String::new(),
             session,
             bundle,
-            reference,
             labs,
+            executor,
             lab,
             picked: transfer::Picked::default(),
             notice: None,
@@ -209,7 +211,7 @@ impl Page {
     /// The whole page; what it shows goes into `status` too.
     fn ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState, status: &mut Status) {
         let ctx = ui.ctx().clone();
-        let mut events = self.lab.poll(&ctx, render_state);
+        let mut events = self.lab.poll(&ctx, render_state, &mut self.executor);
         events.push(Event::Tick(std::mem::replace(&mut self.lab.last_tick, Instant::now()).elapsed().as_secs_f64()));
         let picked: Vec<_> = self.picked.borrow_mut().drain(..).collect();
         for (name, bytes) in picked {
@@ -224,8 +226,8 @@ impl Page {
 
         if let Some(bench) = &mut self.bench {
             let scene = self.session.scene().clone();
-            if let Ok([_, reference]) = self.lab.pairs.get(self.session.task().task.scene.clone(), || Ok(scene.clone()))
-            {
+            let pairs = self.executor.pairs();
+            if let Ok([_, reference]) = pairs.get(self.session.task().task.scene.clone(), || Ok(scene.clone())) {
                 bench.step(reference, &scene, self.session.time(), &render_state.queue);
             }
             status.bench = Some((bench.results.clone(), bench.error.clone(), bench.done()));
@@ -235,6 +237,7 @@ impl Page {
         }
         let mut shell = PageShell {
             lab: &mut self.lab,
+            executor: &self.executor,
             status,
             bundle: &self.bundle,
             labs: &self.labs,
@@ -285,7 +288,7 @@ impl Page {
                 match effect {
                     Effect::Compile { lab } => {
                         if lab != self.lab.lab {
-                            match LabDriver::new(&self.bundle, &self.reference, &self.session, lab, render_state) {
+                            match LabDriver::new(&self.bundle, self.lab.gpu.clone(), lab) {
                                 Ok(driver) => self.lab = driver,
                                 Err(e) => {
                                     self.lab.frame_error = Some(e);
@@ -294,25 +297,20 @@ impl Page {
                             }
                         }
                         let file = self.session.task().task.scene.clone();
-                        if let Some(result) = self.lab.compile(&file, self.session.scene()) {
+                        if let Some(result) = self.lab.compile(&mut self.executor, &file, self.session.scene()) {
                             self.session.handle(Event::Compiled(result));
                         }
                     }
                     Effect::Render(frame) => {
-                        let event = self.lab.draw(render_state, self.session.scene(), &frame);
+                        let event = self.lab.draw(&mut self.executor, render_state, self.session.scene(), &frame);
                         self.session.handle(event);
                     }
                     Effect::Inspect { pixel, frame } => {
-                        if let Err(e) = self.lab.inspect(self.session.scene(), &frame, pixel) {
-                            self.session.handle(Event::Inspected { pixel, comparison: Err(e) });
-                        }
+                        let scene = self.session.scene();
+                        self.executor.inspect(frame.scene, || Ok(scene.clone()), &frame.request, pixel);
                     }
-                    Effect::Check { id, task } => {
-                        if let Err(e) = self.lab.start_check(id, &task) {
-                            self.session.handle(Event::Checked { id, result: Err(e) });
-                        }
-                    }
-                    Effect::CheckLab { .. } => self.lab.live = Live::Waiting,
+                    Effect::Check { id, task } => self.executor.check(id, &task, |_| self.lab.student()),
+                    Effect::CheckLab { .. } => self.lab.live_waiting = true,
                 }
             }
         }
@@ -371,21 +369,7 @@ impl Page {
 }
 
 impl LabDriver {
-    fn new(
-        bundle: &Bundle,
-        reference: &Reference,
-        session: &Session,
-        lab: Lab,
-        render_state: &egui_wgpu::RenderState,
-    ) -> Result<Self, String> {
-        let gpu =
-            Gpu::from_parts(render_state.adapter.clone(), render_state.device.clone(), render_state.queue.clone());
-        let assets = bundle.assets();
-        let reference_set = reference.lab(lab).map_err(|d| join(&d))?;
-        let checker = Checker::new(&gpu, assets.clone(), session.tasks(), reference_set.clone(), reference);
-        // Only shown: 8-bit targets, half the bytes a sample of float ones, which SwiftShader
-        // pays for in every sample.
-        let pairs = Pairs::new(&gpu, assets, vec![reference_set], ColourTarget::Display);
+    fn new(bundle: &Bundle, gpu: Gpu, lab: Lab) -> Result<Self, String> {
         let files = lab
             .files()
             .iter()
@@ -398,12 +382,10 @@ impl LabDriver {
         let mut driver = Self {
             lab,
             gpu,
-            pairs,
             files,
             open_file: 0,
             shown: [None, None],
             difference: Difference::default(),
-            inspecting: None,
             frame_error: None,
             first_frame: false,
             abandoned: false,
@@ -418,9 +400,7 @@ impl LabDriver {
             compile_ms: 0.0,
             scroll_to: None,
             last_tick: Instant::now(),
-            checker,
-            live: Live::Idle,
-            check: None,
+            live_waiting: false,
         };
         driver.abandoned = storage::load(storage::DRAWING).is_some_and(|noted| noted == driver.files_key());
         driver.skip_compile = driver.abandoned;
@@ -444,22 +424,27 @@ impl LabDriver {
         format!("{}:{:016x}", self.lab.name(), h.finish())
     }
 
-    /// The student's renderer and the reference's of the scene at `file`.
-    fn pair(&mut self, file: &str, scene: &Scene) -> Result<&mut Pair, String> {
-        self.pairs.get(file.to_owned(), || Ok(scene.clone()))
+    /// The student's files as the checks read them.
+    fn student(&self) -> Result<ShaderSet, String> {
+        self.shader_set().map_err(|d| format!("your files cannot be read: {}", join(&d)))
     }
 
     /// Compiles the student's files into every scene's renderer, the scene at `file` first
     /// (made when missing): the result, or `None` when the code kept from a stalled first
     /// frame is not to be compiled until the student changes it. On failure the last good
     /// shaders keep drawing.
-    fn compile(&mut self, file: &str, scene: &Scene) -> Option<Result<Duration, Vec<Diagnostic>>> {
+    fn compile(
+        &mut self,
+        executor: &mut Executor<String, MemoryAssets>,
+        file: &str,
+        scene: &Scene,
+    ) -> Option<Result<Duration, Vec<Diagnostic>>> {
         if std::mem::take(&mut self.skip_compile) {
             return None;
         }
         let started = Instant::now();
         let result = self.shader_set().and_then(|set| {
-            self.pairs.compile(set, file.to_owned(), || Ok(scene.clone())).unwrap_or_else(|e| {
+            executor.compile(set, file.to_owned(), || Ok(scene.clone())).unwrap_or_else(|e| {
                 self.frame_error = Some(e);
                 Ok(())
             })
@@ -468,16 +453,21 @@ impl LabDriver {
         self.abandoned = false;
         self.compiles += 1;
         self.compile_ms = started.elapsed().as_secs_f64() * 1e3;
-        // Checks of code the student has since changed would mislead.
-        self.live = Live::Idle;
-        self.check = None;
+        // Live verdicts of code the student has since changed would mislead.
+        self.live_waiting = false;
         Some(result.map(|()| started.elapsed()))
     }
 
     /// Draws both pictures of `frame` where egui samples them. The targets hold display
     /// values, which is what egui takes a texture's texels to be, so nothing is copied or
     /// converted; a target made anew (another scene, a new size) is registered anew.
-    fn draw(&mut self, render_state: &egui_wgpu::RenderState, scene: &Scene, frame: &Frame) -> Event {
+    fn draw(
+        &mut self,
+        executor: &mut Executor<String, MemoryAssets>,
+        render_state: &egui_wgpu::RenderState,
+        scene: &Scene,
+        frame: &Frame,
+    ) -> Event {
         let started = Instant::now();
         self.frame_error = None;
         // The first frame of newly compiled code is noted until the GPU has done it (see
@@ -489,7 +479,7 @@ impl LabDriver {
         let abandoned = self.abandoned;
         let mut failure = None;
         let mut pictures: [Option<wgpu::Texture>; 2] = [None, None];
-        match self.pair(&frame.scene, scene) {
+        match executor.pairs().get(frame.scene.clone(), || Ok(scene.clone())) {
             Ok(renderers) => {
                 for (side, renderer) in renderers.iter_mut().enumerate() {
                     if side == 0 && abandoned {
@@ -546,36 +536,15 @@ impl LabDriver {
         }
     }
 
-    /// Starts reading both sides' values at `pixel` of `frame` (without waiting).
-    fn inspect(&mut self, scene: &Scene, frame: &Frame, pixel: [u32; 2]) -> Result<(), String> {
-        let pending = self.pairs.inspect(frame.scene.clone(), || Ok(scene.clone()), &frame.request, pixel)?;
-        self.inspecting = Some((pending, pixel));
-        Ok(())
-    }
-
-    /// Starts Check of `task` with the student's files as they are.
-    fn start_check(&mut self, id: u64, task: &str) -> Result<(), String> {
-        let set = self.shader_set().map_err(|d| format!("your files cannot be read: {}", join(&d)))?;
-        self.check = Some((id, self.checker.start(&set, Scope::Task(task))));
-        Ok(())
-    }
-
-    /// Starts the lab's live verdicts with the student's files as they are.
-    fn start_live(&mut self) {
-        match self.shader_set() {
-            Ok(set) => self.live = Live::Running(Box::new(self.checker.start(&set, Scope::Lab))),
-            Err(d) => {
-                self.live = Live::Idle;
-                self.frame_error = Some(format!("your files cannot be read: {}", join(&d)));
-            }
-        }
-    }
-
     /// The news of the work under way: the inspector's readings, the checks' verdicts, and a
     /// rested edit. Until they arrive the page keeps drawing frames, so that the browser's
     /// callbacks run.
-    fn poll(&mut self, ctx: &egui::Context, render_state: &egui_wgpu::RenderState) -> Vec<Event> {
-        let mut events = Vec::new();
+    fn poll(
+        &mut self,
+        ctx: &egui::Context,
+        render_state: &egui_wgpu::RenderState,
+        executor: &mut Executor<String, MemoryAssets>,
+    ) -> Vec<Event> {
         let soon = Duration::from_millis(16);
         // The last frame's painting was submitted before this frame's UI runs: once the GPU
         // has done all that was submitted so far, that frame's draw is on the canvas.
@@ -591,38 +560,17 @@ impl LabDriver {
         if self.on_canvas.load(Ordering::Relaxed) < self.draws {
             ctx.request_repaint_after(soon);
         }
-        if let Some((pending, _)) = &self.inspecting {
-            if pending.is_ready(&self.gpu) {
-                let (pending, pixel) = self.inspecting.take().expect("checked above");
-                events.push(Event::Inspected { pixel, comparison: pending.take() });
-            } else {
-                ctx.request_repaint_after(soon);
-            }
-        }
         // Waiting live verdicts start once the latest draw is on the canvas (the frames
         // until then are asked for above).
-        if matches!(self.live, Live::Waiting) && self.on_canvas.load(Ordering::Relaxed) >= self.draws {
-            self.start_live();
-        }
-        if let Live::Running(run) = &mut self.live {
-            match self.checker.poll(run) {
-                Some(reports) => {
-                    events.push(Event::LabChecked(reports));
-                    self.live = Live::Idle;
-                }
-                None => ctx.request_repaint_after(soon),
+        if self.live_waiting && self.on_canvas.load(Ordering::Relaxed) >= self.draws {
+            self.live_waiting = false;
+            if let Err(e) = self.student().and_then(|student| executor.check_lab(&student)) {
+                self.frame_error = Some(e);
             }
         }
-        if let Some((id, run)) = &mut self.check {
-            match self.checker.poll(run) {
-                Some(reports) => {
-                    let result = reports.into_iter().next().map(Box::new);
-                    let result = result.ok_or_else(|| "the task is not one of this lab's".to_owned());
-                    events.push(Event::Checked { id: *id, result });
-                    self.check = None;
-                }
-                None => ctx.request_repaint_after(soon),
-            }
+        let mut events = executor.poll();
+        if executor.under_way() {
+            ctx.request_repaint_after(soon);
         }
         if let Some(at) = self.edited_at
             && at.elapsed() >= SETTLE
@@ -676,6 +624,7 @@ impl LabDriver {
 /// What the page adds to the shared window, from the page's state beside the session.
 struct PageShell<'a> {
     lab: &'a mut LabDriver,
+    executor: &'a Executor<String, MemoryAssets>,
     status: &'a mut Status,
     bundle: &'a Bundle,
     labs: &'a [Lab],
@@ -739,11 +688,10 @@ impl widgets::Shell for PageShell<'_> {
     /// How far the live verdicts are, and the open file's task functions as links.
     fn below_check(&mut self, ui: &mut egui::Ui, session: &Session) {
         let lab = &mut *self.lab;
-        if let Live::Running(run) = &lab.live {
-            let (arrived, all) = lab.checker.progress(run);
+        if let Some((arrived, all)) = self.executor.live_progress() {
             ui.label(format!("live verdicts: {arrived} of {all} tasks judged"));
         }
-        if lab.check.as_ref().is_some_and(|(_, run)| run.diagnosing()) {
+        if self.executor.diagnosing() {
             ui.label("looking for a known mistake that gives these pictures…");
         }
         let text = &lab.files[lab.open_file].1;
@@ -821,16 +769,6 @@ fn submission_files(labs: &[Lab], editor: &LabDriver, bundle: &Bundle) -> Vec<(L
     files
 }
 
-/// Where the lab's live verdicts are. They wait for the pictures they follow to be on the
-/// canvas: their renders share the GPU's queue with the pictures, and a student waits for the
-/// pictures first (their arrival is known only once all work submitted before it is done).
-enum Live {
-    Idle,
-    /// Asked for, and started once the latest draw is on the canvas.
-    Waiting,
-    Running(Box<polled::Run>),
-}
-
 /// The FLIP difference of the two pictures, which needs them back on the CPU.
 #[derive(Default)]
 struct Difference {
@@ -838,8 +776,4 @@ struct Difference {
     pending: Option<([PendingImage; 2], u64)>,
     /// The heat map, its mean FLIP error and the draw it is of.
     shown: Option<(egui::TextureHandle, f32, u64)>,
-}
-
-fn join(diagnostics: &[Diagnostic]) -> String {
-    diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
 }

@@ -1,0 +1,74 @@
+//! The executor's answers on a real device: each effect is answered as the session's event,
+//! and checks of code since changed are not answered.
+
+use shadelab_effects::Executor;
+use shadelab_grade::manifest::load_tasks;
+use shadelab_grade::reference::Reference;
+use shadelab_render::{ColourTarget, Gpu, Lab, RenderRequest, Scene, workspace_root};
+use shadelab_workbench::Event;
+use std::path::PathBuf;
+
+fn executor() -> (Executor<PathBuf, PathBuf>, PathBuf) {
+    let root = workspace_root();
+    let gpu = Gpu::headless().expect("a device (lavapipe)");
+    let tasks = load_tasks(&root.join("tasks")).unwrap();
+    let pack = Reference::open(&root).unwrap();
+    let executor = Executor::new(&gpu, root.join("assets"), tasks, pack, Lab::ALL, ColourTarget::Float).unwrap();
+    (executor, root)
+}
+
+#[test]
+fn each_effect_is_answered_as_the_sessions_event() {
+    let (mut executor, root) = executor();
+    let lab = Lab::from_name("envmap").unwrap();
+    let scene_path = root.join("tasks/scenes/envmap.json");
+    let scene = || Scene::load(&scene_path).map_err(|e| e.to_string());
+    let request = RenderRequest::new(&scene().unwrap(), 64, 48, 0.5);
+
+    // Before any compile the student's side has nothing to read.
+    executor.inspect(scene_path.clone(), scene, &request, [32, 24]);
+    let answers = executor.wait();
+    assert!(
+        matches!(&answers[..], [Event::Inspected { pixel: [32, 24], comparison: Err(e) }] if e.contains("not compiled")),
+        "{answers:?}"
+    );
+
+    let reference = Reference::open(&root).unwrap().lab(lab).unwrap();
+    executor.compile(reference.clone(), scene_path.clone(), scene).unwrap().expect("the reference compiles");
+    executor.inspect(scene_path.clone(), scene, &request, [32, 24]);
+    let [Event::Inspected { comparison: Ok(_), .. }] = &executor.wait()[..] else { panic!("the pixel's values") };
+
+    executor.check(7, "envmap-3.1", |asked| {
+        assert_eq!(asked, lab, "the task's lab is read");
+        Ok(reference.clone())
+    });
+    let answers = executor.wait();
+    let [Event::Checked { id: 7, result: Ok(report) }] = &answers[..] else { panic!("{answers:?}") };
+    assert_eq!(report.id, "envmap-3.1");
+    assert_eq!(report.verdict(), shadelab_grade::report::Verdict::Pass, "the reference passes its own task");
+
+    executor.check(8, "no_such_task", |_| Ok(reference.clone()));
+    let answers = executor.poll();
+    assert!(matches!(&answers[..], [Event::Checked { id: 8, result: Err(_) }]), "{answers:?}");
+
+    executor.check_lab(&reference).unwrap();
+    let answers = executor.wait();
+    let [Event::LabChecked(reports)] = &answers[..] else { panic!("{answers:?}") };
+    assert!(!reports.is_empty() && reports.iter().all(|r| r.verdict() == shadelab_grade::report::Verdict::Pass));
+    assert!(!executor.under_way());
+}
+
+#[test]
+fn a_compile_drops_the_checks_of_the_code_before() {
+    let (mut executor, root) = executor();
+    let lab = Lab::from_name("shadow").unwrap();
+    let scene_path = root.join("tasks/scenes/shadow.json");
+    let scene = || Scene::load(&scene_path).map_err(|e| e.to_string());
+    let reference = Reference::open(&root).unwrap().lab(lab).unwrap();
+    executor.check_lab(&reference).unwrap();
+    executor.check(1, "shadow-1.1", |_| Ok(reference.clone()));
+    assert!(executor.under_way());
+    executor.compile(reference.clone(), scene_path.clone(), scene).unwrap().unwrap();
+    assert!(!executor.under_way(), "nothing of the code before is waited for");
+    assert!(executor.wait().is_empty(), "and nothing of it answered");
+}
