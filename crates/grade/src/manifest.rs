@@ -64,31 +64,8 @@ pub struct Accepted {
     pub to: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Parameter {
-    /// `shadow.bias` in the shaders: the depth bias of the shadow compare.
-    #[serde(rename = "shadow.bias")]
-    ShadowBias,
-}
-
-impl Parameter {
-    /// As the shaders spell it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Parameter::ShadowBias => "shadow.bias",
-        }
-    }
-
-    /// `scene` with the parameter set to `value`, or `None` when the scene has no such
-    /// parameter (no shadow-casting light).
-    pub fn apply(self, scene: &Scene, value: f64) -> Option<Scene> {
-        let mut scene = scene.clone();
-        match self {
-            Parameter::ShadowBias => scene.light.as_mut()?.shadow.as_mut()?.bias = value,
-        }
-        Some(scene)
-    }
-}
+/// A scene's number a task accepts a range of: the same ones the workbench's panel turns.
+pub use shadelab_render::Parameter;
 
 /// What a comparison looks at: an image a view renders, and how its pixels are read.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -386,9 +363,7 @@ impl LoadedTask {
             ));
         }
         for a in &t.accepts {
-            let nominal = match a.parameter {
-                Parameter::ShadowBias => self.scene.shadow().map(|s| s.bias),
-            };
+            let nominal = a.parameter.get(&self.scene);
             text.push_str(&format!(
                 "\n`{}` may be any value from {} to {}{}: the reference is rendered at both ends, and a \
                  pixel anywhere between the two is right.\n",

@@ -337,7 +337,7 @@ impl Renderer {
 
     pub fn plan(&self, request: &RenderRequest) -> Plan {
         let texture_size = self.texture.as_ref().map(|t| t.shared.data.size);
-        Plan::new(&self.scene, request, self.sampling(request), texture_size, self.colour)
+        Plan::new(&request.tuning.applied(&self.scene), request, self.sampling(request), texture_size, self.colour)
     }
 
     fn sampling(&self, request: &RenderRequest) -> Sampling {
@@ -358,10 +358,11 @@ impl Renderer {
         let sampling = self.sampling(request);
         sampling.validate()?;
         let samples = request.msaa.samples();
-        let camera = request.camera.as_ref().unwrap_or(&self.scene.camera);
+        // The scene with the request's parameters: both renderers of a pair get the same.
+        let scene = request.tuning.applied(&self.scene);
+        let camera = request.camera.as_ref().unwrap_or(&scene.camera);
         camera.validate()?;
-        let mut state =
-            FrameState::with_camera(&self.scene, camera, request.time, f64::from(width) / f64::from(height))?;
+        let mut state = FrameState::with_camera(&scene, camera, request.time, f64::from(width) / f64::from(height))?;
         if let Some(crop) = request.crop {
             state.projection = crop.clip_transform(width, height) * state.projection;
         }
@@ -380,8 +381,8 @@ impl Renderer {
             None => None,
         };
         if let (Some(shadow), Some(light)) = (&mut self.shadow, light) {
-            let pcf = request.pcf.unwrap_or_else(|| self.scene.shadow().is_some_and(|s| s.pcf));
-            let params = ShadowParamsUniform::new(self.scene.shadow(), pcf);
+            let pcf = request.pcf.unwrap_or_else(|| scene.shadow().is_some_and(|s| s.pcf));
+            let params = ShadowParamsUniform::new(scene.shadow(), pcf);
             queue.write_buffer(&shadow.params, 0, bytemuck::bytes_of(&params));
             if let Some(size) = plan.shadow_map_size() {
                 if shadow.map.size != size {

@@ -2,7 +2,7 @@
 //! per frame. Upstream of both the plan (which derives the passes from it) and the renderer
 //! (which runs them).
 
-use crate::scene::{Camera, Msaa, Sampling, Scene};
+use crate::scene::{Camera, Msaa, Sampling, Scene, Tuning};
 use crate::view::View;
 use glam::{DMat4, DVec4};
 
@@ -21,6 +21,9 @@ pub struct RenderRequest {
     pub sampling: Option<Sampling>,
     /// Shows which mip level is read, by colouring each level (texture-filtering scene).
     pub mip_debug: bool,
+    /// Replaces some of the scene's numbers (the workbench's parameters panel): the bias, the
+    /// shadow map's size, the light's height and orbit.
+    pub tuning: Tuning,
     /// Also read the light's depth map back into [`crate::Frame::shadow_map`].
     pub read_shadow_map: bool,
     /// Also read the camera's depth buffer back into [`crate::Frame::depth`] (MSAA off only): each
@@ -85,6 +88,7 @@ impl RenderRequest {
             pcf: None,
             sampling: None,
             mip_debug: false,
+            tuning: Tuning::default(),
             read_shadow_map: false,
             read_depth: false,
             camera: None,

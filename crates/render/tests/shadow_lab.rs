@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use glam::DVec3;
 use shadelab_render::scene::FrameState;
-use shadelab_render::{Msaa, View};
+use shadelab_render::{Msaa, Parameter, RenderRequest, Scene, View};
 
 const FLOOR_Y: f64 = -1.5;
 /// The figure's pelvis, world space (feet at y = -1.5).
@@ -384,4 +384,31 @@ fn readbacks_from_threads_sharing_a_device_each_get_their_bytes() {
     for thread in threads {
         thread.join().unwrap();
     }
+}
+
+/// A request's parameters draw what the scene with those values draws, on the same renderer
+/// that drew the scene's own values a moment before (the map remade at its new size, the
+/// shadow pass run again for the moved light).
+#[test]
+fn a_requests_parameters_draw_what_the_scene_with_them_draws() {
+    let scene = shadow_scene();
+    let mut tuned = renderer(scene.clone(), "solutions");
+    let at = |scene: &Scene| RenderRequest { view: View::ShadowTerm, ..request(scene, 2.0) };
+    let own = tuned.render(&at(&scene)).unwrap().image;
+    for (parameter, value) in [
+        (Parameter::ShadowBias, 2e-5),
+        (Parameter::ShadowMapSize, 256.0),
+        (Parameter::LightHeight, 9.0),
+        (Parameter::LightOrbit, -40.0),
+    ] {
+        let mut request = at(&scene);
+        request.tuning.set(parameter, value);
+        assert_eq!(tuned.plan(&request).shadow_map_size() == Some(256), parameter == Parameter::ShadowMapSize);
+        let picture = tuned.render(&request).unwrap().image;
+        let expected_scene = parameter.apply(&scene, value).unwrap();
+        let expected = renderer(expected_scene.clone(), "solutions").render(&at(&expected_scene)).unwrap().image;
+        assert!(picture.pixels == expected.pixels, "{parameter:?} = {value} draws as the scene with it");
+        assert!(picture.pixels != own.pixels, "{parameter:?} = {value} changes the shadow term");
+    }
+    assert!(tuned.render(&at(&scene)).unwrap().image.pixels == own.pixels, "and without them, the scene's own again");
 }

@@ -7,7 +7,7 @@
 use crate::ops::{Facts, Kind};
 use crate::{Encoding, Source, Variant, generate};
 use serde::Serialize;
-use shadelab_grade::manifest::{LoadedTask, Output, Parameter, Pose, ViewSpec};
+use shadelab_grade::manifest::{LoadedTask, Output, Pose, ViewSpec};
 use shadelab_grade::report::TaskReport;
 use shadelab_grade::{GradeOptions, Grader, Submission};
 use shadelab_render::shader::{self, ItemKind};
@@ -141,16 +141,7 @@ pub fn source(root: &Path, task: &LoadedTask) -> Result<Source, String> {
     let outputs: Vec<Output> =
         t.views.public.iter().chain(&t.views.hidden).flat_map(|v| task.outputs_of(v).to_vec()).collect();
     let facts = Facts {
-        accepted: t
-            .accepts
-            .iter()
-            .map(|a| {
-                let expr = match a.parameter {
-                    Parameter::ShadowBias => "shadow.bias",
-                };
-                (expr.to_owned(), a.from, a.to)
-            })
-            .collect(),
+        accepted: t.accepts.iter().filter_map(|a| Some((a.parameter.in_shaders()?.to_owned(), a.from, a.to))).collect(),
         direction_result: outputs.iter().all(|o| *o == Output::Direction),
     };
     Ok(Source { function: file.text[item.range].to_owned(), declarations: wgsl::declarations(&text), facts })

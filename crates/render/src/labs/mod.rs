@@ -21,6 +21,7 @@ pub use shadow::DONT_CARE as SHADOW_TERM_DONT_CARE;
 
 use crate::gpu::Gpu;
 use crate::inspect::value::Value;
+use crate::parameter::Parameter;
 use crate::passes::ColourTarget;
 use crate::passes::bindings::Layouts;
 use crate::passes::inspect::{self as inspect_pass, InspectPass};
@@ -55,6 +56,8 @@ pub struct LabSpec {
     pub views: &'static [LabView],
     /// The switches the workbench shows for this lab, in order.
     pub controls: &'static [Control],
+    /// The scene's numbers the workbench's parameters panel turns for this lab, in order.
+    pub parameters: &'static [Parameter],
     /// The pixel inspector, for labs with tasks to inspect.
     pub inspector: Option<Inspector>,
 }
@@ -219,6 +222,11 @@ impl Lab {
 
     pub fn has_control(self, control: Control) -> bool {
         self.0.controls.contains(&control)
+    }
+
+    /// The scene's numbers the workbench lets a student turn in this lab.
+    pub fn parameters(self) -> &'static [Parameter] {
+        self.0.parameters
     }
 
     /// The renderer's own files composed into this lab's modules (the shared types, the entry

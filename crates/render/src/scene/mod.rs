@@ -4,8 +4,10 @@
 //! nothing about passes or GPU resources — those are derived from it (see [`crate::plan`]).
 
 mod animate;
+mod parameter;
 
 pub use animate::{FrameState, ObjectState};
+pub use parameter::Tuning;
 
 use crate::labs::Lab;
 use serde::{Deserialize, Serialize};

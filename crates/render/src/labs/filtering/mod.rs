@@ -30,5 +30,6 @@ pub const LAB: LabSpec = LabSpec {
     entry_points: ("vs_textured", "fs_textured"),
     views: &[],
     controls: &[Control::Mipmaps, Control::Anisotropy, Control::MipLevelColours],
+    parameters: &[],
     inspector: None,
 };

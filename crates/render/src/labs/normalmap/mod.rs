@@ -2,7 +2,7 @@
 //! derivatives, the normal map's texel decoded and taken out of tangent space, and Phong
 //! lighting with the perturbed normal, on a floor and a sphere under an orbiting light.
 
-use super::{Control, Draw, Inspector, LabSpec, LabView, Module};
+use super::{Control, Draw, Inspector, LabSpec, LabView, Module, Parameter};
 use crate::inspect::value::{Quantity, Value};
 use crate::passes::{TYPES, bindings};
 use crate::shader::{Binding, BindingKind, ModuleSpec, Resource, Source};
@@ -61,6 +61,7 @@ pub const LAB: LabSpec = LabSpec {
         shows: "the perturbed normal, per pixel, in eye space",
     }],
     controls: &[Control::Mipmaps, Control::Anisotropy],
+    parameters: &[Parameter::LightHeight, Parameter::LightOrbit],
     inspector: Some(Inspector {
         source: Source::Framework {
             path: "crates/render/src/labs/normalmap/inspect.wgsl",

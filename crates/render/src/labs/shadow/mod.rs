@@ -4,7 +4,7 @@
 //! Two passes: the casters drawn from the light into its depth map with the student's light
 //! camera, then the scene from the camera with Phong lighting and the shadow term.
 
-use super::{Control, Draw, Inspector, LabSpec, LabView, Module};
+use super::{Control, Draw, Inspector, LabSpec, LabView, Module, Parameter};
 use crate::inspect::value::{Quantity, Value};
 use crate::passes::{TYPES, bindings, shadow_map};
 use crate::shader::{Binding, ModuleSpec, Source};
@@ -141,6 +141,7 @@ pub const LAB: LabSpec = LabSpec {
         },
     ],
     controls: &[Control::Pcf, Control::DepthMap],
+    parameters: &[Parameter::ShadowBias, Parameter::ShadowMapSize, Parameter::LightHeight, Parameter::LightOrbit],
     inspector: Some(Inspector {
         source: Source::Framework {
             path: "crates/render/src/labs/shadow/inspect.wgsl",

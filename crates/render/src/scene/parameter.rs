@@ -1,0 +1,82 @@
+//! Where each [`Parameter`] lies in a scene, and a render request's chosen values of them.
+
+use super::Scene;
+use crate::parameter::Parameter;
+use std::borrow::Cow;
+
+impl Parameter {
+    /// Its value in `scene`, or `None` when the scene has none (no light, or no shadow).
+    pub fn get(self, scene: &Scene) -> Option<f64> {
+        let light = scene.light.as_ref()?;
+        Some(match self {
+            Parameter::ShadowBias => light.shadow.as_ref()?.bias,
+            Parameter::ShadowMapSize => f64::from(light.shadow.as_ref()?.map_size),
+            Parameter::LightHeight => light.position[1],
+            Parameter::LightOrbit => light.orbit_deg_per_s,
+        })
+    }
+
+    /// Sets it in `scene` to `value` as given (a manifest's range ends are used as written;
+    /// [`Tuning::set`] keeps a chosen value in [`Parameter::range`]); `None` when the scene has
+    /// no such parameter.
+    pub fn set(self, scene: &mut Scene, value: f64) -> Option<()> {
+        let light = scene.light.as_mut()?;
+        match self {
+            Parameter::ShadowBias => light.shadow.as_mut()?.bias = value,
+            Parameter::ShadowMapSize => light.shadow.as_mut()?.map_size = value as u32,
+            Parameter::LightHeight => light.position[1] = value,
+            Parameter::LightOrbit => light.orbit_deg_per_s = value,
+        }
+        Some(())
+    }
+
+    /// `scene` with the parameter set to `value` (see [`Parameter::set`]).
+    pub fn apply(self, scene: &Scene, value: f64) -> Option<Scene> {
+        let mut scene = scene.clone();
+        self.set(&mut scene, value)?;
+        Some(scene)
+    }
+}
+
+/// Values chosen for some of a scene's parameters, the rest left as the scene has them: what a
+/// render request carries so that both pictures of a pair are drawn with the same ones.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Tuning(Vec<(Parameter, f64)>);
+
+impl Tuning {
+    /// The value chosen for `parameter`, if one is.
+    pub fn get(&self, parameter: Parameter) -> Option<f64> {
+        self.0.iter().find(|(p, _)| *p == parameter).map(|(_, v)| *v)
+    }
+
+    /// Chooses `value` for `parameter` (the value of its range nearest it).
+    pub fn set(&mut self, parameter: Parameter, value: f64) {
+        let value = parameter.range().clamp(value);
+        match self.0.iter_mut().find(|(p, _)| *p == parameter) {
+            Some((_, v)) => *v = value,
+            None => self.0.push((parameter, value)),
+        }
+    }
+
+    /// Whether nothing is chosen: the scene's own values.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// The chosen values and their parameters.
+    pub fn iter(&self) -> impl Iterator<Item = (Parameter, f64)> + '_ {
+        self.0.iter().copied()
+    }
+
+    /// `scene` with the chosen values (a parameter it lacks is left out).
+    pub fn applied<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
+        if self.0.is_empty() {
+            return Cow::Borrowed(scene);
+        }
+        let mut tuned = scene.clone();
+        for (parameter, value) in self.iter() {
+            let _ = parameter.set(&mut tuned, value);
+        }
+        Cow::Owned(tuned)
+    }
+}
