@@ -63,6 +63,7 @@ fn main() -> std::process::ExitCode {
         trial("a_student_session_in_a_bundle", a_student_session_in_a_bundle),
         trial("the_normal_mapping_lab_in_the_workbench", the_normal_mapping_lab_in_the_workbench),
         trial("the_pixel_inspector_the_lab_keys_and_the_jump_to_a_failing_view", the_inspector_keys_and_jump),
+        trial("the_parameters_panel_draws_both_pictures_with_its_values", the_parameters_panel),
         // Last, so that while it waits for the session's window the other trials have a thread.
         Trial::test(SNAPSHOT, move || {
             // Its own sender goes, so that a session that fails ends the wait.
@@ -497,4 +498,49 @@ fn the_inspector_keys_and_jump() {
     assert_ne!(harness.state().student_image(), harness.state().reference_image());
     // Looking at the view's target: the keys move relative to that view.
     keys_fly_relative_to_the_view(&mut harness, pose.position, pose.target);
+}
+
+/// The parameters panel with the reference's code on both sides: a bias far below the range
+/// the tasks accept stripes the lit surfaces with acne in both pictures alike, a 256² map
+/// changes the shadow, and reset brings the lab's own picture back.
+fn the_parameters_panel() {
+    let scratch = tempfile::tempdir().unwrap();
+    let shaders = scratch.path().join("shaders");
+    copy_dir(&workspace_root().join("solutions"), &shaders);
+    let mut harness = workbench(shaders, "shadow-2.4", PATIENT);
+    step_until(&mut harness, "the first frame", |a: &Workbench| a.session().settled());
+    harness.get_by_label("shadow term").click();
+    harness.run_steps(2);
+    let settled = |harness: &mut Harness<'_, Workbench>, what: &str| {
+        step_until(harness, what, |a: &Workbench| a.session().settled());
+        let (student, reference) = (harness.state().student_image(), harness.state().reference_image());
+        assert_eq!(student, reference, "{what}: both pictures drawn with the same parameters");
+        student.cloned().unwrap()
+    };
+    let own = settled(&mut harness, "the shadow term");
+    // Shadowed: dark, and not the blue of surfaces facing away from the light.
+    let shadowed = |picture: &image::RgbaImage| picture.pixels().filter(|p| p[0] < 128 && p[2] < 128).count();
+
+    harness.get_by_label("Parameters").click();
+    harness.run_steps(2);
+    assert!(harness.query_by_label("the tasks accept 0.0005 to 0.003").is_some(), "the accepted range is marked");
+    let slider = harness.get_by_role_and_label(egui::accesskit::Role::Slider, "depth bias");
+    slider.set_value_accesskit(2e-5);
+    harness.run_steps(2);
+    let acne = settled(&mut harness, "the picture with the small bias");
+    assert!(
+        shadowed(&acne) > shadowed(&own) + 2000,
+        "acne: {} shadowed pixels against {} with the lab's bias",
+        shadowed(&acne),
+        shadowed(&own)
+    );
+
+    harness.get_by_label("Reset to the lab's values").click();
+    harness.run_steps(2);
+    assert!(harness.state().session().tuning().is_empty());
+    assert_eq!(settled(&mut harness, "the lab's own picture again"), own);
+
+    harness.get_by_label("256").click();
+    harness.run_steps(2);
+    assert_ne!(settled(&mut harness, "the 256² map"), own, "the coarser map moves the shadow's edge");
 }

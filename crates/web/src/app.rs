@@ -248,6 +248,7 @@ impl Page {
         let rects = |places: Vec<(String, egui::Rect)>| places.into_iter().map(|(k, r)| (k, status::rect(r))).collect();
         status.tasks = rects(layout.tasks);
         status.check_button = layout.check.map(status::rect);
+        status.parameter_controls = rects(layout.parameters);
         status.compare = rects(layout.toolbar.compare);
         status.views = rects(layout.toolbar.views);
         status.pictures = rects(layout.pictures.pictures.into_iter().map(|(c, r)| (c.to_owned(), r)).collect());

@@ -8,6 +8,7 @@ mod compare;
 mod editor;
 mod keys;
 mod panels;
+mod parameters;
 mod pictures;
 mod window;
 
@@ -15,6 +16,7 @@ pub use compare::{Arrangement, Heat, Placed, Textures, pictures};
 pub use editor::{Edited, Mark, code_editor, function_lines, marks};
 pub use keys::lab_keys;
 pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_list, toolbar, view_legend};
+pub use parameters::parameters;
 pub use pictures::inspection;
 pub use shadelab_workbench::Event;
 pub use window::{Layout, Shell, Window};

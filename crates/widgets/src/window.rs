@@ -61,6 +61,8 @@ pub struct Layout {
     /// Each task's row, by task id.
     pub tasks: Vec<(String, egui::Rect)>,
     pub check: Option<egui::Rect>,
+    /// The parameters panel's controls, by parameter name (and its header and reset button).
+    pub parameters: Vec<(String, egui::Rect)>,
     pub toolbar: Toolbar,
     pub pictures: Placed,
     pub inspector_close: Option<egui::Rect>,
@@ -100,6 +102,10 @@ impl Window {
                 layout.check = Some(check_section(ui, session, events));
                 shell.below_check(ui, session);
                 ui.separator();
+                layout.parameters = crate::parameters(ui, session, events);
+                if !layout.parameters.is_empty() {
+                    ui.separator();
+                }
                 self.read_instructions(session, shell);
                 let text = self.instructions.as_ref().map_or("", |(_, text)| text.as_str());
                 egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, text);

@@ -4,7 +4,7 @@
 use shadelab_grade::report::TaskReport;
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{CompareMode, Control, Lab, View};
+use shadelab_render::{CompareMode, Control, Lab, Parameter, View};
 use std::time::Duration;
 
 #[derive(Clone, Debug)]
@@ -45,6 +45,11 @@ pub enum Event {
     },
     /// Puts the camera back where the scene's stands (R).
     ResetCamera,
+    /// Sets one of the lab's parameters (the value of its range nearest this): both pictures
+    /// are drawn with it.
+    Tune(Parameter, f64),
+    /// Returns every parameter to the scene's own value.
+    ResetParameters,
     /// Pins a pixel of the pictures for the inspector.
     Inspect([u32; 2]),
     CloseInspector,

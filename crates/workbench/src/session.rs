@@ -8,7 +8,7 @@ use shadelab_grade::manifest::{LoadedTask, Output};
 use shadelab_grade::report::{TaskReport, Verdict};
 use shadelab_render::inspect::Comparison;
 use shadelab_render::shader::Diagnostic;
-use shadelab_render::{CompareMode, Control, Lab, Msaa, RenderRequest, Scene, Switches, View};
+use shadelab_render::{CompareMode, Control, Lab, Msaa, Parameter, RenderRequest, Scene, Switches, Tuning, View};
 use std::collections::HashMap;
 use std::time::Duration;
 
@@ -97,6 +97,9 @@ pub struct Session {
     playing: bool,
     /// The lab's switches, and what the pictures show (the final image or a lab's view).
     switches: Switches,
+    /// The scene's numbers the student chose in the parameters panel (the rest are the
+    /// scene's): both pictures are drawn with them.
+    tuning: Tuning,
     msaa: bool,
     camera: FlyCamera,
     /// The scene of the manifest view Check jumped to, when it is not the task's (its path in
@@ -152,6 +155,7 @@ impl Session {
             time: START_TIME,
             playing: false,
             switches: Switches::default(),
+            tuning: Tuning::default(),
             msaa: true,
             camera,
             view_scene: None,
@@ -272,6 +276,17 @@ impl Session {
             Event::ResetCamera => {
                 self.camera.reset();
                 self.dirty = true;
+            }
+            Event::Tune(parameter, value) => {
+                if self.lab().parameters().contains(&parameter) && value.is_finite() {
+                    self.tuning.set(parameter, value);
+                    self.dirty = true;
+                    self.reask_inspector_view();
+                }
+            }
+            Event::ResetParameters => {
+                self.dirty |= !self.tuning.is_empty();
+                self.tuning = Tuning::default();
             }
             Event::Inspect(pixel) => {
                 let keep = self.inspector.take().filter(|i| i.pixel == pixel).and_then(|i| i.comparison);
@@ -395,6 +410,7 @@ impl Session {
         if lab_changed {
             self.shaders = ShaderStatus::Loading;
             self.inspector = None;
+            self.tuning = Tuning::default();
             self.effects.push(Effect::Compile { lab: self.lab() });
         }
         self.reask_inspector_view();
@@ -429,6 +445,8 @@ impl Session {
         self.switches.sampling = spec.sampling.or(scene.texture.as_ref().map(|t| t.sampling)).unwrap_or_default();
         self.switches.pcf = pcf;
         self.switches.view = output.map(|o| o.view()).filter(|v| self.lab().draw(*v).is_some()).unwrap_or(View::Final);
+        // The view as it was judged: with the scene's own numbers.
+        self.tuning = Tuning::default();
         // Yours beside the reference's; drawn anew anyway, for the view's own settings.
         self.compare = CompareMode::SideBySide;
         self.dirty = true;
@@ -479,6 +497,7 @@ impl Session {
         request.camera =
             (self.camera != FlyCamera::from_scene(&scene.camera)).then(|| self.camera.to_camera(&scene.camera));
         self.switches.apply(self.lab(), &mut request);
+        request.tuning = self.tuning.clone();
         let scene_file = self.view_scene.clone().unwrap_or_else(|| self.task().task.scene.clone());
         Frame { id: self.frame, scene: scene_file, request, shown: self.compare.shown(self.wipe, self.size[0]) }
     }
@@ -524,6 +543,17 @@ impl Session {
 
     pub fn switches(&self) -> &Switches {
         &self.switches
+    }
+
+    /// The parameters the student chose (the others are the scene's).
+    pub fn tuning(&self) -> &Tuning {
+        &self.tuning
+    }
+
+    /// The value `parameter` is drawn with: the student's choice, or the scene's own; `None`
+    /// where the scene has no such number.
+    pub fn parameter(&self, parameter: Parameter) -> Option<f64> {
+        self.tuning.get(parameter).or_else(|| parameter.get(self.scene()))
     }
 
     pub fn msaa(&self) -> bool {

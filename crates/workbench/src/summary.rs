@@ -25,6 +25,8 @@ pub struct Summary {
     pub hints: Vec<String>,
     /// The pixel inspector's summary, once it has read the pinned pixel (empty while it reads).
     pub inspection: Option<String>,
+    /// The open lab's parameters and the values both pictures are drawn with, by name.
+    pub parameters: Vec<(String, f64)>,
 }
 
 /// A compile error at its line of the student's file.
@@ -79,6 +81,9 @@ impl Session {
                 Some(Err(e)) => e.clone(),
                 None => String::new(),
             }),
+            parameters: (self.lab().parameters().iter())
+                .filter_map(|&p| Some((p.name().to_owned(), self.parameter(p)?)))
+                .collect(),
         }
     }
 }

@@ -499,6 +499,26 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     assert!(same, "R did not put the camera back: {measured}");
     phase("the fly camera");
 
+    // The parameters panel: a 256² shadow map redraws the reference's shadow term (both
+    // pictures get the same parameters), and reset brings the lab's picture back.
+    let status = wait_for(&mut browser, "side by side", on_screen);
+    click_centre(&mut browser, rect(&status, "parameter_controls", "panel"));
+    let opened = wait_for(&mut browser, "the parameters", |s| {
+        s["parameter_controls"].as_array().is_some_and(|c| c.iter().any(|c| c[0] == "shadow.map_size=256"))
+    });
+    click_centre(&mut browser, rect(&opened, "parameter_controls", "shadow.map_size=256"));
+    let (coarse, picture) = redrawn(&mut browser, "the 256² map", &opened);
+    let chosen: Vec<(String, f64)> = serde_json::from_value(coarse["parameters"].clone()).expect("the parameters");
+    assert!(chosen.contains(&("shadow.map_size".to_owned(), 256.0)), "{chosen:?}");
+    let (same, measured) = same_picture(&reference, &picture);
+    assert!(!same, "the 256² map did not change the reference's shadow term: {measured}");
+    click_centre(&mut browser, rect(&coarse, "parameter_controls", "reset"));
+    let (reset, again) = redrawn(&mut browser, "the lab's values", &coarse);
+    let (same, measured) = same_picture(&reference, &again);
+    assert!(same, "reset did not bring the lab's picture back: {measured}");
+    click_centre(&mut browser, rect(&reset, "parameter_controls", "panel"));
+    phase("the parameters");
+
     // A broken edit is marked at its line, and the last good shader keeps drawing.
     let light = handout("shadow", "light.wgsl");
     let broken = format!("{light}\nfn broken() -> f32 {{ return undefined_name; }}\n");

@@ -348,3 +348,36 @@ fn the_summary_says_what_the_session_shows() {
     s.handle(Event::Check);
     assert!(s.summary().diagnosing);
 }
+
+#[test]
+fn a_parameter_draws_both_pictures_with_it_until_reset_or_another_lab() {
+    let mut s = session(Some("shadow-2.4"));
+    drawn(&mut s);
+    assert_eq!(s.parameter(Parameter::ShadowBias), Some(0.001), "the scene's own value");
+    s.handle(Event::Tune(Parameter::ShadowBias, 2e-5));
+    s.handle(Event::Tune(Parameter::ShadowMapSize, 300.0));
+    let effects = drawn(&mut s);
+    let request = &renders(&effects)[0].request;
+    assert_eq!(request.tuning.get(Parameter::ShadowBias), Some(2e-5), "one request for both renderers");
+    assert_eq!(request.tuning.get(Parameter::ShadowMapSize), Some(256.0), "the nearest size there is");
+    assert_eq!(s.parameter(Parameter::ShadowMapSize), Some(256.0));
+    s.handle(Event::Tune(Parameter::ShadowBias, f64::NAN));
+    assert_eq!(s.parameter(Parameter::ShadowBias), Some(2e-5), "not a number is not taken");
+
+    s.handle(Event::Select("shadow-2.5".into()));
+    let effects = drawn(&mut s);
+    assert_eq!(renders(&effects)[0].request.tuning, s.tuning().clone(), "another task of the lab keeps them");
+    assert!(!s.tuning().is_empty());
+    s.handle(Event::ResetParameters);
+    let effects = drawn(&mut s);
+    assert!(renders(&effects)[0].request.tuning.is_empty(), "reset: the scene's own values");
+
+    s.handle(Event::Tune(Parameter::LightHeight, 8.0));
+    s.handle(Event::JumpToView("lab camera, light at 100 degrees".into()));
+    assert!(s.tuning().is_empty(), "a manifest's view is shown as it is judged");
+    s.handle(Event::Tune(Parameter::LightHeight, 8.0));
+    s.handle(Event::SelectLab(Lab::from_name("envmap").unwrap()));
+    assert!(s.tuning().is_empty(), "another lab starts from its own values");
+    s.handle(Event::Tune(Parameter::ShadowBias, 0.01));
+    assert!(s.tuning().is_empty(), "a parameter the lab does not list is not taken");
+}
