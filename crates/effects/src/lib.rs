@@ -18,6 +18,11 @@ use shadelab_workbench::Event;
 use std::collections::HashMap;
 use std::hash::Hash;
 
+#[cfg(not(target_arch = "wasm32"))]
+mod measure;
+#[cfg(not(target_arch = "wasm32"))]
+pub use measure::ShadowPictures;
+
 /// The student's and the reference's renderers of every scene, each lab's checker, and the
 /// readings and checks under way.
 pub struct Executor<K, A> {

@@ -72,3 +72,36 @@ fn a_compile_drops_the_checks_of_the_code_before() {
     assert!(!executor.under_way(), "nothing of the code before is waited for");
     assert!(executor.wait().is_empty(), "and nothing of it answered");
 }
+
+/// The workbench's measurement of a picture is the sweep's for the same settings: on the
+/// sweep's scene, size and light position, with the lab's bias and with one far below it.
+#[test]
+fn a_measurement_gives_the_sweeps_figures_for_the_same_settings() {
+    use shadelab_render::{Msaa, Parameter};
+    use shadelab_sweep::shadow::{self, Config, Filter};
+    let (mut executor, root) = executor();
+    let lab = Lab::from_name("shadow").unwrap();
+    let scene_path = root.join("tasks/scenes/shadow.json");
+    let scene = || Scene::load(&scene_path).map_err(|e| e.to_string());
+    let reference = Reference::open(&root).unwrap().lab(lab).unwrap();
+    executor.compile(reference, scene_path.clone(), scene).unwrap().unwrap();
+    let (width, height) = shadow::PICTURE;
+    let time = 2.0;
+    for bias in [0.001, 2e-5] {
+        let mut request = RenderRequest::new(&scene().unwrap(), width, height, time);
+        (request.msaa, request.pcf) = (Msaa::Off, Some(false));
+        request.tuning.set(Parameter::ShadowBias, bias);
+        let pictures = executor.shadow_pictures(scene_path.clone(), scene, &request).unwrap();
+        let measured = pictures.measure(&root.join("assets")).unwrap();
+        let config = Config { map_size: 1024, filter: Filter::Hard, bias };
+        let rows = shadow::sweep(executor.gpu(), &root, &[config], &[time], |_| {}).unwrap();
+        let row = &rows[0];
+        for side in [&measured.yours, &measured.reference] {
+            assert_eq!((side.pixels, side.acne, side.missing), (row.pixels, row.false_shadow, row.missing_shadow));
+            assert!((side.rmse - row.visibility_rmse).abs() < 1e-12, "{} against {}", side.rmse, row.visibility_rmse);
+        }
+        let marked = measured.marks.pixels().filter(|p| p[3] > 0).count();
+        assert_eq!(marked, row.false_shadow + row.missing_shadow, "every wrong pixel marked, no other");
+        println!("bias {bias}: {row:?}");
+    }
+}

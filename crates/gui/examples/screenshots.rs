@@ -4,12 +4,13 @@
 //! `cargo run --release -p shadelab --example screenshots -- docs/images`
 //!
 //! A wrong Task 2.3 (v not flipped) in the shadow-term view with the pixel inspector open, the
-//! same after Check's jump to a failing view, and the environment lab's reference reflection.
+//! same after Check's jump to a failing view, the environment lab's reference reflection, and
+//! the parameters panel with a small bias measured against exact visibility.
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use shadelab::{CompareMode, Event, Options, Workbench};
-use shadelab_render::{View, workspace_root};
+use shadelab_render::{Parameter, View, workspace_root};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -25,7 +26,7 @@ fn main() {
         shadelab_render::shader::splice(&std::fs::read_to_string(&file).unwrap(), &mistake, &["shadow_map_coords"]);
     std::fs::write(&file, spliced.unwrap()).unwrap();
 
-    let mut harness = workbench(&root, &shaders, "shadow-2.3");
+    let mut harness = workbench(&root, &shaders, "shadow-2.3", 800.0);
     harness.state_mut().readouts = false;
     step_until(&mut harness, |a: &Workbench| a.session().settled());
     harness.state_mut().handle(Event::ShowView(View::ShadowTerm));
@@ -50,14 +51,28 @@ fn main() {
     }
     save(&mut harness, &out.join("workbench-check-jump.png"));
 
-    let mut harness = workbench(&root, &shaders, "envmap-3.2");
+    let mut harness = workbench(&root, &shaders, "shadow-2.4", 900.0);
+    harness.state_mut().readouts = false;
+    step_until(&mut harness, |a: &Workbench| a.session().settled());
+    harness.get_by_label("Parameters").click();
+    harness.state_mut().handle(Event::Tune(Parameter::ShadowBias, 2e-4));
+    harness.state_mut().handle(Event::Measure(true));
+    step_until(&mut harness, |a: &Workbench| {
+        a.session().settled() && matches!(a.session().measurement(), Some((_, Ok(_), true)))
+    });
+    harness.get_by_label("How wrong: against exact visibility").scroll_to_me();
+    step_until(&mut harness, |a: &Workbench| a.session().settled());
+    save(&mut harness, &out.join("workbench-parameters.png"));
+
+    let mut harness = workbench(&root, &shaders, "envmap-3.2", 800.0);
     harness.state_mut().readouts = false;
     step_until(&mut harness, |a: &Workbench| a.session().settled());
     save(&mut harness, &out.join("workbench-environment.png"));
     let _ = std::fs::remove_dir_all(&shaders);
 }
 
-fn workbench(root: &Path, shaders: &Path, task: &str) -> Harness<'static, Workbench> {
+/// The workbench in a window 1280 wide and `height` tall.
+fn workbench(root: &Path, shaders: &Path, task: &str, height: f32) -> Harness<'static, Workbench> {
     let options = Options {
         root: root.to_owned(),
         shaders: shaders.to_owned(),
@@ -67,7 +82,7 @@ fn workbench(root: &Path, shaders: &Path, task: &str) -> Harness<'static, Workbe
     };
     let app = Workbench::new(&egui::Context::default(), options).expect("the workbench starts");
     Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
+        .with_size(egui::vec2(1280.0, height))
         .wgpu()
         .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app)
 }

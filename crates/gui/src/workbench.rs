@@ -180,6 +180,7 @@ impl Workbench {
                 Effect::Inspect { pixel, frame } => self.worker.send(Command::Inspect { job: job(frame), pixel }),
                 Effect::Check { id, task } => self.worker.send(Command::Check { id, task, shaders: shaders.clone() }),
                 Effect::CheckLab { lab } => self.checker.send(Command::CheckLab { lab, shaders: shaders.clone() }),
+                Effect::Measure(frame) => self.worker.send(Command::Measure(job(frame))),
             }
         }
         if self.session.busy() {

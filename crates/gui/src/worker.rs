@@ -8,7 +8,7 @@
 //! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
 //! when it finishes goes nowhere.
 
-use shadelab_effects::Executor;
+use shadelab_effects::{Executor, ShadowPictures};
 use shadelab_grade::Submission;
 use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::reference::Reference;
@@ -57,6 +57,9 @@ pub enum Command {
         job: Job,
         pixel: [u32; 2],
     },
+    /// Measure a job's pair against exact visibility: its pictures drawn here, the rays cast
+    /// on a thread of their own, so the next frame does not wait for them.
+    Measure(Job),
 }
 
 /// A job's pictures: those it shows, or the whole pair once the camera rests.
@@ -210,13 +213,38 @@ fn start(
                 let _ = outbox.send(event);
                 wake();
             };
+            let measure = measurer(root.join("assets"), outbox.clone(), Arc::clone(&wake));
             match Gpu::headless() {
-                Ok(gpu) => State { generation, ..State::new(gpu, root, state_busy) }.run(inbox, &send),
+                Ok(gpu) => {
+                    State { generation, measure: Some(measure), ..State::new(gpu, root, state_busy) }.run(inbox, &send)
+                }
                 Err(e) => send(Event::Failed(e.to_string())),
             }
         })
         .expect("a thread can be spawned");
     (commands, events, busy)
+}
+
+/// The thread that casts a measurement's rays: it takes the newest pictures sent, measures
+/// them and sends the answer.
+fn measurer(
+    assets: PathBuf,
+    outbox: Sender<Event>,
+    wake: Arc<dyn Fn() + Send + Sync>,
+) -> Sender<(u64, ShadowPictures)> {
+    let (measure, measures) = channel::<(u64, ShadowPictures)>();
+    std::thread::Builder::new()
+        .name("shadelab measure".into())
+        .spawn(move || {
+            while let Ok(first) = measures.recv() {
+                let (frame, pictures) = measures.try_iter().last().unwrap_or(first);
+                let result = pictures.measure(&assets).map(Box::new);
+                let _ = outbox.send(Event::Answer(shadelab_workbench::Event::Measured { frame, result }));
+                wake();
+            }
+        })
+        .expect("a thread can be spawned");
+    measure
 }
 
 #[derive(Clone)]
@@ -248,11 +276,13 @@ struct State {
     follow_up: Duration,
     /// The worker's [`Worker::generation`], stamped on its pictures.
     generation: u64,
+    /// Where a measurement's pictures go to have their rays cast.
+    measure: Option<Sender<(u64, ShadowPictures)>>,
 }
 
 impl State {
     fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
-        Self { root, gpu, executor: None, loaded: None, busy, follow_up: FOLLOW_UP, generation: 0 }
+        Self { root, gpu, executor: None, loaded: None, busy, follow_up: FOLLOW_UP, generation: 0, measure: None }
     }
 
     fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
@@ -262,10 +292,12 @@ impl State {
             // Only the newest render request matters; loads and checks run in order.
             let mut latest_job = None;
             let mut latest_lab_check = None;
+            let mut latest_measure = None;
             for command in std::iter::once(first).chain(inbox.try_iter()) {
                 match command {
                     Command::Render(job) => latest_job = Some(job),
                     Command::CheckLab { lab, shaders } => latest_lab_check = Some((lab, shaders)),
+                    Command::Measure(job) => latest_measure = Some(job),
                     Command::Load { shaders, lab, scene } => {
                         match self.on_device(Activity::Loading, send, |s| s.load(&shaders, lab, &scene)) {
                             Ok(loaded) => send(Event::Loaded(loaded)),
@@ -312,6 +344,19 @@ impl State {
                         }
                     }
                     Err(e) => send(Event::Failed(e)),
+                }
+            }
+            if let Some(job) = latest_measure {
+                let pictures = self.on_device(Activity::Rendering, send, |s| {
+                    let scene = &job.scene_path;
+                    s.executor()?.shadow_pictures(scene.clone(), || load_scene(scene), &job.request)
+                });
+                let measure = self.measure.as_ref();
+                let sent = pictures.and_then(|p| {
+                    measure.ok_or("nothing measures here")?.send((job.id, p)).map_err(|_| "the measurer stopped".into())
+                });
+                if let Err(e) = sent {
+                    send(Event::Answer(shadelab_workbench::Event::Measured { frame: job.id, result: Err(e) }));
                 }
             }
             if let Some((lab, shaders)) = latest_lab_check {

@@ -501,8 +501,9 @@ fn the_inspector_keys_and_jump() {
 }
 
 /// The parameters panel with the reference's code on both sides: a bias far below the range
-/// the tasks accept stripes the lit surfaces with acne in both pictures alike, a 256² map
-/// changes the shadow, and reset brings the lab's own picture back.
+/// the tasks accept stripes the lit surfaces with acne in both pictures alike and the measured
+/// acne share rises, reset brings the lab's own picture back, and a 256² map changes the shadow
+/// and raises the error against exact visibility.
 fn the_parameters_panel() {
     let scratch = tempfile::tempdir().unwrap();
     let shaders = scratch.path().join("shaders");
@@ -524,10 +525,32 @@ fn the_parameters_panel() {
     harness.get_by_label("Parameters").click();
     harness.run_steps(2);
     assert!(harness.query_by_label("the tasks accept 0.0005 to 0.003").is_some(), "the accepted range is marked");
+    harness.get_by_label("How wrong: against exact visibility").click();
+    harness.run_steps(2);
+    // The measurement of the picture on screen, once it has come: the same code on both sides.
+    let measured = |harness: &mut Harness<'_, Workbench>, what: &str| {
+        step_until(harness, what, |a: &Workbench| {
+            a.session().settled() && matches!(a.session().measurement(), Some((_, Ok(_), true)))
+        });
+        let Some((_, Ok(m), _)) = harness.state().session().measurement() else { panic!("waited for it") };
+        let m = (**m).clone();
+        assert_eq!(m.yours, m.reference, "{what}: both sides measured alike");
+        harness.run_steps(2);
+        assert!(harness.query_by_label("where yours is wrong: acne red, missing shadow blue").is_some());
+        m
+    };
+    let lab = measured(&mut harness, "the lab's picture measured");
     let slider = harness.get_by_role_and_label(egui::accesskit::Role::Slider, "depth bias");
     slider.set_value_accesskit(2e-5);
     harness.run_steps(2);
     let acne = settled(&mut harness, "the picture with the small bias");
+    let striped = measured(&mut harness, "the small bias measured");
+    assert!(
+        striped.yours.acne_share() > lab.yours.acne_share() + 0.02,
+        "the acne share: {} with the small bias, {} with the lab's",
+        striped.yours.acne_share(),
+        lab.yours.acne_share()
+    );
     assert!(
         shadowed(&acne) > shadowed(&own) + 2000,
         "acne: {} shadowed pixels against {} with the lab's bias",
@@ -543,4 +566,11 @@ fn the_parameters_panel() {
     harness.get_by_label("256").click();
     harness.run_steps(2);
     assert_ne!(settled(&mut harness, "the 256² map"), own, "the coarser map moves the shadow's edge");
+    let coarse = measured(&mut harness, "the 256² map measured");
+    assert!(
+        coarse.yours.rmse > lab.yours.rmse,
+        "the visibility RMSE: {} at 256², {} at 1024²",
+        coarse.yours.rmse,
+        lab.yours.rmse
+    );
 }

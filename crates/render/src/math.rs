@@ -1,4 +1,4 @@
-//! Host-side camera math in f64.
+//! Host-side math in f64: the camera's matrices, and the Pareto front of measured trade-offs.
 //!
 //! Matrices are built in double precision and rounded to f32 only when uploaded, and view
 //! inverses are computed as rigid transforms (transpose the rotation, negate the translation)
@@ -64,6 +64,22 @@ pub fn to_gpu(m: DMat4, what: &'static str) -> Result<[[f32; 4]; 4], NonFiniteMa
 #[derive(Debug, thiserror::Error)]
 #[error("the {0} matrix is not finite; check the scene's positions, planes and scales")]
 pub struct NonFiniteMatrix(pub &'static str);
+
+/// Indices of the points `(cost, error)` on the Pareto front (no other point both costs less
+/// and errs less), cheapest first: the sweeps' front, and the workbench's chart of it.
+pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0).then(points[a].1.total_cmp(&points[b].1)));
+    let mut front = Vec::new();
+    let mut best = f64::INFINITY;
+    for i in order {
+        if points[i].1 < best {
+            best = points[i].1;
+            front.push(i);
+        }
+    }
+    front
+}
 
 #[cfg(test)]
 mod tests {

@@ -30,19 +30,8 @@ pub struct Point {
 /// Indices of the points on the Pareto front (no other point is both faster and more
 /// accurate), fastest first.
 pub fn pareto_front(points: &[Point]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by(|&a, &b| {
-        points[a].millis.total_cmp(&points[b].millis).then(points[a].error.total_cmp(&points[b].error))
-    });
-    let mut front = Vec::new();
-    let mut best = f64::INFINITY;
-    for i in order {
-        if points[i].error < best {
-            best = points[i].error;
-            front.push(i);
-        }
-    }
-    front
+    let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p.millis, p.error)).collect();
+    shadelab_render::math::pareto_front(&pairs)
 }
 
 struct Canvas<'f> {

@@ -136,37 +136,101 @@ impl Row {
     }
 }
 
-/// Exact visibility at one light position, and the reference's render of it.
-pub struct Truth {
-    pub time: f64,
+/// Exact visibility of each pixel of a picture.
+#[derive(Clone, Debug)]
+pub struct Visibility {
     /// Each pixel's world position (from the camera's depth); `None` for the background.
     pub world: Vec<Option<DVec3>>,
     /// Exact visibility per pixel; `None` for the background.
     pub visible: Vec<Option<bool>>,
     /// Pixels whose shadow term is judged: geometry facing the light.
     pub judged: Vec<bool>,
+}
+
+/// Exact visibility at one light position, and the reference's render of it.
+pub struct Truth {
+    pub time: f64,
+    pub visibility: Visibility,
     /// The reference's shadow term.
     pub term: FloatImage,
     /// The final image with exact visibility.
     pub final_image: image::RgbaImage,
 }
 
-/// Of the judged pixels of `term`: how many, how many shadowed but lit in truth (acne), how
-/// many lit but shadowed in truth, and the sum of squared visibility errors.
-pub fn classify(truth: &Truth, term: &FloatImage) -> (usize, usize, usize, f64) {
-    let (mut pixels, mut false_shadow, mut missing, mut squared) = (0, 0, 0, 0.0);
-    for ((p, v), judged) in term.pixels.iter().zip(&truth.visible).zip(&truth.judged) {
-        let (Some(v), true) = (v, judged) else { continue };
-        let (ours, exact) = (f64::from(p[0]).clamp(0.0, 1.0), if *v { 1.0 } else { 0.0 });
-        pixels += 1;
-        squared += (ours - exact).powi(2);
-        match (ours < 0.5, *v) {
-            (true, true) => false_shadow += 1,
-            (false, false) => missing += 1,
-            _ => {}
-        }
+/// A shadow term against exact visibility, over the judged pixels.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Classified {
+    /// Pixels judged: surfaces facing the light.
+    pub pixels: usize,
+    /// Shadowed in the term, lit in truth (acne).
+    pub false_shadow: usize,
+    /// Lit in the term, shadowed in truth (peter-panning, light leaks).
+    pub missing_shadow: usize,
+    /// The sum of squared visibility errors.
+    pub squared: f64,
+}
+
+impl Classified {
+    pub fn rmse(&self) -> f64 {
+        (self.squared / self.pixels.max(1) as f64).sqrt()
     }
-    (pixels, false_shadow, missing, squared)
+}
+
+/// One pixel of a shadow term against the exact visibility.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Pixel {
+    /// Background, or a surface facing away from the light.
+    NotJudged,
+    /// Judged: what the term says wrongly, if anything, and its squared visibility error.
+    Judged(Option<Wrong>, f64),
+}
+
+/// What a judged pixel says wrongly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wrong {
+    /// Shadowed, lit in truth (acne).
+    FalseShadow,
+    /// Lit, shadowed in truth.
+    MissingShadow,
+}
+
+impl Visibility {
+    /// Each pixel of `term` against the exact visibility, in order (`term` is a shadow-term
+    /// picture of the same request: its red channel the coefficient, 0 shadowed, 1 lit; under
+    /// 0.5 counts as shadowed).
+    pub fn pixels<'a>(&'a self, term: &'a FloatImage) -> impl Iterator<Item = Pixel> + 'a {
+        term.pixels.iter().zip(&self.visible).zip(&self.judged).map(|((p, v), judged)| {
+            let (Some(v), true) = (v, judged) else { return Pixel::NotJudged };
+            let (ours, exact) = (f64::from(p[0]).clamp(0.0, 1.0), if *v { 1.0 } else { 0.0 });
+            let wrong = match (ours < 0.5, *v) {
+                (true, true) => Some(Wrong::FalseShadow),
+                (false, false) => Some(Wrong::MissingShadow),
+                _ => None,
+            };
+            Pixel::Judged(wrong, (ours - exact).powi(2))
+        })
+    }
+
+    /// The judged pixels of `term` counted.
+    pub fn classify(&self, term: &FloatImage) -> Classified {
+        let mut c = Classified::default();
+        for pixel in self.pixels(term) {
+            let Pixel::Judged(wrong, squared) = pixel else { continue };
+            c.pixels += 1;
+            c.squared += squared;
+            match wrong {
+                Some(Wrong::FalseShadow) => c.false_shadow += 1,
+                Some(Wrong::MissingShadow) => c.missing_shadow += 1,
+                None => {}
+            }
+        }
+        c
+    }
+}
+
+/// Of the judged pixels of `term`, how many are wrong against `truth` and how.
+pub fn classify(truth: &Truth, term: &FloatImage) -> Classified {
+    truth.visibility.classify(term)
 }
 
 /// The picture size of the sweep and of [`truth`].
@@ -189,11 +253,11 @@ fn render(r: &mut Renderer, request: &RenderRequest) -> Result<shadelab_render::
     r.render(request).map_err(|e| e.to_string())
 }
 
-/// The casters' triangles at `state`, in world space.
-fn casters(scene_state: &FrameState, root: &Path) -> Result<Vec<[DVec3; 3]>, String> {
+/// The casters' triangles at `state`, in world space, their meshes read from `assets`.
+fn casters(scene_state: &FrameState, assets: &Path) -> Result<Vec<[DVec3; 3]>, String> {
     let mut triangles = Vec::new();
     for object in scene_state.objects.iter().filter(|o| o.casts_shadow) {
-        let mesh = MeshData::load(&root.join("assets"), &object.mesh).map_err(|e| e.to_string())?;
+        let mesh = MeshData::load(assets, &object.mesh).map_err(|e| e.to_string())?;
         let world =
             |i: u32| object.model.transform_point3(DVec3::from(mesh.vertices[i as usize].position.map(f64::from)));
         for t in mesh.indices.chunks_exact(3) {
@@ -203,38 +267,62 @@ fn casters(scene_state: &FrameState, root: &Path) -> Result<Vec<[DVec3; 3]>, Str
     Ok(triangles)
 }
 
+/// The exact visibility of every pixel of `request`'s picture of `scene` (its camera, time,
+/// size and parameters; no crop): each pixel's world position from `depth`, the camera's depth
+/// buffer of that picture, unprojected in f64, and a ray from it to the light cast against the
+/// casters' triangles (meshes read from `assets`). A pixel is judged where `term`, the
+/// reference's shadow term of the same picture, does not mark the surface as facing away.
+pub fn visibility(
+    assets: &Path,
+    scene: &Scene,
+    request: &RenderRequest,
+    depth: &[f32],
+    term: &FloatImage,
+) -> Result<Visibility, String> {
+    let (width, height) = (request.width, request.height);
+    if request.crop.is_some() || depth.len() != (width * height) as usize || term.pixels.len() != depth.len() {
+        return Err("the depth and the shadow term must be of the whole picture".into());
+    }
+    let scene = request.tuning.applied(scene);
+    let camera = request.camera.as_ref().unwrap_or(&scene.camera);
+    let aspect = f64::from(width) / f64::from(height);
+    let state = FrameState::with_camera(&scene, camera, request.time, aspect).map_err(|e| e.to_string())?;
+    let light = state.light.as_ref().ok_or("the scene has no light")?.position;
+    let bvh = Bvh::new(casters(&state, assets)?);
+    let inverse: DMat4 = (state.projection * state.view).inverse();
+    let dont_care = shadelab_render::SHADOW_TERM_DONT_CARE;
+
+    let mut visible = Vec::with_capacity(depth.len());
+    let mut judged = Vec::with_capacity(depth.len());
+    let mut world = Vec::with_capacity(depth.len());
+    for (i, &d) in depth.iter().enumerate() {
+        let (x, y) = ((i as u32 % width) as f64 + 0.5, (i as u32 / width) as f64 + 0.5);
+        if d >= 1.0 {
+            visible.push(None);
+            judged.push(false);
+            world.push(None);
+            continue;
+        }
+        let ndc = DVec4::new(x / f64::from(width) * 2.0 - 1.0, 1.0 - y / f64::from(height) * 2.0, f64::from(d), 1.0);
+        let point = inverse * ndc;
+        let point = point.truncate() / point.w;
+        world.push(Some(point));
+        visible.push(Some(!bvh.occluded(point, light, SELF_HIT)));
+        let p = term.pixels[i];
+        judged.push(!(0..3).all(|c| (p[c] - dont_care[c]).abs() < 1e-3));
+    }
+    Ok(Visibility { world, visible, judged })
+}
+
 /// Renders `scene` with `reference` at `time` and casts a ray from every pixel to the light.
 pub fn truth(gpu: &Gpu, root: &Path, scene: &Scene, reference: &ShaderSet, time: f64) -> Result<Truth, String> {
     let mut base = renderer(gpu, scene.clone(), root, reference)?;
     let mut term_request = request(scene, time, View::ShadowTerm);
     term_request.read_depth = true;
     let frame = render(&mut base, &term_request)?;
-    let depth = frame.depth.ok_or("no depth readback")?;
-    let state = FrameState::at(scene, time, f64::from(SIZE.0) / f64::from(SIZE.1)).map_err(|e| e.to_string())?;
-    let light = state.light.as_ref().ok_or("the scene has no light")?.position;
-    let bvh = Bvh::new(casters(&state, root)?);
-    let inverse: DMat4 = (state.projection * state.view).inverse();
-    let dont_care = shadelab_render::SHADOW_TERM_DONT_CARE;
-
-    let mut visible = Vec::with_capacity(depth.len());
-    let mut judged = Vec::with_capacity(depth.len());
-    let mut positions = Vec::with_capacity(depth.len());
-    for (i, &d) in depth.iter().enumerate() {
-        let (x, y) = ((i as u32 % SIZE.0) as f64 + 0.5, (i as u32 / SIZE.0) as f64 + 0.5);
-        if d >= 1.0 {
-            visible.push(None);
-            judged.push(false);
-            positions.push(None);
-            continue;
-        }
-        let ndc = DVec4::new(x / f64::from(SIZE.0) * 2.0 - 1.0, 1.0 - y / f64::from(SIZE.1) * 2.0, f64::from(d), 1.0);
-        let world = inverse * ndc;
-        let world = world.truncate() / world.w;
-        positions.push(Some(world));
-        visible.push(Some(!bvh.occluded(world, light, SELF_HIT)));
-        let p = frame.image.pixels[i];
-        judged.push(!(0..3).all(|c| (p[c] - dont_care[c]).abs() < 1e-3));
-    }
+    let depth = frame.depth.as_ref().ok_or("no depth readback")?;
+    let visibility = visibility(&root.join("assets"), scene, &term_request, depth, &frame.image)?;
+    let visible = &visibility.visible;
 
     // Fully lit (nothing receives a shadow) and ambient only (no direct light), composed
     // with the exact visibility: shade = ambient + v (diffuse + specular) + emission.
@@ -251,14 +339,14 @@ pub fn truth(gpu: &Gpu, root: &Path, scene: &Scene, reference: &ShaderSet, time:
         .pixels
         .iter()
         .zip(&dark.pixels)
-        .zip(&visible)
+        .zip(visible)
         .map(|((l, a), v)| match v {
             Some(false) => *a,
             _ => *l,
         })
         .collect();
     let final_image = FloatImage { width: SIZE.0, height: SIZE.1, pixels }.to_rgba8();
-    Ok(Truth { time, world: positions, visible, judged, term: frame.image, final_image })
+    Ok(Truth { time, visibility, term: frame.image, final_image })
 }
 
 /// Measures `configs` at the light positions `times`; `progress` is told each finished one.
@@ -304,11 +392,11 @@ pub fn sweep(
             let mut term_request = request(&config, truth.time, View::ShadowTerm);
             term_request.pcf = pcf;
             let term = render(&mut r, &term_request)?.image;
-            let (pixels, false_shadow, missing, sum) = classify(truth, &term);
-            row.pixels += pixels;
-            row.false_shadow += false_shadow;
-            row.missing_shadow += missing;
-            squared += sum;
+            let c = classify(truth, &term);
+            row.pixels += c.pixels;
+            row.false_shadow += c.false_shadow;
+            row.missing_shadow += c.missing_shadow;
+            squared += c.squared;
             let mut final_request = request(&config, truth.time, View::Final);
             final_request.pcf = pcf;
             let image = render(&mut r, &final_request)?.image.to_rgba8();

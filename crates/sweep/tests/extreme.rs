@@ -55,7 +55,8 @@ fn finite_renders(scene: &Scene) -> (FloatImage, FloatImage) {
 
 fn judged(name: &str, scene: &Scene) -> (Truth, usize, usize, usize) {
     let t = truth(gpu(), &workspace_root(), scene, &reference(), TIME).unwrap();
-    let (pixels, false_shadow, missing, _) = classify(&t, &t.term);
+    let c = classify(&t, &t.term);
+    let (pixels, false_shadow, missing) = (c.pixels, c.false_shadow, c.missing_shadow);
     println!("{name}: {pixels} judged pixels, {false_shadow} false shadow, {missing} missing shadow");
     (t, pixels, false_shadow, missing)
 }
@@ -97,8 +98,9 @@ fn surfaces_facing_away_from_the_light_get_no_direct_light() {
     light.specular = [0.0; 3];
     let (ambient, _) = finite_renders(&dark);
     let t = truth(gpu(), &workspace_root(), &scene, &reference(), TIME).unwrap();
-    let floor: Vec<usize> =
-        (0..t.world.len()).filter(|&i| t.world[i].is_some_and(|p| (p.y + 1.5).abs() < 1e-3)).collect();
+    let floor: Vec<usize> = (0..t.visibility.world.len())
+        .filter(|&i| t.visibility.world[i].is_some_and(|p| (p.y + 1.5).abs() < 1e-3))
+        .collect();
     assert!(floor.len() > 10_000, "{} floor pixels", floor.len());
     for &i in &floor {
         let (a, b) = (lit.pixels[i], ambient.pixels[i]);
@@ -128,8 +130,8 @@ fn receivers_outside_the_light_frustum_and_behind_the_light_are_lit() {
     let light = state.light.as_ref().unwrap();
     let light_clip = light.projection * DMat4::look_at_rh(light.position, light.target, light.up);
     let (mut outside, mut behind) = ([0usize; 4], 0);
-    for (i, world) in t.world.iter().enumerate() {
-        let (Some(p), true) = (world, t.judged[i]) else { continue };
+    for (i, world) in t.visibility.world.iter().enumerate() {
+        let (Some(p), true) = (world, t.visibility.judged[i]) else { continue };
         let c = light_clip * p.extend(1.0);
         let side = if c.w <= 0.0 {
             behind += 1;

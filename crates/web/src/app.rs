@@ -312,6 +312,13 @@ impl Page {
                     }
                     Effect::Check { id, task } => self.executor.check(id, &task, |_| self.lab.student()),
                     Effect::CheckLab { .. } => self.lab.live_waiting = true,
+                    Effect::Measure(frame) => self.session.handle(Event::Measured {
+                        frame: frame.id,
+                        result: Err("the page does not measure against exact visibility: the rays are cast on \
+                                     a thread of their own, which a page does not have; the native workbench \
+                                     measures"
+                            .into()),
+                    }),
                 }
             }
         }

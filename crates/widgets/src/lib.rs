@@ -7,6 +7,7 @@
 mod compare;
 mod editor;
 mod keys;
+mod measurement;
 mod panels;
 mod parameters;
 mod pictures;
@@ -15,6 +16,7 @@ mod window;
 pub use compare::{Arrangement, Heat, Placed, Textures, pictures};
 pub use editor::{Edited, Mark, code_editor, function_lines, marks};
 pub use keys::lab_keys;
+pub use measurement::Measured;
 pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_list, toolbar, view_legend};
 pub use parameters::parameters;
 pub use pictures::inspection;

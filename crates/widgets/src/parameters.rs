@@ -12,7 +12,13 @@ const OUTSIDE: Color32 = Color32::from_rgb(210, 60, 60);
 /// The panel, for a lab that lists parameters; where each control is, by parameter name (each
 /// step's under `name=value`), the reset button's under `"reset"` and the header's under
 /// `"panel"`.
-pub fn parameters(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> Vec<(String, egui::Rect)> {
+/// What `below` draws comes under the reset button, inside the panel (the measurement).
+pub fn parameters(
+    ui: &mut egui::Ui,
+    session: &Session,
+    events: &mut Vec<Event>,
+    below: impl FnOnce(&mut egui::Ui, &mut Vec<Event>),
+) -> Vec<(String, egui::Rect)> {
     let mut places = Vec::new();
     let listed = session.lab().parameters();
     if listed.is_empty() {
@@ -69,6 +75,7 @@ pub fn parameters(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>)
             events.push(Event::ResetParameters);
         }
         places.push(("reset".to_owned(), reset.rect));
+        below(ui, events);
     });
     places.push(("panel".to_owned(), header.header_response.rect));
     places

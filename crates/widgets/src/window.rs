@@ -74,6 +74,7 @@ pub struct Window {
     markdown: egui_commonmark::CommonMarkCache,
     /// The open task's id and its instructions with how it is judged, read when it opened.
     instructions: Option<(String, String)>,
+    measured: crate::Measured,
 }
 
 impl Window {
@@ -102,7 +103,9 @@ impl Window {
                 layout.check = Some(check_section(ui, session, events));
                 shell.below_check(ui, session);
                 ui.separator();
-                layout.parameters = crate::parameters(ui, session, events);
+                layout.parameters = crate::parameters(ui, session, events, |ui, events| {
+                    self.measured.show(ui, session, events);
+                });
                 if !layout.parameters.is_empty() {
                     ui.separator();
                 }

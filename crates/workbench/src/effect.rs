@@ -32,4 +32,7 @@ pub enum Effect {
     /// Grade every task of `lab` on its public views, for the task list's live verdicts
     /// (answered by [`crate::Event::LabChecked`]).
     CheckLab { lab: Lab },
+    /// Measure both sides of `frame`'s pictures against exact visibility, and time them
+    /// (answered by [`crate::Event::Measured`] under the frame's id).
+    Measure(Frame),
 }

@@ -50,6 +50,8 @@ pub enum Event {
     Tune(Parameter, f64),
     /// Returns every parameter to the scene's own value.
     ResetParameters,
+    /// Measures the pictures the camera rests on against exact visibility, or stops.
+    Measure(bool),
     /// Pins a pixel of the pictures for the inspector.
     Inspect([u32; 2]),
     CloseInspector,
@@ -87,6 +89,11 @@ pub enum Event {
         result: Result<Box<TaskReport>, String>,
     },
     LabChecked(Vec<TaskReport>),
+    /// How wrong `frame`'s pictures are, and their cost, or why they could not be measured.
+    Measured {
+        frame: u64,
+        result: crate::MeasureResult,
+    },
     /// The platform gave up on its work after this long (s), doing what is said (a shader
     /// that loops for very long): it starts anew without the student's shaders.
     Stalled {

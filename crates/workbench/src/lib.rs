@@ -13,12 +13,14 @@
 mod camera;
 mod effect;
 mod event;
+mod measurement;
 mod session;
 mod summary;
 
 pub use camera::{DEGREES_PER_PIXEL, FlyCamera};
 pub use effect::{Effect, Frame};
 pub use event::Event;
+pub use measurement::{ACNE, MISSING, MeasureResult, Measurement, ShadowError};
 pub use session::{
     Check, FLY_SPEED, Inspector, PICTURE, START_TIME, Session, SessionError, ShaderStatus, TIME_RANGE, TaskStatus,
 };

@@ -4,6 +4,7 @@
 use crate::camera::FlyCamera;
 use crate::effect::{Effect, Frame};
 use crate::event::Event;
+use crate::measurement::MeasureResult;
 use shadelab_grade::manifest::{LoadedTask, Output};
 use shadelab_grade::report::{TaskReport, Verdict};
 use shadelab_render::inspect::Comparison;
@@ -100,6 +101,11 @@ pub struct Session {
     /// The scene's numbers the student chose in the parameters panel (the rest are the
     /// scene's): both pictures are drawn with them.
     tuning: Tuning,
+    /// The pictures the camera rests on are measured against exact visibility.
+    measuring: bool,
+    /// The frame last asked to be measured, and the last measurement that came (its frame).
+    measure_asked: Option<u64>,
+    measurement: Option<(u64, MeasureResult)>,
     msaa: bool,
     camera: FlyCamera,
     /// The scene of the manifest view Check jumped to, when it is not the task's (its path in
@@ -156,6 +162,9 @@ impl Session {
             playing: false,
             switches: Switches::default(),
             tuning: Tuning::default(),
+            measuring: false,
+            measure_asked: None,
+            measurement: None,
             msaa: true,
             camera,
             view_scene: None,
@@ -288,6 +297,12 @@ impl Session {
                 self.dirty |= !self.tuning.is_empty();
                 self.tuning = Tuning::default();
             }
+            Event::Measure(on) => {
+                self.measuring = on;
+                if on && self.on_screen() == Some(self.frame) && !self.dirty {
+                    self.ask_measurement();
+                }
+            }
             Event::Inspect(pixel) => {
                 let keep = self.inspector.take().filter(|i| i.pixel == pixel).and_then(|i| i.comparison);
                 self.inspector = Some(Inspector { pixel, asked: 0, comparison: keep });
@@ -330,6 +345,9 @@ impl Session {
                 }
                 if whole {
                     self.on_screen = Some(OnScreen { frame, student, reference });
+                    if frame == self.frame && !self.dirty {
+                        self.ask_measurement();
+                    }
                     // The camera rests on a new picture: the pinned pixel's values follow it.
                     if self.inspector.as_ref().is_some_and(|i| i.asked != frame) && frame == self.frame {
                         self.ask_inspector();
@@ -348,6 +366,11 @@ impl Session {
                 }
             }
             Event::Difference { frame, flip_mean } => self.difference = Some((frame, flip_mean)),
+            Event::Measured { frame, result } => {
+                if self.measure_asked == Some(frame) {
+                    self.measurement = Some((frame, result));
+                }
+            }
             Event::Inspected { pixel, comparison } => {
                 if let Some(inspector) = &mut self.inspector
                     && inspector.pixel == pixel
@@ -411,6 +434,8 @@ impl Session {
             self.shaders = ShaderStatus::Loading;
             self.inspector = None;
             self.tuning = Tuning::default();
+            self.measurement = None;
+            self.measure_asked = None;
             self.effects.push(Effect::Compile { lab: self.lab() });
         }
         self.reask_inspector_view();
@@ -451,6 +476,15 @@ impl Session {
         self.compare = CompareMode::SideBySide;
         self.dirty = true;
         self.reask_inspector_view();
+    }
+
+    /// Asks for the latest frame's measurement, when measuring a lab with shadows and not
+    /// asked yet.
+    fn ask_measurement(&mut self) {
+        if self.measuring && self.lab().has_shadow_map() && self.measure_asked != Some(self.frame) {
+            self.measure_asked = Some(self.frame);
+            self.effects.push(Effect::Measure(self.current_frame()));
+        }
     }
 
     /// Grades the open lab's tasks on their public views, for the live verdicts.
@@ -543,6 +577,18 @@ impl Session {
 
     pub fn switches(&self) -> &Switches {
         &self.switches
+    }
+
+    /// Whether the pictures the camera rests on are measured against exact visibility.
+    pub fn measuring(&self) -> bool {
+        self.measuring
+    }
+
+    /// The last measurement that came: the frame it is of, and whether that is the picture
+    /// on screen (a newer one is on its way otherwise).
+    pub fn measurement(&self) -> Option<(u64, &MeasureResult, bool)> {
+        let (frame, result) = self.measurement.as_ref()?;
+        Some((*frame, result, self.on_screen() == Some(*frame) && !self.dirty))
     }
 
     /// The parameters the student chose (the others are the scene's).

@@ -352,6 +352,7 @@ fn the_summary_says_what_the_session_shows() {
 #[test]
 fn a_parameter_draws_both_pictures_with_it_until_reset_or_another_lab() {
     let mut s = session(Some("shadow-2.4"));
+    s.effects();
     drawn(&mut s);
     assert_eq!(s.parameter(Parameter::ShadowBias), Some(0.001), "the scene's own value");
     s.handle(Event::Tune(Parameter::ShadowBias, 2e-5));
@@ -380,4 +381,35 @@ fn a_parameter_draws_both_pictures_with_it_until_reset_or_another_lab() {
     assert!(s.tuning().is_empty(), "another lab starts from its own values");
     s.handle(Event::Tune(Parameter::ShadowBias, 0.01));
     assert!(s.tuning().is_empty(), "a parameter the lab does not list is not taken");
+}
+
+#[test]
+fn measuring_asks_for_the_picture_the_camera_rests_on_and_takes_only_its_answer() {
+    let mut s = session(Some("shadow-2.4"));
+    s.effects();
+    drawn(&mut s);
+    s.handle(Event::Measure(true));
+    let effects = s.effects();
+    let [Effect::Measure(frame)] = &effects[..] else { panic!("{effects:?}") };
+    assert_eq!(frame.id, s.frame(), "the picture on screen");
+    s.handle(Event::Tune(Parameter::ShadowBias, 2e-5));
+    let effects = s.effects();
+    let moved = renders(&effects)[0].id;
+    assert!(!effects.iter().any(|e| matches!(e, Effect::Measure(_))), "not before its picture is drawn");
+    let first = frame.id;
+    s.handle(Event::Measured { frame: first, result: Err("the first".into()) });
+    assert!(matches!(s.measurement(), Some((f, _, true)) if f == first), "of the picture still on screen");
+    let effects = drawn(&mut s);
+    assert!(matches!(s.measurement(), Some((_, _, false))), "then of the picture before");
+    let [Effect::Measure(asked)] = &effects[..] else { panic!("{effects:?}") };
+    assert_eq!(asked.id, moved);
+    s.handle(Event::Measured { frame: first, result: Err("late".into()) });
+    assert!(matches!(s.measurement(), Some((_, Err(e), _)) if e == "the first"), "a late answer is not taken");
+    assert_eq!(asked.request.tuning.get(Parameter::ShadowBias), Some(2e-5), "with the parameters drawn");
+    s.handle(Event::Measured { frame: moved, result: Err("no rays".into()) });
+    assert!(matches!(s.measurement(), Some((f, Err(_), true)) if f == moved), "the picture on screen's");
+    s.handle(Event::SelectLab(Lab::from_name("envmap").unwrap()));
+    let effects = drawn(&mut s);
+    assert!(!effects.iter().any(|e| matches!(e, Effect::Measure(_))), "a lab without shadows is not measured");
+    assert!(s.measurement().is_none());
 }

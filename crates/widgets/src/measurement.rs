@@ -1,0 +1,142 @@
+//! "How wrong, at what cost": the pictures on screen measured against exact visibility, each
+//! side's acne, missing shadow and visibility RMSE with its frame's time, where yours is wrong
+//! marked on a copy of the picture, and both sides as points on the sweep's chart of error
+//! against time (every configuration the sweep measured, its Pareto front drawn).
+
+use egui::{Color32, RichText};
+use shadelab_workbench::{Event, Measurement, Session};
+
+/// The sweep's shadow configurations as committed (`shadelab-sweep` writes them).
+const SWEEP: &str = include_str!("../../../docs/sweeps/shadow.csv");
+
+const YOURS: Color32 = Color32::from_rgb(240, 150, 30);
+const REFERENCE: Color32 = Color32::from_rgb(40, 160, 60);
+
+/// The measurement's state between frames: the marks' texture, for the frame they are of.
+#[derive(Default)]
+pub struct Measured {
+    marks: Option<(u64, egui::TextureHandle)>,
+}
+
+impl Measured {
+    /// The switch and, while measuring, the figures, the marks and the chart.
+    pub fn show(&mut self, ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
+        if !session.lab().has_shadow_map() {
+            return;
+        }
+        let mut on = session.measuring();
+        let switch = ui.checkbox(&mut on, "How wrong: against exact visibility");
+        if switch.on_hover_text("a ray from every pixel to the light, as the sweep measures").changed() {
+            events.push(Event::Measure(on));
+        }
+        if !session.measuring() {
+            return;
+        }
+        match session.measurement() {
+            None => {
+                ui.label("measuring…");
+            }
+            Some((_, Err(e), _)) => {
+                ui.label(RichText::new(e).small().color(Color32::from_rgb(210, 60, 60)));
+            }
+            Some((frame, Ok(m), current)) => {
+                if !current {
+                    ui.label(RichText::new("of the picture before; measuring this one…").small());
+                }
+                figures(ui, m);
+                self.marks(ui, frame, m);
+                chart(ui, m);
+            }
+        }
+    }
+
+    /// Your picture's wrong pixels in their colours.
+    fn marks(&mut self, ui: &mut egui::Ui, frame: u64, m: &Measurement) {
+        if self.marks.as_ref().is_none_or(|(shown, _)| *shown != frame) {
+            let size = [m.marks.width() as usize, m.marks.height() as usize];
+            let image = egui::ColorImage::from_rgba_unmultiplied(size, m.marks.as_raw());
+            self.marks = Some((frame, ui.ctx().load_texture("measured marks", image, egui::TextureOptions::NEAREST)));
+        }
+        let Some((_, texture)) = &self.marks else { return };
+        ui.label(RichText::new("where yours is wrong: acne red, missing shadow blue").small());
+        // Small beside the pictures (at most 200 x 150): where the marks lie, not each pixel.
+        let [w, h] = texture.size().map(|s| s as f32);
+        let scale = (ui.available_width().min(200.0) / w).min(150.0 / h);
+        let size = egui::vec2(w, h) * scale;
+        let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+        ui.painter().rect_filled(rect, 0.0, Color32::from_gray(235));
+        ui.painter().image(
+            texture.id(),
+            rect,
+            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+            Color32::WHITE,
+        );
+    }
+}
+
+/// Each side's figures.
+fn figures(ui: &mut egui::Ui, m: &Measurement) {
+    egui::Grid::new("measured figures").striped(true).show(ui, |ui| {
+        for heading in ["", "acne", "missing", "RMSE", "frame"] {
+            ui.label(RichText::new(heading).small().strong());
+        }
+        ui.end_row();
+        for (name, colour, error, ms) in
+            [("yours", YOURS, &m.yours, m.yours_ms), ("reference", REFERENCE, &m.reference, m.reference_ms)]
+        {
+            ui.label(RichText::new(name).color(colour));
+            ui.label(format!("{:.2}%", error.acne_share() * 100.0));
+            ui.label(format!("{:.2}%", error.missing_share() * 100.0));
+            ui.label(format!("{:.4}", error.rmse));
+            ui.label(format!("{ms:.1} ms"));
+            ui.end_row();
+        }
+    });
+}
+
+/// The sweep's configurations as (milliseconds, visibility RMSE): its CSV's last column and its
+/// `visibility_rmse`.
+fn sweep_points() -> Vec<(f64, f64)> {
+    let mut lines = SWEEP.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let column = |name| header.iter().position(|h| *h == name);
+    let (Some(ms), Some(rmse)) = (column("median_render_ms"), column("visibility_rmse")) else { return Vec::new() };
+    lines
+        .filter_map(|line| {
+            let fields: Vec<&str> = line.split(',').collect();
+            Some((fields.get(ms)?.parse().ok()?, fields.get(rmse)?.parse().ok()?))
+        })
+        .collect()
+}
+
+/// Error against time: the sweep's points in grey, its front as a line, yours and the
+/// reference's on top (RMSE on a logarithmic axis: the configurations span two decades).
+fn chart(ui: &mut egui::Ui, m: &Measurement) {
+    let points = sweep_points();
+    let ours = [(m.yours_ms, m.yours.rmse), (m.reference_ms, m.reference.rmse)];
+    let all = points.iter().chain(&ours);
+    let x_max = all.clone().map(|p| p.0).fold(1.0, f64::max) * 1.1;
+    let (y_min, y_max) = all.map(|p| p.1.max(1e-4)).fold((f64::INFINITY, 0.0_f64), |(a, b), y| (a.min(y), b.max(y)));
+    let (y_min, y_max) = ((y_min * 0.8).log10(), (y_max * 1.25).log10());
+    ui.label(RichText::new("visibility RMSE against frame time: the sweep's configurations, its front").small());
+    let size = egui::vec2(ui.available_width().min(320.0), 120.0);
+    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
+    let to_screen = |(x, y): (f64, f64)| {
+        let ty = (y.max(1e-4).log10() - y_min) / (y_max - y_min);
+        egui::pos2(rect.left() + rect.width() * (x / x_max) as f32, rect.bottom() - rect.height() * ty as f32)
+    };
+    let painter = ui.painter_at(rect);
+    painter.rect_stroke(rect, 0.0, egui::Stroke::new(1.0, Color32::GRAY), egui::StrokeKind::Inside);
+    for &p in &points {
+        painter.circle_filled(to_screen(p), 2.0, Color32::from_gray(150));
+    }
+    let front: Vec<egui::Pos2> =
+        shadelab_render::math::pareto_front(&points).into_iter().map(|i| to_screen(points[i])).collect();
+    painter.add(egui::Shape::line(front, egui::Stroke::new(1.5, Color32::from_gray(90))));
+    painter.circle_stroke(to_screen(ours[1]), 5.0, egui::Stroke::new(2.0, REFERENCE));
+    painter.circle_filled(to_screen(ours[0]), 4.0, YOURS);
+    let axes = format!("0–{x_max:.0} ms; RMSE {:.4}–{:.3}", 10f64.powf(y_min), 10f64.powf(y_max));
+    response.on_hover_text(format!(
+        "{axes}. The sweep's frames are 400x300 in a release build; yours at the workbench's picture size"
+    ));
+}
