@@ -8,6 +8,10 @@
 //!   in the window, so the next save may land while they grade.
 //! - **Dragging the time slider**: frames per second while each frame's time moves on, in each
 //!   compare mode (chosen with its toolbar button).
+//! - **The parameters panel** (where the workbench has one): the time slider dragged with the
+//!   panel open, the bias slider dragged, and with "How wrong" on, how long after a change of
+//!   the bias its measurement against exact visibility appears, and the bias slider dragged
+//!   while measuring.
 //!
 //! `edit_latency` times the worker alone, with the breakdown; this one times the path through
 //! the app, which is what the student waits for. It drives the app only through what a user
@@ -159,6 +163,7 @@ fn main() {
     for mode in CompareMode::ALL {
         drag_time(&mut app, mode);
     }
+    parameters(&mut app);
     drop(app);
     let _ = std::fs::remove_dir_all(&scratch);
 }
@@ -216,4 +221,59 @@ fn drag_time(app: &mut App<'_>, mode: CompareMode) {
         FRAMES as f64 / seconds,
         seconds * 1e3 / FRAMES as f64
     );
+}
+
+/// The parameters panel's cost: the time slider with the panel open, the bias slider dragged,
+/// and the measurement's delay after a change and its cost while dragging.
+fn parameters(app: &mut App<'_>) {
+    use egui::accesskit::Role;
+    if app.harness.query_by_label("Parameters").is_none() {
+        println!("the parameters panel: this workbench has none");
+        return;
+    }
+    app.harness.get_by_label("Parameters").click();
+    app.repaints.ask(Duration::ZERO);
+    app.idle(Duration::from_millis(300));
+    println!("the parameters panel open:");
+    drag_time(app, CompareMode::SideBySide);
+    // The bias from the lab's 0.001 up and back, 40 frames, each waited for.
+    let biases: Vec<f64> = (0..40).map(|i| 0.001 * 1.05f64.powi(if i < 20 { i } else { 40 - i })).collect();
+    let drag_bias = |app: &mut App<'_>, what: &str| {
+        let started = Instant::now();
+        for &bias in &biases {
+            let last = app.state().frame_id();
+            app.harness.get_by_role_and_label(Role::Slider, "depth bias").set_value_accesskit(bias);
+            app.repaints.ask(Duration::ZERO);
+            app.until("frame", Duration::from_secs(60), |a| a.frame_id() != last);
+        }
+        let seconds = started.elapsed().as_secs_f64();
+        let fps = biases.len() as f64 / seconds;
+        println!("  bias slider dragged, {what}: {fps:.1} frames per second ({:.1} ms a frame)", 1e3 / fps);
+    };
+    drag_bias(app, "not measuring");
+
+    app.harness.get_by_label("How wrong: against exact visibility").click();
+    app.repaints.ask(Duration::ZERO);
+    let measured = |a: &Workbench| a.session().settled() && matches!(a.session().measurement(), Some((_, Ok(_), true)));
+    app.until("the first measurement", Duration::from_secs(120), measured);
+    let mut samples = Vec::new();
+    for i in 0..10 {
+        let last = app.state().frame_id();
+        let bias = if i % 2 == 0 { 0.0004 } else { 0.002 };
+        app.harness.get_by_role_and_label(Role::Slider, "depth bias").set_value_accesskit(bias + i as f64 * 1e-6);
+        app.repaints.ask(Duration::ZERO);
+        let took = app.until("the measurement of the new picture", Duration::from_secs(60), |a| {
+            a.frame_id() != last && measured(a)
+        });
+        samples.push(took);
+        app.idle(Duration::from_millis(200));
+    }
+    samples.sort();
+    let at = |q: f64| samples[((samples.len() - 1) as f64 * q).round() as usize].as_secs_f64() * 1e3;
+    println!(
+        "  a change of the bias to its measurement shown, 10 changes: p50 {:.1} ms, p95 {:.1} ms",
+        at(0.5),
+        at(0.95)
+    );
+    drag_bias(app, "measuring");
 }

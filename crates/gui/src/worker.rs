@@ -323,6 +323,7 @@ impl State {
                     }
                 }
             }
+            let rendered = latest_job.as_ref().map(|job| job.id);
             if let Some(job) = latest_job {
                 match self.on_device(Activity::Rendering, send, |s| s.render(&job, job.shown)) {
                     Ok(shown) => {
@@ -347,16 +348,15 @@ impl State {
                 }
             }
             if let Some(job) = latest_measure {
-                let pictures = self.on_device(Activity::Rendering, send, |s| {
-                    let scene = &job.scene_path;
-                    s.executor()?.shadow_pictures(scene.clone(), || load_scene(scene), &job.request)
-                });
-                let measure = self.measure.as_ref();
-                let sent = pictures.and_then(|p| {
-                    measure.ok_or("nothing measures here")?.send((job.id, p)).map_err(|_| "the measurer stopped".into())
-                });
-                if let Err(e) = sent {
-                    send(Event::Answer(shadelab_workbench::Event::Measured { frame: job.id, result: Err(e) }));
+                // A measurement's renders would hold up the next frame: while the camera or a
+                // slider moves, the next request comes within the follow-up time, and the
+                // measurement would be of a stale picture (the session asks again for the
+                // next picture the camera rests on).
+                let newer = next.take().or_else(|| inbox.recv_timeout(self.follow_up).ok());
+                let stale = matches!(newer, Some(Command::Render(_))) || rendered.is_some_and(|id| id > job.id);
+                next = newer;
+                if !stale {
+                    self.measure(&job, send);
                 }
             }
             if let Some((lab, shaders)) = latest_lab_check {
@@ -402,6 +402,22 @@ impl State {
         }
         self.set_busy(None);
         result
+    }
+
+    /// Draws what measuring `job`'s pair needs and hands it to the measurer's thread (or
+    /// answers why it cannot).
+    fn measure(&mut self, job: &Job, send: &dyn Fn(Event)) {
+        let pictures = self.on_device(Activity::Rendering, send, |s| {
+            let scene = &job.scene_path;
+            s.executor()?.shadow_pictures(scene.clone(), || load_scene(scene), &job.request)
+        });
+        let measure = self.measure.as_ref();
+        let sent = pictures.and_then(|p| {
+            measure.ok_or("nothing measures here")?.send((job.id, p)).map_err(|_| "the measurer stopped".into())
+        });
+        if let Err(e) = sent {
+            send(Event::Answer(shadelab_workbench::Event::Measured { frame: job.id, result: Err(e) }));
+        }
     }
 
     fn set_busy(&self, activity: Option<Activity>) {
