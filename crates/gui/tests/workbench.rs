@@ -503,7 +503,8 @@ fn the_inspector_keys_and_jump() {
 /// The parameters panel with the reference's code on both sides: a bias far below the range
 /// the tasks accept stripes the lit surfaces with acne in both pictures alike and the measured
 /// acne share rises, reset brings the lab's own picture back, and a 256² map changes the shadow
-/// and raises the error against exact visibility.
+/// and raises the error against exact visibility; a saved view brings its camera and its
+/// parameters back.
 fn the_parameters_panel() {
     let scratch = tempfile::tempdir().unwrap();
     let shaders = scratch.path().join("shaders");
@@ -573,4 +574,23 @@ fn the_parameters_panel() {
         coarse.yours.rmse,
         lab.yours.rmse
     );
+
+    // A saved view: the camera flown away comes back to it, with the view's parameters.
+    // Scrolled into sight first: the left column scrolls, and a click lands where the link
+    // is once the scrolling has ended.
+    let click_in_sight = |harness: &mut Harness<'_, Workbench>, label: &str| {
+        harness.get_by_label_contains(label).scroll_to_me();
+        harness.run_steps(30);
+        harness.get_by_label_contains(label).click();
+        harness.run_steps(2);
+    };
+    click_in_sight(&mut harness, "Views");
+    click_in_sight(&mut harness, "Save this view");
+    let saved = harness.state().camera_position();
+    harness.state_mut().handle(Event::ResetParameters);
+    fly(&mut harness, egui::Key::W);
+    assert_ne!(harness.state().camera_position(), saved, "W flew the camera");
+    click_in_sight(&mut harness, "view 1 (t = ");
+    assert_eq!(harness.state().camera_position(), saved, "the saved view's camera");
+    assert_eq!(harness.state().session().parameter(shadelab_render::Parameter::ShadowMapSize), Some(256.0));
 }

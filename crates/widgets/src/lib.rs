@@ -11,6 +11,7 @@ mod measurement;
 mod panels;
 mod parameters;
 mod pictures;
+mod views;
 mod window;
 
 pub use compare::{Arrangement, Heat, Placed, Textures, pictures};
@@ -21,4 +22,5 @@ pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_l
 pub use parameters::parameters;
 pub use pictures::inspection;
 pub use shadelab_workbench::Event;
+pub use views::views;
 pub use window::{Layout, Shell, Window};

@@ -63,6 +63,8 @@ pub struct Layout {
     pub check: Option<egui::Rect>,
     /// The parameters panel's controls, by parameter name (and its header and reset button).
     pub parameters: Vec<(String, egui::Rect)>,
+    /// The views' links by name, and the save button.
+    pub views: Vec<(String, egui::Rect)>,
     pub toolbar: Toolbar,
     pub pictures: Placed,
     pub inspector_close: Option<egui::Rect>,
@@ -106,9 +108,8 @@ impl Window {
                 layout.parameters = crate::parameters(ui, session, events, |ui, events| {
                     self.measured.show(ui, session, events);
                 });
-                if !layout.parameters.is_empty() {
-                    ui.separator();
-                }
+                layout.views = crate::views(ui, session, events);
+                ui.separator();
                 self.read_instructions(session, shell);
                 let text = self.instructions.as_ref().map_or("", |(_, text)| text.as_str());
                 egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, text);

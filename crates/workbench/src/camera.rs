@@ -28,6 +28,12 @@ impl FlyCamera {
         Self { position, yaw, pitch, start: (position, yaw, pitch) }
     }
 
+    /// Stands where `other` stands, looking where it looks (a saved view); R still returns to
+    /// this camera's own start.
+    pub fn take_pose(&mut self, other: &FlyCamera) {
+        (self.position, self.yaw, self.pitch) = (other.position, other.yaw, other.pitch);
+    }
+
     pub fn forward(&self) -> DVec3 {
         let (yaw, pitch) = (self.yaw.to_radians(), self.pitch.to_radians());
         DVec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos())

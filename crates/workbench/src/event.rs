@@ -52,6 +52,10 @@ pub enum Event {
     ResetParameters,
     /// Measures the pictures the camera rests on against exact visibility, or stops.
     Measure(bool),
+    /// Saves where the camera stands, the time and the parameters as a view of the open lab.
+    SaveView,
+    /// Goes back to a saved view of the open lab (its index in [`crate::Session::saved_views`]).
+    RestoreView(usize),
     /// Pins a pixel of the pictures for the inspector.
     Inspect([u32; 2]),
     CloseInspector,

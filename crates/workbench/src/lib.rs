@@ -22,6 +22,7 @@ pub use effect::{Effect, Frame};
 pub use event::Event;
 pub use measurement::{ACNE, MISSING, MeasureResult, Measurement, ShadowError};
 pub use session::{
-    Check, FLY_SPEED, Inspector, PICTURE, START_TIME, Session, SessionError, ShaderStatus, TIME_RANGE, TaskStatus,
+    Check, FLY_SPEED, Inspector, PICTURE, START_TIME, SavedView, Session, SessionError, ShaderStatus, TIME_RANGE,
+    TaskStatus,
 };
 pub use summary::{Mark, Summary};

@@ -89,6 +89,15 @@ struct OnScreen {
     reference: bool,
 }
 
+/// A view the student saved: where the camera stood, the animation's time, the parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SavedView {
+    pub name: String,
+    pub camera: FlyCamera,
+    pub time: f64,
+    pub tuning: Tuning,
+}
+
 pub struct Session {
     tasks: Vec<LoadedTask>,
     selected: usize,
@@ -101,6 +110,8 @@ pub struct Session {
     /// The scene's numbers the student chose in the parameters panel (the rest are the
     /// scene's): both pictures are drawn with them.
     tuning: Tuning,
+    /// The views the student saved, each with its lab.
+    saved: Vec<(Lab, SavedView)>,
     /// The pictures the camera rests on are measured against exact visibility.
     measuring: bool,
     /// The frame last asked to be measured, and the last measurement that came (its frame).
@@ -162,6 +173,7 @@ impl Session {
             playing: false,
             switches: Switches::default(),
             tuning: Tuning::default(),
+            saved: Vec::new(),
             measuring: false,
             measure_asked: None,
             measurement: None,
@@ -296,6 +308,28 @@ impl Session {
             Event::ResetParameters => {
                 self.dirty |= !self.tuning.is_empty();
                 self.tuning = Tuning::default();
+            }
+            Event::SaveView => {
+                let lab = self.lab();
+                let number = self.saved.iter().filter(|(l, _)| *l == lab).count() + 1;
+                let view = SavedView {
+                    name: format!("view {number} (t = {:.2} s)", self.time),
+                    camera: self.camera.clone(),
+                    time: self.time,
+                    tuning: self.tuning.clone(),
+                };
+                self.saved.push((lab, view));
+            }
+            Event::RestoreView(index) => {
+                let saved = self.saved_views().nth(index).cloned();
+                if let Some(view) = saved {
+                    self.camera.take_pose(&view.camera);
+                    self.time = view.time;
+                    self.playing = false;
+                    self.tuning = view.tuning;
+                    self.dirty = true;
+                    self.reask_inspector_view();
+                }
             }
             Event::Measure(on) => {
                 self.measuring = on;
@@ -577,6 +611,12 @@ impl Session {
 
     pub fn switches(&self) -> &Switches {
         &self.switches
+    }
+
+    /// The open lab's saved views, in the order they were saved.
+    pub fn saved_views(&self) -> impl Iterator<Item = &SavedView> {
+        let lab = self.lab();
+        self.saved.iter().filter(move |(l, _)| *l == lab).map(|(_, view)| view)
     }
 
     /// Whether the pictures the camera rests on are measured against exact visibility.

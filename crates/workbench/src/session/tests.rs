@@ -413,3 +413,28 @@ fn measuring_asks_for_the_picture_the_camera_rests_on_and_takes_only_its_answer(
     assert!(!effects.iter().any(|e| matches!(e, Effect::Measure(_))), "a lab without shadows is not measured");
     assert!(s.measurement().is_none());
 }
+
+#[test]
+fn a_saved_view_brings_back_the_camera_the_time_and_the_parameters_of_its_lab() {
+    let mut s = session(Some("shadow-2.4"));
+    s.effects();
+    s.handle(Event::Turn { dx: 40.0, dy: -10.0 });
+    s.handle(Event::Time(3.0));
+    s.handle(Event::Tune(Parameter::ShadowBias, 0.002));
+    s.handle(Event::SaveView);
+    let saved = (s.camera().clone(), s.time(), s.tuning().clone());
+    s.handle(Event::Fly { forward: 1.0, right: 0.0, up: 0.0, seconds: 0.05 });
+    s.handle(Event::Time(1.0));
+    s.handle(Event::ResetParameters);
+    assert_ne!(s.camera().position, saved.0.position);
+    s.effects();
+    s.handle(Event::RestoreView(0));
+    assert_eq!((s.camera().clone(), s.time(), s.tuning().clone()), saved);
+    let effects = drawn(&mut s);
+    assert_eq!(renders(&effects)[0].request.time, 3.0, "drawn anew from there");
+    assert_eq!(s.saved_views().next().unwrap().name, "view 1 (t = 3.00 s)");
+    s.handle(Event::SelectLab(Lab::from_name("envmap").unwrap()));
+    assert_eq!(s.saved_views().count(), 0, "another lab's scene has its own views");
+    s.handle(Event::RestoreView(0));
+    assert_eq!(s.tuning(), &Tuning::default(), "a view of another lab is not restored");
+}
