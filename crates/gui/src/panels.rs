@@ -89,6 +89,13 @@ impl widgets::Shell for Native<'_> {
         });
     }
 
+    /// Beside the student's folder (`shaders/`'s parent).
+    fn save_screenshot(&mut self, name: &str, png: &[u8]) -> Result<String, String> {
+        let path = self.shaders.parent().unwrap_or(Path::new(".")).join(name);
+        std::fs::write(&path, png).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        Ok(path.display().to_string())
+    }
+
     fn beside_diagnostic(&mut self, ui: &mut egui::Ui, d: &Diagnostic) {
         if ui.button("open").on_hover_text("open in $EDITOR (or copy file:line)").clicked() {
             open_in_editor(ui.ctx(), d);

@@ -504,7 +504,7 @@ fn the_inspector_keys_and_jump() {
 /// the tasks accept stripes the lit surfaces with acne in both pictures alike and the measured
 /// acne share rises, reset brings the lab's own picture back, and a 256² map changes the shadow
 /// and raises the error against exact visibility; a saved view brings its camera and its
-/// parameters back.
+/// parameters back, and a screenshot of the window is saved under a name that says them.
 fn the_parameters_panel() {
     let scratch = tempfile::tempdir().unwrap();
     let shaders = scratch.path().join("shaders");
@@ -593,4 +593,15 @@ fn the_parameters_panel() {
     click_in_sight(&mut harness, "view 1 (t = ");
     assert_eq!(harness.state().camera_position(), saved, "the saved view's camera");
     assert_eq!(harness.state().session().parameter(shadelab_render::Parameter::ShadowMapSize), Some(256.0));
+
+    // A screenshot of the window, named by what it shows, beside the student's folder.
+    let name = shadelab_widgets::screenshot_name(harness.state().session());
+    assert!(name.starts_with("shadelab-shadow-2.4-t") && name.contains("-shadow.map_size=256-"), "{name}");
+    click_in_sight(&mut harness, "Save a screenshot");
+    harness.run_steps(2);
+    let path = scratch.path().join(&name);
+    assert!(harness.query_by_label(&format!("saved {}", path.display())).is_some(), "the screenshot's place is said");
+    let shot = image::open(&path).expect("a PNG").to_rgba8();
+    assert_eq!(shot.dimensions(), (1280, 800), "the whole window");
+    assert!(shot.pixels().any(|p| p[0] > 200 && p[1] > 200), "with its pictures");
 }

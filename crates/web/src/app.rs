@@ -676,7 +676,7 @@ impl widgets::Shell for PageShell<'_> {
             if download.clicked() {
                 let name = "shadelab-submission.zip";
                 let files = submission_files(self.labs, self.lab, self.bundle);
-                *self.notice = Some(match transfer::download(name, &transfer::submission(&files)) {
+                *self.notice = Some(match transfer::download(name, &transfer::submission(&files), "application/zip") {
                     Ok(()) => format!("downloaded {name}"),
                     Err(e) => e,
                 });
@@ -728,6 +728,11 @@ impl widgets::Shell for PageShell<'_> {
             );
         }
         !self.lab.abandoned
+    }
+
+    /// A download.
+    fn save_screenshot(&mut self, name: &str, png: &[u8]) -> Result<String, String> {
+        transfer::download(name, png, "image/png").map(|()| format!("as the download {name}"))
     }
 
     /// The lab's files as tabs, and the open one in the editor, its diagnostics marked.

@@ -56,13 +56,13 @@ pub struct Unpacked {
 
 /// Offers `bytes` to the user as the download `name`.
 #[cfg(target_arch = "wasm32")]
-pub fn download(name: &str, bytes: &[u8]) -> Result<(), String> {
+pub fn download(name: &str, bytes: &[u8], mime: &str) -> Result<(), String> {
     use wasm_bindgen::JsCast;
     let fail = |e: wasm_bindgen::JsValue| format!("the download failed: {e:?}");
     let array = js_sys::Uint8Array::from(bytes);
     let parts = js_sys::Array::of1(&array);
     let options = web_sys::BlobPropertyBag::new();
-    options.set_type("application/zip");
+    options.set_type(mime);
     let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(fail)?;
     let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(fail)?;
     let document = web_sys::window().and_then(|w| w.document()).ok_or("no document")?;
@@ -74,7 +74,7 @@ pub fn download(name: &str, bytes: &[u8]) -> Result<(), String> {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-pub fn download(_name: &str, _bytes: &[u8]) -> Result<(), String> {
+pub fn download(_name: &str, _bytes: &[u8], _mime: &str) -> Result<(), String> {
     Err("downloads are the browser's".into())
 }
 

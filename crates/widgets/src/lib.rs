@@ -11,6 +11,7 @@ mod measurement;
 mod panels;
 mod parameters;
 mod pictures;
+mod screenshot;
 mod views;
 mod window;
 
@@ -21,6 +22,7 @@ pub use measurement::Measured;
 pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_list, toolbar, view_legend};
 pub use parameters::parameters;
 pub use pictures::inspection;
+pub use screenshot::{Screenshots, file_name as screenshot_name};
 pub use shadelab_workbench::Event;
 pub use views::views;
 pub use window::{Layout, Shell, Window};

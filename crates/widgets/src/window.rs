@@ -53,6 +53,12 @@ pub trait Shell {
 
     /// What the app offers beside a diagnostic (natively: open it in the student's editor).
     fn beside_diagnostic(&mut self, _ui: &mut egui::Ui, _diagnostic: &Diagnostic) {}
+
+    /// Keeps a screenshot of the window (a PNG named `name`); where it went (natively a file
+    /// beside the student's folder, in the page a download).
+    fn save_screenshot(&mut self, _name: &str, _png: &[u8]) -> Result<String, String> {
+        Err("this app keeps no screenshots".into())
+    }
 }
 
 /// Where the window put the controls a script drives (the page publishes them).
@@ -77,6 +83,7 @@ pub struct Window {
     /// The open task's id and its instructions with how it is judged, read when it opened.
     instructions: Option<(String, String)>,
     measured: crate::Measured,
+    screenshots: crate::Screenshots,
 }
 
 impl Window {
@@ -90,6 +97,7 @@ impl Window {
         events: &mut Vec<Event>,
     ) -> Layout {
         let mut layout = Layout::default();
+        self.screenshots.save_arrived(|name, png| shell.save_screenshot(name, png));
         events.extend(crate::lab_keys(ui.ctx(), session));
         // The toolbar across the whole window, in one row where it fits.
         egui::Panel::top("controls").show(ui, |ui| {
@@ -109,6 +117,8 @@ impl Window {
                     self.measured.show(ui, session, events);
                 });
                 layout.views = crate::views(ui, session, events);
+                let screenshot = self.screenshots.button(ui, session);
+                layout.views.push(("screenshot".to_owned(), screenshot));
                 ui.separator();
                 self.read_instructions(session, shell);
                 let text = self.instructions.as_ref().map_or("", |(_, text)| text.as_str());
