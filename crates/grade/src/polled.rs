@@ -313,19 +313,6 @@ impl<A: Assets> Checker<A> {
         report
     }
 
-    /// The check's reports, polling the device until they are in: for a thread that may wait
-    /// (a browser's event loop delivers the pictures instead, so this would wait forever there).
-    #[cfg(not(target_arch = "wasm32"))]
-    pub fn wait(&mut self, mut run: Run) -> Result<Vec<TaskReport>, String> {
-        loop {
-            if let Some(reports) = self.poll(&mut run) {
-                return Ok(reports);
-            }
-            let waited = self.gpu.device.poll(shadelab_render::wgpu::PollType::wait_indefinitely());
-            waited.map_err(|e| format!("the device: {e}"))?;
-        }
-    }
-
     /// Tasks whose pictures have all arrived, and tasks checked.
     pub fn progress(&self, run: &Run) -> (usize, usize) {
         (run.tasks.iter().filter(|t| t.arrived(&self.gpu)).count(), self.tasks.iter().filter(|t| run.checks(t)).count())

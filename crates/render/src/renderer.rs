@@ -736,12 +736,6 @@ impl PendingReading {
         let bytes = self.readback.bytes(None)?;
         Ok(reading(self.lab, self.pixel, &bytes))
     }
-
-    /// The reading, waiting on `gpu` for it.
-    pub fn wait(self, gpu: &Gpu) -> Result<Reading, RenderError> {
-        let bytes = self.readback.bytes(Some(gpu))?;
-        Ok(reading(self.lab, self.pixel, &bytes))
-    }
 }
 
 /// The lab's values in a copy of the inspector's probe buffer.

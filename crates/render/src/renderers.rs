@@ -186,7 +186,7 @@ impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
 
 impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
     /// Starts reading both sides' values at `pixel` of `request` in the pair of `key` (the
-    /// pixel inspector), without waiting: the page polls for them, the native worker waits.
+    /// pixel inspector), without waiting (the executor polls for them, or waits on a thread that may).
     pub fn inspect(
         &mut self,
         key: K,
@@ -216,11 +216,6 @@ impl PendingComparison {
     /// The comparison, once [`PendingComparison::is_ready`] said so.
     pub fn take(self) -> Result<Comparison, String> {
         compare(self.0.map(PendingReading::take))
-    }
-
-    /// The comparison, waiting on `gpu` for it.
-    pub fn wait(self, gpu: &Gpu) -> Result<Comparison, String> {
-        compare(self.0.map(|reading| reading.wait(gpu)))
     }
 }
 

@@ -333,9 +333,7 @@ impl Session {
             }
             Event::Measure(on) => {
                 self.measuring = on;
-                if on && self.on_screen() == Some(self.frame) && !self.dirty {
-                    self.ask_measurement();
-                }
+                self.ask_measurement();
             }
             Event::Inspect(pixel) => {
                 let keep = self.inspector.take().filter(|i| i.pixel == pixel).and_then(|i| i.comparison);
@@ -379,9 +377,7 @@ impl Session {
                 }
                 if whole {
                     self.on_screen = Some(OnScreen { frame, student, reference });
-                    if frame == self.frame && !self.dirty {
-                        self.ask_measurement();
-                    }
+                    self.ask_measurement();
                     // The camera rests on a new picture: the pinned pixel's values follow it.
                     if self.inspector.as_ref().is_some_and(|i| i.asked != frame) && frame == self.frame {
                         self.ask_inspector();
@@ -512,10 +508,12 @@ impl Session {
         self.reask_inspector_view();
     }
 
-    /// Asks for the latest frame's measurement, when measuring a lab with shadows and not
-    /// asked yet.
+    /// Asks for the measurement of the picture on screen, when measuring a lab with shadows,
+    /// the picture is the latest asked for with nothing changed since (the camera rests), and
+    /// it was not asked for yet.
     fn ask_measurement(&mut self) {
-        if self.measuring && self.lab().has_shadow_map() && self.measure_asked != Some(self.frame) {
+        let resting = self.on_screen() == Some(self.frame) && !self.dirty;
+        if self.measuring && resting && self.lab().has_shadow_map() && self.measure_asked != Some(self.frame) {
             self.measure_asked = Some(self.frame);
             self.effects.push(Effect::Measure(self.current_frame()));
         }
