@@ -310,6 +310,19 @@ fn the_normal_mapping_lab_in_the_workbench() {
     harness.key_press(egui::Key::M);
     harness.step();
     assert!(harness.state().session().switches().sampling.mipmaps, "M switches the normal map's mipmaps");
+    // The anisotropy level from the parameters panel: both pictures drawn with it.
+    step_until(&mut harness, "the mipmapped frame", |a: &Workbench| a.session().settled());
+    let mipmapped = harness.state().student_image().cloned();
+    harness.get_by_label("Parameters").click();
+    harness.run_steps(2);
+    harness.get_by_label("4").scroll_to_me();
+    harness.run_steps(30);
+    harness.get_by_label("4").click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().session().switches().sampling.anisotropy, 4);
+    step_until(&mut harness, "the anisotropic frame", |a: &Workbench| a.session().settled());
+    assert_eq!(harness.state().student_image(), harness.state().reference_image(), "both at the same level");
+    assert_ne!(harness.state().student_image().cloned(), mipmapped, "anisotropy sharpens the oblique floor");
 
     // The green channel read the other way up: Task 4.2 fails, the others still pass.
     let file = shaders.join("normalmap/normalmap.wgsl");

@@ -20,6 +20,10 @@ pub enum Parameter {
     /// How fast the light orbits the y axis, degrees per second.
     #[serde(rename = "light.orbit_deg_per_s")]
     LightOrbit,
+    /// The texture's anisotropic filtering: the most samples along a footprint's long axis
+    /// (1 is off; more than 1 needs mipmaps).
+    #[serde(rename = "texture.anisotropy")]
+    Anisotropy,
 }
 
 /// The values a [`Parameter`] takes.
@@ -53,6 +57,7 @@ impl Parameter {
             Parameter::ShadowMapSize => "shadow.map_size",
             Parameter::LightHeight => "light.height",
             Parameter::LightOrbit => "light.orbit_deg_per_s",
+            Parameter::Anisotropy => "texture.anisotropy",
         }
     }
 
@@ -61,7 +66,7 @@ impl Parameter {
     pub fn in_shaders(self) -> Option<&'static str> {
         match self {
             Parameter::ShadowBias => Some("shadow.bias"),
-            Parameter::ShadowMapSize | Parameter::LightHeight | Parameter::LightOrbit => None,
+            Parameter::ShadowMapSize | Parameter::LightHeight | Parameter::LightOrbit | Parameter::Anisotropy => None,
         }
     }
 
@@ -72,18 +77,20 @@ impl Parameter {
             Parameter::ShadowMapSize => "shadow map (texels a side)",
             Parameter::LightHeight => "light height",
             Parameter::LightOrbit => "light orbit (degrees/s)",
+            Parameter::Anisotropy => "anisotropic filtering (samples)",
         }
     }
 
     /// The values it may take: the bias over the decades where acne turns into
     /// peter-panning, the map sizes the sweep measured, heights that keep the light above
-    /// the floor and below the camera's far view.
+    /// the floor and below the camera's far view, the anisotropy levels WebGPU allows.
     pub fn range(self) -> Range {
         match self {
             Parameter::ShadowBias => Range::Continuous { min: 1e-5, max: 0.05, logarithmic: true },
             Parameter::ShadowMapSize => Range::Steps(&[256.0, 512.0, 1024.0, 2048.0, 4096.0]),
             Parameter::LightHeight => Range::Continuous { min: 1.0, max: 12.0, logarithmic: false },
             Parameter::LightOrbit => Range::Continuous { min: -180.0, max: 180.0, logarithmic: false },
+            Parameter::Anisotropy => Range::Steps(&[1.0, 2.0, 4.0, 8.0, 16.0]),
         }
     }
 }

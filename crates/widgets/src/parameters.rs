@@ -70,7 +70,7 @@ pub fn parameters(
             }
             places.push((parameter.name().to_owned(), place));
         }
-        let reset = ui.add_enabled(!session.tuning().is_empty(), egui::Button::new("Reset to the lab's values"));
+        let reset = ui.add_enabled(session.tuned(), egui::Button::new("Reset to the lab's values"));
         if reset.clicked() {
             events.push(Event::ResetParameters);
         }

@@ -8,6 +8,7 @@ use crate::measurement::MeasureResult;
 use shadelab_grade::manifest::{LoadedTask, Output};
 use shadelab_grade::report::{TaskReport, Verdict};
 use shadelab_render::inspect::Comparison;
+use shadelab_render::scene::Sampling;
 use shadelab_render::shader::Diagnostic;
 use shadelab_render::{CompareMode, Control, Lab, Msaa, Parameter, RenderRequest, Scene, Switches, Tuning, View};
 use std::collections::HashMap;
@@ -89,13 +90,15 @@ struct OnScreen {
     reference: bool,
 }
 
-/// A view the student saved: where the camera stood, the animation's time, the parameters.
+/// A view the student saved: where the camera stood, the animation's time, the parameters
+/// and the texture's filtering.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SavedView {
     pub name: String,
     pub camera: FlyCamera,
     pub time: f64,
     pub tuning: Tuning,
+    pub sampling: Sampling,
 }
 
 pub struct Session {
@@ -300,14 +303,23 @@ impl Session {
             }
             Event::Tune(parameter, value) => {
                 if self.lab().parameters().contains(&parameter) && value.is_finite() {
-                    self.tuning.set(parameter, value);
+                    match parameter {
+                        // The switches hold the texture's filtering (M and I set it too).
+                        Parameter::Anisotropy => {
+                            let anisotropy = parameter.range().clamp(value) as u16;
+                            self.notice = self.switches.set_sampling(Sampling { anisotropy, ..self.switches.sampling });
+                        }
+                        _ => self.tuning.set(parameter, value),
+                    }
                     self.dirty = true;
                     self.reask_inspector_view();
                 }
             }
             Event::ResetParameters => {
-                self.dirty |= !self.tuning.is_empty();
+                self.dirty = true;
                 self.tuning = Tuning::default();
+                let own = self.scene().texture.as_ref().map_or(1, |t| t.sampling.anisotropy);
+                self.switches.sampling.anisotropy = if self.switches.sampling.mipmaps { own } else { 1 };
             }
             Event::SaveView => {
                 let lab = self.lab();
@@ -317,6 +329,7 @@ impl Session {
                     camera: self.camera.clone(),
                     time: self.time,
                     tuning: self.tuning.clone(),
+                    sampling: self.switches.sampling,
                 };
                 self.saved.push((lab, view));
             }
@@ -327,6 +340,7 @@ impl Session {
                     self.time = view.time;
                     self.playing = false;
                     self.tuning = view.tuning;
+                    self.switches.sampling = view.sampling;
                     self.dirty = true;
                     self.reask_inspector_view();
                 }
@@ -629,6 +643,14 @@ impl Session {
         Some((*frame, result, self.on_screen() == Some(*frame) && !self.dirty))
     }
 
+    /// Whether a parameter is drawn with another value than the scene's own (what a reset
+    /// undoes).
+    pub fn tuned(&self) -> bool {
+        let own = self.scene().texture.as_ref().map(|t| t.sampling.anisotropy);
+        let anisotropy = self.switches.sampling.anisotropy;
+        !self.tuning.is_empty() || (self.switches.sampling.mipmaps && own.is_some_and(|own| own != anisotropy))
+    }
+
     /// The parameters the student chose (the others are the scene's).
     pub fn tuning(&self) -> &Tuning {
         &self.tuning
@@ -637,7 +659,10 @@ impl Session {
     /// The value `parameter` is drawn with: the student's choice, or the scene's own; `None`
     /// where the scene has no such number.
     pub fn parameter(&self, parameter: Parameter) -> Option<f64> {
-        self.tuning.get(parameter).or_else(|| parameter.get(self.scene()))
+        match parameter {
+            Parameter::Anisotropy => Some(f64::from(self.switches.sampling.anisotropy)),
+            _ => self.tuning.get(parameter).or_else(|| parameter.get(self.scene())),
+        }
     }
 
     pub fn msaa(&self) -> bool {

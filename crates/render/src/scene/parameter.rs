@@ -7,12 +7,13 @@ use std::borrow::Cow;
 impl Parameter {
     /// Its value in `scene`, or `None` when the scene has none (no light, or no shadow).
     pub fn get(self, scene: &Scene) -> Option<f64> {
-        let light = scene.light.as_ref()?;
+        let light = || scene.light.as_ref();
         Some(match self {
-            Parameter::ShadowBias => light.shadow.as_ref()?.bias,
-            Parameter::ShadowMapSize => f64::from(light.shadow.as_ref()?.map_size),
-            Parameter::LightHeight => light.position[1],
-            Parameter::LightOrbit => light.orbit_deg_per_s,
+            Parameter::ShadowBias => light()?.shadow.as_ref()?.bias,
+            Parameter::ShadowMapSize => f64::from(light()?.shadow.as_ref()?.map_size),
+            Parameter::LightHeight => light()?.position[1],
+            Parameter::LightOrbit => light()?.orbit_deg_per_s,
+            Parameter::Anisotropy => f64::from(scene.texture.as_ref()?.sampling.anisotropy),
         })
     }
 
@@ -20,12 +21,13 @@ impl Parameter {
     /// [`Tuning::set`] keeps a chosen value in [`Parameter::range`]); `None` when the scene has
     /// no such parameter.
     pub fn set(self, scene: &mut Scene, value: f64) -> Option<()> {
-        let light = scene.light.as_mut()?;
+        let light = &mut scene.light;
         match self {
-            Parameter::ShadowBias => light.shadow.as_mut()?.bias = value,
-            Parameter::ShadowMapSize => light.shadow.as_mut()?.map_size = value as u32,
-            Parameter::LightHeight => light.position[1] = value,
-            Parameter::LightOrbit => light.orbit_deg_per_s = value,
+            Parameter::ShadowBias => light.as_mut()?.shadow.as_mut()?.bias = value,
+            Parameter::ShadowMapSize => light.as_mut()?.shadow.as_mut()?.map_size = value as u32,
+            Parameter::LightHeight => light.as_mut()?.position[1] = value,
+            Parameter::LightOrbit => light.as_mut()?.orbit_deg_per_s = value,
+            Parameter::Anisotropy => scene.texture.as_mut()?.sampling.anisotropy = value as u16,
         }
         Some(())
     }

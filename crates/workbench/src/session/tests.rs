@@ -438,3 +438,25 @@ fn a_saved_view_brings_back_the_camera_the_time_and_the_parameters_of_its_lab() 
     s.handle(Event::RestoreView(0));
     assert_eq!(s.tuning(), &Tuning::default(), "a view of another lab is not restored");
 }
+
+#[test]
+fn the_anisotropy_parameter_is_the_switches_level_and_needs_mipmaps() {
+    let mut s = session(Some("envmap-3.3"));
+    s.effects();
+    drawn(&mut s);
+    assert_eq!(s.parameter(Parameter::Anisotropy), Some(1.0));
+    s.handle(Event::Tune(Parameter::Anisotropy, 4.0));
+    assert!(s.notice().is_some(), "refused without mipmaps, and said why");
+    assert_eq!(s.parameter(Parameter::Anisotropy), Some(1.0));
+    s.handle(Event::Toggle(Control::Mipmaps));
+    s.handle(Event::Tune(Parameter::Anisotropy, 5.0));
+    assert_eq!(s.parameter(Parameter::Anisotropy), Some(4.0), "the nearest level there is");
+    assert!(s.switches().is_on(Control::Anisotropy), "the I switch shows it on");
+    assert!(s.tuned());
+    let effects = drawn(&mut s);
+    assert_eq!(renders(&effects)[0].request.sampling.map(|s| s.anisotropy), Some(4), "both pictures at 4");
+    s.handle(Event::ResetParameters);
+    assert_eq!(s.parameter(Parameter::Anisotropy), Some(1.0), "the scene's own");
+    assert!(!s.tuned());
+    assert!(s.switches().sampling.mipmaps, "reset leaves the M switch as it is");
+}

@@ -1,7 +1,7 @@
 //! Environment mapping: Tasks 3.1–3.3 in `envmap.wgsl`. The sky sphere is drawn with the
 //! camera ray and the ship with the reflected ray, both looked up in the star-field cube map.
 
-use super::{Control, Draw, Inspector, LabSpec, LabView, Module};
+use super::{Control, Draw, Inspector, LabSpec, LabView, Module, Parameter};
 use crate::inspect::value::{Quantity, Value};
 use crate::passes::{TYPES, bindings};
 use crate::shader::{Binding, ModuleSpec, Source};
@@ -61,7 +61,7 @@ pub const LAB: LabSpec = LabSpec {
         shows: "the direction the environment is looked up in, per pixel",
     }],
     controls: &[Control::Mipmaps, Control::Anisotropy],
-    parameters: &[],
+    parameters: &[Parameter::Anisotropy],
     inspector: Some(Inspector {
         source: Source::Framework {
             path: "crates/render/src/labs/envmap/inspect.wgsl",

@@ -1,7 +1,7 @@
 //! The texture-filtering demonstration: no student code, the renderer's own unlit textured
 //! floor, to see mipmapping and anisotropic filtering (or, coloured, which level is read).
 
-use super::{Control, LabSpec, Module};
+use super::{Control, LabSpec, Module, Parameter};
 use crate::passes::{TYPES, bindings};
 use crate::shader::{ModuleSpec, Source};
 
@@ -30,6 +30,6 @@ pub const LAB: LabSpec = LabSpec {
     entry_points: ("vs_textured", "fs_textured"),
     views: &[],
     controls: &[Control::Mipmaps, Control::Anisotropy, Control::MipLevelColours],
-    parameters: &[],
+    parameters: &[Parameter::Anisotropy],
     inspector: None,
 };
