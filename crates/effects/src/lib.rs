@@ -30,6 +30,9 @@ pub struct Executor<K, A> {
     assets: A,
     /// The reference's code and known mistakes.
     pack: Reference,
+    /// The reference's code of each lab, as read from `pack` once for the pairs and the
+    /// checkers.
+    references: Vec<ShaderSet>,
     tasks: Vec<LoadedTask>,
     pairs: Pairs<K, A>,
     /// Per lab, made when first asked: it keeps the reference's pictures between checks.
@@ -56,10 +59,11 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         labs: &[Lab],
         colour: ColourTarget,
     ) -> Result<Self, String> {
-        let references = labs.iter().map(|&lab| reference(&pack, lab)).collect::<Result<_, _>>()?;
+        let references: Vec<ShaderSet> = labs.iter().map(|&lab| reference(&pack, lab)).collect::<Result<_, _>>()?;
         Ok(Self {
             gpu: gpu.clone(),
-            pairs: Pairs::new(gpu, assets.clone(), references, colour),
+            pairs: Pairs::new(gpu, assets.clone(), references.clone(), colour),
+            references,
             assets,
             pack,
             tasks,
@@ -211,7 +215,8 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         Ok(match self.checkers.entry(lab) {
             Entry::Occupied(e) => e.into_mut(),
             Entry::Vacant(slot) => {
-                let code = reference(&self.pack, lab)?;
+                let read = self.references.iter().find(|set| set.lab == lab.name()).cloned();
+                let code = read.map_or_else(|| reference(&self.pack, lab), Ok)?;
                 slot.insert(Checker::new(&self.gpu, self.assets.clone(), &self.tasks, code, &self.pack))
             }
         })
