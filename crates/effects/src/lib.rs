@@ -18,8 +18,11 @@ use shadelab_workbench::Event;
 use std::collections::HashMap;
 use std::hash::Hash;
 
+mod difference;
 #[cfg(not(target_arch = "wasm32"))]
 mod measure;
+
+pub use difference::{Difference, PendingDifference};
 #[cfg(not(target_arch = "wasm32"))]
 pub use measure::ShadowPictures;
 

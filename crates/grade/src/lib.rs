@@ -5,6 +5,7 @@
 //! judged from, and how) → [`grader`] (rendering, caching, hints) → [`metric`] (FLIP) →
 //! [`report`] (table, JSON, images).
 
+pub mod archive;
 pub mod batch;
 pub mod bundle;
 pub mod cache;

@@ -10,9 +10,10 @@
 //! `cargo bench -p shadelab --bench edit_latency`.
 
 use shadelab::watcher;
-use shadelab::worker::{Command, Event, Job, Worker};
+use shadelab::worker::{Event, Folders, Worker};
 use shadelab_render::{CompareMode, Shown};
 use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
+use shadelab_workbench::{Effect, Event as News, Frame};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -61,38 +62,33 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
     let shadow = Lab::from_name("shadow").unwrap();
-    let worker = Worker::spawn(root.to_owned(), || {});
-    let checker = Worker::spawn(root.to_owned(), || {});
+    let folders = Folders { root: root.to_owned(), shaders: dir.to_owned() };
+    let worker = Worker::spawn(folders.clone(), || {});
+    let checker = Worker::spawn(folders, || {});
     let sender = worker.sender();
-    let (watched, watched_scene) = (dir.to_owned(), scene_path.clone());
-    let _watcher = watcher::watch(dir, move || {
-        sender.send(Command::Load { shaders: watched.clone(), lab: shadow, scene: watched_scene.clone() })
-    })
-    .unwrap();
-    let job = |id| Job {
-        id,
-        scene_path: scene_path.clone(),
-        request: RenderRequest::new(&scene, size[0], size[1], 2.0),
-        shown: Shown::Both,
+    let compile = move || Effect::Compile { lab: shadow, scene: "scenes/shadow.json".into() };
+    let _watcher = watcher::watch(dir, move || sender.send(compile())).unwrap();
+    let job = |id| {
+        let request = RenderRequest::new(&scene, size[0], size[1], 2.0);
+        Effect::Render(Frame { id, scene: "scenes/shadow.json".into(), request, shown: Shown::Both })
     };
     let wait = |what: &str, accept: &mut dyn FnMut(&Event) -> bool| loop {
         match worker.events.recv_timeout(Duration::from_secs(60)) {
             Ok(e) if accept(&e) => return Instant::now(),
-            Ok(Event::Failed(e)) => panic!("{e}"),
+            Ok(Event::Session(News::DrawFailed(e))) => panic!("{e}"),
             Ok(_) => {}
             Err(_) => panic!("timed out waiting for {what}"),
         }
     };
     // Warm up: renderers, reference, first compile, the grader's first check.
-    worker.send(Command::Load { shaders: dir.to_owned(), lab: shadow, scene: scene_path.clone() });
-    worker.send(Command::Render(job(0)));
+    worker.send(compile());
+    worker.send(job(0));
     wait("the first frame", &mut |e| matches!(e, Event::Difference(_)));
     if grading {
-        checker.send(Command::CheckLab { lab: Lab::from_name("shadow").unwrap(), shaders: dir.to_owned() });
-        while !matches!(
-            checker.events.recv_timeout(Duration::from_secs(120)),
-            Ok(Event::Answer(shadelab_workbench::Event::LabChecked(_)))
-        ) {}
+        checker.send(Effect::CheckLab { lab: shadow });
+        while !matches!(checker.events.recv_timeout(Duration::from_secs(120)), Ok(Event::Session(News::LabChecked(_))))
+        {
+        }
     }
 
     // Every run edits the reference's file afresh.
@@ -115,19 +111,19 @@ fn run(root: &Path, dir: &Path, size: [u32; 2], grading: bool) {
         std::fs::write(&file, text).unwrap();
         let mut compile = Duration::ZERO;
         let loaded = wait("the reload", &mut |e| match e {
-            Event::Loaded(Ok(d)) => {
+            Event::Session(News::Compiled(Ok(d))) => {
                 compile = *d;
                 true
             }
             _ => false,
         });
-        worker.send(Command::Render(job(edit as u64)));
-        let framed = wait("the frame", &mut |e| matches!(e, Event::Frame(f) if f.job == edit as u64));
+        worker.send(job(edit as u64));
+        let framed = wait("the frame", &mut |e| matches!(e, Event::Frame(f) if f.frame == edit as u64));
         if grading {
             // As the workbench does: the lab's live status, graded after the frame.
-            checker.send(Command::CheckLab { lab: Lab::from_name("shadow").unwrap(), shaders: dir.to_owned() });
+            checker.send(Effect::CheckLab { lab: shadow });
         }
-        let differenced = wait("the difference", &mut |e| matches!(e, Event::Difference(d) if d.job == edit as u64));
+        let differenced = wait("the difference", &mut |e| matches!(e, Event::Difference(d) if d.frame == edit as u64));
         samples.push(Sample {
             total: framed - started,
             watch: (loaded - started).saturating_sub(compile),
@@ -168,8 +164,8 @@ fn drag(root: &Path, viewport: [u32; 2], mode: CompareMode) {
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
     let shadow = Lab::from_name("shadow").unwrap();
-    let worker = Worker::spawn(root.to_owned(), || {});
-    worker.send(Command::Load { shaders: root.join("solutions"), lab: shadow, scene: scene_path.clone() });
+    let worker = Worker::spawn(Folders { root: root.to_owned(), shaders: root.join("solutions") }, || {});
+    worker.send(Effect::Compile { lab: shadow, scene: "scenes/shadow.json".into() });
     let size = [viewport[0] / mode.pictures_across(), viewport[1]];
     let job = |id: u64| {
         let mut request = RenderRequest::new(&scene, size[0], size[1], 2.0);
@@ -178,14 +174,14 @@ fn drag(root: &Path, viewport: [u32; 2], mode: CompareMode) {
         let [x, y, z] = camera.position;
         camera.position = [x * angle.cos() - z * angle.sin(), y, x * angle.sin() + z * angle.cos()];
         request.camera = Some(camera);
-        Job { id, scene_path: scene_path.clone(), request, shown: mode.shown(0.5, size[0]) }
+        Frame { id, scene: "scenes/shadow.json".into(), request, shown: mode.shown(0.5, size[0]) }
     };
     let frame = |id: u64| {
-        worker.send(Command::Render(job(id)));
+        worker.send(Effect::Render(job(id)));
         loop {
             match worker.events.recv_timeout(Duration::from_secs(60)) {
-                Ok(Event::Frame(f)) if f.job == id => return,
-                Ok(Event::Failed(e)) => panic!("{e}"),
+                Ok(Event::Frame(f)) if f.frame == id => return,
+                Ok(Event::Session(News::DrawFailed(e))) => panic!("{e}"),
                 Ok(_) => {}
                 Err(_) => panic!("no frame"),
             }

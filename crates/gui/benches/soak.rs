@@ -8,10 +8,11 @@
 //! `cargo bench -p shadelab --bench soak`.
 
 use shadelab::watcher;
-use shadelab::worker::{Command, Event, Job, Worker};
+use shadelab::worker::{Event, Folders, Worker};
 use shadelab_render::Shown;
 use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
 use shadelab_rng::Rng;
+use shadelab_workbench::{Effect, Event as News, Frame};
 use std::time::{Duration, Instant};
 
 /// Resident memory of this process, from /proc (Linux), in MiB.
@@ -35,26 +36,21 @@ fn main() {
     }
     let scene_path = root.join("tasks/scenes/shadow.json");
     let scene = Scene::load(&scene_path).unwrap();
-    let (shadow, watched_scene) = (Lab::from_name("shadow").unwrap(), scene_path.clone());
-    let worker = Worker::spawn(root.clone(), || {});
+    let shadow = Lab::from_name("shadow").unwrap();
+    let worker = Worker::spawn(Folders { root: root.clone(), shaders: dir.clone() }, || {});
     let sender = worker.sender();
-    let watched = dir.clone();
-    let _watcher = watcher::watch(&dir, move || {
-        sender.send(Command::Load { shaders: watched.clone(), lab: shadow, scene: watched_scene.clone() })
-    })
-    .unwrap();
-    let job = |id| Job {
-        id,
-        scene_path: scene_path.clone(),
-        request: RenderRequest::new(&scene, 480, 360, 2.0),
-        shown: Shown::Both,
+    let compile = move || Effect::Compile { lab: shadow, scene: "scenes/shadow.json".into() };
+    let _watcher = watcher::watch(&dir, move || sender.send(compile())).unwrap();
+    let job = |id| {
+        let request = RenderRequest::new(&scene, 480, 360, 2.0);
+        Effect::Render(Frame { id, scene: "scenes/shadow.json".into(), request, shown: Shown::Both })
     };
     let next = |what: &str| match worker.events.recv_timeout(Duration::from_secs(60)) {
         Ok(e) => e,
         Err(_) => panic!("no answer to {what}"),
     };
-    worker.send(Command::Load { shaders: dir.clone(), lab: shadow, scene: scene_path.clone() });
-    worker.send(Command::Render(job(0)));
+    worker.send(compile());
+    worker.send(job(0));
     while !matches!(next("the first frame"), Event::Difference(_)) {}
     let start = rss_mib();
 
@@ -82,15 +78,15 @@ fn main() {
         };
         std::fs::write(&file, text).unwrap();
         let loaded = loop {
-            if let Event::Loaded(result) = next("a save") {
+            if let Event::Session(News::Compiled(result)) = next("a save") {
                 break result;
             }
         };
         match loaded {
             Ok(_) => {
                 valid += 1;
-                worker.send(Command::Render(job(save as u64)));
-                while !matches!(next("a frame"), Event::Difference(d) if d.job == save as u64) {}
+                worker.send(job(save as u64));
+                while !matches!(next("a frame"), Event::Difference(d) if d.frame == save as u64) {}
             }
             Err(diagnostics) => {
                 assert!(is_broken, "save {save}: a valid edit did not compile: {}", diagnostics[0]);

@@ -3,10 +3,9 @@
 //! student's editor.
 
 use crate::workbench::{MAX_RENDER_SIZE, Workbench};
-use crate::worker::Measure;
 use shadelab_render::shader::Diagnostic;
 use shadelab_widgets as widgets;
-use shadelab_workbench::{Event, Session, ShaderStatus};
+use shadelab_workbench::{Event, Heat, Session, ShaderStatus};
 use std::path::Path;
 use std::time::Duration;
 
@@ -36,7 +35,7 @@ impl Workbench {
 /// checkout, "open" beside each diagnostic.
 struct Native<'a> {
     textures: Option<&'a [egui::TextureHandle; 3]>,
-    heat_map: Option<Measure>,
+    heat_map: Option<Heat>,
     /// How long the student's picture on screen took.
     frame_time: Option<Duration>,
     readouts: bool,
@@ -49,14 +48,10 @@ impl widgets::Shell for Native<'_> {
         let Some([student, reference, diff]) = self.textures else {
             return widgets::Textures { student: None, reference: None, difference: None };
         };
-        let heat = self.heat_map.map(|measure| match measure {
-            Measure::Flip { mean } => widgets::Heat::Flip(mean),
-            Measure::Colour => widgets::Heat::Colour,
-        });
         widgets::Textures {
             student: Some(student.id()),
             reference: Some(reference.id()),
-            difference: heat.map(|heat| (diff.id(), heat)),
+            difference: self.heat_map.map(|heat| (diff.id(), heat)),
         }
     }
 

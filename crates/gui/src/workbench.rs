@@ -4,12 +4,12 @@
 //! command outlasts the watchdog. What is drawn is in `panels.rs`, mostly the shared UI.
 
 use crate::watcher::{self, Watcher};
-use crate::worker::{Activity, Command, Event as News, Images, Job, Measure, Worker};
+use crate::worker::{Activity, Event as News, Folders, Images, Worker};
 use egui::{TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_render::CompareMode;
 use shadelab_render::inspect::Comparison;
-use shadelab_workbench::{Effect, Event, Session};
+use shadelab_workbench::{Effect, Event, Heat, Session};
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
@@ -48,7 +48,7 @@ pub struct Workbench {
     pub(crate) last_frame: Option<Images>,
     /// What the heat map on screen measures: FLIP, or while the camera moves the colour
     /// difference of each pair.
-    pub(crate) heat_map: Option<Measure>,
+    pub(crate) heat_map: Option<Heat>,
     pub(crate) window: shadelab_widgets::Window,
 }
 
@@ -61,10 +61,11 @@ impl Workbench {
             }
             e => e.to_string(),
         })?;
+        let folders = Folders { root: options.root.clone(), shaders: options.shaders.clone() };
         let wake = ctx.clone();
-        let worker = Worker::spawn(options.root.clone(), move || wake.request_repaint());
+        let worker = Worker::spawn(folders.clone(), move || wake.request_repaint());
         let wake = ctx.clone();
-        let checker = Worker::spawn(options.root.clone(), move || wake.request_repaint());
+        let checker = Worker::spawn(folders, move || wake.request_repaint());
         let (saved, saves) = channel();
         let wake = ctx.clone();
         let watcher = watcher::watch(&options.shaders, move || {
@@ -107,7 +108,7 @@ impl Workbench {
 
     /// Whether a rendered frame is on screen (and which request made it).
     pub fn frame_id(&self) -> Option<u64> {
-        self.last_frame.as_ref().map(|f| f.job)
+        self.last_frame.as_ref().map(|f| f.frame)
     }
 
     /// How many times the watchdog replaced the render worker (0 before the first time).
@@ -161,26 +162,13 @@ impl Workbench {
         self.carry_out(ctx);
     }
 
-    /// Sends what the session asks for to the workers.
+    /// Sends what the session asks for to the workers: the live verdicts to the checker, the
+    /// rest to the render worker.
     pub(crate) fn carry_out(&mut self, ctx: &egui::Context) {
-        let shaders = &self.options.shaders;
-        let job = |frame: shadelab_workbench::Frame| Job {
-            id: frame.id,
-            scene_path: self.options.root.join("tasks").join(&frame.scene),
-            request: frame.request,
-            shown: frame.shown,
-        };
         for effect in self.session.effects() {
             match effect {
-                Effect::Compile { lab } => {
-                    let scene = self.options.root.join("tasks").join(&self.session.task().task.scene);
-                    self.worker.send(Command::Load { shaders: shaders.clone(), lab, scene });
-                }
-                Effect::Render(frame) => self.worker.send(Command::Render(job(frame))),
-                Effect::Inspect { pixel, frame } => self.worker.send(Command::Inspect { job: job(frame), pixel }),
-                Effect::Check { id, task } => self.worker.send(Command::Check { id, task, shaders: shaders.clone() }),
-                Effect::CheckLab { lab } => self.checker.send(Command::CheckLab { lab, shaders: shaders.clone() }),
-                Effect::Measure(frame) => self.worker.send(Command::Measure(job(frame))),
+                Effect::CheckLab { .. } => self.checker.send(effect),
+                effect => self.worker.send(effect),
             }
         }
         if self.session.busy() {
@@ -195,18 +183,19 @@ impl Workbench {
     /// The workers' news, as events; the pictures go into the textures egui shows.
     fn receive(&mut self, ctx: &egui::Context) {
         while let Ok(news) = self.checker.events.try_recv() {
-            if let News::Answer(answer) = news {
+            // The checker's failures are of the live verdicts, which the task list shows as
+            // not judged yet; its pictures are none of the window's.
+            if let News::Session(answer @ Event::LabChecked(_)) = news {
                 self.session.handle(answer);
             }
         }
         while let Ok(news) = self.worker.events.try_recv() {
             let event = match news {
-                News::Loaded(result) => Event::Compiled(result),
-                News::Answer(answer) => answer,
+                News::Session(event) => event,
                 News::Frame(images) => {
                     self.show(ctx, &images);
                     let event = Event::Drawn {
-                        frame: images.job,
+                        frame: images.frame,
                         student: images.pictures.student.is_some(),
                         reference: images.pictures.reference.is_some(),
                         whole: images.pictures.parts.is_none(),
@@ -223,12 +212,10 @@ impl Workbench {
                             TextureOptions::LINEAR,
                         );
                     }
-                    self.heat_map = Some(difference.measure);
-                    let Measure::Flip { mean } = difference.measure else { continue };
-                    Event::Difference { frame: difference.job, flip_mean: mean }
+                    self.heat_map = Some(difference.heat);
+                    let Some(event) = difference.event(difference.frame) else { continue };
+                    event
                 }
-                News::Failed(message) => Event::DrawFailed(message),
-                News::DeviceLost(why) => Event::DeviceLost(why),
             };
             self.session.handle(event);
         }

@@ -8,64 +8,22 @@
 //! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
 //! when it finishes goes nowhere.
 
-use shadelab_effects::{Executor, ShadowPictures};
+use shadelab_effects::{Difference, Executor, ShadowPictures};
 use shadelab_grade::Submission;
 use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::reference::Reference;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
-use shadelab_render::{ColourTarget, Gpu, Lab, Pictures, RenderRequest, Scene, Shown};
+use shadelab_render::{ColourTarget, Gpu, Lab, Pictures, Scene, Shown};
+use shadelab_workbench::{Effect, Frame};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-/// One picture pair to make.
-#[derive(Clone, Debug)]
-pub struct Job {
-    pub id: u64,
-    /// Scene file; renderers are kept per scene.
-    pub scene_path: PathBuf,
-    pub request: RenderRequest,
-    /// The pictures the view shows: rendered first. The rest of the pair follows once no
-    /// newer job comes (the camera rests), so a moving camera pays only for what is on screen.
-    pub shown: Shown,
-}
-
-pub enum Command {
-    /// (Re)load the student's files of `lab` from the folder `shaders` (laid out like
-    /// `shaders/`) into every scene's renderer, the scene file `scene`'s first.
-    Load {
-        shaders: PathBuf,
-        lab: Lab,
-        scene: PathBuf,
-    },
-    Render(Job),
-    /// Grade the task's public views with the student's folder (answered under `id`).
-    Check {
-        id: u64,
-        task: String,
-        shaders: PathBuf,
-    },
-    /// Grade the public views of every task of a lab (the task panel's live status).
-    CheckLab {
-        lab: Lab,
-        shaders: PathBuf,
-    },
-    /// Read the lab's values at one pixel of a job's picture, the student's and the
-    /// reference's (the pixel inspector).
-    Inspect {
-        job: Job,
-        pixel: [u32; 2],
-    },
-    /// Measure a job's pair against exact visibility: its pictures drawn here, the rays cast
-    /// on a thread of their own, so the next frame does not wait for them.
-    Measure(Job),
-}
-
-/// A job's pictures: those it shows, or the whole pair once the camera rests.
+/// A frame's pictures: those it shows, or the whole pair once the camera rests.
 #[derive(Clone)]
 pub struct Images {
-    pub job: u64,
+    pub frame: u64,
     pub pictures: Pictures,
     /// The [`Worker::generation`] of the thread that drew them.
     pub worker: u64,
@@ -75,45 +33,22 @@ impl Images {
     /// The whole pair's colour difference, the difference view's while the camera moves.
     fn colour_difference(&self) -> Option<Difference> {
         let (student, reference) = self.pictures.whole_student().zip(self.pictures.whole_reference())?;
-        let heat_map = shadelab_grade::metric::colour_difference_heat_map(reference, student);
-        Some(Difference { job: self.job, heat_map, measure: Measure::Colour })
+        Some(Difference::colour(self.frame, reference, student))
     }
 }
 
-/// How a job's student picture differs from the reference's. Sent after the pictures: they
-/// are what a student waits for after a save, and FLIP takes about as long as a render.
-pub struct Difference {
-    pub job: u64,
-    /// The heat map of student vs reference, in `measure`.
-    pub heat_map: image::RgbaImage,
-    pub measure: Measure,
-}
-
-/// What a difference's heat map measures.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Measure {
-    /// FLIP, with its mean: sent once the camera rests on the pair.
-    Flip { mean: f32 },
-    /// The largest channel difference per pixel (`metric::colour_difference_heat_map`):
-    /// sent for each pair of the difference view while the camera moves, in a millisecond
-    /// where FLIP takes tens, so the view follows the camera.
-    Colour,
-}
-
+/// What the worker sends back for the session's effects it was given.
 pub enum Event {
-    /// The student's shaders compiled (how long read + check + pipelines took), or not: then
-    /// the last good ones keep rendering.
-    Loaded(Result<Duration, Vec<Diagnostic>>),
-    /// A job's shown pictures; when that was not the whole pair, a second `Frame` of the same
-    /// job brings the pair once the camera rests.
+    /// The session's own news: a compile's result, a reading, Check's and the live verdicts'
+    /// reports, a measurement, a failure, a lost device (replaced, and the effect carried out
+    /// again on the new one).
+    Session(shadelab_workbench::Event),
+    /// A frame's shown pictures; when that was not the whole pair, a second `Frame` of the
+    /// same frame brings the pair once the camera rests.
     Frame(Box<Images>),
+    /// How the pair differs: sent after the pictures, which are what a student waits for
+    /// after a save (FLIP takes about as long as a render).
     Difference(Box<Difference>),
-    /// A reading of the inspector's pixel, Check's report or the lab's live verdicts, as
-    /// the session takes them.
-    Answer(shadelab_workbench::Event),
-    Failed(String),
-    /// The device was lost (why); a new one took over and the command was retried.
-    DeviceLost(String),
 }
 
 /// What the worker is doing, for the watchdog.
@@ -138,36 +73,46 @@ impl Activity {
 
 type Busy = Arc<Mutex<Option<(Instant, Activity)>>>;
 
+/// Where the worker finds what it works with.
+#[derive(Clone, Debug)]
+pub struct Folders {
+    /// The checkout: `tasks/`, `assets/` and the reference.
+    pub root: PathBuf,
+    /// The student's files, laid out like `shaders/`.
+    pub shaders: PathBuf,
+}
+
 pub struct Worker {
-    /// Shared with every [`CommandSender`], so a restart redirects them too.
-    commands: Arc<Mutex<Sender<Command>>>,
+    /// Shared with every [`EffectSender`], so a restart redirects them too.
+    effects: Arc<Mutex<Sender<Effect>>>,
     pub events: Receiver<Event>,
     busy: Busy,
-    root: PathBuf,
+    folders: Folders,
     wake: Arc<dyn Fn() + Send + Sync>,
     generation: u64,
 }
 
 impl Worker {
     /// Starts the thread; `wake` is called after every event (the UI's repaint request).
-    pub fn spawn(root: PathBuf, wake: impl Fn() + Send + Sync + 'static) -> Self {
+    pub fn spawn(folders: Folders, wake: impl Fn() + Send + Sync + 'static) -> Self {
         let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(wake);
-        let (commands, events, busy) = start(root.clone(), Arc::clone(&wake), 0);
-        Self { commands: Arc::new(Mutex::new(commands)), events, busy, root, wake, generation: 0 }
+        let (effects, events, busy) = start(folders.clone(), Arc::clone(&wake), 0);
+        Self { effects: Arc::new(Mutex::new(effects)), events, busy, folders, wake, generation: 0 }
     }
 
-    pub fn send(&self, command: Command) {
-        if let Ok(commands) = self.commands.lock() {
-            let _ = commands.send(command);
+    /// Hands the worker one of the session's effects to carry out.
+    pub fn send(&self, effect: Effect) {
+        if let Ok(effects) = self.effects.lock() {
+            let _ = effects.send(effect);
         }
     }
 
-    /// A handle for other threads (the file watcher) to send commands with.
-    pub fn sender(&self) -> CommandSender {
-        CommandSender(Arc::clone(&self.commands))
+    /// A handle for other threads (a file watcher) to send effects with.
+    pub fn sender(&self) -> EffectSender {
+        EffectSender(Arc::clone(&self.effects))
     }
 
-    /// How long the current command has run, and what it is; `None` when idle.
+    /// How long the current effect has run, and what it is; `None` when idle.
     pub fn busy(&self) -> Option<(Duration, Activity)> {
         self.busy.lock().ok().and_then(|b| b.map(|(since, what)| (since.elapsed(), what)))
     }
@@ -180,13 +125,13 @@ impl Worker {
         self.generation
     }
 
-    /// Abandons the thread (stuck in a command) for a new one with a new device. The new
-    /// one starts with no student shaders: the next `Load` brings them.
+    /// Abandons the thread (stuck in an effect) for a new one with a new device. The new
+    /// one starts with no student shaders: the next compile brings them.
     pub fn restart(&mut self) {
         self.generation += 1;
-        let (commands, events, busy) = start(self.root.clone(), Arc::clone(&self.wake), self.generation);
-        if let Ok(mut current) = self.commands.lock() {
-            *current = commands;
+        let (effects, events, busy) = start(self.folders.clone(), Arc::clone(&self.wake), self.generation);
+        if let Ok(mut current) = self.effects.lock() {
+            *current = effects;
         }
         self.events = events;
         self.busy = busy;
@@ -195,11 +140,11 @@ impl Worker {
 
 /// The worker thread and its channels.
 fn start(
-    root: PathBuf,
+    folders: Folders,
     wake: Arc<dyn Fn() + Send + Sync>,
     generation: u64,
-) -> (Sender<Command>, Receiver<Event>, Busy) {
-    let (commands, inbox) = channel();
+) -> (Sender<Effect>, Receiver<Event>, Busy) {
+    let (effects, inbox) = channel();
     let (outbox, events) = channel();
     let busy: Busy = Arc::new(Mutex::new(None));
     let state_busy = Arc::clone(&busy);
@@ -213,16 +158,15 @@ fn start(
                 let _ = outbox.send(event);
                 wake();
             };
-            let measure = measurer(root.join("assets"), outbox.clone(), Arc::clone(&wake));
+            let measure = measurer(folders.root.join("assets"), outbox.clone(), Arc::clone(&wake));
             match Gpu::headless() {
-                Ok(gpu) => {
-                    State { generation, measure: Some(measure), ..State::new(gpu, root, state_busy) }.run(inbox, &send)
-                }
-                Err(e) => send(Event::Failed(e.to_string())),
+                Ok(gpu) => State { generation, measure: Some(measure), ..State::new(gpu, folders, state_busy) }
+                    .run(inbox, &send),
+                Err(e) => send(news(shadelab_workbench::Event::DrawFailed(e.to_string()))),
             }
         })
         .expect("a thread can be spawned");
-    (commands, events, busy)
+    (effects, events, busy)
 }
 
 /// The thread that casts a measurement's rays: it takes the newest pictures sent, measures
@@ -239,7 +183,7 @@ fn measurer(
             while let Ok(first) = measures.recv() {
                 let (frame, pictures) = measures.try_iter().last().unwrap_or(first);
                 let result = pictures.measure(&assets).map(Box::new);
-                let _ = outbox.send(Event::Answer(shadelab_workbench::Event::Measured { frame, result }));
+                let _ = outbox.send(news(shadelab_workbench::Event::Measured { frame, result }));
                 wake();
             }
         })
@@ -248,12 +192,12 @@ fn measurer(
 }
 
 #[derive(Clone)]
-pub struct CommandSender(Arc<Mutex<Sender<Command>>>);
+pub struct EffectSender(Arc<Mutex<Sender<Effect>>>);
 
-impl CommandSender {
-    pub fn send(&self, command: Command) {
-        if let Ok(commands) = self.0.lock() {
-            let _ = commands.send(command);
+impl EffectSender {
+    pub fn send(&self, effect: Effect) {
+        if let Ok(effects) = self.0.lock() {
+            let _ = effects.send(effect);
         }
     }
 }
@@ -264,13 +208,13 @@ impl CommandSender {
 const FOLLOW_UP: Duration = Duration::from_millis(40);
 
 struct State {
-    root: PathBuf,
+    folders: Folders,
     gpu: Gpu,
-    /// Per scene file the student's renderer and the reference's, and the checkers (the
-    /// page's too), once the checkout's reference and tasks are read.
-    executor: Option<Executor<PathBuf, PathBuf>>,
-    /// The last [`Command::Load`]'s folder, lab and scene: loaded again on a new device.
-    loaded: Option<(PathBuf, Lab, PathBuf)>,
+    /// Per scene (its manifest path) the student's renderer and the reference's, and the
+    /// checkers, once the checkout's reference and tasks are read.
+    executor: Option<Executor<String, PathBuf>>,
+    /// The last compile's lab and scene: compiled again on a new device.
+    loaded: Option<(Lab, String)>,
     busy: Busy,
     /// How long after a frame a next request means the camera moves on ([`FOLLOW_UP`]).
     follow_up: Duration,
@@ -281,95 +225,96 @@ struct State {
 }
 
 impl State {
-    fn new(gpu: Gpu, root: PathBuf, busy: Busy) -> Self {
-        Self { root, gpu, executor: None, loaded: None, busy, follow_up: FOLLOW_UP, generation: 0, measure: None }
+    fn new(gpu: Gpu, folders: Folders, busy: Busy) -> Self {
+        Self { folders, gpu, executor: None, loaded: None, busy, follow_up: FOLLOW_UP, generation: 0, measure: None }
     }
 
-    fn run(mut self, inbox: Receiver<Command>, send: &dyn Fn(Event)) {
-        // A command that arrived while a difference was pending, taken first next time.
+    fn run(mut self, inbox: Receiver<Effect>, send: &dyn Fn(Event)) {
+        use shadelab_workbench::Event::{Checked, Compiled, DrawFailed, Inspected};
+        // An effect that arrived while a difference was pending, taken first next time.
         let mut next = None;
         while let Some(first) = next.take().or_else(|| inbox.recv().ok()) {
-            // Only the newest render request matters; loads and checks run in order.
-            let mut latest_job = None;
+            // Only the newest frame, live verdicts and measurement matter; compiles and
+            // checks run in order.
+            let mut latest_frame = None;
             let mut latest_lab_check = None;
             let mut latest_measure = None;
-            for command in std::iter::once(first).chain(inbox.try_iter()) {
-                match command {
-                    Command::Render(job) => latest_job = Some(job),
-                    Command::CheckLab { lab, shaders } => latest_lab_check = Some((lab, shaders)),
-                    Command::Measure(job) => latest_measure = Some(job),
-                    Command::Load { shaders, lab, scene } => {
-                        match self.on_device(Activity::Loading, send, |s| s.load(&shaders, lab, &scene)) {
-                            Ok(loaded) => send(Event::Loaded(loaded)),
-                            Err(e) => send(Event::Failed(e)),
+            for effect in std::iter::once(first).chain(inbox.try_iter()) {
+                match effect {
+                    Effect::Render(frame) => latest_frame = Some(frame),
+                    Effect::CheckLab { lab } => latest_lab_check = Some(lab),
+                    Effect::Measure(frame) => latest_measure = Some(frame),
+                    Effect::Compile { lab, scene } => {
+                        match self.on_device(Activity::Loading, send, |s| s.load(lab, &scene)) {
+                            Ok(loaded) => send(news(Compiled(loaded))),
+                            Err(e) => send(news(DrawFailed(e))),
                         }
                     }
-                    Command::Check { id, task, shaders } => {
+                    Effect::Check { id, task } => {
                         let checked = self.on_device(Activity::Checking, send, |s| {
+                            let shaders = s.folders.shaders.clone();
                             let executor = s.executor()?;
                             executor.check(id, &task, |lab| student(&shaders, lab));
                             Ok(executor.wait())
                         });
-                        answer(checked, send, |e| shadelab_workbench::Event::Checked { id, result: Err(e) });
+                        answer(checked, send, |e| Checked { id, result: Err(e) });
                     }
-                    Command::Inspect { job, pixel } => {
+                    Effect::Inspect { frame, pixel } => {
                         let inspected = self.on_device(Activity::Inspecting, send, |s| {
+                            let scene = s.scene_path(&frame.scene);
                             let executor = s.executor()?;
-                            let scene = &job.scene_path;
-                            executor.inspect(scene.clone(), || load_scene(scene), &job.request, pixel);
+                            executor.inspect(frame.scene.clone(), || load_scene(&scene), &frame.request, pixel);
                             Ok(executor.wait())
                         });
-                        answer(inspected, send, |e| shadelab_workbench::Event::Inspected { pixel, comparison: Err(e) });
+                        answer(inspected, send, |e| Inspected { pixel, comparison: Err(e) });
                     }
                 }
             }
-            let rendered = latest_job.as_ref().map(|job| job.id);
-            if let Some(job) = latest_job {
-                match self.on_device(Activity::Rendering, send, |s| s.render(&job, job.shown)) {
+            let rendered = latest_frame.as_ref().map(|frame| frame.id);
+            if let Some(frame) = latest_frame {
+                match self.on_device(Activity::Rendering, send, |s| s.render(&frame, frame.shown)) {
                     Ok(shown) => {
                         send(Event::Frame(Box::new(shown.clone())));
                         // While the camera moves, the next frame's request follows at once:
                         // the rest of the pair and the difference would be stale before they
                         // were done, so they wait, and the frames come as fast as they render.
                         match inbox.recv_timeout(self.follow_up) {
-                            Ok(Command::Render(newer)) => {
-                                if let (Shown::Difference, Some(difference)) = (job.shown, shown.colour_difference()) {
+                            Ok(Effect::Render(newer)) => {
+                                if let (Shown::Difference, Some(difference)) = (frame.shown, shown.colour_difference())
+                                {
                                     send(Event::Difference(Box::new(difference)));
                                 }
-                                next = Some(Command::Render(newer));
+                                next = Some(Effect::Render(newer));
                             }
                             other => {
                                 next = other.ok();
-                                self.finish_pair(&job, shown, send);
+                                self.finish_pair(&frame, shown, send);
                             }
                         }
                     }
-                    Err(e) => send(Event::Failed(e)),
+                    Err(e) => send(news(DrawFailed(e))),
                 }
             }
-            if let Some(job) = latest_measure {
+            if let Some(frame) = latest_measure {
                 // A measurement's renders would hold up the next frame: while the camera or a
                 // slider moves, the next request comes within the follow-up time, and the
                 // measurement would be of a stale picture (the session asks again for the
                 // next picture the camera rests on).
                 let newer = next.take().or_else(|| inbox.recv_timeout(self.follow_up).ok());
-                let stale = matches!(newer, Some(Command::Render(_))) || rendered.is_some_and(|id| id > job.id);
+                let stale = matches!(newer, Some(Effect::Render(_))) || rendered.is_some_and(|id| id > frame.id);
                 next = newer;
                 if !stale {
-                    self.measure(&job, send);
+                    self.measure(&frame, send);
                 }
             }
-            if let Some((lab, shaders)) = latest_lab_check {
+            if let Some(lab) = latest_lab_check {
                 let checked = self.on_device(Activity::Checking, send, |s| {
-                    let student = student(&shaders, lab)?;
+                    let student = student(&s.folders.shaders, lab)?;
                     let executor = s.executor()?;
                     executor.check_lab(&student)?;
                     Ok(executor.wait())
                 });
-                match checked {
-                    Ok(answers) => answers.into_iter().for_each(|a| send(Event::Answer(a))),
-                    Err(e) => send(Event::Failed(e)),
-                }
+                answer(checked, send, DrawFailed);
             }
         }
     }
@@ -390,33 +335,35 @@ impl State {
                 Ok(gpu) => {
                     self.gpu = gpu;
                     self.executor = None;
-                    if let Some((shaders, lab, scene)) = self.loaded.clone() {
+                    if let Some((lab, scene)) = self.loaded.clone() {
                         // It compiled on the old device, or the renderers keep none of it.
-                        let _ = self.load(&shaders, lab, &scene);
+                        let _ = self.load(lab, &scene);
                     }
-                    send(Event::DeviceLost(why));
+                    send(news(shadelab_workbench::Event::DeviceLost(why)));
                     result = f(self);
                 }
-                Err(e) => send(Event::Failed(format!("the device was lost ({why}) and cannot be re-created: {e}"))),
+                Err(e) => send(news(shadelab_workbench::Event::DrawFailed(format!(
+                    "the device was lost ({why}) and cannot be re-created: {e}"
+                )))),
             }
         }
         self.set_busy(None);
         result
     }
 
-    /// Draws what measuring `job`'s pair needs and hands it to the measurer's thread (or
+    /// Draws what measuring `frame`'s pair needs and hands it to the measurer's thread (or
     /// answers why it cannot).
-    fn measure(&mut self, job: &Job, send: &dyn Fn(Event)) {
+    fn measure(&mut self, frame: &Frame, send: &dyn Fn(Event)) {
         let pictures = self.on_device(Activity::Rendering, send, |s| {
-            let scene = &job.scene_path;
-            s.executor()?.shadow_pictures(scene.clone(), || load_scene(scene), &job.request)
+            let scene = s.scene_path(&frame.scene);
+            s.executor()?.shadow_pictures(frame.scene.clone(), || load_scene(&scene), &frame.request)
         });
         let measure = self.measure.as_ref();
         let sent = pictures.and_then(|p| {
-            measure.ok_or("nothing measures here")?.send((job.id, p)).map_err(|_| "the measurer stopped".into())
+            measure.ok_or("nothing measures here")?.send((frame.id, p)).map_err(|_| "the measurer stopped".into())
         });
         if let Err(e) = sent {
-            send(Event::Answer(shadelab_workbench::Event::Measured { frame: job.id, result: Err(e) }));
+            send(news(shadelab_workbench::Event::Measured { frame: frame.id, result: Err(e) }));
         }
     }
 
@@ -426,58 +373,62 @@ impl State {
         }
     }
 
-    /// Compiles the student's files of `lab` in `shaders` into every scene's renderer of the
-    /// lab, `scene`'s first: how long it took, or the diagnostics (the last good code keeps
+    /// The scene file of a manifest path (relative to `tasks/`).
+    fn scene_path(&self, scene: &str) -> PathBuf {
+        self.folders.root.join("tasks").join(scene)
+    }
+
+    /// Compiles the student's files of `lab` into every scene's renderer of the lab,
+    /// `scene`'s first: how long it took, or the diagnostics (the last good code keeps
     /// drawing). `Err` when there is no renderer to compile for.
-    fn load(&mut self, shaders: &Path, lab: Lab, scene: &Path) -> Result<Result<Duration, Vec<Diagnostic>>, String> {
+    fn load(&mut self, lab: Lab, scene: &str) -> Result<Result<Duration, Vec<Diagnostic>>, String> {
         let started = Instant::now();
-        self.loaded = Some((shaders.to_owned(), lab, scene.to_owned()));
-        let code = match lab.load(shaders) {
+        self.loaded = Some((lab, scene.to_owned()));
+        let code = match lab.load(&self.folders.shaders) {
             Ok(code) => code,
             Err(d) => return Ok(Err(d)),
         };
-        let compiled = self.executor()?.compile(code, scene.to_owned(), || load_scene(scene))?;
+        let path = self.scene_path(scene);
+        let compiled = self.executor()?.compile(code, scene.to_owned(), || load_scene(&path))?;
         Ok(compiled.map(|()| started.elapsed()))
     }
 
     /// The renderers and checkers, made the first time with the checkout's tasks and the
     /// reference of every lab.
-    fn executor(&mut self) -> Result<&mut Executor<PathBuf, PathBuf>, String> {
+    fn executor(&mut self) -> Result<&mut Executor<String, PathBuf>, String> {
         if self.executor.is_none() {
-            let tasks = load_tasks(&self.root.join("tasks")).map_err(|e| e.to_string())?;
-            let pack = Reference::open(&self.root).map_err(|e| e.to_string())?;
-            let assets = self.root.join("assets");
+            let root = &self.folders.root;
+            let tasks = load_tasks(&root.join("tasks")).map_err(|e| e.to_string())?;
+            let pack = Reference::open(root).map_err(|e| e.to_string())?;
             // Float targets: their NaN shows in magenta (`FloatImage::to_rgba8`).
-            let executor = Executor::new(&self.gpu, assets, tasks, pack, Lab::ALL, ColourTarget::Float)?;
+            let executor = Executor::new(&self.gpu, root.join("assets"), tasks, pack, Lab::ALL, ColourTarget::Float)?;
             self.executor = Some(executor);
         }
         Ok(self.executor.as_mut().expect("made above"))
     }
 
-    /// The pictures of `job` that `which` names, or their parts on screen.
-    fn render(&mut self, job: &Job, which: Shown) -> Result<Images, String> {
-        let scene = &job.scene_path;
-        let pictures = self.executor()?.pairs().pictures(scene, || load_scene(scene), &job.request, which)?;
-        Ok(Images { job: job.id, pictures, worker: self.generation })
+    /// The pictures of `frame` that `which` names, or their parts on screen.
+    fn render(&mut self, frame: &Frame, which: Shown) -> Result<Images, String> {
+        let scene = self.scene_path(&frame.scene);
+        let pairs = self.executor()?.pairs();
+        let pictures = pairs.pictures(&frame.scene, || load_scene(&scene), &frame.request, which)?;
+        Ok(Images { frame: frame.id, pictures, worker: self.generation })
     }
 
     /// Renders what `shown` lacks of the whole pair, sends the pair when it was not whole,
     /// then the pair's difference.
-    fn finish_pair(&mut self, job: &Job, shown: Images, send: &dyn Fn(Event)) {
+    fn finish_pair(&mut self, frame: &Frame, shown: Images, send: &dyn Fn(Event)) {
         let pair = match shown.pictures.missing() {
             None => Some(shown.pictures),
-            Some(missing) => match self.on_device(Activity::Rendering, send, |s| s.render(job, missing)) {
+            Some(missing) => match self.on_device(Activity::Rendering, send, |s| s.render(frame, missing)) {
                 Ok(rest) => {
-                    let pair = Images {
-                        job: job.id,
-                        pictures: shown.pictures.completed(rest.pictures),
-                        worker: self.generation,
-                    };
+                    let pictures = shown.pictures.completed(rest.pictures);
+                    let pair = Images { frame: frame.id, pictures, worker: self.generation };
                     send(Event::Frame(Box::new(pair.clone())));
                     Some(pair.pictures)
                 }
                 Err(e) => {
-                    send(Event::Failed(e));
+                    send(news(shadelab_workbench::Event::DrawFailed(e)));
                     None
                 }
             },
@@ -485,15 +436,13 @@ impl State {
         if let Some(Pictures { student: Some(student), reference: Some(reference), .. }) = pair {
             // The worker waits for it with the cores otherwise idle: a band of rows on each.
             let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-            let difference = shadelab_grade::metric::flip_pictures_in_bands(&reference, &student, cores);
-            let measure = Measure::Flip { mean: difference.mean() };
-            send(Event::Difference(Box::new(Difference {
-                job: job.id,
-                heat_map: image::DynamicImage::ImageRgb8(difference.heat_map).to_rgba8(),
-                measure,
-            })));
+            send(Event::Difference(Box::new(Difference::flip(frame.id, &reference, &student, cores))));
         }
     }
+}
+
+fn news(event: shadelab_workbench::Event) -> Event {
+    Event::Session(event)
 }
 
 /// The student's files of `lab` in the folder `shaders`.
@@ -509,7 +458,7 @@ fn answer(
     failed: impl FnOnce(String) -> shadelab_workbench::Event,
 ) {
     let answers = answers.unwrap_or_else(|e| vec![failed(e)]);
-    answers.into_iter().for_each(|a| send(Event::Answer(a)));
+    answers.into_iter().for_each(|a| send(news(a)));
 }
 
 fn load_scene(path: &Path) -> Result<Scene, String> {
@@ -519,26 +468,45 @@ fn load_scene(path: &Path) -> Result<Scene, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use shadelab_render::workspace_root;
+    use shadelab_render::{RenderRequest, workspace_root};
+    use shadelab_workbench::Heat;
     use std::cell::RefCell;
+
+    fn folders(shaders: &str) -> Folders {
+        let root = workspace_root();
+        Folders { shaders: root.join(shaders), root }
+    }
+
+    fn frame(id: u64, scene: &Scene, size: [u32; 2], time: f64, shown: Shown) -> Frame {
+        Frame {
+            id,
+            scene: "scenes/shadow.json".into(),
+            request: RenderRequest::new(scene, size[0], size[1], time),
+            shown,
+        }
+    }
 
     #[test]
     fn a_lost_device_is_replaced_and_the_render_retried() {
-        let root = workspace_root();
         let gpu = Gpu::headless().unwrap();
-        let mut state = State::new(gpu.clone(), root.clone(), Busy::default());
-        let scene_path = root.join("tasks/scenes/envmap.json");
-        let scene = Scene::load(&scene_path).unwrap();
+        let mut state = State::new(gpu.clone(), folders("solutions"), Busy::default());
+        let scene = Scene::load(&workspace_root().join("tasks/scenes/envmap.json")).unwrap();
         let lab = Lab::from_name("envmap").unwrap();
-        state.load(&root.join("solutions"), lab, &scene_path).unwrap().expect("the reference compiles");
-        let job = Job { id: 1, scene_path, request: RenderRequest::new(&scene, 64, 48, 0.5), shown: Shown::Both };
+        state.load(lab, "scenes/envmap.json").unwrap().expect("the reference compiles");
+        let job = Frame {
+            id: 1,
+            scene: "scenes/envmap.json".into(),
+            request: RenderRequest::new(&scene, 64, 48, 0.5),
+            shown: Shown::Both,
+        };
         let events = RefCell::new(Vec::new());
         let send = |e: Event| events.borrow_mut().push(e);
 
         let before = state.on_device(Activity::Rendering, &send, |s| s.render(&job, Shown::Both)).unwrap();
         gpu.device.destroy();
         let after = state.on_device(Activity::Rendering, &send, |s| s.render(&job, Shown::Both)).unwrap();
-        assert!(events.borrow().iter().any(|e| matches!(e, Event::DeviceLost(_))), "the loss is reported");
+        let lost = |e: &Event| matches!(e, Event::Session(shadelab_workbench::Event::DeviceLost(_)));
+        assert!(events.borrow().iter().any(lost), "the loss is reported");
         assert!(state.gpu.lost().is_none(), "a new device took over");
         assert_eq!(before.pictures.reference, after.pictures.reference, "the new device renders the same picture");
         assert_eq!(after.pictures.student, after.pictures.reference, "and the student's shaders were loaded again");
@@ -548,47 +516,43 @@ mod tests {
     /// of the pair and its difference follow.
     #[test]
     fn the_pair_is_finished_when_no_newer_job_follows() {
-        let root = workspace_root();
-        let worker = Worker::spawn(root.clone(), || {});
-        let scene_path = root.join("tasks/scenes/shadow.json");
+        let worker = Worker::spawn(folders("solutions"), || {});
         let lab = Lab::from_name("shadow").unwrap();
-        worker.send(Command::Load { shaders: root.join("solutions"), lab, scene: scene_path.clone() });
-        let scene = Scene::load(&scene_path).unwrap();
-        let job = |id, shown| Job {
-            id,
-            scene_path: scene_path.clone(),
-            request: RenderRequest::new(&scene, 64, 48, id as f64),
-            shown,
-        };
+        worker.send(Effect::Compile { lab, scene: "scenes/shadow.json".into() });
+        let scene = Scene::load(&workspace_root().join("tasks/scenes/shadow.json")).unwrap();
+        let job = |id, shown| Effect::Render(frame(id, &scene, [64, 48], id as f64, shown));
         let next = || worker.events.recv_timeout(Duration::from_secs(120)).expect("an event");
         let skip_loads = |mut e: Event| {
-            while matches!(e, Event::Loaded(_)) {
+            while matches!(e, Event::Session(shadelab_workbench::Event::Compiled(_))) {
                 e = next();
             }
             e
         };
 
         // Two jobs at once, as a moving camera sends them: only the newest is rendered.
-        worker.send(Command::Render(job(1, Shown::Student)));
-        worker.send(Command::Render(job(2, Shown::Student)));
+        worker.send(job(1, Shown::Student));
+        worker.send(job(2, Shown::Student));
         let Event::Frame(shown) = skip_loads(next()) else { panic!("a frame first") };
-        assert_eq!((shown.job, shown.pictures.student.is_some(), shown.pictures.reference.is_none()), (2, true, true));
+        assert_eq!(
+            (shown.frame, shown.pictures.student.is_some(), shown.pictures.reference.is_none()),
+            (2, true, true)
+        );
         let Event::Frame(pair) = next() else { panic!("then the pair") };
-        assert_eq!(pair.job, 2);
+        assert_eq!(pair.frame, 2);
         assert_eq!(pair.pictures.student, shown.pictures.student, "the shown picture is not rendered again");
         assert_eq!(pair.pictures.reference, pair.pictures.student, "the reference's own shaders draw the same");
         let Event::Difference(difference) = next() else { panic!("then the difference") };
-        assert_eq!((difference.job, difference.measure), (2, Measure::Flip { mean: 0.0 }));
+        assert_eq!((difference.frame, difference.heat), (2, Heat::Flip(0.0)));
 
         // A job that shows both sends one frame, then its difference.
-        worker.send(Command::Render(job(3, Shown::Both)));
+        worker.send(job(3, Shown::Both));
         let Event::Frame(both) = next() else { panic!("a frame") };
         assert!(both.pictures.student.is_some() && both.pictures.reference.is_some());
-        assert!(matches!(next(), Event::Difference(d) if d.job == 3));
+        assert!(matches!(next(), Event::Difference(d) if d.frame == 3));
 
         // The wipe: first the part of each picture on screen, at its place in the whole
         // picture, then the whole pair, which the parts match (the same shaders on both sides).
-        worker.send(Command::Render(job(4, Shown::Split { at: 25 })));
+        worker.send(job(4, Shown::Split { at: 25 }));
         let Event::Frame(parts) = next() else { panic!("the parts") };
         let (student, reference) = (parts.pictures.student.clone().unwrap(), parts.pictures.reference.clone().unwrap());
         assert_eq!(parts.pictures.parts, Some([0, 24]));
@@ -611,19 +575,18 @@ mod tests {
         // As the renderer's own test of a crop allows: at most 1 pixel in 200 at an edge.
         assert!(visibly_different(&student, 0) <= 25 * 48 / 200, "the student's part is its whole's left");
         assert!(visibly_different(&reference, 24) <= 40 * 48 / 200, "the reference's part is its whole's right");
-        assert!(matches!(next(), Event::Difference(d) if d.job == 4));
+        assert!(matches!(next(), Event::Difference(d) if d.frame == 4));
     }
 
     /// In the difference view, while the camera moves, each pair's colour difference follows
     /// its frame, so the view follows the camera; FLIP's heat map comes once it rests.
     #[test]
     fn a_moving_difference_view_gets_each_pairs_colour_difference() {
-        let root = workspace_root();
         let (commands, inbox) = channel();
         let (outbox, events) = channel();
-        let worker_root = root.clone();
+        // The handout: no shadows, so its pictures differ from the reference's.
         let worker = std::thread::spawn(move || {
-            let mut state = State::new(Gpu::headless().unwrap(), worker_root, Busy::default());
+            let mut state = State::new(Gpu::headless().unwrap(), folders("shaders"), Busy::default());
             // Long enough that the test's next request always comes while the camera "moves";
             // closing the channel is the camera coming to rest.
             state.follow_up = Duration::from_secs(600);
@@ -631,30 +594,23 @@ mod tests {
                 let _ = outbox.send(e);
             });
         });
-        // The handout: no shadows, so its pictures differ from the reference's.
-        let scene_path = root.join("tasks/scenes/shadow.json");
         let lab = Lab::from_name("shadow").unwrap();
-        commands.send(Command::Load { shaders: root.join("shaders"), lab, scene: scene_path.clone() }).unwrap();
-        let scene = Scene::load(&scene_path).unwrap();
-        let job = |id: u64| Job {
-            id,
-            scene_path: scene_path.clone(),
-            request: RenderRequest::new(&scene, 64, 48, 2.0 + id as f64),
-            shown: Shown::Difference,
-        };
+        commands.send(Effect::Compile { lab, scene: "scenes/shadow.json".into() }).unwrap();
+        let scene = Scene::load(&workspace_root().join("tasks/scenes/shadow.json")).unwrap();
+        let job = |id: u64| Effect::Render(frame(id, &scene, [64, 48], 2.0 + id as f64, Shown::Difference));
         let next = || loop {
             match events.recv_timeout(Duration::from_secs(120)).expect("an event") {
-                Event::Loaded(_) => continue,
+                Event::Session(shadelab_workbench::Event::Compiled(_)) => continue,
                 e => break e,
             }
         };
 
-        commands.send(Command::Render(job(1))).unwrap();
+        commands.send(job(1)).unwrap();
         let Event::Frame(frame) = next() else { panic!("the frame first") };
         let (student, reference) = (frame.pictures.whole_student().unwrap(), frame.pictures.whole_reference().unwrap());
-        commands.send(Command::Render(job(2))).unwrap();
+        commands.send(job(2)).unwrap();
         let Event::Difference(moving) = next() else { panic!("then its colour difference") };
-        assert_eq!((moving.job, moving.measure), (1, Measure::Colour));
+        assert_eq!((moving.frame, moving.heat), (1, Heat::Colour));
         let same = shadelab_grade::metric::flip_colour(0.0);
         let mut differing = 0;
         for ((s, r), heat) in student.pixels().zip(reference.pixels()).zip(moving.heat_map.pixels()) {
@@ -665,11 +621,11 @@ mod tests {
         assert!(differing > 0, "the handout's pictures differ from the reference's");
 
         let Event::Frame(last) = next() else { panic!("the next frame") };
-        assert_eq!(last.job, 2);
+        assert_eq!(last.frame, 2);
         drop(commands);
         let Event::Difference(resting) = next() else { panic!("FLIP once the camera rests") };
-        assert!(matches!(resting.measure, Measure::Flip { mean } if mean > 0.0), "{:?}", resting.measure);
-        assert_eq!(resting.job, 2);
+        assert!(matches!(resting.heat, Heat::Flip(mean) if mean > 0.0), "{:?}", resting.heat);
+        assert_eq!(resting.frame, 2);
         worker.join().unwrap();
     }
 }

@@ -14,11 +14,11 @@ use crate::storage;
 use crate::transfer;
 use crate::url;
 use eframe::egui_wgpu::{self, wgpu};
-use shadelab_effects::{Executor, join};
+use shadelab_effects::{Executor, PendingDifference, join};
+use shadelab_grade::archive;
 use shadelab_grade::bundle::Bundle;
 use shadelab_render::assets::MemoryAssets;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
-use shadelab_render::target::PendingImage;
 use shadelab_render::{ColourTarget, CompareMode, Gpu, Lab, Scene};
 use shadelab_widgets as widgets;
 use shadelab_workbench::{Effect, Event, Frame, Session};
@@ -215,7 +215,7 @@ impl Page {
         events.push(Event::Tick(std::mem::replace(&mut self.lab.last_tick, Instant::now()).elapsed().as_secs_f64()));
         let picked: Vec<_> = self.picked.borrow_mut().drain(..).collect();
         for (name, bytes) in picked {
-            self.notice = Some(match transfer::unpack(&name, &bytes) {
+            self.notice = Some(match archive::unpack(&name, &bytes) {
                 Ok(unpacked) => {
                     events.push(Event::FilesChanged);
                     self.take_upload(&name, unpacked)
@@ -262,11 +262,11 @@ impl Page {
         self.follow_task();
         if self.session.compare() == CompareMode::Difference {
             self.lab.update_difference(&ctx);
-            if let Some((_, mean, draw)) = &self.lab.difference.shown
-                && *draw == self.lab.draws
-                && self.session.flip_mean() != Some(*mean)
+            if let Some((_, widgets::Heat::Flip(mean), draw)) = self.lab.difference.shown
+                && draw == self.lab.draws
+                && self.session.flip_mean() != Some(mean)
             {
-                self.session.handle(Event::Difference { frame: self.session.frame(), flip_mean: *mean });
+                self.session.handle(Event::Difference { frame: self.session.frame(), flip_mean: mean });
             }
         }
         if self.session.busy() {
@@ -287,7 +287,7 @@ impl Page {
             for effect in effects {
                 // The session's scene is its frames' (the open task's, or the view's it jumped to).
                 match effect {
-                    Effect::Compile { lab } => {
+                    Effect::Compile { lab, scene } => {
                         if lab != self.lab.lab {
                             match LabDriver::new(&self.bundle, self.lab.gpu.clone(), lab) {
                                 Ok(driver) => self.lab = driver,
@@ -297,8 +297,7 @@ impl Page {
                                 }
                             }
                         }
-                        let file = self.session.task().task.scene.clone();
-                        if let Some(result) = self.lab.compile(&mut self.executor, &file, self.session.scene()) {
+                        if let Some(result) = self.lab.compile(&mut self.executor, &scene, self.session.scene()) {
                             self.session.handle(Event::Compiled(result));
                         }
                     }
@@ -350,12 +349,15 @@ impl Page {
         status.files_key = Some(lab.files_key());
         status.device_lost = lab.gpu.lost();
         status.notice = self.notice.clone();
-        status.difference = lab.difference.shown.as_ref().map(|(_, mean, draw)| (*mean, *draw));
+        status.difference = match lab.difference.shown {
+            Some((_, widgets::Heat::Flip(mean), draw)) => Some((mean, draw)),
+            _ => None,
+        };
     }
 
     /// Takes uploaded files as the student's: kept in the browser, and the open lab's put in
     /// the editor (the caller hands the session the change).
-    fn take_upload(&mut self, name: &str, unpacked: transfer::Unpacked) -> String {
+    fn take_upload(&mut self, name: &str, unpacked: archive::Unpacked) -> String {
         let mut refused = false;
         for (lab, file, text) in &unpacked.files {
             refused |= !storage::save(&storage::key(lab.name(), file), text);
@@ -602,28 +604,25 @@ impl LabDriver {
     fn update_difference(&mut self, ctx: &egui::Context) {
         let gpu = &self.gpu;
         let difference = &mut self.difference;
-        if let Some((pending, _)) = &difference.pending {
-            if !pending.iter().all(|p| p.is_ready(gpu)) {
+        if let Some(pending) = &difference.pending {
+            if !pending.is_ready(gpu) {
                 ctx.request_repaint_after(Duration::from_millis(16));
                 return;
             }
-            let (pending, draw) = difference.pending.take().expect("checked above");
-            let [student, reference] = pending.map(PendingImage::take);
-            match (student, reference) {
-                (Ok(student), Ok(reference)) => {
-                    let d = shadelab_grade::metric::flip_pictures(&reference.to_rgba8(), &student.to_rgba8());
+            match difference.pending.take().expect("checked above").take() {
+                Ok(d) => {
                     let [w, h] = [d.heat_map.width() as usize, d.heat_map.height() as usize];
-                    let image = egui::ColorImage::from_rgb([w, h], d.heat_map.as_raw());
+                    let image = egui::ColorImage::from_rgba_unmultiplied([w, h], d.heat_map.as_raw());
                     let texture = ctx.load_texture("difference", image, egui::TextureOptions::LINEAR);
-                    difference.shown = Some((texture, d.mean(), draw));
+                    difference.shown = Some((texture, d.heat, d.frame));
                 }
-                (Err(e), _) | (_, Err(e)) => self.frame_error = Some(e.to_string()),
+                Err(e) => self.frame_error = Some(e),
             }
         }
         if difference.shown.as_ref().is_none_or(|(.., draw)| *draw != self.draws)
             && let [Some((student, _)), Some((reference, _))] = &self.shown
         {
-            difference.pending = Some(([student, reference].map(|t| PendingImage::new(gpu, t)), self.draws));
+            difference.pending = Some(PendingDifference::new(gpu, student, reference, self.draws));
             ctx.request_repaint_after(Duration::from_millis(16));
         }
     }
@@ -643,7 +642,7 @@ struct PageShell<'a> {
 impl widgets::Shell for PageShell<'_> {
     fn textures(&self) -> widgets::Textures {
         let [student, reference] = [0, 1].map(|side| self.lab.shown[side].as_ref().map(|(_, id)| *id));
-        let difference = self.lab.difference.shown.as_ref().map(|(t, mean, _)| (t.id(), widgets::Heat::Flip(*mean)));
+        let difference = self.lab.difference.shown.as_ref().map(|(t, heat, _)| (t.id(), *heat));
         widgets::Textures { student, reference, difference }
     }
 
@@ -676,7 +675,7 @@ impl widgets::Shell for PageShell<'_> {
             if download.clicked() {
                 let name = "shadelab-submission.zip";
                 let files = submission_files(self.labs, self.lab, self.bundle);
-                *self.notice = Some(match transfer::download(name, &transfer::submission(&files), "application/zip") {
+                *self.notice = Some(match transfer::download(name, &archive::pack(&files), "application/zip") {
                     Ok(()) => format!("downloaded {name}"),
                     Err(e) => e,
                 });
@@ -785,8 +784,8 @@ fn submission_files(labs: &[Lab], editor: &LabDriver, bundle: &Bundle) -> Vec<(L
 /// The FLIP difference of the two pictures, which needs them back on the CPU.
 #[derive(Default)]
 struct Difference {
-    /// Both pictures on their way back, and the draw they are of (`LabDriver::draws`).
-    pending: Option<([PendingImage; 2], u64)>,
-    /// The heat map, its mean FLIP error and the draw it is of.
-    shown: Option<(egui::TextureHandle, f32, u64)>,
+    /// Both pictures on their way back, of a draw (`LabDriver::draws`).
+    pending: Option<PendingDifference>,
+    /// The heat map, what it measures and the draw it is of.
+    shown: Option<(egui::TextureHandle, widgets::Heat, u64)>,
 }

@@ -5,7 +5,7 @@
 use crate::pictures::{colour_difference_legend, corner_label, flip_legend, picture, pixel_marker, side_by_side};
 use crate::pictures::{wipe, wipe_drag};
 use shadelab_render::CompareMode;
-use shadelab_workbench::{Event, Session};
+use shadelab_workbench::{Event, Heat, Session};
 
 /// The textures the app shows the pictures from, each once it has one.
 pub struct Textures {
@@ -13,16 +13,6 @@ pub struct Textures {
     pub reference: Option<egui::TextureId>,
     /// The difference view's heat map, and what it measures.
     pub difference: Option<(egui::TextureId, Heat)>,
-}
-
-/// What a difference picture's colours measure.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Heat {
-    /// FLIP, with its mean.
-    Flip(f32),
-    /// Each pixel's largest channel difference, shown while the camera moves (FLIP takes as
-    /// long as a frame).
-    Colour,
 }
 
 /// How the two pictures are set out in the compare modes that show both whole.

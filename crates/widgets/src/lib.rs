@@ -15,7 +15,7 @@ mod screenshot;
 mod views;
 mod window;
 
-pub use compare::{Arrangement, Heat, Placed, Textures, pictures};
+pub use compare::{Arrangement, Placed, Textures, pictures};
 pub use editor::{Edited, Mark, code_editor, function_lines, marks};
 pub use keys::lab_keys;
 pub use measurement::Measured;
@@ -23,6 +23,6 @@ pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_l
 pub use parameters::parameters;
 pub use pictures::inspection;
 pub use screenshot::{Screenshots, file_name as screenshot_name};
-pub use shadelab_workbench::Event;
+pub use shadelab_workbench::{Event, Heat};
 pub use views::views;
 pub use window::{Layout, Shell, Window};

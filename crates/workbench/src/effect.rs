@@ -18,8 +18,9 @@ pub struct Frame {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Effect {
-    /// Compile the student's files of `lab` (answered by [`crate::Event::Compiled`]).
-    Compile { lab: Lab },
+    /// Compile the student's files of `lab` (answered by [`crate::Event::Compiled`]), for
+    /// the open task's scene (its manifest path, relative to `tasks/`) first: it is drawn next.
+    Compile { lab: Lab, scene: String },
     /// Draw a picture pair (answered by [`crate::Event::Drawn`] or
     /// [`crate::Event::DrawFailed`]).
     Render(Frame),

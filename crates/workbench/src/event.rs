@@ -109,3 +109,13 @@ pub enum Event {
     /// The graphics device was lost (why) and a new one took over.
     DeviceLost(String),
 }
+
+/// What a difference picture's colours measure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Heat {
+    /// FLIP, with its mean.
+    Flip(f32),
+    /// Each pixel's largest channel difference, shown while the camera moves (FLIP takes as
+    /// long as a frame).
+    Colour,
+}

@@ -19,7 +19,7 @@ mod summary;
 
 pub use camera::{DEGREES_PER_PIXEL, FlyCamera};
 pub use effect::{Effect, Frame};
-pub use event::Event;
+pub use event::{Event, Heat};
 pub use measurement::{ACNE, MISSING, MeasureResult, Measurement, ShadowError};
 pub use session::{
     Check, FLY_SPEED, Inspector, PICTURE, START_TIME, SavedView, Session, SessionError, ShaderStatus, TIME_RANGE,

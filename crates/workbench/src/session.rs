@@ -366,7 +366,7 @@ impl Session {
             Event::FilesChanged => {
                 // A report of code the student has since changed would mislead.
                 self.check = Check::Idle;
-                self.effects.push(Effect::Compile { lab: self.lab() });
+                self.effects.push(self.compile());
             }
             Event::Compiled(Ok(reload)) => {
                 self.shaders = ShaderStatus::Good { reload };
@@ -480,7 +480,7 @@ impl Session {
             self.tuning = Tuning::default();
             self.measurement = None;
             self.measure_asked = None;
-            self.effects.push(Effect::Compile { lab: self.lab() });
+            self.effects.push(self.compile());
         }
         self.reask_inspector_view();
     }
@@ -540,6 +540,11 @@ impl Session {
             self.live.insert(t.task.id.clone(), TaskStatus::Checking);
         }
         self.effects.push(Effect::CheckLab { lab });
+    }
+
+    /// Compiling the open lab's files, its task's scene first.
+    fn compile(&self) -> Effect {
+        Effect::Compile { lab: self.lab(), scene: self.task().task.scene.clone() }
     }
 
     /// The depth map is the light's picture: the inspector says so at once. Other changes of

@@ -48,7 +48,7 @@ fn it_opens_the_first_shadow_task_compiles_its_lab_and_draws() {
     assert_eq!(s.lab().name(), "shadow");
     assert_eq!(*s.shaders(), ShaderStatus::Loading);
     let effects = s.effects();
-    assert_eq!(effects[0], Effect::Compile { lab: s.lab() });
+    assert_eq!(effects[0], Effect::Compile { lab: s.lab(), scene: s.task().task.scene.clone() });
     let frames = renders(&effects);
     assert_eq!(frames.len(), 1);
     let frame = frames[0];
@@ -127,7 +127,7 @@ fn check_takes_only_its_own_answer_and_an_edit_drops_it() {
     s.handle(Event::Check);
     assert!(s.effects().is_empty(), "one check at a time");
     s.handle(Event::FilesChanged);
-    assert_eq!(s.effects(), vec![Effect::Compile { lab: s.lab() }]);
+    assert_eq!(s.effects(), vec![Effect::Compile { lab: s.lab(), scene: s.task().task.scene.clone() }]);
     assert!(matches!(s.check(), Check::Idle), "a report of code since changed would mislead");
     s.handle(Event::Checked { id: 1, result: Ok(Box::new(report("shadow-2.4", true))) });
     assert!(matches!(s.check(), Check::Idle), "the answer to the dropped check is not taken");
@@ -150,7 +150,7 @@ fn another_lab_compiles_its_files_and_a_task_of_the_same_lab_does_not() {
     assert!(s.inspector().is_some(), "the same lab's pictures: the pixel stays pinned");
     s.handle(Event::Select("envmap-3.1".into()));
     let effects = s.effects();
-    assert!(effects.contains(&Effect::Compile { lab: s.lab() }));
+    assert!(effects.contains(&Effect::Compile { lab: s.lab(), scene: s.task().task.scene.clone() }));
     assert_eq!(s.lab().name(), "envmap");
     assert_eq!(*s.shaders(), ShaderStatus::Loading);
     assert!(s.inspector().is_none());
