@@ -64,6 +64,7 @@ fn main() -> std::process::ExitCode {
         trial("the_normal_mapping_lab_in_the_workbench", the_normal_mapping_lab_in_the_workbench),
         trial("the_pixel_inspector_the_lab_keys_and_the_jump_to_a_failing_view", the_inspector_keys_and_jump),
         trial("the_parameters_panel_draws_both_pictures_with_its_values", the_parameters_panel),
+        trial("the_environment_labs_cube_face_size", the_environment_labs_cube_face_size),
         // Last, so that while it waits for the session's window the other trials have a thread.
         Trial::test(SNAPSHOT, move || {
             // Its own sender goes, so that a session that fails ends the wait.
@@ -337,6 +338,47 @@ fn the_normal_mapping_lab_in_the_workbench() {
     step_until(&mut harness, "Task 4.2 failing", |a| statuses(a, TaskStatus::Failing));
     step_until(&mut harness, "the frame of the mistake", |a: &Workbench| a.session().settled());
     assert_ne!(harness.state().student_image(), harness.state().reference_image());
+
+    // The labs above the task list: a click opens a lab's first task, and its pictures.
+    harness.get_by_label("shadow").scroll_to_me();
+    harness.run_steps(30);
+    harness.get_by_label("shadow").click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().task().task.id, "shadow-1.1", "the shadow lab's first task");
+    step_until(&mut harness, "the shadow lab's frame", |a: &Workbench| {
+        a.session().settled() && a.student_image().is_some()
+    });
+    assert!(harness.query_by_label("PCF (P)").is_some(), "the shadow lab's switches");
+}
+
+/// The environment lab's cube-face size from the parameters panel: 256² draws both pictures
+/// alike and blurrier than the lab's 1024², and reset brings the lab's picture back.
+fn the_environment_labs_cube_face_size() {
+    let scratch = tempfile::tempdir().unwrap();
+    let shaders = scratch.path().join("shaders");
+    copy_dir(&workspace_root().join("solutions"), &shaders);
+    let mut harness = workbench(shaders, "envmap-3.3", PATIENT);
+    let settled = |harness: &mut Harness<'_, Workbench>, what: &str| {
+        step_until(harness, what, |a: &Workbench| a.session().settled() && a.student_image().is_some());
+        let (student, reference) = (harness.state().student_image(), harness.state().reference_image());
+        assert_eq!(student, reference, "{what}: both pictures drawn at the same size");
+        student.cloned().unwrap()
+    };
+    let own = settled(&mut harness, "the lab's picture");
+    harness.get_by_label("Parameters").click();
+    harness.run_steps(2);
+    harness.get_by_label("256").scroll_to_me();
+    harness.run_steps(30);
+    harness.get_by_label("256").click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().session().parameter(shadelab_render::Parameter::TextureSize), Some(256.0));
+    let small = settled(&mut harness, "the 256² faces");
+    // Blurrier: the stars' brightest texels are averaged with the dark sky around them.
+    let bright = |picture: &image::RgbaImage| picture.pixels().filter(|p| p[0] > 200 && p[1] > 200).count();
+    assert!(bright(&small) < bright(&own), "bright pixels: {} at 256², {} at 1024²", bright(&small), bright(&own));
+    harness.get_by_label("Reset to the lab's values").click();
+    harness.run_steps(2);
+    assert_eq!(settled(&mut harness, "the lab's picture again"), own);
 }
 
 /// The directions the fly camera moves in, relative to a view from `position` to `target`:

@@ -24,6 +24,10 @@ pub enum Parameter {
     /// (1 is off; more than 1 needs mipmaps).
     #[serde(rename = "texture.anisotropy")]
     Anisotropy,
+    /// The texture's side (a cube face's) as drawn, in texels: the asset's own mip level of
+    /// that side, so each step down is a quarter of the texels, blurrier up close.
+    #[serde(rename = "texture.size")]
+    TextureSize,
 }
 
 /// The values a [`Parameter`] takes.
@@ -58,6 +62,7 @@ impl Parameter {
             Parameter::LightHeight => "light.height",
             Parameter::LightOrbit => "light.orbit_deg_per_s",
             Parameter::Anisotropy => "texture.anisotropy",
+            Parameter::TextureSize => "texture.size",
         }
     }
 
@@ -66,7 +71,11 @@ impl Parameter {
     pub fn in_shaders(self) -> Option<&'static str> {
         match self {
             Parameter::ShadowBias => Some("shadow.bias"),
-            Parameter::ShadowMapSize | Parameter::LightHeight | Parameter::LightOrbit | Parameter::Anisotropy => None,
+            Parameter::ShadowMapSize
+            | Parameter::LightHeight
+            | Parameter::LightOrbit
+            | Parameter::Anisotropy
+            | Parameter::TextureSize => None,
         }
     }
 
@@ -78,12 +87,14 @@ impl Parameter {
             Parameter::LightHeight => "light height",
             Parameter::LightOrbit => "light orbit (degrees/s)",
             Parameter::Anisotropy => "anisotropic filtering (samples)",
+            Parameter::TextureSize => "texture size (texels a side)",
         }
     }
 
     /// The values it may take: the bias over the decades where acne turns into
     /// peter-panning, the map sizes the sweep measured, heights that keep the light above
-    /// the floor and below the camera's far view, the anisotropy levels WebGPU allows.
+    /// the floor and below the camera's far view, the anisotropy levels WebGPU allows, the
+    /// texture sides from a 64² face up to the lab's 1024² assets.
     pub fn range(self) -> Range {
         match self {
             Parameter::ShadowBias => Range::Continuous { min: 1e-5, max: 0.05, logarithmic: true },
@@ -91,6 +102,7 @@ impl Parameter {
             Parameter::LightHeight => Range::Continuous { min: 1.0, max: 12.0, logarithmic: false },
             Parameter::LightOrbit => Range::Continuous { min: -180.0, max: 180.0, logarithmic: false },
             Parameter::Anisotropy => Range::Steps(&[1.0, 2.0, 4.0, 8.0, 16.0]),
+            Parameter::TextureSize => Range::Steps(&[64.0, 128.0, 256.0, 512.0, 1024.0]),
         }
     }
 }

@@ -57,6 +57,10 @@ pub enum RenderError {
     NoTexture { lab: Lab, cube: bool },
     #[error("the {lab} lab samples {}, and the scene's texture is {}", if *.cube { "a cube map" } else { "an image" }, if *.cube { "an image" } else { "a cube map" })]
     WrongTexture { lab: Lab, cube: bool },
+    #[error(
+        "the texture cannot be drawn {size} texels a side: its asset is {asset}, and each size below halves the one above"
+    )]
+    TextureSize { size: u32, asset: u32 },
     #[error("the camera's depth can be read back only with MSAA off")]
     DepthWithMsaa,
     /// A lab whose table names a resource this renderer does not make for it.
@@ -133,6 +137,8 @@ struct FrameKey {
     sampling: Sampling,
     mip_debug: bool,
     shadow_map_size: u32,
+    /// The texture's mip level drawn as its level 0 ([`Renderer::texture_level`]).
+    texture_level: u32,
 }
 
 pub struct Renderer {
@@ -336,8 +342,25 @@ impl Renderer {
     }
 
     pub fn plan(&self, request: &RenderRequest) -> Plan {
-        let texture_size = self.texture.as_ref().map(|t| t.shared.data.size);
-        Plan::new(&request.tuning.applied(&self.scene), request, self.sampling(request), texture_size, self.colour)
+        let scene = request.tuning.applied(&self.scene);
+        // A size the texture cannot be drawn at fails the frame ([`Self::prepare`]).
+        let level = self.texture_level(&scene).unwrap_or(0);
+        let texture_size = self.texture.as_ref().map(|t| t.shared.data.size >> level);
+        Plan::new(&scene, request, self.sampling(request), texture_size, self.colour)
+    }
+
+    /// The texture's mip level whose side is the size `scene` draws it at: 0 for the asset's
+    /// own, or a size at least that (a scene without a texture too).
+    fn texture_level(&self, scene: &Scene) -> Result<u32, RenderError> {
+        let (Some(t), Some(size)) = (&self.texture, scene.texture.as_ref().and_then(|t| t.size)) else { return Ok(0) };
+        let asset = t.shared.data.size;
+        if size >= asset {
+            return Ok(0);
+        }
+        match asset.checked_div(size) {
+            Some(ratio) if ratio.is_power_of_two() && ratio * size == asset => Ok(ratio.trailing_zeros()),
+            _ => Err(RenderError::TextureSize { size, asset }),
+        }
     }
 
     fn sampling(&self, request: &RenderRequest) -> Sampling {
@@ -407,7 +430,9 @@ impl Renderer {
         for (slot, object) in self.objects.iter().zip(&state.objects) {
             queue.write_buffer(&slot.buffer, 0, bytemuck::bytes_of(&ObjectUniform::new(object)?));
         }
-        self.prepare_frame_bind_group(FrameKey { sampling, mip_debug: request.mip_debug, shadow_map_size })?;
+        let texture_level = self.texture_level(&scene)?;
+        let key = FrameKey { sampling, mip_debug: request.mip_debug, shadow_map_size, texture_level };
+        self.prepare_frame_bind_group(key)?;
 
         let [width, height] = request.target_size();
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height, t.samples) != (width, height, samples)) {
@@ -574,8 +599,11 @@ impl Renderer {
         let device = &self.gpu.device;
         // The texture shown and its sampler, made for this key; the table says where they go.
         let texture = self.texture.as_ref().map(|t| {
-            let shown = if key.mip_debug { t.shared.mip_colours() } else { t.shared.sampled(key.sampling.mipmaps) };
-            (shown.view(key.sampling.mipmaps), shown.sampler(device, key.sampling), t.params.as_ref())
+            // A smaller size is a level of the chain, which is then uploaded.
+            let chain = key.sampling.mipmaps || key.texture_level > 0;
+            let shown = if key.mip_debug { t.shared.mip_colours() } else { t.shared.sampled(chain) };
+            let view = shown.view(key.texture_level, key.sampling.mipmaps);
+            (view, shown.sampler(device, key.sampling), t.params.as_ref())
         });
         let shadow = self.shadow.as_ref();
         let entries = bindings::entries(self.layouts.main_pass, 0, |resource, kind| match resource {

@@ -179,12 +179,14 @@ impl SampledTexture {
         self.texture.mip_level_count() > 1
     }
 
-    /// A view for sampling: the whole chain with mipmaps, level 0 alone without.
-    pub fn view(&self, mipmaps: bool) -> wgpu::TextureView {
+    /// A view for sampling from level `base` (the texture as drawn at a smaller size, see
+    /// `Texturing::size`): the chain below it too with mipmaps, `base` alone without.
+    pub fn view(&self, base: u32, mipmaps: bool) -> wgpu::TextureView {
         self.texture.create_view(&wgpu::TextureViewDescriptor {
             label: Some("sampled texture"),
             dimension: Some(if self.cube { wgpu::TextureViewDimension::Cube } else { wgpu::TextureViewDimension::D2 }),
-            mip_level_count: Some(if mipmaps { self.texture.mip_level_count() } else { 1 }),
+            base_mip_level: base,
+            mip_level_count: Some(if mipmaps { self.texture.mip_level_count() - base } else { 1 }),
             ..Default::default()
         })
     }

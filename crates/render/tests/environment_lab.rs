@@ -348,3 +348,53 @@ fn no_seam_where_the_view_crosses_a_cube_edge_or_corner() {
         }
     }
 }
+
+/// A smaller texture size draws the asset's own mip level of that side: the picture of the
+/// scene whose faces are that level written out (each level the box average of the one above,
+/// `texture::downsample`), and not the picture at the asset's size. A size that is no level
+/// of the asset is refused, saying why.
+#[test]
+fn a_smaller_texture_size_draws_the_assets_mip_level_of_that_side() {
+    use shadelab_render::Parameter;
+    use shadelab_render::assets::MemoryAssets;
+    use shadelab_render::texture::downsample;
+    let scene = scene("envmap");
+    let request = |scene: &Scene| RenderRequest { msaa: Msaa::Off, ..RenderRequest::new(scene, 96, 72, 0.5) };
+    let mut own = Renderer::new(gpu(), scene.clone(), &root().join("assets")).unwrap();
+    own.load_shaders(&root().join("solutions")).unwrap();
+    let full = own.render(&request(&scene)).unwrap().image;
+    let mut tuned = request(&scene);
+    tuned.tuning.set(Parameter::TextureSize, 256.0);
+    let small = own.render(&tuned).unwrap().image;
+
+    // The same scene with 256² faces as its asset.
+    let mut assets = MemoryAssets::default();
+    for mesh in ["sky_sphere.obj", "ship.obj"] {
+        let path = Path::new("meshes").join(mesh);
+        assets.insert(&path, std::fs::read(root().join("assets").join(&path)).unwrap());
+    }
+    let TextureSource::Cube(folder) = &scene.texture.as_ref().unwrap().source else { panic!("a cube map") };
+    for name in cube::FACE_NAMES {
+        let path = Path::new(folder).join(format!("{name}.png"));
+        let face = image::open(root().join("assets").join(&path)).unwrap().to_rgba8();
+        let level = downsample(&downsample(&face));
+        let mut png = Vec::new();
+        level.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).unwrap();
+        assets.insert(&path, png);
+    }
+    let mut written = scene.clone();
+    written.texture.as_mut().unwrap().size = None;
+    let mut from_level = Renderer::new(gpu(), written.clone(), &assets).unwrap();
+    from_level.load_shaders(&root().join("solutions")).unwrap();
+    let expected = from_level.render(&request(&written)).unwrap().image;
+    assert!(small.pixels == expected.pixels, "256² draws the asset's level of that side");
+    assert!(small.pixels != full.pixels, "and not the 1024² faces");
+    assert!(own.render(&request(&scene)).unwrap().image.pixels == full.pixels, "the scene's own size again");
+
+    let mut odd = scene.clone();
+    odd.texture.as_mut().unwrap().size = Some(300);
+    let mut odd_renderer = Renderer::new(gpu(), odd.clone(), &root().join("assets")).unwrap();
+    odd_renderer.load_shaders(&root().join("solutions")).unwrap();
+    let refused = odd_renderer.render(&request(&odd)).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(refused.contains("cannot be drawn 300 texels a side: its asset is 1024"), "{refused}");
+}

@@ -246,6 +246,7 @@ impl Page {
         };
         let layout = self.window.show(ui, &self.session, &mut shell, &mut events);
         let rects = |places: Vec<(String, egui::Rect)>| places.into_iter().map(|(k, r)| (k, status::rect(r))).collect();
+        status.labs = rects(layout.labs);
         status.tasks = rects(layout.tasks);
         status.check_button = layout.check.map(status::rect);
         status.parameter_controls = rects(layout.parameters);
@@ -654,20 +655,9 @@ impl widgets::Shell for PageShell<'_> {
         true
     }
 
-    /// The labs, and Download and Upload of the student's files.
-    fn above_tasks(&mut self, ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
+    /// Download and Upload of the student's files.
+    fn above_tasks(&mut self, ui: &mut egui::Ui, _session: &Session, _events: &mut Vec<Event>) {
         let status = &mut *self.status;
-        ui.horizontal_wrapped(|ui| {
-            ui.strong("shadelab");
-            status.labs.clear();
-            for &lab in self.labs {
-                let button = ui.selectable_label(session.lab() == lab, lab.name());
-                status.labs.push((lab.name().to_owned(), status::rect(button.rect)));
-                if button.clicked() {
-                    events.push(Event::SelectLab(lab));
-                }
-            }
-        });
         ui.horizontal_wrapped(|ui| {
             let download =
                 ui.button("Download").on_hover_text("your files of every lab, as a zip laid out like shaders/");

@@ -19,7 +19,7 @@ pub use compare::{Arrangement, Placed, Textures, pictures};
 pub use editor::{Edited, Mark, code_editor, function_lines, marks};
 pub use keys::lab_keys;
 pub use measurement::Measured;
-pub use panels::{Toolbar, check_section, diagnostics, shader_status_line, task_list, toolbar, view_legend};
+pub use panels::{Toolbar, check_section, diagnostics, lab_list, shader_status_line, task_list, toolbar, view_legend};
 pub use parameters::parameters;
 pub use pictures::inspection;
 pub use screenshot::{Screenshots, file_name as screenshot_name};

@@ -29,6 +29,24 @@ pub struct Toolbar {
     pub views: Vec<(String, egui::Rect)>,
 }
 
+/// The labs, the open one selected; a click opens a lab's first task. Returns each lab's
+/// button, by name.
+pub fn lab_list(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> Vec<(String, egui::Rect)> {
+    ui.horizontal_wrapped(|ui| {
+        ui.strong("shadelab");
+        let mut buttons = Vec::new();
+        for lab in session.labs() {
+            let button = ui.selectable_label(session.lab() == lab, lab.name());
+            if button.clicked() {
+                events.push(Event::SelectLab(lab));
+            }
+            buttons.push((lab.name().to_owned(), button.rect));
+        }
+        buttons
+    })
+    .inner
+}
+
 /// Every task, its live verdict (graded on its public views after each compile) before it;
 /// a click opens it. Returns each task's row, by task id.
 pub fn task_list(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> Vec<(String, egui::Rect)> {

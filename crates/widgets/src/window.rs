@@ -35,7 +35,7 @@ pub trait Shell {
         [720, 540]
     }
 
-    /// Above the task list (the page: the labs, Download and Upload).
+    /// Above the task list, under the labs (the page: Download and Upload).
     fn above_tasks(&mut self, _ui: &mut egui::Ui, _session: &Session, _events: &mut Vec<Event>) {}
 
     /// Below Check (the page: how far the live verdicts are, and links to the task's
@@ -64,6 +64,8 @@ pub trait Shell {
 /// Where the window put the controls a script drives (the page publishes them).
 #[derive(Default)]
 pub struct Layout {
+    /// Each lab's button, by name.
+    pub labs: Vec<(String, egui::Rect)>,
     /// Each task's row, by task id.
     pub tasks: Vec<(String, egui::Rect)>,
     pub check: Option<egui::Rect>,
@@ -106,6 +108,7 @@ impl Window {
         });
         egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
+                layout.labs = crate::lab_list(ui, session, events);
                 shell.above_tasks(ui, session, events);
                 layout.tasks = task_list(ui, session, events);
                 // Check above the instructions, so long instructions never push it out of sight.

@@ -42,6 +42,11 @@ pub struct Texturing {
     /// How often the texture repeats across an object's [0, 1] uv range.
     #[serde(default = "one_f64")]
     pub uv_repeat: f64,
+    /// The side it is drawn at, in texels (a cube face's): the asset's mip level of that side,
+    /// each size below the asset's half the one above; the asset's own at its size or more,
+    /// or unset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<u32>,
 }
 
 /// The files of a cube map, `<face>.png` in its folder, in the order of wgpu's layers.

@@ -14,6 +14,7 @@ impl Parameter {
             Parameter::LightHeight => light()?.position[1],
             Parameter::LightOrbit => light()?.orbit_deg_per_s,
             Parameter::Anisotropy => f64::from(scene.texture.as_ref()?.sampling.anisotropy),
+            Parameter::TextureSize => f64::from(scene.texture.as_ref()?.size?),
         })
     }
 
@@ -28,6 +29,7 @@ impl Parameter {
             Parameter::LightHeight => light.as_mut()?.position[1] = value,
             Parameter::LightOrbit => light.as_mut()?.orbit_deg_per_s = value,
             Parameter::Anisotropy => scene.texture.as_mut()?.sampling.anisotropy = value as u16,
+            Parameter::TextureSize => scene.texture.as_mut()?.size = Some(value as u32),
         }
         Some(())
     }

@@ -61,7 +61,7 @@ pub const LAB: LabSpec = LabSpec {
         shows: "the direction the environment is looked up in, per pixel",
     }],
     controls: &[Control::Mipmaps, Control::Anisotropy],
-    parameters: &[Parameter::Anisotropy],
+    parameters: &[Parameter::TextureSize, Parameter::Anisotropy],
     inspector: Some(Inspector {
         source: Source::Framework {
             path: "crates/render/src/labs/envmap/inspect.wgsl",
