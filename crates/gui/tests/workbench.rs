@@ -324,6 +324,16 @@ fn the_normal_mapping_lab_in_the_workbench() {
     step_until(&mut harness, "the anisotropic frame", |a: &Workbench| a.session().settled());
     assert_eq!(harness.state().student_image(), harness.state().reference_image(), "both at the same level");
     assert_ne!(harness.state().student_image().cloned(), mipmapped, "anisotropy sharpens the oblique floor");
+    // The map's strength: flat at 0, both pictures alike.
+    let bumped = harness.state().student_image().cloned();
+    let slider = harness.get_by_role_and_label(egui::accesskit::Role::Slider, "normal map strength");
+    slider.set_value_accesskit(0.0);
+    harness.run_steps(2);
+    step_until(&mut harness, "the flat map's frame", |a: &Workbench| a.session().settled());
+    assert_eq!(harness.state().student_image(), harness.state().reference_image(), "both at the same strength");
+    assert_ne!(harness.state().student_image().cloned(), bumped, "a flat map draws no bumps");
+    harness.get_by_label("Reset to the lab's values").click();
+    harness.run_steps(2);
 
     // The green channel read the other way up: Task 4.2 fails, the others still pass.
     let file = shaders.join("normalmap/normalmap.wgsl");

@@ -28,6 +28,10 @@ pub enum Parameter {
     /// that side, so each step down is a quarter of the texels, blurrier up close.
     #[serde(rename = "texture.size")]
     TextureSize,
+    /// How steep a normal map's bumps are drawn: its tangent-space x and y scaled by this
+    /// (0 flat, 1 the map as made).
+    #[serde(rename = "texture.normal_strength")]
+    NormalStrength,
 }
 
 /// The values a [`Parameter`] takes.
@@ -63,6 +67,7 @@ impl Parameter {
             Parameter::LightOrbit => "light.orbit_deg_per_s",
             Parameter::Anisotropy => "texture.anisotropy",
             Parameter::TextureSize => "texture.size",
+            Parameter::NormalStrength => "texture.normal_strength",
         }
     }
 
@@ -75,7 +80,8 @@ impl Parameter {
             | Parameter::LightHeight
             | Parameter::LightOrbit
             | Parameter::Anisotropy
-            | Parameter::TextureSize => None,
+            | Parameter::TextureSize
+            | Parameter::NormalStrength => None,
         }
     }
 
@@ -88,13 +94,15 @@ impl Parameter {
             Parameter::LightOrbit => "light orbit (degrees/s)",
             Parameter::Anisotropy => "anisotropic filtering (samples)",
             Parameter::TextureSize => "texture size (texels a side)",
+            Parameter::NormalStrength => "normal map strength",
         }
     }
 
     /// The values it may take: the bias over the decades where acne turns into
     /// peter-panning, the map sizes the sweep measured, heights that keep the light above
     /// the floor and below the camera's far view, the anisotropy levels WebGPU allows, the
-    /// texture sides from a 64² face up to the lab's 1024² assets.
+    /// texture sides from a 64² face up to the lab's 1024² assets, a normal map from flat to
+    /// three times as steep.
     pub fn range(self) -> Range {
         match self {
             Parameter::ShadowBias => Range::Continuous { min: 1e-5, max: 0.05, logarithmic: true },
@@ -103,6 +111,7 @@ impl Parameter {
             Parameter::LightOrbit => Range::Continuous { min: -180.0, max: 180.0, logarithmic: false },
             Parameter::Anisotropy => Range::Steps(&[1.0, 2.0, 4.0, 8.0, 16.0]),
             Parameter::TextureSize => Range::Steps(&[64.0, 128.0, 256.0, 512.0, 1024.0]),
+            Parameter::NormalStrength => Range::Continuous { min: 0.0, max: 3.0, logarithmic: false },
         }
     }
 }

@@ -139,6 +139,8 @@ struct FrameKey {
     shadow_map_size: u32,
     /// The texture's mip level drawn as its level 0 ([`Renderer::texture_level`]).
     texture_level: u32,
+    /// The bits of the normal map's strength (`Texturing::normal_strength`).
+    normal_strength: u64,
 }
 
 pub struct Renderer {
@@ -431,7 +433,8 @@ impl Renderer {
             queue.write_buffer(&slot.buffer, 0, bytemuck::bytes_of(&ObjectUniform::new(object)?));
         }
         let texture_level = self.texture_level(&scene)?;
-        let key = FrameKey { sampling, mip_debug: request.mip_debug, shadow_map_size, texture_level };
+        let normal_strength = scene.texture.as_ref().and_then(|t| t.normal_strength).unwrap_or(1.0).to_bits();
+        let key = FrameKey { sampling, mip_debug: request.mip_debug, shadow_map_size, texture_level, normal_strength };
         self.prepare_frame_bind_group(key)?;
 
         let [width, height] = request.target_size();
@@ -601,7 +604,9 @@ impl Renderer {
         let texture = self.texture.as_ref().map(|t| {
             // A smaller size is a level of the chain, which is then uploaded.
             let chain = key.sampling.mipmaps || key.texture_level > 0;
-            let shown = if key.mip_debug { t.shared.mip_colours() } else { t.shared.sampled(chain) };
+            let strength = f64::from_bits(key.normal_strength);
+            let shown =
+                if key.mip_debug { t.shared.mip_colours() } else { t.shared.sampled_at_strength(strength, chain) };
             let view = shown.view(key.texture_level, key.sampling.mipmaps);
             (view, shown.sampler(device, key.sampling), t.params.as_ref())
         });

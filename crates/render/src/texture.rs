@@ -51,6 +51,25 @@ impl TextureData {
         Ok(Self { cube, size, layers })
     }
 
+    /// A normal map with its bumps `strength` times as steep: each texel's tangent-space
+    /// normal (`texel * 2 - 1`) with its x and y scaled, made unit length again, and stored as
+    /// a texel. Only what the map changes: 0 flattens it, 1 is the map itself.
+    pub fn with_normal_strength(&self, strength: f64) -> Self {
+        let tilt = |p: &image::Rgba<u8>| {
+            let n = |c: u8| f64::from(c) / 255.0 * 2.0 - 1.0;
+            let (x, y, z) = (n(p[0]) * strength, n(p[1]) * strength, n(p[2]));
+            let length = (x * x + y * y + z * z).sqrt().max(1e-9);
+            let texel = |c: f64| ((c / length * 0.5 + 0.5) * 255.0).round().clamp(0.0, 255.0) as u8;
+            image::Rgba([texel(x), texel(y), texel(z), p[3]])
+        };
+        let layers = self
+            .layers
+            .iter()
+            .map(|layer| image::RgbaImage::from_fn(layer.width(), layer.height(), |x, y| tilt(layer.get_pixel(x, y))))
+            .collect();
+        Self { cube: self.cube, size: self.size, layers }
+    }
+
     /// Levels of a full chain down to 1 x 1.
     pub fn full_chain(&self) -> u32 {
         u32::BITS - self.size.leading_zeros()
@@ -95,6 +114,7 @@ impl SharedTextures {
             data: TextureData::load(assets, source)?,
             sampled: Mutex::new(None),
             mip_colours: OnceLock::new(),
+            tilted: Mutex::new(None),
         });
         by_source.insert(source.clone(), Arc::downgrade(&texture));
         Ok(texture)
@@ -110,6 +130,8 @@ pub struct SharedTexture {
     /// then sample level 0 alone, the same texels).
     sampled: Mutex<Option<SampledTexture>>,
     mip_colours: OnceLock<SampledTexture>,
+    /// The upload of the normal map at another strength (its bits), the last one asked for.
+    tilted: Mutex<Option<(u64, SampledTexture)>>,
 }
 
 impl SharedTexture {
@@ -119,6 +141,23 @@ impl SharedTexture {
         match &*sampled {
             Some(texture) if texture.has_mips() || !mipmaps => texture.clone(),
             _ => sampled.insert(SampledTexture::upload(&self.gpu, &self.data, mipmaps)).clone(),
+        }
+    }
+
+    /// [`Self::sampled`] of the normal map at `strength` ([`TextureData::with_normal_strength`]);
+    /// at 1 the texture itself.
+    pub fn sampled_at_strength(&self, strength: f64, mipmaps: bool) -> SampledTexture {
+        if strength == 1.0 {
+            return self.sampled(mipmaps);
+        }
+        let mut tilted = self.tilted.lock().unwrap_or_else(PoisonError::into_inner);
+        match &*tilted {
+            Some((bits, texture)) if *bits == strength.to_bits() && (texture.has_mips() || !mipmaps) => texture.clone(),
+            _ => {
+                let data = self.data.with_normal_strength(strength);
+                let texture = SampledTexture::upload(&self.gpu, &data, mipmaps);
+                tilted.insert((strength.to_bits(), texture)).1.clone()
+            }
         }
     }
 

@@ -1,4 +1,5 @@
-//! The environment-mapping lab and texture filtering, rendered on a real device.
+//! The environment-mapping lab, texture filtering and the textures' parameters (a cube face's
+//! size, a normal map's strength), rendered on a real device.
 
 mod common;
 
@@ -397,4 +398,42 @@ fn a_smaller_texture_size_draws_the_assets_mip_level_of_that_side() {
     odd_renderer.load_shaders(&root().join("solutions")).unwrap();
     let refused = odd_renderer.render(&request(&odd)).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(refused.contains("cannot be drawn 300 texels a side: its asset is 1024"), "{refused}");
+}
+
+/// A normal map's strength scales its bumps: at 0 the normal-mapping lab draws what a flat map
+/// (every texel the unperturbed normal) draws, at 1 the map as made, and a stronger map draws
+/// something else again.
+#[test]
+fn a_normal_maps_strength_scales_its_bumps_down_to_a_flat_map() {
+    use shadelab_render::Parameter;
+    use shadelab_render::assets::MemoryAssets;
+    let scene = scene("normalmap");
+    let request = |scene: &Scene, strength: Option<f64>| {
+        let mut request = RenderRequest { msaa: Msaa::Off, ..RenderRequest::new(scene, 96, 72, 0.5) };
+        if let Some(strength) = strength {
+            request.tuning.set(Parameter::NormalStrength, strength);
+        }
+        request
+    };
+    let mut r = Renderer::new(gpu(), scene.clone(), &root().join("assets")).unwrap();
+    r.load_shaders(&root().join("solutions")).unwrap();
+    let [flat, own, steep] = [Some(0.0), None, Some(2.0)].map(|s| r.render(&request(&scene, s)).unwrap().image);
+
+    let mut assets = MemoryAssets::default();
+    for mesh in scene.objects.iter().map(|o| Path::new("meshes").join(&o.mesh)) {
+        assets.insert(&mesh, std::fs::read(root().join("assets").join(&mesh)).unwrap());
+    }
+    let TextureSource::Image(file) = &scene.texture.as_ref().unwrap().source else { panic!("an image") };
+    let size = image::image_dimensions(root().join("assets").join(file)).unwrap();
+    let mut png = Vec::new();
+    image::RgbaImage::from_pixel(size.0, size.1, image::Rgba([128, 128, 255, 255]))
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    assets.insert(file, png);
+    let mut unbumped = Renderer::new(gpu(), scene.clone(), &assets).unwrap();
+    unbumped.load_shaders(&root().join("solutions")).unwrap();
+    let expected = unbumped.render(&request(&scene, None)).unwrap().image;
+    assert!(flat.pixels == expected.pixels, "strength 0 draws the flat map's picture");
+    assert!(own.pixels != flat.pixels && steep.pixels != own.pixels && steep.pixels != flat.pixels);
+    assert!(r.render(&request(&scene, Some(1.0))).unwrap().image.pixels == own.pixels, "1 is the map as made");
 }

@@ -47,6 +47,10 @@ pub struct Texturing {
     /// or unset.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub size: Option<u32>,
+    /// For a normal map: how steep its bumps are drawn, its tangent-space x and y scaled by
+    /// this (`TextureData::with_normal_strength`); 1, or unset, the map as it is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal_strength: Option<f64>,
 }
 
 /// The files of a cube map, `<face>.png` in its folder, in the order of wgpu's layers.

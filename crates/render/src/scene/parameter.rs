@@ -15,6 +15,7 @@ impl Parameter {
             Parameter::LightOrbit => light()?.orbit_deg_per_s,
             Parameter::Anisotropy => f64::from(scene.texture.as_ref()?.sampling.anisotropy),
             Parameter::TextureSize => f64::from(scene.texture.as_ref()?.size?),
+            Parameter::NormalStrength => scene.texture.as_ref()?.normal_strength?,
         })
     }
 
@@ -30,6 +31,7 @@ impl Parameter {
             Parameter::LightOrbit => light.as_mut()?.orbit_deg_per_s = value,
             Parameter::Anisotropy => scene.texture.as_mut()?.sampling.anisotropy = value as u16,
             Parameter::TextureSize => scene.texture.as_mut()?.size = Some(value as u32),
+            Parameter::NormalStrength => scene.texture.as_mut()?.normal_strength = Some(value),
         }
         Some(())
     }

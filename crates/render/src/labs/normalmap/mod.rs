@@ -61,7 +61,7 @@ pub const LAB: LabSpec = LabSpec {
         shows: "the perturbed normal, per pixel, in eye space",
     }],
     controls: &[Control::Mipmaps, Control::Anisotropy],
-    parameters: &[Parameter::LightHeight, Parameter::LightOrbit, Parameter::Anisotropy],
+    parameters: &[Parameter::NormalStrength, Parameter::LightHeight, Parameter::LightOrbit, Parameter::Anisotropy],
     inspector: Some(Inspector {
         source: Source::Framework {
             path: "crates/render/src/labs/normalmap/inspect.wgsl",
