@@ -361,8 +361,9 @@ fn the_normal_mapping_lab_in_the_workbench() {
     assert!(harness.query_by_label("PCF (P)").is_some(), "the shadow lab's switches");
 }
 
-/// The environment lab's cube-face size from the parameters panel: 256² draws both pictures
-/// alike and blurrier than the lab's 1024², and reset brings the lab's picture back.
+/// A click is a click however long its press was seen before its release; the environment
+/// lab's cube-face size from the parameters panel: 256² draws both pictures alike and blurrier
+/// than the lab's 1024², and reset brings the lab's picture back.
 fn the_environment_labs_cube_face_size() {
     let scratch = tempfile::tempdir().unwrap();
     let shaders = scratch.path().join("shaders");
@@ -375,6 +376,28 @@ fn the_environment_labs_cube_face_size() {
         student.cloned().unwrap()
     };
     let own = settled(&mut harness, "the lab's picture");
+
+    // A click whose release is seen seconds after its press (a frame of the page that builds
+    // pipelines on WebGL2 takes that long) is a click still: Task 3.1 opens.
+    let label = "envmap-3.1 Task 3.1: the camera ray in world space";
+    harness.get_by_label(label).scroll_to_me();
+    harness.run_steps(30);
+    let row = harness.get_by_label(label).rect().center();
+    let (button, modifiers) = (egui::PointerButton::Primary, egui::Modifiers::default());
+    harness.event(egui::Event::PointerMoved(row));
+    harness.event(egui::Event::PointerButton { pos: row, button, pressed: true, modifiers });
+    harness.step();
+    let pressed_at = harness.ctx.input(|i| i.time);
+    harness.input_mut().time = Some(pressed_at + 3.0);
+    harness.event(egui::Event::PointerButton { pos: row, button, pressed: false, modifiers });
+    harness.step();
+    harness.run_steps(2);
+    assert_eq!(harness.state().task().task.id, "envmap-3.1", "the slow click opened its task");
+    harness.get_by_label("envmap-3.3 Task 3.3: the cube-map lookup").click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().task().task.id, "envmap-3.3");
+    assert_eq!(settled(&mut harness, "the lab's picture again"), own);
+
     harness.get_by_label("Parameters").click();
     harness.run_steps(2);
     harness.get_by_label("256").scroll_to_me();

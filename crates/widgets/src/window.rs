@@ -61,6 +61,18 @@ pub trait Shell {
     }
 }
 
+/// Sets up `ctx` as the window needs it (once, at the window's first frame).
+///
+/// A click is a press and a release that did not move far, however long apart. egui times a
+/// press by the frames it is seen in and takes one held longer than `max_click_duration` for
+/// a long press, which is no click; but one of the page's frames can take seconds (on WebGL2
+/// building a pipeline blocks the browser's thread, and the live verdicts build many), so a
+/// press seen before such a frame and its release seen after it would be lost. Nothing here
+/// needs a long press: the window has no context menus.
+fn set_up(ctx: &egui::Context) {
+    ctx.options_mut(|o| o.input_options.max_click_duration = f64::INFINITY);
+}
+
 /// Where the window put the controls a script drives (the page publishes them).
 #[derive(Default)]
 pub struct Layout {
@@ -86,6 +98,8 @@ pub struct Window {
     instructions: Option<(String, String)>,
     measured: crate::Measured,
     screenshots: crate::Screenshots,
+    /// Whether egui's context is set up for the window ([`set_up`]).
+    set_up: bool,
 }
 
 impl Window {
@@ -98,6 +112,9 @@ impl Window {
         shell: &mut dyn Shell,
         events: &mut Vec<Event>,
     ) -> Layout {
+        if !std::mem::replace(&mut self.set_up, true) {
+            set_up(ui.ctx());
+        }
         let mut layout = Layout::default();
         self.screenshots.save_arrived(|name, png| shell.save_screenshot(name, png));
         events.extend(crate::lab_keys(ui.ctx(), session));

@@ -786,8 +786,7 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let _ = std::fs::remove_dir_all(&work);
 }
 
-/// The page's status once its live verdicts are in and no check runs: while their renderers
-/// compile (longer on WebGL2) the page may miss a click, so a test clicks after this.
+/// The page's status once its live verdicts are in and no check runs: the page idle.
 fn live_verdicts_in(browser: &mut Browser) -> serde_json::Value {
     page::wait_within(browser, "the live verdicts", Duration::from_secs(300), |s| {
         s["checking"] == false && s["reports"].as_array().is_some_and(|r| !r.is_empty())
@@ -871,7 +870,9 @@ fn on_webgl2_the_page_draws_and_checks_as_the_grader_does() {
     let compiles = number(&status, "compiles");
     replace_text(&mut browser, &status, &mistaken[0].1);
     wait_drawn(&mut browser, "light.wgsl compiled", compiles);
-    let status = live_verdicts_in(&mut browser);
+    // A click while the live verdicts build their pipelines, which on WebGL2 blocks the
+    // page's thread for seconds at a time, still lands.
+    let status = wait_for(&mut browser, "the live verdicts under way", |s| s["checking"] == true);
     click_centre(&mut browser, rect(&status, "tasks", "shadow-2.3"));
     let status = wait_for(&mut browser, "shadow.wgsl open", |s| s["open_file"][0] == "shadow.wgsl");
     let compiles = number(&status, "compiles");
