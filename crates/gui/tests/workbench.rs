@@ -652,6 +652,17 @@ fn the_parameters_panel() {
     assert!(harness.state().session().tuning().is_empty());
     assert_eq!(settled(&mut harness, "the lab's own picture again"), own);
 
+    // The 5x5 kernel in both pictures: a wider penumbra than the lab's.
+    harness.get_by_label("5x5").click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().session().parameter(shadelab_render::Parameter::ShadowFilter), Some(3.0));
+    let grey = |picture: &image::RgbaImage| picture.pixels().filter(|p| p[0] > 20 && p[0] < 235 && p[2] < 200).count();
+    let wide = settled(&mut harness, "the 5x5 kernel");
+    assert!(grey(&wide) > grey(&own), "penumbra pixels: {} with 5x5, {} with the lab's", grey(&wide), grey(&own));
+    harness.get_by_label("Reset to the lab's values").click();
+    harness.run_steps(2);
+    assert_eq!(settled(&mut harness, "the lab's own filter again"), own);
+
     harness.get_by_label("256").click();
     harness.run_steps(2);
     assert_ne!(settled(&mut harness, "the 256² map"), own, "the coarser map moves the shadow's edge");

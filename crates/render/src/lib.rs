@@ -37,8 +37,10 @@ mod view;
 pub use compare::{CompareMode, Shown};
 pub use frame::{Frame, Timings};
 pub use gpu::{AdapterSummary, Gpu, GpuError};
-pub use labs::{CheckedLab, Control, Draw, Lab, LabSpec, LabView, SHADOW_TERM_DONT_CARE, TextureKind, UnknownLab};
-pub use parameter::{Parameter, Range};
+pub use labs::{
+    CheckedLab, Control, Draw, Lab, LabSpec, LabView, PcfKernel, SHADOW_TERM_DONT_CARE, TextureKind, UnknownLab,
+};
+pub use parameter::{Parameter, Range, SHADOW_FILTERS};
 pub use passes::ColourTarget;
 pub use picture::{DepthImage, FloatImage};
 pub use pictures::Pictures;

@@ -11,6 +11,10 @@ pub enum Parameter {
     /// the compare (acne below the right value, peter-panning above).
     #[serde(rename = "shadow.bias")]
     ShadowBias,
+    /// The shadow's filter, by its index in [`SHADOW_FILTERS`]: hard compare (PCF off, as the P
+    /// switch turns it) or the kernel PCF runs (`PcfKernel`).
+    #[serde(rename = "shadow.filter")]
+    ShadowFilter,
     /// The light's depth map's side in texels: its resolution on the floor.
     #[serde(rename = "shadow.map_size")]
     ShadowMapSize,
@@ -33,6 +37,10 @@ pub enum Parameter {
     #[serde(rename = "texture.normal_strength")]
     NormalStrength,
 }
+
+/// The shadow filters by [`Parameter::ShadowFilter`]'s value, as the panel names them: the
+/// sweep's five (`shadelab-sweep`), the lab's own 3x3 among them.
+pub const SHADOW_FILTERS: [&str; 5] = ["hard compare", "2x2 hardware", "3x3", "5x5", "Poisson 16"];
 
 /// The values a [`Parameter`] takes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +70,7 @@ impl Parameter {
     pub fn name(self) -> &'static str {
         match self {
             Parameter::ShadowBias => "shadow.bias",
+            Parameter::ShadowFilter => "shadow.filter",
             Parameter::ShadowMapSize => "shadow.map_size",
             Parameter::LightHeight => "light.height",
             Parameter::LightOrbit => "light.orbit_deg_per_s",
@@ -76,7 +85,8 @@ impl Parameter {
     pub fn in_shaders(self) -> Option<&'static str> {
         match self {
             Parameter::ShadowBias => Some("shadow.bias"),
-            Parameter::ShadowMapSize
+            Parameter::ShadowFilter
+            | Parameter::ShadowMapSize
             | Parameter::LightHeight
             | Parameter::LightOrbit
             | Parameter::Anisotropy
@@ -89,12 +99,21 @@ impl Parameter {
     pub fn label(self) -> &'static str {
         match self {
             Parameter::ShadowBias => "depth bias",
+            Parameter::ShadowFilter => "shadow filter",
             Parameter::ShadowMapSize => "shadow map (texels a side)",
             Parameter::LightHeight => "light height",
             Parameter::LightOrbit => "light orbit (degrees/s)",
             Parameter::Anisotropy => "anisotropic filtering (samples)",
             Parameter::TextureSize => "texture size (texels a side)",
             Parameter::NormalStrength => "normal map strength",
+        }
+    }
+
+    /// What the panel calls a step's value, where it is a name rather than a number.
+    pub fn step_label(self, value: f64) -> Option<&'static str> {
+        match self {
+            Parameter::ShadowFilter => SHADOW_FILTERS.get(value as usize).copied(),
+            _ => None,
         }
     }
 
@@ -106,6 +125,7 @@ impl Parameter {
     pub fn range(self) -> Range {
         match self {
             Parameter::ShadowBias => Range::Continuous { min: 1e-5, max: 0.05, logarithmic: true },
+            Parameter::ShadowFilter => Range::Steps(&[0.0, 1.0, 2.0, 3.0, 4.0]),
             Parameter::ShadowMapSize => Range::Steps(&[256.0, 512.0, 1024.0, 2048.0, 4096.0]),
             Parameter::LightHeight => Range::Continuous { min: 1.0, max: 12.0, logarithmic: false },
             Parameter::LightOrbit => Range::Continuous { min: -180.0, max: 180.0, logarithmic: false },

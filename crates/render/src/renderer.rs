@@ -4,7 +4,7 @@ use crate::assets::Assets;
 use crate::frame::{Frame, Timings};
 use crate::gpu::Gpu;
 use crate::inspect::Reading;
-use crate::labs::{CheckedLab, Draw, InspectorError, Lab, Programs, TextureKind};
+use crate::labs::{CheckedLab, Draw, InspectorError, Lab, PcfKernel, Programs, TextureKind};
 use crate::math::NonFiniteMatrix;
 use crate::mesh::{GpuMesh, MeshData, MeshError};
 use crate::passes::ColourTarget;
@@ -103,7 +103,10 @@ struct ShadowResources {
     drawn_from: Option<u64>,
     light_bind_group: wgpu::BindGroup,
     nearest: wgpu::Sampler,
+    /// The comparison sampler: comparing the nearest texel, or blending the four nearest
+    /// compares (the 2x2 hardware kernel's, [`PcfKernel::linear_compare`]).
     compare: wgpu::Sampler,
+    compare_linear: wgpu::Sampler,
 }
 
 /// What a textured lab adds: the texture, shared with the device's other renderers (with mips
@@ -141,6 +144,8 @@ struct FrameKey {
     texture_level: u32,
     /// The bits of the normal map's strength (`Texturing::normal_strength`).
     normal_strength: u64,
+    /// The comparison sampler filters linearly ([`PcfKernel::linear_compare`]).
+    linear_compare: bool,
 }
 
 pub struct Renderer {
@@ -161,8 +166,13 @@ pub struct Renderer {
     depth_view: Option<DepthViewPass>,
     programs: Option<Programs>,
     /// The files `programs` were compiled from, when they came through
-    /// [`Renderer::set_shaders`]: the same text again needs no compiling.
-    loaded: Vec<Arc<SourceFile>>,
+    /// [`Renderer::set_shaders`]: the same text again needs no compiling, and another PCF
+    /// kernel is put into them.
+    loaded: Option<ShaderSet>,
+    /// `programs` with another PCF kernel put in ([`PcfKernel::put_into`]), the last asked for.
+    with_kernel: Option<(PcfKernel, Programs)>,
+    /// The kernel the frame being drawn runs.
+    kernel: PcfKernel,
     /// How many shader sets were compiled into programs: what tells a reload that cost nothing
     /// (the same text saved again) from one that compiled.
     compilations: u64,
@@ -171,6 +181,15 @@ pub struct Renderer {
     targets: Option<Targets>,
     /// What every frame is drawn into, for the renderer's life (its pipelines are made for it).
     colour: ColourTarget,
+}
+
+/// The programs a frame runs: those with `kernel` put in, where they are the ones made, or
+/// the code's own.
+fn running<P>(own: Option<P>, with_kernel: Option<(PcfKernel, P)>, kernel: PcfKernel) -> Option<P> {
+    match with_kernel {
+        Some((made, programs)) if made == kernel => Some(programs),
+        _ => own,
+    }
 }
 
 fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
@@ -242,7 +261,7 @@ impl Renderer {
         let light = lab.binds(Resource::Light).then(|| uniform_buffer(device, "light", size_of::<LightUniform>()));
         let shadow = match (&light, lab.has_shadow_map()) {
             (Some(light), true) => Some(
-                ShadowResources::new(gpu, &layouts, light, scene.shadow())
+                ShadowResources::new(gpu, &layouts, light)
                     .map_err(|resource| RenderError::Unbound { lab, resource })?,
             ),
             (None, true) => return Err(RenderError::Unbound { lab, resource: Resource::Light }),
@@ -280,7 +299,9 @@ impl Renderer {
             texture,
             frame: None,
             programs: None,
-            loaded: Vec::new(),
+            loaded: None,
+            with_kernel: None,
+            kernel: PcfKernel::default(),
             compilations: 0,
             timer: GpuTimer::new(gpu),
             targets: None,
@@ -303,15 +324,13 @@ impl Renderer {
         let same =
             |a: &Arc<SourceFile>, b: &Arc<SourceFile>| Arc::ptr_eq(a, b) || (a.path == b.path && a.text == b.text);
         let files = set.files();
-        if self.programs.is_some()
-            && files.len() == self.loaded.len()
-            && files.iter().zip(&self.loaded).all(|(a, b)| same(a, b))
-        {
+        let loaded = self.loaded.as_ref().map_or(&[][..], ShaderSet::files);
+        if self.programs.is_some() && files.len() == loaded.len() && files.iter().zip(loaded).all(|(a, b)| same(a, b)) {
             return Ok(());
         }
         let checked = self.lab.check(set)?;
         self.set_checked_shaders(checked)?;
-        self.loaded = files.to_vec();
+        self.loaded = Some(set.clone());
         Ok(())
     }
 
@@ -328,7 +347,8 @@ impl Renderer {
         let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples(), self.colour)?;
         self.programs = Some(programs);
         self.compilations += 1;
-        self.loaded.clear();
+        self.loaded = None;
+        self.with_kernel = None;
         Ok(())
     }
 
@@ -349,6 +369,35 @@ impl Renderer {
         let level = self.texture_level(&scene).unwrap_or(0);
         let texture_size = self.texture.as_ref().map(|t| t.shared.data.size >> level);
         Plan::new(&scene, request, self.sampling(request), texture_size, self.colour)
+    }
+
+    /// The PCF kernel `request` runs: the lab's own where PCF is off.
+    fn kernel_of(&self, request: &RenderRequest) -> PcfKernel {
+        let scene = request.tuning.applied(&self.scene);
+        let shadow = scene.shadow();
+        match request.pcf.unwrap_or_else(|| shadow.is_some_and(|s| s.pcf)) {
+            true => shadow.map(|s| s.kernel).unwrap_or_default(),
+            false => PcfKernel::default(),
+        }
+    }
+
+    /// Makes the frame run `kernel` as its PCF: the programs with it put in, compiled the first
+    /// time it is asked for after a compile.
+    fn use_kernel(&mut self, kernel: PcfKernel) -> Result<(), RenderError> {
+        self.kernel = kernel;
+        if kernel.is_the_labs() || self.with_kernel.as_ref().is_some_and(|(k, _)| *k == kernel) {
+            return Ok(());
+        }
+        let shader = |message: String| {
+            let path = std::path::Path::new(self.lab.name());
+            RenderError::Shaders(vec![Diagnostic::whole_file(path, crate::shader::Stage::Load, message)])
+        };
+        let code = self.loaded.as_ref().ok_or_else(|| shader("no code to put the filter into".into()))?;
+        let set = kernel.put_into(code).map_err(|e| shader(format!("the filter cannot be put into this code: {e}")))?;
+        let checked = self.lab.check(&set).map_err(RenderError::Shaders)?;
+        let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples(), self.colour);
+        self.with_kernel = Some((kernel, programs.map_err(RenderError::Shaders)?));
+        Ok(())
     }
 
     /// The texture's mip level whose side is the size `scene` draws it at: 0 for the asset's
@@ -383,6 +432,8 @@ impl Renderer {
         let sampling = self.sampling(request);
         sampling.validate()?;
         let samples = request.msaa.samples();
+        let kernel = self.kernel_of(request);
+        self.use_kernel(kernel)?;
         // The scene with the request's parameters: both renderers of a pair get the same.
         let scene = request.tuning.applied(&self.scene);
         let camera = request.camera.as_ref().unwrap_or(&scene.camera);
@@ -405,8 +456,8 @@ impl Renderer {
             }
             None => None,
         };
+        let pcf = request.pcf.unwrap_or_else(|| scene.shadow().is_some_and(|s| s.pcf));
         if let (Some(shadow), Some(light)) = (&mut self.shadow, light) {
-            let pcf = request.pcf.unwrap_or_else(|| scene.shadow().is_some_and(|s| s.pcf));
             let params = ShadowParamsUniform::new(scene.shadow(), pcf);
             queue.write_buffer(&shadow.params, 0, bytemuck::bytes_of(&params));
             if let Some(size) = plan.shadow_map_size() {
@@ -434,7 +485,15 @@ impl Renderer {
         }
         let texture_level = self.texture_level(&scene)?;
         let normal_strength = scene.texture.as_ref().and_then(|t| t.normal_strength).unwrap_or(1.0).to_bits();
-        let key = FrameKey { sampling, mip_debug: request.mip_debug, shadow_map_size, texture_level, normal_strength };
+        let linear_compare = kernel.linear_compare();
+        let key = FrameKey {
+            sampling,
+            mip_debug: request.mip_debug,
+            shadow_map_size,
+            texture_level,
+            normal_strength,
+            linear_compare,
+        };
         self.prepare_frame_bind_group(key)?;
 
         let [width, height] = request.target_size();
@@ -536,7 +595,8 @@ impl Renderer {
         }
         let Prepared { plan, redraw_shadow_map, .. } = self.prepare(request)?;
         let readback = self.encode_checked(|s, device| {
-            let programs = s.programs.as_ref().ok_or(RenderError::NoShaders)?;
+            let with_kernel = s.with_kernel.as_ref().map(|(k, p)| (*k, p));
+            let programs = running(s.programs.as_ref(), with_kernel, s.kernel).ok_or(RenderError::NoShaders)?;
             let pass = programs.inspector(&s.gpu, &s.layouts, s.lab.spec().entry_points.0)?;
             let mut encoder =
                 device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("inspector") });
@@ -617,7 +677,9 @@ impl Renderer {
             Resource::ShadowParams => shadow.map(|s| s.params.as_entire_binding()),
             Resource::ShadowMap => shadow.map(|s| wgpu::BindingResource::TextureView(s.map.view_for(kind))),
             Resource::ShadowSampler => shadow.map(|s| wgpu::BindingResource::Sampler(&s.nearest)),
-            Resource::ShadowCompare => shadow.map(|s| wgpu::BindingResource::Sampler(&s.compare)),
+            Resource::ShadowCompare => shadow.map(|s| {
+                wgpu::BindingResource::Sampler(if key.linear_compare { &s.compare_linear } else { &s.compare })
+            }),
             Resource::Texture => texture.as_ref().map(|(view, ..)| wgpu::BindingResource::TextureView(view)),
             Resource::TextureSampler => texture.as_ref().map(|(_, sampler, _)| wgpu::BindingResource::Sampler(sampler)),
             Resource::TextureParams => texture.as_ref().and_then(|(.., params)| params.map(|p| p.as_entire_binding())),
@@ -641,7 +703,8 @@ impl Renderer {
         samples: u32,
         redraw_shadow_map: bool,
     ) -> Result<Vec<Pass>, RenderError> {
-        let programs = self.programs.as_mut().ok_or(RenderError::NoShaders)?;
+        let with_kernel = self.with_kernel.as_mut().map(|(k, p)| (*k, p));
+        let programs = running(self.programs.as_mut(), with_kernel, self.kernel).ok_or(RenderError::NoShaders)?;
         let lab = self.lab;
         let draw = lab.draw(request.view).ok_or(RenderError::NoView { lab, view: request.view })?;
         let main_pipeline = match draw {
@@ -705,12 +768,7 @@ impl Renderer {
 }
 
 impl ShadowResources {
-    fn new(
-        gpu: &Gpu,
-        layouts: &Layouts,
-        light: &wgpu::Buffer,
-        settings: Option<&crate::scene::Shadow>,
-    ) -> Result<Self, Resource> {
+    fn new(gpu: &Gpu, layouts: &Layouts, light: &wgpu::Buffer) -> Result<Self, Resource> {
         let device = &gpu.device;
         let params = uniform_buffer(device, "shadow params", size_of::<ShadowParamsUniform>());
         // Until a plan needs the real map (and wherever none does), a 1x1 map cleared to the
@@ -728,10 +786,6 @@ impl ShadowResources {
                 ..Default::default()
             })
         };
-        let compare_filter = match settings.is_some_and(|s| s.hardware_pcf) {
-            true => wgpu::FilterMode::Linear,
-            false => wgpu::FilterMode::Nearest,
-        };
         let entries = bindings::entries(bindings::SHADOW_PASS, 0, |r, _| {
             (r == Resource::Light).then(|| light.as_entire_binding())
         })?;
@@ -746,7 +800,8 @@ impl ShadowResources {
             drawn_from: None,
             light_bind_group,
             nearest: sampler("shadow sampler", None, wgpu::FilterMode::Nearest),
-            compare: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual), compare_filter),
+            compare: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual), wgpu::FilterMode::Nearest),
+            compare_linear: sampler("shadow compare", Some(wgpu::CompareFunction::LessEqual), wgpu::FilterMode::Linear),
         })
     }
 }

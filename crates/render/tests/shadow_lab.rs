@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use glam::DVec3;
 use shadelab_render::scene::FrameState;
-use shadelab_render::{Msaa, Parameter, RenderRequest, Scene, View};
+use shadelab_render::{Msaa, Parameter, RenderRequest, Renderer, Scene, View};
 
 const FLOOR_Y: f64 = -1.5;
 /// The figure's pelvis, world space (feet at y = -1.5).
@@ -411,4 +411,40 @@ fn a_requests_parameters_draw_what_the_scene_with_them_draws() {
         assert!(picture.pixels != own.pixels, "{parameter:?} = {value} changes the shadow term");
     }
     assert!(tuned.render(&at(&scene)).unwrap().image.pixels == own.pixels, "and without them, the scene's own again");
+}
+
+/// The shadow filter: each kernel draws the shadow term its taps make. Hard compare gives 0 or
+/// 1 alone; 3x3, 5x5 and Poisson 16 averages of 9, 25 and 16 compares (each value a multiple of
+/// 1/9, 1/25, 1/16, some between 0 and 1, and not the other kernels'); the 2x2 hardware kernel
+/// a bilinear blend, which is none of those.
+#[test]
+fn each_shadow_filter_draws_the_averages_its_taps_make() {
+    // A green sky, which no shadow term's grey is.
+    let scene = Scene { clear_color: [0.0, 1.0, 0.0], ..shadow_scene() };
+    let mut r = renderer(scene.clone(), "solutions");
+    let values = |r: &mut Renderer, filter: f64| -> Vec<f32> {
+        let mut request = RenderRequest { view: View::ShadowTerm, msaa: Msaa::Off, ..request(&scene, 2.0) };
+        request.pcf = Some(filter >= 1.0);
+        request.tuning.set(Parameter::ShadowFilter, filter);
+        let term = r.render(&request).unwrap().image;
+        let dont_care = |p: &[f32; 4]| (p[2] - 1.0).abs() < 0.01 && (p[0] - 0.25).abs() < 0.01;
+        let sky = |p: &[f32; 4]| p[1] > 0.99 && p[0] < 0.01;
+        term.pixels.iter().filter(|p| !dont_care(p) && !sky(p)).map(|p| p[0]).collect()
+    };
+    let multiple_of = |v: f32, n: f32| ((v * n) - (v * n).round()).abs() < 0.02;
+    let between = |vs: &[f32]| vs.iter().filter(|v| **v > 0.02 && **v < 0.98).count();
+    let hard = values(&mut r, 0.0);
+    assert!(hard.iter().all(|v| *v == 0.0 || *v == 1.0) && hard.contains(&0.0), "hard compare: 0 or 1");
+    for (filter, taps, others) in [(2.0, 9.0, [25.0, 16.0]), (3.0, 25.0, [9.0, 16.0]), (4.0, 16.0, [9.0, 25.0])] {
+        let vs = values(&mut r, filter);
+        assert!(vs.iter().all(|v| multiple_of(*v, taps)), "filter {filter}: averages of {taps} compares");
+        assert!(between(&vs) > 50, "filter {filter}: a penumbra ({} pixels)", between(&vs));
+        for n in others {
+            assert!(vs.iter().any(|v| !multiple_of(*v, n)), "filter {filter} is not the kernel of {n} taps");
+        }
+    }
+    let blended = values(&mut r, 1.0);
+    let of_no_box = blended.iter().filter(|v| [9.0, 16.0, 25.0].iter().all(|n| !multiple_of(**v, *n))).count();
+    assert!(of_no_box > 20, "2x2 hardware: a bilinear blend ({of_no_box} pixels no box average gives)");
+    assert!(between(&values(&mut r, 2.0)) > 0, "the lab's own 3x3 once more, after the others");
 }

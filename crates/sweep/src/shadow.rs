@@ -3,7 +3,7 @@
 //! Ground truth per frame: every pixel's world position comes from the camera's depth buffer
 //! of the same render (unprojected in f64), and a ray from it to the light is cast against the
 //! casters' triangles ([`Bvh`]). Each configuration (map size × filter × bias) is rendered
-//! with the reference shaders, the filter's `shadow_coefficient_pcf` swapped in, and compared
+//! with the reference shaders, the filter's kernel put in by the renderer, and compared
 //! pixel by pixel: its shadow term against the exact visibility on the surfaces facing the
 //! light, and its final image (FLIP) against the final image with exact visibility, composed
 //! from the scene drawn fully lit and drawn with ambient light only.
@@ -13,10 +13,9 @@ use glam::{DMat4, DVec3, DVec4};
 use shadelab_grade::metric;
 use shadelab_render::mesh::MeshData;
 use shadelab_render::scene::FrameState;
-use shadelab_render::shader::{ShaderSet, SourceFile, splice};
-use shadelab_render::{FloatImage, Gpu, Msaa, RenderRequest, Renderer, Scene, View};
+use shadelab_render::shader::ShaderSet;
+use shadelab_render::{FloatImage, Gpu, Msaa, PcfKernel, RenderRequest, Renderer, Scene, View};
 use std::path::Path;
-use std::sync::Arc;
 
 pub const MAP_SIZES: [u32; 5] = [256, 512, 1024, 2048, 4096];
 pub const BIASES: [f64; 3] = [0.0005, 0.001, 0.003];
@@ -62,13 +61,14 @@ impl Filter {
         }
     }
 
-    /// The `shadow_coefficient_pcf` swapped into the reference, if not the reference's own.
-    fn source(self) -> Option<&'static str> {
+    /// The kernel PCF runs for it (`None`: PCF off), put into the reference by the renderer.
+    fn kernel(self) -> Option<PcfKernel> {
         match self {
-            Filter::Hard | Filter::Pcf3x3 => None,
-            Filter::Hardware2x2 => Some(include_str!("filters/hardware2x2.wgsl")),
-            Filter::Pcf5x5 => Some(include_str!("filters/pcf5x5.wgsl")),
-            Filter::Poisson16 => Some(include_str!("filters/poisson16.wgsl")),
+            Filter::Hard => None,
+            Filter::Hardware2x2 => Some(PcfKernel::Hardware2x2),
+            Filter::Pcf3x3 => Some(PcfKernel::Pcf3x3),
+            Filter::Pcf5x5 => Some(PcfKernel::Pcf5x5),
+            Filter::Poisson16 => Some(PcfKernel::Poisson16),
         }
     }
 }
@@ -365,16 +365,12 @@ pub fn sweep(
 
     let mut rows = Vec::new();
     for &Config { map_size, filter, bias } in configs {
-        let set = match filter.source() {
-            None => reference.clone(),
-            Some(text) => with_filter(&reference, text)?,
-        };
         let mut config = scene.clone();
         let shadow = config.light.as_mut().and_then(|l| l.shadow.as_mut()).ok_or("the scene has no shadow")?;
         shadow.map_size = map_size;
         shadow.bias = bias;
-        shadow.hardware_pcf = filter == Filter::Hardware2x2;
-        let mut r = renderer(gpu, config.clone(), root, &set)?;
+        shadow.kernel = filter.kernel().unwrap_or_default();
+        let mut r = renderer(gpu, config.clone(), root, &reference)?;
         let mut row = Row {
             map_size,
             filter,
@@ -420,21 +416,4 @@ pub fn sweep(
         rows.push(row);
     }
     Ok(rows)
-}
-
-/// The reference with `shadow_coefficient_pcf` replaced by `text`.
-fn with_filter(reference: &ShaderSet, text: &str) -> Result<ShaderSet, String> {
-    let files = reference
-        .files()
-        .iter()
-        .map(|f| {
-            if f.path.file_name().is_some_and(|n| n == "shadow.wgsl") {
-                let spliced = splice(&f.text, text, &["shadow_coefficient_pcf"]).map_err(|e| e.to_string())?;
-                Ok(Arc::new(SourceFile { path: f.path.clone(), text: spliced, kind: f.kind }))
-            } else {
-                Ok(Arc::clone(f))
-            }
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    Ok(ShaderSet::from_files(&reference.root, &reference.lab, files))
 }

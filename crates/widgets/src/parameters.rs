@@ -53,7 +53,8 @@ pub fn parameters(
                     ui.label(label);
                     ui.horizontal_wrapped(|ui| {
                         for &step in steps {
-                            let button = ui.selectable_label(step == value, format!("{step}"));
+                            let text = parameter.step_label(step).map_or_else(|| format!("{step}"), str::to_owned);
+                            let button = ui.selectable_label(step == value, text);
                             if button.clicked() && step != value {
                                 events.push(Event::Tune(parameter, step));
                             }

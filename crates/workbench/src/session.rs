@@ -99,6 +99,8 @@ pub struct SavedView {
     pub time: f64,
     pub tuning: Tuning,
     pub sampling: Sampling,
+    /// Percentage-closer filtering (P), the shadow filter's on and off.
+    pub pcf: bool,
 }
 
 pub struct Session {
@@ -309,6 +311,15 @@ impl Session {
                             let anisotropy = parameter.range().clamp(value) as u16;
                             self.notice = self.switches.set_sampling(Sampling { anisotropy, ..self.switches.sampling });
                         }
+                        // P is the filter's on and off (hard compare is PCF off); the kernel
+                        // PCF runs is a parameter.
+                        Parameter::ShadowFilter => {
+                            let filter = parameter.range().clamp(value);
+                            self.switches.pcf = filter >= 1.0;
+                            if self.switches.pcf {
+                                self.tuning.set(parameter, filter);
+                            }
+                        }
                         _ => self.tuning.set(parameter, value),
                     }
                     self.dirty = true;
@@ -318,6 +329,9 @@ impl Session {
             Event::ResetParameters => {
                 self.dirty = true;
                 self.tuning = Tuning::default();
+                if self.lab().parameters().contains(&Parameter::ShadowFilter) {
+                    self.switches.pcf = self.scene().shadow().is_some_and(|s| s.pcf);
+                }
                 let own = self.scene().texture.as_ref().map_or(1, |t| t.sampling.anisotropy);
                 self.switches.sampling.anisotropy = if self.switches.sampling.mipmaps { own } else { 1 };
             }
@@ -330,6 +344,7 @@ impl Session {
                     time: self.time,
                     tuning: self.tuning.clone(),
                     sampling: self.switches.sampling,
+                    pcf: self.switches.pcf,
                 };
                 self.saved.push((lab, view));
             }
@@ -341,6 +356,7 @@ impl Session {
                     self.playing = false;
                     self.tuning = view.tuning;
                     self.switches.sampling = view.sampling;
+                    self.switches.pcf = view.pcf;
                     self.dirty = true;
                     self.reask_inspector_view();
                 }
@@ -666,6 +682,18 @@ impl Session {
     pub fn parameter(&self, parameter: Parameter) -> Option<f64> {
         match parameter {
             Parameter::Anisotropy => Some(f64::from(self.switches.sampling.anisotropy)),
+            // Off with P; on, the kernel chosen, or the scene's (the lab's own 3x3 where the
+            // scene has PCF off).
+            Parameter::ShadowFilter => {
+                let kernel = self.tuning.get(parameter).or_else(|| parameter.get(self.scene()))?;
+                Some(if !self.switches.pcf {
+                    0.0
+                } else if kernel >= 1.0 {
+                    kernel
+                } else {
+                    2.0
+                })
+            }
             _ => self.tuning.get(parameter).or_else(|| parameter.get(self.scene())),
         }
     }

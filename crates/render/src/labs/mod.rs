@@ -18,6 +18,7 @@ mod shadow;
 /// The colour of the shadow-term view where a surface faces away from the light: neither lit nor
 /// shadowed, so not judged.
 pub use shadow::DONT_CARE as SHADOW_TERM_DONT_CARE;
+pub use shadow::PcfKernel;
 
 use crate::gpu::Gpu;
 use crate::inspect::value::Value;

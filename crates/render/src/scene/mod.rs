@@ -9,7 +9,7 @@ mod parameter;
 pub use animate::{FrameState, ObjectState};
 pub use parameter::Tuning;
 
-use crate::labs::Lab;
+use crate::labs::{Lab, PcfKernel};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -194,13 +194,14 @@ pub struct Shadow {
     pub far: f64,
     /// Subtracted from the fragment's light-space depth before the compare.
     pub bias: f64,
-    /// 3x3 percentage-closer filtering (the lab's extra task).
+    /// Percentage-closer filtering (the lab's extra task, 3x3 unless `kernel` names another).
     #[serde(default)]
     pub pcf: bool,
-    /// The comparison sampler filters linearly, so `textureSampleCompareLevel` returns the
-    /// 2x2 PCF of the four nearest texels (hardware PCF); off, it compares the nearest one.
-    #[serde(default)]
-    pub hardware_pcf: bool,
+    /// The kernel PCF runs: the lab's own `shadow_coefficient_pcf`, or one of the framework's
+    /// put in its place on both sides (its 2x2 hardware kernel also makes the comparison
+    /// sampler filter linearly).
+    #[serde(default, skip_serializing_if = "PcfKernel::is_the_labs")]
+    pub kernel: PcfKernel,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -1,7 +1,12 @@
 //! Where each [`Parameter`] lies in a scene, and a render request's chosen values of them.
 
 use super::Scene;
+use crate::labs::PcfKernel;
 use crate::parameter::Parameter;
+
+/// The kernels of [`Parameter::ShadowFilter`]'s values from 1 on (0 is PCF off), in the order
+/// of `SHADOW_FILTERS`.
+const KERNELS: [PcfKernel; 4] = [PcfKernel::Hardware2x2, PcfKernel::Pcf3x3, PcfKernel::Pcf5x5, PcfKernel::Poisson16];
 use std::borrow::Cow;
 
 impl Parameter {
@@ -10,6 +15,11 @@ impl Parameter {
         let light = || scene.light.as_ref();
         Some(match self {
             Parameter::ShadowBias => light()?.shadow.as_ref()?.bias,
+            Parameter::ShadowFilter => {
+                let shadow = light()?.shadow.as_ref()?;
+                let kernel = KERNELS.iter().position(|k| *k == shadow.kernel).unwrap_or(1);
+                if shadow.pcf { (kernel + 1) as f64 } else { 0.0 }
+            }
             Parameter::ShadowMapSize => f64::from(light()?.shadow.as_ref()?.map_size),
             Parameter::LightHeight => light()?.position[1],
             Parameter::LightOrbit => light()?.orbit_deg_per_s,
@@ -26,6 +36,13 @@ impl Parameter {
         let light = &mut scene.light;
         match self {
             Parameter::ShadowBias => light.as_mut()?.shadow.as_mut()?.bias = value,
+            Parameter::ShadowFilter => {
+                let shadow = light.as_mut()?.shadow.as_mut()?;
+                shadow.pcf = value >= 0.5;
+                if let Some(kernel) = KERNELS.get((value.round() as usize).max(1) - 1) {
+                    shadow.kernel = *kernel;
+                }
+            }
             Parameter::ShadowMapSize => light.as_mut()?.shadow.as_mut()?.map_size = value as u32,
             Parameter::LightHeight => light.as_mut()?.position[1] = value,
             Parameter::LightOrbit => light.as_mut()?.orbit_deg_per_s = value,

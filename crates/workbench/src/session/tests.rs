@@ -460,3 +460,28 @@ fn the_anisotropy_parameter_is_the_switches_level_and_needs_mipmaps() {
     assert!(!s.tuned());
     assert!(s.switches().sampling.mipmaps, "reset leaves the M switch as it is");
 }
+
+#[test]
+fn the_shadow_filter_is_pcf_on_or_off_and_the_kernel_it_runs() {
+    let mut s = session(Some("shadow-2.4"));
+    s.effects();
+    drawn(&mut s);
+    let own = s.switches().pcf;
+    let expected = |pcf: bool| if pcf { 2.0 } else { 0.0 };
+    assert_eq!(s.parameter(Parameter::ShadowFilter), Some(expected(own)), "the scene's: hard, or the lab's 3x3");
+    s.handle(Event::Tune(Parameter::ShadowFilter, 3.0));
+    assert!(s.switches().pcf, "a kernel turns P on");
+    assert_eq!(s.parameter(Parameter::ShadowFilter), Some(3.0));
+    let effects = drawn(&mut s);
+    let request = &renders(&effects)[0].request;
+    assert_eq!((request.pcf, request.tuning.get(Parameter::ShadowFilter)), (Some(true), Some(3.0)), "both at 5x5");
+    s.handle(Event::Toggle(Control::Pcf));
+    assert_eq!(s.parameter(Parameter::ShadowFilter), Some(0.0), "P off is hard compare");
+    s.handle(Event::Toggle(Control::Pcf));
+    assert_eq!(s.parameter(Parameter::ShadowFilter), Some(3.0), "and on again the kernel chosen");
+    s.handle(Event::Tune(Parameter::ShadowFilter, 0.0));
+    assert!(!s.switches().pcf, "hard compare turns P off");
+    s.handle(Event::Tune(Parameter::ShadowFilter, 4.0));
+    s.handle(Event::ResetParameters);
+    assert_eq!((s.switches().pcf, s.parameter(Parameter::ShadowFilter)), (own, Some(expected(own))), "the lab's");
+}

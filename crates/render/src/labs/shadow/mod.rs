@@ -4,6 +4,10 @@
 //! Two passes: the casters drawn from the light into its depth map with the student's light
 //! camera, then the scene from the camera with Phong lighting and the shadow term.
 
+mod kernel;
+
+pub use kernel::PcfKernel;
+
 use super::{Control, Draw, Inspector, LabSpec, LabView, Module, Parameter};
 use crate::inspect::value::{Quantity, Value};
 use crate::passes::{TYPES, bindings, shadow_map};
@@ -141,7 +145,13 @@ pub const LAB: LabSpec = LabSpec {
         },
     ],
     controls: &[Control::Pcf, Control::DepthMap],
-    parameters: &[Parameter::ShadowBias, Parameter::ShadowMapSize, Parameter::LightHeight, Parameter::LightOrbit],
+    parameters: &[
+        Parameter::ShadowFilter,
+        Parameter::ShadowBias,
+        Parameter::ShadowMapSize,
+        Parameter::LightHeight,
+        Parameter::LightOrbit,
+    ],
     inspector: Some(Inspector {
         source: Source::Framework {
             path: "crates/render/src/labs/shadow/inspect.wgsl",
