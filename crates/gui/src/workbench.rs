@@ -62,6 +62,12 @@ impl Workbench {
             e => e.to_string(),
         })?;
         let folders = Folders { root: options.root.clone(), shaders: options.shaders.clone() };
+        let mut session = session;
+        match std::fs::read_to_string(folders.views()) {
+            Ok(text) => session.handle(Event::ViewsKept(shadelab_workbench::views_from_json(&text))),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => session.handle(Event::ViewsKept(Err(format!("{}: {e}", folders.views().display())))),
+        }
         let wake = ctx.clone();
         let worker = Worker::spawn(folders.clone(), move || wake.request_repaint());
         let wake = ctx.clone();

@@ -82,6 +82,13 @@ pub struct Folders {
     pub shaders: PathBuf,
 }
 
+impl Folders {
+    /// The file the saved views are kept in, beside the student's folder.
+    pub fn views(&self) -> PathBuf {
+        self.shaders.parent().unwrap_or(Path::new(".")).join("shadelab-views.json")
+    }
+}
+
 pub struct Worker {
     /// Shared with every [`EffectSender`], so a restart redirects them too.
     effects: Arc<Mutex<Sender<Effect>>>,
@@ -230,7 +237,7 @@ impl State {
     }
 
     fn run(mut self, inbox: Receiver<Effect>, send: &dyn Fn(Event)) {
-        use shadelab_workbench::Event::{Checked, Compiled, DrawFailed, Inspected};
+        use shadelab_workbench::Event::{Checked, Compiled, DrawFailed, Inspected, ViewsNotKept};
         // An effect that arrived while a difference was pending, taken first next time.
         let mut next = None;
         while let Some(first) = next.take().or_else(|| inbox.recv().ok()) {
@@ -258,6 +265,11 @@ impl State {
                             Ok(executor.wait())
                         });
                         answer(checked, send, |e| Checked { id, result: Err(e) });
+                    }
+                    Effect::KeepViews(json) => {
+                        if let Err(why) = keep(&self.folders.views(), &json) {
+                            send(news(ViewsNotKept(why)));
+                        }
                     }
                     Effect::Inspect { frame, pixel } => {
                         let inspected = self.on_device(Activity::Inspecting, send, |s| {
@@ -439,6 +451,15 @@ impl State {
             send(Event::Difference(Box::new(Difference::flip(frame.id, &reference, &student, cores))));
         }
     }
+}
+
+/// Writes `text` to `path` whole or not at all: a new file renamed over the old, so that a
+/// write cut short leaves the views kept before.
+fn keep(path: &Path, text: &str) -> Result<(), String> {
+    let fail = |e: std::io::Error| format!("the saved views could not be kept in {}: {e}", path.display());
+    let new = path.with_extension("json.new");
+    std::fs::write(&new, text).map_err(fail)?;
+    std::fs::rename(&new, path).map_err(fail)
 }
 
 fn news(event: shadelab_workbench::Event) -> Event {

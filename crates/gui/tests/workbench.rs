@@ -703,4 +703,13 @@ fn the_parameters_panel() {
     let shot = image::open(&path).expect("a PNG").to_rgba8();
     assert_eq!(shot.dimensions(), (1280, 800), "the whole window");
     assert!(shot.pixels().any(|p| p[0] > 200 && p[1] > 200), "with its pictures");
+
+    // The next run on the same folder has the saved view, its camera and its parameters.
+    drop(harness);
+    let mut next = workbench(scratch.path().join("shaders"), "shadow-2.4", PATIENT);
+    step_until(&mut next, "the next run's first frame", |a: &Workbench| a.session().settled());
+    assert_eq!(next.state().session().saved_views().count(), 1, "the view kept beside the student's folder");
+    next.state_mut().handle(Event::RestoreView(0));
+    assert_eq!(next.state().camera_position(), saved, "its camera");
+    assert_eq!(next.state().session().parameter(shadelab_render::Parameter::ShadowMapSize), Some(256.0));
 }

@@ -183,7 +183,11 @@ impl Page {
         let first = asked.or(labs.first().copied()).ok_or("the bundle has no lab with a handout")?;
         let tasks = bundle.tasks().map_err(|e| e.to_string())?;
         let first_task = tasks.iter().find(|t| t.lab() == first).map(|t| t.task.id.clone());
-        let session = Session::new(tasks, first_task.as_deref(), CompareMode::SideBySide).map_err(|e| e.to_string())?;
+        let mut session =
+            Session::new(tasks, first_task.as_deref(), CompareMode::SideBySide).map_err(|e| e.to_string())?;
+        if let Some(kept) = storage::load(storage::VIEWS) {
+            session.handle(Event::ViewsKept(shadelab_workbench::views_from_json(&kept)));
+        }
         let gpu =
             Gpu::from_parts(render_state.adapter.clone(), render_state.device.clone(), render_state.queue.clone());
         let pack = bundle.reference().map_err(|e| e.to_string())?;
@@ -312,6 +316,12 @@ impl Page {
                     }
                     Effect::Check { id, task } => self.executor.check(id, &task, |_| self.lab.student()),
                     Effect::CheckLab { .. } => self.lab.live_waiting = true,
+                    Effect::KeepViews(json) => {
+                        if !storage::save(storage::VIEWS, &json) {
+                            let why = "the browser would not keep your saved views (its storage is full or off)";
+                            self.session.handle(Event::ViewsNotKept(why.into()));
+                        }
+                    }
                     Effect::Measure(frame) => self.session.handle(Event::Measured {
                         frame: frame.id,
                         result: Err("the page does not measure against exact visibility: the rays are cast on \

@@ -1,5 +1,5 @@
-//! The student's files kept in the browser's storage, so a reload or a closed tab loses
-//! nothing. Natively (tests, tools) nothing is kept.
+//! The student's files and saved views kept in the browser's storage, so a reload or a
+//! closed tab loses nothing. Natively (tests, tools) nothing is kept.
 
 /// The key a lab file is kept under.
 pub fn key(lab: &str, file: &str) -> String {
@@ -48,3 +48,6 @@ pub fn remove(key: &str) {
 /// never finished (a shader that does not end stalls the browser's GPU, which loses the device
 /// or the tab), and the page then does not draw that code again by itself.
 pub const DRAWING: &str = "shadelab/drawing";
+
+/// Where the saved views are kept (`shadelab_workbench::views_to_json`).
+pub const VIEWS: &str = "shadelab/views";

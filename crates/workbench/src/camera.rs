@@ -28,6 +28,13 @@ impl FlyCamera {
         Self { position, yaw, pitch, start: (position, yaw, pitch) }
     }
 
+    /// Stands at `position` looking along `yaw` and `pitch` (degrees, the pitch kept within
+    /// ±89.9°), which R returns to.
+    pub fn posed(position: DVec3, yaw: f64, pitch: f64) -> Self {
+        let pitch = pitch.clamp(-MAX_PITCH, MAX_PITCH);
+        Self { position, yaw, pitch, start: (position, yaw, pitch) }
+    }
+
     /// Stands where `other` stands, looking where it looks (a saved view); R still returns to
     /// this camera's own start.
     pub fn take_pose(&mut self, other: &FlyCamera) {

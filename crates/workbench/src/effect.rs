@@ -36,4 +36,7 @@ pub enum Effect {
     /// Measure both sides of `frame`'s pictures against exact visibility, and time them
     /// (answered by [`crate::Event::Measured`] under the frame's id).
     Measure(Frame),
+    /// Keep the saved views, as [`crate::views_to_json`] writes them, for the next run (a
+    /// failure is answered by [`crate::Event::ViewsNotKept`]).
+    KeepViews(String),
 }

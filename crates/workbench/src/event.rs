@@ -56,6 +56,11 @@ pub enum Event {
     SaveView,
     /// Goes back to a saved view of the open lab (its index in [`crate::Session::saved_views`]).
     RestoreView(usize),
+    /// The views saved in an earlier run, as the platform kept them ([`crate::views_from_json`]),
+    /// or why they cannot be read.
+    ViewsKept(Result<Vec<(Lab, crate::SavedView)>, String>),
+    /// The platform could not keep the saved views (why).
+    ViewsNotKept(String),
     /// Pins a pixel of the pictures for the inspector.
     Inspect([u32; 2]),
     CloseInspector,

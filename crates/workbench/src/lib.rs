@@ -13,6 +13,7 @@
 mod camera;
 mod effect;
 mod event;
+mod kept;
 mod measurement;
 mod session;
 mod summary;
@@ -20,6 +21,7 @@ mod summary;
 pub use camera::{DEGREES_PER_PIXEL, FlyCamera};
 pub use effect::{Effect, Frame};
 pub use event::{Event, Heat};
+pub use kept::{from_json as views_from_json, to_json as views_to_json};
 pub use measurement::{ACNE, MISSING, MeasureResult, Measurement, ShadowError};
 pub use session::{
     Check, FLY_SPEED, Inspector, PICTURE, START_TIME, SavedView, Session, SessionError, ShaderStatus, TIME_RANGE,

@@ -347,7 +347,10 @@ impl Session {
                     pcf: self.switches.pcf,
                 };
                 self.saved.push((lab, view));
+                self.effects.push(Effect::KeepViews(crate::views_to_json(&self.saved)));
             }
+            Event::ViewsKept(Ok(views)) => self.saved = views,
+            Event::ViewsKept(Err(why)) | Event::ViewsNotKept(why) => self.notice = Some(why),
             Event::RestoreView(index) => {
                 let saved = self.saved_views().nth(index).cloned();
                 if let Some(view) = saved {

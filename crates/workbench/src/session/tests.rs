@@ -485,3 +485,35 @@ fn the_shadow_filter_is_pcf_on_or_off_and_the_kernel_it_runs() {
     s.handle(Event::ResetParameters);
     assert_eq!((s.switches().pcf, s.parameter(Parameter::ShadowFilter)), (own, Some(expected(own))), "the lab's");
 }
+
+#[test]
+fn saved_views_are_kept_for_the_next_run_and_read_back_as_saved() {
+    let mut s = session(Some("shadow-2.4"));
+    s.effects();
+    s.handle(Event::Turn { dx: 40.0, dy: -10.0 });
+    s.handle(Event::Time(3.0));
+    s.handle(Event::Tune(Parameter::ShadowFilter, 4.0));
+    s.handle(Event::Tune(Parameter::ShadowBias, 0.002));
+    s.handle(Event::SaveView);
+    let effects = s.effects();
+    let kept = effects.iter().find_map(|e| if let Effect::KeepViews(json) = e { Some(json.clone()) } else { None });
+    let kept = kept.expect("a saved view is kept");
+
+    let mut next = session(Some("shadow-2.4"));
+    next.effects();
+    next.handle(Event::ViewsKept(crate::views_from_json(&kept)));
+    let (a, b) = (s.saved_views().next().unwrap(), next.saved_views().next().expect("read back"));
+    assert_eq!(
+        (a.name.as_str(), a.time, &a.tuning, a.sampling, a.pcf),
+        (b.name.as_str(), b.time, &b.tuning, b.sampling, b.pcf)
+    );
+    assert!((a.camera.position - b.camera.position).length() < 1e-12 && a.camera.yaw == b.camera.yaw);
+    next.handle(Event::RestoreView(0));
+    assert_eq!(next.parameter(Parameter::ShadowFilter), Some(4.0), "with its filter");
+
+    // Another version's lab is left out; a file that is no list of views is refused, saying so.
+    let other = kept.replacen("\"shadow\"", "\"raytracing\"", 1);
+    assert_eq!(crate::views_from_json(&other).map(|v| v.len()), Ok(0));
+    next.handle(Event::ViewsKept(crate::views_from_json("{ not json")));
+    assert!(next.notice().is_some_and(|n| n.contains("saved views cannot be read")), "{:?}", next.notice());
+}
