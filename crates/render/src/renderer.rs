@@ -371,16 +371,6 @@ impl Renderer {
         Plan::new(&scene, request, self.sampling(request), texture_size, self.colour)
     }
 
-    /// The PCF kernel `request` runs: the lab's own where PCF is off.
-    fn kernel_of(&self, request: &RenderRequest) -> PcfKernel {
-        let scene = request.tuning.applied(&self.scene);
-        let shadow = scene.shadow();
-        match request.pcf.unwrap_or_else(|| shadow.is_some_and(|s| s.pcf)) {
-            true => shadow.map(|s| s.kernel).unwrap_or_default(),
-            false => PcfKernel::default(),
-        }
-    }
-
     /// Makes the frame run `kernel` as its PCF: the programs with it put in, compiled the first
     /// time it is asked for after a compile.
     fn use_kernel(&mut self, kernel: PcfKernel) -> Result<(), RenderError> {
@@ -432,8 +422,6 @@ impl Renderer {
         let sampling = self.sampling(request);
         sampling.validate()?;
         let samples = request.msaa.samples();
-        let kernel = self.kernel_of(request);
-        self.use_kernel(kernel)?;
         // The scene with the request's parameters: both renderers of a pair get the same.
         let scene = request.tuning.applied(&self.scene);
         let camera = request.camera.as_ref().unwrap_or(&scene.camera);
@@ -457,6 +445,8 @@ impl Renderer {
             None => None,
         };
         let pcf = request.pcf.unwrap_or_else(|| scene.shadow().is_some_and(|s| s.pcf));
+        // The kernel PCF runs: the lab's own where PCF is off.
+        let kernel = scene.shadow().filter(|_| pcf).map(|s| s.kernel).unwrap_or_default();
         if let (Some(shadow), Some(light)) = (&mut self.shadow, light) {
             let params = ShadowParamsUniform::new(scene.shadow(), pcf);
             queue.write_buffer(&shadow.params, 0, bytemuck::bytes_of(&params));
@@ -494,6 +484,7 @@ impl Renderer {
             normal_strength,
             linear_compare,
         };
+        self.use_kernel(kernel)?;
         self.prepare_frame_bind_group(key)?;
 
         let [width, height] = request.target_size();
