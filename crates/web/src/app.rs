@@ -254,6 +254,7 @@ impl Page {
         status.tasks = rects(layout.tasks);
         status.check_button = layout.check.map(status::rect);
         status.parameter_controls = rects(layout.parameters);
+        status.view_links = rects(layout.views);
         status.compare = rects(layout.toolbar.compare);
         status.views = rects(layout.toolbar.views);
         status.pictures = rects(layout.pictures.pictures.into_iter().map(|(c, r)| (c.to_owned(), r)).collect());

@@ -71,6 +71,9 @@ pub struct Status {
     /// The parameters panel's controls by parameter name, its header under `panel` and its
     /// reset button under `reset`.
     pub parameter_controls: Vec<(String, [f32; 4])>,
+    /// The views section's links by name, its save button under `save`, its header under
+    /// `panel`, and the screenshot button under `screenshot`.
+    pub view_links: Vec<(String, [f32; 4])>,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,
     /// Milliseconds the last compile of the student's files took (into every scene's renderer).

@@ -5,10 +5,11 @@
 use egui::RichText;
 use shadelab_workbench::{Event, Session};
 
-/// The section; where each view's link is, by its name, and the save button's under `"save"`.
+/// The section; where each view's link is, by its name, the save button's under `"save"` and
+/// the section's header under `"panel"`.
 pub fn views(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> Vec<(String, egui::Rect)> {
     let mut places = Vec::new();
-    egui::CollapsingHeader::new("Views").id_salt("views").show(ui, |ui| {
+    let header = egui::CollapsingHeader::new("Views").id_salt("views").show(ui, |ui| {
         ui.label(RichText::new("the task's public views, as Check judges them").small());
         for view in &session.task().task.views.public {
             let link = ui.link(&view.name);
@@ -31,5 +32,6 @@ pub fn views(ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> V
         }
         places.push(("save".to_owned(), save.rect));
     });
+    places.push(("panel".to_owned(), header.header_response.rect));
     places
 }

@@ -27,6 +27,8 @@ pub struct Summary {
     pub inspection: Option<String>,
     /// The open lab's parameters and the values both pictures are drawn with, by name.
     pub parameters: Vec<(String, f64)>,
+    /// The names of the open lab's saved views.
+    pub saved_views: Vec<String>,
 }
 
 /// A compile error at its line of the student's file.
@@ -84,6 +86,7 @@ impl Session {
             parameters: (self.lab().parameters().iter())
                 .filter_map(|&p| Some((p.name().to_owned(), self.parameter(p)?)))
                 .collect(),
+            saved_views: self.saved_views().map(|v| v.name.clone()).collect(),
         }
     }
 }

@@ -519,6 +519,23 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     click_centre(&mut browser, rect(&reset, "parameter_controls", "panel"));
     phase("the parameters");
 
+    // A saved view, kept in the browser (the reload further on finds it).
+    let status = wait_for(&mut browser, "the panel closed", |s| {
+        !s["parameter_controls"].as_array().is_some_and(|c| c.iter().any(|c| c[0] == "reset"))
+    });
+    click_centre(&mut browser, rect(&status, "view_links", "panel"));
+    let opened = wait_for(&mut browser, "the views", |s| {
+        s["view_links"].as_array().is_some_and(|c| c.iter().any(|c| c[0] == "save"))
+    });
+    click_centre(&mut browser, rect(&opened, "view_links", "save"));
+    let saved = wait_for(&mut browser, "the view saved", |s| s["saved_views"].as_array().is_some_and(|v| v.len() == 1));
+    let saved_views = saved["saved_views"].clone();
+    click_centre(&mut browser, rect(&saved, "view_links", "panel"));
+    wait_for(&mut browser, "the views closed", |s| {
+        !s["view_links"].as_array().is_some_and(|c| c.iter().any(|c| c[0] == "save"))
+    });
+    phase("a saved view");
+
     // A broken edit is marked at its line, and the last good shader keeps drawing.
     let light = handout("shadow", "light.wgsl");
     let broken = format!("{light}\nfn broken() -> f32 {{ return undefined_name; }}\n");
@@ -733,6 +750,7 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     });
     phase("stall, lost device and reload");
     assert_eq!(abandoned["files_key"], key.as_str(), "the edits were not kept over the reload: {abandoned}");
+    assert_eq!(abandoned["saved_views"], saved_views, "the saved view was not kept over the reload");
     assert_eq!(abandoned["abandoned"], true, "the stalled code was not noted as such: {abandoned}");
     assert_eq!(number(&abandoned, "compiles"), 0, "the stalled code was compiled again: {abandoned}");
     let shown: Vec<&str> = abandoned["pictures"].as_array().unwrap().iter().map(|p| p[0].as_str().unwrap()).collect();
