@@ -58,7 +58,7 @@ pub enum Event {
     RestoreView(usize),
     /// The views saved in an earlier run, as the platform kept them ([`crate::views_from_json`]),
     /// or why they cannot be read.
-    ViewsKept(Result<Vec<(Lab, crate::SavedView)>, String>),
+    ViewsKept(Result<Vec<(Lab, crate::kept::SavedView)>, String>),
     /// The platform could not keep the saved views (why).
     ViewsNotKept(String),
     /// Pins a pixel of the pictures for the inspector.

@@ -1,13 +1,26 @@
-//! The views a student saved, kept between runs as JSON: natively in a file beside the
-//! student's folder, in the page in the browser's storage. Each driver writes what
+//! The views a student saves, and how they are kept between runs, as JSON: natively in a file
+//! beside the student's folder, in the page in the browser's storage. Each driver writes what
 //! [`crate::Effect::KeepViews`] gives it and hands back what it read at the start as
 //! [`crate::Event::ViewsKept`].
 
-use crate::{FlyCamera, SavedView};
+use crate::FlyCamera;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use shadelab_render::scene::Sampling;
 use shadelab_render::{Lab, Parameter, Tuning};
+
+/// A view the student saved: where the camera stood, the animation's time, the parameters
+/// and the texture's filtering.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SavedView {
+    pub name: String,
+    pub camera: FlyCamera,
+    pub time: f64,
+    pub tuning: Tuning,
+    pub sampling: Sampling,
+    /// Percentage-closer filtering (P), the shadow filter's on and off.
+    pub pcf: bool,
+}
 
 /// One saved view as written.
 #[derive(Serialize, Deserialize)]

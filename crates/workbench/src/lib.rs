@@ -21,10 +21,9 @@ mod summary;
 pub use camera::{DEGREES_PER_PIXEL, FlyCamera};
 pub use effect::{Effect, Frame};
 pub use event::{Event, Heat};
-pub use kept::{from_json as views_from_json, to_json as views_to_json};
+pub use kept::{SavedView, from_json as views_from_json, to_json as views_to_json};
 pub use measurement::{ACNE, MISSING, MeasureResult, Measurement, ShadowError};
 pub use session::{
-    Check, FLY_SPEED, Inspector, PICTURE, START_TIME, SavedView, Session, SessionError, ShaderStatus, TIME_RANGE,
-    TaskStatus,
+    Check, FLY_SPEED, Inspector, PICTURE, START_TIME, Session, SessionError, ShaderStatus, TIME_RANGE, TaskStatus,
 };
 pub use summary::{Mark, Summary};

@@ -4,6 +4,7 @@
 use crate::camera::FlyCamera;
 use crate::effect::{Effect, Frame};
 use crate::event::Event;
+use crate::kept::SavedView;
 use crate::measurement::MeasureResult;
 use shadelab_grade::manifest::{LoadedTask, Output};
 use shadelab_grade::report::{TaskReport, Verdict};
@@ -88,19 +89,6 @@ struct OnScreen {
     frame: u64,
     student: bool,
     reference: bool,
-}
-
-/// A view the student saved: where the camera stood, the animation's time, the parameters
-/// and the texture's filtering.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SavedView {
-    pub name: String,
-    pub camera: FlyCamera,
-    pub time: f64,
-    pub tuning: Tuning,
-    pub sampling: Sampling,
-    /// Percentage-closer filtering (P), the shadow filter's on and off.
-    pub pcf: bool,
 }
 
 pub struct Session {
@@ -347,7 +335,7 @@ impl Session {
                     pcf: self.switches.pcf,
                 };
                 self.saved.push((lab, view));
-                self.effects.push(Effect::KeepViews(crate::views_to_json(&self.saved)));
+                self.effects.push(Effect::KeepViews(crate::kept::to_json(&self.saved)));
             }
             Event::ViewsKept(Ok(views)) => self.saved = views,
             Event::ViewsKept(Err(why)) | Event::ViewsNotKept(why) => self.notice = Some(why),
