@@ -5,7 +5,7 @@
 use crate::workbench::{MAX_RENDER_SIZE, Workbench};
 use shadelab_render::shader::Diagnostic;
 use shadelab_widgets as widgets;
-use shadelab_workbench::{Event, Heat, Session, ShaderStatus};
+use shadelab_workbench::{Event, Session, ShaderStatus};
 use std::path::Path;
 use std::time::Duration;
 
@@ -16,8 +16,7 @@ impl Workbench {
         self.update(&ctx);
         let mut events = vec![Event::Tick(f64::from(ctx.input(|i| i.stable_dt)))];
         let mut shell = Native {
-            textures: self.textures.as_ref(),
-            heat_map: self.heat_map,
+            textures: &self.textures,
             frame_time: self.last_frame.as_ref().map(|f| f.pictures.student_time),
             readouts: self.readouts,
             root: &self.options.root,
@@ -34,8 +33,7 @@ impl Workbench {
 /// What the native window adds to the shared one: the readouts, the instructions from the
 /// checkout, "open" beside each diagnostic.
 struct Native<'a> {
-    textures: Option<&'a [egui::TextureHandle; 3]>,
-    heat_map: Option<Heat>,
+    textures: &'a widgets::ReadBack,
     /// How long the student's picture on screen took.
     frame_time: Option<Duration>,
     readouts: bool,
@@ -45,14 +43,7 @@ struct Native<'a> {
 
 impl widgets::Shell for Native<'_> {
     fn textures(&self) -> widgets::Textures {
-        let Some([student, reference, diff]) = self.textures else {
-            return widgets::Textures { student: None, reference: None, difference: None };
-        };
-        widgets::Textures {
-            student: Some(student.id()),
-            reference: Some(reference.id()),
-            difference: self.heat_map.map(|heat| (diff.id(), heat)),
-        }
+        self.textures.textures()
     }
 
     fn instructions(&self, path: &str) -> Result<String, String> {

@@ -5,11 +5,10 @@
 
 use crate::watcher::{self, Watcher};
 use crate::worker::{Activity, Event as News, Folders, Images, Worker};
-use egui::{TextureHandle, TextureOptions};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_render::CompareMode;
 use shadelab_render::inspect::Comparison;
-use shadelab_workbench::{Effect, Event, Heat, Session};
+use shadelab_workbench::{Effect, Event, Session};
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
@@ -44,11 +43,10 @@ pub struct Workbench {
     /// A save the file watcher saw.
     saves: Receiver<()>,
     _watcher: Option<Watcher>,
-    pub(crate) textures: Option<[TextureHandle; 3]>,
+    /// The pictures and their heat map on screen: FLIP's, or while the camera moves the
+    /// colour difference of each pair.
+    pub(crate) textures: shadelab_widgets::ReadBack,
     pub(crate) last_frame: Option<Images>,
-    /// What the heat map on screen measures: FLIP, or while the camera moves the colour
-    /// difference of each pair.
-    pub(crate) heat_map: Option<Heat>,
     pub(crate) window: shadelab_widgets::Window,
 }
 
@@ -88,9 +86,8 @@ impl Workbench {
             checker,
             saves,
             _watcher: watcher,
-            textures: None,
+            textures: Default::default(),
             last_frame: None,
-            heat_map: None,
             window: Default::default(),
         };
         app.carry_out(ctx);
@@ -199,7 +196,7 @@ impl Workbench {
             let event = match news {
                 News::Session(event) => event,
                 News::Frame(images) => {
-                    self.show(ctx, &images);
+                    self.textures.show(ctx, &images.pictures, self.session.size());
                     let event = Event::Drawn {
                         frame: images.frame,
                         student: images.pictures.student.is_some(),
@@ -210,54 +207,12 @@ impl Workbench {
                     event
                 }
                 News::Difference(difference) => {
-                    if let Some([_, _, diff]) = &mut self.textures {
-                        let image = &difference.heat_map;
-                        let size = [image.width() as usize, image.height() as usize];
-                        diff.set(
-                            egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw()),
-                            TextureOptions::LINEAR,
-                        );
-                    }
-                    self.heat_map = Some(difference.heat);
+                    self.textures.show_difference(ctx, &difference.heat_map, difference.heat, difference.frame);
                     let Some(event) = difference.event(difference.frame) else { continue };
                     event
                 }
             };
             self.session.handle(event);
-        }
-    }
-
-    /// Puts a frame's pictures into the textures: a part where it lies in the whole picture,
-    /// which the whole pair replaces once the camera rests.
-    fn show(&mut self, ctx: &egui::Context, images: &Images) {
-        let picture = |image: &image::RgbaImage| {
-            let size = [image.width() as usize, image.height() as usize];
-            egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw())
-        };
-        let [student, reference] =
-            [&images.pictures.student, &images.pictures.reference].map(|p| p.as_ref().map(picture));
-        let textures = self.textures.get_or_insert_with(|| {
-            // Until a picture arrives, it is blank (the difference follows its pair).
-            let blank = egui::ColorImage::filled([1, 1], egui::Color32::BLACK);
-            ["student", "reference", "diff"].map(|name| ctx.load_texture(name, blank.clone(), TextureOptions::LINEAR))
-        });
-        let columns = images.pictures.parts.map_or([None; 2], |columns| columns.map(Some));
-        let size = self.session.size();
-        let whole = [size[0] as usize, size[1] as usize];
-        for ((texture, picture), column) in textures.iter_mut().zip([student, reference]).zip(columns) {
-            match (picture, column) {
-                (Some(picture), None) => texture.set(picture, TextureOptions::LINEAR),
-                (Some(picture), Some(column)) => {
-                    if texture.size() != whole {
-                        let blank = egui::ColorImage::filled(whole, egui::Color32::BLACK);
-                        texture.set(blank, TextureOptions::LINEAR);
-                    }
-                    if column as usize + picture.size[0] <= whole[0] && picture.size[1] == whole[1] {
-                        texture.set_partial([column as usize, 0], picture, TextureOptions::LINEAR);
-                    }
-                }
-                (None, _) => {}
-            }
         }
     }
 

@@ -184,7 +184,7 @@ fn main() {
         let watch = watched(browser, "the moved camera's pictures");
         redraws.push(watch["hit"].as_f64().unwrap() - watch["t0"].as_f64().unwrap());
     }
-    let rest = shadelab_web::SETTLE.as_secs_f64() * 1e3;
+    let rest = shadelab_web::REST.as_secs_f64() * 1e3;
     let others: Vec<f64> = edits.iter().map(|e| e[0] - rest - e[1] - e[2]).collect();
     println!("Edit-to-pixels ({EDITS} edits, each a paste of the whole file once the page is idle):\n");
     println!("| step | p50 | p95 |");

@@ -3,7 +3,7 @@
 //! around the page's own editor.
 //!
 //! What the native workbench does on threads happens here without waiting: an edit is
-//! compiled once the text has rested for [`SETTLE`], pictures are drawn where egui samples
+//! compiled once the text has rested (see [`Files`]), pictures are drawn where egui samples
 //! them, and readbacks and checks are asked each frame whether they have arrived.
 
 use crate::bench::Bench;
@@ -14,23 +14,19 @@ use crate::storage;
 use crate::transfer;
 use crate::url;
 use eframe::egui_wgpu::{self, wgpu};
-use shadelab_effects::{Executor, PendingDifference, join};
+use shadelab_effects::{Executor, PendingDifference};
 use shadelab_grade::archive;
 use shadelab_grade::bundle::Bundle;
 use shadelab_render::assets::MemoryAssets;
-use shadelab_render::shader::{Diagnostic, ShaderSet};
+use shadelab_render::shader::Diagnostic;
 use shadelab_render::{ColourTarget, CompareMode, Gpu, Lab, Scene};
 use shadelab_widgets as widgets;
-use shadelab_workbench::{Effect, Event, Frame, Session};
+use shadelab_workbench::{Effect, Event, Files, Frame, Session};
 use std::cell::RefCell;
-use std::path::Path;
 use std::rc::Rc;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use web_time::{Duration, Instant};
-
-/// How long the text must rest after a keystroke before it is compiled and drawn.
-pub const SETTLE: Duration = Duration::from_millis(300);
 
 /// The bundle, once it has arrived.
 type Arrival = Rc<RefCell<Option<Result<Bundle, String>>>>;
@@ -56,8 +52,6 @@ struct Page {
     /// checkers, and the readings and checks under way.
     executor: Executor<String, MemoryAssets>,
     lab: LabDriver,
-    /// The task whose file the editor opened last: opening a task opens its file.
-    opened: String,
     /// Files picked for upload, as they arrive.
     picked: transfer::Picked,
     /// What the last download or upload did.
@@ -70,12 +64,10 @@ struct Page {
 
 /// The open lab: the student's files in the editor, and its pictures on screen.
 struct LabDriver {
-    lab: Lab,
     /// The page's device (eframe's), which the renderers and the checker draw on.
     gpu: Gpu,
-    /// The lab's files as the student has them, by name.
-    files: Vec<(String, String)>,
-    open_file: usize,
+    /// The lab's files as the student has them.
+    files: Files,
     /// The pictures egui shows: each renderer's own colour target, with its id in egui.
     shown: [Option<(wgpu::Texture, egui::TextureId)>; 2],
     /// The difference of the pictures: being read back, and the last one computed.
@@ -90,7 +82,6 @@ struct LabDriver {
     abandoned: bool,
     /// The lab opened on such code: the session's first compile of it is not carried out.
     skip_compile: bool,
-    edited_at: Option<Instant>,
     compiles: u64,
     draws: u64,
     /// The compile the pictures last drawn show.
@@ -101,7 +92,6 @@ struct LabDriver {
     unwatched: Option<u64>,
     draw_ms: f64,
     compile_ms: f64,
-    scroll_to: Option<usize>,
     last_tick: Instant,
     /// The live verdicts were asked for, and start once the latest draw is on the canvas: their
     /// renders share the GPU's queue with the pictures, and a student waits for the pictures
@@ -138,7 +128,7 @@ impl WebWorkbench {
         self.state = match arrived.and_then(|bundle| Page::new(bundle, render_state)) {
             Ok(page) => {
                 page::on_device_lost(&render_state.device);
-                log::info!("the {} lab is ready", page.lab.lab);
+                log::info!("the {} lab is ready", page.lab.files.lab());
                 State::Ready(Box::new(page))
             }
             Err(e) => {
@@ -197,7 +187,6 @@ impl Page {
         let executor = Executor::new(&gpu, bundle.assets(), tasks, pack, &labs, ColourTarget::Display)?;
         let lab = LabDriver::new(&bundle, gpu, session.lab())?;
         let mut page = Self {
-            opened: String::new(),
             session,
             bundle,
             labs,
@@ -215,8 +204,9 @@ impl Page {
     /// The whole page; what it shows goes into `status` too.
     fn ui(&mut self, ui: &mut egui::Ui, render_state: &egui_wgpu::RenderState, status: &mut Status) {
         let ctx = ui.ctx().clone();
-        let mut events = self.lab.poll(&ctx, render_state, &mut self.executor);
-        events.push(Event::Tick(std::mem::replace(&mut self.lab.last_tick, Instant::now()).elapsed().as_secs_f64()));
+        let passed = std::mem::replace(&mut self.lab.last_tick, Instant::now()).elapsed();
+        let mut events = self.lab.poll(&ctx, render_state, &mut self.executor, passed);
+        events.push(Event::Tick(passed.as_secs_f64()));
         let picked: Vec<_> = self.picked.borrow_mut().drain(..).collect();
         for (name, bytes) in picked {
             self.notice = Some(match archive::unpack(&name, &bytes) {
@@ -265,15 +255,12 @@ impl Page {
             ctx.request_repaint();
         }
         self.carry_out(render_state);
-        self.follow_task();
-        if self.session.compare() == CompareMode::Difference {
-            self.lab.update_difference(&ctx);
-            if let Some((_, widgets::Heat::Flip(mean), draw)) = self.lab.difference.shown
-                && draw == self.lab.draws
-                && self.session.flip_mean() != Some(mean)
-            {
-                self.session.handle(Event::Difference { frame: self.session.frame(), flip_mean: mean });
-            }
+        // Opening a task opens its file in the editor.
+        self.lab.files.follow(&self.session.task().task);
+        if self.session.compare() == CompareMode::Difference
+            && let Some(event) = self.lab.update_difference(&ctx, self.session.frame())
+        {
+            self.session.handle(event);
         }
         if self.session.busy() {
             ctx.request_repaint();
@@ -294,7 +281,7 @@ impl Page {
                 // The session's scene is its frames' (the open task's, or the view's it jumped to).
                 match effect {
                     Effect::Compile { lab, scene } => {
-                        if lab != self.lab.lab {
+                        if lab != self.lab.files.lab() {
                             match LabDriver::new(&self.bundle, self.lab.gpu.clone(), lab) {
                                 Ok(driver) => self.lab = driver,
                                 Err(e) => {
@@ -315,7 +302,7 @@ impl Page {
                         let scene = self.session.scene();
                         self.executor.inspect(frame.scene, || Ok(scene.clone()), &frame.request, pixel);
                     }
-                    Effect::Check { id, task } => self.executor.check(id, &task, |_| self.lab.student()),
+                    Effect::Check { id, task } => self.executor.check(id, &task, |_| self.lab.files.student()),
                     Effect::CheckLab { .. } => self.lab.live_waiting = true,
                     Effect::KeepViews(json) => {
                         if !storage::save(storage::VIEWS, &json) {
@@ -335,17 +322,6 @@ impl Page {
         }
     }
 
-    /// Opening a task opens its file in the editor.
-    fn follow_task(&mut self) {
-        let task = &self.session.task().task;
-        if self.opened != task.id {
-            self.opened = task.id.clone();
-            if let Some(i) = self.lab.files.iter().position(|(name, _)| *name == task.file) {
-                self.lab.open_file = i;
-            }
-        }
-    }
-
     /// What the page shows, for scripts: the session's state and where its controls are.
     fn publish(&self, status: &mut Status) {
         let lab = &self.lab;
@@ -358,11 +334,11 @@ impl Page {
         status.compile_ms = lab.compile_ms;
         status.frame_error = lab.frame_error.clone();
         status.abandoned = lab.abandoned;
-        status.files_key = Some(lab.files_key());
+        status.files_key = Some(lab.files.key());
         status.device_lost = lab.gpu.lost();
         status.notice = self.notice.clone();
-        status.difference = match lab.difference.shown {
-            Some((_, widgets::Heat::Flip(mean), draw)) => Some((mean, draw)),
+        status.difference = match &lab.difference.shown {
+            Some(widgets::HeatMap { heat: widgets::Heat::Flip(mean), frame: draw, .. }) => Some((*mean, *draw)),
             _ => None,
         };
     }
@@ -373,10 +349,8 @@ impl Page {
         let mut refused = false;
         for (lab, file, text) in &unpacked.files {
             refused |= !storage::save(&storage::key(lab.name(), file), text);
-            if *lab == self.lab.lab
-                && let Some((_, open)) = self.lab.files.iter_mut().find(|(n, _)| n == file)
-            {
-                *open = text.clone();
+            if *lab == self.lab.files.lab() {
+                self.lab.files.replace(file, text);
             }
         }
         let mut notice = format!("{name}: {} file(s) taken", unpacked.files.len());
@@ -402,17 +376,14 @@ impl LabDriver {
             })
             .collect::<Result<Vec<_>, String>>()?;
         let mut driver = Self {
-            lab,
             gpu,
-            files,
-            open_file: 0,
+            files: Files::new(lab, files),
             shown: [None, None],
             difference: Difference::default(),
             frame_error: None,
             first_frame: false,
             abandoned: false,
             skip_compile: false,
-            edited_at: None,
             compiles: 0,
             draws: 0,
             drawn_compile: 0,
@@ -420,35 +391,12 @@ impl LabDriver {
             unwatched: None,
             draw_ms: 0.0,
             compile_ms: 0.0,
-            scroll_to: None,
             last_tick: Instant::now(),
             live_waiting: false,
         };
-        driver.abandoned = storage::load(storage::DRAWING).is_some_and(|noted| noted == driver.files_key());
+        driver.abandoned = storage::load(storage::DRAWING).is_some_and(|noted| noted == driver.files.key());
         driver.skip_compile = driver.abandoned;
         Ok(driver)
-    }
-
-    /// The student's files as a shader set, named as the handout's files are.
-    fn shader_set(&self) -> Result<ShaderSet, Vec<Diagnostic>> {
-        let root = Path::new("shaders");
-        let folder = root.join(self.lab.name());
-        let files = self.files.iter().map(|(name, text)| (folder.join(name), text.as_bytes().to_vec()));
-        ShaderSet::from_bytes(root, self.lab.name(), files)
-    }
-
-    /// What names the lab's files as they are now: the lab and a hash of the text (the same
-    /// from one load of the page to the next, the page's code being the same).
-    fn files_key(&self) -> String {
-        use std::hash::{Hash, Hasher};
-        let mut h = std::hash::DefaultHasher::new();
-        self.files.hash(&mut h);
-        format!("{}:{:016x}", self.lab.name(), h.finish())
-    }
-
-    /// The student's files as the checks read them.
-    fn student(&self) -> Result<ShaderSet, String> {
-        self.shader_set().map_err(|d| format!("your files cannot be read: {}", join(&d)))
     }
 
     /// Compiles the student's files into every scene's renderer, the scene at `file` first
@@ -465,7 +413,7 @@ impl LabDriver {
             return None;
         }
         let started = Instant::now();
-        let result = self.shader_set().and_then(|set| {
+        let result = self.files.shader_set().and_then(|set| {
             executor.compile(set, file.to_owned(), || Ok(scene.clone())).unwrap_or_else(|e| {
                 self.frame_error = Some(e);
                 Ok(())
@@ -496,7 +444,7 @@ impl LabDriver {
         // `storage::DRAWING`).
         let watched = std::mem::take(&mut self.first_frame);
         if watched {
-            storage::save(storage::DRAWING, &self.files_key());
+            storage::save(storage::DRAWING, &self.files.key());
         }
         let abandoned = self.abandoned;
         let mut failure = None;
@@ -566,6 +514,7 @@ impl LabDriver {
         ctx: &egui::Context,
         render_state: &egui_wgpu::RenderState,
         executor: &mut Executor<String, MemoryAssets>,
+        passed: Duration,
     ) -> Vec<Event> {
         let soon = Duration::from_millis(16);
         // The last frame's painting was submitted before this frame's UI runs: once the GPU
@@ -586,7 +535,7 @@ impl LabDriver {
         // until then are asked for above).
         if self.live_waiting && self.on_canvas.load(Ordering::Relaxed) >= self.draws {
             self.live_waiting = false;
-            if let Err(e) = self.student().and_then(|student| executor.check_lab(&student)) {
+            if let Err(e) = self.files.student().and_then(|student| executor.check_lab(&student)) {
                 self.frame_error = Some(e);
             }
         }
@@ -594,10 +543,7 @@ impl LabDriver {
         if executor.under_way() {
             ctx.request_repaint_after(soon);
         }
-        if let Some(at) = self.edited_at
-            && at.elapsed() >= SETTLE
-        {
-            self.edited_at = None;
+        if self.files.rest(passed) {
             events.push(Event::FilesChanged);
         }
         events
@@ -605,38 +551,39 @@ impl LabDriver {
 
     /// Wakes the page when an edit will have rested.
     fn settle(&self, ctx: &egui::Context) {
-        if let Some(at) = self.edited_at {
-            ctx.request_repaint_after(SETTLE.saturating_sub(at.elapsed()));
+        if let Some(rest) = self.files.rests_in() {
+            ctx.request_repaint_after(rest);
         }
     }
 
     /// Keeps the difference picture up to date: once both pictures have come back (the copy
     /// started when they were drawn anew), FLIP of the two as FLIP's heat map. One copy is
-    /// under way at a time, so a moving picture is caught up with, not queued behind.
-    fn update_difference(&mut self, ctx: &egui::Context) {
+    /// under way at a time, so a moving picture is caught up with, not queued behind. The
+    /// session's news of a difference of the pictures on screen, its `frame`'s.
+    fn update_difference(&mut self, ctx: &egui::Context, frame: u64) -> Option<Event> {
         let gpu = &self.gpu;
         let difference = &mut self.difference;
+        let mut news = None;
         if let Some(pending) = &difference.pending {
             if !pending.is_ready(gpu) {
                 ctx.request_repaint_after(Duration::from_millis(16));
-                return;
+                return None;
             }
             match difference.pending.take().expect("checked above").take() {
                 Ok(d) => {
-                    let [w, h] = [d.heat_map.width() as usize, d.heat_map.height() as usize];
-                    let image = egui::ColorImage::from_rgba_unmultiplied([w, h], d.heat_map.as_raw());
-                    let texture = ctx.load_texture("difference", image, egui::TextureOptions::LINEAR);
-                    difference.shown = Some((texture, d.heat, d.frame));
+                    widgets::HeatMap::show(&mut difference.shown, ctx, &d.heat_map, d.heat, d.frame);
+                    news = d.event(frame).filter(|_| d.frame == self.draws);
                 }
                 Err(e) => self.frame_error = Some(e),
             }
         }
-        if difference.shown.as_ref().is_none_or(|(.., draw)| *draw != self.draws)
+        if difference.shown.as_ref().is_none_or(|shown| shown.frame != self.draws)
             && let [Some((student, _)), Some((reference, _))] = &self.shown
         {
             difference.pending = Some(PendingDifference::new(gpu, student, reference, self.draws));
             ctx.request_repaint_after(Duration::from_millis(16));
         }
+        news
     }
 }
 
@@ -654,7 +601,7 @@ struct PageShell<'a> {
 impl widgets::Shell for PageShell<'_> {
     fn textures(&self) -> widgets::Textures {
         let [student, reference] = [0, 1].map(|side| self.lab.shown[side].as_ref().map(|(_, id)| *id));
-        let difference = self.lab.difference.shown.as_ref().map(|(t, heat, _)| (t.id(), *heat));
+        let difference = self.lab.difference.shown.as_ref().map(widgets::HeatMap::texture);
         widgets::Textures { student, reference, difference }
     }
 
@@ -702,12 +649,7 @@ impl widgets::Shell for PageShell<'_> {
         if self.executor.diagnosing() {
             ui.label("looking for a known mistake that gives these pictures…");
         }
-        let text = &lab.files[lab.open_file].1;
-        for (function, line) in widgets::function_lines(text, &session.task().task.functions) {
-            if ui.link(format!("fn {function}  (line {line})")).clicked() {
-                lab.scroll_to = Some(line);
-            }
-        }
+        widgets::function_links(ui, session, &mut lab.files);
     }
 
     /// The page's own notices, outside the canvas: a lost device draws nothing more here,
@@ -738,27 +680,14 @@ impl widgets::Shell for PageShell<'_> {
     /// The lab's files as tabs, and the open one in the editor, its diagnostics marked.
     fn editor(&mut self, ui: &mut egui::Ui, session: &Session) {
         let (lab, status) = (&mut *self.lab, &mut *self.status);
-        status.tabs.clear();
-        ui.horizontal(|ui| {
-            for (i, (name, _)) in lab.files.iter().enumerate() {
-                let tab = ui.selectable_label(lab.open_file == i, name);
-                if tab.clicked() {
-                    lab.open_file = i;
-                }
-                status.tabs.push((name.clone(), status::rect(tab.rect)));
-            }
-        });
-        let path = Path::new("shaders").join(lab.lab.name()).join(&lab.files[lab.open_file].0);
-        let marks = widgets::marks(session, &path);
-        let (name, text) = &mut lab.files[lab.open_file];
-        let edited = widgets::code_editor(ui, name, text, &marks, lab.scroll_to.take());
+        let edited = widgets::files_editor(ui, session, &mut lab.files);
+        status.tabs = edited.tabs.into_iter().map(|(name, rect)| (name, status::rect(rect))).collect();
         status.editor = Some(status::rect(edited.rect));
-        status.open_file = Some((name.clone(), text.len()));
-        if edited.changed {
-            if !storage::save(&storage::key(lab.lab.name(), name), text) {
-                lab.frame_error = Some("the browser would not keep your edit (its storage is full or off)".into());
-            }
-            lab.edited_at = Some(Instant::now());
+        let folder = lab.files.lab().name();
+        let (name, text) = lab.files.open_file();
+        status.open_file = Some((name.to_owned(), text.len()));
+        if edited.changed && !storage::save(&storage::key(folder, name), text) {
+            lab.frame_error = Some("the browser would not keep your edit (its storage is full or off)".into());
         }
     }
 }
@@ -769,9 +698,9 @@ fn submission_files(labs: &[Lab], editor: &LabDriver, bundle: &Bundle) -> Vec<(L
     let mut files = Vec::new();
     for &lab in labs {
         for name in lab.files() {
-            let open = (lab == editor.lab).then(|| editor.files.iter().find(|(n, _)| n == name)).flatten();
+            let open = (lab == editor.files.lab()).then(|| editor.files.text(name)).flatten();
             let text = match open {
-                Some((_, text)) => Some(text.clone()),
+                Some(text) => Some(text.to_owned()),
                 None => storage::load(&storage::key(lab.name(), name)).or_else(|| bundle.handout(lab, name).ok()),
             };
             if let Some(text) = text {
@@ -787,6 +716,6 @@ fn submission_files(labs: &[Lab], editor: &LabDriver, bundle: &Bundle) -> Vec<(L
 struct Difference {
     /// Both pictures on their way back, of a draw (`LabDriver::draws`).
     pending: Option<PendingDifference>,
-    /// The heat map, what it measures and the draw it is of.
-    shown: Option<(egui::TextureHandle, widgets::Heat, u64)>,
+    /// The heat map, what it measures and the draw it is of (`frame`).
+    shown: Option<widgets::HeatMap>,
 }

@@ -17,7 +17,8 @@ mod storage;
 mod transfer;
 mod url;
 
-pub use app::{SETTLE, WebWorkbench};
+pub use app::WebWorkbench;
+pub use shadelab_workbench::REST;
 
 /// The page's entry point: starts the app on the canvas `shadelab`, fetching the bundle from
 /// `bundle/` beside the page.

@@ -4,7 +4,7 @@
 
 use egui::text::{LayoutJob, TextFormat};
 use egui::{Color32, FontId, TextBuffer};
-use shadelab_workbench::{Session, ShaderStatus};
+use shadelab_workbench::{Files, Session, ShaderStatus};
 use std::path::Path;
 
 /// Where a line of the file is marked.
@@ -45,6 +45,53 @@ pub fn function_lines(text: &str, functions: &[String]) -> Vec<(String, usize)> 
         }
     }
     found
+}
+
+/// What the files' editor did this frame, and where its parts are.
+pub struct FilesEdited {
+    /// The text changed: [`Files::edited`] was called (the caller keeps the open file).
+    pub changed: bool,
+    /// Each file's tab, by name.
+    pub tabs: Vec<(String, egui::Rect)>,
+    /// Where the open file's text shows.
+    pub rect: egui::Rect,
+}
+
+/// The lab's files as tabs, and the open one in the [`code_editor`] with the session's
+/// diagnostics marked on their lines.
+pub fn files_editor(ui: &mut egui::Ui, session: &Session, files: &mut Files) -> FilesEdited {
+    let mut tabs = Vec::new();
+    let mut chosen = None;
+    ui.horizontal(|ui| {
+        for (i, (name, _)) in files.iter().enumerate() {
+            let tab = ui.selectable_label(files.open() == i, name);
+            if tab.clicked() {
+                chosen = Some(i);
+            }
+            tabs.push((name.to_owned(), tab.rect));
+        }
+    });
+    if let Some(i) = chosen {
+        files.open_at(i);
+    }
+    let marks = marks(session, &files.open_path());
+    let scroll_to = files.take_scroll();
+    let (name, text) = files.open_file();
+    let edited = code_editor(ui, name, text, &marks, scroll_to);
+    if edited.changed {
+        files.edited();
+    }
+    FilesEdited { changed: edited.changed, tabs, rect: edited.rect }
+}
+
+/// The open task's functions in the open file, as links that scroll the editor to them.
+pub fn function_links(ui: &mut egui::Ui, session: &Session, files: &mut Files) {
+    let (_, text) = files.open_file();
+    for (function, line) in function_lines(text, &session.task().task.functions) {
+        if ui.link(format!("fn {function}  (line {line})")).clicked() {
+            files.scroll_to(line);
+        }
+    }
 }
 
 /// Shows `text`, the file `name`, for editing, with `marks` on their lines; `scroll_to` (a

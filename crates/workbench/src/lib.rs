@@ -13,6 +13,7 @@
 mod camera;
 mod effect;
 mod event;
+mod files;
 mod kept;
 mod measurement;
 mod session;
@@ -21,6 +22,7 @@ mod summary;
 pub use camera::{DEGREES_PER_PIXEL, FlyCamera};
 pub use effect::{Effect, Frame};
 pub use event::{Event, Heat};
+pub use files::{Files, REST};
 pub use kept::{SavedView, from_json as views_from_json, to_json as views_to_json};
 pub use measurement::{ACNE, MISSING, MeasureResult, Measurement, ShadowError};
 pub use session::{

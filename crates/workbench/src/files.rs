@@ -1,0 +1,214 @@
+//! The student's files of the open lab, held in memory by a workbench that edits them itself
+//! (the page; natively they stay on disk, edited in the student's own editor, and a save is
+//! the [`Event::FilesChanged`](crate::Event::FilesChanged)).
+//!
+//! An edit is compiled once the text has rested for [`SETTLE`]: compiling on every keystroke
+//! would draw code the student is half-way through typing, and each compile costs a
+//! pipeline build that a CPU adapter pays in full.
+
+use shadelab_grade::manifest::Task;
+use shadelab_render::Lab;
+use shadelab_render::shader::{Diagnostic, ShaderSet};
+use std::path::Path;
+use std::time::Duration;
+
+/// How long the text must rest after a keystroke before it is compiled and drawn: longer than the gap between a typing student's keystrokes (about 0.2 s at 50
+/// words a minute), so a word is compiled once, not letter by letter.
+pub const REST: Duration = Duration::from_millis(300);
+
+/// One lab's files by name, which one is open, and whether an edit is resting.
+#[derive(Clone, Debug)]
+pub struct Files {
+    lab: Lab,
+    files: Vec<(String, String)>,
+    open: usize,
+    /// The task whose file was opened last: opening another task opens its file.
+    followed: Option<String>,
+    /// Time since the last keystroke, until the text has rested.
+    resting: Option<Duration>,
+    /// A 1-based line of the open file to bring into view.
+    scroll_to: Option<usize>,
+}
+
+impl Files {
+    /// `lab`'s files as the student has them (in the order of [`Lab::files`]), the first open.
+    pub fn new(lab: Lab, files: Vec<(String, String)>) -> Self {
+        Self { lab, files, open: 0, followed: None, resting: None, scroll_to: None }
+    }
+
+    pub fn lab(&self) -> Lab {
+        self.lab
+    }
+
+    /// Each file's name and text.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.files.iter().map(|(name, text)| (name.as_str(), text.as_str()))
+    }
+
+    /// The text of the file `name`, if the lab has it.
+    pub fn text(&self, name: &str) -> Option<&str> {
+        self.iter().find(|(n, _)| *n == name).map(|(_, text)| text)
+    }
+
+    /// The open file's index in [`Files::iter`].
+    pub fn open(&self) -> usize {
+        self.open
+    }
+
+    /// Opens the file at `index` (a tab clicked); an index past the files is ignored.
+    pub fn open_at(&mut self, index: usize) {
+        if index < self.files.len() {
+            self.open = index;
+        }
+    }
+
+    /// The open file's name and its text, for the editor to change; a change is
+    /// [`Files::edited`].
+    pub fn open_file(&mut self) -> (&str, &mut String) {
+        let (name, text) = &mut self.files[self.open];
+        (name, text)
+    }
+
+    /// The path the compiler's diagnostics name the open file by (`shaders/<lab>/<file>`).
+    pub fn open_path(&self) -> std::path::PathBuf {
+        Path::new("shaders").join(self.lab.name()).join(&self.files[self.open].0)
+    }
+
+    /// Opens `task`'s file when the task is not the one followed last, so that choosing a
+    /// task shows its code while a tab chosen since stays open.
+    pub fn follow(&mut self, task: &Task) {
+        if self.followed.as_deref() == Some(task.id.as_str()) {
+            return;
+        }
+        self.followed = Some(task.id.clone());
+        if let Some(i) = self.files.iter().position(|(name, _)| *name == task.file) {
+            self.open = i;
+        }
+    }
+
+    /// The text was changed by a keystroke: it is compiled once it has rested.
+    pub fn edited(&mut self) {
+        self.resting = Some(Duration::ZERO);
+    }
+
+    /// `passed` has passed: true once, when an edit has rested for [`REST`] (the session is
+    /// then told the files changed).
+    pub fn rest(&mut self, passed: Duration) -> bool {
+        let Some(rested) = &mut self.resting else { return false };
+        *rested += passed;
+        let settled = *rested >= REST;
+        if settled {
+            self.resting = None;
+        }
+        settled
+    }
+
+    /// How long until a resting edit will have rested, for the driver to wake then.
+    pub fn rests_in(&self) -> Option<Duration> {
+        self.resting.map(|rested| REST.saturating_sub(rested))
+    }
+
+    /// Replaces the file `name` with `text` (an upload): false when the lab has no such file.
+    pub fn replace(&mut self, name: &str, text: &str) -> bool {
+        let Some((_, kept)) = self.files.iter_mut().find(|(n, _)| n == name) else { return false };
+        text.clone_into(kept);
+        true
+    }
+
+    /// Brings the 1-based `line` of the open file into view (a task function's link).
+    pub fn scroll_to(&mut self, line: usize) {
+        self.scroll_to = Some(line);
+    }
+
+    /// The line to bring into view this frame, once.
+    pub fn take_scroll(&mut self) -> Option<usize> {
+        self.scroll_to.take()
+    }
+
+    /// The files as a shader set, named as the handout's files are.
+    pub fn shader_set(&self) -> Result<ShaderSet, Vec<Diagnostic>> {
+        let root = Path::new("shaders");
+        let folder = root.join(self.lab.name());
+        let files = self.files.iter().map(|(name, text)| (folder.join(name), text.as_bytes().to_vec()));
+        ShaderSet::from_bytes(root, self.lab.name(), files)
+    }
+
+    /// The files as the checks read them.
+    pub fn student(&self) -> Result<ShaderSet, String> {
+        self.shader_set().map_err(|d| {
+            let d: Vec<String> = d.iter().map(ToString::to_string).collect();
+            format!("your files cannot be read: {}", d.join("; "))
+        })
+    }
+
+    /// What names the files as they are now: the lab and a hash of the names and texts, the
+    /// same from one run to the next (a build's hasher has fixed keys), so a note kept under
+    /// it recognises the same code after a reload.
+    pub fn key(&self) -> String {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::hash::DefaultHasher::new();
+        self.files.hash(&mut h);
+        format!("{}:{:016x}", self.lab.name(), h.finish())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shadow() -> Files {
+        let lab = Lab::from_name("shadow").unwrap();
+        let files = lab.files().iter().map(|name| ((*name).to_owned(), format!("// {name}\n"))).collect();
+        Files::new(lab, files)
+    }
+
+    #[test]
+    fn an_edit_is_told_once_when_it_has_rested() {
+        let mut files = shadow();
+        let ms = Duration::from_millis;
+        assert!(!files.rest(ms(1000)), "nothing was edited");
+        files.edited();
+        assert!(!files.rest(ms(200)));
+        assert_eq!(files.rests_in(), Some(REST - ms(200)));
+        files.edited();
+        assert!(!files.rest(ms(200)), "a keystroke starts the rest again");
+        assert!(files.rest(REST - ms(200)));
+        assert!(!files.rest(ms(1000)), "told once");
+        assert_eq!(files.rests_in(), None);
+    }
+
+    #[test]
+    fn choosing_a_task_opens_its_file_and_a_tab_chosen_since_stays_open() {
+        let mut files = shadow();
+        let root = shadelab_render::workspace_root().join("tasks");
+        let tasks = shadelab_grade::manifest::load_tasks(&root).expect("the repository's tasks load");
+        let second = files.iter().nth(1).unwrap().0.to_owned();
+        let on =
+            |file: &str| tasks.iter().find(|t| t.lab() == files.lab() && t.task.file == file).map(|t| t.task.clone());
+        let mut task = on(&second).expect("a shadow task in the lab's second file");
+        files.follow(&task);
+        assert_eq!(files.open(), 1);
+        files.open_at(0);
+        files.follow(&task);
+        assert_eq!(files.open(), 0, "the same task again leaves the tab");
+        task.id = "u".into();
+        files.follow(&task);
+        assert_eq!(files.open(), 1);
+        files.open_at(99);
+        assert_eq!(files.open(), 1, "no such tab");
+    }
+
+    #[test]
+    fn the_key_follows_the_text_and_an_upload_replaces_a_file() {
+        let mut files = shadow();
+        let before = files.key();
+        let name = files.iter().next().unwrap().0.to_owned();
+        assert!(files.replace(&name, "// new\n"));
+        assert_eq!(files.text(&name), Some("// new\n"));
+        assert_ne!(files.key(), before);
+        assert!(!files.replace("missing.wgsl", ""), "not a file of the lab");
+        let set = files.shader_set().unwrap();
+        assert_eq!(set.lab, "shadow");
+        assert!(files.open_path().starts_with("shaders/shadow"));
+    }
+}
