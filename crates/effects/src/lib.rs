@@ -24,7 +24,7 @@ mod measure;
 
 pub use difference::{Difference, PendingDifference};
 #[cfg(not(target_arch = "wasm32"))]
-pub use measure::ShadowPictures;
+pub use measure::ToMeasure;
 
 /// The student's and the reference's renderers of every scene, each lab's checker, and the
 /// readings and checks under way.

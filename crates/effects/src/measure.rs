@@ -1,63 +1,90 @@
-//! The measurement of a picture pair against exact visibility, in two halves: the pictures it
-//! needs are drawn on the executor's device ([`Executor::shadow_pictures`]), and the rays are
-//! cast on the CPU ([`ShadowPictures::measure`]), so that a driver can cast them on a thread of
-//! their own while its device draws the next frame. The figures are the sweep's
-//! (`shadelab_sweep::shadow`), for the same picture.
+//! The measurement of a picture pair against its lab's truth ([`Truth`]), in two halves: the
+//! pictures it needs are drawn on the executor's device ([`Executor::to_measure`]), and the
+//! rest is computed on the CPU ([`ToMeasure::measure`]: the rays cast, the errors summed), so
+//! that a driver can do that on a thread of its own while its device draws the next frame. The
+//! figures are the sweeps' (`shadelab_sweep::shadow`, `shadelab_sweep::cubemap`), for the same
+//! picture.
 
 use crate::Executor;
 use shadelab_render::assets::Assets;
 use shadelab_render::{FloatImage, Msaa, RenderError, RenderRequest, Renderer, Scene, View};
 use shadelab_sweep::shadow::{self, Pixel, Wrong};
-use shadelab_workbench::{ACNE, MISSING, Measurement, ShadowError};
+use shadelab_sweep::supersampled;
+use shadelab_workbench::{ACNE, Errors, MISSING, Measurement, ShadowError, Truth};
 use std::hash::Hash;
 use std::path::Path;
 
 /// Frames timed per side: the median counts.
 const TIMED: usize = 3;
 
-/// What a measurement needs from the device: both sides' shadow terms of the picture, the
-/// camera's depth, and each side's frame time.
-pub struct ShadowPictures {
+/// The luminance error at which a mark of the supersampled measurement is opaque: a quarter of
+/// the way from black to white.
+const OPAQUE_ERROR: f64 = 0.25;
+
+/// What a measurement needs from the device: what each side drew of the picture (without
+/// multisampling), what it is judged against, and each side's frame time.
+pub struct ToMeasure {
     scene: Scene,
     request: RenderRequest,
-    depth: Vec<f32>,
-    /// Yours, then the reference's.
-    terms: [FloatImage; 2],
+    /// Yours, then the reference's: shadow terms against visibility, final images against
+    /// the supersampled picture.
+    pictures: [FloatImage; 2],
+    against: Against,
     millis: [f64; 2],
 }
 
+enum Against {
+    /// The camera's depth of each pixel, for the rays to the light.
+    Visibility { depth: Vec<f32> },
+    /// The luminance of the picture supersampled ([`supersampled::truth`]).
+    Supersampled { truth: Vec<f64> },
+}
+
 impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
-    /// Draws what measuring `request`'s pair of `key` needs: its shadow term on both sides
-    /// without multisampling (the reference's with its depth), and a few frames of the final
-    /// image with the shadow map drawn anew each time, as the sweep times them.
-    pub fn shadow_pictures(
+    /// Draws what measuring `request`'s pair of `key` needs, without multisampling: against
+    /// visibility the shadow term of both sides (the reference's with its depth), against the
+    /// supersampled picture both final images and the reference's at 16 samples a pixel; and
+    /// a few frames of the final image with the shadow map drawn anew each time, as the sweep
+    /// times them.
+    pub fn to_measure(
         &mut self,
         key: K,
         scene: impl FnOnce() -> Result<Scene, String>,
         request: &RenderRequest,
-    ) -> Result<ShadowPictures, String> {
+    ) -> Result<ToMeasure, String> {
         let [student, reference] = self.pairs().get(key, scene)?;
+        let lab = reference.scene().lab;
+        let truth = Truth::of(lab).ok_or_else(|| format!("the {lab} lab has nothing to measure against"))?;
+        let view = match truth {
+            Truth::Visibility => View::ShadowTerm,
+            Truth::Supersampled => View::Final,
+        };
         let mut term = RenderRequest {
-            view: View::ShadowTerm,
+            view,
             msaa: Msaa::Off,
             crop: None,
-            read_depth: true,
+            read_depth: truth == Truth::Visibility,
             read_shadow_map: false,
             ..request.clone()
         };
         let reference_frame = reference.render(&term).map_err(|e| e.to_string())?;
-        let depth = reference_frame.depth.ok_or("the renderer read no depth back")?;
+        let against = match truth {
+            Truth::Visibility => {
+                Against::Visibility { depth: reference_frame.depth.ok_or("the renderer read no depth back")? }
+            }
+            Truth::Supersampled => Against::Supersampled { truth: supersampled::truth(reference, &term)? },
+        };
         term.read_depth = false;
         let student_frame = student.render(&term).map_err(|e| match e {
             RenderError::NoShaders => "your shaders have not compiled yet".to_owned(),
             e => e.to_string(),
         })?;
         let millis = [timed(student, &term)?, timed(reference, &term)?];
-        Ok(ShadowPictures {
+        Ok(ToMeasure {
             scene: reference.scene().clone(),
             request: term,
-            depth,
-            terms: [student_frame.image, reference_frame.image],
+            pictures: [student_frame.image, reference_frame.image],
+            against,
             millis,
         })
     }
@@ -77,30 +104,42 @@ fn timed(renderer: &mut Renderer, term: &RenderRequest) -> Result<f64, String> {
     Ok(times[TIMED / 2])
 }
 
-impl ShadowPictures {
-    /// Casts a ray from every pixel to the light (the casters' meshes read from `assets`) and
-    /// counts each side's wrong pixels; marks yours.
+impl ToMeasure {
+    /// Judges each side against the truth and marks where yours is wrong: against
+    /// visibility, a ray cast from every pixel to the light (the casters' meshes read from
+    /// `assets`), each side's wrong pixels counted; against the supersampled picture, the
+    /// luminance RMSE.
     pub fn measure(self, assets: &Path) -> Result<Measurement, String> {
-        let [yours, reference] = &self.terms;
-        let visibility = shadow::visibility(assets, &self.scene, &self.request, &self.depth, reference)?;
-        let error = |term: &FloatImage| {
-            let c = visibility.classify(term);
-            ShadowError { pixels: c.pixels, acne: c.false_shadow, missing: c.missing_shadow, rmse: c.rmse() }
-        };
+        let [yours, reference] = &self.pictures;
         let mut marks = image::RgbaImage::new(self.request.width, self.request.height);
-        for (mark, pixel) in marks.pixels_mut().zip(visibility.pixels(yours)) {
-            match pixel {
-                Pixel::Judged(Some(Wrong::FalseShadow), _) => mark.0 = ACNE,
-                Pixel::Judged(Some(Wrong::MissingShadow), _) => mark.0 = MISSING,
-                _ => {}
+        let errors = match &self.against {
+            Against::Visibility { depth } => {
+                let visibility = shadow::visibility(assets, &self.scene, &self.request, depth, reference)?;
+                let error = |term: &FloatImage| {
+                    let c = visibility.classify(term);
+                    ShadowError { pixels: c.pixels, acne: c.false_shadow, missing: c.missing_shadow, rmse: c.rmse() }
+                };
+                for (mark, pixel) in marks.pixels_mut().zip(visibility.pixels(yours)) {
+                    match pixel {
+                        Pixel::Judged(Some(Wrong::FalseShadow), _) => mark.0 = ACNE,
+                        Pixel::Judged(Some(Wrong::MissingShadow), _) => mark.0 = MISSING,
+                        _ => {}
+                    }
+                }
+                Errors::Visibility { yours: error(yours), reference: error(reference) }
             }
-        }
-        Ok(Measurement {
-            yours: error(yours),
-            reference: error(reference),
-            yours_ms: self.millis[0],
-            reference_ms: self.millis[1],
-            marks,
-        })
+            Against::Supersampled { truth } => {
+                for ((mark, pixel), truth) in marks.pixels_mut().zip(&yours.pixels).zip(truth) {
+                    let error = (shadelab_sweep::luminance(*pixel) - truth).abs() / OPAQUE_ERROR;
+                    let [r, g, b, _] = ACNE;
+                    mark.0 = [r, g, b, (error.min(1.0) * 255.0).round() as u8];
+                }
+                Errors::Supersampled {
+                    yours: supersampled::luminance_rmse(yours, truth),
+                    reference: supersampled::luminance_rmse(reference, truth),
+                }
+            }
+        };
+        Ok(Measurement { errors, yours_ms: self.millis[0], reference_ms: self.millis[1], marks })
     }
 }

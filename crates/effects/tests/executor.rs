@@ -91,12 +91,13 @@ fn a_measurement_gives_the_sweeps_figures_for_the_same_settings() {
         let mut request = RenderRequest::new(&scene().unwrap(), width, height, time);
         (request.msaa, request.pcf) = (Msaa::Off, Some(false));
         request.tuning.set(Parameter::ShadowBias, bias);
-        let pictures = executor.shadow_pictures(scene_path.clone(), scene, &request).unwrap();
+        let pictures = executor.to_measure(scene_path.clone(), scene, &request).unwrap();
         let measured = pictures.measure(&root.join("assets")).unwrap();
+        let sides = measured.shadow().expect("the shadow lab is measured against visibility");
         let config = Config { map_size: 1024, filter: Filter::Hard, bias };
         let rows = shadow::sweep(executor.gpu(), &root, &[config], &[time], |_| {}).unwrap();
         let row = &rows[0];
-        for side in [&measured.yours, &measured.reference] {
+        for side in sides {
             assert_eq!((side.pixels, side.acne, side.missing), (row.pixels, row.false_shadow, row.missing_shadow));
             assert!((side.rmse - row.visibility_rmse).abs() < 1e-12, "{} against {}", side.rmse, row.visibility_rmse);
         }
@@ -104,4 +105,60 @@ fn a_measurement_gives_the_sweeps_figures_for_the_same_settings() {
         assert_eq!(marked, row.false_shadow + row.missing_shadow, "every wrong pixel marked, no other");
         println!("bias {bias}: {row:?}");
     }
+}
+
+/// The workbench's measurement of an environment-lab picture is the cube-map sweep's for the
+/// same settings: on the sweep's scene and size, at the lab's face size and at the smallest.
+#[test]
+fn a_cube_map_measurement_gives_the_sweeps_figures_for_the_same_settings() {
+    use shadelab_sweep::cubemap;
+    let (mut executor, root) = executor();
+    let lab = Lab::from_name("envmap").unwrap();
+    let scene_path = root.join("tasks/scenes/envmap.json");
+    let scene = || Scene::load(&scene_path).map_err(|e| e.to_string());
+    let reference = Reference::open(&root).unwrap().lab(lab).unwrap();
+    executor.compile(reference, scene_path.clone(), scene).unwrap().unwrap();
+    let sizes = [64, 1024];
+    let rows = cubemap::sweep(executor.gpu(), &root, &sizes).unwrap();
+    for (size, row) in sizes.into_iter().zip(&rows) {
+        let request = cubemap::request(&scene().unwrap(), size);
+        let measured = executor.to_measure(scene_path.clone(), scene, &request).unwrap().measure(&root.join("assets"));
+        let measured = measured.unwrap();
+        assert!(measured.shadow().is_none(), "against the supersampled picture");
+        for rmse in measured.rmse() {
+            assert!((rmse - row.rmse).abs() < 1e-12, "{size}²: {rmse} against the sweep's {}", row.rmse);
+        }
+        println!("{size}²: {row:?}");
+    }
+    assert!(rows[0].rmse > 2.0 * rows[1].rmse, "64² faces are far blurrier than 1024²: {rows:?}");
+}
+
+/// A normal-mapping picture is measured against its supersampled picture too: both sides
+/// alike with the reference's code, a small error that the map's smallest level (drawn as a
+/// 64² map) raises.
+#[test]
+fn a_normal_map_picture_is_measured_against_its_supersampled_picture() {
+    use shadelab_render::{Msaa, Parameter};
+    let (mut executor, root) = executor();
+    let lab = Lab::from_name("normalmap").unwrap();
+    let scene_path = root.join("tasks/scenes/normalmap.json");
+    let scene = || Scene::load(&scene_path).map_err(|e| e.to_string());
+    let reference = Reference::open(&root).unwrap().lab(lab).unwrap();
+    executor.compile(reference, scene_path.clone(), scene).unwrap().unwrap();
+    let mut errors = Vec::new();
+    for size in [None, Some(64.0)] {
+        let mut request = RenderRequest::new(&scene().unwrap(), 160, 120, 1.0);
+        request.msaa = Msaa::Off;
+        if let Some(size) = size {
+            request.tuning.set(Parameter::TextureSize, size);
+        }
+        let measured = executor.to_measure(scene_path.clone(), scene, &request).unwrap();
+        let measured = measured.measure(&root.join("assets")).unwrap();
+        let [yours, reference] = measured.rmse();
+        assert_eq!(yours, reference, "the same code on both sides");
+        assert!(measured.shadow().is_none() && yours.is_finite() && yours > 0.0, "{yours}");
+        assert_eq!(measured.marks.dimensions(), (160, 120));
+        errors.push(yours);
+    }
+    assert!(errors[1] > errors[0], "a 64² map: RMSE {} against the scene's map's {}", errors[1], errors[0]);
 }

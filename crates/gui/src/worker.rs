@@ -8,7 +8,7 @@
 //! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
 //! when it finishes goes nowhere.
 
-use shadelab_effects::{Difference, Executor, ShadowPictures};
+use shadelab_effects::{Difference, Executor, ToMeasure};
 use shadelab_grade::Submission;
 use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::reference::Reference;
@@ -178,12 +178,8 @@ fn start(
 
 /// The thread that casts a measurement's rays: it takes the newest pictures sent, measures
 /// them and sends the answer.
-fn measurer(
-    assets: PathBuf,
-    outbox: Sender<Event>,
-    wake: Arc<dyn Fn() + Send + Sync>,
-) -> Sender<(u64, ShadowPictures)> {
-    let (measure, measures) = channel::<(u64, ShadowPictures)>();
+fn measurer(assets: PathBuf, outbox: Sender<Event>, wake: Arc<dyn Fn() + Send + Sync>) -> Sender<(u64, ToMeasure)> {
+    let (measure, measures) = channel::<(u64, ToMeasure)>();
     std::thread::Builder::new()
         .name("shadelab measure".into())
         .spawn(move || {
@@ -228,7 +224,7 @@ struct State {
     /// The worker's [`Worker::generation`], stamped on its pictures.
     generation: u64,
     /// Where a measurement's pictures go to have their rays cast.
-    measure: Option<Sender<(u64, ShadowPictures)>>,
+    measure: Option<Sender<(u64, ToMeasure)>>,
 }
 
 impl State {
@@ -368,7 +364,7 @@ impl State {
     fn measure(&mut self, frame: &Frame, send: &dyn Fn(Event)) {
         let pictures = self.on_device(Activity::Rendering, send, |s| {
             let scene = s.scene_path(&frame.scene);
-            s.executor()?.shadow_pictures(frame.scene.clone(), || load_scene(&scene), &frame.request)
+            s.executor()?.to_measure(frame.scene.clone(), || load_scene(&scene), &frame.request)
         });
         let measure = self.measure.as_ref();
         let sent = pictures.and_then(|p| {

@@ -363,7 +363,8 @@ fn the_normal_mapping_lab_in_the_workbench() {
 
 /// A click is a click however long its press was seen before its release; the environment
 /// lab's cube-face size from the parameters panel: 256² draws both pictures alike and blurrier
-/// than the lab's 1024², and reset brings the lab's picture back.
+/// than the lab's 1024², with a larger error against the picture at 16 samples a pixel, and
+/// reset brings the lab's picture back.
 fn the_environment_labs_cube_face_size() {
     let scratch = tempfile::tempdir().unwrap();
     let shaders = scratch.path().join("shaders");
@@ -400,12 +401,32 @@ fn the_environment_labs_cube_face_size() {
 
     harness.get_by_label("Parameters").click();
     harness.run_steps(2);
+    harness.get_by_label("How wrong: against 16 samples a pixel").scroll_to_me();
+    harness.run_steps(30);
+    harness.get_by_label("How wrong: against 16 samples a pixel").click();
+    harness.run_steps(2);
+    let measured = |harness: &mut Harness<'_, Workbench>, what: &str| {
+        step_until(harness, what, |a: &Workbench| {
+            a.session().settled() && matches!(a.session().measurement(), Some((_, Ok(_), true)))
+        });
+        let Some((_, Ok(m), _)) = harness.state().session().measurement() else { panic!("waited for it") };
+        let [yours, reference] = m.rmse();
+        assert!(m.shadow().is_none(), "{what}: against the supersampled picture, not visibility");
+        assert_eq!(yours, reference, "{what}: both sides measured alike");
+        assert!(yours > 0.0, "{what}: one sample a pixel is not sixteen");
+        harness.run_steps(2);
+        assert!(harness.query_by_label("where yours is wrong: the redder, the larger the error").is_some());
+        yours
+    };
+    let lab_error = measured(&mut harness, "the lab's faces measured");
     harness.get_by_label("256").scroll_to_me();
     harness.run_steps(30);
     harness.get_by_label("256").click();
     harness.run_steps(2);
     assert_eq!(harness.state().session().parameter(shadelab_render::Parameter::TextureSize), Some(256.0));
     let small = settled(&mut harness, "the 256² faces");
+    let small_error = measured(&mut harness, "the 256² faces measured");
+    assert!(small_error > lab_error, "luminance RMSE: {small_error} at 256², {lab_error} at 1024²");
     // Blurrier: the stars' brightest texels are averaged with the dark sky around them.
     let bright = |picture: &image::RgbaImage| picture.pixels().filter(|p| p[0] > 200 && p[1] > 200).count();
     assert!(bright(&small) < bright(&own), "bright pixels: {} at 256², {} at 1024²", bright(&small), bright(&own));
@@ -623,7 +644,8 @@ fn the_parameters_panel() {
         });
         let Some((_, Ok(m), _)) = harness.state().session().measurement() else { panic!("waited for it") };
         let m = (**m).clone();
-        assert_eq!(m.yours, m.reference, "{what}: both sides measured alike");
+        let [yours, reference] = m.shadow().expect("measured against visibility");
+        assert_eq!(yours, reference, "{what}: both sides measured alike");
         harness.run_steps(2);
         assert!(harness.query_by_label("where yours is wrong: acne red, missing shadow blue").is_some());
         m
@@ -634,11 +656,12 @@ fn the_parameters_panel() {
     harness.run_steps(2);
     let acne = settled(&mut harness, "the picture with the small bias");
     let striped = measured(&mut harness, "the small bias measured");
+    let acne_share = |m: &shadelab_workbench::Measurement| m.shadow().unwrap()[0].acne_share();
     assert!(
-        striped.yours.acne_share() > lab.yours.acne_share() + 0.02,
+        acne_share(&striped) > acne_share(&lab) + 0.02,
         "the acne share: {} with the small bias, {} with the lab's",
-        striped.yours.acne_share(),
-        lab.yours.acne_share()
+        acne_share(&striped),
+        acne_share(&lab)
     );
     assert!(
         shadowed(&acne) > shadowed(&own) + 2000,
@@ -668,10 +691,10 @@ fn the_parameters_panel() {
     assert_ne!(settled(&mut harness, "the 256² map"), own, "the coarser map moves the shadow's edge");
     let coarse = measured(&mut harness, "the 256² map measured");
     assert!(
-        coarse.yours.rmse > lab.yours.rmse,
+        coarse.rmse()[0] > lab.rmse()[0],
         "the visibility RMSE: {} at 256², {} at 1024²",
-        coarse.yours.rmse,
-        lab.yours.rmse
+        coarse.rmse()[0],
+        lab.rmse()[0]
     );
 
     // A saved view: the camera flown away comes back to it, with the view's parameters.

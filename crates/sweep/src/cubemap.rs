@@ -1,18 +1,20 @@
 //! Cube-map face size against error and run time, for the environment lab.
 //!
-//! The star field is a function of direction (`shadelab_assets::starfield`), so it can be made
-//! at any face size. Each size is rendered with trilinear filtering; the reference is the
-//! largest size rendered at 4x the width and height and box-filtered down (16 samples per
-//! pixel). Error: RMSE of luminance over the whole picture.
+//! Each size is a level of the lab's own map (`tasks/scenes/envmap.json`'s, 1024²), drawn as
+//! the workbench's face-size parameter draws it, with trilinear filtering; the truth is the
+//! picture at the scene's full map drawn at 4x the width and height and box-filtered down (16
+//! samples per pixel, [`supersampled::truth`]). Error: RMSE of luminance over the whole
+//! picture. The workbench measures a picture against the same truth, so its figures are these
+//! for the same settings.
 
-use super::luminance;
+use crate::supersampled::{self, luminance_rmse};
 use shadelab_render::scene::Sampling;
-use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene};
-use std::path::{Path, PathBuf};
+use shadelab_render::{Gpu, Msaa, Parameter, RenderRequest, Renderer, Scene};
+use std::path::Path;
 
-pub const FACE_SIZES: [u32; 6] = [64, 128, 256, 512, 1024, 2048];
-const SIZE: (u32, u32) = (256, 192);
-const SUPERSAMPLE: u32 = 4;
+pub const FACE_SIZES: [u32; 5] = [64, 128, 256, 512, 1024];
+/// The sweep's picture, width and height.
+pub const PICTURE: (u32, u32) = (256, 192);
 const TIMED: usize = 7;
 
 #[derive(Clone, Debug)]
@@ -31,57 +33,33 @@ impl Row {
     }
 }
 
-/// An assets folder whose star field has faces of `size`, sharing the real meshes.
-fn assets_with_faces(root: &Path, size: u32) -> Result<PathBuf, String> {
-    let dir = std::env::temp_dir().join(format!("shadelab-sweep-cube-{}-{size}", std::process::id()));
-    let faces = dir.join("textures/starfield");
-    std::fs::create_dir_all(&faces).map_err(|e| e.to_string())?;
-    let meshes = dir.join("meshes");
-    if !meshes.exists() {
-        std::os::unix::fs::symlink(root.join("assets/meshes"), &meshes).map_err(|e| e.to_string())?;
-    }
-    for (image, name) in shadelab_assets::starfield::faces(size).iter().zip(shadelab_render::scene::CUBE_FACES) {
-        image.save(faces.join(format!("{name}.png"))).map_err(|e| e.to_string())?;
-    }
-    Ok(dir)
+/// The sweep's request of the picture with faces of `size`.
+pub fn request(scene: &Scene, size: u32) -> RenderRequest {
+    let mut r = RenderRequest::new(scene, PICTURE.0, PICTURE.1, 0.0);
+    r.msaa = Msaa::Off;
+    r.sampling = Some(Sampling { mipmaps: true, anisotropy: 1 });
+    r.tuning.set(Parameter::TextureSize, f64::from(size));
+    r
 }
 
-pub fn sweep(gpu: &Gpu, root: &Path) -> Result<Vec<Row>, String> {
+/// One row per size of `sizes` (levels of the lab's map: [`FACE_SIZES`] lists them).
+pub fn sweep(gpu: &Gpu, root: &Path, sizes: &[u32]) -> Result<Vec<Row>, String> {
     let scene = Scene::load(&root.join("tasks/scenes/envmap.json")).map_err(|e| e.to_string())?;
-    let request = |width, height| {
-        let mut r = RenderRequest::new(&scene, width, height, 0.0);
-        r.msaa = Msaa::Off;
-        r.sampling = Some(Sampling { mipmaps: true, anisotropy: 1 });
-        r
-    };
-    let mut renderers = Vec::new();
-    for size in FACE_SIZES {
-        let assets = assets_with_faces(root, size)?;
-        let mut r = Renderer::new(gpu, scene.clone(), &assets).map_err(|e| e.to_string())?;
-        r.load_shaders(&root.join("solutions")).map_err(|d| d[0].to_string())?;
-        let _ = std::fs::remove_dir_all(&assets);
-        renderers.push((size, r));
-    }
-    let largest = &mut renderers.last_mut().expect("sizes are listed").1;
-    let big = largest.render(&request(SIZE.0 * SUPERSAMPLE, SIZE.1 * SUPERSAMPLE)).map_err(|e| e.to_string())?.image;
-    let reference = super::box_filtered_luminance(&big, SUPERSAMPLE);
+    let mut renderer = Renderer::new(gpu, scene.clone(), &root.join("assets")).map_err(|e| e.to_string())?;
+    renderer.load_shaders(&root.join("solutions")).map_err(|d| d[0].to_string())?;
+    let truth = supersampled::truth(&mut renderer, &request(&scene, FACE_SIZES[0]))?;
 
     let mut rows = Vec::new();
-    for (face_size, r) in &mut renderers {
-        let req = request(SIZE.0, SIZE.1);
-        let image = r.render(&req).map_err(|e| e.to_string())?.image;
+    for &face_size in sizes {
+        let req = request(&scene, face_size);
+        let image = renderer.render(&req).map_err(|e| e.to_string())?.image;
         let mut times: Vec<f64> = (0..TIMED)
-            .map(|_| r.render(&req).map(|f| f.timings.frame().as_secs_f64() * 1e3).map_err(|e| e.to_string()))
+            .map(|_| renderer.render(&req).map(|f| f.timings.frame().as_secs_f64() * 1e3).map_err(|e| e.to_string()))
             .collect::<Result<_, _>>()?;
         times.sort_by(f64::total_cmp);
-        let squared: f64 = image.pixels.iter().zip(&reference).map(|(p, r)| (luminance(*p) - r).powi(2)).sum();
-        let texture_bytes = r.plan(&req).textures.iter().filter(|t| t.name == "cube map").map(|t| t.bytes()).sum();
-        rows.push(Row {
-            face_size: *face_size,
-            texture_bytes,
-            rmse: (squared / reference.len() as f64).sqrt(),
-            millis: times[TIMED / 2],
-        });
+        let texture_bytes =
+            renderer.plan(&req).textures.iter().filter(|t| t.name == "cube map").map(|t| t.bytes()).sum();
+        rows.push(Row { face_size, texture_bytes, rmse: luminance_rmse(&image, &truth), millis: times[TIMED / 2] });
     }
     Ok(rows)
 }

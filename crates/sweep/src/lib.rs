@@ -10,13 +10,15 @@ pub mod filtering;
 pub mod plot;
 pub mod raycast;
 pub mod shadow;
+pub mod supersampled;
 
 use plot::Point;
 use shadelab_render::{FloatImage, Gpu, wgpu};
 use std::fmt::Write;
 use std::path::Path;
 
-fn luminance(p: [f32; 4]) -> f64 {
+/// A linear colour's luminance as the sweeps measure it: the mean of its channels.
+pub fn luminance(p: [f32; 4]) -> f64 {
     f64::from(p[0] + p[1] + p[2]) / 3.0
 }
 
@@ -130,7 +132,7 @@ pub fn run(gpu: &Gpu, root: &Path, out: &Path, mut progress: impl FnMut(&str)) -
     }
 
     progress("cube-map face sizes");
-    let rows = cubemap::sweep(gpu, root)?;
+    let rows = cubemap::sweep(gpu, root, &cubemap::FACE_SIZES)?;
     write("cubemap.csv", &csv(cubemap::Row::CSV_HEADER, &rows, cubemap::Row::csv))?;
     let points: Vec<Point> = rows
         .iter()

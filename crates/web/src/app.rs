@@ -312,9 +312,9 @@ impl Page {
                     }
                     Effect::Measure(frame) => self.session.handle(Event::Measured {
                         frame: frame.id,
-                        result: Err("the page does not measure against exact visibility: the rays are cast on \
-                                     a thread of their own, which a page does not have; the native workbench \
-                                     measures"
+                        result: Err("the page does not measure how wrong the pictures are: the rays or the \
+                                     16 samples a pixel are worked out on a thread of their own, which a page \
+                                     does not have; the native workbench measures"
                             .into()),
                     }),
                 }

@@ -57,7 +57,7 @@ pub struct FilesEdited {
     pub rect: egui::Rect,
 }
 
-/// The lab's files as tabs, and the open one in the [`code_editor`] with the session's
+/// The lab's files as tabs, and the open one in the code editor with the session's
 /// diagnostics marked on their lines.
 pub fn files_editor(ui: &mut egui::Ui, session: &Session, files: &mut Files) -> FilesEdited {
     let mut tabs = Vec::new();

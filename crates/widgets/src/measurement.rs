@@ -1,13 +1,35 @@
-//! "How wrong, at what cost": the pictures on screen measured against exact visibility, each
-//! side's acne, missing shadow and visibility RMSE with its frame's time, where yours is wrong
-//! marked on a copy of the picture, and both sides as points on the sweep's chart of error
-//! against time (every configuration the sweep measured, its Pareto front drawn).
+//! "How wrong, at what cost": the pictures on screen measured against their lab's truth
+//! (exact visibility for shadows, the picture supersampled for a texture), each side's error
+//! with its frame's time, where yours is wrong marked on a copy of the picture, and both sides
+//! as points on the sweep's chart of error against time (every configuration the sweep
+//! measured, its Pareto front drawn).
 
 use egui::{Color32, RichText};
-use shadelab_workbench::{Event, Measurement, Session};
+use shadelab_workbench::{Event, Measurement, Session, Truth};
 
-/// The sweep's shadow configurations as committed (`shadelab-sweep` writes them).
-const SWEEP: &str = include_str!("../../../docs/sweeps/shadow.csv");
+/// A lab's sweep as committed (`shadelab-sweep` writes them): its lab, its CSV, the column of
+/// the error the workbench measures, and what that error is.
+struct Sweep {
+    lab: &'static str,
+    csv: &'static str,
+    error: &'static str,
+    caption: &'static str,
+}
+
+const SWEEPS: [Sweep; 2] = [
+    Sweep {
+        lab: "shadow",
+        csv: include_str!("../../../docs/sweeps/shadow.csv"),
+        error: "visibility_rmse",
+        caption: "visibility RMSE against frame time: the sweep's shadow maps, its front",
+    },
+    Sweep {
+        lab: "envmap",
+        csv: include_str!("../../../docs/sweeps/cubemap.csv"),
+        error: "rmse",
+        caption: "luminance RMSE against frame time: the sweep's cube-face sizes, its front",
+    },
+];
 
 const YOURS: Color32 = Color32::from_rgb(240, 150, 30);
 const REFERENCE: Color32 = Color32::from_rgb(40, 160, 60);
@@ -21,12 +43,18 @@ pub struct Measured {
 impl Measured {
     /// The switch and, while measuring, the figures, the marks and the chart.
     pub fn show(&mut self, ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
-        if !session.lab().has_shadow_map() {
-            return;
-        }
+        let Some(truth) = Truth::of(session.lab()) else { return };
         let mut on = session.measuring();
-        let switch = ui.checkbox(&mut on, "How wrong: against exact visibility");
-        if switch.on_hover_text("a ray from every pixel to the light, as the sweep measures").changed() {
+        let (label, how) = match truth {
+            Truth::Visibility => ("How wrong: against exact visibility", "a ray from every pixel to the light"),
+            Truth::Supersampled => (
+                "How wrong: against 16 samples a pixel",
+                "your picture's luminance against the same picture at 4 x 4 samples a pixel, the \
+                 texture at its full size, trilinear",
+            ),
+        };
+        let switch = ui.checkbox(&mut on, label);
+        if switch.on_hover_text(format!("{how}, as the sweep measures")).changed() {
             events.push(Event::Measure(on));
         }
         if !session.measuring() {
@@ -45,7 +73,7 @@ impl Measured {
                 }
                 figures(ui, m);
                 self.marks(ui, frame, m);
-                chart(ui, m);
+                chart(ui, session.lab().name(), m);
             }
         }
     }
@@ -58,7 +86,11 @@ impl Measured {
             self.marks = Some((frame, ui.ctx().load_texture("measured marks", image, egui::TextureOptions::NEAREST)));
         }
         let Some((_, texture)) = &self.marks else { return };
-        ui.label(RichText::new("where yours is wrong: acne red, missing shadow blue").small());
+        let legend = match m.shadow() {
+            Some(_) => "where yours is wrong: acne red, missing shadow blue",
+            None => "where yours is wrong: the redder, the larger the error",
+        };
+        ui.label(RichText::new(legend).small());
         // Small beside the pictures (at most 200 x 150): where the marks lie, not each pixel.
         let [w, h] = texture.size().map(|s| s as f32);
         let scale = (ui.available_width().min(200.0) / w).min(150.0 / h);
@@ -76,49 +108,59 @@ impl Measured {
 
 /// Each side's figures.
 fn figures(ui: &mut egui::Ui, m: &Measurement) {
+    let sides = [("yours", YOURS, m.yours_ms), ("reference", REFERENCE, m.reference_ms)];
+    let rmse = m.rmse();
     egui::Grid::new("measured figures").striped(true).show(ui, |ui| {
-        for heading in ["", "acne", "missing", "RMSE", "frame"] {
-            ui.label(RichText::new(heading).small().strong());
+        let headings: &[&str] = match m.shadow() {
+            Some(_) => &["", "acne", "missing", "RMSE", "frame"],
+            None => &["", "RMSE", "frame"],
+        };
+        for heading in headings {
+            ui.label(RichText::new(*heading).small().strong());
         }
         ui.end_row();
-        for (name, colour, error, ms) in
-            [("yours", YOURS, &m.yours, m.yours_ms), ("reference", REFERENCE, &m.reference, m.reference_ms)]
-        {
+        for (side, (name, colour, ms)) in sides.into_iter().enumerate() {
             ui.label(RichText::new(name).color(colour));
-            ui.label(format!("{:.2}%", error.acne_share() * 100.0));
-            ui.label(format!("{:.2}%", error.missing_share() * 100.0));
-            ui.label(format!("{:.4}", error.rmse));
+            if let Some(shadow) = m.shadow() {
+                ui.label(format!("{:.2}%", shadow[side].acne_share() * 100.0));
+                ui.label(format!("{:.2}%", shadow[side].missing_share() * 100.0));
+            }
+            ui.label(format!("{:.4}", rmse[side]));
             ui.label(format!("{ms:.1} ms"));
             ui.end_row();
         }
     });
 }
 
-/// The sweep's configurations as (milliseconds, visibility RMSE): its CSV's last column and its
-/// `visibility_rmse`.
-fn sweep_points() -> Vec<(f64, f64)> {
-    let mut lines = SWEEP.lines();
+/// The sweep's configurations as (milliseconds, error): its CSV's `median_render_ms` and its
+/// error column.
+fn sweep_points(sweep: &Sweep) -> Vec<(f64, f64)> {
+    let mut lines = sweep.csv.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let column = |name| header.iter().position(|h| *h == name);
-    let (Some(ms), Some(rmse)) = (column("median_render_ms"), column("visibility_rmse")) else { return Vec::new() };
+    let (Some(ms), Some(error)) = (column("median_render_ms"), column(sweep.error)) else { return Vec::new() };
     lines
         .filter_map(|line| {
             let fields: Vec<&str> = line.split(',').collect();
-            Some((fields.get(ms)?.parse().ok()?, fields.get(rmse)?.parse().ok()?))
+            Some((fields.get(ms)?.parse().ok()?, fields.get(error)?.parse().ok()?))
         })
         .collect()
 }
 
-/// Error against time: the sweep's points in grey, its front as a line, yours and the
-/// reference's on top (RMSE on a logarithmic axis: the configurations span two decades).
-fn chart(ui: &mut egui::Ui, m: &Measurement) {
-    let points = sweep_points();
-    let ours = [(m.yours_ms, m.yours.rmse), (m.reference_ms, m.reference.rmse)];
+/// Error against time: the lab's sweep's points in grey, its front as a line (a lab without a
+/// sweep has none), yours and the reference's on top (RMSE on a logarithmic axis: the
+/// configurations span two decades).
+fn chart(ui: &mut egui::Ui, lab: &str, m: &Measurement) {
+    let sweep = SWEEPS.iter().find(|s| s.lab == lab);
+    let points = sweep.map(sweep_points).unwrap_or_default();
+    let [yours, reference] = m.rmse();
+    let ours = [(m.yours_ms, yours), (m.reference_ms, reference)];
     let all = points.iter().chain(&ours);
     let x_max = all.clone().map(|p| p.0).fold(1.0, f64::max) * 1.1;
     let (y_min, y_max) = all.map(|p| p.1.max(1e-4)).fold((f64::INFINITY, 0.0_f64), |(a, b), y| (a.min(y), b.max(y)));
     let (y_min, y_max) = ((y_min * 0.8).log10(), (y_max * 1.25).log10());
-    ui.label(RichText::new("visibility RMSE against frame time: the sweep's configurations, its front").small());
+    let caption = sweep.map_or("RMSE against frame time (this lab has no sweep)", |s| s.caption);
+    ui.label(RichText::new(caption).small());
     let size = egui::vec2(ui.available_width().min(320.0), 120.0);
     let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
     let to_screen = |(x, y): (f64, f64)| {

@@ -2,7 +2,7 @@
 //! (the page; natively they stay on disk, edited in the student's own editor, and a save is
 //! the [`Event::FilesChanged`](crate::Event::FilesChanged)).
 //!
-//! An edit is compiled once the text has rested for [`SETTLE`]: compiling on every keystroke
+//! An edit is compiled once the text has rested for [`REST`]: compiling on every keystroke
 //! would draw code the student is half-way through typing, and each compile costs a
 //! pipeline build that a CPU adapter pays in full.
 

@@ -24,7 +24,7 @@ pub use effect::{Effect, Frame};
 pub use event::{Event, Heat};
 pub use files::{Files, REST};
 pub use kept::{SavedView, from_json as views_from_json, to_json as views_to_json};
-pub use measurement::{ACNE, MISSING, MeasureResult, Measurement, ShadowError};
+pub use measurement::{ACNE, Errors, MISSING, MeasureResult, Measurement, ShadowError, Truth};
 pub use session::{
     Check, FLY_SPEED, Inspector, PICTURE, START_TIME, Session, SessionError, ShaderStatus, TIME_RANGE, TaskStatus,
 };

@@ -1,7 +1,28 @@
-//! How wrong the pictures on screen are, and what they cost: the shadow term of each side
-//! against exact visibility, ray-cast from every pixel to the light as the sweep measures it,
-//! and the frame's time with the same parameters. Computed by the driver off the UI's way,
-//! for the latest picture the camera rests on.
+//! How wrong the pictures on screen are, and what they cost, each side against the truth the
+//! sweep measures its lab's against: a lab with shadows, its shadow term against exact
+//! visibility (ray-cast from every pixel to the light); a lab with a texture, the picture's
+//! luminance against the same picture supersampled at the texture's full size. With the
+//! frame's time at the same parameters. Computed by the driver off the UI's way, for the
+//! latest picture the camera rests on.
+
+use shadelab_render::Lab;
+
+/// What a lab's pictures are measured against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Truth {
+    /// Exact visibility, a ray from every pixel to the light: a lab whose light casts shadows.
+    Visibility,
+    /// The same picture at 16 samples a pixel with the texture at its full size: a lab that
+    /// samples a texture (its size and filtering are what it teaches).
+    Supersampled,
+}
+
+impl Truth {
+    /// The truth of `lab`'s pictures; `None` for a lab with neither shadows nor a texture.
+    pub fn of(lab: Lab) -> Option<Truth> {
+        if lab.has_shadow_map() { Some(Truth::Visibility) } else { lab.texture().map(|_| Truth::Supersampled) }
+    }
+}
 
 /// A shadow term against exact visibility, over the pixels judged (surfaces facing the light).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -27,18 +48,46 @@ impl ShadowError {
     }
 }
 
+/// Each side's error, against the truth of its lab.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Errors {
+    /// Against exact visibility (a lab whose light casts shadows).
+    Visibility { yours: ShadowError, reference: ShadowError },
+    /// The root of the mean squared luminance error against the picture supersampled (a
+    /// lab with a texture and no shadows).
+    Supersampled { yours: f64, reference: f64 },
+}
+
 /// Both sides of one picture pair measured.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Measurement {
-    pub yours: ShadowError,
-    pub reference: ShadowError,
+    pub errors: Errors,
     /// Milliseconds of a frame of the final image with these parameters (multisampling off,
     /// the shadow map drawn again, as the sweep times it), yours and the reference's.
     pub yours_ms: f64,
     pub reference_ms: f64,
-    /// Where your picture is wrong: acne in [`ACNE`], missing shadow in [`MISSING`], the rest
-    /// clear; the picture's size.
+    /// Where your picture is wrong, the rest clear; the picture's size. Against visibility:
+    /// acne in [`ACNE`], missing shadow in [`MISSING`]; against the supersampled picture,
+    /// [`ACNE`]'s colour as opaque as the error is large.
     pub marks: image::RgbaImage,
+}
+
+impl Measurement {
+    /// Yours and the reference's RMSE.
+    pub fn rmse(&self) -> [f64; 2] {
+        match self.errors {
+            Errors::Visibility { yours, reference } => [yours.rmse, reference.rmse],
+            Errors::Supersampled { yours, reference } => [yours, reference],
+        }
+    }
+
+    /// Yours and the reference's shadow errors, against visibility.
+    pub fn shadow(&self) -> Option<[ShadowError; 2]> {
+        match self.errors {
+            Errors::Visibility { yours, reference } => Some([yours, reference]),
+            Errors::Supersampled { .. } => None,
+        }
+    }
 }
 
 /// A measurement, or why the pictures could not be measured.

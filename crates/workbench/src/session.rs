@@ -5,7 +5,7 @@ use crate::camera::FlyCamera;
 use crate::effect::{Effect, Frame};
 use crate::event::Event;
 use crate::kept::SavedView;
-use crate::measurement::MeasureResult;
+use crate::measurement::{MeasureResult, Truth};
 use shadelab_grade::manifest::{LoadedTask, Output};
 use shadelab_grade::report::{TaskReport, Verdict};
 use shadelab_render::inspect::Comparison;
@@ -529,12 +529,12 @@ impl Session {
         self.reask_inspector_view();
     }
 
-    /// Asks for the measurement of the picture on screen, when measuring a lab with shadows,
-    /// the picture is the latest asked for with nothing changed since (the camera rests), and
+    /// Asks for the measurement of the picture on screen, when measuring a lab with a truth to
+    /// measure against ([`Truth::of`]), the picture is the latest asked for with nothing changed since (the camera rests), and
     /// it was not asked for yet.
     fn ask_measurement(&mut self) {
         let resting = self.on_screen() == Some(self.frame) && !self.dirty;
-        if self.measuring && resting && self.lab().has_shadow_map() && self.measure_asked != Some(self.frame) {
+        if self.measuring && resting && Truth::of(self.lab()).is_some() && self.measure_asked != Some(self.frame) {
             self.measure_asked = Some(self.frame);
             self.effects.push(Effect::Measure(self.current_frame()));
         }

@@ -81,6 +81,11 @@ impl Tuning {
         }
     }
 
+    /// Leaves `parameter` at the scene's own value.
+    pub fn unset(&mut self, parameter: Parameter) {
+        self.0.retain(|(p, _)| *p != parameter);
+    }
+
     /// Whether nothing is chosen: the scene's own values.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()

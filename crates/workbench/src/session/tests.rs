@@ -409,9 +409,13 @@ fn measuring_asks_for_the_picture_the_camera_rests_on_and_takes_only_its_answer(
     s.handle(Event::Measured { frame: moved, result: Err("no rays".into()) });
     assert!(matches!(s.measurement(), Some((f, Err(_), true)) if f == moved), "the picture on screen's");
     s.handle(Event::SelectLab(Lab::from_name("envmap").unwrap()));
+    assert!(s.measurement().is_none(), "another lab's pictures are not these");
+    s.effects();
     let effects = drawn(&mut s);
-    assert!(!effects.iter().any(|e| matches!(e, Effect::Measure(_))), "a lab without shadows is not measured");
-    assert!(s.measurement().is_none());
+    let [Effect::Measure(textured)] = &effects[..] else { panic!("a lab with a texture is measured too: {effects:?}") };
+    assert_eq!((textured.id, textured.scene.as_str()), (s.frame(), "scenes/envmap.json"));
+    assert_eq!(Truth::of(s.lab()), Some(Truth::Supersampled), "against its picture supersampled");
+    assert_eq!(Truth::of(Lab::from_name("shadow").unwrap()), Some(Truth::Visibility));
 }
 
 #[test]
