@@ -228,10 +228,5 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
 
 /// The reference's code of `lab`.
 fn reference(pack: &Reference, lab: Lab) -> Result<ShaderSet, String> {
-    pack.lab(lab).map_err(|d| format!("the reference of the {lab} lab: {}", join(&d)))
-}
-
-/// Diagnostics as one line.
-pub fn join(diagnostics: &[Diagnostic]) -> String {
-    diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
+    pack.lab(lab).map_err(|d| format!("the reference of the {lab} lab: {}", Diagnostic::one_line(&d)))
 }

@@ -11,7 +11,8 @@
 //! - **The parameters panel** (where the workbench has one): the time slider dragged with the
 //!   panel open, the bias slider dragged, and with "How wrong" on, how long after a change of
 //!   the bias its measurement against exact visibility appears, and the bias slider dragged
-//!   while measuring.
+//!   while measuring; then in the environment lab, how long after a change of the cube-face
+//!   size its measurement against 16 samples a pixel appears.
 //!
 //! `edit_latency` times the worker alone, with the breakdown; this one times the path through
 //! the app, which is what the student waits for. It drives the app only through what a user
@@ -117,7 +118,7 @@ fn main() {
     let root = workspace_root();
     let scratch = std::env::temp_dir().join(format!("shadelab-workbench-latency-{}", std::process::id()));
     let shaders = scratch.join("shaders");
-    for lab in ["shadow", "envmap", "filtering", "normal"] {
+    for lab in ["shadow", "envmap", "filtering", "normalmap"] {
         let from = root.join("solutions").join(lab);
         let Ok(files) = std::fs::read_dir(&from) else { continue };
         std::fs::create_dir_all(shaders.join(lab)).unwrap();
@@ -276,4 +277,33 @@ fn parameters(app: &mut App<'_>) {
         at(0.95)
     );
     drag_bias(app, "measuring");
+
+    // The environment lab, still measuring: the face size between 256² and the lab's 1024².
+    if app.harness.query_by_label("envmap").is_none() {
+        return;
+    }
+    app.harness.get_by_label("envmap").click();
+    app.repaints.ask(Duration::ZERO);
+    app.until("the environment lab measured", Duration::from_secs(120), measured);
+    let mut samples = Vec::new();
+    for i in 0..10 {
+        let last = app.state().frame_id();
+        let size = if i % 2 == 0 { "256" } else { "1024" };
+        app.harness.get_by_label(size).scroll_to_me();
+        app.idle(Duration::from_millis(300));
+        app.harness.get_by_label(size).click();
+        app.repaints.ask(Duration::ZERO);
+        let took = app.until("the measurement of the new faces", Duration::from_secs(60), |a| {
+            a.frame_id() != last && measured(a)
+        });
+        samples.push(took);
+        app.idle(Duration::from_millis(200));
+    }
+    samples.sort();
+    let at = |q: f64| samples[((samples.len() - 1) as f64 * q).round() as usize].as_secs_f64() * 1e3;
+    println!(
+        "the environment lab, measuring: a change of the face size to its measurement shown, 10 changes: p50 {:.1} ms, p95 {:.1} ms",
+        at(0.5),
+        at(0.95)
+    );
 }

@@ -53,14 +53,13 @@ pub struct Workbench {
 impl Workbench {
     pub fn new(ctx: &egui::Context, options: Options) -> Result<Self, String> {
         let tasks = load_tasks(&options.root.join("tasks")).map_err(|e| e.to_string())?;
-        let session = Session::new(tasks, options.task.as_deref(), options.compare).map_err(|e| match e {
+        let mut session = Session::new(tasks, options.task.as_deref(), options.compare).map_err(|e| match e {
             shadelab_workbench::SessionError::NoTasks => {
                 format!("no tasks in {}", options.root.join("tasks").display())
             }
             e => e.to_string(),
         })?;
         let folders = Folders { root: options.root.clone(), shaders: options.shaders.clone() };
-        let mut session = session;
         match std::fs::read_to_string(folders.views()) {
             Ok(text) => session.handle(Event::ViewsKept(shadelab_workbench::views_from_json(&text))),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}

@@ -144,7 +144,7 @@ impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
                 let lab = reference.lab().name();
                 let code = self.references.iter().find(|set| set.lab == lab);
                 let code = code.ok_or_else(|| format!("there is no reference for the {lab} lab"))?;
-                reference.set_shaders(code).map_err(|d| format!("the reference: {}", join(&d)))?;
+                reference.set_shaders(code).map_err(|d| format!("the reference: {}", Diagnostic::one_line(&d)))?;
                 if let Some(good) = self.student.iter().find(|set| set.lab == lab) {
                     // It compiled for every other scene of the lab; should this scene not take
                     // it, the next compile says why.
@@ -224,8 +224,4 @@ fn compare([student, reference]: [Result<crate::inspect::Reading, RenderError>; 
         (Ok(student), Ok(reference)) => Ok(Comparison::new(&student, &reference)),
         (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
     }
-}
-
-fn join(diagnostics: &[Diagnostic]) -> String {
-    diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
 }

@@ -135,10 +135,7 @@ impl Files {
 
     /// The files as the checks read them.
     pub fn student(&self) -> Result<ShaderSet, String> {
-        self.shader_set().map_err(|d| {
-            let d: Vec<String> = d.iter().map(ToString::to_string).collect();
-            format!("your files cannot be read: {}", d.join("; "))
-        })
+        self.shader_set().map_err(|d| format!("your files cannot be read: {}", Diagnostic::one_line(&d)))
     }
 
     /// What names the files as they are now: the lab and a hash of the names and texts, the

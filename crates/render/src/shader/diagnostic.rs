@@ -56,6 +56,11 @@ impl fmt::Display for Diagnostic {
 impl std::error::Error for Diagnostic {}
 
 impl Diagnostic {
+    /// `diagnostics` on one line, each in its [`Display`](fmt::Display) form, `; ` between.
+    pub fn one_line(diagnostics: &[Diagnostic]) -> String {
+        diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
+    }
+
     /// An error about a file as a whole (it cannot be read): placed at 1:1.
     pub fn whole_file(path: &Path, stage: Stage, message: String) -> Self {
         Self::at(path, stage, message, 1, 1)
