@@ -14,17 +14,21 @@ use shadelab_grade::reference::Reference;
 use shadelab_render::assets::Assets;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
 use shadelab_render::{ColourTarget, Gpu, Lab, Pairs, PendingComparison, RenderRequest, Scene};
-use shadelab_workbench::Event;
+use shadelab_workbench::{Event, Truth};
 use std::collections::HashMap;
 use std::hash::Hash;
 
 mod difference;
+// The measurement against exact visibility casts its rays on a thread that may take its time:
+// not in the page, whose one thread must not wait.
 #[cfg(not(target_arch = "wasm32"))]
 mod measure;
+mod supersampled;
 
 pub use difference::{Difference, PendingDifference};
 #[cfg(not(target_arch = "wasm32"))]
 pub use measure::ToMeasure;
+pub use supersampled::PendingMeasure;
 
 /// The student's and the reference's renderers of every scene, each lab's checker, and the
 /// readings and checks under way.
@@ -46,6 +50,8 @@ pub struct Executor<K, A> {
     check: Option<(u64, Lab, Run)>,
     /// The live verdicts' check of a lab.
     live: Option<(Lab, Run)>,
+    /// A measurement on its way back, with its frame in the session.
+    measuring: Option<(u64, PendingMeasure)>,
     /// Answers known as soon as their effect was asked for (one that could not start).
     answers: Vec<Event>,
 }
@@ -74,6 +80,7 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
             inspecting: None,
             check: None,
             live: None,
+            measuring: None,
             answers: Vec::new(),
         })
     }
@@ -116,6 +123,41 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         }
     }
 
+    /// Starts measuring `request`'s pair of `key` against its picture at 16 samples a pixel
+    /// without waiting (answered by [`Event::Measured`] under `frame`): for a lab with a
+    /// texture, whose truth is drawn on the device; a lab with shadows is measured against
+    /// exact visibility, whose rays ([`Executor::to_measure`]) want a thread that may wait. A
+    /// measurement under way is of a picture no longer asked for.
+    pub fn measure_later(
+        &mut self,
+        frame: u64,
+        key: K,
+        scene: impl FnOnce() -> Result<Scene, String>,
+        request: &RenderRequest,
+    ) {
+        let started = self.pairs.get(key, scene).and_then(|[student, reference]| {
+            let lab = reference.scene().lab;
+            if Truth::of(lab) != Some(Truth::Supersampled) {
+                return Err(format!(
+                    "the {lab} lab is measured against exact visibility, whose rays are cast on a thread of their \
+                     own, which a page does not have; the native workbench measures it"
+                ));
+            }
+            let term = supersampled::measured(request);
+            let yours = student.render_later(&term).map_err(supersampled::yours_failed)?;
+            let theirs = reference.render_later(&term).map_err(|e| e.to_string())?;
+            let truth = reference.render_later(&shadelab_sweep::supersampled::truth_request(&term));
+            Ok(PendingMeasure::new([yours, theirs, truth.map_err(|e| e.to_string())?]))
+        });
+        match started {
+            Ok(pending) => self.measuring = Some((frame, pending)),
+            Err(e) => {
+                self.measuring = None;
+                self.answers.push(Event::Measured { frame, result: Err(e) });
+            }
+        }
+    }
+
     /// Starts Check of `task` with the student's files of its lab, which `student` reads
     /// (answered by [`Event::Checked`] under `id`).
     pub fn check(&mut self, id: u64, task: &str, student: impl FnOnce(Lab) -> Result<ShaderSet, String>) {
@@ -145,6 +187,11 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
             && let Some((pending, pixel)) = self.inspecting.take()
         {
             events.push(Event::Inspected { pixel, comparison: pending.take() });
+        }
+        if self.measuring.as_ref().is_some_and(|(_, pending)| pending.is_ready(&self.gpu))
+            && let Some((frame, pending)) = self.measuring.take()
+        {
+            events.push(Event::Measured { frame, result: pending.take().map(Box::new) });
         }
         if let Some((lab, run)) = &mut self.live
             && let Some(reports) = self.checkers.get_mut(lab).and_then(|checker| checker.poll(run))
@@ -178,9 +225,9 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         events
     }
 
-    /// Whether a reading or a check is under way.
+    /// Whether a reading, a check or a measurement is under way.
     pub fn under_way(&self) -> bool {
-        self.inspecting.is_some() || self.check.is_some() || self.live.is_some()
+        self.inspecting.is_some() || self.check.is_some() || self.live.is_some() || self.measuring.is_some()
     }
 
     /// How many of the live verdicts' tasks have been judged, of how many, while they run.
@@ -203,6 +250,9 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         }
         if let Some((id, ..)) = self.check.take() {
             events.push(Event::Checked { id, result: Err(why.to_owned()) });
+        }
+        if let Some((frame, _)) = self.measuring.take() {
+            events.push(Event::Measured { frame, result: Err(why.to_owned()) });
         }
         self.live = None;
     }

@@ -6,8 +6,9 @@
 //! picture.
 
 use crate::Executor;
+use crate::supersampled::{judge, measured, yours_failed};
 use shadelab_render::assets::Assets;
-use shadelab_render::{FloatImage, Msaa, RenderError, RenderRequest, Renderer, Scene, View};
+use shadelab_render::{FloatImage, Msaa, RenderRequest, Renderer, Scene, View};
 use shadelab_sweep::shadow::{self, Pixel, Wrong};
 use shadelab_sweep::supersampled;
 use shadelab_workbench::{ACNE, Errors, MISSING, Measurement, ShadowError, Truth};
@@ -16,10 +17,6 @@ use std::path::Path;
 
 /// Frames timed per side: the median counts.
 const TIMED: usize = 3;
-
-/// The luminance error at which a mark of the supersampled measurement is opaque: a quarter of
-/// the way from black to white.
-const OPAQUE_ERROR: f64 = 0.25;
 
 /// What a measurement needs from the device: what each side drew of the picture (without
 /// multisampling), what it is judged against, and each side's frame time.
@@ -55,17 +52,11 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         let [student, reference] = self.pairs().get(key, scene)?;
         let lab = reference.scene().lab;
         let truth = Truth::of(lab).ok_or_else(|| format!("the {lab} lab has nothing to measure against"))?;
-        let view = match truth {
-            Truth::Visibility => View::ShadowTerm,
-            Truth::Supersampled => View::Final,
-        };
-        let mut term = RenderRequest {
-            view,
-            msaa: Msaa::Off,
-            crop: None,
-            read_depth: truth == Truth::Visibility,
-            read_shadow_map: false,
-            ..request.clone()
+        let mut term = match truth {
+            Truth::Visibility => {
+                RenderRequest { view: View::ShadowTerm, msaa: Msaa::Off, read_depth: true, ..measured(request) }
+            }
+            Truth::Supersampled => measured(request),
         };
         let reference_frame = reference.render(&term).map_err(|e| e.to_string())?;
         let against = match truth {
@@ -75,10 +66,7 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
             Truth::Supersampled => Against::Supersampled { truth: supersampled::truth(reference, &term)? },
         };
         term.read_depth = false;
-        let student_frame = student.render(&term).map_err(|e| match e {
-            RenderError::NoShaders => "your shaders have not compiled yet".to_owned(),
-            e => e.to_string(),
-        })?;
+        let student_frame = student.render(&term).map_err(yours_failed)?;
         let millis = [timed(student, &term)?, timed(reference, &term)?];
         Ok(ToMeasure {
             scene: reference.scene().clone(),
@@ -111,6 +99,7 @@ impl ToMeasure {
     /// luminance RMSE.
     pub fn measure(self, assets: &Path) -> Result<Measurement, String> {
         let [yours, reference] = &self.pictures;
+        let frame_ms = Some(self.millis);
         let mut marks = image::RgbaImage::new(self.request.width, self.request.height);
         let errors = match &self.against {
             Against::Visibility { depth } => {
@@ -128,18 +117,8 @@ impl ToMeasure {
                 }
                 Errors::Visibility { yours: error(yours), reference: error(reference) }
             }
-            Against::Supersampled { truth } => {
-                for ((mark, pixel), truth) in marks.pixels_mut().zip(&yours.pixels).zip(truth) {
-                    let error = (shadelab_sweep::luminance(*pixel) - truth).abs() / OPAQUE_ERROR;
-                    let [r, g, b, _] = ACNE;
-                    mark.0 = [r, g, b, (error.min(1.0) * 255.0).round() as u8];
-                }
-                Errors::Supersampled {
-                    yours: supersampled::luminance_rmse(yours, truth),
-                    reference: supersampled::luminance_rmse(reference, truth),
-                }
-            }
+            Against::Supersampled { truth } => return Ok(judge([yours, reference], truth, frame_ms)),
         };
-        Ok(Measurement { errors, yours_ms: self.millis[0], reference_ms: self.millis[1], marks })
+        Ok(Measurement { errors, frame_ms, marks })
     }
 }

@@ -129,7 +129,19 @@ fn a_cube_map_measurement_gives_the_sweeps_figures_for_the_same_settings() {
             assert!((rmse - row.rmse).abs() < 1e-12, "{size}²: {rmse} against the sweep's {}", row.rmse);
         }
         println!("{size}²: {row:?}");
+        // Without waiting, as the page measures: the same figures, the frames not timed.
+        executor.measure_later(9, scene_path.clone(), scene, &request);
+        let answers = executor.wait();
+        let [Event::Measured { frame: 9, result: Ok(later) }] = &answers[..] else { panic!("{answers:?}") };
+        assert_eq!((later.rmse(), later.frame_ms), (measured.rmse(), None));
+        assert_eq!(later.marks, measured.marks, "the same marks");
     }
+    let shadow = root.join("tasks/scenes/shadow.json");
+    let request = RenderRequest::new(&Scene::load(&shadow).unwrap(), 64, 48, 0.0);
+    executor.measure_later(10, shadow.clone(), || Scene::load(&shadow).map_err(|e| e.to_string()), &request);
+    let answers = executor.poll();
+    let [Event::Measured { frame: 10, result: Err(why) }] = &answers[..] else { panic!("{answers:?}") };
+    assert!(why.contains("exact visibility"), "the page says why shadows are not measured: {why}");
     assert!(rows[0].rmse > 2.0 * rows[1].rmse, "64² faces are far blurrier than 1024²: {rows:?}");
 }
 

@@ -9,15 +9,15 @@ use shadelab_render::{FloatImage, Msaa, Parameter, RenderRequest, Renderer, View
 /// The truth's samples per pixel along each axis.
 pub const SUPERSAMPLE: u32 = 4;
 
-/// The luminance of the picture `request` asks for as it truly is, by the `reference`'s code:
-/// [`SUPERSAMPLE`]² samples a pixel, the scene's texture at its own size with trilinear
-/// filtering, whatever size and filtering `request` chose; multisampling off and the whole
-/// final image. Row by row, `request`'s width by its height.
-pub fn truth(reference: &mut Renderer, request: &RenderRequest) -> Result<Vec<f64>, String> {
+/// The request of `request`'s truth, by the reference's code: [`SUPERSAMPLE`]² samples a pixel,
+/// the scene's texture at its own size with trilinear filtering, whatever size and filtering
+/// `request` chose; multisampling off and the whole final image. [`truth`] reads it as the
+/// picture's luminance.
+pub fn truth_request(request: &RenderRequest) -> RenderRequest {
     let mut tuning = request.tuning.clone();
     tuning.unset(Parameter::TextureSize);
     tuning.unset(Parameter::Anisotropy);
-    let big = RenderRequest {
+    RenderRequest {
         width: request.width * SUPERSAMPLE,
         height: request.height * SUPERSAMPLE,
         msaa: Msaa::Off,
@@ -29,9 +29,20 @@ pub fn truth(reference: &mut Renderer, request: &RenderRequest) -> Result<Vec<f6
         read_shadow_map: false,
         tuning,
         ..request.clone()
-    };
-    let image = reference.render(&big).map_err(|e| e.to_string())?.image;
-    Ok(crate::box_filtered_luminance(&image, SUPERSAMPLE))
+    }
+}
+
+/// The luminance of the picture a request asks for as it truly is: `big`, the picture of its
+/// [`truth_request`], box-filtered down. Row by row, the request's width by its height.
+pub fn truth_of(big: &FloatImage) -> Vec<f64> {
+    crate::box_filtered_luminance(big, SUPERSAMPLE)
+}
+
+/// The luminance of the picture `request` asks for as it truly is, drawn by `reference` (see
+/// [`truth_request`]).
+pub fn truth(reference: &mut Renderer, request: &RenderRequest) -> Result<Vec<f64>, String> {
+    let big = reference.render(&truth_request(request)).map_err(|e| e.to_string())?.image;
+    Ok(truth_of(&big))
 }
 
 /// The root of the mean squared difference of `image`'s luminance from `truth` ([`truth`] of

@@ -310,13 +310,10 @@ impl Page {
                             self.session.handle(Event::ViewsNotKept(why.into()));
                         }
                     }
-                    Effect::Measure(frame) => self.session.handle(Event::Measured {
-                        frame: frame.id,
-                        result: Err("the page does not measure how wrong the pictures are: the rays or the \
-                                     16 samples a pixel are worked out on a thread of their own, which a page \
-                                     does not have; the native workbench measures"
-                            .into()),
-                    }),
+                    Effect::Measure(frame) => {
+                        let scene = self.session.scene();
+                        self.executor.measure_later(frame.id, frame.scene, || Ok(scene.clone()), &frame.request);
+                    }
                 }
             }
         }

@@ -41,9 +41,10 @@ pub struct Measured {
 }
 
 impl Measured {
-    /// The switch and, while measuring, the figures, the marks and the chart.
-    pub fn show(&mut self, ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) {
-        let Some(truth) = Truth::of(session.lab()) else { return };
+    /// The switch and, while measuring, the figures, the marks and the chart; where the switch
+    /// is (named `measure`), if there is one.
+    pub fn show(&mut self, ui: &mut egui::Ui, session: &Session, events: &mut Vec<Event>) -> Vec<(String, egui::Rect)> {
+        let Some(truth) = Truth::of(session.lab()) else { return Vec::new() };
         let mut on = session.measuring();
         let (label, how) = match truth {
             Truth::Visibility => ("How wrong: against exact visibility", "a ray from every pixel to the light"),
@@ -53,12 +54,13 @@ impl Measured {
                  texture at its full size, trilinear",
             ),
         };
-        let switch = ui.checkbox(&mut on, label);
-        if switch.on_hover_text(format!("{how}, as the sweep measures")).changed() {
+        let switch = ui.checkbox(&mut on, label).on_hover_text(format!("{how}, as the sweep measures"));
+        if switch.changed() {
             events.push(Event::Measure(on));
         }
+        let place = vec![("measure".to_owned(), switch.rect)];
         if !session.measuring() {
-            return;
+            return place;
         }
         match session.measurement() {
             None => {
@@ -76,6 +78,7 @@ impl Measured {
                 chart(ui, session.lab().name(), m);
             }
         }
+        place
     }
 
     /// Your picture's wrong pixels in their colours.
@@ -108,7 +111,7 @@ impl Measured {
 
 /// Each side's figures.
 fn figures(ui: &mut egui::Ui, m: &Measurement) {
-    let sides = [("yours", YOURS, m.yours_ms), ("reference", REFERENCE, m.reference_ms)];
+    let sides = [("yours", YOURS), ("reference", REFERENCE)];
     let rmse = m.rmse();
     egui::Grid::new("measured figures").striped(true).show(ui, |ui| {
         let headings: &[&str] = match m.shadow() {
@@ -119,14 +122,14 @@ fn figures(ui: &mut egui::Ui, m: &Measurement) {
             ui.label(RichText::new(*heading).small().strong());
         }
         ui.end_row();
-        for (side, (name, colour, ms)) in sides.into_iter().enumerate() {
+        for (side, (name, colour)) in sides.into_iter().enumerate() {
             ui.label(RichText::new(name).color(colour));
             if let Some(shadow) = m.shadow() {
                 ui.label(format!("{:.2}%", shadow[side].acne_share() * 100.0));
                 ui.label(format!("{:.2}%", shadow[side].missing_share() * 100.0));
             }
             ui.label(format!("{:.4}", rmse[side]));
-            ui.label(format!("{ms:.1} ms"));
+            ui.label(m.frame_ms.map_or_else(|| "not timed".to_owned(), |ms| format!("{:.1} ms", ms[side])));
             ui.end_row();
         }
     });
@@ -148,19 +151,23 @@ fn sweep_points(sweep: &Sweep) -> Vec<(f64, f64)> {
 }
 
 /// Error against time: the lab's sweep's points in grey, its front as a line (a lab without a
-/// sweep has none), yours and the reference's on top (RMSE on a logarithmic axis: the
-/// configurations span two decades).
+/// sweep has none), yours and the reference's on top, each a line across where its frame was
+/// not timed (RMSE on a logarithmic axis: the configurations span two decades).
 fn chart(ui: &mut egui::Ui, lab: &str, m: &Measurement) {
     let sweep = SWEEPS.iter().find(|s| s.lab == lab);
     let points = sweep.map(sweep_points).unwrap_or_default();
     let [yours, reference] = m.rmse();
-    let ours = [(m.yours_ms, yours), (m.reference_ms, reference)];
+    let [yours_ms, reference_ms] = m.frame_ms.unwrap_or([0.0; 2]);
+    let ours = [(yours_ms, yours), (reference_ms, reference)];
     let all = points.iter().chain(&ours);
     let x_max = all.clone().map(|p| p.0).fold(1.0, f64::max) * 1.1;
     let (y_min, y_max) = all.map(|p| p.1.max(1e-4)).fold((f64::INFINITY, 0.0_f64), |(a, b), y| (a.min(y), b.max(y)));
     let (y_min, y_max) = ((y_min * 0.8).log10(), (y_max * 1.25).log10());
     let caption = sweep.map_or("RMSE against frame time (this lab has no sweep)", |s| s.caption);
     ui.label(RichText::new(caption).small());
+    if m.frame_ms.is_none() {
+        ui.label(RichText::new("frames not timed here: yours and the reference's errors as lines across").small());
+    }
     let size = egui::vec2(ui.available_width().min(320.0), 120.0);
     let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
     let to_screen = |(x, y): (f64, f64)| {
@@ -175,10 +182,20 @@ fn chart(ui: &mut egui::Ui, lab: &str, m: &Measurement) {
     let front: Vec<egui::Pos2> =
         shadelab_render::math::pareto_front(&points).into_iter().map(|i| to_screen(points[i])).collect();
     painter.add(egui::Shape::line(front, egui::Stroke::new(1.5, Color32::from_gray(90))));
-    painter.circle_stroke(to_screen(ours[1]), 5.0, egui::Stroke::new(2.0, REFERENCE));
-    painter.circle_filled(to_screen(ours[0]), 4.0, YOURS);
+    match m.frame_ms {
+        Some(_) => {
+            painter.circle_stroke(to_screen(ours[1]), 5.0, egui::Stroke::new(2.0, REFERENCE));
+            painter.circle_filled(to_screen(ours[0]), 4.0, YOURS);
+        }
+        None => {
+            for ((_, error), colour) in ours.into_iter().zip([YOURS, REFERENCE]).rev() {
+                let y = to_screen((0.0, error)).y;
+                painter.hline(rect.x_range(), y, egui::Stroke::new(2.0, colour));
+            }
+        }
+    }
     let axes = format!("0–{x_max:.0} ms; RMSE {:.4}–{:.3}", 10f64.powf(y_min), 10f64.powf(y_max));
     response.on_hover_text(format!(
-        "{axes}. The sweep's frames are 400x300 in a release build; yours at the workbench's picture size"
+        "{axes}. The sweep's frames at its own picture size in a release build; yours at the workbench's"
     ));
 }

@@ -17,7 +17,7 @@ pub fn parameters(
     ui: &mut egui::Ui,
     session: &Session,
     events: &mut Vec<Event>,
-    below: impl FnOnce(&mut egui::Ui, &mut Vec<Event>),
+    below: impl FnOnce(&mut egui::Ui, &mut Vec<Event>) -> Vec<(String, egui::Rect)>,
 ) -> Vec<(String, egui::Rect)> {
     let mut places = Vec::new();
     let listed = session.lab().parameters();
@@ -76,7 +76,7 @@ pub fn parameters(
             events.push(Event::ResetParameters);
         }
         places.push(("reset".to_owned(), reset.rect));
-        below(ui, events);
+        places.extend(below(ui, events));
     });
     places.push(("panel".to_owned(), header.header_response.rect));
     places

@@ -133,9 +133,8 @@ impl Window {
                 layout.check = Some(check_section(ui, session, events));
                 shell.below_check(ui, session);
                 ui.separator();
-                layout.parameters = crate::parameters(ui, session, events, |ui, events| {
-                    self.measured.show(ui, session, events);
-                });
+                layout.parameters =
+                    crate::parameters(ui, session, events, |ui, events| self.measured.show(ui, session, events));
                 layout.views = crate::views(ui, session, events);
                 let screenshot = self.screenshots.button(ui, session);
                 layout.views.push(("screenshot".to_owned(), screenshot));

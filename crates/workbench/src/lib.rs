@@ -28,4 +28,4 @@ pub use measurement::{ACNE, Errors, MISSING, MeasureResult, Measurement, ShadowE
 pub use session::{
     Check, FLY_SPEED, Inspector, PICTURE, START_TIME, Session, SessionError, ShaderStatus, TIME_RANGE, TaskStatus,
 };
-pub use summary::{Mark, Summary};
+pub use summary::{Mark, MeasuredSummary, Summary};

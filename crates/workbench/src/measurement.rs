@@ -63,9 +63,10 @@ pub enum Errors {
 pub struct Measurement {
     pub errors: Errors,
     /// Milliseconds of a frame of the final image with these parameters (multisampling off,
-    /// the shadow map drawn again, as the sweep times it), yours and the reference's.
-    pub yours_ms: f64,
-    pub reference_ms: f64,
+    /// the shadow map drawn again, as the sweep times it), yours and the reference's; `None`
+    /// where the frames cannot be timed (the page: a browser says that work is done only
+    /// after a delay of its own).
+    pub frame_ms: Option<[f64; 2]>,
     /// Where your picture is wrong, the rest clear; the picture's size. Against visibility:
     /// acne in [`ACNE`], missing shadow in [`MISSING`]; against the supersampled picture,
     /// [`ACNE`]'s colour as opaque as the error is large.

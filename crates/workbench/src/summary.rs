@@ -29,6 +29,18 @@ pub struct Summary {
     pub parameters: Vec<(String, f64)>,
     /// The names of the open lab's saved views.
     pub saved_views: Vec<String>,
+    /// While measuring, the last measurement that came, or why there is none.
+    pub measurement: Option<MeasuredSummary>,
+}
+
+/// A measurement as [`Summary::measurement`] gives it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MeasuredSummary {
+    /// The frame it is of, and whether that is the picture on screen.
+    pub frame: u64,
+    pub current: bool,
+    /// Yours and the reference's RMSE against the truth, or why the pictures were not measured.
+    pub rmse: Result<[f64; 2], String>,
 }
 
 /// A compile error at its line of the student's file.
@@ -87,6 +99,9 @@ impl Session {
                 .filter_map(|&p| Some((p.name().to_owned(), self.parameter(p)?)))
                 .collect(),
             saved_views: self.saved_views().map(|v| v.name.clone()).collect(),
+            measurement: self.measurement().filter(|_| self.measuring()).map(|(frame, result, current)| {
+                MeasuredSummary { frame, current, rmse: result.as_ref().map(|m| m.rmse()).map_err(Clone::clone) }
+            }),
         }
     }
 }

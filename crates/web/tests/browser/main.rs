@@ -800,6 +800,35 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     assert_eq!(sorted(&others_grader), expected, "the grader's verdicts (left) are not those");
     assert_eq!(page, others_grader, "the page's verdicts (left) differ from the grader's (right)");
     phase("Checks of the environment lab");
+
+    // How wrong, in the page: the environment lab's pictures against 16 samples a pixel, and
+    // 64² faces raise the reference's error.
+    let listed =
+        |s: &Value, name: &str| s["parameter_controls"].as_array().is_some_and(|c| c.iter().any(|c| c[0] == name));
+    // Out of the editor first, as for the keys above: a click on the panel's header while the
+    // editor has the keyboard does not open it.
+    input::press(&mut browser, "Escape", "Escape", 27, 0);
+    next_frame(&mut browser);
+    let status = wait_for(&mut browser, "the environment lab at rest", on_screen);
+    click_centre(&mut browser, rect(&status, "parameter_controls", "panel"));
+    let opened = wait_for(&mut browser, "the parameters", |s| listed(s, "measure"));
+    click_centre(&mut browser, rect(&opened, "parameter_controls", "measure"));
+    let measured = |s: &Value| s["measurement"]["current"] == true && s["measurement"]["rmse"]["Ok"].is_array();
+    let own = wait_for(&mut browser, "the lab's faces measured", measured);
+    let rmse = |s: &Value| -> [f64; 2] { serde_json::from_value(s["measurement"]["rmse"]["Ok"].clone()).unwrap() };
+    assert!(rmse(&own).iter().all(|e| e.is_finite() && *e > 0.0), "{}", own["measurement"]);
+    click_centre(&mut browser, rect(&own, "parameter_controls", "texture.size=64"));
+    let frame = own["measurement"]["frame"].clone();
+    let coarse =
+        wait_for(&mut browser, "the 64² faces measured", |s| measured(s) && s["measurement"]["frame"] != frame);
+    assert!(
+        rmse(&coarse)[1] > rmse(&own)[1],
+        "the reference's RMSE: {:?} at 64², {:?} at the lab's 1024²",
+        rmse(&coarse),
+        rmse(&own)
+    );
+    eprintln!("measured in the page: {:?} at 1024², {:?} at 64²", rmse(&own), rmse(&coarse));
+    phase("how wrong, in the page");
     drop(browser);
     let _ = std::fs::remove_dir_all(&work);
 }
