@@ -21,14 +21,15 @@ use std::hash::Hash;
 mod difference;
 // The measurement against exact visibility casts its rays on a thread that may take its time:
 // not in the page, whose one thread must not wait.
+mod judge;
+mod later;
 #[cfg(not(target_arch = "wasm32"))]
 mod measure;
-mod supersampled;
 
 pub use difference::{Difference, PendingDifference};
+pub use later::PendingMeasure;
 #[cfg(not(target_arch = "wasm32"))]
 pub use measure::ToMeasure;
-pub use supersampled::PendingMeasure;
 
 /// The student's and the reference's renderers of every scene, each lab's checker, and the
 /// readings and checks under way.
@@ -123,10 +124,9 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         }
     }
 
-    /// Starts measuring `request`'s pair of `key` against its picture at 16 samples a pixel
-    /// without waiting (answered by [`Event::Measured`] under `frame`): for a lab with a
-    /// texture, whose truth is drawn on the device; a lab with shadows is measured against
-    /// exact visibility, whose rays ([`Executor::to_measure`]) want a thread that may wait. A
+    /// Starts measuring `request`'s pair of `key` against its lab's truth without waiting
+    /// (answered by [`Event::Measured`] under `frame`): the pictures read back as the GPU
+    /// finishes them, the rays to the light cast a share at each [`Executor::poll`]. A
     /// measurement under way is of a picture no longer asked for.
     pub fn measure_later(
         &mut self,
@@ -135,26 +135,29 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         scene: impl FnOnce() -> Result<Scene, String>,
         request: &RenderRequest,
     ) {
+        self.measuring = None;
         let started = self.pairs.get(key, scene).and_then(|[student, reference]| {
             let lab = reference.scene().lab;
-            if Truth::of(lab) != Some(Truth::Supersampled) {
-                return Err(format!(
-                    "the {lab} lab is measured against exact visibility, whose rays are cast on a thread of their \
-                     own, which a page does not have; the native workbench measures it"
-                ));
-            }
-            let term = supersampled::measured(request);
-            let yours = student.render_later(&term).map_err(supersampled::yours_failed)?;
-            let theirs = reference.render_later(&term).map_err(|e| e.to_string())?;
-            let truth = reference.render_later(&shadelab_sweep::supersampled::truth_request(&term));
-            Ok(PendingMeasure::new([yours, theirs, truth.map_err(|e| e.to_string())?]))
+            let truth = Truth::of(lab).ok_or_else(|| format!("the {lab} lab has nothing to measure against"))?;
+            let term = judge::measured(request, truth);
+            Ok(match truth {
+                Truth::Visibility => {
+                    let (theirs, depth) = reference.render_later_with_depth(&term).map_err(|e| e.to_string())?;
+                    let term = RenderRequest { read_depth: false, ..term };
+                    let yours = student.render_later(&term).map_err(judge::yours_failed)?;
+                    PendingMeasure::visibility([yours, theirs], depth, reference.scene().clone(), term)
+                }
+                Truth::Supersampled => {
+                    let yours = student.render_later(&term).map_err(judge::yours_failed)?;
+                    let theirs = reference.render_later(&term).map_err(|e| e.to_string())?;
+                    let big = reference.render_later(&shadelab_sweep::supersampled::truth_request(&term));
+                    PendingMeasure::supersampled([yours, theirs, big.map_err(|e| e.to_string())?])
+                }
+            })
         });
         match started {
             Ok(pending) => self.measuring = Some((frame, pending)),
-            Err(e) => {
-                self.measuring = None;
-                self.answers.push(Event::Measured { frame, result: Err(e) });
-            }
+            Err(e) => self.answers.push(Event::Measured { frame, result: Err(e) }),
         }
     }
 
@@ -188,10 +191,11 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         {
             events.push(Event::Inspected { pixel, comparison: pending.take() });
         }
-        if self.measuring.as_ref().is_some_and(|(_, pending)| pending.is_ready(&self.gpu))
-            && let Some((frame, pending)) = self.measuring.take()
-        {
-            events.push(Event::Measured { frame, result: pending.take().map(Box::new) });
+        if let Some((frame, pending)) = self.measuring.take() {
+            match pending.step(&self.gpu, &self.assets) {
+                later::Step::Waiting(pending) => self.measuring = Some((frame, pending)),
+                later::Step::Done(result) => events.push(Event::Measured { frame, result: result.map(Box::new) }),
+            }
         }
         if let Some((lab, run)) = &mut self.live
             && let Some(reports) = self.checkers.get_mut(lab).and_then(|checker| checker.poll(run))

@@ -6,12 +6,12 @@
 //! picture.
 
 use crate::Executor;
-use crate::supersampled::{judge, measured, yours_failed};
+use crate::judge::{self, measured, yours_failed};
 use shadelab_render::assets::Assets;
-use shadelab_render::{FloatImage, Msaa, RenderRequest, Renderer, Scene, View};
-use shadelab_sweep::shadow::{self, Pixel, Wrong};
+use shadelab_render::{FloatImage, RenderRequest, Renderer, Scene, View};
+use shadelab_sweep::shadow;
 use shadelab_sweep::supersampled;
-use shadelab_workbench::{ACNE, Errors, MISSING, Measurement, ShadowError, Truth};
+use shadelab_workbench::{Measurement, Truth};
 use std::hash::Hash;
 use std::path::Path;
 
@@ -52,12 +52,7 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         let [student, reference] = self.pairs().get(key, scene)?;
         let lab = reference.scene().lab;
         let truth = Truth::of(lab).ok_or_else(|| format!("the {lab} lab has nothing to measure against"))?;
-        let mut term = match truth {
-            Truth::Visibility => {
-                RenderRequest { view: View::ShadowTerm, msaa: Msaa::Off, read_depth: true, ..measured(request) }
-            }
-            Truth::Supersampled => measured(request),
-        };
+        let mut term = measured(request, truth);
         let reference_frame = reference.render(&term).map_err(|e| e.to_string())?;
         let against = match truth {
             Truth::Visibility => {
@@ -100,25 +95,12 @@ impl ToMeasure {
     pub fn measure(self, assets: &Path) -> Result<Measurement, String> {
         let [yours, reference] = &self.pictures;
         let frame_ms = Some(self.millis);
-        let mut marks = image::RgbaImage::new(self.request.width, self.request.height);
-        let errors = match &self.against {
+        Ok(match &self.against {
             Against::Visibility { depth } => {
                 let visibility = shadow::visibility(assets, &self.scene, &self.request, depth, reference)?;
-                let error = |term: &FloatImage| {
-                    let c = visibility.classify(term);
-                    ShadowError { pixels: c.pixels, acne: c.false_shadow, missing: c.missing_shadow, rmse: c.rmse() }
-                };
-                for (mark, pixel) in marks.pixels_mut().zip(visibility.pixels(yours)) {
-                    match pixel {
-                        Pixel::Judged(Some(Wrong::FalseShadow), _) => mark.0 = ACNE,
-                        Pixel::Judged(Some(Wrong::MissingShadow), _) => mark.0 = MISSING,
-                        _ => {}
-                    }
-                }
-                Errors::Visibility { yours: error(yours), reference: error(reference) }
+                judge::against_visibility(&visibility, [yours, reference], frame_ms)
             }
-            Against::Supersampled { truth } => return Ok(judge([yours, reference], truth, frame_ms)),
-        };
-        Ok(Measurement { errors, frame_ms, marks })
+            Against::Supersampled { truth } => judge::against_supersampled([yours, reference], truth, frame_ms),
+        })
     }
 }

@@ -103,6 +103,19 @@ fn a_measurement_gives_the_sweeps_figures_for_the_same_settings() {
         }
         let marked = measured.marks.pixels().filter(|p| p[3] > 0).count();
         assert_eq!(marked, row.false_shadow + row.missing_shadow, "every wrong pixel marked, no other");
+        // Without waiting, as the page measures, the rays cast a share at each poll: the same
+        // figures and marks, the frames not timed.
+        executor.measure_later(3, scene_path.clone(), scene, &request);
+        let mut answers = Vec::new();
+        let mut polls = 0;
+        while answers.is_empty() {
+            answers = executor.poll();
+            polls += 1;
+        }
+        let [Event::Measured { frame: 3, result: Ok(later) }] = &answers[..] else { panic!("{answers:?}") };
+        assert_eq!((later.errors, later.frame_ms), (measured.errors, None));
+        assert_eq!(later.marks, measured.marks, "the same marks");
+        assert!(polls > 2, "the rays are cast over several polls ({polls})");
         println!("bias {bias}: {row:?}");
     }
 }
@@ -136,12 +149,7 @@ fn a_cube_map_measurement_gives_the_sweeps_figures_for_the_same_settings() {
         assert_eq!((later.rmse(), later.frame_ms), (measured.rmse(), None));
         assert_eq!(later.marks, measured.marks, "the same marks");
     }
-    let shadow = root.join("tasks/scenes/shadow.json");
-    let request = RenderRequest::new(&Scene::load(&shadow).unwrap(), 64, 48, 0.0);
-    executor.measure_later(10, shadow.clone(), || Scene::load(&shadow).map_err(|e| e.to_string()), &request);
-    let answers = executor.poll();
-    let [Event::Measured { frame: 10, result: Err(why) }] = &answers[..] else { panic!("{answers:?}") };
-    assert!(why.contains("exact visibility"), "the page says why shadows are not measured: {why}");
+
     assert!(rows[0].rmse > 2.0 * rows[1].rmse, "64² faces are far blurrier than 1024²: {rows:?}");
 }
 

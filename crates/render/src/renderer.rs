@@ -21,7 +21,7 @@ use crate::plan::{Pass, Plan};
 use crate::request::RenderRequest;
 use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sampling, Scene};
 use crate::shader::{BindingKind, Diagnostic, Resource, ShaderSet, SourceFile};
-use crate::target::{self, PendingImage, Targets};
+use crate::target::{self, PendingDepth, PendingImage, Targets};
 use crate::texture::{SharedTexture, SharedTextures, TextureError};
 use crate::timer::{GpuTimer, Stamp};
 use crate::view::View;
@@ -510,6 +510,20 @@ impl Renderer {
     pub fn render_later(&mut self, request: &RenderRequest) -> Result<PendingImage, RenderError> {
         let picture = self.draw(request)?.clone();
         Ok(PendingImage::new(&self.gpu, &picture))
+    }
+
+    /// [`Renderer::render_later`] with the camera's depth too, for `request.read_depth`
+    /// without multisampling (the page's measurement against exact visibility).
+    pub fn render_later_with_depth(
+        &mut self,
+        request: &RenderRequest,
+    ) -> Result<(PendingImage, PendingDepth), RenderError> {
+        if request.msaa.samples() > 1 {
+            return Err(RenderError::DepthWithMsaa);
+        }
+        let picture = self.render_later(request)?;
+        let targets = self.targets.as_ref().expect("targets were just created");
+        Ok((picture, PendingDepth::new(&self.gpu, &targets.depth)))
     }
 
     /// [`Renderer::render`]'s picture in 8 bits for display, and its render time: the bytes

@@ -336,6 +336,25 @@ impl PendingImage {
     }
 }
 
+/// A `Depth32Float` texture's values on their way back (see [`Readback`]).
+pub struct PendingDepth(Readback);
+
+impl PendingDepth {
+    pub fn new(gpu: &Gpu, texture: &wgpu::Texture) -> Self {
+        Self(Readback::start(gpu, texture, Subresource::default(), wgpu::TextureAspect::DepthOnly, 4))
+    }
+
+    /// Whether the values have arrived, without waiting.
+    pub fn is_ready(&self, gpu: &Gpu) -> bool {
+        self.0.is_ready(gpu)
+    }
+
+    /// The values row by row, once [`PendingDepth::is_ready`] said so.
+    pub fn take(self) -> Result<Vec<f32>, ReadbackError> {
+        Ok(bytemuck::pod_collect_to_vec(&self.0.bytes(None)?))
+    }
+}
+
 /// [`Readback`] into one buffer, rows unpadded, waiting for it.
 fn read_texture(
     gpu: &Gpu,

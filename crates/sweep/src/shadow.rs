@@ -11,6 +11,7 @@
 use super::raycast::Bvh;
 use glam::{DMat4, DVec3, DVec4};
 use shadelab_grade::metric;
+use shadelab_render::assets::Assets;
 use shadelab_render::mesh::MeshData;
 use shadelab_render::scene::FrameState;
 use shadelab_render::shader::ShaderSet;
@@ -254,7 +255,7 @@ fn render(r: &mut Renderer, request: &RenderRequest) -> Result<shadelab_render::
 }
 
 /// The casters' triangles at `state`, in world space, their meshes read from `assets`.
-fn casters(scene_state: &FrameState, assets: &Path) -> Result<Vec<[DVec3; 3]>, String> {
+fn casters(scene_state: &FrameState, assets: &(impl Assets + ?Sized)) -> Result<Vec<[DVec3; 3]>, String> {
     let mut triangles = Vec::new();
     for object in scene_state.objects.iter().filter(|o| o.casts_shadow) {
         let mesh = MeshData::load(assets, &object.mesh).map_err(|e| e.to_string())?;
@@ -273,45 +274,93 @@ fn casters(scene_state: &FrameState, assets: &Path) -> Result<Vec<[DVec3; 3]>, S
 /// casters' triangles (meshes read from `assets`). A pixel is judged where `term`, the
 /// reference's shadow term of the same picture, does not mark the surface as facing away.
 pub fn visibility(
-    assets: &Path,
+    assets: &(impl Assets + ?Sized),
     scene: &Scene,
     request: &RenderRequest,
     depth: &[f32],
     term: &FloatImage,
 ) -> Result<Visibility, String> {
-    let (width, height) = (request.width, request.height);
-    if request.crop.is_some() || depth.len() != (width * height) as usize || term.pixels.len() != depth.len() {
-        return Err("the depth and the shadow term must be of the whole picture".into());
-    }
-    let scene = request.tuning.applied(scene);
-    let camera = request.camera.as_ref().unwrap_or(&scene.camera);
-    let aspect = f64::from(width) / f64::from(height);
-    let state = FrameState::with_camera(&scene, camera, request.time, aspect).map_err(|e| e.to_string())?;
-    let light = state.light.as_ref().ok_or("the scene has no light")?.position;
-    let bvh = Bvh::new(casters(&state, assets)?);
-    let inverse: DMat4 = (state.projection * state.view).inverse();
-    let dont_care = shadelab_render::SHADOW_TERM_DONT_CARE;
+    let mut casting = Casting::new(assets, scene, request, depth.to_vec(), term)?;
+    casting.cast(usize::MAX);
+    Ok(casting.finish())
+}
 
-    let mut visible = Vec::with_capacity(depth.len());
-    let mut judged = Vec::with_capacity(depth.len());
-    let mut world = Vec::with_capacity(depth.len());
-    for (i, &d) in depth.iter().enumerate() {
-        let (x, y) = ((i as u32 % width) as f64 + 0.5, (i as u32 / width) as f64 + 0.5);
-        if d >= 1.0 {
-            visible.push(None);
-            judged.push(false);
-            world.push(None);
-            continue;
+/// [`visibility`] a few pixels at a time, for a caller that must not wait for all of them (a
+/// page, whose one thread also draws the frames).
+pub struct Casting {
+    width: u32,
+    height: u32,
+    depth: Vec<f32>,
+    bvh: Bvh,
+    inverse: DMat4,
+    light: DVec3,
+    visibility: Visibility,
+}
+
+impl Casting {
+    /// The rays of `request`'s picture ready to be cast (see [`visibility`]): the casters'
+    /// triangles sorted into their hierarchy, each pixel judged or not from `term`.
+    pub fn new(
+        assets: &(impl Assets + ?Sized),
+        scene: &Scene,
+        request: &RenderRequest,
+        depth: Vec<f32>,
+        term: &FloatImage,
+    ) -> Result<Casting, String> {
+        let (width, height) = (request.width, request.height);
+        if request.crop.is_some() || depth.len() != (width * height) as usize || term.pixels.len() != depth.len() {
+            return Err("the depth and the shadow term must be of the whole picture".into());
         }
-        let ndc = DVec4::new(x / f64::from(width) * 2.0 - 1.0, 1.0 - y / f64::from(height) * 2.0, f64::from(d), 1.0);
-        let point = inverse * ndc;
-        let point = point.truncate() / point.w;
-        world.push(Some(point));
-        visible.push(Some(!bvh.occluded(point, light, SELF_HIT)));
-        let p = term.pixels[i];
-        judged.push(!(0..3).all(|c| (p[c] - dont_care[c]).abs() < 1e-3));
+        let scene = request.tuning.applied(scene);
+        let camera = request.camera.as_ref().unwrap_or(&scene.camera);
+        let aspect = f64::from(width) / f64::from(height);
+        let state = FrameState::with_camera(&scene, camera, request.time, aspect).map_err(|e| e.to_string())?;
+        let light = state.light.as_ref().ok_or("the scene has no light")?.position;
+        let bvh = Bvh::new(casters(&state, assets)?);
+        let inverse: DMat4 = (state.projection * state.view).inverse();
+        let dont_care = shadelab_render::SHADOW_TERM_DONT_CARE;
+        let judged = (depth.iter().zip(&term.pixels))
+            .map(|(&d, p)| d < 1.0 && !(0..3).all(|c| (p[c] - dont_care[c]).abs() < 1e-3))
+            .collect();
+        let n = depth.len();
+        let visibility = Visibility { world: Vec::with_capacity(n), visible: Vec::with_capacity(n), judged };
+        Ok(Casting { width, height, depth, bvh, inverse, light, visibility })
     }
-    Ok(Visibility { world, visible, judged })
+
+    /// Casts the rays of the next `pixels` pixels (the background's cost nothing); whether
+    /// every pixel's is cast.
+    pub fn cast(&mut self, pixels: usize) -> bool {
+        let (width, height) = (f64::from(self.width), f64::from(self.height));
+        let from = self.visibility.visible.len();
+        let to = from.saturating_add(pixels).min(self.depth.len());
+        for (i, &d) in self.depth.iter().enumerate().take(to).skip(from) {
+            if d >= 1.0 {
+                self.visibility.visible.push(None);
+                self.visibility.world.push(None);
+                continue;
+            }
+            let (x, y) = ((i as u32 % self.width) as f64 + 0.5, (i as u32 / self.width) as f64 + 0.5);
+            let ndc = DVec4::new(x / width * 2.0 - 1.0, 1.0 - y / height * 2.0, f64::from(d), 1.0);
+            let point = self.inverse * ndc;
+            let point = point.truncate() / point.w;
+            self.visibility.world.push(Some(point));
+            self.visibility.visible.push(Some(!self.bvh.occluded(point, self.light, SELF_HIT)));
+        }
+        self.done()
+    }
+
+    /// Whether every pixel's ray is cast.
+    pub fn done(&self) -> bool {
+        self.visibility.visible.len() == self.depth.len()
+    }
+
+    /// The visibility, once [`Casting::done`] (before, the pixels not cast are background).
+    pub fn finish(mut self) -> Visibility {
+        let n = self.depth.len();
+        self.visibility.visible.resize(n, None);
+        self.visibility.world.resize(n, None);
+        self.visibility
+    }
 }
 
 /// Renders `scene` with `reference` at `time` and casts a ray from every pixel to the light.

@@ -499,15 +499,30 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     assert!(same, "R did not put the camera back: {measured}");
     phase("the fly camera");
 
+    let is_measured = |s: &Value| s["measurement"]["current"] == true && s["measurement"]["rmse"]["Ok"].is_array();
+    let rmse = |s: &Value| -> [f64; 2] { serde_json::from_value(s["measurement"]["rmse"]["Ok"].clone()).unwrap() };
     // The parameters panel: a 256² shadow map redraws the reference's shadow term (both
-    // pictures get the same parameters), and reset brings the lab's picture back.
+    // pictures get the same parameters) and raises its error against exact visibility, and
+    // reset brings the lab's picture back.
     let status = wait_for(&mut browser, "side by side", on_screen);
     click_centre(&mut browser, rect(&status, "parameter_controls", "panel"));
     let opened = wait_for(&mut browser, "the parameters", |s| {
         s["parameter_controls"].as_array().is_some_and(|c| c.iter().any(|c| c[0] == "shadow.map_size=256"))
     });
+    click_centre(&mut browser, rect(&opened, "parameter_controls", "measure"));
+    let lab_measured = wait_for(&mut browser, "the lab's map measured", is_measured);
+    assert!(rmse(&lab_measured).iter().all(|e| e.is_finite() && *e > 0.0), "{}", lab_measured["measurement"]);
     click_centre(&mut browser, rect(&opened, "parameter_controls", "shadow.map_size=256"));
     let (coarse, picture) = redrawn(&mut browser, "the 256² map", &opened);
+    let frame = lab_measured["measurement"]["frame"].clone();
+    let coarse_measured =
+        wait_for(&mut browser, "the 256² map measured", |s| is_measured(s) && s["measurement"]["frame"] != frame);
+    assert!(
+        rmse(&coarse_measured)[1] > rmse(&lab_measured)[1],
+        "the reference's visibility RMSE: {:?} at 256², {:?} at the lab's 1024²",
+        rmse(&coarse_measured),
+        rmse(&lab_measured)
+    );
     let chosen: Vec<(String, f64)> = serde_json::from_value(coarse["parameters"].clone()).expect("the parameters");
     assert!(chosen.contains(&("shadow.map_size".to_owned(), 256.0)), "{chosen:?}");
     let (same, measured) = same_picture(&reference, &picture);
@@ -516,6 +531,8 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let (reset, again) = redrawn(&mut browser, "the lab's values", &coarse);
     let (same, measured) = same_picture(&reference, &again);
     assert!(same, "reset did not bring the lab's picture back: {measured}");
+    click_centre(&mut browser, rect(&reset, "parameter_controls", "measure"));
+    let reset = wait_for(&mut browser, "measuring off", |s| s["measurement"].is_null());
     click_centre(&mut browser, rect(&reset, "parameter_controls", "panel"));
     phase("the parameters");
 
@@ -813,14 +830,12 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     click_centre(&mut browser, rect(&status, "parameter_controls", "panel"));
     let opened = wait_for(&mut browser, "the parameters", |s| listed(s, "measure"));
     click_centre(&mut browser, rect(&opened, "parameter_controls", "measure"));
-    let measured = |s: &Value| s["measurement"]["current"] == true && s["measurement"]["rmse"]["Ok"].is_array();
-    let own = wait_for(&mut browser, "the lab's faces measured", measured);
-    let rmse = |s: &Value| -> [f64; 2] { serde_json::from_value(s["measurement"]["rmse"]["Ok"].clone()).unwrap() };
+    let own = wait_for(&mut browser, "the lab's faces measured", is_measured);
     assert!(rmse(&own).iter().all(|e| e.is_finite() && *e > 0.0), "{}", own["measurement"]);
     click_centre(&mut browser, rect(&own, "parameter_controls", "texture.size=64"));
     let frame = own["measurement"]["frame"].clone();
     let coarse =
-        wait_for(&mut browser, "the 64² faces measured", |s| measured(s) && s["measurement"]["frame"] != frame);
+        wait_for(&mut browser, "the 64² faces measured", |s| is_measured(s) && s["measurement"]["frame"] != frame);
     assert!(
         rmse(&coarse)[1] > rmse(&own)[1],
         "the reference's RMSE: {:?} at 64², {:?} at the lab's 1024²",
