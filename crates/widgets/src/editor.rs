@@ -147,6 +147,10 @@ pub fn code_editor(
                     .lock_focus(true)
                     .layouter(&mut layouter),
             );
+            // Named by its file, for a screen reader (and a test) to tell it from the tabs.
+            response.widget_info(|| {
+                egui::WidgetInfo::labeled(egui::Role::MultilineTextInput, true, format!("the text of {name}"))
+            });
             edited.changed = response.changed();
             // What shows of it: scrolled, the text's rectangle reaches past the scroll area.
             edited.rect = response.rect.intersect(ui.clip_rect());
