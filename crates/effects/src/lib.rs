@@ -19,10 +19,10 @@ use std::collections::HashMap;
 use std::hash::Hash;
 
 mod difference;
-// The measurement against exact visibility casts its rays on a thread that may take its time:
-// not in the page, whose one thread must not wait.
 mod judge;
 mod later;
+// The measurement that times its frames and casts its rays at once, for a thread that may take
+// its time: not in the page, whose one thread must not wait (it measures `later`).
 #[cfg(not(target_arch = "wasm32"))]
 mod measure;
 

@@ -255,27 +255,12 @@ fn parameters(app: &mut App<'_>) {
 
     app.harness.get_by_label("How wrong: against exact visibility").click();
     app.repaints.ask(Duration::ZERO);
-    let measured = |a: &Workbench| a.session().settled() && matches!(a.session().measurement(), Some((_, Ok(_), true)));
     app.until("the first measurement", Duration::from_secs(120), measured);
-    let mut samples = Vec::new();
-    for i in 0..10 {
-        let last = app.state().frame_id();
+    let (p50, p95) = changes_measured(app, |app, i| {
         let bias = if i % 2 == 0 { 0.0004 } else { 0.002 };
         app.harness.get_by_role_and_label(Role::Slider, "depth bias").set_value_accesskit(bias + i as f64 * 1e-6);
-        app.repaints.ask(Duration::ZERO);
-        let took = app.until("the measurement of the new picture", Duration::from_secs(60), |a| {
-            a.frame_id() != last && measured(a)
-        });
-        samples.push(took);
-        app.idle(Duration::from_millis(200));
-    }
-    samples.sort();
-    let at = |q: f64| samples[((samples.len() - 1) as f64 * q).round() as usize].as_secs_f64() * 1e3;
-    println!(
-        "  a change of the bias to its measurement shown, 10 changes: p50 {:.1} ms, p95 {:.1} ms",
-        at(0.5),
-        at(0.95)
-    );
+    });
+    println!("  a change of the bias to its measurement shown, 10 changes: p50 {p50:.1} ms, p95 {p95:.1} ms");
     drag_bias(app, "measuring");
 
     // The environment lab, still measuring: the face size between 256² and the lab's 1024².
@@ -285,15 +270,32 @@ fn parameters(app: &mut App<'_>) {
     app.harness.get_by_label("envmap").click();
     app.repaints.ask(Duration::ZERO);
     app.until("the environment lab measured", Duration::from_secs(120), measured);
-    let mut samples = Vec::new();
-    for i in 0..10 {
-        let last = app.state().frame_id();
+    let (p50, p95) = changes_measured(app, |app, i| {
         let size = if i % 2 == 0 { "256" } else { "1024" };
         app.harness.get_by_label(size).scroll_to_me();
         app.idle(Duration::from_millis(300));
         app.harness.get_by_label(size).click();
+    });
+    println!(
+        "the environment lab, measuring: a change of the face size to its measurement shown, 10 changes: \
+         p50 {p50:.1} ms, p95 {p95:.1} ms"
+    );
+}
+
+/// Whether the picture on screen is measured.
+fn measured(a: &Workbench) -> bool {
+    a.session().settled() && matches!(a.session().measurement(), Some((_, Ok(_), true)))
+}
+
+/// Ten changes made by `change` (given the change's number), each timed from the change until
+/// the measurement of its picture is shown: p50 and p95 in milliseconds.
+fn changes_measured(app: &mut App<'_>, mut change: impl FnMut(&mut App<'_>, usize)) -> (f64, f64) {
+    let mut samples = Vec::new();
+    for i in 0..10 {
+        let last = app.state().frame_id();
+        change(app, i);
         app.repaints.ask(Duration::ZERO);
-        let took = app.until("the measurement of the new faces", Duration::from_secs(60), |a| {
+        let took = app.until("the measurement of the new picture", Duration::from_secs(60), |a| {
             a.frame_id() != last && measured(a)
         });
         samples.push(took);
@@ -301,9 +303,5 @@ fn parameters(app: &mut App<'_>) {
     }
     samples.sort();
     let at = |q: f64| samples[((samples.len() - 1) as f64 * q).round() as usize].as_secs_f64() * 1e3;
-    println!(
-        "the environment lab, measuring: a change of the face size to its measurement shown, 10 changes: p50 {:.1} ms, p95 {:.1} ms",
-        at(0.5),
-        at(0.95)
-    );
+    (at(0.5), at(0.95))
 }
