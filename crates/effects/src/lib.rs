@@ -13,7 +13,7 @@ use shadelab_grade::polled::{Checker, Run, Scope};
 use shadelab_grade::reference::Reference;
 use shadelab_render::assets::Assets;
 use shadelab_render::shader::{Diagnostic, ShaderSet};
-use shadelab_render::{ColourTarget, Gpu, Lab, Pairs, PendingComparison, RenderRequest, Scene};
+use shadelab_render::{ColourTarget, Gpu, Lab, Pairs, PendingComparison, RenderRequest, Scene, View};
 use shadelab_workbench::{Event, Truth};
 use std::collections::HashMap;
 use std::hash::Hash;
@@ -140,20 +140,28 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
             let lab = reference.scene().lab;
             let truth = Truth::of(lab).ok_or_else(|| format!("the {lab} lab has nothing to measure against"))?;
             let term = judge::measured(request, truth);
-            Ok(match truth {
+            let pending = match truth {
                 Truth::Visibility => {
                     let (theirs, depth) = reference.render_later_with_depth(&term).map_err(|e| e.to_string())?;
-                    let term = RenderRequest { read_depth: false, ..term };
+                    let term = RenderRequest { read_depth: false, ..term.clone() };
                     let yours = student.render_later(&term).map_err(judge::yours_failed)?;
-                    PendingMeasure::visibility([yours, theirs], depth, reference.scene().clone(), term)
+                    let scene = reference.scene().clone();
+                    PendingMeasure::visibility([yours, theirs], depth, scene, term)
                 }
                 Truth::Supersampled => {
                     let yours = student.render_later(&term).map_err(judge::yours_failed)?;
                     let theirs = reference.render_later(&term).map_err(|e| e.to_string())?;
                     let big = reference.render_later(&shadelab_sweep::supersampled::truth_request(&term));
-                    PendingMeasure::supersampled([yours, theirs, big.map_err(|e| e.to_string())?])
+                    let big = big.map_err(|e| e.to_string())?;
+                    PendingMeasure::supersampled([yours, theirs, big])
                 }
-            })
+            };
+            // A frame of the final image each, the shadow map drawn anew, as the native
+            // measurement times them.
+            let timed = RenderRequest { view: View::Final, read_depth: false, time: term.time + 1e-4, ..term };
+            let yours = student.time_later(&timed).map_err(judge::yours_failed)?;
+            let theirs = reference.time_later(&timed).map_err(|e| e.to_string())?;
+            Ok(pending.timed(yours.zip(theirs).map(|(yours, theirs)| [yours, theirs])))
         });
         match started {
             Ok(pending) => self.measuring = Some((frame, pending)),
@@ -193,7 +201,7 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         }
         if let Some((frame, pending)) = self.measuring.take() {
             match pending.step(&self.gpu, &self.assets) {
-                later::Step::Waiting(pending) => self.measuring = Some((frame, pending)),
+                later::Step::Waiting(pending) => self.measuring = Some((frame, *pending)),
                 later::Step::Done(result) => events.push(Event::Measured { frame, result: result.map(Box::new) }),
             }
         }

@@ -104,7 +104,7 @@ fn a_measurement_gives_the_sweeps_figures_for_the_same_settings() {
         let marked = measured.marks.pixels().filter(|p| p[3] > 0).count();
         assert_eq!(marked, row.false_shadow + row.missing_shadow, "every wrong pixel marked, no other");
         // Without waiting, as the page measures, the rays cast a share at each poll: the same
-        // figures and marks, the frames not timed.
+        // figures and marks, the frames timed by the GPU's timestamps (lavapipe has them).
         executor.measure_later(3, scene_path.clone(), scene, &request);
         let mut answers = Vec::new();
         let mut polls = 0;
@@ -113,7 +113,12 @@ fn a_measurement_gives_the_sweeps_figures_for_the_same_settings() {
             polls += 1;
         }
         let [Event::Measured { frame: 3, result: Ok(later) }] = &answers[..] else { panic!("{answers:?}") };
-        assert_eq!((later.errors, later.frame_ms), (measured.errors, None));
+        assert_eq!(later.errors, measured.errors);
+        assert!(
+            later.frame_ms.is_some_and(|ms| ms.iter().all(|t| *t > 0.0)),
+            "timed by timestamps: {:?}",
+            later.frame_ms
+        );
         assert_eq!(later.marks, measured.marks, "the same marks");
         assert!(polls > 2, "the rays are cast over several polls ({polls})");
         println!("bias {bias}: {row:?}");
@@ -142,11 +147,16 @@ fn a_cube_map_measurement_gives_the_sweeps_figures_for_the_same_settings() {
             assert!((rmse - row.rmse).abs() < 1e-12, "{size}²: {rmse} against the sweep's {}", row.rmse);
         }
         println!("{size}²: {row:?}");
-        // Without waiting, as the page measures: the same figures, the frames not timed.
+        // Without waiting, as the page measures: the same figures, the frames timed by timestamps.
         executor.measure_later(9, scene_path.clone(), scene, &request);
         let answers = executor.wait();
         let [Event::Measured { frame: 9, result: Ok(later) }] = &answers[..] else { panic!("{answers:?}") };
-        assert_eq!((later.rmse(), later.frame_ms), (measured.rmse(), None));
+        assert_eq!(later.rmse(), measured.rmse());
+        assert!(
+            later.frame_ms.is_some_and(|ms| ms.iter().all(|t| *t > 0.0)),
+            "timed by timestamps: {:?}",
+            later.frame_ms
+        );
         assert_eq!(later.marks, measured.marks, "the same marks");
     }
 

@@ -49,6 +49,7 @@ pub use renderers::{Pair, Pairs, PendingComparison, Renderers};
 pub use request::{Crop, RenderRequest};
 pub use scene::{Msaa, Scene, Tuning};
 pub use switches::Switches;
+pub use timer::PendingTime;
 pub use view::View;
 /// A hash of the renderer's sources (Rust and WGSL) and of the dependency versions it was built
 /// with: two builds that may draw differently have different fingerprints.

@@ -23,7 +23,7 @@ use crate::scene::{FrameState, InvalidCamera, InvalidSampling, InvalidScene, Sam
 use crate::shader::{BindingKind, Diagnostic, Resource, ShaderSet, SourceFile};
 use crate::target::{self, PendingDepth, PendingImage, Targets};
 use crate::texture::{SharedTexture, SharedTextures, TextureError};
-use crate::timer::{GpuTimer, Stamp};
+use crate::timer::{GpuTimer, PendingTime, Stamp};
 use crate::view::View;
 use std::collections::HashMap;
 use std::path::Path;
@@ -510,6 +510,14 @@ impl Renderer {
     pub fn render_later(&mut self, request: &RenderRequest) -> Result<PendingImage, RenderError> {
         let picture = self.draw(request)?.clone();
         Ok(PendingImage::new(&self.gpu, &picture))
+    }
+
+    /// Draws `request` and starts reading its GPU time back, without waiting for either:
+    /// `None` where the device has no timestamp queries.
+    pub fn time_later(&mut self, request: &RenderRequest) -> Result<Option<PendingTime>, RenderError> {
+        self.draw(request)?;
+        let Some(timer) = &self.timer else { return Ok(None) };
+        Ok(Some(timer.read_later(&self.gpu)?))
     }
 
     /// [`Renderer::render_later`] with the camera's depth too, for `request.read_depth`

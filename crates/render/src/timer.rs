@@ -2,6 +2,7 @@
 //! start of the frame's first pass and one at the end of its last.
 
 use crate::gpu::Gpu;
+use crate::target::{Readback, ReadbackError};
 use std::time::Duration;
 
 pub struct GpuTimer {
@@ -61,6 +62,12 @@ impl GpuTimer {
         encoder.copy_buffer_to_buffer(&self.resolved, 0, &self.readback, 0, 16);
     }
 
+    /// Starts reading the last frame's timestamps back without waiting: for a caller that must
+    /// not block (the page). The copy is queued after that frame, before any later one.
+    pub fn read_later(&self, gpu: &Gpu) -> Result<PendingTime, ReadbackError> {
+        Ok(PendingTime { readback: Readback::of_buffer(gpu, &self.resolved)?, period: self.period })
+    }
+
     /// The time between the two timestamps, once the frame's commands are done.
     pub fn read(&self, gpu: &Gpu) -> Option<Duration> {
         let slice = self.readback.slice(..);
@@ -75,6 +82,29 @@ impl GpuTimer {
         // Unmapped whatever happened, or the next frame could not copy into it.
         self.readback.unmap();
         let ticks = ticks?;
+        let nanos = ticks[1].checked_sub(ticks[0])? as f64 * f64::from(self.period);
+        Some(Duration::from_nanos(nanos as u64))
+    }
+}
+
+/// A frame's GPU time on its way back (see [`Renderer::time_later`](crate::Renderer::time_later)).
+pub struct PendingTime {
+    readback: Readback,
+    /// Nanoseconds per timestamp tick.
+    period: f32,
+}
+
+impl PendingTime {
+    /// Whether the timestamps have arrived, without waiting.
+    pub fn is_ready(&self, gpu: &Gpu) -> bool {
+        self.readback.is_ready(gpu)
+    }
+
+    /// The time between the frame's first and last timestamp, once [`PendingTime::is_ready`];
+    /// `None` when the copy failed or the stamps run backwards.
+    pub fn take(self) -> Option<Duration> {
+        let bytes = self.readback.bytes(None).ok()?;
+        let ticks: [u64; 2] = bytemuck::pod_read_unaligned(bytes.get(..16)?);
         let nanos = ticks[1].checked_sub(ticks[0])? as f64 * f64::from(self.period);
         Some(Duration::from_nanos(nanos as u64))
     }

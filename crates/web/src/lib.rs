@@ -39,6 +39,14 @@ pub fn start() {
         // the original lab ran (docs/web.md says what differs there).
         if let eframe::egui_wgpu::WgpuSetup::CreateNew(setup) = &mut options.wgpu_options.wgpu_setup {
             setup.instance_descriptor.backends = eframe::wgpu::Backends::BROWSER_WEBGPU | eframe::wgpu::Backends::GL;
+            // Timestamps where the browser has them: "How wrong" times each side's frame by
+            // them (a browser's word that work is done comes too late to time a frame by).
+            let device = std::sync::Arc::clone(&setup.device_descriptor);
+            setup.device_descriptor = std::sync::Arc::new(move |adapter| {
+                let mut descriptor = device(adapter);
+                descriptor.required_features |= adapter.features() & eframe::wgpu::Features::TIMESTAMP_QUERY;
+                descriptor
+            });
         }
         let started = eframe::WebRunner::new()
             .start(canvas, options, Box::new(|cc| Ok(Box::new(WebWorkbench::fetching(cc, "bundle/")))))

@@ -41,6 +41,8 @@ pub struct MeasuredSummary {
     pub current: bool,
     /// Yours and the reference's RMSE against the truth, or why the pictures were not measured.
     pub rmse: Result<[f64; 2], String>,
+    /// Yours and the reference's frame time in milliseconds, where they were timed.
+    pub frame_ms: Option<[f64; 2]>,
 }
 
 /// A compile error at its line of the student's file.
@@ -100,7 +102,8 @@ impl Session {
                 .collect(),
             saved_views: self.saved_views().map(|v| v.name.clone()).collect(),
             measurement: self.measurement().filter(|_| self.measuring()).map(|(frame, result, current)| {
-                MeasuredSummary { frame, current, rmse: result.as_ref().map(|m| m.rmse()).map_err(Clone::clone) }
+                let rmse = result.as_ref().map(|m| m.rmse()).map_err(Clone::clone);
+                MeasuredSummary { frame, current, rmse, frame_ms: result.as_ref().ok().and_then(|m| m.frame_ms) }
             }),
         }
     }

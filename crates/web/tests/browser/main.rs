@@ -512,6 +512,11 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     click_centre(&mut browser, rect(&opened, "parameter_controls", "measure"));
     let lab_measured = wait_for(&mut browser, "the lab's map measured", is_measured);
     assert!(rmse(&lab_measured).iter().all(|e| e.is_finite() && *e > 0.0), "{}", lab_measured["measurement"]);
+    // SwiftShader's WebGPU has timestamps: both frames timed.
+    let timed: [f64; 2] = serde_json::from_value(lab_measured["measurement"]["frame_ms"].clone())
+        .unwrap_or_else(|e| panic!("the frames are timed: {e}; {}", lab_measured["measurement"]));
+    assert!(timed.iter().all(|t| *t > 0.0), "frame times {timed:?}");
+    eprintln!("measured in the page, the shadow lab: {:?}, frames {timed:?} ms", rmse(&lab_measured));
     click_centre(&mut browser, rect(&opened, "parameter_controls", "shadow.map_size=256"));
     let (coarse, picture) = redrawn(&mut browser, "the 256² map", &opened);
     let frame = lab_measured["measurement"]["frame"].clone();
