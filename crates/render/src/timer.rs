@@ -81,10 +81,15 @@ impl GpuTimer {
             slice.get_mapped_range().ok().map(|view| bytemuck::pod_read_unaligned(&view[..16]));
         // Unmapped whatever happened, or the next frame could not copy into it.
         self.readback.unmap();
-        let ticks = ticks?;
-        let nanos = ticks[1].checked_sub(ticks[0])? as f64 * f64::from(self.period);
-        Some(Duration::from_nanos(nanos as u64))
+        between(ticks?, self.period)
     }
+}
+
+/// The time from the first of two timestamps to the second, `period` nanoseconds a tick;
+/// `None` when they run backwards.
+fn between(ticks: [u64; 2], period: f32) -> Option<Duration> {
+    let nanos = ticks[1].checked_sub(ticks[0])? as f64 * f64::from(period);
+    Some(Duration::from_nanos(nanos as u64))
 }
 
 /// A frame's GPU time on its way back (see [`Renderer::time_later`](crate::Renderer::time_later)).
@@ -104,8 +109,6 @@ impl PendingTime {
     /// `None` when the copy failed or the stamps run backwards.
     pub fn take(self) -> Option<Duration> {
         let bytes = self.readback.bytes(None).ok()?;
-        let ticks: [u64; 2] = bytemuck::pod_read_unaligned(bytes.get(..16)?);
-        let nanos = ticks[1].checked_sub(ticks[0])? as f64 * f64::from(self.period);
-        Some(Duration::from_nanos(nanos as u64))
+        between(bytemuck::pod_read_unaligned(bytes.get(..16)?), self.period)
     }
 }
