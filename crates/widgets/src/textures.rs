@@ -82,11 +82,6 @@ impl ReadBack {
         HeatMap::show(&mut self.heat_map, ctx, heat_map, heat, frame);
     }
 
-    /// What the heat map on screen measures.
-    pub fn heat(&self) -> Option<Heat> {
-        self.heat_map.as_ref().map(|h| h.heat)
-    }
-
     /// The textures for the shared window's pictures.
     pub fn textures(&self) -> Textures {
         let [student, reference] = match &self.pictures {
