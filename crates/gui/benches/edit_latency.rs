@@ -10,7 +10,7 @@
 //! `cargo bench -p shadelab --bench edit_latency`.
 
 use shadelab::watcher;
-use shadelab::worker::{Event, Folders, Worker};
+use shadelab_effects::worker::{Event, Folders, Worker};
 use shadelab_render::{CompareMode, Shown};
 use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
 use shadelab_workbench::{Effect, Event as News, Frame};

@@ -8,7 +8,7 @@
 //! `cargo bench -p shadelab --bench soak`.
 
 use shadelab::watcher;
-use shadelab::worker::{Event, Folders, Worker};
+use shadelab_effects::worker::{Event, Folders, Worker};
 use shadelab_render::Shown;
 use shadelab_render::{Lab, RenderRequest, Scene, workspace_root};
 use shadelab_rng::Rng;

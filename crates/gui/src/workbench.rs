@@ -4,7 +4,7 @@
 //! command outlasts the watchdog. What is drawn is in `panels.rs`, mostly the shared UI.
 
 use crate::watcher::{self, Watcher};
-use crate::worker::{Activity, Event as News, Folders, Images, Worker};
+use shadelab_effects::worker::{Activity, Event as News, Folders, Images, Worker};
 use shadelab_grade::manifest::{LoadedTask, load_tasks};
 use shadelab_render::CompareMode;
 use shadelab_render::inspect::Comparison;

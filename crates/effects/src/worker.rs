@@ -8,7 +8,7 @@
 //! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
 //! when it finishes goes nowhere.
 
-use shadelab_effects::{Difference, Executor, ToMeasure};
+use crate::{Difference, Executor, ToMeasure};
 use shadelab_grade::Submission;
 use shadelab_grade::manifest::load_tasks;
 use shadelab_grade::reference::Reference;
