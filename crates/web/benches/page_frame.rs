@@ -70,8 +70,11 @@ fn main() {
             RECORDED.to_vec()
         }
     };
-    println!("| lab | size | MSAA | shadelab in the page, a frame | batch of 2 | batch of 12 | the original | ratio |");
-    println!("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: |");
+    println!(
+        "| lab | size | MSAA | shadelab in the page, a frame | batch of 2 | batch of 12 | the original | ratio | \
+         GPU timestamps, the light moving | the light held (the shadow map kept) |"
+    );
+    println!("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for lab in ["shadow", "envmap"] {
         browser.navigate(&format!("{base}?bench&lab={lab}"));
         let done = page::wait_within(browser, &format!("the {lab} bench finished"), Duration::from_secs(600), |s| {
@@ -83,13 +86,16 @@ fn main() {
             let (size, msaa) = (timing["size"].as_u64().unwrap() as u32, timing["msaa"].as_bool().unwrap());
             let median = timing["frame_ms"].as_f64().unwrap();
             let original = original.iter().find(|o| o.0 == lab && o.1 == size && o.2 == msaa).map(|o| o.3);
+            let stamped = |key: &str| timing[key].as_f64().map_or("-".into(), |ms| format!("{ms:.1} ms"));
             println!(
-                "| {lab} | {size}² | {} | {median:.1} ms | {:.0} ms | {:.0} ms | {} | {} |",
+                "| {lab} | {size}² | {} | {median:.1} ms | {:.0} ms | {:.0} ms | {} | {} | {} | {} |",
                 if msaa { "4x" } else { "off" },
                 timing["short_batch_ms"].as_f64().unwrap(),
                 timing["long_batch_ms"].as_f64().unwrap(),
                 original.map_or("-".into(), |o| format!("{o:.1} ms")),
                 original.map_or("-".into(), |o| format!("{:.2}", median / o)),
+                stamped("gpu_ms"),
+                stamped("gpu_still_ms"),
             );
         }
     }

@@ -219,14 +219,20 @@ impl Page {
         }
 
         if let Some(bench) = &mut self.bench {
+            // The page's own work first (its first pictures, the live verdicts), which would
+            // share the GPU with the frames timed.
+            let idle = !self.executor.under_way()
+                && !self.lab.live_waiting
+                && self.lab.on_canvas.load(Ordering::Relaxed) >= self.lab.draws;
             let scene = self.session.scene().clone();
             let pairs = self.executor.pairs();
-            if let Ok([_, reference]) = pairs.get(self.session.task().task.scene.clone(), || Ok(scene.clone())) {
-                bench.step(reference, &scene, self.session.time(), &render_state.queue);
+            if idle && let Ok([_, reference]) = pairs.get(self.session.task().task.scene.clone(), || Ok(scene.clone()))
+            {
+                bench.step(reference, &scene, self.session.time(), &self.lab.gpu, &ctx);
             }
             status.bench = Some((bench.results.clone(), bench.error.clone(), bench.done()));
-            if !bench.done() {
-                ctx.request_repaint();
+            if !idle {
+                ctx.request_repaint_after(Duration::from_millis(50));
             }
         }
         let mut shell = PageShell {
