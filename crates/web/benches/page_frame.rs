@@ -29,18 +29,18 @@ use serde_json::json;
 use std::time::{Duration, Instant};
 
 /// When [`RECORDED`] was measured (2-core AMD EPYC, Chromium 156 headless, SwiftShader).
-const RECORDED_ON: &str = "2026-12-23";
+const RECORDED_ON: &str = "2026-12-24";
 
 /// The original lab's frame in this browser as last recorded: (lab, size, MSAA, ms).
 const RECORDED: [(&str, u32, bool, f64); 8] = [
-    ("shadow", 512, true, 62.8),
-    ("shadow", 512, false, 48.2),
-    ("shadow", 1024, true, 136.6),
-    ("shadow", 1024, false, 104.0),
-    ("envmap", 512, true, 35.3),
-    ("envmap", 512, false, 15.7),
-    ("envmap", 1024, true, 76.4),
-    ("envmap", 1024, false, 40.0),
+    ("shadow", 512, true, 92.2),
+    ("shadow", 512, false, 47.8),
+    ("shadow", 1024, true, 163.5),
+    ("shadow", 1024, false, 110.4),
+    ("envmap", 512, true, 33.8),
+    ("envmap", 512, false, 18.7),
+    ("envmap", 1024, true, 85.7),
+    ("envmap", 1024, false, 51.7),
 ];
 
 /// Frames of the original timed after [`ORIGINAL_WARM_UP`] (its first ones compile).

@@ -643,15 +643,18 @@ impl widgets::Shell for PageShell<'_> {
         ui.separator();
     }
 
-    /// How far the live verdicts are, and the open file's task functions as links.
+    /// How far the live verdicts and the hint are, on one line that is always there: a line
+    /// that came and went with them would move the parameters' header under the pointer
+    /// (they start when an edit has rested, often as the student reaches for it). Then the
+    /// open file's task functions as links.
     fn below_check(&mut self, ui: &mut egui::Ui, session: &Session) {
         let lab = &mut *self.lab;
-        if let Some((arrived, all)) = self.executor.live_progress() {
-            ui.label(format!("live verdicts: {arrived} of {all} tasks judged"));
-        }
-        if self.executor.diagnosing() {
-            ui.label("looking for a known mistake that gives these pictures…");
-        }
+        let line = match (self.executor.live_progress(), self.executor.diagnosing()) {
+            (Some((arrived, all)), _) => format!("live verdicts: {arrived} of {all} tasks judged"),
+            (None, true) => "looking for a known mistake that gives these pictures…".to_owned(),
+            (None, false) => "live verdicts: every task, after each compile".to_owned(),
+        };
+        ui.add(egui::Label::new(line).truncate());
         widgets::function_links(ui, session, &mut lab.files);
     }
 

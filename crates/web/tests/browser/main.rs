@@ -45,6 +45,21 @@ fn wait_for(browser: &mut Browser, what: &str, ready: impl Fn(&Value) -> bool) -
     page::wait_within(browser, what, Duration::from_secs(60), ready)
 }
 
+/// The status once `ready` and the window's controls lie where they lay a frame before (a
+/// status's places are those its frame drew, before that frame's news changed the state).
+fn settled(browser: &mut Browser, what: &str, ready: impl Fn(&Value) -> bool) -> Value {
+    let places = |s: &Value| [&s["check_button"], &s["parameter_controls"], &s["view_links"]].map(Value::to_string);
+    let mut last = wait_for(browser, what, &ready);
+    loop {
+        next_frame(browser);
+        let now = wait_for(browser, what, &ready);
+        if places(&now) == places(&last) {
+            return now;
+        }
+        last = now;
+    }
+}
+
 fn number(status: &Value, key: &str) -> u64 {
     status[key].as_u64().unwrap_or(0)
 }
@@ -827,11 +842,11 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     // 64² faces raise the reference's error.
     let listed =
         |s: &Value, name: &str| s["parameter_controls"].as_array().is_some_and(|c| c.iter().any(|c| c[0] == name));
-    // Out of the editor first, as for the keys above: a click on the panel's header while the
-    // editor has the keyboard does not open it.
-    input::press(&mut browser, "Escape", "Escape", 27, 0);
-    next_frame(&mut browser);
-    let status = wait_for(&mut browser, "the environment lab at rest", on_screen);
+    // Straight from the Check, the editor as it was, once the window holds still: a status
+    // gives the places of the window its frame drew and the state after that frame's news, so
+    // the status that first shows the Check done places the header where it was before the
+    // report's line above it was drawn.
+    let status = settled(&mut browser, "the environment lab at rest", |s| on_screen(s) && s["diagnosing"] == false);
     click_centre(&mut browser, rect(&status, "parameter_controls", "panel"));
     let opened = wait_for(&mut browser, "the parameters", |s| listed(s, "measure"));
     click_centre(&mut browser, rect(&opened, "parameter_controls", "measure"));
