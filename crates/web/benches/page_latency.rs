@@ -8,6 +8,14 @@
 //! the GPU is done (`onSubmittedWorkDone`, the signal the page has that the canvas shows a
 //! frame) but no compile. Builds the site first, as the browser test does.
 //!
+//! The page's only word that the canvas shows a frame is the GPU's `onSubmittedWorkDone`, which
+//! headless Chromium gives late; so the bench also watches what the compositor shows (the
+//! DevTools screencast, each frame with the time it was swapped in) and times each edit until
+//! the student's picture there changes: the pixels themselves. The edits alternate the open
+//! file between the handout's text and the reference's, so that each one changes the picture.
+//! (The camera key's redraw is timed by the word alone: its two frames' move was not told
+//! apart in the screencast's frames.)
+//!
 //! Every time is the page's own clock (`performance.now()`, from the navigation's start): the
 //! page stamps each status it publishes, and a listener in the page keeps the first status
 //! that shows each step, so how often the bench looks does not change what it measures. Each
@@ -57,6 +65,80 @@ addEventListener('shadelabstatus', () => {
   }
 });";
 
+/// What the compositor shows, frame by frame (`Page.startScreencast`).
+struct Screen {
+    /// The last frame sent.
+    shown: Option<image::RgbaImage>,
+    /// Frame pixels per CSS pixel.
+    scale: f32,
+}
+
+/// The screencast's frame width: small, since the browser encodes each frame on the cores the
+/// page draws with.
+const SCREEN_WIDTH: u32 = 700;
+
+impl Screen {
+    fn start(browser: &mut cdp::Browser) -> Self {
+        let params = json!({ "format": "png", "maxWidth": SCREEN_WIDTH, "maxHeight": 2000, "everyNthFrame": 1 });
+        browser.call("Page.startScreencast", params);
+        Self { shown: None, scale: 1.0 }
+    }
+
+    /// The next frame within `within`: when it was swapped in (ms since the epoch), and its
+    /// picture. Acknowledged at once: the browser sends no other until it is.
+    fn next(&mut self, browser: &mut cdp::Browser, within: Duration) -> Option<(f64, image::RgbaImage)> {
+        let frame = browser.next_event("Page.screencastFrame", within)?;
+        browser.call("Page.screencastFrameAck", json!({ "sessionId": frame["sessionId"] }));
+        let png = cdp::base64(frame["data"].as_str().expect("frame data"));
+        let picture = image::load_from_memory(&png).expect("a PNG").to_rgba8();
+        if let Some(width) = frame["metadata"]["deviceWidth"].as_f64() {
+            self.scale = picture.width() as f32 / width as f32;
+        }
+        Some((frame["metadata"]["timestamp"].as_f64().expect("a timestamp") * 1e3, picture))
+    }
+
+    /// Takes the frames sent so far: the last is what is shown now.
+    fn catch_up(&mut self, browser: &mut cdp::Browser) {
+        while let Some((_, picture)) = self.next(browser, Duration::ZERO) {
+            self.shown = Some(picture);
+        }
+        if self.shown.is_none() {
+            self.shown = self.next(browser, Duration::from_secs(5)).map(|(_, p)| p);
+        }
+    }
+
+    /// When the region `at` (CSS pixels) first shows something else than it shows now, by the
+    /// frames sent within `within`; `None` if it did not.
+    fn changed(&mut self, browser: &mut cdp::Browser, at: [f64; 4], within: Duration) -> Option<f64> {
+        let before = self.shown.clone()?;
+        let deadline = Instant::now() + within;
+        loop {
+            let (when, picture) = self.next(browser, deadline.saturating_duration_since(Instant::now()))?;
+            let moved = differs(&before, &picture, at.map(|v| v as f32 * self.scale));
+            self.shown = Some(picture);
+            if moved {
+                return Some(when);
+            }
+        }
+    }
+}
+
+/// Whether at least 10 pixels of the region `at` differ by more than 16 levels in a channel
+/// between `a` and `b` (lossless frames, scaled alike: a still picture gives equal pixels, a
+/// camera moved for two frames moves its edges).
+fn differs(a: &image::RgbaImage, b: &image::RgbaImage, at: [f32; 4]) -> bool {
+    let [x, y, w, h] = at.map(|v| v.round().max(0.0) as u32);
+    let (mut changed, mut all) = (0usize, 0usize);
+    for py in y..(y + h).min(a.height()).min(b.height()) {
+        for px in x..(x + w).min(a.width()).min(b.width()) {
+            let (p, q) = (a.get_pixel(px, py).0, b.get_pixel(px, py).0);
+            all += 1;
+            changed += usize::from((0..3).any(|c| p[c].abs_diff(q[c]) > 16));
+        }
+    }
+    all > 0 && changed >= 10
+}
+
 /// Evaluates `expression` every 20 ms until it gives something other than null.
 fn poll(browser: &mut cdp::Browser, what: &str, expression: &str, within: Duration) -> Value {
     let deadline = Instant::now() + within;
@@ -82,6 +164,10 @@ fn quantile(values: &[f64], q: f64) -> f64 {
 }
 
 fn row(what: &str, values: &[f64]) {
+    if values.is_empty() {
+        println!("| {what} | - | - |");
+        return;
+    }
     println!("| {what} | {:.0} ms | {:.0} ms |", quantile(values, 0.5), quantile(values, 0.95));
 }
 
@@ -131,8 +217,8 @@ fn main() {
         cold[0], cold[1], cold[2], cold[3]
     );
 
-    // Edit-to-pixels: the open file's text replaced by a paste (alternately with and without
-    // a trailing line break: valid code each time), once the page is idle.
+    // Edit-to-pixels: the open file's text replaced by a paste (alternately the reference's and
+    // the handout's: valid code each time, and a new picture), once the page is idle.
     let idle =
         |s: &Value| s["state"] == "ready" && s["checking"] == false && s["shown"].as_u64() >= s["draws"].as_u64();
     let status = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
@@ -142,6 +228,16 @@ fn main() {
         .iter()
         .map(|v| v.as_f64().unwrap())
         .collect::<Vec<_>>();
+    let yours: [f64; 4] = status["pictures"]
+        .as_array()
+        .and_then(|p| p.iter().find(|p| p[0] == "yours"))
+        .and_then(|p| p[1].as_array())
+        .map(|r| [0, 1, 2, 3].map(|i| r[i].as_f64().unwrap()))
+        .expect("the student's picture's place");
+    let origin = browser.evaluate("performance.timeOrigin").as_f64().expect("the page's time origin");
+    let mut screen = Screen::start(browser);
+    // Per edit: until the compositor showed the new picture.
+    let mut edit_pixels = Vec::new();
     let mut edits = Vec::new();
     let mut redraws = Vec::new();
     let watched = |browser: &mut cdp::Browser, what: &str| -> Value {
@@ -152,25 +248,29 @@ fn main() {
             Duration::from_secs(120),
         )
     };
-    let handout = {
+    let [handout, reference] = ["shaders", "solutions"].map(|folder| {
         let name = status["open_file"][0].as_str().expect("an open file").to_owned();
         let lab = status["lab"].as_str().expect("a lab").to_owned();
-        std::fs::read_to_string(root.join("shaders").join(lab).join(name)).expect("the handout's file")
-    };
+        std::fs::read_to_string(root.join(folder).join(lab).join(name)).expect("the lab's file")
+    });
     for i in 1..=EDITS {
         let status = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
         input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
         input::press(browser, "a", "KeyA", 65, 2);
-        let text = if i % 2 == 1 { format!("{handout}\n") } else { handout.clone() };
-        let text = serde_json::to_string(&text).expect("JSON");
+        let text = if i % 2 == 1 { &reference } else { &handout };
+        let text = serde_json::to_string(text).expect("JSON");
+        screen.catch_up(browser);
         browser.evaluate(&format!(
             "(() => {{ window.shadelabWatch = {{ compiles: {}, t0: performance.now() }};
                const data = new DataTransfer(); data.setData('text/plain', {text});
                document.dispatchEvent(new ClipboardEvent('paste', {{ clipboardData: data, bubbles: true }})); }})()",
             status["compiles"]
         ));
+        let shown = screen.changed(browser, yours, Duration::from_secs(30));
         let watch = watched(browser, "the edit's pictures");
-        let total = watch["hit"].as_f64().unwrap() - watch["t0"].as_f64().unwrap();
+        let t0 = watch["t0"].as_f64().unwrap();
+        edit_pixels.push(shown.map_or(f64::NAN, |t| t - origin - t0));
+        let total = watch["hit"].as_f64().unwrap() - t0;
         edits.push([total, watch["compile_ms"].as_f64().unwrap(), watch["draw_ms"].as_f64().unwrap()]);
 
         // The floor: out of the editor, a fly-camera key held for two of the page's frames.
@@ -195,5 +295,14 @@ fn main() {
     row("of which the draw (both pictures, encoded and submitted)", &edits.iter().map(|e| e[2]).collect::<Vec<_>>());
     row("of which the rest: the GPU, the canvas, the frames between", &others);
     row("the floor, in the same run: a redraw with no compile (a fly-camera key)", &redraws);
+    let seen: Vec<f64> = edit_pixels.iter().copied().filter(|t| !t.is_nan()).collect();
+    println!(
+        "\nThe same edits until the compositor showed the student's new picture (the screencast's frames; \
+         not seen within 30 s: {}):\n",
+        edit_pixels.len() - seen.len()
+    );
+    println!("| step | p50 | p95 |");
+    println!("| --- | ---: | ---: |");
+    row("**the edit until its picture is shown**", &seen);
     hosted.close();
 }

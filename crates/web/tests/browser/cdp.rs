@@ -225,16 +225,28 @@ impl Browser {
     pub fn wait_event(&mut self, method: &str, within: Duration, wanted: impl Fn(&Value) -> bool) -> Value {
         let deadline = Instant::now() + within;
         loop {
-            while let Some(i) = self.events.iter().position(|e| e["method"] == method) {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.next_event(method, left) {
+                Some(params) if wanted(&params) => return params,
+                Some(_) => {}
+                None => panic!("chromium sent no {method} within {within:?}"),
+            }
+        }
+    }
+
+    /// The parameters of the next event named `method`, waiting up to `within` for it (none
+    /// for one already sent); `None` when none came.
+    pub fn next_event(&mut self, method: &str, within: Duration) -> Option<Value> {
+        let deadline = Instant::now() + within;
+        loop {
+            if let Some(i) = self.events.iter().position(|e| e["method"] == method) {
                 let event = self.events.remove(i).expect("an event at its index");
-                if wanted(&event["params"]) {
-                    return event["params"].clone();
-                }
+                return Some(event["params"].clone());
             }
             let left = deadline.saturating_duration_since(Instant::now());
             match self.from.recv_timeout(left) {
                 Ok(m) => self.note(m),
-                Err(RecvTimeoutError::Timeout) => panic!("chromium sent no {method} within {within:?}"),
+                Err(RecvTimeoutError::Timeout) => return None,
                 Err(RecvTimeoutError::Disconnected) => panic!("chromium ended while {method} was awaited"),
             }
         }
@@ -268,7 +280,8 @@ impl Drop for Browser {
     }
 }
 
-fn base64(text: &str) -> Vec<u8> {
+/// The bytes of base64 `text` (a screenshot's, a screencast frame's).
+pub fn base64(text: &str) -> Vec<u8> {
     let value = |c: u8| match c {
         b'A'..=b'Z' => Some(c - b'A'),
         b'a'..=b'z' => Some(c - b'a' + 26),
