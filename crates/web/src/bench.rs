@@ -88,10 +88,7 @@ impl Bench {
                 for (still, time) in pending {
                     times[usize::from(still)].extend(time.take().map(|t| t.as_secs_f64() * 1e3));
                 }
-                [timing.gpu_ms, timing.gpu_still_ms] = times.map(|mut t| {
-                    t.sort_by(f64::total_cmp);
-                    t.get(t.len() / 2).copied()
-                });
+                [timing.gpu_ms, timing.gpu_still_ms] = times.map(median);
                 self.results.push(timing);
                 self.case += 1;
                 ctx.request_repaint();
@@ -105,12 +102,11 @@ impl Bench {
             self.batches.push((length, ms));
             if self.batches.len() == 2 * (WARM_UP + BATCHES) {
                 let timed = self.batches.split_off(2 * WARM_UP);
-                let median = |n: usize| {
-                    let mut t: Vec<f64> = timed.iter().filter(|b| b.0 == n).map(|b| b.1).collect();
-                    t.sort_by(f64::total_cmp);
-                    t[t.len() / 2]
+                // Both lengths alternate, so each has its timed batches.
+                let of_length = |n: usize| {
+                    median(timed.iter().filter(|b| b.0 == n).map(|b| b.1).collect()).expect("batches of each length")
                 };
-                let (short, long) = (median(SHORT), median(LONG));
+                let (short, long) = (of_length(SHORT), of_length(LONG));
                 let (size, msaa) = CASES[self.case];
                 let timing = Timing {
                     size,
@@ -171,6 +167,12 @@ impl Bench {
         }
         self.stamping = Some(Stamping { timing, pending });
     }
+}
+
+/// The upper median of `times`; `None` when there are none.
+fn median(mut times: Vec<f64>) -> Option<f64> {
+    times.sort_by(f64::total_cmp);
+    times.get(times.len() / 2).copied()
 }
 
 /// The request of case `case` at `time`.
