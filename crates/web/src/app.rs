@@ -226,9 +226,12 @@ impl Page {
                 && self.lab.on_canvas.load(Ordering::Relaxed) >= self.lab.draws;
             let scene = self.session.scene().clone();
             let pairs = self.executor.pairs();
-            if idle && let Ok([_, reference]) = pairs.get(self.session.task().task.scene.clone(), || Ok(scene.clone()))
-            {
-                bench.step(reference, &scene, self.session.time(), &self.lab.gpu, &ctx);
+            if idle {
+                // The bench wakes the page only for its own steps: a failure here ends it.
+                match pairs.get(self.session.task().task.scene.clone(), || Ok(scene.clone())) {
+                    Ok([_, reference]) => bench.step(reference, &scene, self.session.time(), &self.lab.gpu, &ctx),
+                    Err(e) => bench.error = Some(e),
+                }
             }
             status.bench = Some((bench.results.clone(), bench.error.clone(), bench.done()));
             if !idle {
