@@ -15,7 +15,7 @@ use serde_json::Value;
 use shadelab_grade::manifest::{LoadedTask, Output, load_tasks};
 use shadelab_grade::metric::flip_pictures;
 use shadelab_render::{Gpu, Lab, RenderRequest, Renderer, Scene, View};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// The page's time at start and its pictures' size (see the app).
@@ -33,11 +33,31 @@ fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
     BROWSER.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-browser-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("a temp folder");
-    dir
+/// A test's scratch folder (its site, the browser's profile), removed when the test ends, failed
+/// tests included: a profile and a site are tens of megabytes each, and the disk is shared.
+/// Declared before the browser, it is dropped after it, once Chromium has let go of the profile.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("shadelab-browser-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("a temp folder");
+        Self(dir)
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
 
 /// The page's status once `ready` holds of it.
@@ -183,7 +203,7 @@ fn with_mistakes(tasks: &[&str]) -> Vec<(String, String)> {
 /// and its hint for `task`.
 fn native_verdicts(lab: &str, files: &[(String, String)], task: &str) -> Verdicts {
     let root = root();
-    let submission = temp_dir(&format!("submission-{lab}-{task}"));
+    let submission = Scratch::new(&format!("submission-{lab}-{task}"));
     std::fs::create_dir_all(submission.join(lab)).unwrap();
     for (name, text) in files {
         std::fs::write(submission.join(lab).join(name), text).unwrap();
@@ -193,7 +213,6 @@ fn native_verdicts(lab: &str, files: &[(String, String)], task: &str) -> Verdict
     let only = grader.tasks().iter().filter(|t| t.lab().name() == lab).map(|t| t.task.id.clone()).collect();
     let options = shadelab_grade::GradeOptions { only, skip_hints: false, skip_combined: true, ..Default::default() };
     let report = grader.grade(&shadelab_grade::Submission::open(&submission).unwrap(), &options);
-    let _ = std::fs::remove_dir_all(&submission);
     let verdicts = report.tasks.iter().map(|t| (t.id.clone(), t.verdict().as_str().to_owned())).collect();
     let hints = report.tasks.iter().find(|t| t.id == task).map(|t| t.hint_lines()).unwrap_or_default();
     (verdicts, hints)
@@ -411,7 +430,7 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     let started = Instant::now();
     let phase = |what: &str| eprintln!("[{:6.1} s] {what}", started.elapsed().as_secs_f64());
     let root = root();
-    let work = temp_dir("site");
+    let work = Scratch::new("site");
     let site = work.join("site");
     // What the native renderer and grader say, for the page to agree with, worked out while
     // the site builds and the page is driven; each is waited for where it is first needed.
@@ -864,8 +883,6 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     );
     eprintln!("measured in the page: {:?} at 1024², {:?} at 64²", rmse(&own), rmse(&coarse));
     phase("how wrong, in the page");
-    drop(browser);
-    let _ = std::fs::remove_dir_all(&work);
 }
 
 /// The page's status once its live verdicts are in and no check runs: the page idle.
@@ -881,7 +898,7 @@ fn live_verdicts_in(browser: &mut Browser) -> serde_json::Value {
 fn a_page_that_cannot_start_says_why() {
     let _one = one_at_a_time();
     let root = root();
-    let work = temp_dir("cannot-start");
+    let work = Scratch::new("cannot-start");
     let site = work.join("site");
     site::build(&root, &site).unwrap_or_else(|e| panic!("the site was not built: {e}"));
     // The same page, without the bundle beside it.
@@ -916,8 +933,6 @@ fn a_page_that_cannot_start_says_why() {
     let status = wait_for(&mut browser, "the lab's failure to start", |s| s["state"] == "failed");
     let failure = status["failure"].as_str().unwrap_or_default();
     assert!(failure.contains("the lab's files could not be fetched") && failure.contains("files.txt"), "{failure}");
-    drop(browser);
-    let _ = std::fs::remove_dir_all(&work);
 }
 
 /// Where the browser has no WebGPU the page runs on WebGL2, as the original lab did: the lab
@@ -927,7 +942,7 @@ fn a_page_that_cannot_start_says_why() {
 fn on_webgl2_the_page_draws_and_checks_as_the_grader_does() {
     let _one = one_at_a_time();
     let root = root();
-    let work = temp_dir("webgl2");
+    let work = Scratch::new("webgl2");
     let site = work.join("site");
     let native = std::thread::spawn(native_reference);
     let graded = std::thread::spawn(|| native_verdicts("shadow", &with_mistakes(&["shadow-2.3"]), "shadow-2.3"));
@@ -983,6 +998,4 @@ fn on_webgl2_the_page_draws_and_checks_as_the_grader_does() {
         wait_for(&mut browser, "the inspector's answer", |s| s["inspection"].as_str().is_some_and(|t| !t.is_empty()));
     let said = inspected["inspection"].as_str().unwrap();
     assert!(said.contains("WebGL2 offers none"), "{said}");
-    drop(browser);
-    let _ = std::fs::remove_dir_all(&work);
 }
