@@ -18,6 +18,8 @@ use shadelab_render::{ColourTarget, Gpu, Lab, Pairs, PendingComparison, RenderRe
 use shadelab_workbench::{Event, Truth};
 use std::collections::HashMap;
 use std::hash::Hash;
+#[cfg(not(target_arch = "wasm32"))]
+use std::sync::atomic::{AtomicBool, Ordering};
 
 mod difference;
 mod judge;
@@ -230,8 +232,19 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
     /// would wait forever there).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn wait(&mut self) -> Vec<Event> {
+        self.wait_unless(&AtomicBool::new(false))
+    }
+
+    /// [`Executor::wait`] until `stop` is set: what is under way then is answered as stopped
+    /// (a worker told to stop stops after the render it is in, not after a whole check).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait_unless(&mut self, stop: &AtomicBool) -> Vec<Event> {
         let mut events = self.poll();
         while self.under_way() {
+            if stop.load(Ordering::Relaxed) {
+                self.drop_all("stopped", &mut events);
+                break;
+            }
             if let Err(e) = self.gpu.device.poll(shadelab_render::wgpu::PollType::wait_indefinitely()) {
                 self.drop_all(&format!("the device: {e}"), &mut events);
                 break;

@@ -7,6 +7,10 @@
 //! so the UI's watchdog reads [`Worker::busy`] and calls [`Worker::restart`]: a new thread
 //! with a new device takes the commands, and the stuck one is abandoned; whatever it sends
 //! when it finishes goes nowhere.
+//!
+//! A [`Worker`] dropped stops its threads and waits for them, the abandoned ones too (for a
+//! while): a process must not exit while a thread is inside the driver, whose exit handlers
+//! tear it down under that thread (lavapipe's LLVM crashed so at the test binaries' exit).
 
 use crate::{Difference, Executor, ToMeasure};
 use shadelab_grade::Submission;
@@ -16,8 +20,10 @@ use shadelab_render::shader::{Diagnostic, ShaderSet};
 use shadelab_render::{ColourTarget, Gpu, Lab, Pictures, Scene, Shown};
 use shadelab_workbench::{Effect, Frame};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 /// A frame's pictures: those it shows, or the whole pair once the camera rests.
@@ -97,14 +103,34 @@ pub struct Worker {
     folders: Folders,
     wake: Arc<dyn Fn() + Send + Sync>,
     generation: u64,
+    /// Every thread started, the current one last, each with the flag that stops it.
+    threads: Vec<Thread>,
 }
+
+/// A worker thread, and the flag that asks it to stop at the next step it can stop at.
+struct Thread {
+    stop: Arc<AtomicBool>,
+    handle: JoinHandle<()>,
+}
+
+/// How long a dropped [`Worker`] waits for the threads the watchdog abandoned: each is stuck in
+/// a command that ends (llvmpipe ends every loop), but perhaps only after a long time.
+const ABANDONED_WAIT: Duration = Duration::from_secs(30);
 
 impl Worker {
     /// Starts the thread; `wake` is called after every event (the UI's repaint request).
     pub fn spawn(folders: Folders, wake: impl Fn() + Send + Sync + 'static) -> Self {
         let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(wake);
-        let (effects, events, busy) = start(folders.clone(), Arc::clone(&wake), 0);
-        Self { effects: Arc::new(Mutex::new(effects)), events, busy, folders, wake, generation: 0 }
+        let (effects, events, busy, thread) = start(folders.clone(), Arc::clone(&wake), 0);
+        Self {
+            effects: Arc::new(Mutex::new(effects)),
+            events,
+            busy,
+            folders,
+            wake,
+            generation: 0,
+            threads: vec![thread],
+        }
     }
 
     /// Hands the worker one of the session's effects to carry out.
@@ -136,12 +162,37 @@ impl Worker {
     /// one starts with no student shaders: the next compile brings them.
     pub fn restart(&mut self) {
         self.generation += 1;
-        let (effects, events, busy) = start(self.folders.clone(), Arc::clone(&self.wake), self.generation);
+        let (effects, events, busy, thread) = start(self.folders.clone(), Arc::clone(&self.wake), self.generation);
         if let Ok(mut current) = self.effects.lock() {
             *current = effects;
         }
         self.events = events;
         self.busy = busy;
+        if let Some(stuck) = self.threads.last() {
+            stuck.stop.store(true, Ordering::Relaxed);
+        }
+        self.threads.retain(|t| !t.handle.is_finished());
+        self.threads.push(thread);
+    }
+}
+
+impl Drop for Worker {
+    /// Stops the threads and waits for them: the current one stops after the render it is in,
+    /// an abandoned one when its stuck command ends, which is waited for [`ABANDONED_WAIT`] at
+    /// most.
+    fn drop(&mut self) {
+        if let Ok(mut current) = self.effects.lock() {
+            *current = channel().0;
+        }
+        for thread in &self.threads {
+            thread.stop.store(true, Ordering::Relaxed);
+        }
+        let Some(current) = self.threads.pop() else { return };
+        let _ = current.handle.join();
+        let deadline = Instant::now() + ABANDONED_WAIT;
+        while self.threads.iter().any(|t| !t.handle.is_finished()) && Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(20));
+        }
     }
 }
 
@@ -150,12 +201,14 @@ fn start(
     folders: Folders,
     wake: Arc<dyn Fn() + Send + Sync>,
     generation: u64,
-) -> (Sender<Effect>, Receiver<Event>, Busy) {
+) -> (Sender<Effect>, Receiver<Event>, Busy, Thread) {
     let (effects, inbox) = channel();
     let (outbox, events) = channel();
     let busy: Busy = Arc::new(Mutex::new(None));
     let state_busy = Arc::clone(&busy);
-    std::thread::Builder::new()
+    let stop = Arc::new(AtomicBool::new(false));
+    let stopped = Arc::clone(&stop);
+    let handle = std::thread::Builder::new()
         .name("shadelab render".into())
         // naga's front end recurses; the default 2 MiB is what the shader limits were sized for,
         // more keeps a margin for the worker's own frames.
@@ -165,22 +218,33 @@ fn start(
                 let _ = outbox.send(event);
                 wake();
             };
-            let measure = measurer(folders.root.join("assets"), outbox.clone(), Arc::clone(&wake));
+            let (measure, measurer) = measurer(folders.root.join("assets"), outbox.clone(), Arc::clone(&wake));
             match Gpu::headless() {
-                Ok(gpu) => State { generation, measure: Some(measure), ..State::new(gpu, folders, state_busy) }
-                    .run(inbox, &send),
-                Err(e) => send(news(shadelab_workbench::Event::DrawFailed(e.to_string()))),
+                Ok(gpu) => {
+                    State { generation, measure: Some(measure), stop: stopped, ..State::new(gpu, folders, state_busy) }
+                        .run(inbox, &send)
+                }
+                Err(e) => {
+                    drop(measure);
+                    send(news(shadelab_workbench::Event::DrawFailed(e.to_string())));
+                }
             }
+            // Its sender went with the state: it ends after the measurement it is in.
+            let _ = measurer.join();
         })
         .expect("a thread can be spawned");
-    (effects, events, busy)
+    (effects, events, busy, Thread { stop, handle })
 }
 
 /// The thread that casts a measurement's rays: it takes the newest pictures sent, measures
 /// them and sends the answer.
-fn measurer(assets: PathBuf, outbox: Sender<Event>, wake: Arc<dyn Fn() + Send + Sync>) -> Sender<(u64, ToMeasure)> {
+fn measurer(
+    assets: PathBuf,
+    outbox: Sender<Event>,
+    wake: Arc<dyn Fn() + Send + Sync>,
+) -> (Sender<(u64, ToMeasure)>, JoinHandle<()>) {
     let (measure, measures) = channel::<(u64, ToMeasure)>();
-    std::thread::Builder::new()
+    let handle = std::thread::Builder::new()
         .name("shadelab measure".into())
         .spawn(move || {
             while let Ok(first) = measures.recv() {
@@ -191,7 +255,7 @@ fn measurer(assets: PathBuf, outbox: Sender<Event>, wake: Arc<dyn Fn() + Send + 
             }
         })
         .expect("a thread can be spawned");
-    measure
+    (measure, handle)
 }
 
 #[derive(Clone)]
@@ -225,11 +289,23 @@ struct State {
     generation: u64,
     /// Where a measurement's pictures go to have their rays cast.
     measure: Option<Sender<(u64, ToMeasure)>>,
+    /// Set when the worker is dropped or abandoned: the thread ends at the next step it can.
+    stop: Arc<AtomicBool>,
 }
 
 impl State {
     fn new(gpu: Gpu, folders: Folders, busy: Busy) -> Self {
-        Self { folders, gpu, executor: None, loaded: None, busy, follow_up: FOLLOW_UP, generation: 0, measure: None }
+        Self {
+            folders,
+            gpu,
+            executor: None,
+            loaded: None,
+            busy,
+            follow_up: FOLLOW_UP,
+            generation: 0,
+            measure: None,
+            stop: Arc::default(),
+        }
     }
 
     fn run(mut self, inbox: Receiver<Effect>, send: &dyn Fn(Event)) {
@@ -237,6 +313,9 @@ impl State {
         // An effect that arrived while a difference was pending, taken first next time.
         let mut next = None;
         while let Some(first) = next.take().or_else(|| inbox.recv().ok()) {
+            if self.stop.load(Ordering::Relaxed) {
+                return;
+            }
             // Only the newest frame, live verdicts and measurement matter; compiles and
             // checks run in order.
             let mut latest_frame = None;
@@ -255,10 +334,11 @@ impl State {
                     }
                     Effect::Check { id, task } => {
                         let checked = self.on_device(Activity::Checking, send, |s| {
+                            let stop = Arc::clone(&s.stop);
                             let shaders = s.folders.shaders.clone();
                             let executor = s.executor()?;
                             executor.check(id, &task, |lab| student(&shaders, lab));
-                            Ok(executor.wait())
+                            Ok(executor.wait_unless(&stop))
                         });
                         answer(checked, send, |e| Checked { id, result: Err(e) });
                     }
@@ -269,10 +349,11 @@ impl State {
                     }
                     Effect::Inspect { frame, pixel } => {
                         let inspected = self.on_device(Activity::Inspecting, send, |s| {
+                            let stop = Arc::clone(&s.stop);
                             let scene = s.scene_path(&frame.scene);
                             let executor = s.executor()?;
                             executor.inspect(frame.scene.clone(), || load_scene(&scene), &frame.request, pixel);
-                            Ok(executor.wait())
+                            Ok(executor.wait_unless(&stop))
                         });
                         answer(inspected, send, |e| Inspected { pixel, comparison: Err(e) });
                     }
@@ -317,10 +398,11 @@ impl State {
             }
             if let Some(lab) = latest_lab_check {
                 let checked = self.on_device(Activity::Checking, send, |s| {
+                    let stop = Arc::clone(&s.stop);
                     let student = student(&s.folders.shaders, lab)?;
                     let executor = s.executor()?;
                     executor.check_lab(&student)?;
-                    Ok(executor.wait())
+                    Ok(executor.wait_unless(&stop))
                 });
                 answer(checked, send, DrawFailed);
             }
@@ -527,6 +609,25 @@ mod tests {
         assert!(state.gpu.lost().is_none(), "a new device took over");
         assert_eq!(before.pictures.reference, after.pictures.reference, "the new device renders the same picture");
         assert_eq!(after.pictures.student, after.pictures.reference, "and the student's shaders were loaded again");
+    }
+
+    /// A dropped worker's threads have ended, the one in the middle of the live verdicts too:
+    /// each holds the wake-up, which is then the test's alone.
+    #[test]
+    fn a_dropped_worker_has_stopped_its_threads() {
+        let alive = Arc::new(());
+        let held = Arc::clone(&alive);
+        let worker = Worker::spawn(folders("solutions"), move || {
+            let _ = &held;
+        });
+        let lab = Lab::from_name("shadow").unwrap();
+        worker.send(Effect::Compile { lab, scene: "scenes/shadow.json".into() });
+        worker.send(Effect::CheckLab { lab });
+        // The check is under way once the compile is answered (the lab's checks take seconds).
+        let compiled = worker.events.recv_timeout(Duration::from_secs(120)).expect("the compile's answer");
+        assert!(matches!(compiled, Event::Session(shadelab_workbench::Event::Compiled(Ok(_)))));
+        drop(worker);
+        assert_eq!(Arc::strong_count(&alive), 1, "a thread of the dropped worker still runs");
     }
 
     /// While the camera moves only what the view shows is rendered; once it rests, the rest

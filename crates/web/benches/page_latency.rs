@@ -4,17 +4,17 @@
 //! that makes valid code, here a paste into the editor, until the new pictures are on the
 //! canvas, the rest the editor waits for before it compiles included), each as p50 and p95
 //! with its breakdown. Beside each edit, in the same run, its floor: a redraw that compiles
-//! nothing (a fly-camera key), which pays the draw, the GPU and the browser's late word that
-//! the GPU is done (`onSubmittedWorkDone`, the signal the page has that the canvas shows a
-//! frame) but no compile. Builds the site first, as the browser test does.
+//! nothing (the depth-map key pressed twice, the second back to the student's scene), which
+//! pays the draw, the GPU and the browser's showing of it but no compile and no new pipeline;
+//! an edit's time beyond it is the rest, the compile and SwiftShader's build of the new
+//! pipelines. Builds the site first, as the browser test does.
 //!
 //! The page's only word that the canvas shows a frame is the GPU's `onSubmittedWorkDone`, which
 //! headless Chromium gives late; so the bench also watches what the compositor shows (the
-//! DevTools screencast, each frame with the time it was swapped in) and times each edit until
-//! the student's picture there changes: the pixels themselves. The edits alternate the open
-//! file between the handout's text and the reference's, so that each one changes the picture.
-//! (The camera key's redraw is timed by the word alone: its two frames' move was not told
-//! apart in the screencast's frames.)
+//! DevTools screencast, each frame with the time it was swapped in) and times each edit and
+//! each redraw until the student's picture there changes: the pixels themselves. The edits
+//! alternate the open file between the handout's text and the reference's, so that each one
+//! changes the picture.
 //!
 //! Every time is the page's own clock (`performance.now()`, from the navigation's start): the
 //! page stamps each status it publishes, and a listener in the page keeps the first status
@@ -240,6 +240,7 @@ fn main() {
     let mut edit_pixels = Vec::new();
     let mut edits = Vec::new();
     let mut redraws = Vec::new();
+    let mut redraw_pixels = Vec::new();
     let watched = |browser: &mut cdp::Browser, what: &str| -> Value {
         poll(
             browser,
@@ -273,16 +274,27 @@ fn main() {
         let total = watch["hit"].as_f64().unwrap() - t0;
         edits.push([total, watch["compile_ms"].as_f64().unwrap(), watch["draw_ms"].as_f64().unwrap()]);
 
-        // The floor: out of the editor, a fly-camera key held for two of the page's frames.
+        // The floor: out of the editor, the depth-map key twice, the light's depth map shown and
+        // then the scene again: the second redraws the student's scene with the pipelines it
+        // has, nothing compiled, timed as the edit is.
         page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
         input::press(browser, "Escape", "Escape", 27, 0);
-        let (key, code, key_code) = if i % 2 == 1 { ("d", "KeyD", 68) } else { ("a", "KeyA", 65) };
+        let draws = |s: &Value| s["draws"].as_u64().unwrap_or(0);
+        let before = draws(&page::wait_within(browser, "the page idle", Duration::from_secs(300), idle));
+        input::press(browser, "t", "KeyT", 84, 0);
+        page::wait_within(browser, "the depth map on the canvas", Duration::from_secs(300), |s| {
+            idle(s) && draws(s) > before
+        });
+        screen.catch_up(browser);
         browser.evaluate(
             "window.shadelabWatch = { draws: JSON.parse(window.shadelabStatus).draws, t0: performance.now() }",
         );
-        input::hold(browser, key, code, key_code, 2);
-        let watch = watched(browser, "the moved camera's pictures");
-        redraws.push(watch["hit"].as_f64().unwrap() - watch["t0"].as_f64().unwrap());
+        input::press(browser, "t", "KeyT", 84, 0);
+        let shown = screen.changed(browser, yours, Duration::from_secs(30));
+        let watch = watched(browser, "the scene's pictures again");
+        let t0 = watch["t0"].as_f64().unwrap();
+        redraw_pixels.push(shown.map_or(f64::NAN, |t| t - origin - t0));
+        redraws.push(watch["hit"].as_f64().unwrap() - t0);
     }
     let rest = shadelab_web::REST.as_secs_f64() * 1e3;
     let others: Vec<f64> = edits.iter().map(|e| e[0] - rest - e[1] - e[2]).collect();
@@ -294,15 +306,30 @@ fn main() {
     row("of which the compile (every scene's renderer)", &edits.iter().map(|e| e[1]).collect::<Vec<_>>());
     row("of which the draw (both pictures, encoded and submitted)", &edits.iter().map(|e| e[2]).collect::<Vec<_>>());
     row("of which the rest: the GPU, the canvas, the frames between", &others);
-    row("the floor, in the same run: a redraw with no compile (a fly-camera key)", &redraws);
-    let seen: Vec<f64> = edit_pixels.iter().copied().filter(|t| !t.is_nan()).collect();
+    row("the floor, in the same run: a redraw with no compile (the depth-map key, back to the scene)", &redraws);
+    let seen = |times: &[f64]| -> Vec<f64> { times.iter().copied().filter(|t| !t.is_nan()).collect() };
+    let (edits_seen, redraws_seen) = (seen(&edit_pixels), seen(&redraw_pixels));
     println!(
-        "\nThe same edits until the compositor showed the student's new picture (the screencast's frames; \
-         not seen within 30 s: {}):\n",
-        edit_pixels.len() - seen.len()
+        "\nThe same steps until the compositor showed the student's new picture (the screencast's frames; \
+         not seen within 30 s: {} edits, {} redraws):\n",
+        edit_pixels.len() - edits_seen.len(),
+        redraw_pixels.len() - redraws_seen.len()
     );
     println!("| step | p50 | p95 |");
     println!("| --- | ---: | ---: |");
-    row("**the edit until its picture is shown**", &seen);
+    row("**the edit until its picture is shown**", &edits_seen);
+    row("the floor: the redraw with no compile until it is shown", &redraws_seen);
+    // Per edit, what it cost beyond the redraw that followed it: the rest, the compile and the
+    // new pipelines' build.
+    let beyond: Vec<f64> = edit_pixels.iter().zip(&redraw_pixels).map(|(e, r)| e - r).filter(|d| !d.is_nan()).collect();
+    row("the edit beyond the floor (the rest, the compile, the new pipelines)", &beyond);
+    let built: Vec<f64> = edit_pixels
+        .iter()
+        .zip(&redraw_pixels)
+        .zip(&edits)
+        .map(|((e, r), x)| e - r - rest - x[1])
+        .filter(|d| !d.is_nan())
+        .collect();
+    row("of which SwiftShader's build of the new pipelines (beyond minus the rest and the compile)", &built);
     hosted.close();
 }
