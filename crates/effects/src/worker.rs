@@ -178,8 +178,7 @@ impl Worker {
 
 impl Drop for Worker {
     /// Stops the threads and waits for them: the current one stops after the render it is in,
-    /// an abandoned one when its stuck command ends, which is waited for [`ABANDONED_WAIT`] at
-    /// most.
+    /// an abandoned one when its stuck command ends, which is waited for 30 s at most.
     fn drop(&mut self) {
         if let Ok(mut current) = self.effects.lock() {
             *current = channel().0;
