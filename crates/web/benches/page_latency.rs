@@ -65,6 +65,27 @@ addEventListener('shadelabstatus', () => {
   }
 });";
 
+/// The browser's own floor: a page that only clears a WebGPU canvas of the student's picture's
+/// size to another grey at each key, timed as the page's steps are.
+const FLOOR_PAGE: &str = r#"<!doctype html>
+<canvas id="c" width="480" height="360"></canvas>
+<script type="module">
+const device = await (await navigator.gpu.requestAdapter()).requestDevice();
+const context = document.getElementById("c").getContext("webgpu");
+context.configure({ device, format: navigator.gpu.getPreferredCanvasFormat() });
+let grey = 0.1;
+function draw() {
+  const encoder = device.createCommandEncoder();
+  const view = context.getCurrentTexture().createView();
+  const clearValue = [grey, grey, grey, 1];
+  encoder.beginRenderPass({ colorAttachments: [{ view, clearValue, loadOp: "clear", storeOp: "store" }] }).end();
+  device.queue.submit([encoder.finish()]);
+}
+addEventListener("keydown", () => { grey = 1.0 - grey; requestAnimationFrame(draw); });
+requestAnimationFrame(draw);
+window.floorReady = true;
+</script>"#;
+
 /// What the compositor shows, frame by frame (`Page.startScreencast`).
 struct Screen {
     /// The last frame sent.
@@ -281,7 +302,11 @@ fn main() {
         input::press(browser, "Escape", "Escape", 27, 0);
         let draws = |s: &Value| s["draws"].as_u64().unwrap_or(0);
         let before = draws(&page::wait_within(browser, "the page idle", Duration::from_secs(300), idle));
+        screen.catch_up(browser);
         input::press(browser, "t", "KeyT", 84, 0);
+        // The depth map shown (the compositor's frames lag the page's word), so that the next
+        // change seen is the scene's.
+        screen.changed(browser, yours, Duration::from_secs(30)).expect("the depth map shown within 30 s");
         page::wait_within(browser, "the depth map on the canvas", Duration::from_secs(300), |s| {
             idle(s) && draws(s) > before
         });
@@ -331,5 +356,33 @@ fn main() {
         .filter(|d| !d.is_nan())
         .collect();
     row("of which SwiftShader's build of the new pipelines (beyond minus the rest and the compile)", &built);
+
+    // The browser's own floor, last: a bare WebGPU canvas redrawn at a key.
+    browser.call("Page.stopScreencast", json!({}));
+    std::fs::write(hosted.work.join("site").join("floor.html"), FLOOR_PAGE).expect("the floor page written");
+    browser.navigate(&format!("{base}floor.html"));
+    poll(browser, "the floor page", "window.floorReady === true ? true : null", Duration::from_secs(60));
+    let canvas = browser
+        .evaluate("(() => { const r = document.getElementById('c').getBoundingClientRect(); return [r.x, r.y, r.width, r.height]; })()");
+    let canvas = [0, 1, 2, 3].map(|i| canvas[i].as_f64().expect("the canvas's place"));
+    let origin = browser.evaluate("performance.timeOrigin").as_f64().expect("the page's time origin");
+    let mut screen = Screen::start(browser);
+    let mut bare = Vec::new();
+    for _ in 0..EDITS {
+        screen.catch_up(browser);
+        let t0 = browser.evaluate("performance.now()").as_f64().expect("the page's clock");
+        input::press(browser, "t", "KeyT", 84, 0);
+        bare.extend(screen.changed(browser, canvas, Duration::from_secs(30)).map(|t| t - origin - t0));
+        // The next key once this frame is surely swapped in.
+        std::thread::sleep(Duration::from_millis(300));
+    }
+    println!(
+        "\nThe browser's own floor, in the same run: a bare page that clears a WebGPU canvas of 480x360 to another grey at a key \
+         ({} of {EDITS} seen within 30 s):\n",
+        bare.len()
+    );
+    println!("| step | p50 | p95 |");
+    println!("| --- | ---: | ---: |");
+    row("a key until the canvas's new grey is shown", &bare);
     hosted.close();
 }
