@@ -299,7 +299,9 @@ impl Page {
                                 }
                             }
                         }
-                        if let Some(result) = self.lab.compile(&mut self.executor, &scene, self.session.scene()) {
+                        // A failure of text the student is still typing is held (see `Files::answer`).
+                        let compiled = self.lab.compile(&mut self.executor, &scene, self.session.scene());
+                        if let Some(result) = compiled.and_then(|result| self.lab.files.answer(result)) {
                             self.session.handle(Event::Compiled(result));
                         }
                     }
@@ -538,8 +540,9 @@ impl LabDriver {
             ctx.request_repaint_after(soon);
         }
         // Waiting live verdicts start once the latest draw is on the canvas (the frames
-        // until then are asked for above).
-        if self.live_waiting && self.on_canvas.load(Ordering::Relaxed) >= self.draws {
+        // until then are asked for above) and the student has paused: renders of code they
+        // are typing would hold up the pictures of their next edit.
+        if self.live_waiting && self.on_canvas.load(Ordering::Relaxed) >= self.draws && self.files.settled() {
             self.live_waiting = false;
             if let Err(e) = self.files.student().and_then(|student| executor.check_lab(&student)) {
                 self.frame_error = Some(e);
@@ -551,6 +554,9 @@ impl LabDriver {
         }
         if self.files.rest(passed) {
             events.push(Event::FilesChanged);
+        }
+        if let Some(diagnostics) = self.files.settled_failure() {
+            events.push(Event::Compiled(Err(diagnostics)));
         }
         events
     }
@@ -655,7 +661,7 @@ impl widgets::Shell for PageShell<'_> {
         let line = match (self.executor.live_progress(), self.executor.diagnosing()) {
             (Some((arrived, all)), _) => format!("live verdicts: {arrived} of {all} tasks judged"),
             (None, true) => "looking for a known mistake that gives these pictures…".to_owned(),
-            (None, false) => "live verdicts: every task, after each compile".to_owned(),
+            (None, false) => "live verdicts: every task, once your edit has settled".to_owned(),
         };
         ui.add(egui::Label::new(line).truncate());
         widgets::function_links(ui, session, &mut lab.files);

@@ -2,9 +2,9 @@
 //! (the page; natively they stay on disk, edited in the student's own editor, and a save is
 //! the [`Event::FilesChanged`](crate::Event::FilesChanged)).
 //!
-//! An edit is compiled once the text has rested for [`REST`]: compiling on every keystroke
-//! would draw code the student is half-way through typing, and each compile costs a
-//! pipeline build that a CPU adapter pays in full.
+//! An edit is compiled once the text has rested for [`REST`], and drawn at once when it
+//! compiles; a failure's errors are held until the text has settled for [`SETTLE`], the
+//! student's pause, so that half-typed code does not flash errors at every short rest.
 
 use shadelab_grade::manifest::Task;
 use shadelab_render::Lab;
@@ -12,9 +12,17 @@ use shadelab_render::shader::{Diagnostic, ShaderSet};
 use std::path::Path;
 use std::time::Duration;
 
-/// How long the text must rest after a keystroke before it is compiled and drawn: longer than the gap between a typing student's keystrokes (about 0.2 s at 50
-/// words a minute), so a word is compiled once, not letter by letter.
-pub const REST: Duration = Duration::from_millis(300);
+/// How long the text must rest after a keystroke before it is compiled, and drawn when it
+/// compiles: a fast typist's gap between keys (about 0.12 s; an average one's is about
+/// 0.24 s), so that valid code is drawn soon after the last key while a fast run of keys is
+/// compiled once. Code typed half-way mostly fails to compile, which costs the check alone
+/// (naga's, milliseconds); only code that compiles builds pipelines.
+pub const REST: Duration = Duration::from_millis(150);
+
+/// How long the text must rest before a failed compile's errors are shown: the student has
+/// paused (longer than nearly every gap between keys within a word), so the errors are of
+/// what they meant to type, not of the word they are typing.
+pub const SETTLE: Duration = Duration::from_millis(600);
 
 /// One lab's files by name, which one is open, and whether an edit is resting.
 #[derive(Clone, Debug)]
@@ -24,8 +32,11 @@ pub struct Files {
     open: usize,
     /// The task whose file was opened last: opening another task opens its file.
     followed: Option<String>,
-    /// Time since the last keystroke, until the text has rested.
-    resting: Option<Duration>,
+    /// Time since the last keystroke until the text has settled, and whether it has rested
+    /// (the edit was told).
+    typing: Option<(Duration, bool)>,
+    /// A failed compile's errors, held until the text settles.
+    held: Option<Vec<Diagnostic>>,
     /// A 1-based line of the open file to bring into view.
     scroll_to: Option<usize>,
 }
@@ -33,7 +44,7 @@ pub struct Files {
 impl Files {
     /// `lab`'s files as the student has them (in the order of [`Lab::files`]), the first open.
     pub fn new(lab: Lab, files: Vec<(String, String)>) -> Self {
-        Self { lab, files, open: 0, followed: None, resting: None, scroll_to: None }
+        Self { lab, files, open: 0, followed: None, typing: None, held: None, scroll_to: None }
     }
 
     pub fn lab(&self) -> Lab {
@@ -86,26 +97,56 @@ impl Files {
         }
     }
 
-    /// The text was changed by a keystroke: it is compiled once it has rested.
+    /// The text was changed by a keystroke: it is compiled once it has rested. Errors held
+    /// are of the text before it.
     pub fn edited(&mut self) {
-        self.resting = Some(Duration::ZERO);
+        self.typing = Some((Duration::ZERO, false));
+        self.held = None;
     }
 
     /// `passed` has passed: true once, when an edit has rested for [`REST`] (the session is
     /// then told the files changed).
     pub fn rest(&mut self, passed: Duration) -> bool {
-        let Some(rested) = &mut self.resting else { return false };
-        *rested += passed;
-        let settled = *rested >= REST;
-        if settled {
-            self.resting = None;
+        let Some((since, told)) = &mut self.typing else { return false };
+        *since += passed;
+        let rested = !*told && *since >= REST;
+        *told |= rested;
+        if *since >= SETTLE {
+            self.typing = None;
         }
-        settled
+        rested
     }
 
-    /// How long until a resting edit will have rested, for the driver to wake then.
+    /// How long until the next moment of a resting edit (it rests, or it settles), for the
+    /// driver to wake then.
     pub fn rests_in(&self) -> Option<Duration> {
-        self.resting.map(|rested| REST.saturating_sub(rested))
+        self.typing.map(|(since, told)| if told { SETTLE } else { REST }.saturating_sub(since))
+    }
+
+    /// A compile's result of these files, as the session is to have it now: a failure is held
+    /// while the text has not settled (see [`Files::settled_failure`]); a success is given at
+    /// once, and drops the errors held.
+    pub fn answer<T>(&mut self, result: Result<T, Vec<Diagnostic>>) -> Option<Result<T, Vec<Diagnostic>>> {
+        match result {
+            Err(diagnostics) if self.typing.is_some() => {
+                self.held = Some(diagnostics);
+                None
+            }
+            result => {
+                self.held = None;
+                Some(result)
+            }
+        }
+    }
+
+    /// The errors held, once the text has settled: the session's news of the failed compile.
+    pub fn settled_failure(&mut self) -> Option<Vec<Diagnostic>> {
+        if self.typing.is_some() { None } else { self.held.take() }
+    }
+
+    /// Whether the student has paused: no keystroke for [`SETTLE`].
+    pub fn settled(&self) -> bool {
+        self.typing.is_none()
     }
 
     /// Replaces the file `name` with `text` (an upload): false when the lab has no such file.
@@ -163,15 +204,55 @@ mod tests {
     fn an_edit_is_told_once_when_it_has_rested() {
         let mut files = shadow();
         let ms = Duration::from_millis;
+        let short = REST / 2;
         assert!(!files.rest(ms(1000)), "nothing was edited");
+        assert!(files.settled());
         files.edited();
-        assert!(!files.rest(ms(200)));
-        assert_eq!(files.rests_in(), Some(REST - ms(200)));
+        assert!(!files.rest(short));
+        assert_eq!(files.rests_in(), Some(REST - short));
         files.edited();
-        assert!(!files.rest(ms(200)), "a keystroke starts the rest again");
-        assert!(files.rest(REST - ms(200)));
+        assert!(!files.rest(short), "a keystroke starts the rest again");
+        assert!(files.rest(REST - short));
+        assert!(!files.settled(), "rested, not settled");
+        assert_eq!(files.rests_in(), Some(SETTLE - REST), "the driver wakes when it settles");
         assert!(!files.rest(ms(1000)), "told once");
+        assert!(files.settled());
         assert_eq!(files.rests_in(), None);
+        // A long wait between frames still tells the edit.
+        files.edited();
+        assert!(files.rest(ms(5000)));
+        assert!(files.settled());
+    }
+
+    #[test]
+    fn a_failure_is_held_until_the_text_settles_and_a_success_is_not() {
+        let mut files = shadow();
+        let error =
+            || vec![Diagnostic::whole_file(Path::new("light.wgsl"), shadelab_render::shader::Stage::Load, "x".into())];
+        files.edited();
+        assert!(files.rest(REST));
+        assert_eq!(files.answer::<()>(Err(error())), None, "held while the student may type on");
+        assert_eq!(files.settled_failure(), None);
+        assert!(!files.rest(SETTLE - REST));
+        assert_eq!(files.settled_failure(), Some(error()), "given once the text settles");
+        assert_eq!(files.settled_failure(), None, "once");
+
+        // A keystroke drops the errors of the text before it; a success drops them too.
+        files.edited();
+        files.rest(REST);
+        assert_eq!(files.answer::<()>(Err(error())), None);
+        files.edited();
+        files.rest(SETTLE);
+        assert_eq!(files.settled_failure(), None, "of the text before the keystroke");
+        files.edited();
+        files.rest(REST);
+        assert_eq!(files.answer::<()>(Err(error())), None);
+        assert_eq!(files.answer(Ok(7)), Some(Ok(7)), "a success is given at once");
+        files.rest(SETTLE);
+        assert_eq!(files.settled_failure(), None);
+
+        // Once settled (an upload, a lab opened), a failure is given at once.
+        assert_eq!(files.answer::<()>(Err(error())), Some(Err(error())));
     }
 
     #[test]

@@ -22,7 +22,7 @@ mod summary;
 pub use camera::{DEGREES_PER_PIXEL, FlyCamera};
 pub use effect::{Effect, Frame};
 pub use event::{Event, Heat};
-pub use files::{Files, REST};
+pub use files::{Files, REST, SETTLE};
 pub use kept::{SavedView, from_json as views_from_json, to_json as views_to_json};
 pub use measurement::{ACNE, Errors, MISSING, MeasureResult, Measurement, ShadowError, Truth};
 pub use session::{
