@@ -7,7 +7,8 @@
 //! nothing (the depth-map key pressed twice, the second back to the student's scene), which
 //! pays the draw, the GPU and the browser's showing of it but no compile and no new pipeline;
 //! an edit's time beyond it is the rest, the compile and SwiftShader's build of the new
-//! pipelines. Builds the site first, as the browser test does.
+//! pipelines. Last, the browser's own floor: a bare page that clears a WebGPU canvas at a key.
+//! Builds the site first, as the browser test does.
 //!
 //! The page's only word that the canvas shows a frame is the GPU's `onSubmittedWorkDone`, which
 //! headless Chromium gives late; so the bench also watches what the compositor shows (the
@@ -29,7 +30,7 @@
 #[expect(dead_code, reason = "the bench drives the page on WebGPU only")]
 mod cdp;
 #[path = "../tests/browser/input.rs"]
-#[expect(dead_code, reason = "the bench clicks, types and holds keys only")]
+#[expect(dead_code, reason = "the bench clicks, selects, pastes and presses keys only")]
 mod input;
 #[path = "../tests/browser/page.rs"]
 mod page;
