@@ -1,8 +1,8 @@
 //! The work a workbench [`Session`](shadelab_workbench::Session) asks for, carried out on one
 //! device without waiting, and answered as the session's [`Event`]s: written once for both
-//! drivers. The page calls [`Executor::poll`] each frame from the browser's event loop, which
-//! must never block; natively a [`worker::Worker`], a thread that may wait, calls
-//! [`Executor::wait`].
+//! drivers. In the page [`polled::Polled`] calls [`Executor::poll`] each frame from the
+//! browser's event loop, which must never block; natively a [`worker::Worker`], a thread that
+//! may wait, calls [`Executor::wait`].
 //!
 //! What differs between them stays with them: how pictures reach the screen (the page hands
 //! egui the renderers' own textures, natively they are read back for egui's), when a compile
@@ -31,6 +31,8 @@ mod measure;
 
 pub use difference::{Difference, PendingDifference};
 pub use later::PendingMeasure;
+// The page's driver, for an event loop that must never wait.
+pub mod polled;
 #[cfg(not(target_arch = "wasm32"))]
 pub use measure::ToMeasure;
 // The native workbench's threads, which carry the effects out with the file system at hand.

@@ -9,7 +9,6 @@
 //! editor, the pictures shown from the renderer's own targets with no readback).
 
 mod app;
-mod bench;
 mod fetch;
 mod page;
 mod status;

@@ -54,7 +54,7 @@ pub struct Status {
     /// The open file's name and its text's length in bytes.
     pub open_file: Option<(String, usize)>,
     /// The frame benchmark's timings so far, its failure, and whether it has finished.
-    pub bench: Option<(Vec<crate::bench::Timing>, Option<String>, bool)>,
+    pub bench: Option<(Vec<shadelab_frame_bench::Timing>, Option<String>, bool)>,
     /// The kept code did not finish its first frame when the page last ran it, and is not
     /// drawn.
     pub abandoned: bool,
@@ -90,6 +90,21 @@ pub fn rect(r: egui::Rect) -> [f32; 4] {
 }
 
 impl Status {
+    /// Where the shared window laid out its controls.
+    pub fn place(&mut self, layout: shadelab_widgets::Layout) {
+        let rects = |places: Vec<(String, egui::Rect)>| places.into_iter().map(|(k, r)| (k, rect(r))).collect();
+        self.labs = rects(layout.labs);
+        self.tasks = rects(layout.tasks);
+        self.check_button = layout.check.map(rect);
+        self.parameter_controls = rects(layout.parameters);
+        self.view_links = rects(layout.views);
+        self.compare = rects(layout.toolbar.compare);
+        self.views = rects(layout.toolbar.views);
+        self.pictures = rects(layout.pictures.pictures.into_iter().map(|(c, r)| (c.to_owned(), r)).collect());
+        self.wipe = layout.pictures.wipe.map(|(r, split)| (rect(r), split));
+        self.inspector_close = layout.inspector_close.map(rect);
+    }
+
     /// Publishes the status to the page (natively, nowhere), stamped with the page's clock,
     /// and tells a script waiting for the next one by the window's event `shadelabstatus`.
     pub fn publish(&mut self) {

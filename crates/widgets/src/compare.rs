@@ -8,6 +8,7 @@ use shadelab_render::CompareMode;
 use shadelab_workbench::{Event, Heat, Session};
 
 /// The textures the app shows the pictures from, each once it has one.
+#[derive(Clone, Copy, Debug)]
 pub struct Textures {
     pub student: Option<egui::TextureId>,
     pub reference: Option<egui::TextureId>,

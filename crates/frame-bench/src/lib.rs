@@ -1,4 +1,5 @@
-//! The page's frame benchmark (`?bench`, with `&lab=envmap` for another lab): the reference
+//! The page's frame benchmark (the page opened with `?bench`, with `&lab=envmap` for another
+//! lab): the reference
 //! drawn at the sizes and sample counts the original WebGL lab was timed at (the shadow lab
 //! with 3x3 PCF, as it was), up to the
 //! browser's word that the GPU has finished (`onSubmittedWorkDone`), as the original's frames
@@ -11,8 +12,11 @@
 //! After a case's batches, [`STAMPED`] frames are timed by the GPU's own timestamps where the
 //! browser has them, with the light moving (each frame draws the shadow map anew, as the
 //! batches do) and then held still (the map kept: the main pass alone), which says where a
-//! frame's time goes. The results are published in the page's status; `cargo bench -p
-//! shadelab-web` prints them.
+//! frame's time goes. The page publishes the results in its status; `cargo bench -p
+//! shadelab-web --bench page_frame` prints them.
+//!
+//! It is the page's measuring tool, not its driver: the page only calls [`Bench::step`]
+//! when its own work is done.
 
 use serde::Serialize;
 use shadelab_render::scene::Msaa;
@@ -28,7 +32,7 @@ pub const SHORT: usize = 2;
 pub const LONG: usize = 12;
 const CASES: [(u32, Msaa); 4] = [(512, Msaa::X4), (512, Msaa::Off), (1024, Msaa::X4), (1024, Msaa::Off)];
 /// Frames of each case timed by timestamps, the light moving and then held.
-const STAMPED: usize = 12;
+pub const STAMPED: usize = 12;
 /// How often the page looks for timestamps that came back.
 const POLL: Duration = Duration::from_millis(20);
 
@@ -76,27 +80,33 @@ impl Bench {
         self.case >= CASES.len() || self.error.is_some()
     }
 
-    /// Takes the frame in flight if the GPU has finished it, and starts the next one.
-    /// `ctx` is woken when there is a next step to take.
-    pub fn step(&mut self, renderer: &mut Renderer, scene: &Scene, time: f64, gpu: &Gpu, ctx: &egui::Context) {
+    /// Takes the frame in flight if the GPU has finished it, and starts the next one: how
+    /// soon to step again, where it is not `wake` (called once the GPU has finished a batch)
+    /// that says so.
+    pub fn step(
+        &mut self,
+        renderer: &mut Renderer,
+        scene: &Scene,
+        time: f64,
+        gpu: &Gpu,
+        wake: impl Fn() + Send + 'static,
+    ) -> Option<Duration> {
         if let Some(stamping) = &mut self.stamping {
             if !stamping.pending.iter().all(|(_, p)| p.is_ready(gpu)) {
-                ctx.request_repaint_after(POLL);
-            } else {
-                let Stamping { mut timing, pending } = self.stamping.take().expect("checked above");
-                let mut times: [Vec<f64>; 2] = Default::default();
-                for (still, time) in pending {
-                    times[usize::from(still)].extend(time.take().map(|t| t.as_secs_f64() * 1e3));
-                }
-                [timing.gpu_ms, timing.gpu_still_ms] = times.map(median);
-                self.results.push(timing);
-                self.case += 1;
-                ctx.request_repaint();
+                return Some(POLL);
             }
-            return;
+            let Stamping { mut timing, pending } = self.stamping.take().expect("checked above");
+            let mut times: [Vec<f64>; 2] = Default::default();
+            for (still, time) in pending {
+                times[usize::from(still)].extend(time.take().map(|t| t.as_secs_f64() * 1e3));
+            }
+            [timing.gpu_ms, timing.gpu_still_ms] = times.map(median);
+            self.results.push(timing);
+            self.case += 1;
+            return Some(Duration::ZERO);
         }
         if let Some(slot) = &self.in_flight {
-            let Some(ms) = *slot.lock().expect("not poisoned") else { return };
+            let ms = (*slot.lock().expect("not poisoned"))?;
             self.in_flight = None;
             let length = self.next_length();
             self.batches.push((length, ms));
@@ -119,12 +129,11 @@ impl Bench {
                 };
                 self.batches.clear();
                 self.stamp(renderer, scene, time, timing);
-                ctx.request_repaint_after(POLL);
-                return;
+                return Some(POLL);
             }
         }
         if self.done() {
-            return;
+            return None;
         }
         let mut request = case_request(renderer, scene, time, self.case);
         let started = Instant::now();
@@ -133,16 +142,17 @@ impl Bench {
             request.time = time + frame as f64 * 0.01;
             if let Err(e) = renderer.draw(&request) {
                 self.error = Some(e.to_string());
-                return;
+                return None;
             }
         }
         let slot = Arc::new(Mutex::new(None));
-        let (sink, ctx) = (Arc::clone(&slot), ctx.clone());
+        let sink = Arc::clone(&slot);
         gpu.queue.on_submitted_work_done(move || {
             *sink.lock().expect("not poisoned") = Some(started.elapsed().as_secs_f64() * 1e3);
-            ctx.request_repaint();
+            wake();
         });
         self.in_flight = Some(slot);
+        None
     }
 
     /// Draws a case's frames timed by timestamps, the light moving and then held, or records
