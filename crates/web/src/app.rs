@@ -210,6 +210,10 @@ impl Page {
         if let Some(d) = self.polled.update_difference(&mut self.session) {
             widgets::HeatMap::show(&mut self.heat_map, &ctx, &d.heat_map, d.heat, d.frame);
         }
+        // Without both pictures (another lab opened, its code not drawn) there is no difference.
+        if self.polled.pictures().iter().any(Option::is_none) {
+            self.heat_map = None;
+        }
         self.shown.register(render_state, self.polled.pictures());
         if self.session.busy() {
             ctx.request_repaint();
@@ -250,10 +254,16 @@ struct Shown([Option<(wgpu::Texture, egui::TextureId)>; 2]);
 
 impl Shown {
     /// Registers each picture that is not egui's yet (a target made anew: another scene, a
-    /// new size) under its side's id.
+    /// new size) under its side's id, and lets go of a side the driver has no picture of
+    /// (another lab opened), so that no picture of code no longer open is shown.
     fn register(&mut self, render_state: &egui_wgpu::RenderState, pictures: &[Option<wgpu::Texture>; 2]) {
         for (shown, picture) in self.0.iter_mut().zip(pictures) {
-            let Some(picture) = picture else { continue };
+            let Some(picture) = picture else {
+                if let Some((_, id)) = shown.take() {
+                    render_state.renderer.write().free_texture(&id);
+                }
+                continue;
+            };
             if shown.as_ref().is_some_and(|(texture, _)| texture == picture) {
                 continue;
             }
