@@ -84,6 +84,9 @@ pub struct Polled<S> {
     /// the student has paused: their renders share the GPU's queue with the pictures, and a
     /// student waits for the pictures first.
     live_waiting: bool,
+    /// The page waits for news of the GPU, seen at this frame's poll or while the difference
+    /// comes back: it runs again soon (see [`Polled::wake_in`]).
+    waiting: bool,
     last_tick: Instant,
 }
 
@@ -137,6 +140,7 @@ impl<S: Store> Polled<S> {
             on_canvas: Arc::default(),
             unwatched: None,
             live_waiting: false,
+            waiting: false,
             last_tick: Instant::now(),
         };
         polled.note_abandoned();
@@ -156,6 +160,7 @@ impl<S: Store> Polled<S> {
                 wake();
             });
         }
+        self.waiting = !self.drawn_shown();
         // Waiting live verdicts start once the latest draw is on the canvas and the student
         // has paused: renders of code they are typing would hold up their next edit's pictures.
         if self.live_waiting && self.drawn_shown() && self.files.settled() {
@@ -165,6 +170,7 @@ impl<S: Store> Polled<S> {
             }
         }
         let mut events = self.executor.poll();
+        self.waiting |= self.executor.under_way();
         if self.files.rest(passed) {
             events.push(Event::FilesChanged);
         }
@@ -177,11 +183,12 @@ impl<S: Store> Polled<S> {
 
     /// When the page must run again by itself: soon while it waits for the GPU (on WebGL2
     /// its word that work is done comes only with a later submission, so the page keeps
-    /// drawing frames), or when an edit will have rested.
+    /// drawing frames until then), or when an edit will have rested. What is waited for is
+    /// what this frame's poll found under way, not the draw this frame made: the frame that
+    /// paints a draw is asked for by the session, and a frame more queued behind it on the GPU
+    /// would hold the picture up.
     pub fn wake_in(&self) -> Option<Duration> {
-        let waiting = !self.drawn_shown() || self.executor.under_way() || self.difference.is_some();
-        let soon = waiting.then_some(SOON);
-        soon.into_iter().chain(self.files.rests_in()).min()
+        self.waiting.then_some(SOON).into_iter().chain(self.files.rests_in()).min()
     }
 
     /// Carries out what `session` asks for, and what the answers ask for in turn (a compile
@@ -249,6 +256,7 @@ impl<S: Store> Polled<S> {
         let mut arrived = None;
         if let Some(pending) = &self.difference {
             if !pending.is_ready(&self.gpu) {
+                self.waiting = true;
                 return None;
             }
             let pending = self.difference.take().expect("checked above");
@@ -268,6 +276,7 @@ impl<S: Store> Polled<S> {
             && let [Some(student), Some(reference)] = &self.pictures
         {
             self.difference = Some(PendingDifference::new(&self.gpu, student, reference, draws));
+            self.waiting = true;
         }
         arrived
     }
