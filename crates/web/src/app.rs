@@ -70,6 +70,8 @@ impl WebWorkbench {
         wasm_bindgen_futures::spawn_local(fetching);
         #[cfg(not(target_arch = "wasm32"))]
         pollster::block_on(fetching);
+        // The panels' colour is the canvas's clear (see `clear_color`), not a mesh over it.
+        cc.egui_ctx.all_styles_mut(|style| style.visuals.panel_fill = egui::Color32::TRANSPARENT);
         Self { render_state: cc.wgpu_render_state.clone(), state: State::Loading(arrival), status: Status::default() }
     }
 
@@ -95,6 +97,15 @@ impl WebWorkbench {
 }
 
 impl eframe::App for WebWorkbench {
+    /// The panels' colour: the window's background is cleared to it once a frame, and the
+    /// panels paint none over it (their fill is transparent in the page's style). The panels
+    /// cover the whole window, and SwiftShader shades and blends each fragment of their fill
+    /// at every frame, where a clear costs it almost nothing.
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        let theme = if visuals.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() };
+        theme.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.start(ui.ctx());
         let status = &mut self.status;
