@@ -75,7 +75,7 @@ pub struct Polled<S> {
     abandoned: bool,
     /// The lab opened on such code: the session's first compile of it is not carried out.
     skip_compile: bool,
-    progress: Progress,
+    counts: Counts,
     /// The last draw whose frame the GPU has finished, the page's painting of it included.
     on_canvas: Arc<AtomicU64>,
     /// A draw whose frame (painted after this frame's UI) is not watched yet.
@@ -107,6 +107,16 @@ pub struct Progress {
     pub compile_ms: f64,
 }
 
+/// What [`Progress`] counts but the canvas: the page's own steps, kept as they happen.
+#[derive(Clone, Copy, Debug, Default)]
+struct Counts {
+    compiles: u64,
+    draws: u64,
+    drawn_compile: u64,
+    draw_ms: f64,
+    compile_ms: f64,
+}
+
 impl<S: Store> Polled<S> {
     /// The driver of `bundle`'s `tasks` on `gpu`, the files of `lab` open as `store` keeps
     /// them. Pictures are drawn into 8-bit targets: they are only shown, and SwiftShader pays
@@ -136,7 +146,7 @@ impl<S: Store> Polled<S> {
             first_frame: false,
             abandoned: false,
             skip_compile: false,
-            progress: Progress::default(),
+            counts: Counts::default(),
             on_canvas: Arc::default(),
             unwatched: None,
             live_waiting: false,
@@ -263,7 +273,7 @@ impl<S: Store> Polled<S> {
             match pending.take() {
                 Ok(d) => {
                     self.difference_of = Some(d.frame);
-                    if let Some(news) = d.event(session.frame()).filter(|_| d.frame == self.progress.draws) {
+                    if let Some(news) = d.event(session.frame()).filter(|_| d.frame == self.counts.draws) {
                         session.handle(news);
                     }
                     arrived = Some(d);
@@ -271,7 +281,7 @@ impl<S: Store> Polled<S> {
                 Err(e) => self.frame_error = Some(e),
             }
         }
-        let draws = self.progress.draws;
+        let draws = self.counts.draws;
         if self.difference_of != Some(draws)
             && let [Some(student), Some(reference)] = &self.pictures
         {
@@ -359,7 +369,9 @@ impl<S: Store> Polled<S> {
     }
 
     pub fn progress(&self) -> Progress {
-        Progress { shown: self.on_canvas.load(Ordering::Relaxed), ..self.progress }
+        let Counts { compiles, draws, drawn_compile, draw_ms, compile_ms } = self.counts;
+        let shown = self.on_canvas.load(Ordering::Relaxed);
+        Progress { compiles, draws, drawn_compile, shown, draw_ms, compile_ms }
     }
 
     /// A failure of the last draw or compile that is not the student's text.
@@ -380,7 +392,7 @@ impl<S: Store> Polled<S> {
     }
 
     fn drawn_shown(&self) -> bool {
-        self.on_canvas.load(Ordering::Relaxed) >= self.progress.draws
+        self.on_canvas.load(Ordering::Relaxed) >= self.counts.draws
     }
 
     /// Opens another lab's files: its pictures are drawn anew by the compile that follows.
@@ -416,8 +428,8 @@ impl<S: Store> Polled<S> {
         });
         self.first_frame |= result.is_ok();
         self.abandoned = false;
-        self.progress.compiles += 1;
-        self.progress.compile_ms = started.elapsed().as_secs_f64() * 1e3;
+        self.counts.compiles += 1;
+        self.counts.compile_ms = started.elapsed().as_secs_f64() * 1e3;
         // Live verdicts of code the student has since changed would mislead.
         self.live_waiting = false;
         Some(result.map(|()| started.elapsed()))
@@ -458,11 +470,11 @@ impl<S: Store> Polled<S> {
                 }
             });
         }
-        let progress = &mut self.progress;
-        progress.draws += 1;
-        progress.drawn_compile = progress.compiles;
-        progress.draw_ms = started.elapsed().as_secs_f64() * 1e3;
-        self.unwatched = Some(progress.draws);
+        let counts = &mut self.counts;
+        counts.draws += 1;
+        counts.drawn_compile = counts.compiles;
+        counts.draw_ms = started.elapsed().as_secs_f64() * 1e3;
+        self.unwatched = Some(counts.draws);
         match failure {
             Some(e) => {
                 self.frame_error = Some(e.clone());

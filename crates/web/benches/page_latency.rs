@@ -23,6 +23,10 @@
 //! load starts from a blank page (the last one's teardown is not counted); an edit is made
 //! once the page is idle (the live verdicts of the last one are in).
 //!
+//! With `SHADELAB_TRACE` naming a file, Chromium's trace of the last edit and its redraw (every
+//! process: the page's threads, the GPU process's, the compositor's) is written there, for
+//! Perfetto or `chrome://tracing`: where a redraw's time goes.
+//!
 //! `cargo bench -p shadelab-web --bench page_latency`
 
 // The browser test's driver, input, the page's status and the server.
@@ -178,6 +182,44 @@ fn poll(browser: &mut cdp::Browser, what: &str, expression: &str, within: Durati
     }
 }
 
+/// Chromium's tracing of every process, from `start` to `finish`.
+struct Trace {
+    path: std::path::PathBuf,
+}
+
+impl Trace {
+    /// The categories a frame's time shows in: tasks per thread, the GPU process's and the
+    /// compositor's steps, WebGPU's commands.
+    const CATEGORIES: &str = "toplevel,gpu,viz,cc,benchmark,blink,v8.execute,disabled-by-default-devtools.timeline,\
+        disabled-by-default-gpu.service,disabled-by-default-viz.gpu_composite_time,disabled-by-default-gpu.dawn";
+
+    fn start(browser: &mut cdp::Browser, path: std::path::PathBuf) -> Self {
+        let params =
+            json!({ "traceConfig": { "includedCategories": Self::CATEGORIES.split(',').collect::<Vec<_>>() } });
+        browser.call_browser("Tracing.start", params);
+        Self { path }
+    }
+
+    fn finish(self, browser: &mut cdp::Browser) {
+        browser.call_browser("Tracing.end", json!({}));
+        let mut events = Vec::new();
+        loop {
+            if browser.next_event("Tracing.tracingComplete", Duration::ZERO).is_some() {
+                while let Some(data) = browser.next_event("Tracing.dataCollected", Duration::ZERO) {
+                    events.extend(data["value"].as_array().cloned().unwrap_or_default());
+                }
+                break;
+            }
+            if let Some(data) = browser.next_event("Tracing.dataCollected", Duration::from_millis(200)) {
+                events.extend(data["value"].as_array().cloned().unwrap_or_default());
+            }
+        }
+        let text = serde_json::to_string(&json!({ "traceEvents": events })).expect("JSON");
+        std::fs::write(&self.path, text).unwrap_or_else(|e| panic!("{}: {e}", self.path.display()));
+        println!("The trace of the last edit and redraw ({} events): {}\n", events.len(), self.path.display());
+    }
+}
+
 /// The `q` quantile (0 to 1) of `values`, the nearest rank.
 fn quantile(values: &[f64], q: f64) -> f64 {
     let mut sorted = values.to_vec();
@@ -276,8 +318,12 @@ fn main() {
         let lab = status["lab"].as_str().expect("a lab").to_owned();
         std::fs::read_to_string(root.join(folder).join(lab).join(name)).expect("the lab's file")
     });
+    let mut trace = None;
     for i in 1..=EDITS {
         let status = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
+        if i == EDITS {
+            trace = std::env::var_os("SHADELAB_TRACE").map(|path| Trace::start(browser, path.into()));
+        }
         input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
         input::press(browser, "a", "KeyA", 65, 2);
         let text = if i % 2 == 1 { &reference } else { &handout };
@@ -321,6 +367,9 @@ fn main() {
         let t0 = watch["t0"].as_f64().unwrap();
         redraw_pixels.push(shown.map_or(f64::NAN, |t| t - origin - t0));
         redraws.push(watch["hit"].as_f64().unwrap() - t0);
+    }
+    if let Some(trace) = trace {
+        trace.finish(browser);
     }
     let rest = shadelab_web::REST.as_secs_f64() * 1e3;
     let others: Vec<f64> = edits.iter().map(|e| e[0] - rest - e[1] - e[2]).collect();

@@ -1,15 +1,16 @@
 //! The page's app: the workbench's [`Session`] with its effects carried out by
 //! [`Polled`] in the browser's event loop, on eframe's device, and the shared UI
 //! (`shadelab-widgets`) drawn around the page's own editor, Download and Upload. The pictures
-//! egui shows are the renderers' own targets, registered with egui as they are.
+//! are the renderers' own targets, copied to the canvas by the page's own pipeline (`shown`).
 
 use crate::fetch;
 use crate::page;
+use crate::shown::Shown;
 use crate::status::{self, Status};
 use crate::storage::Storage;
 use crate::transfer;
 use crate::url;
-use eframe::egui_wgpu::{self, wgpu};
+use eframe::egui_wgpu;
 use shadelab_effects::polled::{self, Polled, Store};
 use shadelab_frame_bench::Bench;
 use shadelab_grade::archive;
@@ -255,46 +256,6 @@ impl Page {
             Some(widgets::HeatMap { heat: widgets::Heat::Flip(mean), frame: draw, .. }) => Some((*mean, *draw)),
             _ => None,
         };
-    }
-}
-
-/// The driver's pictures registered with egui: each renderer's own colour target, which holds
-/// display values, as egui takes a texture's texels to be, so nothing is copied or converted.
-#[derive(Default)]
-struct Shown([Option<(wgpu::Texture, egui::TextureId)>; 2]);
-
-impl Shown {
-    /// Registers each picture that is not egui's yet (a target made anew: another scene, a
-    /// new size) under its side's id, and lets go of a side the driver has no picture of
-    /// (another lab opened), so that no picture of code no longer open is shown.
-    fn register(&mut self, render_state: &egui_wgpu::RenderState, pictures: &[Option<wgpu::Texture>; 2]) {
-        for (shown, picture) in self.0.iter_mut().zip(pictures) {
-            let Some(picture) = picture else {
-                if let Some((_, id)) = shown.take() {
-                    render_state.renderer.write().free_texture(&id);
-                }
-                continue;
-            };
-            if shown.as_ref().is_some_and(|(texture, _)| texture == picture) {
-                continue;
-            }
-            let view = picture.create_view(&Default::default());
-            let mut egui_renderer = render_state.renderer.write();
-            let (device, filter) = (&render_state.device, wgpu::FilterMode::Linear);
-            let id = match shown.take() {
-                Some((_, id)) => {
-                    egui_renderer.update_egui_texture_from_wgpu_texture(device, &view, filter, id);
-                    id
-                }
-                None => egui_renderer.register_native_texture(device, &view, filter),
-            };
-            *shown = Some((picture.clone(), id));
-        }
-    }
-
-    fn textures(&self, heat_map: Option<&widgets::HeatMap>) -> widgets::Textures {
-        let [student, reference] = self.0.each_ref().map(|shown| shown.as_ref().map(|(_, id)| *id));
-        widgets::Textures { student, reference, difference: heat_map.map(widgets::HeatMap::texture) }
     }
 }
 

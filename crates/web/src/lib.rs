@@ -11,6 +11,7 @@
 mod app;
 mod fetch;
 mod page;
+mod shown;
 mod status;
 mod storage;
 mod transfer;

@@ -2,8 +2,8 @@
 //! a pixel for the inspector, a drag turns the camera, and near the wipe's line a drag moves
 //! the line.
 
-use crate::pictures::{colour_difference_legend, corner_label, flip_legend, picture, pixel_marker, side_by_side};
-use crate::pictures::{wipe, wipe_drag};
+use crate::pictures::{PaintPicture, colour_difference_legend, corner_label, flip_legend, picture, pixel_marker};
+use crate::pictures::{side_by_side, wipe, wipe_drag};
 use shadelab_render::CompareMode;
 use shadelab_workbench::{Event, Heat, Session};
 
@@ -12,8 +12,10 @@ use shadelab_workbench::{Event, Heat, Session};
 pub struct Textures {
     pub student: Option<egui::TextureId>,
     pub reference: Option<egui::TextureId>,
-    /// The difference view's heat map, and what it measures.
+    /// The difference view's heat map, and what it measures (egui's image).
     pub difference: Option<(egui::TextureId, Heat)>,
+    /// How the app paints yours and the reference's.
+    pub paint: PaintPicture,
 }
 
 /// How the two pictures are set out in the compare modes that show both whole.
@@ -57,7 +59,7 @@ pub fn pictures(
                 ui.label(caption);
             }
             let (rect, response) = ui.allocate_exact_size(size, sense);
-            picture(ui, rect, texture);
+            ui.painter().add((textures.paint)(texture, rect));
             placed.pictures.push((caption, rect));
             areas.push(rect);
             responses.push(response);
@@ -73,7 +75,7 @@ pub fn pictures(
         (CompareMode::Reference, ..) => captioned(ui, reference, "reference"),
         (CompareMode::SideBySide, Some(student), Some(reference)) if arrangement == Arrangement::Across => {
             let (rect, response) = ui.allocate_exact_size(egui::vec2(size.x * 2.0, size.y), sense);
-            let halves = side_by_side(ui, rect, student, reference);
+            let halves = side_by_side(ui, rect, student, reference, textures.paint);
             placed.pictures.extend(["yours", "reference"].into_iter().zip(halves));
             areas.extend(halves);
             responses.push(response);
@@ -96,7 +98,7 @@ pub fn pictures(
                 wipe_moved = true;
                 events.push(Event::Wipe(to));
             }
-            wipe(ui, rect, student, reference, split);
+            wipe(ui, rect, [student, reference], textures.paint, split);
             placed.wipe = Some((rect, split));
             areas.push(rect);
             responses.push(response);

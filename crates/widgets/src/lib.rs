@@ -22,7 +22,7 @@ pub use keys::lab_keys;
 pub use measurement::Measured;
 pub use panels::{Toolbar, check_section, diagnostics, lab_list, shader_status_line, task_list, toolbar, view_legend};
 pub use parameters::parameters;
-pub use pictures::inspection;
+pub use pictures::{PaintPicture, egui_image, inspection};
 pub use screenshot::{Screenshots, file_name as screenshot_name};
 pub use shadelab_workbench::{Event, Heat};
 pub use textures::{HeatMap, ReadBack};

@@ -16,6 +16,16 @@ pub fn corner_label(ui: &mut egui::Ui, rect: egui::Rect, text: &str) {
     ui.place(at, egui::Label::new(caption).selectable(false));
 }
 
+/// How the app paints one of its pictures (yours, the reference's) whole into `rect`, at its
+/// size in pixels: egui's image ([`egui_image`]) natively; the page paints its own (a copy is
+/// much cheaper than egui's shader on a CPU renderer).
+pub type PaintPicture = fn(texture: egui::TextureId, rect: egui::Rect) -> egui::Shape;
+
+/// The whole of `texture` as egui's image in `rect`.
+pub fn egui_image(texture: egui::TextureId, rect: egui::Rect) -> egui::Shape {
+    egui::Shape::image(texture, rect, WHOLE, Color32::WHITE)
+}
+
 /// Two pictures side by side in `rect` (twice a picture's width), yours on the left, with a
 /// line between and their captions. Returns each picture's rectangle.
 pub fn side_by_side(
@@ -23,12 +33,13 @@ pub fn side_by_side(
     rect: egui::Rect,
     student: egui::TextureId,
     reference: egui::TextureId,
+    paint: PaintPicture,
 ) -> [egui::Rect; 2] {
     let size = egui::vec2(rect.width() / 2.0, rect.height());
     let left = egui::Rect::from_min_size(rect.min, size);
     let right = egui::Rect::from_min_size(left.right_top(), size);
-    ui.painter().image(student, left, WHOLE, Color32::WHITE);
-    ui.painter().image(reference, right, WHOLE, Color32::WHITE);
+    ui.painter().add(paint(student, left));
+    ui.painter().add(paint(reference, right));
     ui.painter().vline(left.right(), rect.y_range(), egui::Stroke::new(2.0, Color32::YELLOW));
     corner_label(ui, left, "yours");
     corner_label(ui, right, "reference");
@@ -36,24 +47,16 @@ pub fn side_by_side(
 }
 
 /// The student's picture left of the line at `split` (0 to 1 of the width) and the
-/// reference's right of it, both in place in `rect`: one picture, two codes.
-pub fn wipe(ui: &mut egui::Ui, rect: egui::Rect, student: egui::TextureId, reference: egui::TextureId, split: f32) {
+/// reference's right of it, both in place in `rect`: one picture, two codes (each whole
+/// picture, clipped to its side).
+pub fn wipe(ui: &mut egui::Ui, rect: egui::Rect, pair: [egui::TextureId; 2], paint: PaintPicture, split: f32) {
     let x = rect.left() + rect.width() * split;
     let painter = ui.painter().clone();
     let left = egui::Rect::from_min_max(rect.min, egui::pos2(x, rect.bottom()));
     let right = egui::Rect::from_min_max(egui::pos2(x, rect.top()), rect.max);
-    painter.image(
-        student,
-        left,
-        egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(split, 1.0)),
-        Color32::WHITE,
-    );
-    painter.image(
-        reference,
-        right,
-        egui::Rect::from_min_max(egui::pos2(split, 0.0), egui::pos2(1.0, 1.0)),
-        Color32::WHITE,
-    );
+    for (texture, side) in pair.into_iter().zip([left, right]) {
+        painter.with_clip_rect(painter.clip_rect().intersect(side)).add(paint(texture, rect));
+    }
     painter.vline(x, rect.y_range(), egui::Stroke::new(2.0, Color32::YELLOW));
     corner_label(ui, rect, "yours | reference");
 }

@@ -88,6 +88,11 @@ impl ReadBack {
             Some(pictures) => pictures.each_ref().map(|t| Some(t.id())),
             None => [None, None],
         };
-        Textures { student, reference, difference: self.heat_map.as_ref().map(HeatMap::texture) }
+        Textures {
+            student,
+            reference,
+            difference: self.heat_map.as_ref().map(HeatMap::texture),
+            paint: crate::pictures::egui_image,
+        }
     }
 }

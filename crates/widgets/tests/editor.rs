@@ -15,7 +15,7 @@ struct Editing {
 
 impl Shell for Editing {
     fn textures(&self) -> Textures {
-        Textures { student: None, reference: None, difference: None }
+        Textures { student: None, reference: None, difference: None, paint: shadelab_widgets::egui_image }
     }
 
     fn instructions(&self, _path: &str) -> Result<String, String> {
