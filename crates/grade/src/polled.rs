@@ -3,8 +3,9 @@
 //! the grader's own rules ([`check`]): each task's functions put into the reference, rendered
 //! from each view, and compared with the reference's renders in the task's unit and tolerance.
 //!
-//! A check is queued whole (every picture drawn and its copy back started at once) and judged
-//! once every copy has arrived, asked each frame ([`Checker::poll`]); a thread that may wait
+//! A check is queued a few tasks a frame (each task's pictures drawn and their copies back
+//! started) and judged once every copy has arrived, a few tasks a frame too, asked each frame
+//! ([`Checker::poll`]), so that a browser's page keeps answering meanwhile; a thread that may wait
 //! polls the device in between. The reference's pictures never change, so each is read back
 //! once per checker.
 //!
@@ -104,13 +105,18 @@ pub struct Run {
     errors: Vec<Diagnostic>,
     /// The task checked, or every task of the lab.
     only: Option<String>,
+    /// The tasks started and not yet judged, in the order of the checker's tasks.
     tasks: Vec<TaskRun>,
+    /// The reports of the tasks judged so far, in the same order (before [`Run::tasks`]).
+    judged: Vec<TaskReport>,
     diagnosing: Option<(TaskReport, Diagnosing)>,
 }
 
-/// How long one frame may spend starting tasks: compiling a task's renderer and queueing its
-/// pictures takes a few hundred milliseconds on a CPU device, and the page should keep
-/// answering the pointer and the keys meanwhile.
+/// How long one frame may spend starting tasks or judging them: compiling a task's renderer
+/// and queueing its pictures takes a few hundred milliseconds on a CPU device, and so does
+/// judging a task's pictures in a browser (FLIP of each final image: the shadow lab's seven
+/// tasks took 681 ms in one frame of the page on SwiftShader, 2 cores), and the page should
+/// keep answering the pointer and the keys meanwhile.
 const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(40);
 
 impl<A: Assets> Checker<A> {
@@ -144,15 +150,15 @@ impl<A: Assets> Checker<A> {
     }
 
     /// A check of `student` (the lab's files as the student has them) in `scope`:
-    /// [`Checker::poll`] queues its pictures a few tasks a frame, then judges them once they
-    /// have arrived.
+    /// [`Checker::poll`] queues its pictures a few tasks a frame, then, once they have all
+    /// arrived, judges them a few tasks a frame too.
     pub fn start(&mut self, student: &ShaderSet, scope: Scope) -> Run {
         let only = match scope {
             Scope::Lab => None,
             Scope::Task(id) => Some(id.to_owned()),
         };
         let errors = Lab::from_name(&student.lab).ok().and_then(|lab| lab.check(student).err()).unwrap_or_default();
-        Run { student: student.clone(), errors, only, tasks: Vec::new(), diagnosing: None }
+        Run { student: student.clone(), errors, only, tasks: Vec::new(), judged: Vec::new(), diagnosing: None }
     }
 
     /// Starts the run's next tasks, for up to [`FRAME_BUDGET`] (one task at least); whether
@@ -161,14 +167,14 @@ impl<A: Assets> Checker<A> {
         let started = web_time::Instant::now();
         let tasks = std::mem::take(&mut self.tasks);
         let chosen: Vec<&LoadedTask> = tasks.iter().filter(|t| run.checks(t)).collect();
-        while let Some(task) = chosen.get(run.tasks.len()) {
+        while let Some(task) = chosen.get(run.judged.len() + run.tasks.len()) {
             let next = self.start_task(task, &run.student, &run.errors);
             run.tasks.push(next);
             if started.elapsed() >= FRAME_BUDGET {
                 break;
             }
         }
-        let all = run.tasks.len() == chosen.len();
+        let all = run.judged.len() + run.tasks.len() == chosen.len();
         self.tasks = tasks;
         all
     }
@@ -260,12 +266,21 @@ impl<A: Assets> Checker<A> {
         if !run.tasks.iter().all(|t| t.arrived(&self.gpu)) {
             return None;
         }
-        let runs = std::mem::take(&mut run.tasks);
+        // Judged a few tasks a frame, as they are started (one at least a frame).
+        let started = web_time::Instant::now();
         let tasks = std::mem::take(&mut self.tasks);
-        let chosen = tasks.iter().filter(|t| run.checks(t));
-        let reports = runs.into_iter().zip(chosen).map(|(started, task)| self.judge(task, started)).collect();
+        let chosen: Vec<&LoadedTask> = tasks.iter().filter(|t| run.checks(t)).collect();
+        while let Some(task) = chosen.get(run.judged.len())
+            && !run.tasks.is_empty()
+        {
+            let report = self.judge(task, run.tasks.remove(0));
+            run.judged.push(report);
+            if started.elapsed() >= FRAME_BUDGET {
+                break;
+            }
+        }
         self.tasks = tasks;
-        Some(reports)
+        run.tasks.is_empty().then(|| std::mem::take(&mut run.judged))
     }
 
     fn judge(&mut self, task: &LoadedTask, run: TaskRun) -> TaskReport {
@@ -313,9 +328,10 @@ impl<A: Assets> Checker<A> {
         report
     }
 
-    /// Tasks whose pictures have all arrived, and tasks checked.
+    /// Tasks whose pictures have all arrived (those judged included), and tasks checked.
     pub fn progress(&self, run: &Run) -> (usize, usize) {
-        (run.tasks.iter().filter(|t| t.arrived(&self.gpu)).count(), self.tasks.iter().filter(|t| run.checks(t)).count())
+        let arrived = run.judged.len() + run.tasks.iter().filter(|t| t.arrived(&self.gpu)).count();
+        (arrived, self.tasks.iter().filter(|t| run.checks(t)).count())
     }
 }
 

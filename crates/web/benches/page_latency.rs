@@ -189,9 +189,10 @@ struct Trace {
 
 impl Trace {
     /// The categories a frame's time shows in: tasks per thread, the GPU process's and the
-    /// compositor's steps, WebGPU's commands.
+    /// compositor's steps, WebGPU's commands, and V8's samples of the page's own functions (the
+    /// wasm's names: which of the page's steps a long frame spent its time in).
     const CATEGORIES: &str = "toplevel,gpu,viz,cc,benchmark,blink,v8.execute,disabled-by-default-devtools.timeline,\
-        disabled-by-default-gpu.service,disabled-by-default-viz.gpu_composite_time,disabled-by-default-gpu.dawn";
+        disabled-by-default-gpu.service,disabled-by-default-viz.gpu_composite_time,disabled-by-default-gpu.dawn,disabled-by-default-v8.cpu_profiler";
 
     fn start(browser: &mut cdp::Browser, path: std::path::PathBuf) -> Self {
         let params =
