@@ -87,6 +87,9 @@ pub struct Polled<S> {
     /// The page waits for news of the GPU, seen at this frame's poll or while the difference
     /// comes back: it runs again soon (see [`Polled::wake_in`]).
     waiting: bool,
+    /// The GPU's word that work is done comes by itself, and wakes the page (a browser's
+    /// WebGPU): the page need not draw frames to hear it.
+    word_wakes: bool,
     last_tick: Instant,
 }
 
@@ -132,6 +135,7 @@ impl<S: Store> Polled<S> {
         let pack = bundle.reference().map_err(|e| e.to_string())?;
         let executor = Executor::new(&gpu, bundle.assets(), tasks, pack, &bundle.labs(), ColourTarget::Display)?;
         let files = open(&bundle, &store, lab)?;
+        let word_wakes = gpu.adapter.get_info().backend == wgpu::Backend::BrowserWebGpu;
         let mut polled = Self {
             bundle,
             store,
@@ -151,6 +155,7 @@ impl<S: Store> Polled<S> {
             unwatched: None,
             live_waiting: false,
             waiting: false,
+            word_wakes,
             last_tick: Instant::now(),
         };
         polled.note_abandoned();
@@ -170,7 +175,9 @@ impl<S: Store> Polled<S> {
                 wake();
             });
         }
-        self.waiting = !self.drawn_shown();
+        // On WebGPU the word wakes the page; elsewhere it comes only with a poll (natively) or a
+        // later submission (WebGL2), so the page runs frames until it has it.
+        self.waiting = !self.word_wakes && !self.drawn_shown();
         // Waiting live verdicts start once the latest draw is on the canvas and the student
         // has paused: renders of code they are typing would hold up their next edit's pictures.
         if self.live_waiting && self.drawn_shown() && self.files.settled() {
@@ -191,14 +198,17 @@ impl<S: Store> Polled<S> {
         events
     }
 
-    /// When the page must run again by itself: soon while it waits for the GPU (on WebGL2
-    /// its word that work is done comes only with a later submission, so the page keeps
-    /// drawing frames until then), or when an edit will have rested. What is waited for is
-    /// what this frame's poll found under way, not the draw this frame made: the frame that
-    /// paints a draw is asked for by the session, and a frame more queued behind it on the GPU
-    /// would hold the picture up.
+    /// When the page must run again by itself: soon while it waits for the GPU, or when an
+    /// edit will have rested. What is waited for is what this frame's poll found under way:
+    /// the readings and checks, and the word that the last draw is on the canvas where that
+    /// word needs the page to run (natively, and on WebGL2, where it comes only with a later
+    /// submission). On WebGPU the word wakes the page, and no frames are run meanwhile: on
+    /// SwiftShader each costs the GPU process as much as one that draws the pictures, and a
+    /// key pressed meanwhile would queue behind it. The frame after a draw is run in any case:
+    /// it asks for the word, once the draw's painting has been submitted.
     pub fn wake_in(&self) -> Option<Duration> {
-        self.waiting.then_some(SOON).into_iter().chain(self.files.rests_in()).min()
+        let asking = self.unwatched.is_some();
+        (self.waiting || asking).then_some(SOON).into_iter().chain(self.files.rests_in()).min()
     }
 
     /// Carries out what `session` asks for, and what the answers ask for in turn (a compile

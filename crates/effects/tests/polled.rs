@@ -201,6 +201,9 @@ fn the_difference_is_of_the_latest_draw_and_only_while_shown() {
     session.handle(Event::Time(session.time() + 0.5));
     let draws = polled.progress().draws;
     until(&mut polled, &mut session, "the new draw", |p, _| p.progress().draws > draws);
+    // The frame after a draw is asked for: it asks for the GPU's word of the draw, which would
+    // otherwise never come (on WebGPU nothing else wakes the page for it).
+    assert!(polled.wake_in().is_some(), "the frame after a draw is asked for");
     for _ in 0..3 {
         assert!(frame(&mut polled, &mut session).is_none(), "no difference computed while it is not shown");
     }

@@ -7,7 +7,9 @@
 //! nothing (the depth-map key pressed twice, the second back to the student's scene), which
 //! pays the draw, the GPU and the browser's showing of it but no compile and no new pipeline;
 //! an edit's time beyond it is the rest, the compile and SwiftShader's build of the new
-//! pipelines. Last, the browser's own floor: a bare page that clears a WebGPU canvas at a key.
+//! pipelines. Then a redraw at a key that comes while the page is still busy with the last one
+//! (0 to 300 ms after its picture was shown), as a student's next key does. Last, the
+//! browser's own floor: a bare page that clears a WebGPU canvas at a key.
 //! Builds the site first, as the browser test does.
 //!
 //! The page's only word that the canvas shows a frame is the GPU's `onSubmittedWorkDone`, which
@@ -306,6 +308,7 @@ fn main() {
     let mut edits = Vec::new();
     let mut redraws = Vec::new();
     let mut redraw_pixels = Vec::new();
+    let mut busy_pixels = Vec::new();
     let watched = |browser: &mut cdp::Browser, what: &str| -> Value {
         poll(
             browser,
@@ -364,10 +367,24 @@ fn main() {
         );
         input::press(browser, "t", "KeyT", 84, 0);
         let shown = screen.changed(browser, yours, Duration::from_secs(30));
-        let watch = watched(browser, "the scene's pictures again");
-        let t0 = watch["t0"].as_f64().unwrap();
+        let t0 = browser.evaluate("window.shadelabWatch.t0").as_f64().unwrap();
         redraw_pixels.push(shown.map_or(f64::NAN, |t| t - origin - t0));
-        redraws.push(watch["hit"].as_f64().unwrap() - t0);
+        // A key while the page is still busy with that redraw: a student's next key comes
+        // whenever it comes, not once the page is idle. The depth-map key again, 0 to 300 ms
+        // after the scene was shown, timed until the depth map is shown.
+        std::thread::sleep(Duration::from_millis(100 * (i as u64 % 4)));
+        let t1 = browser.evaluate("performance.now()").as_f64().unwrap();
+        input::press(browser, "t", "KeyT", 84, 0);
+        let shown = screen.changed(browser, yours, Duration::from_secs(30));
+        busy_pixels.push(shown.map_or(f64::NAN, |t| t - origin - t1));
+        // The GPU's word of the redraw, if it came before that key (else it is the later draw's).
+        let watch = watched(browser, "the scene's pictures again");
+        redraws.extend(watch["hit"].as_f64().filter(|&hit| hit < t1).map(|hit| hit - t0));
+        // Back to the scene for the next edit.
+        page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
+        screen.catch_up(browser);
+        input::press(browser, "t", "KeyT", 84, 0);
+        screen.changed(browser, yours, Duration::from_secs(30)).expect("the scene shown within 30 s");
     }
     if let Some(trace) = trace {
         trace.finish(browser);
@@ -382,7 +399,14 @@ fn main() {
     row("of which the compile (every scene's renderer)", &edits.iter().map(|e| e[1]).collect::<Vec<_>>());
     row("of which the draw (both pictures, encoded and submitted)", &edits.iter().map(|e| e[2]).collect::<Vec<_>>());
     row("of which the rest: the GPU, the canvas, the frames between", &others);
-    row("the floor, in the same run: a redraw with no compile (the depth-map key, back to the scene)", &redraws);
+    row(
+        &format!(
+            "the floor, in the same run: a redraw with no compile (the depth-map key, back to the scene; \
+             {} of {EDITS} with the word before the next key)",
+            redraws.len()
+        ),
+        &redraws,
+    );
     let seen = |times: &[f64]| -> Vec<f64> { times.iter().copied().filter(|t| !t.is_nan()).collect() };
     let (edits_seen, redraws_seen) = (seen(&edit_pixels), seen(&redraw_pixels));
     println!(
@@ -395,6 +419,7 @@ fn main() {
     println!("| --- | ---: | ---: |");
     row("**the edit until its picture is shown**", &edits_seen);
     row("the floor: the redraw with no compile until it is shown", &redraws_seen);
+    row("a redraw at a key 0-300 ms after the last picture was shown, until it is shown", &seen(&busy_pixels));
     // Per edit, what it cost beyond the redraw that followed it: the rest, the compile and the
     // new pipelines' build.
     let beyond: Vec<f64> = edit_pixels.iter().zip(&redraw_pixels).map(|(e, r)| e - r).filter(|d| !d.is_nan()).collect();

@@ -2,7 +2,7 @@
 //! a pixel for the inspector, a drag turns the camera, and near the wipe's line a drag moves
 //! the line.
 
-use crate::pictures::{PaintPicture, colour_difference_legend, corner_label, flip_legend, picture, pixel_marker};
+use crate::pictures::{PaintPicture, colour_difference_legend, corner_label, egui_image, flip_legend, pixel_marker};
 use crate::pictures::{side_by_side, wipe, wipe_drag};
 use shadelab_render::CompareMode;
 use shadelab_workbench::{Event, Heat, Session};
@@ -107,7 +107,9 @@ pub fn pictures(
             let (rect, response) = ui.allocate_exact_size(size, sense);
             match textures.difference {
                 Some((texture, heat)) => {
-                    picture(ui, rect, texture);
+                    // The heat map is a texture of egui's own, not a renderer's target:
+                    // egui's image shows it on every platform.
+                    ui.painter().add(egui_image(texture, rect));
                     match heat {
                         Heat::Flip(mean) => {
                             flip_legend(ui, rect);

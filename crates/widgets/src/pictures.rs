@@ -68,11 +68,6 @@ pub fn wipe_drag(rect: egui::Rect, split: f32, pointer: egui::Pos2) -> Option<f3
     ((pointer.x - x).abs() < 12.0).then(|| ((pointer.x - rect.left()) / rect.width()).clamp(0.0, 1.0))
 }
 
-/// A picture filling `rect`.
-pub fn picture(ui: &egui::Ui, rect: egui::Rect, texture: egui::TextureId) {
-    ui.painter().image(texture, rect, WHOLE, Color32::WHITE);
-}
-
 /// FLIP's colour scale at the bottom left of the difference picture in `rect`: black no
 /// visible difference, yellow the largest.
 pub fn flip_legend(ui: &egui::Ui, rect: egui::Rect) {
