@@ -178,6 +178,9 @@ impl<S: Store> Polled<S> {
         // On WebGPU the word wakes the page; elsewhere it comes only with a poll (natively) or a
         // later submission (WebGL2), so the page runs frames until it has it.
         self.waiting = !self.word_wakes && !self.drawn_shown();
+        // The edit's clock first: the frame woken when the text settles is the one that starts
+        // the live verdicts, when the draw's word came before it.
+        let rested = self.files.rest(passed);
         // Waiting live verdicts start once the latest draw is on the canvas and the student
         // has paused: renders of code they are typing would hold up their next edit's pictures.
         if self.live_waiting && self.drawn_shown() && self.files.settled() {
@@ -188,7 +191,7 @@ impl<S: Store> Polled<S> {
         }
         let mut events = self.executor.poll();
         self.waiting |= self.executor.under_way();
-        if self.files.rest(passed) {
+        if rested {
             events.push(Event::FilesChanged);
         }
         if let Some(diagnostics) = self.files.settled_failure() {

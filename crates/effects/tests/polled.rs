@@ -93,6 +93,24 @@ fn until(
     }
 }
 
+/// Frames only when the page asks for one ([`Polled::wake_in`]), as a browser runs them when
+/// nothing else wakes the page, until `done`; the page asking for none first is a failure: it
+/// would sleep with work left.
+fn as_asked(
+    polled: &mut Polled<Memory>,
+    session: &mut Session,
+    what: &str,
+    done: impl Fn(&Polled<Memory>, &Session) -> bool,
+) {
+    let started = Instant::now();
+    while !done(polled, session) {
+        assert!(started.elapsed() < Duration::from_secs(120), "{what}: not within two minutes");
+        let after = polled.wake_in().unwrap_or_else(|| panic!("{what}: the page asked for no frame before it"));
+        std::thread::sleep(after);
+        frame(polled, session);
+    }
+}
+
 /// Types `text` over the open lab's file `name`, as the editor does.
 fn type_over(polled: &mut Polled<Memory>, name: &str, text: &str) {
     let files = polled.files_mut();
@@ -122,7 +140,7 @@ fn an_edit_is_compiled_once_it_rests_drawn_and_then_judged_live() {
 
     // The first frame of new code was noted while the GPU drew it, and the note taken away
     // when the GPU said it was done.
-    until(&mut polled, &mut session, "the draw on the canvas", |p, _| p.progress().shown >= p.progress().draws);
+    as_asked(&mut polled, &mut session, "the draw on the canvas", |p, _| p.progress().shown >= p.progress().draws);
     let log = store.log.lock().unwrap().clone();
     let noted = log.iter().position(|l| *l == format!("save {}", polled::DRAWING)).expect("the first frame noted");
     assert!(log[noted..].contains(&format!("remove {}", polled::DRAWING)), "{log:?}");
@@ -132,7 +150,7 @@ fn an_edit_is_compiled_once_it_rests_drawn_and_then_judged_live() {
     let tasks: Vec<String> =
         session.tasks().iter().filter(|t| t.lab() == shadow()).map(|t| t.task.id.clone()).collect();
     let judged = |s: &Session| tasks.iter().all(|t| !matches!(s.live(t), None | Some(TaskStatus::Checking)));
-    until(&mut polled, &mut session, "the live verdicts", |_, s| judged(s));
+    as_asked(&mut polled, &mut session, "the live verdicts", |_, s| judged(s));
     for task in &tasks {
         assert_eq!(session.live(task), Some(TaskStatus::Passing), "{task}");
     }
