@@ -389,6 +389,24 @@ fn main() {
     if let Some(trace) = trace {
         trace.finish(browser);
     }
+    // The frames an idle page draws by itself over 3 s, the cursor in the editor and out of it:
+    // on SwiftShader each costs the GPU process about as much as a frame that shows a key.
+    let frames_at_rest = |browser: &mut cdp::Browser, click: bool| -> u64 {
+        if click {
+            input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
+        } else {
+            input::press(browser, "Escape", "Escape", 27, 0);
+        }
+        let mut frames = || {
+            let status = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
+            status["frames"].as_u64().expect("the status counts frames")
+        };
+        std::thread::sleep(Duration::from_secs(1));
+        let before = frames();
+        std::thread::sleep(Duration::from_secs(3));
+        frames() - before
+    };
+    let idle_frames = [frames_at_rest(browser, true), frames_at_rest(browser, false)];
     let rest = shadelab_web::REST.as_secs_f64() * 1e3;
     let others: Vec<f64> = edits.iter().map(|e| e[0] - rest - e[1] - e[2]).collect();
     println!("Edit-to-pixels ({EDITS} edits, each a paste of the whole file once the page is idle):\n");
@@ -432,6 +450,10 @@ fn main() {
         .filter(|d| !d.is_nan())
         .collect();
     row("of which SwiftShader's build of the new pipelines (beyond minus the rest and the compile)", &built);
+    println!(
+        "\nThe frames an idle page drew by itself in 3 s: {} with the cursor in the editor, {} with it out.",
+        idle_frames[0], idle_frames[1]
+    );
 
     // The browser's own floor, last: a bare WebGPU canvas redrawn at a key.
     browser.call("Page.stopScreencast", json!({}));

@@ -86,6 +86,13 @@ impl WebWorkbench {
         self.state = match arrived.and_then(|bundle| Page::new(bundle, render_state, ctx)) {
             Ok(page) => {
                 page::on_device_lost(&render_state.device);
+                // On a CPU renderer (SwiftShader, where a browser has no GPU for the page) each
+                // frame of the window costs about 0.1 s of the GPU process, and a blinking
+                // cursor asks for two a second while the student reads their code: a key then
+                // often waits behind one. The cursor stands still there instead.
+                if render_state.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu {
+                    ctx.all_styles_mut(|style| style.visuals.text_cursor.blink = false);
+                }
                 log::info!("the {} lab is ready", page.session.lab());
                 State::Ready(Box::new(page))
             }
