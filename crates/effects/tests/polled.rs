@@ -78,34 +78,34 @@ fn frame_with(
     difference
 }
 
+/// How a test runs the page's frames.
+#[derive(Clone, Copy)]
+enum Frames {
+    /// One after another, as input keeps a page running.
+    Always,
+    /// Only when the page asks for one ([`Polled::wake_in`]), as a browser runs them when
+    /// nothing else wakes the page: the page asking for none first is a failure, since it
+    /// would sleep with work left.
+    AsAsked,
+}
+
 /// Frames until `done`, for at most two minutes.
 fn until(
     polled: &mut Polled<Memory>,
     session: &mut Session,
     what: &str,
+    frames: Frames,
     done: impl Fn(&Polled<Memory>, &Session) -> bool,
 ) {
     let started = Instant::now();
     while !done(polled, session) {
         assert!(started.elapsed() < Duration::from_secs(120), "{what}: not within two minutes");
-        frame(polled, session);
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
-/// Frames only when the page asks for one ([`Polled::wake_in`]), as a browser runs them when
-/// nothing else wakes the page, until `done`; the page asking for none first is a failure: it
-/// would sleep with work left.
-fn as_asked(
-    polled: &mut Polled<Memory>,
-    session: &mut Session,
-    what: &str,
-    done: impl Fn(&Polled<Memory>, &Session) -> bool,
-) {
-    let started = Instant::now();
-    while !done(polled, session) {
-        assert!(started.elapsed() < Duration::from_secs(120), "{what}: not within two minutes");
-        let after = polled.wake_in().unwrap_or_else(|| panic!("{what}: the page asked for no frame before it"));
+        let after = match frames {
+            Frames::Always => Duration::from_millis(5),
+            Frames::AsAsked => {
+                polled.wake_in().unwrap_or_else(|| panic!("{what}: the page asked for no frame before it"))
+            }
+        };
         std::thread::sleep(after);
         frame(polled, session);
     }
@@ -133,14 +133,16 @@ fn an_edit_is_compiled_once_it_rests_drawn_and_then_judged_live() {
     }
     assert_eq!(polled.progress().compiles, 1, "an edit still moving is not compiled");
     std::thread::sleep(REST);
-    until(&mut polled, &mut session, "the rested edit compiled", |p, _| p.progress().compiles == 2);
+    until(&mut polled, &mut session, "the rested edit compiled", Frames::Always, |p, _| p.progress().compiles == 2);
     let drawn = polled.progress();
     assert_eq!(drawn.drawn_compile, 2, "the edit is drawn with its compile");
     assert!(matches!(session.shaders(), ShaderStatus::Good { .. }), "{:?}", session.shaders());
 
     // The first frame of new code was noted while the GPU drew it, and the note taken away
     // when the GPU said it was done.
-    as_asked(&mut polled, &mut session, "the draw on the canvas", |p, _| p.progress().shown >= p.progress().draws);
+    until(&mut polled, &mut session, "the draw on the canvas", Frames::AsAsked, |p, _| {
+        p.progress().shown >= p.progress().draws
+    });
     let log = store.log.lock().unwrap().clone();
     let noted = log.iter().position(|l| *l == format!("save {}", polled::DRAWING)).expect("the first frame noted");
     assert!(log[noted..].contains(&format!("remove {}", polled::DRAWING)), "{log:?}");
@@ -150,7 +152,7 @@ fn an_edit_is_compiled_once_it_rests_drawn_and_then_judged_live() {
     let tasks: Vec<String> =
         session.tasks().iter().filter(|t| t.lab() == shadow()).map(|t| t.task.id.clone()).collect();
     let judged = |s: &Session| tasks.iter().all(|t| !matches!(s.live(t), None | Some(TaskStatus::Checking)));
-    as_asked(&mut polled, &mut session, "the live verdicts", |_, s| judged(s));
+    until(&mut polled, &mut session, "the live verdicts", Frames::AsAsked, |_, s| judged(s));
     for task in &tasks {
         assert_eq!(session.live(task), Some(TaskStatus::Passing), "{task}");
     }
@@ -172,8 +174,8 @@ fn code_whose_first_frame_never_finished_is_not_drawn_until_it_changes() {
     let text = format!("// changed\n{}", polled.files().text(name).unwrap());
     frame_with(&mut polled, &mut session, |p| type_over(p, name, &text));
     std::thread::sleep(REST);
-    until(&mut polled, &mut session, "the changed code compiled", |p, _| p.progress().compiles == 1);
-    until(&mut polled, &mut session, "its pictures", |p, _| p.pictures().iter().all(Option::is_some));
+    until(&mut polled, &mut session, "the changed code compiled", Frames::Always, |p, _| p.progress().compiles == 1);
+    until(&mut polled, &mut session, "its pictures", Frames::Always, |p, _| p.pictures().iter().all(Option::is_some));
     assert!(!polled.abandoned());
 }
 
@@ -218,7 +220,7 @@ fn the_difference_is_of_the_latest_draw_and_only_while_shown() {
     session.handle(Event::Compare(CompareMode::SideBySide));
     session.handle(Event::Time(session.time() + 0.5));
     let draws = polled.progress().draws;
-    until(&mut polled, &mut session, "the new draw", |p, _| p.progress().draws > draws);
+    until(&mut polled, &mut session, "the new draw", Frames::Always, |p, _| p.progress().draws > draws);
     // The frame after a draw is asked for: it asks for the GPU's word of the draw, which would
     // otherwise never come (on WebGPU nothing else wakes the page for it).
     assert!(polled.wake_in().is_some(), "the frame after a draw is asked for");
