@@ -7,6 +7,7 @@ use crate::fetch;
 use crate::page;
 use crate::shown::Shown;
 use crate::status::{self, Status};
+use crate::still::Still;
 use crate::storage::Storage;
 use crate::transfer;
 use crate::url;
@@ -53,6 +54,8 @@ struct Page {
     bench: Option<Bench>,
     /// The shared window's state.
     window: widgets::Window,
+    /// The window's panels of the frame before, and their copies.
+    still: Still,
 }
 
 impl WebWorkbench {
@@ -110,8 +113,7 @@ impl eframe::App for WebWorkbench {
     /// cover the whole window, and SwiftShader shades and blends each fragment of their fill
     /// at every frame, where a clear costs it almost nothing.
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
-        let theme = if visuals.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() };
-        theme.panel_fill.to_normalized_gamma_f32()
+        clear_color(visuals)
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
@@ -137,6 +139,12 @@ impl eframe::App for WebWorkbench {
         }
         status.publish();
     }
+}
+
+/// The panels' colour, which the canvas is cleared to (see `WebWorkbench::clear_color`).
+pub(crate) fn clear_color(visuals: &egui::Visuals) -> [f32; 4] {
+    let theme = if visuals.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() };
+    theme.panel_fill.to_normalized_gamma_f32()
 }
 
 impl Page {
@@ -166,6 +174,7 @@ impl Page {
             notice: None,
             bench: url::param(&query, "bench").map(|_| Bench::default()),
             window: Default::default(),
+            still: Still::default(),
         };
         page.polled.carry_out(&mut page.session);
         Ok(page)
@@ -218,6 +227,8 @@ impl Page {
             picked: &self.picked,
         };
         let layout = self.window.show(ui, &self.session, &mut shell, &mut events);
+        let clear = clear_color(&ctx.global_style().visuals);
+        status.still = self.still.paint(&ctx, render_state, &layout.panels, clear);
         status.place(layout);
 
         if self.session.handle_all(events) {

@@ -13,6 +13,7 @@ mod fetch;
 mod page;
 mod shown;
 mod status;
+mod still;
 mod storage;
 mod transfer;
 mod url;
@@ -34,7 +35,13 @@ pub fn start() {
             .and_then(|d| d.get_element_by_id("shadelab"))
             .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
             .expect("the page has a canvas with id shadelab");
-        let mut options = eframe::WebOptions::default();
+        let mut options = eframe::WebOptions {
+            // egui's dithering adds noise that follows a pixel's place on the canvas, so a panel
+            // drawn once and copied (`still`) would differ by a level here and there from one
+            // painted in place; and the window has no gradients for it to smooth.
+            dithering: false,
+            ..Default::default()
+        };
         // WebGPU where the browser gives an adapter, else wgpu's GL backend on WebGL2, where
         // the original lab ran (docs/web.md says what differs there).
         if let eframe::egui_wgpu::WgpuSetup::CreateNew(setup) = &mut options.wgpu_options.wgpu_setup {

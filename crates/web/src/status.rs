@@ -29,6 +29,8 @@ pub struct Status {
     pub shown: u64,
     /// Frames the page has run, this one included.
     pub frames: u64,
+    /// The window's panels this frame painted from copies, unchanged since the frame before.
+    pub still: usize,
     pub frame_error: Option<String>,
     /// `[x, y, width, height]` of each picture shown, by "yours" and "reference".
     pub pictures: Vec<(String, [f32; 4])>,

@@ -27,4 +27,4 @@ pub use screenshot::{Screenshots, file_name as screenshot_name};
 pub use shadelab_workbench::{Event, Heat};
 pub use textures::{HeatMap, ReadBack};
 pub use views::views;
-pub use window::{Layout, Shell, Window};
+pub use window::{Layout, PanelShapes, Shell, Window, noted_panel};

@@ -88,6 +88,35 @@ pub struct Layout {
     pub toolbar: Toolbar,
     pub pictures: Placed,
     pub inspector_close: Option<egui::Rect>,
+    /// The shapes each of the window's panels painted, in the order they were painted.
+    pub panels: Vec<PanelShapes>,
+}
+
+/// The shapes one of the window's panels painted, so that an app may paint a panel that did
+/// not change from a copy (the page does: on a CPU renderer egui's text is most of a frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelShapes {
+    /// The layer they are in.
+    pub layer: egui::LayerId,
+    /// Their places in the layer's list, one after another.
+    pub shapes: std::ops::Range<usize>,
+    /// The panel's rect: its shapes lie inside it (egui clips them to it, and nudges its
+    /// separator line inside), and no other panel's do.
+    pub rect: egui::Rect,
+}
+
+/// Shows one panel (`show` calls its `show`) and notes the shapes it painted in `panels`.
+pub fn noted_panel<R>(
+    ui: &mut egui::Ui,
+    panels: &mut Vec<PanelShapes>,
+    show: impl FnOnce(&mut egui::Ui) -> egui::InnerResponse<R>,
+) -> R {
+    let layer = ui.layer_id();
+    let next = |ui: &egui::Ui| ui.ctx().graphics(|g| g.get(layer).map_or(0, |list| list.next_idx().0));
+    let start = next(ui);
+    let shown = show(ui);
+    panels.push(PanelShapes { layer, shapes: start..next(ui), rect: shown.response.rect });
+    shown.inner
 }
 
 /// The window's own state between frames.
@@ -119,73 +148,87 @@ impl Window {
         self.screenshots.save_arrived(|name, png| shell.save_screenshot(name, png));
         events.extend(crate::lab_keys(ui.ctx(), session));
         // The toolbar across the whole window, in one row where it fits.
-        egui::Panel::top("controls").show(ui, |ui| {
-            layout.toolbar = toolbar(ui, session, events);
-            shell.readouts(ui, session);
+        let mut panels = Vec::new();
+        noted_panel(ui, &mut panels, |ui| {
+            egui::Panel::top("controls").show(ui, |ui| {
+                layout.toolbar = toolbar(ui, session, events);
+                shell.readouts(ui, session);
+            })
         });
-        egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                layout.labs = crate::lab_list(ui, session, events);
-                shell.above_tasks(ui, session, events);
-                layout.tasks = task_list(ui, session, events);
-                // Check above the instructions, so long instructions never push it out of sight.
-                ui.separator();
-                layout.check = Some(check_section(ui, session, events));
-                shell.below_check(ui, session);
-                ui.separator();
-                layout.parameters =
-                    crate::parameters(ui, session, events, |ui, events| self.measured.show(ui, session, events));
-                layout.views = crate::views(ui, session, events);
-                let screenshot = self.screenshots.button(ui, session);
-                layout.views.push(("screenshot".to_owned(), screenshot));
-                ui.separator();
-                self.read_instructions(session, shell);
-                let text = self.instructions.as_ref().map_or("", |(_, text)| text.as_str());
-                egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, text);
-            });
+        noted_panel(ui, &mut panels, |ui| {
+            egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    layout.labs = crate::lab_list(ui, session, events);
+                    shell.above_tasks(ui, session, events);
+                    layout.tasks = task_list(ui, session, events);
+                    // Check above the instructions, so long instructions never push it out of sight.
+                    ui.separator();
+                    layout.check = Some(check_section(ui, session, events));
+                    shell.below_check(ui, session);
+                    ui.separator();
+                    layout.parameters =
+                        crate::parameters(ui, session, events, |ui, events| self.measured.show(ui, session, events));
+                    layout.views = crate::views(ui, session, events);
+                    let screenshot = self.screenshots.button(ui, session);
+                    layout.views.push(("screenshot".to_owned(), screenshot));
+                    ui.separator();
+                    self.read_instructions(session, shell);
+                    let text = self.instructions.as_ref().map_or("", |(_, text)| text.as_str());
+                    egui_commonmark::CommonMarkViewer::new().show(ui, &mut self.markdown, text);
+                });
+            })
         });
         let textures = shell.textures();
         if shell.has_editor() {
             let width = session.size()[0] as f32 + 16.0;
-            egui::Panel::right("pictures").resizable(true).default_size(width).show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    // The inspector above the pictures, in a band of its own, so that its
-                    // close button stays in sight in the narrow panel.
-                    if session.inspector().is_some() {
-                        let band = egui::vec2(ui.available_width(), 260.0);
-                        ui.allocate_ui(band, |ui| layout.inspector_close = inspector(ui, session, events));
-                        ui.separator();
-                    }
-                    layout.pictures = pictures(ui, session, &textures, Arrangement::Stacked, events);
-                });
+            noted_panel(ui, &mut panels, |ui| {
+                egui::Panel::right("pictures").resizable(true).default_size(width).show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| {
+                        // The inspector above the pictures, in a band of its own, so that its
+                        // close button stays in sight in the narrow panel.
+                        if session.inspector().is_some() {
+                            let band = egui::vec2(ui.available_width(), 260.0);
+                            ui.allocate_ui(band, |ui| layout.inspector_close = inspector(ui, session, events));
+                            ui.separator();
+                        }
+                        layout.pictures = pictures(ui, session, &textures, Arrangement::Stacked, events);
+                    });
+                })
             });
             // The diagnostics under the editor they point into, where they never push the
             // pictures out of their panel.
-            egui::CentralPanel::default().show(ui, |ui| {
-                diagnostics_panel(ui, session, shell);
-                shell.editor(ui, session);
+            noted_panel(ui, &mut panels, |ui| {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    diagnostics_panel(ui, session, shell);
+                    shell.editor(ui, session);
+                })
             });
         } else {
-            diagnostics_panel(ui, session, shell);
+            noted_panel(ui, &mut panels, |ui| diagnostics_panel(ui, session, shell));
             if session.inspector().is_some() {
-                egui::Panel::right("inspector")
-                    .resizable(true)
-                    .default_size(360.0)
-                    .size_range(280.0..=560.0)
-                    .show(ui, |ui| layout.inspector_close = inspector(ui, session, events));
+                noted_panel(ui, &mut panels, |ui| {
+                    egui::Panel::right("inspector")
+                        .resizable(true)
+                        .default_size(360.0)
+                        .size_range(280.0..=560.0)
+                        .show(ui, |ui| layout.inspector_close = inspector(ui, session, events))
+                });
             }
-            egui::CentralPanel::default().show(ui, |ui| {
-                let wanted = fitting(ui, session, shell.largest_picture());
-                if session.size() != wanted {
-                    events.push(Event::Resize(wanted));
-                }
-                if textures.student.is_none() && textures.reference.is_none() {
-                    ui.centered_and_justified(|ui| ui.label("rendering…"));
-                } else {
-                    layout.pictures = pictures(ui, session, &textures, Arrangement::Across, events);
-                }
+            noted_panel(ui, &mut panels, |ui| {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    let wanted = fitting(ui, session, shell.largest_picture());
+                    if session.size() != wanted {
+                        events.push(Event::Resize(wanted));
+                    }
+                    if textures.student.is_none() && textures.reference.is_none() {
+                        ui.centered_and_justified(|ui| ui.label("rendering…"));
+                    } else {
+                        layout.pictures = pictures(ui, session, &textures, Arrangement::Across, events);
+                    }
+                })
             });
         }
+        layout.panels = panels;
         layout
     }
 
@@ -203,13 +246,13 @@ impl Window {
 /// What the view's colours mean, the app's notices, what stalled or was recovered, the
 /// shaders' status and their diagnostics, in a panel at the bottom of `ui`. (The legend here
 /// rather than under the toolbar: there it would take height from the pictures.)
-fn diagnostics_panel(ui: &mut egui::Ui, session: &Session, shell: &mut dyn Shell) {
+fn diagnostics_panel(ui: &mut egui::Ui, session: &Session, shell: &mut dyn Shell) -> egui::InnerResponse<()> {
     egui::Panel::bottom("diagnostics").resizable(true).show(ui, |ui| {
         view_legend(ui, session);
         if shell.notices(ui) {
             diagnostics(ui, session, |ui, d| shell.beside_diagnostic(ui, d));
         }
-    });
+    })
 }
 
 /// The inspector of the pinned pixel; its close button's place.

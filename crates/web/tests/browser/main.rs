@@ -254,6 +254,15 @@ fn shadow_term(browser: &mut Browser, status: &Value) -> Value {
 }
 
 /// The docs' pictures of the page: `SHADELAB_WEB_SCREENSHOTS=docs/images` writes them there.
+/// A frame in which nothing changed (the pointer moved onto the reference's picture, and egui's
+/// frame after that) paints the window's panels of text from copies: the toolbar and the tasks
+/// at least (the pictures' panel never is).
+fn panels_from_copies(browser: &mut Browser, status: &Value) {
+    let [x, y, w, h] = rect(status, "pictures", "reference");
+    input::hover(browser, [x + w / 2.0, y + h / 2.0]);
+    wait_for(browser, "the panels painted from copies", |s| s["still"].as_u64().is_some_and(|n| n >= 2));
+}
+
 fn save_screenshot(shot: &image::RgbaImage, name: &str) {
     if let Some(folder) = std::env::var_os("SHADELAB_WEB_SCREENSHOTS") {
         // Relative to the workspace (tests run in the crate's folder).
@@ -471,6 +480,7 @@ fn the_page_draws_the_lab_marks_errors_at_their_line_checks_as_the_grader_does_a
     assert!(same, "the page's reference is not the lab's picture: {measured}");
     let (same, measured) = same_picture(&native, &handout_picture);
     assert!(!same, "the handout's picture should differ from the reference's: {measured}");
+    panels_from_copies(&mut browser, &status);
 
     // The wipe: the student's picture left of the line and the reference's right of it, and
     // dragging the line moves where one gives way to the other.
@@ -959,6 +969,7 @@ fn on_webgl2_the_page_draws_and_checks_as_the_grader_does() {
     let reference = crop(&shot, rect(&status, "pictures", "reference"), offset);
     let (same, measured) = same_picture(&native, &reference);
     assert!(same, "the reference's shadow term on WebGL2 is not the native renderer's: {measured}");
+    panels_from_copies(&mut browser, &status);
 
     // The reference's light.wgsl, and shadow.wgsl with a known mistake of Task 2.3: Check fails
     // 2.3 alone, as the native grader does, with its hint.
