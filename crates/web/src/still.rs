@@ -1,8 +1,8 @@
 //! The window's panels that did not change, painted from copies.
 //!
 //! On a CPU renderer (SwiftShader, where a browser has no GPU for the page) egui's text is
-//! most of a window's frame: each glyph's fragments are sampled, dithered and blended, about
-//! 14 µs a glyph's triangle (the task list and the instructions took 52 ms of a 140 ms frame
+//! most of a window's frame: each glyph's fragments are sampled and blended, about 14 µs a
+//! glyph's triangle (the task list and the instructions took 52 ms of a 140 ms frame
 //! there). The page draws a frame at each key, at each picture drawn anew, at each verdict
 //! that arrives, and mostly one panel changes while the others stay as they were. A panel
 //! whose shapes are those of the frame before is drawn once into a texture by egui's own
