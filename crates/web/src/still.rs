@@ -156,7 +156,7 @@ fn draw(
     place: Place,
     clear: [f32; 4],
 ) -> wgpu::Texture {
-    let egui_wgpu::RenderState { device, queue, target_format, .. } = render_state;
+    let egui_wgpu::RenderState { device, target_format, .. } = render_state;
     let pixels_per_point = ctx.pixels_per_point();
     // Moved by whole pixels, so that egui's rounding to pixels falls as it does on the canvas.
     let offset = -egui::vec2(place.min[0] as f32, place.min[1] as f32) / pixels_per_point;
@@ -178,18 +178,32 @@ fn draw(
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
         view_formats: &[],
     });
-    let view = texture.create_view(&Default::default());
+    paint(render_state, &texture.create_view(&Default::default()), &primitives, &screen, clear);
+    texture
+}
+
+/// Paints `primitives` with egui's renderer into `view`, cleared to `clear` first, as eframe
+/// paints a frame onto the canvas.
+fn paint(
+    render_state: &egui_wgpu::RenderState,
+    view: &wgpu::TextureView,
+    primitives: &[egui::ClippedPrimitive],
+    screen: &ScreenDescriptor,
+    clear: [f32; 4],
+) {
+    let egui_wgpu::RenderState { device, queue, .. } = render_state;
     let mut renderer = render_state.renderer.write();
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("a panel's copy") });
-    // egui's buffers are written again by the frame's own painting, after this is submitted.
-    let mut commands = renderer.update_buffers(device, queue, &mut encoder, &primitives, &screen);
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("egui's painting") });
+    // For a copy, egui's buffers are written again by the frame's own painting, after this is
+    // submitted.
+    let mut commands = renderer.update_buffers(device, queue, &mut encoder, primitives, screen);
     {
         let [r, g, b, a] = clear.map(f64::from);
         let mut pass = encoder
             .begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("a panel's copy"),
+                label: Some("egui's painting"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
+                    view,
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
@@ -203,11 +217,10 @@ fn draw(
                 multiview_mask: None,
             })
             .forget_lifetime();
-        renderer.render(&mut pass, &primitives, &screen);
+        renderer.render(&mut pass, primitives, screen);
     }
     commands.push(encoder.finish());
     queue.submit(commands);
-    texture
 }
 
 #[cfg(test)]
@@ -285,32 +298,10 @@ mod tests {
                     renderer.update_texture(&gpu.device, &gpu.queue, *id, delta);
                 }
             }
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            let mut commands = renderer.update_buffers(&gpu.device, &gpu.queue, &mut encoder, &primitives, &descriptor);
-            {
-                let [r, g, b, a] = clear().map(f64::from);
-                let mut pass = encoder
-                    .begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: None,
-                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                            view: &view,
-                            depth_slice: None,
-                            resolve_target: None,
-                            ops: wgpu::Operations {
-                                load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                                store: wgpu::StoreOp::Store,
-                            },
-                        })],
-                        depth_stencil_attachment: None,
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    })
-                    .forget_lifetime();
-                renderer.render(&mut pass, &primitives, &descriptor);
-            }
-            commands.push(encoder.finish());
-            gpu.queue.submit(commands);
+        }
+        paint(state, &view, &primitives, &descriptor, clear());
+        {
+            let mut renderer = state.renderer.write();
             for id in &output.textures_delta.free {
                 renderer.free_texture(id);
             }
