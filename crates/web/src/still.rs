@@ -90,34 +90,34 @@ impl Still {
                 list.all_entries().skip(panel.shapes.start).take(panel.shapes.len()).cloned().collect()
             });
             let place = Place::of(panel.rect, pixels_per_point, canvas);
-            let kept = &mut self.0[i];
+            let slot = &mut self.0[i];
             let (Some(place), true) = (place, !shapes.is_empty() && shapes.iter().all(copyable)) else {
-                forget(kept, render_state, i);
+                forget(slot, render_state, i);
                 continue;
             };
-            match kept {
-                Some(kept) if kept.shapes == shapes && kept.place == place && kept.frame < frame => {
-                    if kept.copy.is_none() {
-                        let copy = draw(ctx, render_state, &shapes, place, clear);
-                        shown::show(render_state, copy_id(i), Some((&copy, Values::Canvas)));
-                        kept.copy = Some(copy);
-                    }
-                    let rect = place.rect(pixels_per_point);
-                    ctx.graphics_mut(|g| {
-                        let list = g.entry(panel.layer);
-                        for idx in panel.shapes.clone() {
-                            list.reset_shape(egui::layers::ShapeIdx(idx));
-                        }
-                        list.set(egui::layers::ShapeIdx(panel.shapes.start), rect, shown::paint(copy_id(i), rect));
-                    });
-                    copied += 1;
-                }
-                Some(kept) if kept.shapes == shapes && kept.place == place => {}
-                _ => {
-                    forget(kept, render_state, i);
-                    *kept = Some(Kept { shapes, frame, place, copy: None });
-                }
+            let Some(kept) = slot.as_mut().filter(|kept| kept.shapes == shapes && kept.place == place) else {
+                forget(slot, render_state, i);
+                *slot = Some(Kept { shapes, frame, place, copy: None });
+                continue;
+            };
+            if kept.frame == frame {
+                // First painted in this frame (its UI run again): egui paints it.
+                continue;
             }
+            if kept.copy.is_none() {
+                let copy = draw(ctx, render_state, &shapes, place, clear);
+                shown::show(render_state, copy_id(i), Some((&copy, Values::Canvas)));
+                kept.copy = Some(copy);
+            }
+            let rect = place.rect(pixels_per_point);
+            ctx.graphics_mut(|g| {
+                let list = g.entry(panel.layer);
+                for idx in panel.shapes.clone() {
+                    list.reset_shape(egui::layers::ShapeIdx(idx));
+                }
+                list.set(egui::layers::ShapeIdx(panel.shapes.start), rect, shown::paint(copy_id(i), rect));
+            });
+            copied += 1;
         }
         for i in panels.len()..self.0.len() {
             forget(&mut self.0[i], render_state, i);

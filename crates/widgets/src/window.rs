@@ -148,14 +148,13 @@ impl Window {
         self.screenshots.save_arrived(|name, png| shell.save_screenshot(name, png));
         events.extend(crate::lab_keys(ui.ctx(), session));
         // The toolbar across the whole window, in one row where it fits.
-        let mut panels = Vec::new();
-        noted_panel(ui, &mut panels, |ui| {
+        noted_panel(ui, &mut layout.panels, |ui| {
             egui::Panel::top("controls").show(ui, |ui| {
                 layout.toolbar = toolbar(ui, session, events);
                 shell.readouts(ui, session);
             })
         });
-        noted_panel(ui, &mut panels, |ui| {
+        noted_panel(ui, &mut layout.panels, |ui| {
             egui::Panel::left("tasks").resizable(true).default_size(300.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     layout.labs = crate::lab_list(ui, session, events);
@@ -181,7 +180,7 @@ impl Window {
         let textures = shell.textures();
         if shell.has_editor() {
             let width = session.size()[0] as f32 + 16.0;
-            noted_panel(ui, &mut panels, |ui| {
+            noted_panel(ui, &mut layout.panels, |ui| {
                 egui::Panel::right("pictures").resizable(true).default_size(width).show(ui, |ui| {
                     egui::ScrollArea::vertical().show(ui, |ui| {
                         // The inspector above the pictures, in a band of its own, so that its
@@ -197,16 +196,16 @@ impl Window {
             });
             // The diagnostics under the editor they point into, where they never push the
             // pictures out of their panel.
-            noted_panel(ui, &mut panels, |ui| {
+            noted_panel(ui, &mut layout.panels, |ui| {
                 egui::CentralPanel::default().show(ui, |ui| {
                     diagnostics_panel(ui, session, shell);
                     shell.editor(ui, session);
                 })
             });
         } else {
-            noted_panel(ui, &mut panels, |ui| diagnostics_panel(ui, session, shell));
+            noted_panel(ui, &mut layout.panels, |ui| diagnostics_panel(ui, session, shell));
             if session.inspector().is_some() {
-                noted_panel(ui, &mut panels, |ui| {
+                noted_panel(ui, &mut layout.panels, |ui| {
                     egui::Panel::right("inspector")
                         .resizable(true)
                         .default_size(360.0)
@@ -214,7 +213,7 @@ impl Window {
                         .show(ui, |ui| layout.inspector_close = inspector(ui, session, events))
                 });
             }
-            noted_panel(ui, &mut panels, |ui| {
+            noted_panel(ui, &mut layout.panels, |ui| {
                 egui::CentralPanel::default().show(ui, |ui| {
                     let wanted = fitting(ui, session, shell.largest_picture());
                     if session.size() != wanted {
@@ -228,7 +227,6 @@ impl Window {
                 })
             });
         }
-        layout.panels = panels;
         layout
     }
 
