@@ -201,6 +201,13 @@ impl<S: Store> Polled<S> {
         events
     }
 
+    /// The edit of this frame's UI when it is due at once (typed after the text had rested:
+    /// see [`Files::edited`]): told after the UI that made it, it is compiled and drawn in the
+    /// same frame rather than the next.
+    pub fn typed(&mut self) -> Option<Event> {
+        self.files.rest(Duration::ZERO).then_some(Event::FilesChanged)
+    }
+
     /// When the page must run again by itself: soon while it waits for the GPU, or when an
     /// edit will have rested. What is waited for is what this frame's poll found under way:
     /// the readings and checks, and the word that the last draw is on the canvas where that

@@ -6,7 +6,7 @@ use shadelab_effects::polled::{self, Polled, Store};
 use shadelab_grade::archive;
 use shadelab_grade::bundle::Bundle;
 use shadelab_render::{CompareMode, Gpu, Lab, wgpu, workspace_root};
-use shadelab_workbench::{Event, REST, Session, ShaderStatus, TaskStatus};
+use shadelab_workbench::{Event, Session, ShaderStatus, TaskStatus};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -69,8 +69,9 @@ fn frame_with(
     session: &mut Session,
     input: impl FnOnce(&mut Polled<Memory>),
 ) -> Option<Difference> {
-    let events = polled.poll();
+    let mut events = polled.poll();
     input(polled);
+    events.extend(polled.typed());
     session.handle_all(events);
     polled.carry_out(session);
     let difference = polled.update_difference(session);
@@ -119,23 +120,29 @@ fn type_over(polled: &mut Polled<Memory>, name: &str, text: &str) {
 }
 
 #[test]
-fn an_edit_is_compiled_once_it_rests_drawn_and_then_judged_live() {
+fn an_edit_is_compiled_at_once_after_a_pause_or_once_it_rests_drawn_and_then_judged_live() {
     let store = Memory::default();
     let (mut polled, mut session) = open(&store);
     let first = polled.progress();
     assert_eq!((first.compiles, first.drawn_compile), (1, 1), "the handout compiled and drawn");
     assert!(polled.pictures().iter().all(Option::is_some), "both pictures are drawn");
 
-    // The reference's code typed in, file by file: nothing is compiled while the text moves.
-    for name in shadow().files() {
-        let solution = std::fs::read_to_string(workspace_root().join("solutions/shadow").join(name)).unwrap();
-        frame_with(&mut polled, &mut session, |p| type_over(p, name, &solution));
+    // The reference's code typed in, file by file, a frame each. The first key after the
+    // pause is compiled and drawn in the frame that made it; the keys behind it once the text
+    // has rested, and the last of them before the text settles.
+    let solution = |name: &str| std::fs::read_to_string(workspace_root().join("solutions/shadow").join(name)).unwrap();
+    let (first_file, others) = shadow().files().split_first().unwrap();
+    assert!(polled.files().settled());
+    frame_with(&mut polled, &mut session, |p| type_over(p, first_file, &solution(first_file)));
+    let typed = polled.progress();
+    assert_eq!((typed.compiles, typed.drawn_compile), (2, 2), "an edit after a pause is drawn in its own frame");
+    for name in others {
+        frame_with(&mut polled, &mut session, |p| type_over(p, name, &solution(name)));
     }
-    assert_eq!(polled.progress().compiles, 1, "an edit still moving is not compiled");
-    std::thread::sleep(REST);
-    until(&mut polled, &mut session, "the rested edit compiled", Frames::Always, |p, _| p.progress().compiles == 2);
+    until(&mut polled, &mut session, "the text settled", Frames::AsAsked, |p, _| p.files().settled());
+    assert!(polled.progress().compiles > 2, "the keys behind the first compiled once they rested");
     let drawn = polled.progress();
-    assert_eq!(drawn.drawn_compile, 2, "the edit is drawn with its compile");
+    assert_eq!(drawn.drawn_compile, drawn.compiles, "the edit is drawn with its compile");
     assert!(matches!(session.shaders(), ShaderStatus::Good { .. }), "{:?}", session.shaders());
 
     // The first frame of new code was noted while the GPU drew it, and the note taken away
@@ -173,8 +180,7 @@ fn code_whose_first_frame_never_finished_is_not_drawn_until_it_changes() {
     let name = shadow().files()[0];
     let text = format!("// changed\n{}", polled.files().text(name).unwrap());
     frame_with(&mut polled, &mut session, |p| type_over(p, name, &text));
-    std::thread::sleep(REST);
-    until(&mut polled, &mut session, "the changed code compiled", Frames::Always, |p, _| p.progress().compiles == 1);
+    assert_eq!(polled.progress().compiles, 1, "the changed code compiled at once");
     until(&mut polled, &mut session, "its pictures", Frames::Always, |p, _| p.pictures().iter().all(Option::is_some));
     assert!(!polled.abandoned());
 }

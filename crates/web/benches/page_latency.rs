@@ -2,14 +2,16 @@
 //! the first picture after opening the page (the wasm fetched and started, the bundle
 //! fetched, the lab compiled, the first frame on the canvas), and edit-to-pixels (an edit
 //! that makes valid code, here a paste into the editor, until the new pictures are on the
-//! canvas, the rest the editor waits for before it compiles included), each as p50 and p95
-//! with its breakdown. Beside each edit, in the same run, its floor: a redraw that compiles
-//! nothing (the depth-map key pressed twice, the second back to the student's scene), which
-//! pays the draw, the GPU and the browser's showing of it but no compile and no new pipeline;
-//! an edit's time beyond it is the rest, the compile and SwiftShader's build of the new
-//! pipelines. Then a redraw at a key that comes while the page is still busy with the last one
-//! (0 to 300 ms after its picture was shown), as a student's next key does. Last, the
-//! browser's own floor: a bare page that clears a WebGPU canvas at a key.
+//! canvas), each as p50 and p95 with its breakdown. Two kinds of edit: one after a pause,
+//! which the editor compiles at once, and the last key of a run (valid code pasted shortly
+//! after half-typed code), which it compiles once the text has rested. Beside each edit, in
+//! the same run, its floor: a redraw that compiles nothing (the depth-map key pressed twice,
+//! the second back to the student's scene), which pays the draw, the GPU and the browser's
+//! showing of it but no compile and no new pipeline; an edit's time beyond it is the wait for
+//! its compile, the compile and SwiftShader's build of the new pipelines. Then a redraw at a
+//! key that comes while the page is still busy with the last one (0 to 300 ms after its
+//! picture was shown), as a student's next key does. Last, the browser's own floor: a bare
+//! page that clears a WebGPU canvas at a key.
 //! Builds the site first, as the browser test does.
 //!
 //! The page's only word that the canvas shows a frame is the GPU's `onSubmittedWorkDone`, which
@@ -54,8 +56,8 @@ const LOADS: usize = 7;
 const EDITS: usize = 15;
 
 /// Kept in every document the browser opens: per step, the page's clock at the first status
-/// that shows it; and for an edit being watched (`shadelabWatch`), the first status showing
-/// its pictures.
+/// that shows it; and for an edit being watched (`shadelabWatch`), the first status of the
+/// frame that compiled it and the first showing its pictures.
 const RECORDER: &str = "window.shadelabFirst = {};
 addEventListener('shadelabstatus', () => {
   let s;
@@ -64,6 +66,8 @@ addEventListener('shadelabstatus', () => {
   if (first.ready === undefined && s.state === 'ready') first.ready = s.now_ms;
   if (first.shown === undefined && s.shown >= 1) { first.shown = s.now_ms; first.compile_ms = s.compile_ms; }
   const watch = window.shadelabWatch;
+  if (watch && watch.compiles !== undefined && watch.compiled === undefined && s.compiles > watch.compiles)
+    watch.compiled = s.now_ms;
   const drawn = watch && (watch.compiles !== undefined
     ? s.compiles > watch.compiles && s.drawn_compile === s.compiles
     : s.draws > watch.draws);
@@ -238,6 +242,65 @@ fn row(what: &str, values: &[f64]) {
     println!("| {what} | {:.0} ms | {:.0} ms |", quantile(values, 0.5), quantile(values, 0.95));
 }
 
+/// One edit timed from its paste, on the page's clock: until the compositor showed the
+/// student's new picture (NaN when not seen within 30 s), until the GPU's word of its
+/// pictures, until the status of the frame that compiled it; that frame's compile and draw.
+struct Edit {
+    t0: f64,
+    shown: f64,
+    word: f64,
+    compiled: f64,
+    compile: f64,
+    draw: f64,
+}
+
+impl Edit {
+    /// From the paste until the frame that compiled it began its compile: the rest waited for,
+    /// the frames before and that frame's UI.
+    fn wait(&self) -> f64 {
+        self.compiled - self.compile - self.draw
+    }
+}
+
+/// Selects the whole text of the focused editor, as Ctrl+A does.
+fn select_all(browser: &mut cdp::Browser) {
+    input::press(browser, "a", "KeyA", 65, 2);
+}
+
+/// Waits for the watched step's first status (`shadelabWatch.hit`).
+fn watched(browser: &mut cdp::Browser, what: &str) -> Value {
+    poll(
+        browser,
+        what,
+        "window.shadelabWatch && window.shadelabWatch.hit !== undefined ? window.shadelabWatch : null",
+        Duration::from_secs(120),
+    )
+}
+
+/// Pastes `text` over the selection, watched from the paste until the student's picture at
+/// `yours` changes on screen and its pictures are on the canvas.
+fn timed_paste(browser: &mut cdp::Browser, screen: &mut Screen, origin: f64, yours: [f64; 4], text: &str) -> Edit {
+    let text = serde_json::to_string(text).expect("JSON");
+    screen.catch_up(browser);
+    browser.evaluate(&format!(
+        "(() => {{ window.shadelabWatch = {{ compiles: JSON.parse(window.shadelabStatus).compiles, t0: performance.now() }};
+           const data = new DataTransfer(); data.setData('text/plain', {text});
+           document.dispatchEvent(new ClipboardEvent('paste', {{ clipboardData: data, bubbles: true }})); }})()"
+    ));
+    let shown = screen.changed(browser, yours, Duration::from_secs(30));
+    let watch = watched(browser, "the edit's pictures");
+    let at = |key: &str| watch[key].as_f64().unwrap_or_else(|| panic!("the watch's {key}: {watch}"));
+    let t0 = at("t0");
+    Edit {
+        t0,
+        shown: shown.map_or(f64::NAN, |t| t - origin - t0),
+        word: at("hit") - t0,
+        compiled: at("compiled") - t0,
+        compile: at("compile_ms"),
+        draw: at("draw_ms"),
+    }
+}
+
 fn main() {
     let root = shadelab_render::workspace_root();
     let mut hosted = hosted::Hosted::open("latency-bench");
@@ -309,43 +372,27 @@ fn main() {
     let mut redraws = Vec::new();
     let mut redraw_pixels = Vec::new();
     let mut busy_pixels = Vec::new();
-    let watched = |browser: &mut cdp::Browser, what: &str| -> Value {
-        poll(
-            browser,
-            what,
-            "window.shadelabWatch && window.shadelabWatch.hit !== undefined ? window.shadelabWatch : null",
-            Duration::from_secs(120),
-        )
-    };
     let [handout, reference] = ["shaders", "solutions"].map(|folder| {
         let name = status["open_file"][0].as_str().expect("an open file").to_owned();
         let lab = status["lab"].as_str().expect("a lab").to_owned();
         std::fs::read_to_string(root.join(folder).join(lab).join(name)).expect("the lab's file")
     });
+    // Half-typed code: what a run of keys mostly gives before its last key.
+    let broken = format!("{handout}\n@");
+    let mut runs = Vec::new();
+    let mut run_gaps = Vec::new();
     let mut trace = None;
     for i in 1..=EDITS {
-        let status = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
+        // An edit after a pause: the reference's text over the handout's.
+        page::wait_within(browser, "the page idle", Duration::from_secs(300), idle);
         if i == EDITS {
             trace = std::env::var_os("SHADELAB_TRACE").map(|path| Trace::start(browser, path.into()));
         }
         input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
-        input::press(browser, "a", "KeyA", 65, 2);
-        let text = if i % 2 == 1 { &reference } else { &handout };
-        let text = serde_json::to_string(text).expect("JSON");
-        screen.catch_up(browser);
-        browser.evaluate(&format!(
-            "(() => {{ window.shadelabWatch = {{ compiles: {}, t0: performance.now() }};
-               const data = new DataTransfer(); data.setData('text/plain', {text});
-               document.dispatchEvent(new ClipboardEvent('paste', {{ clipboardData: data, bubbles: true }})); }})()",
-            status["compiles"]
-        ));
-        let shown = screen.changed(browser, yours, Duration::from_secs(30));
-        let watch = watched(browser, "the edit's pictures");
-        let t0 = watch["t0"].as_f64().unwrap();
-        edit_pixels.push(shown.map_or(f64::NAN, |t| t - origin - t0));
-        let total = watch["hit"].as_f64().unwrap() - t0;
-        edits.push([total, watch["compile_ms"].as_f64().unwrap(), watch["draw_ms"].as_f64().unwrap()]);
-
+        select_all(browser);
+        let edit = timed_paste(browser, &mut screen, origin, yours, &reference);
+        edit_pixels.push(edit.shown);
+        edits.push(edit);
         // The floor: out of the editor, the depth-map key twice, the light's depth map shown and
         // then the scene again: the second redraws the student's scene with the pipelines it
         // has, nothing compiled, timed as the edit is.
@@ -385,6 +432,27 @@ fn main() {
         screen.catch_up(browser);
         input::press(browser, "t", "KeyT", 84, 0);
         screen.changed(browser, yours, Duration::from_secs(30)).expect("the scene shown within 30 s");
+
+        // The last key of a run: half-typed code pasted after a pause (compiled at once, its
+        // failure held), then, before the text settles, the handout's valid text, which is
+        // compiled once the text has rested.
+        let before = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle)["compiles"].clone();
+        input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
+        select_all(browser);
+        let first = browser.evaluate("performance.now()").as_f64().expect("the page's clock");
+        input::paste(browser, &broken);
+        page::wait_within(browser, "the half-typed code compiled", Duration::from_secs(30), |s| {
+            s["compiles"].as_u64() > before.as_u64()
+        });
+        select_all(browser);
+        let run = timed_paste(browser, &mut screen, origin, yours, &handout);
+        run_gaps.push(run.t0 - first);
+        assert!(
+            run.t0 - first < shadelab_web::SETTLE.as_secs_f64() * 1e3,
+            "the second paste came {:.0} ms after the first, after the text settled",
+            run.t0 - first
+        );
+        runs.push(run);
     }
     if let Some(trace) = trace {
         trace.finish(browser);
@@ -407,16 +475,28 @@ fn main() {
         frames() - before
     };
     let idle_frames = [frames_at_rest(browser, true), frames_at_rest(browser, false)];
+    let of = |edits: &[Edit], f: fn(&Edit) -> f64| edits.iter().map(f).collect::<Vec<_>>();
     let rest = shadelab_web::REST.as_secs_f64() * 1e3;
-    let others: Vec<f64> = edits.iter().map(|e| e[0] - rest - e[1] - e[2]).collect();
-    println!("Edit-to-pixels ({EDITS} edits, each a paste of the whole file once the page is idle):\n");
+    println!(
+        "Edit-to-pixels ({EDITS} edits after a pause, each a paste of the whole file once the page is idle, and {EDITS} \
+         last keys of a run: a paste of the valid text {:.0} ms p50 after one of half-typed code):\n",
+        quantile(&run_gaps, 0.5)
+    );
     println!("| step | p50 | p95 |");
     println!("| --- | ---: | ---: |");
-    row("**the edit until its pictures are on the canvas**", &edits.iter().map(|e| e[0]).collect::<Vec<_>>());
-    println!("| of which the rest the editor waits for | {rest:.0} ms | {rest:.0} ms |");
-    row("of which the compile (every scene's renderer)", &edits.iter().map(|e| e[1]).collect::<Vec<_>>());
-    row("of which the draw (both pictures, encoded and submitted)", &edits.iter().map(|e| e[2]).collect::<Vec<_>>());
-    row("of which the rest: the GPU, the canvas, the frames between", &others);
+    row("**an edit after a pause until its pictures are on the canvas**", &of(&edits, |e| e.word));
+    row("of which the wait for the frame that compiles it (no rest after a pause)", &of(&edits, Edit::wait));
+    row("of which the compile (every scene's renderer)", &of(&edits, |e| e.compile));
+    row("of which the draw (both pictures, encoded and submitted)", &of(&edits, |e| e.draw));
+    row(
+        "of which the rest: the GPU, the canvas, the frames between",
+        &of(&edits, |e| e.word - e.wait() - e.compile - e.draw),
+    );
+    row("**the last key of a run until its pictures are on the canvas**", &of(&runs, |e| e.word));
+    row(
+        &format!("of which the wait for the frame that compiles it (the rest of {rest:.0} ms)"),
+        &of(&runs, Edit::wait),
+    );
     row(
         &format!(
             "the floor, in the same run: a redraw with no compile (the depth-map key, back to the scene; \
@@ -426,30 +506,31 @@ fn main() {
         &redraws,
     );
     let seen = |times: &[f64]| -> Vec<f64> { times.iter().copied().filter(|t| !t.is_nan()).collect() };
-    let (edits_seen, redraws_seen) = (seen(&edit_pixels), seen(&redraw_pixels));
+    let run_pixels = of(&runs, |e| e.shown);
+    let (edits_seen, runs_seen, redraws_seen) = (seen(&edit_pixels), seen(&run_pixels), seen(&redraw_pixels));
     println!(
         "\nThe same steps until the compositor showed the student's new picture (the screencast's frames; \
-         not seen within 30 s: {} edits, {} redraws):\n",
+         not seen within 30 s: {} edits, {} last keys, {} redraws):\n",
         edit_pixels.len() - edits_seen.len(),
+        run_pixels.len() - runs_seen.len(),
         redraw_pixels.len() - redraws_seen.len()
     );
     println!("| step | p50 | p95 |");
     println!("| --- | ---: | ---: |");
-    row("**the edit until its picture is shown**", &edits_seen);
+    row("**an edit after a pause until its picture is shown**", &edits_seen);
+    row("**the last key of a run until its picture is shown**", &runs_seen);
     row("the floor: the redraw with no compile until it is shown", &redraws_seen);
     row("a redraw at a key 0-300 ms after the last picture was shown, until it is shown", &seen(&busy_pixels));
-    // Per edit, what it cost beyond the redraw that followed it: the rest, the compile and the
-    // new pipelines' build.
-    let beyond: Vec<f64> = edit_pixels.iter().zip(&redraw_pixels).map(|(e, r)| e - r).filter(|d| !d.is_nan()).collect();
-    row("the edit beyond the floor (the rest, the compile, the new pipelines)", &beyond);
-    let built: Vec<f64> = edit_pixels
-        .iter()
-        .zip(&redraw_pixels)
-        .zip(&edits)
-        .map(|((e, r), x)| e - r - rest - x[1])
-        .filter(|d| !d.is_nan())
-        .collect();
-    row("of which SwiftShader's build of the new pipelines (beyond minus the rest and the compile)", &built);
+    // Per edit, what it cost beyond the redraw that followed it: the wait for its compile, the
+    // compile and the new pipelines' build.
+    let beyond = |edits: &[Edit]| -> Vec<f64> {
+        seen(&edits.iter().zip(&redraw_pixels).map(|(e, r)| e.shown - r).collect::<Vec<_>>())
+    };
+    row("an edit after a pause beyond the floor (the wait, the compile, the new pipelines)", &beyond(&edits));
+    let built: Vec<f64> =
+        seen(&edits.iter().zip(&redraw_pixels).map(|(e, r)| e.shown - r - e.wait() - e.compile).collect::<Vec<_>>());
+    row("of which SwiftShader's build of the new pipelines (beyond minus the wait and the compile)", &built);
+    row("the last key of a run beyond the floor", &beyond(&runs));
     println!(
         "\nThe frames an idle page drew by itself in 3 s: {} with the cursor in the editor, {} with it out.",
         idle_frames[0], idle_frames[1]

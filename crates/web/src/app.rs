@@ -227,6 +227,7 @@ impl Page {
             picked: &self.picked,
         };
         let layout = self.window.show(ui, &self.session, &mut shell, &mut events);
+        events.extend(self.polled.typed());
         let clear = clear_color(&ctx.global_style().visuals);
         status.still = self.still.paint(&ctx, render_state, &layout.panels, clear);
         status.place(layout);

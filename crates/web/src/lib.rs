@@ -19,7 +19,7 @@ mod transfer;
 mod url;
 
 pub use app::WebWorkbench;
-pub use shadelab_workbench::REST;
+pub use shadelab_workbench::{REST, SETTLE};
 
 /// The page's entry point: starts the app on the canvas `shadelab`, fetching the bundle from
 /// `bundle/` beside the page.

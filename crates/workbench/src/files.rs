@@ -2,9 +2,11 @@
 //! (the page; natively they stay on disk, edited in the student's own editor, and a save is
 //! the [`Event::FilesChanged`](crate::Event::FilesChanged)).
 //!
-//! An edit is compiled once the text has rested for [`REST`], and drawn at once when it
-//! compiles; a failure's errors are held until the text has settled for [`SETTLE`], the
-//! student's pause, so that half-typed code does not flash errors at every short rest.
+//! An edit made after the student paused (the text had settled: a paste, an undo, a digit
+//! changed) is compiled at once; keys that follow it before the text settles again are
+//! compiled once the text has rested for [`REST`]. Code that compiles is drawn at once; a failure's errors are held
+//! until the text has settled for [`SETTLE`], the student's pause, so that half-typed code
+//! does not flash errors at every short rest.
 
 use shadelab_grade::manifest::Task;
 use shadelab_render::Lab;
@@ -15,14 +17,27 @@ use std::time::Duration;
 /// How long the text must rest after a keystroke before it is compiled, and drawn when it
 /// compiles: a fast typist's gap between keys (about 0.12 s; an average one's is about
 /// 0.24 s), so that valid code is drawn soon after the last key while a fast run of keys is
-/// compiled once. Code typed half-way mostly fails to compile, which costs the check alone
-/// (naga's, milliseconds); only code that compiles builds pipelines.
+/// compiled at its first key and once more at its end. Code typed half-way mostly fails to
+/// compile, which costs the check alone (naga's, milliseconds); only code that compiles
+/// builds pipelines. The first key after a pause (the text settled, [`SETTLE`]) waits for
+/// nothing: one change after a pause is drawn as soon as the page can.
 pub const REST: Duration = Duration::from_millis(150);
 
 /// How long the text must rest before a failed compile's errors are shown: the student has
 /// paused (longer than nearly every gap between keys within a word), so the errors are of
 /// what they meant to type, not of the word they are typing.
 pub const SETTLE: Duration = Duration::from_millis(600);
+
+/// An edit since the last keystroke, until the text settles.
+#[derive(Clone, Copy, Debug)]
+struct Typing {
+    /// Time since the keystroke.
+    since: Duration,
+    /// When it is compiled: at once after a pause, or once the text has rested.
+    due: Duration,
+    /// It was told (compiled).
+    told: bool,
+}
 
 /// One lab's files by name, which one is open, and whether an edit is resting.
 #[derive(Clone, Debug)]
@@ -32,9 +47,8 @@ pub struct Files {
     open: usize,
     /// The task whose file was opened last: opening another task opens its file.
     followed: Option<String>,
-    /// Time since the last keystroke until the text has settled, and whether it has rested
-    /// (the edit was told).
-    typing: Option<(Duration, bool)>,
+    /// From the last keystroke until the text has settled.
+    typing: Option<Typing>,
     /// A failed compile's errors, held until the text settles.
     held: Option<Vec<Diagnostic>>,
     /// A 1-based line of the open file to bring into view.
@@ -97,30 +111,34 @@ impl Files {
         }
     }
 
-    /// The text was changed by a keystroke: it is compiled once it has rested. Errors held
-    /// are of the text before it.
+    /// The text was changed by a keystroke: it is compiled at once when the text had settled
+    /// before it (the student paused), or else once it has rested. The pause is the settle,
+    /// not the rest: the time between two keys is counted from frame to frame, and a frame
+    /// busy with the first key's pipelines must not make each key behind it look rested.
+    /// Errors held are of the text before it.
     pub fn edited(&mut self) {
-        self.typing = Some((Duration::ZERO, false));
+        let due = if self.settled() { Duration::ZERO } else { REST };
+        self.typing = Some(Typing { since: Duration::ZERO, due, told: false });
         self.held = None;
     }
 
-    /// `passed` has passed: true once, when an edit has rested for [`REST`] (the session is
-    /// then told the files changed).
+    /// `passed` has passed: true once, when an edit is due (the session is then told the
+    /// files changed): at once after a pause, or once the text has rested for [`REST`].
     pub fn rest(&mut self, passed: Duration) -> bool {
-        let Some((since, told)) = &mut self.typing else { return false };
-        *since += passed;
-        let rested = !*told && *since >= REST;
-        *told |= rested;
-        if *since >= SETTLE {
+        let Some(typing) = &mut self.typing else { return false };
+        typing.since += passed;
+        let due = !typing.told && typing.since >= typing.due;
+        typing.told |= due;
+        if typing.since >= SETTLE {
             self.typing = None;
         }
-        rested
+        due
     }
 
-    /// How long until the next moment of a resting edit (it rests, or it settles), for the
+    /// How long until the next moment of a resting edit (it is due, or it settles), for the
     /// driver to wake then.
     pub fn rests_in(&self) -> Option<Duration> {
-        self.typing.map(|(since, told)| if told { SETTLE } else { REST }.saturating_sub(since))
+        self.typing.map(|t| if t.told { SETTLE } else { t.due }.saturating_sub(t.since))
     }
 
     /// A compile's result of these files, as the session is to have it now: a failure is held
@@ -201,24 +219,36 @@ mod tests {
     }
 
     #[test]
-    fn an_edit_is_told_once_when_it_has_rested() {
+    fn an_edit_after_a_pause_is_told_at_once_and_keys_close_behind_it_once_they_rest() {
         let mut files = shadow();
         let ms = Duration::from_millis;
         let short = REST / 2;
         assert!(!files.rest(ms(1000)), "nothing was edited");
         assert!(files.settled());
         files.edited();
+        assert_eq!(files.rests_in(), Some(Duration::ZERO), "the text had settled: due at once");
+        assert!(files.rest(Duration::ZERO));
+        assert!(!files.rest(short), "told once");
+        files.edited();
+        assert!(!files.rest(Duration::ZERO), "a key close behind waits for the rest");
+        assert_eq!(files.rests_in(), Some(REST));
         assert!(!files.rest(short));
-        assert_eq!(files.rests_in(), Some(REST - short));
         files.edited();
         assert!(!files.rest(short), "a keystroke starts the rest again");
         assert!(files.rest(REST - short));
         assert!(!files.settled(), "rested, not settled");
         assert_eq!(files.rests_in(), Some(SETTLE - REST), "the driver wakes when it settles");
+        // A key after the rest but before the text settled waits for the rest again.
+        assert!(!files.rest(short));
+        files.edited();
+        assert!(!files.rest(Duration::ZERO));
+        assert!(files.rest(REST));
         assert!(!files.rest(ms(1000)), "told once");
         assert!(files.settled());
         assert_eq!(files.rests_in(), None);
-        // A long wait between frames still tells the edit.
+        // A long wait between frames still tells a key that came close behind another.
+        files.edited();
+        assert!(files.rest(Duration::ZERO));
         files.edited();
         assert!(files.rest(ms(5000)));
         assert!(files.settled());
