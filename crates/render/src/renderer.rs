@@ -181,6 +181,11 @@ pub struct Renderer {
     targets: Option<Targets>,
     /// What every frame is drawn into, for the renderer's life (its pipelines are made for it).
     colour: ColourTarget,
+    /// The request whose picture the colour target holds, drawn by [`Renderer::draw`] with the
+    /// programs in use and nothing drawn, inspected or compiled since.
+    holds: Option<RenderRequest>,
+    /// How many frames were encoded (inspections not counted).
+    frames: u64,
 }
 
 /// The programs a frame runs: those with `kernel` put in, where they are the ones made, or
@@ -306,6 +311,8 @@ impl Renderer {
             timer: GpuTimer::new(gpu),
             targets: None,
             colour,
+            holds: None,
+            frames: 0,
         })
     }
 
@@ -346,10 +353,17 @@ impl Renderer {
         }
         let programs = checked.create(&self.gpu, &self.layouts, self.scene.msaa.samples(), self.colour)?;
         self.programs = Some(programs);
+        self.holds = None;
         self.compilations += 1;
         self.loaded = None;
         self.with_kernel = None;
         Ok(())
+    }
+
+    /// How many frames this renderer has drawn: a picture [`Renderer::draw`] held already is
+    /// not drawn again, and inspections are not frames.
+    pub fn frames(&self) -> u64 {
+        self.frames
     }
 
     /// How many shader sets this renderer has compiled into programs (failed ones not counted).
@@ -411,6 +425,8 @@ impl Renderer {
     /// Validates `request`, writes the uniforms, decides whether the shadow map is drawn again
     /// and makes the frame's bind group and targets: what a frame and an inspection share.
     fn prepare(&mut self, request: &RenderRequest) -> Result<Prepared, RenderError> {
+        // Whatever follows writes the uniforms and may draw into the targets or remake them.
+        self.holds = None;
         let max = self.gpu.device.limits().max_texture_dimension_2d;
         let (width, height) = (request.width, request.height);
         if !(1..=max).contains(&width) || !(1..=max).contains(&height) {
@@ -498,9 +514,23 @@ impl Renderer {
     /// returns it, without waiting for the GPU or reading the picture back: for showing the
     /// picture where it is, as the browser's workbench does, where nothing may block on the
     /// GPU. The target is the renderer's own and is drawn over by its next frame.
+    ///
+    /// The request the target holds already (drawn last by this function, with the same
+    /// programs) is not drawn again: the reference's picture while the student edits, which
+    /// on a CPU adapter costs its whole main pass in the frame that shows the edit.
     pub fn draw(&mut self, request: &RenderRequest) -> Result<&wgpu::Texture, RenderError> {
+        if self.holds.as_ref() != Some(request) {
+            self.draw_anew(request)?;
+            self.holds = Some(request.clone());
+        }
+        Ok(&self.targets.as_ref().expect("targets were drawn").color)
+    }
+
+    /// Draws `request` into the colour target, whatever it holds.
+    fn draw_anew(&mut self, request: &RenderRequest) -> Result<&wgpu::Texture, RenderError> {
         let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
         self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
+        self.frames += 1;
         Ok(&self.targets.as_ref().expect("targets were just created").color)
     }
 
@@ -508,14 +538,14 @@ impl Renderer {
     /// caller that must not block, such as a browser's event loop (the page's Check). Later
     /// frames may be drawn before the picture is taken; the copy was queued first.
     pub fn render_later(&mut self, request: &RenderRequest) -> Result<PendingImage, RenderError> {
-        let picture = self.draw(request)?.clone();
+        let picture = self.draw_anew(request)?.clone();
         Ok(PendingImage::new(&self.gpu, &picture))
     }
 
     /// Draws `request` and starts reading its GPU time back, without waiting for either:
     /// `None` where the device has no timestamp queries.
     pub fn time_later(&mut self, request: &RenderRequest) -> Result<Option<PendingTime>, RenderError> {
-        self.draw(request)?;
+        self.draw_anew(request)?;
         let Some(timer) = &self.timer else { return Ok(None) };
         Ok(Some(timer.read_later(&self.gpu)?))
     }
@@ -579,6 +609,7 @@ impl Renderer {
         let Prepared { plan, samples, redraw_shadow_map } = self.prepare(request)?;
         let started = Instant::now();
         let passes = self.encode_checked(|s, device| s.encode(device, &plan, request, samples, redraw_shadow_map))?;
+        self.frames += 1;
         self.gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
         Ok(Drawn { plan, samples, passes, render: started.elapsed() })
     }

@@ -448,3 +448,44 @@ fn each_shadow_filter_draws_the_averages_its_taps_make() {
     assert!(of_no_box > 20, "2x2 hardware: a bilinear blend ({of_no_box} pixels no box average gives)");
     assert!(between(&values(&mut r, 2.0)) > 0, "the lab's own 3x3 once more, after the others");
 }
+
+/// The page draws both pictures at every frame it shows: a picture the renderer holds already
+/// (the same request, the same programs, nothing drawn over it since) is not drawn again, and
+/// anything that could change it (another picture, an inspection, which draws into the same
+/// target, new code) makes the next ask draw it anew.
+#[test]
+fn a_picture_held_is_not_drawn_again_and_never_stale() {
+    let scene = shadow_scene();
+    let mut r = renderer(scene.clone(), "solutions");
+    let asked = request(&scene, T);
+    let shown = |r: &mut Renderer, what: &str| {
+        let frames = r.frames();
+        let picture = r.draw(&asked).unwrap_or_else(|e| panic!("{what}: {e}")).clone();
+        let pixels = shadelab_render::target::read_colour(gpu(), &picture).unwrap();
+        (r.frames() - frames, pixels)
+    };
+    let (drawn, first) = shown(&mut r, "the first ask");
+    assert_eq!(drawn, 1);
+    let (drawn, again) = shown(&mut r, "the same ask");
+    assert_eq!(drawn, 0, "the picture held is not drawn again");
+    assert!(again == first);
+
+    r.render(&request(&scene, T + 2.0)).unwrap();
+    let (drawn, after_other) = shown(&mut r, "after another picture");
+    assert_eq!(drawn, 1, "another picture was drawn into the target");
+    assert!(after_other == first);
+
+    let pixel = [WIDTH / 2, HEIGHT / 2];
+    r.inspect(&asked, pixel).unwrap();
+    let (drawn, after_inspection) = shown(&mut r, "after an inspection");
+    assert_eq!(drawn, 1, "an inspection draws into the target");
+    assert!(after_inspection == first);
+
+    r.load_shaders(&root().join("solutions")).unwrap();
+    let (drawn, _) = shown(&mut r, "the same code again");
+    assert_eq!(drawn, 0, "the same text compiles nothing");
+    r.load_shaders(&root().join("shaders")).unwrap();
+    let (drawn, handout) = shown(&mut r, "new code");
+    assert_eq!(drawn, 1, "new code draws anew");
+    assert!(handout != first, "the handout draws no shadow");
+}
