@@ -7,11 +7,10 @@
 //! after half-typed code), which it compiles once the text has rested. Beside each edit, in
 //! the same run, its floor: a redraw that compiles nothing (the depth-map key pressed twice,
 //! the second back to the student's scene), which pays the draw, the GPU and the browser's
-//! showing of it but no compile and no new pipeline; an edit's time beyond it is the wait for
-//! its compile, the compile and SwiftShader's build of the new pipelines. Then a redraw at a
-//! key that comes while the page is still busy with the last one (0 to 300 ms after its
-//! picture was shown), as a student's next key does. Last, the browser's own floor: a bare
-//! page that clears a WebGPU canvas at a key.
+//! showing of it but no compile and no new pipeline (it draws both pictures, where an edit
+//! draws only the student's). Then a redraw at a key that comes while the page is still busy
+//! with the last one (0 to 300 ms after its picture was shown), as a student's next key does.
+//! Last, the browser's own floor: a bare page that clears a WebGPU canvas at a key.
 //! Builds the site first, as the browser test does.
 //!
 //! The page's only word that the canvas shows a frame is the GPU's `onSubmittedWorkDone`, which
@@ -521,16 +520,18 @@ fn main() {
     row("**the last key of a run until its picture is shown**", &runs_seen);
     row("the floor: the redraw with no compile until it is shown", &redraws_seen);
     row("a redraw at a key 0-300 ms after the last picture was shown, until it is shown", &seen(&busy_pixels));
-    // Per edit, what it cost beyond the redraw that followed it: the wait for its compile, the
-    // compile and the new pipelines' build.
+    // Per edit, what it cost beyond the redraw that followed it: the editor's new text laid
+    // out, the compile and the new pipelines, less the reference's picture, which an edit does
+    // not draw again (the redraw draws both); a run's last key waits for the rest as well.
     let beyond = |edits: &[Edit]| -> Vec<f64> {
         seen(&edits.iter().zip(&redraw_pixels).map(|(e, r)| e.shown - r).collect::<Vec<_>>())
     };
-    row("an edit after a pause beyond the floor (the wait, the compile, the new pipelines)", &beyond(&edits));
-    let built: Vec<f64> =
-        seen(&edits.iter().zip(&redraw_pixels).map(|(e, r)| e.shown - r - e.wait() - e.compile).collect::<Vec<_>>());
-    row("of which SwiftShader's build of the new pipelines (beyond minus the wait and the compile)", &built);
-    row("the last key of a run beyond the floor", &beyond(&runs));
+    row(
+        "an edit after a pause beyond the floor (the editor's text laid out, the compile, the new pipelines; \
+         the reference's picture not drawn again)",
+        &beyond(&edits),
+    );
+    row("the last key of a run beyond the floor (the rest as well)", &beyond(&runs));
     println!(
         "\nThe frames an idle page drew by itself in 3 s: {} with the cursor in the editor, {} with it out.",
         idle_frames[0], idle_frames[1]
