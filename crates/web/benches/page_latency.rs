@@ -26,7 +26,8 @@
 //! load starts from a blank page (the last one's teardown is not counted); an edit is made
 //! once the page is idle (the live verdicts of the last one are in).
 //!
-//! With `SHADELAB_TRACE` naming a file, Chromium's trace of the last edit and its redraw (every
+//! With `SHADELAB_TRACE` naming a file, Chromium's trace of the last round (an edit after a
+//! pause, its redraw, the last key of a run; each paste marked `shadelab-paste`; every
 //! process: the page's threads, the GPU process's, the compositor's) is written there, for
 //! Perfetto or `chrome://tracing`: where a redraw's time goes.
 //!
@@ -194,9 +195,10 @@ struct Trace {
 
 impl Trace {
     /// The categories a frame's time shows in: tasks per thread, the GPU process's and the
-    /// compositor's steps, WebGPU's commands, and V8's samples of the page's own functions (the
-    /// wasm's names: which of the page's steps a long frame spent its time in).
-    const CATEGORIES: &str = "toplevel,gpu,viz,cc,benchmark,blink,v8.execute,disabled-by-default-devtools.timeline,\
+    /// compositor's steps, WebGPU's commands, V8's samples of the page's own functions (the
+    /// wasm's names: which of the page's steps a long frame spent its time in), and the
+    /// bench's marks at each paste.
+    const CATEGORIES: &str = "toplevel,gpu,viz,cc,benchmark,blink,blink.user_timing,v8.execute,disabled-by-default-devtools.timeline,\
         disabled-by-default-gpu.service,disabled-by-default-viz.gpu_composite_time,disabled-by-default-gpu.dawn,disabled-by-default-v8.cpu_profiler";
 
     fn start(browser: &mut cdp::Browser, path: std::path::PathBuf) -> Self {
@@ -222,7 +224,7 @@ impl Trace {
         }
         let text = serde_json::to_string(&json!({ "traceEvents": events })).expect("JSON");
         std::fs::write(&self.path, text).unwrap_or_else(|e| panic!("{}: {e}", self.path.display()));
-        println!("The trace of the last edit and redraw ({} events): {}\n", events.len(), self.path.display());
+        println!("The trace of the last round ({} events): {}\n", events.len(), self.path.display());
     }
 }
 
@@ -282,7 +284,8 @@ fn timed_paste(browser: &mut cdp::Browser, screen: &mut Screen, origin: f64, you
     let text = serde_json::to_string(text).expect("JSON");
     screen.catch_up(browser);
     browser.evaluate(&format!(
-        "(() => {{ window.shadelabWatch = {{ compiles: JSON.parse(window.shadelabStatus).compiles, t0: performance.now() }};
+        "(() => {{ performance.mark('shadelab-paste');
+           window.shadelabWatch = {{ compiles: JSON.parse(window.shadelabStatus).compiles, t0: performance.now() }};
            const data = new DataTransfer(); data.setData('text/plain', {text});
            document.dispatchEvent(new ClipboardEvent('paste', {{ clipboardData: data, bubbles: true }})); }})()"
     ));
@@ -438,7 +441,10 @@ fn main() {
         let before = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle)["compiles"].clone();
         input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
         select_all(browser);
-        let first = browser.evaluate("performance.now()").as_f64().expect("the page's clock");
+        let first = browser
+            .evaluate("performance.mark('shadelab-paste-half-typed'), performance.now()")
+            .as_f64()
+            .expect("the page's clock");
         input::paste(browser, &broken);
         page::wait_within(browser, "the half-typed code compiled", Duration::from_secs(30), |s| {
             s["compiles"].as_u64() > before.as_u64()
