@@ -201,7 +201,7 @@ impl<S: Store> Polled<S> {
         events
     }
 
-    /// The edit of this frame's UI when it is due at once (typed after the text had rested:
+    /// The edit of this frame's UI when it is due at once (typed after the text had settled:
     /// see [`Files::edited`]): told after the UI that made it, it is compiled and drawn in the
     /// same frame rather than the next.
     pub fn typed(&mut self) -> Option<Event> {

@@ -4,9 +4,9 @@
 //!
 //! An edit made after the student paused (the text had settled: a paste, an undo, a digit
 //! changed) is compiled at once; keys that follow it before the text settles again are
-//! compiled once the text has rested for [`REST`]. Code that compiles is drawn at once; a failure's errors are held
-//! until the text has settled for [`SETTLE`], the student's pause, so that half-typed code
-//! does not flash errors at every short rest.
+//! compiled once the text has rested for [`REST`]. Code that compiles is drawn at once; a
+//! failure's errors are held until the text has settled for [`SETTLE`], the student's pause,
+//! so that half-typed code does not flash errors at every short rest.
 
 use shadelab_grade::manifest::Task;
 use shadelab_render::Lab;
