@@ -117,14 +117,20 @@ pub fn code_editor(
     }
     scroll.show(ui, |ui| {
         ui.horizontal_top(|ui| {
-            let lines = text.lines().count().max(1) + usize::from(text.ends_with('\n'));
-            let numbers: String = (1..=lines).map(|n| format!("{n:>4}\n")).collect();
-            let mut numbers_job = LayoutJob::default();
-            for (i, number) in numbers.lines().enumerate() {
-                let colour = if marked.contains(&(i + 1)) { Color32::from_rgb(230, 90, 80) } else { Color32::GRAY };
-                numbers_job.append(&format!("{number}\n"), 0.0, TextFormat::simple(font.clone(), colour));
-            }
-            ui.label(numbers_job);
+            // The line numbers are laid out once the text edit has taken this frame's keys, so
+            // that they count the lines it shows: laid out before, a key that adds a line
+            // changed the editor again in the next frame (which the page then draws anew).
+            let line_numbers = |text: &str| {
+                let lines = text.lines().count().max(1) + usize::from(text.ends_with('\n'));
+                let mut job = LayoutJob::default();
+                for n in 1..=lines {
+                    let colour = if marked.contains(&n) { Color32::from_rgb(230, 90, 80) } else { Color32::GRAY };
+                    job.append(&format!("{n:>4}\n"), 0.0, TextFormat::simple(font.clone(), colour));
+                }
+                job
+            };
+            let width = ui.fonts_mut(|f| f.layout_job(line_numbers(text)).size().x);
+            let (gutter, _) = ui.allocate_exact_size(egui::vec2(width, row), egui::Sense::hover());
             let mut layouter = |ui: &egui::Ui, buffer: &dyn TextBuffer, wrap_width: f32| {
                 let mut job = LayoutJob::default();
                 for (i, line) in buffer.as_str().split_inclusive('\n').enumerate() {
@@ -151,6 +157,8 @@ pub fn code_editor(
             response.widget_info(|| {
                 egui::WidgetInfo::labeled(egui::Role::MultilineTextInput, true, format!("the text of {name}"))
             });
+            let numbers = ui.fonts_mut(|f| f.layout_job(line_numbers(text)));
+            ui.painter().galley(gutter.min, numbers, Color32::GRAY);
             edited.changed = response.changed();
             // What shows of it: scrolled, the text's rectangle reaches past the scroll area.
             edited.rect = response.rect.intersect(ui.clip_rect());
@@ -162,6 +170,55 @@ pub fn code_editor(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One frame of `code_editor` on `text` with `events`: what it painted, and what it did.
+    fn frame(
+        ctx: &egui::Context,
+        text: &mut String,
+        events: Vec<egui::Event>,
+    ) -> (Vec<egui::epaint::ClippedShape>, Edited) {
+        let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(640.0, 480.0));
+        let input = egui::RawInput { screen_rect: Some(screen), events, ..Default::default() };
+        let mut edited = None;
+        let mut output = ctx.run_ui(input, |ui| {
+            egui::CentralPanel::default().show(ui, |ui| edited = Some(code_editor(ui, "shadow.wgsl", text, &[], None)));
+        });
+        // Nothing paints here.
+        output.textures_delta.clear();
+        (output.shapes, edited.expect("the editor was shown"))
+    }
+
+    #[test]
+    fn a_key_that_adds_a_line_shows_its_number_in_the_frame_of_the_key() {
+        let ctx = egui::Context::default();
+        // The cursor would blink: a change between frames of its own.
+        ctx.all_styles_mut(|style| style.visuals.text_cursor.blink = false);
+        let mut text = "fn a() {}\nfn b() {}".to_owned();
+        let mut editor = egui::Rect::NOTHING;
+        for _ in 0..3 {
+            editor = frame(&ctx, &mut text, Vec::new()).1.rect;
+        }
+        let at = editor.center();
+        let click = |pressed| egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Default::default(),
+        };
+        frame(&ctx, &mut text, vec![egui::Event::PointerMoved(at), click(true), click(false)]);
+        // The pointer gone, and the scroll bar's fade at its hover over.
+        frame(&ctx, &mut text, vec![egui::Event::PointerGone]);
+        for _ in 0..30 {
+            frame(&ctx, &mut text, Vec::new());
+        }
+        let (keyed, edited) = frame(&ctx, &mut text, vec![egui::Event::Paste("\nfn c() {}\n".to_owned())]);
+        assert!(edited.changed && text.lines().count() >= 3, "the paste reached the text: {text:?}");
+        let (after, _) = frame(&ctx, &mut text, Vec::new());
+        assert!(
+            keyed == after,
+            "the editor painted at the key differs from the frame after it (the line numbers of the text before the key?)"
+        );
+    }
 
     #[test]
     fn task_functions_are_found_at_their_lines() {
