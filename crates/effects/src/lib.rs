@@ -103,9 +103,10 @@ impl<K: Eq + Hash, A: Assets + Clone> Executor<K, A> {
         &mut self.pairs
     }
 
-    /// Compiles the student's `code` into every pair of its lab, `first`'s made for `scene`
-    /// when missing (see [`Pairs::compile`]). Checks under way were of the code before, and
-    /// would mislead: they are dropped, as the session drops their wait.
+    /// Compiles the student's `code` into the pair of `first`, made for `scene` when missing;
+    /// the lab's other pairs draw it once they are asked for (see [`Pairs::compile`]). Checks
+    /// under way were of the code before, and would mislead: they are dropped, as the session
+    /// drops their wait.
     pub fn compile(
         &mut self,
         code: ShaderSet,

@@ -106,7 +106,7 @@ pub struct Progress {
     pub shown: u64,
     /// Milliseconds the last draw of both pictures took on the CPU (encoding and submit).
     pub draw_ms: f64,
-    /// Milliseconds the last compile of the student's files took (into every scene's renderer).
+    /// Milliseconds the last compile of the student's files took (into the scene shown).
     pub compile_ms: f64,
 }
 
@@ -431,10 +431,10 @@ impl<S: Store> Polled<S> {
         self.skip_compile = self.abandoned;
     }
 
-    /// Compiles the student's files into every scene's renderer, the scene at `file` first
-    /// (made when missing): the result, or `None` when the code kept from a stalled first
-    /// frame is not to be compiled until the student changes it. On failure the last good
-    /// shaders keep drawing.
+    /// Compiles the student's files into the renderer of the scene at `file` (made when
+    /// missing; other scenes draw them once they are shown): the result, or `None` when the
+    /// code kept from a stalled first frame is not to be compiled until the student changes
+    /// it. On failure the last good shaders keep drawing.
     fn compile(&mut self, file: &str, scene: &Scene) -> Option<Result<Duration, Vec<Diagnostic>>> {
         if std::mem::take(&mut self.skip_compile) {
             return None;

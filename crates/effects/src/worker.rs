@@ -467,9 +467,10 @@ impl State {
         self.folders.root.join("tasks").join(scene)
     }
 
-    /// Compiles the student's files of `lab` into every scene's renderer of the lab,
-    /// `scene`'s first: how long it took, or the diagnostics (the last good code keeps
-    /// drawing). `Err` when there is no renderer to compile for.
+    /// Compiles the student's files of `lab` into the renderer of `scene`, which other scenes
+    /// of the lab draw once they are asked for (see [`shadelab_render::Pairs`]): how long it
+    /// took, or the diagnostics (the last good code keeps drawing). `Err` when there is no
+    /// renderer to compile for.
     fn load(&mut self, lab: Lab, scene: &str) -> Result<Result<Duration, Vec<Diagnostic>>, String> {
         let started = Instant::now();
         self.loaded = Some((lab, scene.to_owned()));

@@ -73,6 +73,59 @@ fn a_compile_drops_the_checks_of_the_code_before() {
     assert!(executor.wait().is_empty(), "and nothing of it answered");
 }
 
+/// An edit is compiled into the scene it is made in; a scene opened before is brought to the
+/// last good code when it is next asked for (once, however many edits came between), and draws
+/// that code, never the one before; a failed edit changes no scene.
+#[test]
+fn another_scene_is_brought_to_the_last_good_code_when_asked_for() {
+    use shadelab_render::shader::{ShaderSet, SourceFile};
+    let (mut executor, root) = executor();
+    let lab = Lab::from_name("shadow").unwrap();
+    let scene_of = |name: &str| {
+        let path = root.join("tasks/scenes").join(name);
+        (path.clone(), move || Scene::load(&path).map_err(|e| e.to_string()))
+    };
+    let (here, here_scene) = scene_of("shadow.json");
+    let (there, there_scene) = scene_of("shadow-off-centre.json");
+    let request = RenderRequest::new(&there_scene().unwrap(), 64, 48, 0.5);
+    let with_text = |set: &ShaderSet, edit: &dyn Fn(&str) -> String| {
+        let files =
+            set.files().iter().map(|f| std::sync::Arc::new(SourceFile { text: edit(&f.text), ..(**f).clone() }));
+        ShaderSet::from_files(&set.root, &set.lab, files.collect())
+    };
+    let reference = Reference::open(&root).unwrap().lab(lab).unwrap();
+    let handout = lab.load(&root.join("shaders")).unwrap();
+
+    executor.compile(handout, here.clone(), &here_scene).unwrap().expect("the handout compiles");
+    let [student, _] = executor.pairs().get(there.clone(), &there_scene).unwrap();
+    assert_eq!(student.compilations(), 1, "a scene opened later is made with the last good code");
+    let handouts = student.render_rgba8(&request).unwrap().0;
+
+    // Two edits in the scene shown: the reference, then the same code with a comment added.
+    executor.compile(reference.clone(), here.clone(), &here_scene).unwrap().unwrap();
+    let commented = with_text(&reference, &|text| format!("{text}\n// checked\n"));
+    executor.compile(commented, here.clone(), &here_scene).unwrap().unwrap();
+    let [student, reference_side] = executor.pairs().get(there.clone(), &there_scene).unwrap();
+    assert_eq!(student.compilations(), 2, "brought once, to the last code, not at each edit");
+    let theirs = reference_side.render_rgba8(&request).unwrap().0;
+    let yours = student.render_rgba8(&request).unwrap().0;
+    assert!(yours != handouts, "the code before is not what is drawn");
+    assert!(yours == theirs, "the reference's code, drawn as the reference draws it");
+
+    let broken = with_text(&reference, &|text| format!("{text}\nfn broken( {{\n"));
+    let failed = executor.compile(broken, here.clone(), &here_scene).unwrap();
+    assert!(failed.is_err(), "the broken edit fails");
+    for (key, scene) in [(&here, &here_scene as &dyn Fn() -> Result<Scene, String>), (&there, &there_scene)] {
+        let [student, _] = executor.pairs().get(key.clone(), scene).unwrap();
+        let compilations = student.compilations();
+        let picture = student.render_rgba8(&RenderRequest::new(&scene().unwrap(), 64, 48, 0.5)).unwrap().0;
+        let [_, reference_side] = executor.pairs().get(key.clone(), scene).unwrap();
+        let theirs = reference_side.render_rgba8(&RenderRequest::new(&scene().unwrap(), 64, 48, 0.5)).unwrap().0;
+        assert!(picture == theirs, "{}: the last good code keeps drawing", key.display());
+        assert_eq!(compilations, if key == &here { 3 } else { 2 }, "{}: nothing compiled", key.display());
+    }
+}
+
 /// The workbench's measurement of a picture is the sweep's for the same settings: on the
 /// sweep's scene, size and light position, with the lab's bias and with one far below it.
 #[test]

@@ -3,10 +3,16 @@
 //! `cargo bench -p shadelab-render --bench frame_time`. Frame time is render + readback of
 //! one frame at t = 2 s with the reference shaders (median and 95th percentile of 20 frames
 //! after 3 warm-up frames). Reload time is what a save costs the workbench: read the files,
-//! parse + validate with naga, create shader modules and pipelines.
+//! parse + validate with naga, create shader modules and pipelines. Last, an edit through the
+//! workbench's [`Pairs`] with one and with every shadow scene opened: the edit's compile, and
+//! the compile with the student's picture drawn, which should not grow with the scenes opened
+//! (only the scene shown is compiled at an edit).
 
 use shadelab_render::Lab;
-use shadelab_render::{Gpu, Msaa, RenderRequest, Renderer, Scene, workspace_root};
+use shadelab_render::shader::{ShaderSet, SourceFile};
+use shadelab_render::{ColourTarget, Gpu, Msaa, Pairs, RenderRequest, Renderer, Scene, workspace_root};
+use std::path::Path;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 const FRAMES: usize = 20;
@@ -139,6 +145,49 @@ fn main() {
         ms(percentile(&mut whole, 0.95)),
         ms(first)
     );
+
+    println!("\nan edit in the workbench's pairs ({FRAMES} edits of solutions/shadow's text, 512x512, t = 2 s)");
+    println!("{:>14} {:>18} {:>26}", "scenes opened", "compile median ms", "compile + picture median ms");
+    let scenes = ["shadow.json", "shadow-glowing-floor.json", "shadow-map-512.json", "shadow-off-centre.json"];
+    for opened in [1, scenes.len()] {
+        let (compile, whole) = edits(&gpu, &root, &scenes[..opened]);
+        println!("{opened:>14} {compile:>18} {whole:>26}");
+    }
+}
+
+/// Edits of the reference's text compiled into the first of `scenes` (the one shown) and its
+/// student picture drawn, with every scene's pair made and drawn first: the medians of the
+/// compile and of the compile with the picture.
+fn edits(gpu: &Gpu, root: &Path, scenes: &[&str]) -> (String, String) {
+    let reference = shadow_lab().load(&root.join("solutions")).unwrap();
+    let mut pairs = Pairs::new(gpu, root.join("assets"), vec![reference.clone()], ColourTarget::Display);
+    let scene_of = |name: &str| {
+        let path = root.join("tasks/scenes").join(name);
+        (path.clone(), move || Scene::load(&path).map_err(|e| e.to_string()))
+    };
+    let (shown, scene) = scene_of(scenes[0]);
+    pairs.compile(reference.clone(), shown.clone(), &scene).unwrap().unwrap();
+    for &name in scenes {
+        let (key, scene) = scene_of(name);
+        let request = RenderRequest::new(&scene().unwrap(), 64, 64, 2.0);
+        pairs.get(key, &scene).unwrap()[0].render(&request).unwrap();
+    }
+    let request = RenderRequest::new(&scene().unwrap(), 512, 512, 2.0);
+    let (mut compile, mut whole) = (Vec::new(), Vec::new());
+    for edit in 0..FRAMES {
+        // A text never compiled before, as a student's edit is.
+        let files = reference
+            .files()
+            .iter()
+            .map(|f| Arc::new(SourceFile { text: format!("{}\n// {edit}\n", f.text), ..(**f).clone() }));
+        let code = ShaderSet::from_files(&reference.root, &reference.lab, files.collect());
+        let t = Instant::now();
+        pairs.compile(code, shown.clone(), &scene).unwrap().unwrap();
+        compile.push(t.elapsed());
+        pairs.get(shown.clone(), &scene).unwrap()[0].render(&request).unwrap();
+        whole.push(t.elapsed());
+    }
+    (ms(percentile(&mut compile, 0.5)), ms(percentile(&mut whole, 0.5)))
 }
 
 /// The shadow lab, which these tests exercise.

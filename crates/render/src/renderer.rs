@@ -360,6 +360,16 @@ impl Renderer {
         Ok(())
     }
 
+    /// Forgets the programs, so that nothing is drawn until shaders are set again: for a
+    /// renderer whose code has been replaced elsewhere by code that does not take here, where
+    /// drawing the code before would show what the student no longer has.
+    pub fn drop_shaders(&mut self) {
+        self.programs = None;
+        self.loaded = None;
+        self.with_kernel = None;
+        self.holds = None;
+    }
+
     /// How many frames this renderer has drawn: a picture [`Renderer::draw`] held already is
     /// not drawn again, and inspections are not frames.
     pub fn frames(&self) -> u64 {

@@ -85,21 +85,20 @@ impl<K: Eq + Hash, A: Assets> Renderers<K, A> {
 }
 
 /// The workbench's renderers: per scene, the student's and the reference's, on one device, as
-/// a [`Pair`]. The reference's code never changes; the student's is compiled into every scene
-/// of its lab at once, so a picture of another scene (a task's, a view's Check jumped to) is
-/// of the same code. Their pictures are for showing; what is judged is drawn by the checker's
-/// own renderers.
+/// a [`Pair`]. The reference's code never changes. The student's is compiled into the scene
+/// it is edited in; a pair of another scene of its lab is brought to that code when it is next
+/// asked for, so that its picture (a task's, a view's Check jumped to) is of the same code while
+/// an edit costs one scene's compile, however many scenes the student has opened. Their
+/// pictures are for showing; what is judged is drawn by the checker's own renderers.
 pub struct Pairs<K, A = PathBuf> {
-    /// The device, and the textures both sides of every pair sample.
-    textures: SharedTextures,
-    assets: A,
-    /// The reference's code of each lab the pairs draw.
-    references: Vec<ShaderSet>,
-    /// What every renderer draws into.
-    colour: ColourTarget,
-    /// Per lab, the student's code last compiled cleanly, which a pair made later draws with.
-    student: Vec<ShaderSet>,
-    by_key: HashMap<K, Pair>,
+    maker: Maker<A>,
+    /// Per lab, the student's code last compiled cleanly, which every pair of the lab draws
+    /// once it is asked for.
+    student: Vec<Compiled>,
+    /// How many compiles succeeded: what tells a pair whose student side is behind.
+    compiled: u64,
+    /// Each pair with the compile its student side was last brought to (0: none).
+    by_key: HashMap<K, (Pair, u64)>,
     /// The reference's last picture ([`Pairs::pictures`]) and what it was of: the reference
     /// never changes, so a save draws only the student's side again.
     pub(crate) last_reference: Option<(K, RenderRequest, image::RgbaImage)>,
@@ -108,6 +107,51 @@ pub struct Pairs<K, A = PathBuf> {
 /// One scene's renderers: the student's, then the reference's.
 pub type Pair = [Renderer; 2];
 
+/// A lab's student code that compiled, numbered by [`Pairs::compiled`].
+struct Compiled {
+    code: ShaderSet,
+    number: u64,
+}
+
+/// What every pair is made with.
+struct Maker<A> {
+    /// The device, and the textures both sides of every pair sample.
+    textures: SharedTextures,
+    assets: A,
+    /// The reference's code of each lab the pairs draw.
+    references: Vec<ShaderSet>,
+    /// What every renderer draws into.
+    colour: ColourTarget,
+}
+
+impl<A: Assets> Maker<A> {
+    /// The pair in `by_key` of `key` as it is, made for the scene `scene` gives when missing,
+    /// with the compile its student side is at.
+    fn kept<'a, K: Eq + Hash>(
+        &self,
+        by_key: &'a mut HashMap<K, (Pair, u64)>,
+        key: K,
+        scene: impl FnOnce() -> Result<Scene, String>,
+    ) -> Result<&'a mut (Pair, u64), String> {
+        use std::collections::hash_map::Entry;
+        Ok(match by_key.entry(key) {
+            Entry::Occupied(e) => e.into_mut(),
+            Entry::Vacant(slot) => {
+                let scene = scene()?;
+                let make = |scene| {
+                    Renderer::sharing_for(&self.textures, scene, &self.assets, self.colour).map_err(|e| e.to_string())
+                };
+                let (student, mut reference) = (make(scene.clone())?, make(scene)?);
+                let lab = reference.lab().name();
+                let code = self.references.iter().find(|set| set.lab == lab);
+                let code = code.ok_or_else(|| format!("there is no reference for the {lab} lab"))?;
+                reference.set_shaders(code).map_err(|d| format!("the reference: {}", Diagnostic::one_line(&d)))?;
+                slot.insert(([student, reference], 0))
+            }
+        })
+    }
+}
+
 impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
     /// Pairs on `gpu` whose scenes name meshes and textures in `assets`, the reference's side
     /// drawing its lab's code of `references`, both into `colour` targets: the page shows its
@@ -115,72 +159,58 @@ impl<K: Eq + Hash, A: Assets> Pairs<K, A> {
     /// ones, whose NaN it shows in magenta.
     pub fn new(gpu: &Gpu, assets: A, references: Vec<ShaderSet>, colour: ColourTarget) -> Self {
         Self {
-            textures: SharedTextures::new(gpu),
-            assets,
-            references,
-            colour,
+            maker: Maker { textures: SharedTextures::new(gpu), assets, references, colour },
             student: Vec::new(),
+            compiled: 0,
             by_key: HashMap::new(),
             last_reference: None,
         }
     }
 
     pub fn gpu(&self) -> &Gpu {
-        self.textures.gpu()
+        self.maker.textures.gpu()
     }
 
-    /// The pair of `key`; on first use made for the scene `scene` gives (which is not called
-    /// again for that key), with the reference's code and the student's last good code.
+    /// The pair of `key`, its student side brought to the lab's last good code; on first use
+    /// made for the scene `scene` gives (which is not called again for that key), with the
+    /// reference's code. Should that code not take in this scene, the student's side draws
+    /// nothing ([`crate::RenderError::NoShaders`]) rather than older code.
     pub fn get(&mut self, key: K, scene: impl FnOnce() -> Result<Scene, String>) -> Result<&mut Pair, String> {
-        use std::collections::hash_map::Entry;
-        match self.by_key.entry(key) {
-            Entry::Occupied(e) => Ok(e.into_mut()),
-            Entry::Vacant(slot) => {
-                let scene = scene()?;
-                let make = |scene| {
-                    Renderer::sharing_for(&self.textures, scene, &self.assets, self.colour).map_err(|e| e.to_string())
-                };
-                let (mut student, mut reference) = (make(scene.clone())?, make(scene)?);
-                let lab = reference.lab().name();
-                let code = self.references.iter().find(|set| set.lab == lab);
-                let code = code.ok_or_else(|| format!("there is no reference for the {lab} lab"))?;
-                reference.set_shaders(code).map_err(|d| format!("the reference: {}", Diagnostic::one_line(&d)))?;
-                if let Some(good) = self.student.iter().find(|set| set.lab == lab) {
-                    // It compiled for every other scene of the lab; should this scene not take
-                    // it, the next compile says why.
-                    let _ = student.set_shaders(good);
-                }
-                Ok(slot.insert([student, reference]))
+        let (pair, at) = self.maker.kept(&mut self.by_key, key, scene)?;
+        let [student, _] = pair;
+        let lab = student.lab().name();
+        if let Some(good) = self.student.iter().find(|good| good.code.lab == lab)
+            && *at != good.number
+        {
+            if student.set_shaders(&good.code).is_err() {
+                student.drop_shaders();
             }
+            *at = good.number;
         }
+        Ok(pair)
     }
 
-    /// Compiles the student's `code` into the student renderer of every pair of its lab, the
-    /// pair of `first` made first when it is missing (so that there is always one to compile
-    /// for). On success it is the code later pairs of the lab are made with; on failure the
-    /// first failure's diagnostics are returned and every renderer keeps drawing its last good
-    /// code. `Err` when the pair of `first` cannot be made.
+    /// Compiles the student's `code` into the student renderer of the pair of `first`, made
+    /// first when it is missing. On success it is the code every pair of the lab draws once
+    /// it is next asked for ([`Pairs::get`]); on failure its diagnostics are returned and
+    /// nothing changes: the lab's last good code stays the one its pairs are brought to.
+    /// `Err` when the pair of `first` cannot be made.
     pub fn compile(
         &mut self,
         code: ShaderSet,
         first: K,
         scene: impl FnOnce() -> Result<Scene, String>,
     ) -> Result<Result<(), Vec<Diagnostic>>, String> {
-        self.get(first, scene)?;
-        let mut failed = None;
-        for [student, _] in self.by_key.values_mut().filter(|[student, _]| student.lab().name() == code.lab) {
-            if let Err(d) = student.set_shaders(&code) {
-                failed.get_or_insert(d);
-            }
+        let number = self.compiled + 1;
+        let ([student, _], at) = self.maker.kept(&mut self.by_key, first, scene)?;
+        if let Err(d) = student.set_shaders(&code) {
+            return Ok(Err(d));
         }
-        Ok(match failed {
-            Some(d) => Err(d),
-            None => {
-                self.student.retain(|set| set.lab != code.lab);
-                self.student.push(code);
-                Ok(())
-            }
-        })
+        *at = number;
+        self.compiled = number;
+        self.student.retain(|good| good.code.lab != code.lab);
+        self.student.push(Compiled { code, number });
+        Ok(Ok(()))
     }
 }
 

@@ -491,7 +491,7 @@ fn main() {
     println!("| --- | ---: | ---: |");
     row("**an edit after a pause until its pictures are on the canvas**", &of(&edits, |e| e.word));
     row("of which the wait for the frame that compiles it (no rest after a pause)", &of(&edits, Edit::wait));
-    row("of which the compile (every scene's renderer)", &of(&edits, |e| e.compile));
+    row("of which the compile (the scene's renderer)", &of(&edits, |e| e.compile));
     row("of which the draw (both pictures, encoded and submitted)", &of(&edits, |e| e.draw));
     row(
         "of which the rest: the GPU, the canvas, the frames between",

@@ -78,7 +78,7 @@ pub struct Status {
     pub view_links: Vec<(String, [f32; 4])>,
     /// Milliseconds the last draw of both pictures took on the CPU side (encoding and submit).
     pub draw_ms: f64,
-    /// Milliseconds the last compile of the student's files took (into every scene's renderer).
+    /// Milliseconds the last compile of the student's files took (into the scene shown).
     pub compile_ms: f64,
     /// The page's clock when this status was published: milliseconds since the page's
     /// navigation began (`performance.now()`), so that a script can time what it sees.
