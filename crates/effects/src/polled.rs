@@ -179,8 +179,9 @@ impl<S: Store> Polled<S> {
         // later submission (WebGL2), so the page runs frames until it has it.
         self.waiting = !self.word_wakes && !self.drawn_shown();
         // The edit's clock first: the frame woken when the text settles is the one that starts
-        // the live verdicts, when the draw's word came before it.
-        let rested = self.files.rest(passed);
+        // the live verdicts, when the draw's word came before it; the frame woken by the word
+        // compiles a key that waited for it.
+        let rested = self.files.rest(passed, self.drawn_shown());
         // Waiting live verdicts start once the latest draw is on the canvas and the student
         // has paused: renders of code they are typing would hold up their next edit's pictures.
         if self.live_waiting && self.drawn_shown() && self.files.settled() {
@@ -201,11 +202,11 @@ impl<S: Store> Polled<S> {
         events
     }
 
-    /// The edit of this frame's UI when it is due at once (typed after the text had settled:
-    /// see [`Files::edited`]): told after the UI that made it, it is compiled and drawn in the
-    /// same frame rather than the next.
+    /// The edit of this frame's UI when it is due at once (typed after the text had settled,
+    /// or while nothing was being drawn: see [`Files::rest`]): told after the UI that made it,
+    /// it is compiled and drawn in the same frame rather than the next.
     pub fn typed(&mut self) -> Option<Event> {
-        self.files.rest(Duration::ZERO).then_some(Event::FilesChanged)
+        self.files.rest(Duration::ZERO, self.drawn_shown()).then_some(Event::FilesChanged)
     }
 
     /// When the page must run again by itself: soon while it waits for the GPU, or when an

@@ -6,7 +6,7 @@ use shadelab_effects::polled::{self, Polled, Store};
 use shadelab_grade::archive;
 use shadelab_grade::bundle::Bundle;
 use shadelab_render::{CompareMode, Gpu, Lab, wgpu, workspace_root};
-use shadelab_workbench::{Event, Session, ShaderStatus, TaskStatus};
+use shadelab_workbench::{Event, SETTLE, Session, ShaderStatus, TaskStatus};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -128,8 +128,9 @@ fn an_edit_is_compiled_at_once_after_a_pause_or_once_it_rests_drawn_and_then_jud
     assert!(polled.pictures().iter().all(Option::is_some), "both pictures are drawn");
 
     // The reference's code typed in, file by file, a frame each. The first key after the
-    // pause is compiled and drawn in the frame that made it; the keys behind it once the text
-    // has rested, and the last of them before the text settles.
+    // pause is compiled and drawn in the frame that made it; the keys behind it, typed while
+    // its pictures are being drawn, once those are shown or the text has rested, and the last
+    // of them before the text settles.
     let solution = |name: &str| std::fs::read_to_string(workspace_root().join("solutions/shadow").join(name)).unwrap();
     let (first_file, others) = shadow().files().split_first().unwrap();
     assert!(polled.files().settled());
@@ -140,7 +141,7 @@ fn an_edit_is_compiled_at_once_after_a_pause_or_once_it_rests_drawn_and_then_jud
         frame_with(&mut polled, &mut session, |p| type_over(p, name, &solution(name)));
     }
     until(&mut polled, &mut session, "the text settled", Frames::AsAsked, |p, _| p.files().settled());
-    assert!(polled.progress().compiles > 2, "the keys behind the first compiled once they rested");
+    assert!(polled.progress().compiles > 2, "the keys behind the first compiled once they waited");
     let drawn = polled.progress();
     assert_eq!(drawn.drawn_compile, drawn.compiles, "the edit is drawn with its compile");
     assert!(matches!(session.shaders(), ShaderStatus::Good { .. }), "{:?}", session.shaders());
@@ -163,6 +164,31 @@ fn an_edit_is_compiled_at_once_after_a_pause_or_once_it_rests_drawn_and_then_jud
     for task in &tasks {
         assert_eq!(session.live(task), Some(TaskStatus::Passing), "{task}");
     }
+
+    // The last key of a word: the key before it made code that does not compile, which draws
+    // nothing, so the pictures on screen are of the code before and the key is compiled and
+    // drawn in its own frame, without waiting for the rest.
+    until(&mut polled, &mut session, "the pictures shown", Frames::AsAsked, |p, _| {
+        p.progress().shown >= p.progress().draws
+    });
+    let handout = std::fs::read_to_string(workspace_root().join("shaders/shadow").join(first_file)).unwrap();
+    let half_typed = format!("{handout}\nfn half_typed(");
+    let before = polled.progress();
+    let started = Instant::now();
+    frame_with(&mut polled, &mut session, |p| type_over(p, first_file, &half_typed));
+    let failed = polled.progress();
+    assert_eq!(failed.compiles, before.compiles + 1, "compiled at once after the pause");
+    assert!(failed.drawn_compile < failed.compiles, "code that does not compile draws nothing");
+    // The next key must come before the text settles, or it would be compiled at once as the
+    // first after a pause, whatever the pictures.
+    assert!(started.elapsed() < SETTLE / 2, "a frame took {:?}: too slow to type a word here", started.elapsed());
+    frame_with(&mut polled, &mut session, |p| type_over(p, first_file, &handout));
+    let last = polled.progress();
+    assert_eq!(
+        (last.compiles, last.drawn_compile),
+        (failed.compiles + 1, failed.compiles + 1),
+        "drawn in its own frame"
+    );
 }
 
 #[test]

@@ -2,9 +2,11 @@
 //! the first picture after opening the page (the wasm fetched and started, the bundle
 //! fetched, the lab compiled, the first frame on the canvas), and edit-to-pixels (an edit
 //! that makes valid code, here a paste into the editor, until the new pictures are on the
-//! canvas), each as p50 and p95 with its breakdown. Two kinds of edit: one after a pause,
-//! which the editor compiles at once, and the last key of a run (valid code pasted shortly
-//! after half-typed code), which it compiles once the text has rested. Beside each edit, in
+//! canvas), each as p50 and p95 with its breakdown. Three kinds of edit: one after a pause,
+//! which the editor compiles at once; the last key of a run (valid code pasted shortly after
+//! half-typed code, which draws nothing), which it compiles at once too; and a valid key
+//! shortly after another (valid code pasted while the pictures of the paste before are being
+//! drawn), which it compiles once those are shown or the text has rested. Beside each edit, in
 //! the same run, its floor: a redraw that compiles nothing (the depth-map key pressed twice,
 //! the second back to the student's scene), which pays the draw, the GPU and the browser's
 //! showing of it but no compile and no new pipeline (it draws both pictures, where an edit
@@ -383,6 +385,8 @@ fn main() {
     let broken = format!("{handout}\n@");
     let mut runs = Vec::new();
     let mut run_gaps = Vec::new();
+    let mut behinds = Vec::new();
+    let mut behind_gaps = Vec::new();
     let mut trace = None;
     for i in 1..=EDITS {
         // An edit after a pause: the reference's text over the handout's.
@@ -436,8 +440,8 @@ fn main() {
         screen.changed(browser, yours, Duration::from_secs(30)).expect("the scene shown within 30 s");
 
         // The last key of a run: half-typed code pasted after a pause (compiled at once, its
-        // failure held), then, before the text settles, the handout's valid text, which is
-        // compiled once the text has rested.
+        // failure held, nothing drawn), then, before the text settles, the handout's valid
+        // text, which is compiled at once: the pictures on screen are of the code before.
         let before = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle)["compiles"].clone();
         input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
         select_all(browser);
@@ -458,6 +462,28 @@ fn main() {
             run.t0 - first
         );
         runs.push(run);
+
+        // A key behind a drawn one: the reference's text pasted after a pause (compiled and
+        // drawn at once), then, while its pictures are being drawn, the handout's, which is
+        // compiled once they are shown or the text has rested. Timed by the GPU's word only:
+        // the screen shows the first paste's picture on the way.
+        let before = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle)["compiles"].clone();
+        input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
+        select_all(browser);
+        let first = browser.evaluate("performance.now()").as_f64().expect("the page's clock");
+        input::paste(browser, &reference);
+        page::wait_within(browser, "the first valid paste compiled", Duration::from_secs(30), |s| {
+            s["compiles"].as_u64() > before.as_u64()
+        });
+        select_all(browser);
+        let next = timed_paste(browser, &mut screen, origin, yours, &handout);
+        behind_gaps.push(next.t0 - first);
+        assert!(
+            next.t0 - first < shadelab_web::SETTLE.as_secs_f64() * 1e3,
+            "the second paste came {:.0} ms after the first, after the text settled",
+            next.t0 - first
+        );
+        behinds.push(next);
     }
     if let Some(trace) = trace {
         trace.finish(browser);
@@ -483,8 +509,9 @@ fn main() {
     let of = |edits: &[Edit], f: fn(&Edit) -> f64| edits.iter().map(f).collect::<Vec<_>>();
     let rest = shadelab_web::REST.as_secs_f64() * 1e3;
     println!(
-        "Edit-to-pixels ({EDITS} edits after a pause, each a paste of the whole file once the page is idle, and {EDITS} \
-         last keys of a run: a paste of the valid text {:.0} ms p50 after one of half-typed code):\n",
+        "Edit-to-pixels ({EDITS} edits after a pause, each a paste of the whole file once the page is idle; {EDITS} \
+         last keys of a run: a paste of the valid text {:.0} ms p50 after one of half-typed code; {EDITS} valid keys \
+         behind another):\n",
         quantile(&run_gaps, 0.5)
     );
     println!("| step | p50 | p95 |");
@@ -498,9 +525,19 @@ fn main() {
         &of(&edits, |e| e.word - e.wait() - e.compile - e.draw),
     );
     row("**the last key of a run until its pictures are on the canvas**", &of(&runs, |e| e.word));
+    row("of which the wait for the frame that compiles it", &of(&runs, Edit::wait));
     row(
-        &format!("of which the wait for the frame that compiles it (the rest of {rest:.0} ms)"),
-        &of(&runs, Edit::wait),
+        &format!(
+            "**a valid key {:.0} ms p50 behind another's, until its pictures are on the canvas**",
+            quantile(&behind_gaps, 0.5)
+        ),
+        &of(&behinds, |e| e.word),
+    );
+    row(
+        &format!(
+            "of which the wait for the frame that compiles it (the other's pictures shown, or the rest of {rest:.0} ms)"
+        ),
+        &of(&behinds, Edit::wait),
     );
     row(
         &format!(
@@ -528,7 +565,7 @@ fn main() {
     row("a redraw at a key 0-300 ms after the last picture was shown, until it is shown", &seen(&busy_pixels));
     // Per edit, what it cost beyond the redraw that followed it: the editor's new text laid
     // out, the compile and the new pipelines, less the reference's picture, which an edit does
-    // not draw again (the redraw draws both); a run's last key waits for the rest as well.
+    // not draw again (the redraw draws both).
     let beyond = |edits: &[Edit]| -> Vec<f64> {
         seen(&edits.iter().zip(&redraw_pixels).map(|(e, r)| e.shown - r).collect::<Vec<_>>())
     };
@@ -537,7 +574,7 @@ fn main() {
          the reference's picture not drawn again)",
         &beyond(&edits),
     );
-    row("the last key of a run beyond the floor (the rest as well)", &beyond(&runs));
+    row("the last key of a run beyond the floor", &beyond(&runs));
     println!(
         "\nThe frames an idle page drew by itself in 3 s: {} with the cursor in the editor, {} with it out.",
         idle_frames[0], idle_frames[1]

@@ -2,11 +2,13 @@
 //! (the page; natively they stay on disk, edited in the student's own editor, and a save is
 //! the [`Event::FilesChanged`](crate::Event::FilesChanged)).
 //!
-//! An edit made after the student paused (the text had settled: a paste, an undo, a digit
-//! changed) is compiled at once; keys that follow it before the text settles again are
-//! compiled once the text has rested for [`REST`]. Code that compiles is drawn at once; a
-//! failure's errors are held until the text has settled for [`SETTLE`], the student's pause,
-//! so that half-typed code does not flash errors at every short rest.
+//! An edit is compiled at once when the student had paused (the text had settled: a paste,
+//! an undo, a digit changed) or when the pictures of the code before are on screen; a key that
+//! comes while they are still being drawn waits until they are shown or the text has rested
+//! for [`REST`], so that the keys of a run do not queue pipelines behind each other. Code that
+//! compiles is drawn at once; a failure's errors are held until the text has settled for
+//! [`SETTLE`], the student's pause, so that half-typed code does not flash errors at every
+//! key.
 
 use shadelab_grade::manifest::Task;
 use shadelab_render::Lab;
@@ -14,13 +16,15 @@ use shadelab_render::shader::{Diagnostic, ShaderSet};
 use std::path::Path;
 use std::time::Duration;
 
-/// How long the text must rest after a keystroke before it is compiled, and drawn when it
-/// compiles: a fast typist's gap between keys (about 0.12 s; an average one's is about
-/// 0.24 s), so that valid code is drawn soon after the last key while a fast run of keys is
-/// compiled at its first key and once more at its end. Code typed half-way mostly fails to
-/// compile, which costs the check alone (naga's, milliseconds); only code that compiles
-/// builds pipelines. The first key after a pause (the text settled, [`SETTLE`]) waits for
-/// nothing: one change after a pause is drawn as soon as the page can.
+/// How long the text must rest after a keystroke that came while the pictures of the code
+/// before were still being drawn, before it is compiled anyway: a fast typist's gap between
+/// keys (about 0.12 s; an average one's is about 0.24 s). Such a key is compiled as soon as
+/// those pictures are shown, or after this rest where they take longer (SwiftShader's new
+/// pipelines): a run of keys that make valid code (the digits of a number, a comment) builds
+/// pipelines once per picture shown rather than at every key, and the key's own echo does
+/// not wait behind them. Code typed half-way mostly fails to compile, which costs the check
+/// alone (naga's, milliseconds) and draws nothing, so the key behind it is compiled at once:
+/// the last key of a word is drawn as soon as the page can, as one change after a pause is.
 pub const REST: Duration = Duration::from_millis(150);
 
 /// How long the text must rest before a failed compile's errors are shown: the student has
@@ -33,7 +37,8 @@ pub const SETTLE: Duration = Duration::from_millis(600);
 struct Typing {
     /// Time since the keystroke.
     since: Duration,
-    /// When it is compiled: at once after a pause, or once the text has rested.
+    /// When it is compiled at the latest: at once after a pause, or once the text has
+    /// rested (sooner when the pictures before it are shown).
     due: Duration,
     /// It was told (compiled).
     told: bool,
@@ -112,22 +117,24 @@ impl Files {
     }
 
     /// The text was changed by a keystroke: it is compiled at once when the text had settled
-    /// before it (the student paused), or else once it has rested. The pause is the settle,
-    /// not the rest: the time between two keys is counted from frame to frame, and a frame
-    /// busy with the first key's pipelines must not make each key behind it look rested.
-    /// Errors held are of the text before it.
+    /// before it (the student paused) or the pictures before it are shown (see
+    /// [`Files::rest`]), or else once it has rested. The pause is the settle, not the rest: the
+    /// time between two keys is counted from frame to frame, and a frame busy with the first
+    /// key's pipelines must not make each key behind it look rested. Errors held are of the
+    /// text before it.
     pub fn edited(&mut self) {
         let due = if self.settled() { Duration::ZERO } else { REST };
         self.typing = Some(Typing { since: Duration::ZERO, due, told: false });
         self.held = None;
     }
 
-    /// `passed` has passed: true once, when an edit is due (the session is then told the
-    /// files changed): at once after a pause, or once the text has rested for [`REST`].
-    pub fn rest(&mut self, passed: Duration) -> bool {
+    /// `passed` has passed, and the pictures drawn last are `shown` on screen or not: true
+    /// once, when an edit is due (the session is then told the files changed): at once after
+    /// a pause or while nothing is being drawn, or once the text has rested for [`REST`].
+    pub fn rest(&mut self, passed: Duration, shown: bool) -> bool {
         let Some(typing) = &mut self.typing else { return false };
         typing.since += passed;
-        let due = !typing.told && typing.since >= typing.due;
+        let due = !typing.told && (shown || typing.since >= typing.due);
         typing.told |= due;
         if typing.since >= SETTLE {
             self.typing = None;
@@ -136,7 +143,7 @@ impl Files {
     }
 
     /// How long until the next moment of a resting edit (it is due, or it settles), for the
-    /// driver to wake then.
+    /// driver to wake then (the word that the pictures are shown wakes it sooner).
     pub fn rests_in(&self) -> Option<Duration> {
         self.typing.map(|t| if t.told { SETTLE } else { t.due }.saturating_sub(t.since))
     }
@@ -212,6 +219,11 @@ impl Files {
 mod tests {
     use super::*;
 
+    /// The pictures of the code before are still being drawn: an edit waits for the rest.
+    const DRAWING: bool = false;
+    /// They are on screen: nothing is being drawn.
+    const SHOWN: bool = true;
+
     fn shadow() -> Files {
         let lab = Lab::from_name("shadow").unwrap();
         let files = lab.files().iter().map(|name| ((*name).to_owned(), format!("// {name}\n"))).collect();
@@ -223,35 +235,49 @@ mod tests {
         let mut files = shadow();
         let ms = Duration::from_millis;
         let short = REST / 2;
-        assert!(!files.rest(ms(1000)), "nothing was edited");
+        assert!(!files.rest(ms(1000), DRAWING), "nothing was edited");
         assert!(files.settled());
         files.edited();
         assert_eq!(files.rests_in(), Some(Duration::ZERO), "the text had settled: due at once");
-        assert!(files.rest(Duration::ZERO));
-        assert!(!files.rest(short), "told once");
+        assert!(files.rest(Duration::ZERO, DRAWING));
+        assert!(!files.rest(short, DRAWING), "told once");
         files.edited();
-        assert!(!files.rest(Duration::ZERO), "a key close behind waits for the rest");
+        assert!(!files.rest(Duration::ZERO, DRAWING), "a key close behind waits for the rest");
         assert_eq!(files.rests_in(), Some(REST));
-        assert!(!files.rest(short));
+        assert!(!files.rest(short, DRAWING));
         files.edited();
-        assert!(!files.rest(short), "a keystroke starts the rest again");
-        assert!(files.rest(REST - short));
+        assert!(!files.rest(short, DRAWING), "a keystroke starts the rest again");
+        assert!(files.rest(REST - short, DRAWING));
         assert!(!files.settled(), "rested, not settled");
         assert_eq!(files.rests_in(), Some(SETTLE - REST), "the driver wakes when it settles");
         // A key after the rest but before the text settled waits for the rest again.
-        assert!(!files.rest(short));
+        assert!(!files.rest(short, DRAWING));
         files.edited();
-        assert!(!files.rest(Duration::ZERO));
-        assert!(files.rest(REST));
-        assert!(!files.rest(ms(1000)), "told once");
+        assert!(!files.rest(Duration::ZERO, DRAWING));
+        assert!(files.rest(REST, DRAWING));
+        assert!(!files.rest(ms(1000), DRAWING), "told once");
         assert!(files.settled());
         assert_eq!(files.rests_in(), None);
         // A long wait between frames still tells a key that came close behind another.
         files.edited();
-        assert!(files.rest(Duration::ZERO));
+        assert!(files.rest(Duration::ZERO, DRAWING));
         files.edited();
-        assert!(files.rest(ms(5000)));
+        assert!(files.rest(ms(5000), DRAWING));
         assert!(files.settled());
+    }
+
+    #[test]
+    fn a_key_is_told_once_the_pictures_before_it_are_shown() {
+        let mut files = shadow();
+        files.edited();
+        assert!(files.rest(Duration::ZERO, DRAWING), "after a pause");
+        files.edited();
+        assert!(!files.rest(REST / 2, DRAWING), "the first key's pictures are being drawn");
+        assert!(files.rest(Duration::ZERO, SHOWN), "they are shown: told before the rest");
+        assert!(!files.rest(Duration::ZERO, SHOWN), "told once");
+        files.edited();
+        assert!(files.rest(Duration::ZERO, SHOWN), "a key while nothing is drawn is told at once");
+        assert!(!files.settled(), "told, not settled");
     }
 
     #[test]
@@ -260,25 +286,25 @@ mod tests {
         let error =
             || vec![Diagnostic::whole_file(Path::new("light.wgsl"), shadelab_render::shader::Stage::Load, "x".into())];
         files.edited();
-        assert!(files.rest(REST));
+        assert!(files.rest(REST, DRAWING));
         assert_eq!(files.answer::<()>(Err(error())), None, "held while the student may type on");
         assert_eq!(files.settled_failure(), None);
-        assert!(!files.rest(SETTLE - REST));
+        assert!(!files.rest(SETTLE - REST, DRAWING));
         assert_eq!(files.settled_failure(), Some(error()), "given once the text settles");
         assert_eq!(files.settled_failure(), None, "once");
 
         // A keystroke drops the errors of the text before it; a success drops them too.
         files.edited();
-        files.rest(REST);
+        files.rest(REST, DRAWING);
         assert_eq!(files.answer::<()>(Err(error())), None);
         files.edited();
-        files.rest(SETTLE);
+        files.rest(SETTLE, DRAWING);
         assert_eq!(files.settled_failure(), None, "of the text before the keystroke");
         files.edited();
-        files.rest(REST);
+        files.rest(REST, DRAWING);
         assert_eq!(files.answer::<()>(Err(error())), None);
         assert_eq!(files.answer(Ok(7)), Some(Ok(7)), "a success is given at once");
-        files.rest(SETTLE);
+        files.rest(SETTLE, DRAWING);
         assert_eq!(files.settled_failure(), None);
 
         // Once settled (an upload, a lab opened), a failure is given at once.
