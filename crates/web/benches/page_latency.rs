@@ -305,6 +305,40 @@ fn timed_paste(browser: &mut cdp::Browser, screen: &mut Screen, origin: f64, you
     }
 }
 
+/// Once the page is idle, pastes `first` over the editor's text at `editor` and, as soon as
+/// the frame that compiled it has been published, `second`, timed as [`timed_paste`] times an
+/// edit: the second edit, and how long after the first it came (before the text settled, or
+/// it would be a pause's edit).
+fn two_pastes(
+    browser: &mut cdp::Browser,
+    screen: &mut Screen,
+    origin: f64,
+    yours: [f64; 4],
+    [first, second]: [&str; 2],
+    editor: (f64, f64),
+    idle: impl Fn(&Value) -> bool,
+) -> (Edit, f64) {
+    let before = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle)["compiles"].clone();
+    input::click(browser, editor.0 as f32 + 60.0, editor.1 as f32 + 10.0);
+    select_all(browser);
+    let t0 = browser
+        .evaluate("performance.mark('shadelab-paste-first'), performance.now()")
+        .as_f64()
+        .expect("the page's clock");
+    input::paste(browser, first);
+    page::wait_within(browser, "the first paste compiled", Duration::from_secs(30), |s| {
+        s["compiles"].as_u64() > before.as_u64()
+    });
+    select_all(browser);
+    let edit = timed_paste(browser, screen, origin, yours, second);
+    let gap = edit.t0 - t0;
+    assert!(
+        gap < shadelab_web::SETTLE.as_secs_f64() * 1e3,
+        "the second paste came {gap:.0} ms after the first, after the text settled"
+    );
+    (edit, gap)
+}
+
 fn main() {
     let root = shadelab_render::workspace_root();
     let mut hosted = hosted::Hosted::open("latency-bench");
@@ -442,47 +476,18 @@ fn main() {
         // The last key of a run: half-typed code pasted after a pause (compiled at once, its
         // failure held, nothing drawn), then, before the text settles, the handout's valid
         // text, which is compiled at once: the pictures on screen are of the code before.
-        let before = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle)["compiles"].clone();
-        input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
-        select_all(browser);
-        let first = browser
-            .evaluate("performance.mark('shadelab-paste-half-typed'), performance.now()")
-            .as_f64()
-            .expect("the page's clock");
-        input::paste(browser, &broken);
-        page::wait_within(browser, "the half-typed code compiled", Duration::from_secs(30), |s| {
-            s["compiles"].as_u64() > before.as_u64()
-        });
-        select_all(browser);
-        let run = timed_paste(browser, &mut screen, origin, yours, &handout);
-        run_gaps.push(run.t0 - first);
-        assert!(
-            run.t0 - first < shadelab_web::SETTLE.as_secs_f64() * 1e3,
-            "the second paste came {:.0} ms after the first, after the text settled",
-            run.t0 - first
-        );
+        let (run, gap) =
+            two_pastes(browser, &mut screen, origin, yours, [&broken, &handout], (editor[0], editor[1]), idle);
+        run_gaps.push(gap);
         runs.push(run);
 
         // A key behind a drawn one: the reference's text pasted after a pause (compiled and
         // drawn at once), then, while its pictures are being drawn, the handout's, which is
         // compiled once they are shown or the text has rested. Timed by the GPU's word only:
         // the screen shows the first paste's picture on the way.
-        let before = page::wait_within(browser, "the page idle", Duration::from_secs(300), idle)["compiles"].clone();
-        input::click(browser, editor[0] as f32 + 60.0, editor[1] as f32 + 10.0);
-        select_all(browser);
-        let first = browser.evaluate("performance.now()").as_f64().expect("the page's clock");
-        input::paste(browser, &reference);
-        page::wait_within(browser, "the first valid paste compiled", Duration::from_secs(30), |s| {
-            s["compiles"].as_u64() > before.as_u64()
-        });
-        select_all(browser);
-        let next = timed_paste(browser, &mut screen, origin, yours, &handout);
-        behind_gaps.push(next.t0 - first);
-        assert!(
-            next.t0 - first < shadelab_web::SETTLE.as_secs_f64() * 1e3,
-            "the second paste came {:.0} ms after the first, after the text settled",
-            next.t0 - first
-        );
+        let (next, gap) =
+            two_pastes(browser, &mut screen, origin, yours, [&reference, &handout], (editor[0], editor[1]), idle);
+        behind_gaps.push(gap);
         behinds.push(next);
     }
     if let Some(trace) = trace {
