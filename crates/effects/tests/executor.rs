@@ -116,11 +116,11 @@ fn another_scene_is_brought_to_the_last_good_code_when_asked_for() {
     let failed = executor.compile(broken, here.clone(), &here_scene).unwrap();
     assert!(failed.is_err(), "the broken edit fails");
     for (key, scene) in [(&here, &here_scene as &dyn Fn() -> Result<Scene, String>), (&there, &there_scene)] {
-        let [student, _] = executor.pairs().get(key.clone(), scene).unwrap();
+        let request = RenderRequest::new(&scene().unwrap(), 64, 48, 0.5);
+        let [student, reference_side] = executor.pairs().get(key.clone(), scene).unwrap();
         let compilations = student.compilations();
-        let picture = student.render_rgba8(&RenderRequest::new(&scene().unwrap(), 64, 48, 0.5)).unwrap().0;
-        let [_, reference_side] = executor.pairs().get(key.clone(), scene).unwrap();
-        let theirs = reference_side.render_rgba8(&RenderRequest::new(&scene().unwrap(), 64, 48, 0.5)).unwrap().0;
+        let picture = student.render_rgba8(&request).unwrap().0;
+        let theirs = reference_side.render_rgba8(&request).unwrap().0;
         assert!(picture == theirs, "{}: the last good code keeps drawing", key.display());
         assert_eq!(compilations, if key == &here { 3 } else { 2 }, "{}: nothing compiled", key.display());
     }
